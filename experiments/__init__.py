@@ -1,0 +1,1 @@
+"""Experiments reproducing chapter 4 of the dissertation."""
