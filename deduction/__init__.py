@@ -5,7 +5,10 @@ Public API::
     from deduction import Demonstration, Segment, Deduction, deduce, generate, dtw_position_error
 """
 
+from deduction.deduce import Deduction, deduce
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError, Segment
+from deduction.dtw import dtw_position_error
+from deduction.generate import generate
 from deduction.io import (
     DemonstrationFileError,
     load_demonstration_csv,
@@ -17,10 +20,14 @@ from deduction.io import (
 
 __all__ = [
     "BACKGROUND",
+    "Deduction",
     "Demonstration",
     "DemonstrationError",
     "DemonstrationFileError",
     "Segment",
+    "deduce",
+    "dtw_position_error",
+    "generate",
     "load_demonstration_csv",
     "load_demonstrations",
     "load_metadata",

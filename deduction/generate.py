@@ -1,0 +1,101 @@
+"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, SPEC.md)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from deduction.demonstration import BACKGROUND, DemonstrationError
+from deduction.moves import hermite_curve
+from deduction.transform import transform_by_object
+
+
+def _pose7(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
+    values = np.asarray(pose, dtype=np.float64)
+    if values.shape != (7,) or not np.isfinite(values).all():
+        raise ValueError(f"{what} must be a finite pose (x, y, z, qw, qx, qy, qz); got {pose!r}")
+    norm = np.linalg.norm(values[3:])
+    if abs(norm - 1.0) > 1e-2:
+        raise ValueError(f"{what} has a quaternion of norm {norm:.6g}, not a unit quaternion")
+    return np.concatenate([values[:3], values[3:] / norm])
+
+
+def _object_poses(
+    objects: Mapping[str, Sequence[float]], names: tuple[str, ...], needed: set[str]
+) -> dict[str, np.ndarray]:
+    poses = {}
+    for name in sorted(needed):
+        if name == BACKGROUND and name not in objects:
+            poses[name] = np.zeros(4)
+            continue
+        if name not in objects:
+            raise DemonstrationError(
+                f"the new environment has no object {name!r}, which the intention acts on; "
+                f"it has {sorted(objects)} (the deduction knew {list(names)})"
+            )
+        pose = np.asarray(objects[name], dtype=np.float64)
+        if pose.shape != (4,) or not np.isfinite(pose).all():
+            raise DemonstrationError(f"object {name!r} must have a finite pose (x, y, z, yaw)")
+        poses[name] = pose
+    return poses
+
+
+def generate(
+    result: "Deduction",  # noqa: F821  (deduction.deduce.Deduction; kept apart to avoid a cycle)
+    objects: Mapping[str, Sequence[float]],
+    start: Sequence[float] | np.ndarray,
+    end: Sequence[float] | np.ndarray,
+) -> np.ndarray:
+    """A tool-pose trajectory doing the deduced intention in a new environment.
+
+    Parameters
+    ----------
+    result : Deduction
+        The output of :func:`deduction.deduce`.
+    objects : Mapping[str, (x, y, z, yaw)]
+        Object poses of the new environment (metres, radians); the background may be omitted.
+    start, end : array_like, shape (7,)
+        Tool pose at the first and the last sample, where it is at rest.
+
+    Returns
+    -------
+    ndarray, shape (L_V*, 7)
+        Poses at the demonstrations' rate: each delicate motion of ``V*`` moved with its object,
+        joined by Hermite curves; quaternions renormalised.
+    """
+    start_pose, end_pose = _pose7(start, "start"), _pose7(end, "end")
+    validating = result.validating
+    poses = np.asarray(validating.poses)
+    length = len(poses)
+    segments = result.segments
+    targets = _object_poses(objects, result.object_names, {seg.obj for seg in segments})
+    out = np.empty((length, 7))
+    previous_end, previous_pose, previous_velocity = 0, start_pose, np.zeros(7)
+    for segment in segments:
+        piece = transform_by_object(
+            poses[segment.start : segment.end + 1],
+            np.asarray(validating.objects[segment.obj]),
+            targets[segment.obj],
+        )
+        _join(out, previous_end, segment.start, previous_pose, previous_velocity,
+              piece[0], piece[1] - piece[0])  # fmt: skip
+        out[segment.start : segment.end + 1] = piece
+        previous_end, previous_pose = segment.end, piece[-1]
+        previous_velocity = piece[-1] - piece[-2]
+    if previous_end < length - 1 or not segments:
+        _join(out, previous_end, length - 1, previous_pose, previous_velocity,
+              end_pose, np.zeros(7))  # fmt: skip
+        out[length - 1] = end_pose
+    if not segments:
+        out[0] = start_pose
+    out[:, 3:] /= np.linalg.norm(out[:, 3:], axis=1, keepdims=True)
+    return out
+
+
+def _join(out, t0, t1, p0, v0, p1, v1) -> None:
+    """Fill samples ``t0 .. t1`` (where they are not a piece) with the Hermite curve."""
+    if t1 > t0:
+        out[t0 : t1 + 1] = hermite_curve(p0, v0, p1, v1, t0, t1)
+    else:
+        out[t0] = p0

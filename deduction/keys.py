@@ -1,0 +1,131 @@
+"""Grouping delicate candidates by what their move motions see of them.
+
+A move into the candidate ``(n, l, s)`` sees, of every training demonstration ``i``, only the
+start pose and start velocity of the generated delicate motion, i.e. the first two path indices
+``(ρ_1, ρ_2)``; a move out of it only ``(ρ_{λ-1}, ρ_λ)``. Candidates with the same start sample,
+object and start indices for every ``i`` share a *start key*; with the same end sample, object
+and end indices an *end key*. The dynamic program keeps one best predecessor per start key and
+one best accumulated error per end key: exact, and far fewer than candidates.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _same_indices(a: np.ndarray, b: np.ndarray, s: int, n0: int, l0: int, n1: int, l1: int):
+    for i in range(a.shape[0]):
+        if a[i, s, n0, l0] != a[i, s, n1, l1] or b[i, s, n0, l0] != b[i, s, n1, l1]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
+    """Number the start keys, start sample major, object minor.
+
+    Parameters
+    ----------
+    first, second : ndarray of int32, shape (R', S, L, L)
+        ``ρ_1, ρ_2`` per training demonstration, object and candidate ``(n, l)``.
+    delicate : ndarray, shape (S, L, L)
+        ``E_D``; candidates with an infinite error get no key.
+
+    Returns
+    -------
+    key_of : ndarray of int64, shape (S, L, L)
+        Start key of every candidate, -1 for none.
+    key_sample, key_object, key_end : ndarray of int64, shape (K,)
+        The start sample and object of each key, and the end sample of one candidate with it.
+    offsets : ndarray of int64, shape (L + 1,)
+        Keys of start sample ``n`` are ``offsets[n] .. offsets[n + 1] - 1``.
+    """
+    n_objects, length = delicate.shape[0], delicate.shape[1]
+    key_of = np.full((n_objects, length, length), -1, np.int64)
+    sample = np.empty(n_objects * length * length, np.int64)
+    obj = np.empty_like(sample)
+    end = np.empty_like(sample)
+    offsets = np.zeros(length + 1, np.int64)
+    count = 0
+    for n in range(length):
+        offsets[n] = count
+        for s in range(n_objects):
+            begin = count
+            for l in range(n, length):
+                if not np.isfinite(delicate[s, n, l]):
+                    continue
+                found = -1
+                for key in range(begin, count):
+                    if _same_indices(first, second, s, n, end[key], n, l):
+                        found = key
+                        break
+                if found < 0:
+                    found = count
+                    sample[count], obj[count], end[count] = n, s, l
+                    count += 1
+                key_of[s, n, l] = found
+    offsets[length] = count
+    return key_of, sample[:count].copy(), obj[:count].copy(), end[:count].copy(), offsets
+
+
+@njit(cache=True)
+def end_keys(before_last: np.ndarray, last: np.ndarray, delicate: np.ndarray):
+    """Number the end keys, end sample major, object minor (as :func:`start_keys`).
+
+    Returns ``key_of`` (S, L, L), ``key_sample`` (the end sample), ``key_object``,
+    ``key_start`` (the start sample of one candidate with the key) and ``offsets`` by end sample.
+    """
+    n_objects, length = delicate.shape[0], delicate.shape[1]
+    key_of = np.full((n_objects, length, length), -1, np.int64)
+    sample = np.empty(n_objects * length * length, np.int64)
+    obj = np.empty_like(sample)
+    start = np.empty_like(sample)
+    offsets = np.zeros(length + 1, np.int64)
+    count = 0
+    for l in range(length):
+        offsets[l] = count
+        for s in range(n_objects):
+            begin = count
+            for n in range(0, l + 1):
+                if not np.isfinite(delicate[s, n, l]):
+                    continue
+                found = -1
+                for key in range(begin, count):
+                    if _same_indices(before_last, last, s, start[key], l, n, l):
+                        found = key
+                        break
+                if found < 0:
+                    found = count
+                    sample[count], obj[count], start[count] = l, s, n
+                    count += 1
+                key_of[s, n, l] = found
+    offsets[length] = count
+    return key_of, sample[:count].copy(), obj[:count].copy(), start[:count].copy(), offsets
+
+
+def key_poses(
+    paths: np.ndarray,
+    index_a: np.ndarray,
+    index_b: np.ndarray,
+    objects: np.ndarray,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    at_second: bool,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pose and velocity of every key for every training demonstration.
+
+    For start keys (``at_second=True``): pose ``P[ρ_1]``, velocity ``P[ρ_2] - P[ρ_1]``; for end
+    keys: pose ``P[ρ_λ]``, velocity ``P[ρ_λ] - P[ρ_{λ-1}]`` (pass ``index_a = before_last``,
+    ``index_b = last``). Shapes (K, R', 7).
+    """
+    n_training = paths.shape[0]
+    training = np.arange(n_training)[None, :]
+    a = index_a[:, objects, starts, ends].T  # (K, R')
+    b = index_b[:, objects, starts, ends].T
+    pose_a = paths[training, objects[:, None], a]
+    pose_b = paths[training, objects[:, None], b]
+    if at_second:
+        return np.ascontiguousarray(pose_a), np.ascontiguousarray(pose_b - pose_a)
+    return np.ascontiguousarray(pose_b), np.ascontiguousarray(pose_b - pose_a)

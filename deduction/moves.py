@@ -1,0 +1,130 @@
+"""Move motions: cubic Hermite curves (eqs. 3.9, 3.13) and their errors as quadratic forms.
+
+A move from ``(p0, v0)`` at sample ``t0`` to ``(p1, v1)`` at ``t1`` covers samples
+``t0 + 1 .. t1 - 1`` (the curve equals ``V`` at the fixed ends of the first and last move, so
+those samples add nothing). With ``x_k = (p0_k, v0_k, p1_k, v1_k)`` per pose component ``k`` and
+the weights ``w(t) = (h00(τ), h·h10(τ), h01(τ), h·h11(τ))``, its squared error is
+
+    Σ_t |V[t] - C(t)|² = c(t0, t1) - 2 Σ_k x_k · b_k(t0, t1) + Σ_k x_kᵀ G(h) x_k
+
+where ``G(h) = Σ_t w wᵀ`` depends only on ``h = t1 - t0``, ``b_k = Σ_t V_k[t] w(t)`` and
+``c = Σ_t |V[t]|²`` only on the move's first and last sample: they are tabulated once per
+validating demonstration, and a move error costs no pass over its samples.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def hermite_weights(tau: float, h: float) -> tuple[float, float, float, float]:
+    """Weights of ``p0, v0, p1, v1`` in ``C`` at ``τ`` for a move of ``h`` samples."""
+    t2 = tau * tau
+    t3 = t2 * tau
+    return (2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * h, -2 * t3 + 3 * t2, (t3 - t2) * h)
+
+
+def hermite_curve(
+    p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarray, t0: int, t1: int
+) -> np.ndarray:
+    """The Hermite curve at samples ``t0 .. t1``, shape (t1 - t0 + 1, D).
+
+    ``v0, v1`` are velocities per sample; ``p0, p1`` poses of any dimension ``D``.
+    """
+    h = t1 - t0
+    tau = (np.arange(t0, t1 + 1) - t0) / h
+    t2, t3 = tau * tau, tau**3
+    weights = np.stack(
+        [2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * h, -2 * t3 + 3 * t2, (t3 - t2) * h], axis=1
+    )
+    return weights @ np.stack([p0, v0, p1, v1])
+
+
+@njit(cache=True)
+def gram_tables(length: int) -> np.ndarray:
+    """``G(h)`` for ``h = 0 .. length - 1``, shape (length, 4, 4)."""
+    gram = np.zeros((length, 4, 4))
+    for h in range(2, length):
+        for j in range(1, h):
+            w = hermite_weights(j / h, float(h))
+            for a in range(4):
+                for b in range(4):
+                    gram[h, a, b] += w[a] * w[b]
+    return gram
+
+
+@njit(cache=True)
+def moment_tables(validating: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``b(t0, t1)`` and ``c(t0, t1)`` for every ``t0 < t1``.
+
+    Returns
+    -------
+    b : ndarray, shape (L, L, 7, 4)
+        ``Σ_{t0<t<t1} V_k[t] w(t)``.
+    c : ndarray, shape (L, L)
+        ``Σ_{t0<t<t1} |V[t]|²``.
+    """
+    length = validating.shape[0]
+    b = np.zeros((length, length, 7, 4))
+    c = np.zeros((length, length))
+    squares = np.zeros(length + 1)
+    for t in range(length):
+        total = 0.0
+        for k in range(7):
+            total += validating[t, k] * validating[t, k]
+        squares[t + 1] = squares[t] + total
+    for t0 in range(length):
+        for t1 in range(t0 + 2, length):
+            h = t1 - t0
+            c[t0, t1] = squares[t1] - squares[t0 + 1]
+            for j in range(1, h):
+                w = hermite_weights(j / h, float(h))
+                for k in range(7):
+                    value = validating[t0 + j, k]
+                    b[t0, t1, k, 0] += value * w[0]
+                    b[t0, t1, k, 1] += value * w[1]
+                    b[t0, t1, k, 2] += value * w[2]
+                    b[t0, t1, k, 3] += value * w[3]
+    return b, c
+
+
+@njit(cache=True)
+def move_error(
+    b: np.ndarray,
+    c: np.ndarray,
+    gram: np.ndarray,
+    t0: int,
+    t1: int,
+    p0: np.ndarray,
+    v0: np.ndarray,
+    p1: np.ndarray,
+    v1: np.ndarray,
+) -> float:
+    """Squared error of one move against ``V`` from the tables, all 7 components."""
+    h = t1 - t0
+    if h < 2:
+        return 0.0
+    g = gram[h]
+    total = c[t0, t1]
+    for k in range(7):
+        x0, x1, x2, x3 = p0[k], v0[k], p1[k], v1[k]
+        bk = b[t0, t1, k]
+        total -= 2.0 * (x0 * bk[0] + x1 * bk[1] + x2 * bk[2] + x3 * bk[3])
+        total += (
+            g[0, 0] * x0 * x0
+            + g[1, 1] * x1 * x1
+            + g[2, 2] * x2 * x2
+            + g[3, 3] * x3 * x3
+            + 2.0
+            * (
+                g[0, 1] * x0 * x1
+                + g[0, 2] * x0 * x2
+                + g[0, 3] * x0 * x3
+                + g[1, 2] * x1 * x2
+                + g[1, 3] * x1 * x3
+                + g[2, 3] * x2 * x3
+            )
+        )
+    return total

@@ -1,0 +1,230 @@
+"""The exact dynamic program over motion indices (eqs. 3.15, 3.16) with safe pruning.
+
+States are delicate candidates ``(n, l, s)``; ``E_R(n, l, s) = E_D(n, l, s) + F(start key)``
+where ``F`` is the best accumulated error of a predecessor plus the move into the key
+(:mod:`deduction.keys`). Start samples are processed in increasing order, so every predecessor
+(end sample ``l' < n``) is final when it is needed.
+
+Predecessors are visited by end sample ``l'`` and, within one, in increasing accumulated error.
+A lower bound of the move from ``l'`` that keeps the move's end pinned at the key's start pose
+and velocity but frees its start (the best Hermite start for those samples) stops the visit as
+soon as accumulated error plus bound reaches the best found; the per-demonstration maximum is
+cut short the same way. Both only skip candidates that cannot be better: the optimum is exact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from deduction.moves import move_error
+
+NO_PREDECESSOR = -2  # the first delicate motion starts at sample 0: no move before it
+FROM_START = -1  # the first move, from (V[0], 0) at sample 0
+MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so no bound below
+
+
+@njit(cache=True)
+def _start_side(b, gram, t0, t1, p1, v1, side_out, g_out):
+    """Per demonstration: the key's own quadratic terms and its cross coefficients."""
+    g = gram[t1 - t0]
+    for i in range(p1.shape[0]):
+        total = 0.0
+        for k in range(7):
+            x2, x3 = p1[i, k], v1[i, k]
+            bk = b[t0, t1, k]
+            total += -2.0 * (x2 * bk[2] + x3 * bk[3])
+            total += g[2, 2] * x2 * x2 + 2.0 * g[2, 3] * x2 * x3 + g[3, 3] * x3 * x3
+            g_out[i, k, 0] = 2.0 * (g[0, 2] * x2 + g[0, 3] * x3)
+            g_out[i, k, 1] = 2.0 * (g[1, 2] * x2 + g[1, 3] * x3)
+        side_out[i] = total
+
+
+@njit(cache=True)
+def _free_start_bound(b, c, gram, t0, t1, side, g_side):
+    """Max over demonstrations of the least move error with a free start pose and velocity."""
+    h = t1 - t0
+    if h < MIN_BOUND_SAMPLES:
+        return 0.0
+    g = gram[h]
+    det = g[0, 0] * g[1, 1] - g[0, 1] * g[0, 1]
+    if det <= 1e-12 * g[0, 0] * g[1, 1]:
+        return 0.0
+    bound = 0.0
+    for i in range(side.shape[0]):
+        fitted = 0.0
+        for k in range(7):
+            r0 = b[t0, t1, k, 0] - 0.5 * g_side[i, k, 0]
+            r1 = b[t0, t1, k, 1] - 0.5 * g_side[i, k, 1]
+            fitted += (g[1, 1] * r0 * r0 - 2.0 * g[0, 1] * r0 * r1 + g[0, 0] * r1 * r1) / det
+        value = c[t0, t1] + side[i] - fitted
+        if value > bound:
+            bound = value
+    return bound
+
+
+@njit(cache=True)
+def _end_side(b, gram, t0, t1, p0, v0, out):
+    """Per demonstration: the predecessor's own quadratic terms of the move."""
+    g = gram[t1 - t0]
+    for i in range(p0.shape[0]):
+        total = 0.0
+        for k in range(7):
+            x0, x1 = p0[i, k], v0[i, k]
+            bk = b[t0, t1, k]
+            total += -2.0 * (x0 * bk[0] + x1 * bk[1])
+            total += g[0, 0] * x0 * x0 + 2.0 * g[0, 1] * x0 * x1 + g[1, 1] * x1 * x1
+        out[i] = total
+
+
+@njit(cache=True)
+def dynamic_program(
+    validating,
+    delicate,
+    start_of,
+    start_offsets,
+    start_pose,
+    start_velocity,
+    end_of,
+    end_sample,
+    end_offsets,
+    end_pose,
+    end_velocity,
+    b,
+    c,
+    gram,
+    min_samples,
+):
+    """Best accumulated error per end key, and the best predecessor per start key.
+
+    Parameters
+    ----------
+    validating : ndarray, shape (L, 7)
+        ``V`` in scaled coordinates.
+    delicate : ndarray, shape (S, L, L)
+        ``E_D`` per candidate (``inf`` for none).
+    start_of, end_of : ndarray of int64, shape (S, L, L)
+        Start and end key of every candidate.
+    start_offsets, end_offsets : ndarray of int64, shape (L + 1,)
+        Keys by start sample and by end sample.
+    start_pose, start_velocity : ndarray, shape (K, R', 7)
+        Start pose and velocity of the generated delicate motion per key and training demo.
+    end_sample : ndarray of int64, shape (K_e,)
+        End sample of each end key.
+    end_pose, end_velocity : ndarray, shape (K_e, R', 7)
+        End pose and velocity per end key and training demonstration.
+    b, c, gram : ndarray
+        Move tables of :mod:`deduction.moves`.
+    min_samples : int
+        ``m``.
+
+    Returns
+    -------
+    accumulated : ndarray, shape (K_e,)
+        Least ``E_R`` over the candidates with each end key.
+    best_start : ndarray of int64, shape (K_e,)
+        Start sample of that candidate.
+    predecessor : ndarray of int64, shape (K,)
+        Per start key, the end key of its best predecessor, or ``FROM_START`` /
+        ``NO_PREDECESSOR``.
+    """
+    length = validating.shape[0]
+    n_objects = delicate.shape[0]
+    n_training = start_pose.shape[1]
+    n_end = end_sample.shape[0]
+    accumulated = np.full(n_end, np.inf)
+    best_start = np.full(n_end, -1, np.int64)
+    order = np.arange(n_end)
+    end_terms = np.empty((n_end, n_training))
+    end_terms_for = np.full(n_end, -1, np.int64)
+    predecessor = np.full(start_pose.shape[0], NO_PREDECESSOR, np.int64)
+    reach = np.empty(start_pose.shape[0])
+    side = np.empty(n_training)
+    g_side = np.empty((n_training, 7, 2))
+    rest = np.zeros(7)
+    for n in range(length):
+        if n >= 1:
+            lo, hi = end_offsets[n - 1], end_offsets[n]
+            if hi > lo:
+                order[lo:hi] = lo + np.argsort(accumulated[lo:hi], kind="mergesort")
+        for key in range(start_offsets[n], start_offsets[n + 1]):
+            if n == 0:
+                reach[key] = 0.0
+                continue
+            p1 = start_pose[key]
+            v1 = start_velocity[key]
+            best = np.inf
+            chosen = NO_PREDECESSOR
+            lo, hi = end_offsets[n - 1], end_offsets[n]
+            if hi > lo and accumulated[order[lo]] < best:
+                best = accumulated[order[lo]]
+                chosen = order[lo]
+            worst = 0.0
+            for i in range(n_training):
+                value = move_error(b, c, gram, 0, n, validating[0], rest, p1[i], v1[i])
+                if value > worst:
+                    worst = value
+            if worst < best:
+                best = worst
+                chosen = FROM_START
+            for before in range(min_samples - 1, n - 1):
+                lo, hi = end_offsets[before], end_offsets[before + 1]
+                if hi == lo or accumulated[order[lo]] >= best:
+                    continue
+                _start_side(b, gram, before, n, p1, v1, side, g_side)
+                bound = _free_start_bound(b, c, gram, before, n, side, g_side)
+                base = c[before, n]
+                for position in range(lo, hi):
+                    end = order[position]
+                    so_far = accumulated[end]
+                    if so_far + bound >= best:
+                        break
+                    if end_terms_for[end] != n:
+                        _end_side(b, gram, before, n, end_pose[end], end_velocity[end],
+                                  end_terms[end])
+                        end_terms_for[end] = n
+                    worst = 0.0
+                    beaten = False
+                    for i in range(n_training):
+                        value = base + end_terms[end, i] + side[i]
+                        for k in range(7):
+                            value += (end_pose[end, i, k] * g_side[i, k, 0]
+                                      + end_velocity[end, i, k] * g_side[i, k, 1])
+                        if value > worst:
+                            worst = value
+                            if so_far + worst >= best:
+                                beaten = True
+                                break
+                    if not beaten:
+                        best = so_far + worst
+                        chosen = end
+            reach[key] = best
+            predecessor[key] = chosen
+        for s in range(n_objects):
+            for l in range(n + min_samples - 1, length):
+                error = delicate[s, n, l]
+                if not np.isfinite(error):
+                    continue
+                total = error + reach[start_of[s, n, l]]
+                end = end_of[s, n, l]
+                if total < accumulated[end]:
+                    accumulated[end] = total
+                    best_start[end] = n
+    return accumulated, best_start, predecessor
+
+
+@njit(cache=True)
+def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
+    """Error of the last move from every end key to ``(V[L-1], 0)``, shape (K_e,)."""
+    length = validating.shape[0]
+    rest = np.zeros(7)
+    out = np.zeros(end_sample.shape[0])
+    for key in range(end_sample.shape[0]):
+        worst = 0.0
+        for i in range(end_pose.shape[1]):
+            value = move_error(b, c, gram, end_sample[key], length - 1, end_pose[key, i],
+                               end_velocity[key, i], validating[length - 1], rest)
+            if value > worst:
+                worst = value
+        out[key] = worst
+    return out

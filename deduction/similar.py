@@ -1,0 +1,111 @@
+"""The similar function (eqs. 3.8, 3.17, 3.18) for every delicate candidate at once.
+
+For a resampled training trajectory ``P`` and a validating trajectory ``V``, one forward pass per
+start sample ``n`` of ``V`` serves every end sample ``l``: column ``ς`` of the recursion for the
+candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass carries, for every
+cell, the first two indices of its optimal path, so the start pose and velocity of the generated
+delicate motion come without backtracking; the end pose and velocity come from the final argmin
+and its predecessor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+WINDOW = 4  # SPEC.md: each step of D advances P by 1 to 4 half-samples
+
+
+@njit(cache=True)
+def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
+    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P)."""
+    rows, cols = validating.shape[0], path.shape[0]
+    out = np.empty((rows, cols))
+    for t in range(rows):
+        for r in range(cols):
+            total = 0.0
+            for k in range(7):
+                d = path[r, k] - validating[t, k]
+                total += d * d
+            out[t, r] = total
+    return out
+
+
+@njit(cache=True)
+def similar_tables(path: np.ndarray, validating: np.ndarray, min_samples: int):
+    """E_sim and the optimal path's end indices for every candidate ``V[n..l]``.
+
+    Parameters
+    ----------
+    path : ndarray, shape (L_P, 7)
+        The transformed, resampled training trajectory ``P`` (scaled coordinates).
+    validating : ndarray, shape (L_V, 7)
+        The validating trajectory ``V`` (scaled coordinates).
+    min_samples : int
+        ``m``; candidates shorter than ``m`` are left at infinity.
+
+    Returns
+    -------
+    error : ndarray, shape (L_V, L_V)
+        ``error[n, l] = E_sim`` of ``V[n..l]``; ``inf`` where ``l - n + 1 < m`` or the candidate
+        is longer than ``P`` can follow.
+    first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
+        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index); -1 where
+        ``error`` is infinite.
+    """
+    length_v = validating.shape[0]
+    length_p = path.shape[0]
+    cost = squared_distances(path, validating)
+    error = np.full((length_v, length_v), np.inf)
+    first = np.full((length_v, length_v), -1, np.int32)
+    second = np.full((length_v, length_v), -1, np.int32)
+    before_last = np.full((length_v, length_v), -1, np.int32)
+    last = np.full((length_v, length_v), -1, np.int32)
+    h_prev = np.empty(length_p)
+    h_next = np.empty(length_p)
+    o1_prev = np.empty(length_p, np.int32)
+    o1_next = np.empty(length_p, np.int32)
+    o2_prev = np.empty(length_p, np.int32)
+    o2_next = np.empty(length_p, np.int32)
+    pred = np.empty(length_p, np.int32)
+    for n in range(length_v):
+        for r in range(length_p):
+            h_prev[r] = cost[n, r]
+            o1_prev[r] = r
+            o2_prev[r] = -1
+        for t in range(n + 1, length_v):
+            step = t - n  # ς - 1: cells with ρ < step cannot be reached
+            if step >= length_p:
+                break
+            for r in range(step):
+                h_next[r] = np.inf
+            for r in range(step, length_p):
+                lo = r - WINDOW
+                if lo < step - 1:
+                    lo = step - 1
+                best = h_prev[lo]
+                arg = lo
+                for i in range(lo + 1, r):
+                    if h_prev[i] < best:
+                        best = h_prev[i]
+                        arg = i
+                h_next[r] = cost[t, r] + best
+                pred[r] = arg
+                o1_next[r] = o1_prev[arg]
+                o2_next[r] = r if step == 1 else o2_prev[arg]
+            h_prev, h_next = h_next, h_prev
+            o1_prev, o1_next = o1_next, o1_prev
+            o2_prev, o2_next = o2_next, o2_prev
+            if step + 1 >= min_samples:
+                best = h_prev[step]
+                arg = step
+                for r in range(step + 1, length_p):
+                    if h_prev[r] < best:
+                        best = h_prev[r]
+                        arg = r
+                error[n, t] = best
+                last[n, t] = arg
+                before_last[n, t] = pred[arg]
+                first[n, t] = o1_prev[arg]
+                second[n, t] = o2_prev[arg]
+    return error, first, second, before_last, last
