@@ -1,0 +1,103 @@
+"""The command line: ``python -m experiments list|run|all|check|quickstart``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from experiments import registry
+from experiments.executors import DEFAULT_WORKERS, make_executor
+from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experiment
+
+
+def _executor_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--executor", choices=("local", "ray"), default="local",
+                        help="local process pool (default) or a Ray cluster")
+    parser.add_argument("--address", default=None,
+                        help="Ray cluster address (with --executor ray); default: local Ray")
+    parser.add_argument("--workers", type=int, default=DEFAULT_WORKERS,
+                        help=f"local worker processes (default {DEFAULT_WORKERS}; 1 = inline)")
+    parser.add_argument("--out", type=Path, default=DEFAULT_RESULTS,
+                        help="results root (default: the repository's results/)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``python -m experiments``."""
+    parser = argparse.ArgumentParser(
+        prog="python -m experiments",
+        description="Reproduce the tables and figures of the dissertation's chapter 4.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    listing = commands.add_parser("list", help="list the registered experiments")
+    listing.add_argument("--tag", action="append", default=[], help="only those with this tag")
+    run = commands.add_parser("run", help="run one experiment")
+    run.add_argument("name", help="experiment name (see list)")
+    run.add_argument("--quick", action="store_true", help="minutes-sized run (results/_quick)")
+    run.add_argument("--no-resume", action="store_true", help="ignore cached task results")
+    _executor_options(run)
+    every = commands.add_parser("all", help="run every experiment, resuming where it stopped")
+    every.add_argument("--quick", action="store_true")
+    every.add_argument("--force", action="store_true", help="rerun complete experiments too")
+    _executor_options(every)
+    check = commands.add_parser("check", help="compare a fresh run with committed results")
+    check.add_argument("names", nargs="*", help="experiments (default: all with results)")
+    _executor_options(check)
+    quick = commands.add_parser("quickstart", help="demonstrate, deduce, generate, execute")
+    quick.add_argument("--seed", type=int, default=0)
+    quick.add_argument("--out", type=Path, default=DEFAULT_RESULTS / "quickstart")
+    quick.add_argument("--no-video", action="store_true", help="skip the video")
+    return parser
+
+
+def _print_record(record: RunRecord) -> None:
+    if record.skipped:
+        print(f"{record.name}: complete in {record.folder}, skipped (--force reruns it)")
+        return
+    print(f"{record.name}: {record.tasks_run} tasks run, {record.tasks_cached} from the "
+          f"cache, {record.seconds:.1f} s -> {record.folder}")
+    if record.outcome is not None:
+        for key, value in record.outcome.summary.items():
+            print(f"  {key}: {value}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    if args.command == "list":
+        for name in registry.names(args.tag):
+            experiment = registry.get(name)
+            tags = ",".join(sorted(experiment.tags))
+            print(f"{name:16s} {experiment.summary}  [{tags}]")
+        return 0
+    if args.command == "quickstart":
+        from experiments.quickstart import quickstart
+
+        return 0 if quickstart(args.out, seed=args.seed, video=not args.no_video).success else 1
+    executor = make_executor(args.executor, workers=args.workers, address=args.address)
+    progress = not args.no_progress
+    try:
+        if args.command == "run":
+            _print_record(run_experiment(args.name, quick=args.quick, executor=executor,
+                                         root=args.out, resume=not args.no_resume,
+                                         progress=progress))
+            return 0
+        if args.command == "all":
+            for record in run_all(quick=args.quick, executor=executor, root=args.out,
+                                  force=args.force, progress=progress):
+                _print_record(record)
+            return 0
+        from experiments.check import check
+
+        reports = check(args.names or None, root=args.out, executor=executor, progress=progress)
+        for report in reports:
+            print(f"{report.name}: {report.status} ({report.detail})")
+            for mismatch in report.mismatches:
+                print(f"  {mismatch}")
+        return 1 if any(r.status == "fail" for r in reports) else 0
+    except registry.RegistryError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    finally:
+        executor.close()

@@ -1,0 +1,60 @@
+"""The demonstrations of each setting, drawn from the virtual demonstrators by seed.
+
+Every task of a setting regenerates the same demonstrations from the setting's seed (cheap,
+and cached per process), so tasks stay independent and picklable: they carry a seed, not
+arrays.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from deduction import Demonstration
+from experiments.paper import targets_for
+
+#: The coffee jars C, D, E stand at fixed places: the deduction sees them as the background.
+COFFEE_FIXED_JARS = ("C", "D", "E")
+
+
+def _demonstrators():  # imported late: listing experiments must not need the simulator
+    import sim.demonstrators as demonstrators
+
+    return demonstrators
+
+
+@lru_cache(maxsize=16)
+def pouring(cups: int, order: str, count: int, seed: int) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of pouring into ``cups`` vessels in ``order`` ("same"/"arbitrary")."""
+    rng = np.random.default_rng(seed)
+    demos = _demonstrators().pouring(targets=targets_for(cups), order=order, count=count,
+                                     rng=rng)
+    return _checked(demos, count, f"pouring {cups} cups, {order} order")
+
+
+@lru_cache(maxsize=8)
+def coffee(task: int, count: int, seed: int) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of coffee-making task 1 or 2."""
+    rng = np.random.default_rng(seed)
+    return _checked(_demonstrators().coffee(task=task, count=count, rng=rng), count,
+                    f"coffee task {task}")
+
+
+@lru_cache(maxsize=8)
+def jam(count: int, seed: int) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of the fruit-jam task."""
+    rng = np.random.default_rng(seed)
+    return _checked(_demonstrators().jam(count=count, rng=rng), count, "fruit jam")
+
+
+def _checked(demos: object, count: int, what: str) -> tuple[Demonstration, ...]:
+    demos = tuple(demos)  # type: ignore[arg-type]
+    if len(demos) != count:
+        raise RuntimeError(f"the {what} demonstrator returned {len(demos)} demonstrations, "
+                           f"asked for {count}")
+    for index, demo in enumerate(demos):
+        if not isinstance(demo, Demonstration) or demo.labels is None:
+            raise RuntimeError(f"the {what} demonstrator's demonstration {index} is not a "
+                               f"labelled deduction.Demonstration")
+    return demos

@@ -1,0 +1,47 @@
+"""The dissertation's own numbers, for the "dissertation" column beside ours.
+
+Quoted from the seed text (shared/seed/000_fb6215078e34c657.txt, chapter 4). Where the text
+is garbled the value is None and the tables print "n/a (illegible in source)".
+"""
+
+from __future__ import annotations
+
+ILLEGIBLE = "n/a (illegible in source)"
+
+#: The six pouring settings of section 4.2: (number of cups, order).
+POURING_SETTINGS: tuple[tuple[int, str], ...] = (
+    (2, "same"), (2, "arbitrary"), (3, "same"), (3, "arbitrary"), (4, "same"), (4, "arbitrary"),
+)
+
+#: Table 4.4, average DTW position error (m) between generated and human trajectories.
+TABLE_4_4_ERROR_M: dict[tuple[int, str], float] = {
+    (2, "same"): 0.052, (2, "arbitrary"): 0.051,
+    (3, "same"): 0.049, (3, "arbitrary"): 0.049,
+    (4, "same"): 0.052, (4, "arbitrary"): 0.045,
+}
+
+#: Table 4.5, successes out of 10 tests for (3-vessel, 4-vessel) redundant demonstrations
+#: among 8 (the rest 2-vessel demonstrations).
+TABLE_4_5_SUCCESSES: dict[tuple[int, int], int] = {(1, 0): 9, (1, 1): 9, (2, 1): 8, (2, 2): 8}
+
+#: Table 4.6, (mean path length in m, mean demonstration time in s).
+TABLE_4_6: dict[tuple[int, str], tuple[float, float]] = {
+    (2, "same"): (1.017, 3.450), (2, "arbitrary"): (0.973, 3.452),
+    (3, "same"): (1.436, 4.900), (3, "arbitrary"): (1.320, 4.569),
+    (4, "same"): (1.776, 6.396), (4, "arbitrary"): (1.523, 5.856),
+}
+
+#: Table 4.7, coffee-making tasks 1 and 2: the error values are garbled in the seed text.
+TABLE_4_7_ERROR_M: dict[int, float | None] = {1: None, 2: None}
+
+
+def targets_for(cups: int) -> tuple[str, ...]:
+    """The vessels poured into in a setting with ``cups`` cups: ("B", "C", ...)."""
+    if not 2 <= cups <= 4:
+        raise ValueError(f"the pouring settings have 2, 3 or 4 cups; got {cups}")
+    return ("B", "C", "D", "E")[:cups]
+
+
+def setting_name(cups: int, order: str) -> str:
+    """The short name of a pouring setting, e.g. ``"pour-2-same"``."""
+    return f"pour-{cups}-{order}"

@@ -1,0 +1,144 @@
+"""The evaluation protocol of sections 4.2 to 4.4: deduce on training demonstrations, generate
+for each test demonstration's environment, and measure the DTW position error.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from deduction import Demonstration
+from experiments.analysis import derived_order, expected_derived_order
+
+SegmentTuple = tuple[int, int, str]
+
+
+@dataclass(frozen=True)
+class SplitResult:
+    """The outcome of one train/test split (picklable: tuples, floats and arrays).
+
+    Attributes
+    ----------
+    train, test : tuple of int
+        Indices into the setting's demonstrations; ``test`` only those actually compared.
+    validating : int
+        Index (into the setting's demonstrations) of the validating demonstration V*.
+    segments, events : tuple of (start, end, object)
+        The deduction's raw optimum and its merged events, samples of V*.
+    order : tuple of str
+        Objects of the events that cover an action of V* (``analysis.derived_order``).
+    correct : bool
+        Whether ``order`` is the task's ground-truth order for V* (the intention found).
+    errors : tuple of float
+        DTW position error (m) of the generated trajectory against each test demonstration.
+    deduce_seconds : float
+        Wall time of ``deduction.deduce``.
+    score : float
+        ``E*(V*) / L_V*``.
+    example : ndarray, shape (L_V*, 7) or None
+        The trajectory generated for the first test demonstration's environment.
+    """
+
+    train: tuple[int, ...]
+    test: tuple[int, ...]
+    validating: int
+    segments: tuple[SegmentTuple, ...]
+    events: tuple[SegmentTuple, ...]
+    order: tuple[str, ...]
+    correct: bool
+    errors: tuple[float, ...]
+    deduce_seconds: float
+    score: float
+    example: np.ndarray | None
+
+    @property
+    def mean_error(self) -> float:
+        """Mean DTW error over the test demonstrations (nan when none matched)."""
+        return float(np.mean(self.errors)) if self.errors else math.nan
+
+
+def _tuples(segments: Sequence[object]) -> tuple[SegmentTuple, ...]:
+    return tuple((int(s.start), int(s.end), str(s.obj)) for s in segments)  # type: ignore[attr-defined]
+
+
+def timed_deduce(demos: Sequence[Demonstration]):
+    """``deduction.deduce`` with its wall time in seconds."""
+    from deduction import deduce
+
+    began = time.perf_counter()
+    result = deduce(list(demos))
+    return result, time.perf_counter() - began
+
+
+def generate_for(result: object, demo: Demonstration) -> np.ndarray:
+    """The trajectory generated for ``demo``'s environment, from its start to its end pose."""
+    from deduction import generate
+
+    return generate(result, dict(demo.objects), start=demo.poses[0], end=demo.poses[-1])
+
+
+def evaluate_split(
+    demos: Sequence[Demonstration],
+    train: Sequence[int],
+    candidates: Sequence[int],
+    *,
+    match_order: bool,
+    background_objects: Sequence[str] = (),
+    max_tests: int | None = None,
+) -> SplitResult:
+    """Deduce on ``demos[train]`` and compare generations with the test demonstrations.
+
+    Parameters
+    ----------
+    demos : sequence of Demonstration
+        All demonstrations of the setting, labelled.
+    train : sequence of int
+        Indices of the training demonstrations.
+    candidates : sequence of int
+        Indices that may serve as test data.
+    match_order : bool
+        Keep only candidates whose ground-truth operating order equals the generated
+        trajectory's (Table 4.4's protocol for the pouring tasks).
+    background_objects : sequence of str
+        Objects fixed in every demonstration (coffee jars), seen as the background object.
+    max_tests : int or None
+        Compare with at most this many test demonstrations (quick sizes).
+    """
+    from deduction import dtw_position_error
+
+    training = [demos[i] for i in train]
+    result, seconds = timed_deduce(training)
+    validating = int(train[result.validating_index])
+    labels = demos[validating].labels
+    order = derived_order(result.events, labels)
+    correct = order == expected_derived_order(labels, background_objects)
+    test = [i for i in candidates
+            if not match_order or expected_derived_order(demos[i].labels,
+                                                         background_objects) == order]
+    test = test[:max_tests] if max_tests is not None else test
+    errors, example = [], None
+    for index in test:
+        generated = generate_for(result, demos[index])
+        example = generated if example is None else example
+        errors.append(float(dtw_position_error(generated[:, :3], demos[index].poses[:, :3])))
+    return SplitResult(
+        train=tuple(int(i) for i in train), test=tuple(int(i) for i in test),
+        validating=validating, segments=_tuples(result.segments),
+        events=_tuples(result.events), order=order, correct=bool(correct),
+        errors=tuple(errors), deduce_seconds=float(seconds), score=float(result.error),
+        example=example,
+    )
+
+
+def random_split(count: int, train_size: int, rng: np.random.Generator
+                 ) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """``train_size`` indices of ``range(count)`` drawn at random, and the rest, both sorted."""
+    if not 2 <= train_size < count:
+        raise ValueError(f"need 2 <= training demonstrations < {count}; got {train_size}")
+    chosen = np.sort(rng.choice(count, size=train_size, replace=False))
+    rest = np.setdiff1d(np.arange(count), chosen)
+    return tuple(int(i) for i in chosen), tuple(int(i) for i in rest)

@@ -1,0 +1,201 @@
+"""Writing results atomically, the resume cache, and the provenance of every run.
+
+Layout of ``<root>/<experiment>/``::
+
+    table.csv      the table, full precision (what ``check`` compares)
+    table.md       the same table for reading, with the notes
+    <figure>.png   figures
+    config.json    written last: config, seed, size, package versions, task digests, files
+    _partial/      one pickle per finished task, keyed by its digest (gitignored): resume
+
+Every file goes through a temporary file in the same folder and ``os.replace``, so a reader
+never sees half a file; ``config.json`` comes last, so a folder with a ``config.json`` whose
+``files`` all exist is a complete run.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import datetime
+import io
+import json
+import os
+import pickle
+import platform
+import subprocess
+import tempfile
+from collections.abc import Callable, Mapping
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from experiments.outcome import Outcome, Table, format_cell
+from experiments.tasks import Task, TaskResult
+
+CONFIG_FILE = "config.json"
+PARTIAL_DIR = "_partial"
+_PACKAGES = ("numpy", "numba", "mujoco", "dm-control", "gymnasium", "matplotlib",
+             "tool-handling-intention", "ray")
+
+
+def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it to ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    """Write a text file atomically."""
+    return atomic_write(path, lambda tmp: tmp.write_text(text))
+
+
+class PartialCache:
+    """Finished task results under ``<folder>/_partial/<digest>.pkl``: what a rerun skips."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder / PARTIAL_DIR
+
+    def _path(self, task: Task) -> Path:
+        return self.folder / f"{task.digest}.pkl"
+
+    def load(self, task: Task) -> TaskResult | None:
+        """The cached result of ``task``, or None (also when the file is unreadable)."""
+        path = self._path(task)
+        if not path.is_file():
+            return None
+        try:
+            with open(path, "rb") as handle:
+                result = pickle.load(handle)
+        except (OSError, pickle.UnpicklingError, EOFError, AttributeError):
+            return None
+        return result if isinstance(result, TaskResult) and result.digest == task.digest else None
+
+    def store(self, task: Task, result: TaskResult) -> None:
+        """Cache a finished result atomically."""
+        def write(tmp: Path) -> None:
+            with open(tmp, "wb") as handle:
+                pickle.dump(result, handle, protocol=pickle.HIGHEST_PROTOCOL)
+
+        atomic_write(self._path(task), write)
+
+
+def table_csv(table: Table) -> str:
+    """The table as CSV, floats at full precision (``repr``), None as empty."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(table.columns)
+    for row in table.rows:
+        writer.writerow(["" if c is None else repr(c) if isinstance(c, float) else c
+                         for c in row])
+    return buffer.getvalue()
+
+
+def read_table_csv(path: Path) -> Table:
+    """Read a ``table.csv`` back: numbers as floats, empty cells as None, text as str."""
+    with open(path, newline="") as handle:
+        rows = list(csv.reader(handle))
+    if not rows:
+        raise ValueError(f"{path}: empty table")
+
+    def parse(cell: str) -> str | float | None:
+        if cell == "":
+            return None
+        try:
+            return float(cell)
+        except ValueError:
+            return cell
+
+    return Table(tuple(rows[0]), tuple(tuple(parse(c) for c in row) for row in rows[1:]))
+
+
+def table_markdown(table: Table, title: str, notes: str = "") -> str:
+    """The table as a Markdown page with a title and notes."""
+    lines = [f"# {title}", "", "| " + " | ".join(table.columns) + " |",
+             "|" + "---|" * len(table.columns)]
+    lines += ["| " + " | ".join(format_cell(c) for c in row) + " |" for row in table.rows]
+    if notes:
+        lines += ["", notes.strip()]
+    return "\n".join(lines) + "\n"
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of Python and of the packages that shape the results."""
+    versions = {"python": platform.python_version()}
+    for name in _PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
+
+
+def git_commit(folder: Path) -> str:
+    """The commit of the working tree that ran (``+dirty`` when it had local changes)."""
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=folder, capture_output=True,
+                                text=True, check=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "experiments"],
+                               cwd=folder, capture_output=True, text=True, timeout=10).stdout
+        return commit + ("+dirty" if dirty.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def config_json(config: Any) -> dict[str, Any]:
+    """A frozen config dataclass as a JSON-able dict."""
+    return json.loads(json.dumps(dataclasses.asdict(config)))
+
+
+def write_outcome(
+    folder: Path,
+    title: str,
+    outcome: Outcome,
+    provenance: Mapping[str, Any],
+) -> list[Path]:
+    """Write the table, figures and finally ``config.json`` into ``folder``; return the paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    written: list[Path] = []
+    if outcome.table is not None:
+        written.append(atomic_write_text(folder / "table.csv", table_csv(outcome.table)))
+        written.append(atomic_write_text(
+            folder / "table.md", table_markdown(outcome.table, title, outcome.notes)))
+    elif outcome.notes:
+        written.append(atomic_write_text(folder / "notes.md", f"# {title}\n\n{outcome.notes}\n"))
+    for stem, figure in outcome.figures.items():
+        written.append(atomic_write(
+            folder / f"{stem}.png", lambda tmp, f=figure: f.savefig(tmp, format="png", dpi=110)))
+        import matplotlib.pyplot as plt
+
+        plt.close(figure)
+    record = dict(provenance)
+    record["files"] = sorted(p.name for p in written)
+    record["summary"] = dict(outcome.summary)
+    record["written_utc"] = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
+    written.append(atomic_write_text(
+        folder / CONFIG_FILE, json.dumps(record, indent=2, sort_keys=True, default=str) + "\n"))
+    return written
+
+
+def read_config(folder: Path) -> dict[str, Any] | None:
+    """The ``config.json`` of a complete run in ``folder``, or None if there is none."""
+    path = folder / CONFIG_FILE
+    if not path.is_file():
+        return None
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    if not all((folder / name).is_file() for name in record.get("files", [])):
+        return None
+    return record

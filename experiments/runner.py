@@ -1,0 +1,165 @@
+"""Running an experiment: tasks through an executor, resume from the cache, reduce, write."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from experiments import registry
+from experiments.executors import Executor, LocalExecutor
+from experiments.outcome import Outcome
+from experiments.registry import Experiment
+from experiments.results import (
+    PartialCache,
+    config_json,
+    git_commit,
+    package_versions,
+    read_config,
+    write_outcome,
+)
+from experiments.tasks import Task, TaskResult
+
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_RESULTS = PROJECT_ROOT / "results"
+QUICK_SUBDIR = "_quick"  # quick runs never overwrite the committed full-size results
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """What one run did: where it wrote, how many tasks ran and how many came from the cache."""
+
+    name: str
+    folder: Path
+    outcome: Outcome | None
+    tasks_run: int
+    tasks_cached: int
+    seconds: float
+    skipped: bool = False
+
+
+def results_folder(root: Path, name: str, quick: bool) -> Path:
+    """``<root>/<name>`` for full runs, ``<root>/_quick/<name>`` for quick ones."""
+    return root / QUICK_SUBDIR / name if quick else root / name
+
+
+def config_digest(experiment: Experiment, quick: bool) -> str:
+    """A digest of the config and the task list: a finished run with it need not rerun."""
+    config = experiment.config(quick)
+    tasks = [t.digest for t in experiment.make_tasks(config)]
+    text = json.dumps([experiment.name, config_json(config), tasks], sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def _checked_tasks(experiment: Experiment, config: Any) -> list[Task]:
+    tasks = list(experiment.make_tasks(config))
+    seen: set[str] = set()
+    for task in tasks:
+        if task.key in seen:
+            raise ValueError(f"experiment {experiment.name!r} has two tasks keyed {task.key!r}")
+        if task.experiment != experiment.name:
+            raise ValueError(f"task {task.key!r} names experiment {task.experiment!r}, "
+                             f"not {experiment.name!r}")
+        seen.add(task.key)
+    return tasks
+
+
+def run_experiment(
+    name: str,
+    *,
+    quick: bool = False,
+    executor: Executor | None = None,
+    root: Path = DEFAULT_RESULTS,
+    resume: bool = True,
+    progress: bool = True,
+) -> RunRecord:
+    """Run one registered experiment and write its results.
+
+    Finished tasks are cached under ``_partial/``; with ``resume`` a rerun (after an
+    interruption) only runs the tasks that have no cached result.
+    """
+    experiment = registry.get(name)
+    config = experiment.config(quick)
+    folder = results_folder(root, name, quick)
+    tasks = _checked_tasks(experiment, config)
+    cache = PartialCache(folder)
+    values: dict[str, Any] = {}
+    seconds: dict[str, float] = {}
+    pending: list[Task] = []
+    for task in tasks:
+        cached = cache.load(task) if resume else None
+        if cached is None:
+            pending.append(task)
+        else:
+            values[task.key], seconds[task.key] = cached.value, cached.seconds
+    executor = executor or LocalExecutor()
+    began = time.perf_counter()
+    by_key = {t.key: t for t in pending}
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(pending), desc=name, unit="task",
+               disable=not progress, leave=False)
+    try:
+        for result in executor.map(pending, serial=experiment.serial):
+            _store(cache, by_key[result.key], result)
+            values[result.key], seconds[result.key] = result.value, result.seconds
+            bar.update(1)
+    finally:
+        bar.close()
+    outcome = experiment.reduce(config, values)
+    provenance = {
+        "experiment": name,
+        "summary_line": experiment.summary,
+        "size": "quick" if quick else "full",
+        "config": config_json(config),
+        "seed": config.seed,
+        "config_digest": config_digest(experiment, quick),
+        "executor": executor.name,
+        "versions": package_versions(),
+        "git_commit": git_commit(PROJECT_ROOT),
+        "tasks": {t.key: {"digest": t.digest, "seconds": round(seconds[t.key], 4)}
+                  for t in tasks},
+    }
+    write_outcome(folder, f"{name}: {experiment.summary}", outcome, provenance)
+    return RunRecord(name, folder, outcome, len(pending), len(tasks) - len(pending),
+                     time.perf_counter() - began)
+
+
+def _store(cache: PartialCache, task: Task, result: TaskResult) -> None:
+    if result.digest != task.digest:
+        raise RuntimeError(f"task {task.key!r} came back with digest {result.digest}, "
+                           f"expected {task.digest}")
+    cache.store(task, result)
+
+
+def run_all(
+    names: Iterable[str] | None = None,
+    *,
+    quick: bool = False,
+    executor: Executor | None = None,
+    root: Path = DEFAULT_RESULTS,
+    force: bool = False,
+    progress: bool = True,
+) -> list[RunRecord]:
+    """Run experiments in registration order, skipping those already complete.
+
+    An experiment is complete when its folder holds a ``config.json`` with the same config
+    digest and all the files it lists; an interrupted ``all`` therefore resumes with the
+    first incomplete experiment, and inside it with the first unfinished task.
+    """
+    records = []
+    for name in names or registry.names():
+        experiment = registry.get(name)
+        folder = results_folder(root, name, quick)
+        previous = read_config(folder)
+        if (not force and previous is not None
+                and previous.get("config_digest") == config_digest(experiment, quick)):
+            records.append(RunRecord(name, folder, None, 0, 0, 0.0, skipped=True))
+            continue
+        records.append(run_experiment(name, quick=quick, executor=executor, root=root,
+                                      progress=progress))
+    return records

@@ -1,0 +1,83 @@
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from experiments.outcome import Outcome, Table
+from experiments.results import (
+    PartialCache,
+    atomic_write,
+    atomic_write_text,
+    package_versions,
+    read_config,
+    read_table_csv,
+    table_csv,
+    table_markdown,
+    write_outcome,
+)
+from experiments.tasks import Task, run_task
+
+
+def test_atomic_write_keeps_the_old_file_when_writing_fails(tmp_path: Path):
+    target = atomic_write_text(tmp_path / "a.txt", "old")
+
+    def broken(tmp: Path) -> None:
+        tmp.write_text("half")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError):
+        atomic_write(target, broken)
+    assert target.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+
+
+def test_csv_round_trip_at_full_precision(tmp_path: Path):
+    table = Table(("name", "x", "missing"), (("a", 0.1 + 0.2, None), ("b", math.nan, 3)))
+    path = atomic_write_text(tmp_path / "t.csv", table_csv(table))
+    back = read_table_csv(path)
+    assert back.columns == table.columns
+    assert back.rows[0] == ("a", 0.1 + 0.2, None)
+    assert math.isnan(back.rows[1][1]) and back.rows[1][2] == 3.0
+
+
+def test_markdown_shows_na_and_notes():
+    text = table_markdown(Table(("a",), ((None,),)), "Title", "a note")
+    assert "| n/a |" in text and text.startswith("# Title") and "a note" in text
+
+
+def test_partial_cache_round_trip_and_refuses_other_digests(tmp_path: Path):
+    task = Task("toy-draws", "k", "experiments_toy:draw",
+                {"index": 0, "draws": 2, "fail_marker": ""}, 3)
+    cache = PartialCache(tmp_path)
+    assert cache.load(task) is None
+    result = run_task(task)
+    cache.store(task, result)
+    assert cache.load(task).value["sum"] == result.value["sum"]
+    other = Task("toy-draws", "k", "experiments_toy:draw",
+                 {"index": 0, "draws": 2, "fail_marker": ""}, 4)
+    assert cache.load(other) is None
+    (tmp_path / "_partial" / f"{task.digest}.pkl").write_bytes(b"garbage")
+    assert cache.load(task) is None
+
+
+def test_config_json_is_written_last_and_lists_the_files(tmp_path: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, _ = plt.subplots()
+    outcome = Outcome(Table(("a",), ((1.0,),)), {"fig": figure}, "notes", {"k": 1})
+    write_outcome(tmp_path, "T", outcome, {"seed": 5})
+    record = json.loads((tmp_path / "config.json").read_text())
+    assert record["files"] == ["fig.png", "table.csv", "table.md"]
+    assert record["seed"] == 5 and record["summary"] == {"k": 1}
+    assert read_config(tmp_path)["seed"] == 5
+    (tmp_path / "fig.png").unlink()
+    assert read_config(tmp_path) is None  # incomplete: a listed file is missing
+
+
+def test_package_versions_name_the_simulator():
+    versions = package_versions()
+    assert versions["mujoco"] == "4.0.1" and "python" in versions

@@ -1,0 +1,77 @@
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from experiments import registry
+from experiments.executors import LocalExecutor
+from experiments.results import read_table_csv
+from experiments.runner import results_folder, run_all, run_experiment
+from experiments_toy import NAME, TOY, ensure_registered
+
+INLINE = LocalExecutor(workers=1)
+
+
+@pytest.fixture(autouse=True)
+def toy():
+    return ensure_registered()
+
+
+def test_run_writes_table_figures_and_provenance(tmp_path: Path):
+    record = run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
+    folder = tmp_path / NAME
+    assert record.folder == folder and record.tasks_run == 5 and record.tasks_cached == 0
+    for name in ("table.csv", "table.md", "sums.png", "config.json"):
+        assert (folder / name).is_file(), name
+    config = json.loads((folder / "config.json").read_text())
+    assert config["size"] == "full" and config["seed"] == 7 and config["config"]["count"] == 5
+    assert set(config["tasks"]) == {f"task-{i}" for i in range(5)}
+    assert "numpy" in config["versions"]
+    assert len(list((folder / "_partial").glob("*.pkl"))) == 5
+
+
+def test_quick_runs_go_to_their_own_folder(tmp_path: Path):
+    record = run_experiment(NAME, quick=True, executor=INLINE, root=tmp_path, progress=False)
+    assert record.folder == results_folder(tmp_path, NAME, True) != tmp_path / NAME
+    assert len(read_table_csv(record.folder / "table.csv").rows) == 3
+
+
+def test_interrupted_run_resumes_with_the_unfinished_tasks(tmp_path: Path, monkeypatch):
+    marker = tmp_path / "interrupt"
+    marker.touch()
+    toy = registry.get(NAME)
+    monkeypatch.setitem(registry._REGISTRY, NAME,
+                        replace(toy, full=replace(toy.full, fail_marker=str(marker))))
+    with pytest.raises(RuntimeError, match="interrupted on purpose"):
+        run_experiment(NAME, executor=INLINE, root=tmp_path / "a", progress=False)
+    assert len(list((tmp_path / "a" / NAME / "_partial").glob("*.pkl"))) == 3  # tasks 0..2
+    assert not (tmp_path / "a" / NAME / "config.json").exists()
+    marker.unlink()
+    resumed = run_experiment(NAME, executor=INLINE, root=tmp_path / "a", progress=False)
+    assert (resumed.tasks_cached, resumed.tasks_run) == (3, 2)
+    clean = run_experiment(NAME, executor=INLINE, root=tmp_path / "b", progress=False)
+    assert (tmp_path / "a" / NAME / "table.csv").read_text() == \
+        (tmp_path / "b" / NAME / "table.csv").read_text()
+
+
+def test_run_all_skips_complete_experiments_and_reruns_changed_ones(tmp_path: Path,
+                                                                    monkeypatch):
+    first = run_all([NAME], executor=INLINE, root=tmp_path, progress=False)
+    assert not first[0].skipped
+    again = run_all([NAME], executor=INLINE, root=tmp_path, progress=False)
+    assert again[0].skipped
+    forced = run_all([NAME], executor=INLINE, root=tmp_path, force=True, progress=False)
+    assert not forced[0].skipped and forced[0].tasks_cached == 5
+    toy = registry.get(NAME)
+    monkeypatch.setitem(registry._REGISTRY, NAME, replace(toy, full=replace(toy.full, draws=2)))
+    changed = run_all([NAME], executor=INLINE, root=tmp_path, progress=False)
+    assert not changed[0].skipped and changed[0].tasks_run == 5
+
+
+def test_duplicate_task_keys_are_refused(tmp_path: Path, monkeypatch):
+    toy = registry.get(NAME)
+    monkeypatch.setitem(registry._REGISTRY, NAME,
+                        replace(toy, make_tasks=lambda c: list(TOY.make_tasks(c)) * 2))
+    with pytest.raises(ValueError, match="two tasks keyed 'task-0'"):
+        run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
