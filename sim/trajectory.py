@@ -1,0 +1,293 @@
+"""From a tool-pose trajectory (30 Hz, or any rate) to an RV-2A joint trajectory at 141 Hz.
+
+The dissertation (section 4.1) resamples the generated trajectory at the robot's 7.1 ms
+operation control time (about 141 Hz) and solves every command by inverse kinematics. Here:
+positions are interpolated linearly and quaternions by slerp, the grasp offset turns tool
+poses into flange poses, and each flange pose is solved nearest the previous solution, so the
+joint path stays on one branch; joint velocities are finite differences of that path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.kinematics import (
+    HOME,
+    MAX_JOINT_SPEED,
+    ReachReport,
+    UnreachableError,
+    as_poses,
+    ik_candidates,
+    tool_to_flange,
+)
+
+COMMAND_RATE = 141.0  # Hz, 7.1 ms operation control time of the RV-2A, dissertation 4.1
+
+
+class TrajectoryUnreachableError(UnreachableError):
+    """Some samples of a trajectory cannot be reached; ``report`` says which and why."""
+
+    def __init__(self, message: str, report: ReachReport) -> None:
+        super().__init__(message)
+        self.report = report
+
+
+@dataclass(frozen=True, eq=False)
+class JointTrajectory:
+    """RV-2A joint commands at a fixed rate.
+
+    Attributes
+    ----------
+    times : ndarray, shape (N,)
+        Command times in seconds, strictly increasing, starting at 0.
+    q : ndarray, shape (N, 6)
+        Joint positions J1..J6, radians.
+    qd : ndarray, shape (N, 6)
+        Joint velocities J1..J6, rad/s.
+    """
+
+    times: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+
+    def __post_init__(self) -> None:
+        times = np.array(self.times, dtype=np.float64)
+        q = np.array(self.q, dtype=np.float64)
+        qd = np.array(self.qd, dtype=np.float64)
+        if times.ndim != 1 or times.size < 2:
+            raise ValueError(f"times must have shape (N,) with N >= 2; got {times.shape}")
+        for name, array in (("q", q), ("qd", qd)):
+            if array.shape != (times.size, 6):
+                raise ValueError(f"{name} must have shape ({times.size}, 6); got {array.shape}")
+            bad = np.flatnonzero(~np.isfinite(array).all(axis=1))
+            if bad.size:
+                raise ValueError(f"{name}: sample {bad[0]} is not finite: {array[bad[0]].tolist()}")
+        steps = np.diff(times)
+        if not np.all(steps > 0.0):
+            raise ValueError(f"times must increase strictly; sample {int(np.argmin(steps)) + 1} does not")
+        for name, array in (("times", times), ("q", q), ("qd", qd)):
+            array.flags.writeable = False
+            object.__setattr__(self, name, array)
+
+    @property
+    def duration(self) -> float:
+        """Time from the first to the last command, seconds."""
+        return float(self.times[-1] - self.times[0])
+
+    @property
+    def period(self) -> float:
+        """Mean command period, seconds."""
+        return self.duration / (self.times.size - 1)
+
+
+@dataclass(frozen=True)
+class SpeedViolation:
+    """Samples where one joint moves faster than Table 4.2 allows.
+
+    Attributes
+    ----------
+    joint : int
+        Joint number, 1..6.
+    samples : int
+        How many samples exceed the limit.
+    first_sample : int
+        Index of the first of them.
+    peak_speed : float
+        Largest absolute speed, rad/s.
+    limit : float
+        The joint's maximum speed, rad/s.
+    """
+
+    joint: int
+    samples: int
+    first_sample: int
+    peak_speed: float
+    limit: float
+
+    def __str__(self) -> str:
+        return (
+            f"J{self.joint}: {self.samples} samples above {np.rad2deg(self.limit):.0f} deg/s from "
+            f"sample {self.first_sample}, peak {np.rad2deg(self.peak_speed):.1f} deg/s"
+        )
+
+
+def slerp(start: np.ndarray, end: np.ndarray, fraction: np.ndarray) -> np.ndarray:
+    """Spherical linear interpolation of unit quaternions, along the shorter arc.
+
+    Parameters
+    ----------
+    start, end : ndarray, shape (N, 4)
+        Unit quaternions (w, x, y, z).
+    fraction : ndarray, shape (N,)
+        Interpolation parameter, 0 gives ``start`` and 1 gives ``end``.
+
+    Returns
+    -------
+    ndarray, shape (N, 4)
+        Unit quaternions, in the hemisphere of ``start``.
+    """
+    dot = np.sum(start * end, axis=1)
+    end = np.where(dot[:, None] < 0.0, -end, end)
+    dot = np.abs(dot)
+    angle = np.arccos(np.clip(dot, -1.0, 1.0))
+    sin_angle = np.sin(angle)
+    near = sin_angle < 1e-9
+    safe = np.where(near, 1.0, sin_angle)
+    w_start = np.where(near, 1.0 - fraction, np.sin((1.0 - fraction) * angle) / safe)
+    w_end = np.where(near, fraction, np.sin(fraction * angle) / safe)
+    result = w_start[:, None] * start + w_end[:, None] * end
+    return result / np.linalg.norm(result, axis=1, keepdims=True)
+
+
+def resample_poses(
+    poses: np.ndarray, rate: float, command_rate: float = COMMAND_RATE
+) -> tuple[np.ndarray, np.ndarray]:
+    """Resample a pose trajectory at ``command_rate``.
+
+    Parameters
+    ----------
+    poses : array_like, shape (L, 7)
+        Poses ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternions) sampled at ``rate``.
+    rate : float
+        Sampling rate of ``poses``, Hz.
+    command_rate : float
+        Output rate, Hz.
+
+    Returns
+    -------
+    times : ndarray, shape (N,)
+        ``k / command_rate`` for every ``k`` with ``k / command_rate <= (L - 1) / rate``
+        (the last output sample lies at most one command period before the last input).
+    resampled : ndarray, shape (N, 7)
+        Positions interpolated linearly, quaternions by slerp between neighbouring samples.
+    """
+    poses = as_poses(poses, "tool poses")
+    if poses.ndim != 2 or len(poses) < 2:
+        raise ValueError(f"tool poses need at least 2 samples; got shape {np.shape(poses)}")
+    if not (rate > 0.0 and command_rate > 0.0):
+        raise ValueError(f"rates must be positive; got rate={rate}, command_rate={command_rate}")
+    duration = (len(poses) - 1) / rate
+    count = int(np.floor(duration * command_rate + 1e-9)) + 1
+    times = np.arange(count) / command_rate
+    position_in_source = np.minimum(times * rate, len(poses) - 1)
+    index = np.minimum(np.floor(position_in_source).astype(int), len(poses) - 2)
+    fraction = position_in_source - index
+    start, end = poses[index], poses[index + 1]
+    positions = start[:, :3] + fraction[:, None] * (end[:, :3] - start[:, :3])
+    quaternions = slerp(start[:, 3:], end[:, 3:], fraction)
+    return times, np.concatenate([positions, quaternions], axis=1)
+
+
+def solve_joint_path(flanges: np.ndarray, seed: np.ndarray = HOME) -> np.ndarray:
+    """Joint angles for a sequence of flange poses, each nearest the previous solution.
+
+    Parameters
+    ----------
+    flanges : ndarray, shape (N, 4, 4)
+        Homogeneous flange transforms in the world frame (metres).
+    seed : array_like, shape (6,)
+        Configuration the first solution is chosen nearest to, radians.
+
+    Returns
+    -------
+    ndarray, shape (N, 6)
+        Joint angles, radians, inside the Table 4.2 limits.
+
+    Raises
+    ------
+    TrajectoryUnreachableError
+        When any sample has no solution; its ``report`` lists every failing sample.
+    """
+    previous = np.asarray(seed, dtype=np.float64)
+    if previous.shape != (6,):
+        raise ValueError(f"seed must have shape (6,); got {previous.shape}")
+    path = np.empty((len(flanges), 6))
+    reasons = [""] * len(flanges)
+    for index, flange in enumerate(flanges):
+        solutions, reasons[index] = ik_candidates(flange, previous)
+        if not solutions:
+            continue
+        distances = [float(np.linalg.norm(solution - previous)) for solution in solutions]
+        path[index] = previous = solutions[int(np.argmin(distances))]
+    ok = np.array([reason == "" for reason in reasons])
+    if not ok.all():
+        report = ReachReport(reachable=ok, reasons=tuple(reasons))
+        raise TrajectoryUnreachableError(f"tool trajectory: {report.summary()}", report)
+    return path
+
+
+def tool_to_joint_trajectory(
+    tool_poses: np.ndarray,
+    rate: float,
+    tool_in_flange: object,
+    seed: np.ndarray = HOME,
+    command_rate: float = COMMAND_RATE,
+) -> JointTrajectory:
+    """Joint trajectory at ``command_rate`` that moves the held tool along ``tool_poses``.
+
+    Parameters
+    ----------
+    tool_poses : array_like, shape (L, 7)
+        Tool poses ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternions) at ``rate`` Hz.
+    rate : float
+        Sampling rate of ``tool_poses``, Hz (30 for demonstrations).
+    tool_in_flange : array_like, shape (7,), or an object with ``as_array()``
+        Grasp offset: pose of the tool frame in the flange frame (``sim/tools.py``).
+    seed : array_like, shape (6,)
+        Configuration the first sample's solution is chosen nearest to, radians.
+    command_rate : float
+        Command rate, Hz.
+
+    Returns
+    -------
+    JointTrajectory
+        ``N = floor((L - 1) / rate * command_rate) + 1`` commands. A forced branch change
+        shows up as a joint-speed spike: check :func:`speed_violations`.
+
+    Raises
+    ------
+    TrajectoryUnreachableError
+        When some resampled sample cannot be reached (indices are of the resampled samples).
+    """
+    times, resampled = resample_poses(tool_poses, rate, command_rate)
+    q = solve_joint_path(tool_to_flange(resampled, tool_in_flange), seed)
+    return JointTrajectory(times=times, q=q, qd=np.gradient(q, times, axis=0))
+
+
+def speed_violations(
+    qd: np.ndarray | JointTrajectory, limits: np.ndarray = MAX_JOINT_SPEED
+) -> tuple[SpeedViolation, ...]:
+    """Joints whose speed exceeds ``limits`` somewhere.
+
+    Parameters
+    ----------
+    qd : ndarray, shape (N, 6), or JointTrajectory
+        Joint velocities, rad/s (a trajectory's ``qd``).
+    limits : ndarray, shape (6,)
+        Maximum speeds, rad/s (default Table 4.2).
+
+    Returns
+    -------
+    tuple of SpeedViolation
+        One per offending joint, in joint order; empty when every speed is within its limit.
+    """
+    velocities = qd.qd if isinstance(qd, JointTrajectory) else np.asarray(qd, dtype=np.float64)
+    if velocities.ndim != 2 or velocities.shape[1] != 6:
+        raise ValueError(f"joint velocities must have shape (N, 6); got {velocities.shape}")
+    speeds = np.abs(velocities)
+    violations = []
+    for joint in range(6):
+        over = np.flatnonzero(speeds[:, joint] > limits[joint])
+        if over.size:
+            violations.append(
+                SpeedViolation(
+                    joint=joint + 1,
+                    samples=int(over.size),
+                    first_sample=int(over[0]),
+                    peak_speed=float(speeds[:, joint].max()),
+                    limit=float(limits[joint]),
+                )
+            )
+    return tuple(violations)
