@@ -5,7 +5,7 @@ Public API::
     from deduction import Demonstration, Segment, Deduction, deduce, generate, dtw_position_error
 """
 
-from deduction.deduce import Deduction, deduce
+from deduction.intention import Deduction, deduce
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError, Segment
 from deduction.dtw import dtw_position_error
 from deduction.generate import generate

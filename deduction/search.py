@@ -94,6 +94,7 @@ def dynamic_program(
     c,
     gram,
     min_samples,
+    bound,
 ):
     """Best accumulated error per end key, and the best predecessor per start key.
 
@@ -117,6 +118,9 @@ def dynamic_program(
         Move tables of :mod:`deduction.moves`.
     min_samples : int
         ``m``.
+    bound : float
+        An upper bound of ``E*(V)`` (``inf`` for none): a predecessor is only taken below it, so
+        keys that cannot lie on a motion index within the bound stay unreachable (``inf``).
 
     Returns
     -------
@@ -153,7 +157,7 @@ def dynamic_program(
                 continue
             p1 = start_pose[key]
             v1 = start_velocity[key]
-            best = np.inf
+            best = bound
             chosen = NO_PREDECESSOR
             lo, hi = end_offsets[n - 1], end_offsets[n]
             if hi > lo and accumulated[order[lo]] < best:
@@ -172,12 +176,12 @@ def dynamic_program(
                 if hi == lo or accumulated[order[lo]] >= best:
                     continue
                 _start_side(b, gram, before, n, p1, v1, side, g_side)
-                bound = _free_start_bound(b, c, gram, before, n, side, g_side)
+                move_bound = _free_start_bound(b, c, gram, before, n, side, g_side)
                 base = c[before, n]
                 for position in range(lo, hi):
                     end = order[position]
                     so_far = accumulated[end]
-                    if so_far + bound >= best:
+                    if so_far + move_bound >= best:
                         break
                     if end_terms_for[end] != n:
                         _end_side(b, gram, before, n, end_pose[end], end_velocity[end],
@@ -198,7 +202,7 @@ def dynamic_program(
                     if not beaten:
                         best = so_far + worst
                         chosen = end
-            reach[key] = best
+            reach[key] = best if chosen != NO_PREDECESSOR else np.inf
             predecessor[key] = chosen
         for s in range(n_objects):
             for l in range(n + min_samples - 1, length):

@@ -32,8 +32,19 @@ def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def similar_tables(path: np.ndarray, validating: np.ndarray, min_samples: int):
+def similar_tables(
+    path: np.ndarray,
+    validating: np.ndarray,
+    min_samples: int,
+    max_samples: int,
+    bound: float,
+):
     """E_sim and the optimal path's end indices for every candidate ``V[n..l]``.
+
+    ``E_sim`` of ``V[n..l]`` is the least value of the recursion's last column, and columns only
+    grow (every step adds a square), so ``E_sim`` never decreases with ``l``: a pass stops at
+    the first candidate above ``bound``, and so do all longer ones. Those are left at infinity;
+    a caller passes a bound only when no candidate above it can be part of the optimum.
 
     Parameters
     ----------
@@ -43,6 +54,11 @@ def similar_tables(path: np.ndarray, validating: np.ndarray, min_samples: int):
         The validating trajectory ``V`` (scaled coordinates).
     min_samples : int
         ``m``; candidates shorter than ``m`` are left at infinity.
+    max_samples : int
+        Longest candidate computed; longer ones are left at infinity.
+    bound : float
+        Candidates with ``E_sim > bound`` (and longer ones from the same start) are left at
+        infinity; ``inf`` computes all.
 
     Returns
     -------
@@ -73,7 +89,7 @@ def similar_tables(path: np.ndarray, validating: np.ndarray, min_samples: int):
             h_prev[r] = cost[n, r]
             o1_prev[r] = r
             o2_prev[r] = -1
-        for t in range(n + 1, length_v):
+        for t in range(n + 1, min(length_v, n + max_samples)):
             step = t - n  # ς - 1: cells with ρ < step cannot be reached
             if step >= length_p:
                 break
@@ -103,6 +119,8 @@ def similar_tables(path: np.ndarray, validating: np.ndarray, min_samples: int):
                     if h_prev[r] < best:
                         best = h_prev[r]
                         arg = r
+                if best > bound:
+                    break
                 error[n, t] = best
                 last[n, t] = arg
                 before_last[n, t] = pred[arg]

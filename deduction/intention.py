@@ -9,12 +9,8 @@ import numpy as np
 
 from deduction.demonstration import Demonstration, Segment
 from deduction.events import merge_events
-from deduction.keys import end_keys, key_poses, start_keys
-from deduction.moves import gram_tables, moment_tables
-from deduction.preprocess import Prepared, prepare
-from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_moves
-from deduction.similar import similar_tables
-from deduction.transform import training_in_environment
+from deduction.preprocess import prepare
+from deduction.validation import validate
 
 DEFAULT_MIN_DURATION = 0.3  # s, the shortest cognisable event (dissertation 3.1.2, [59])
 
@@ -59,74 +55,6 @@ class Deduction:
     def rate(self) -> float:
         """Sampling rate of the demonstrations, Hz."""
         return self.validating.rate
-
-
-@dataclass(frozen=True)
-class ValidationResult:
-    """The optimum for one validating demonstration."""
-
-    total_error: float  # E*(V), scaled units
-    segments: tuple[tuple[int, int, int], ...]  # (n, l, s)
-
-
-def validate(prepared: Prepared, index: int) -> ValidationResult:
-    """``E*(V)`` and its minimiser for the demonstration ``index`` as ``V``."""
-    validating = prepared.scaled_poses[index]
-    training = [r for r in range(len(prepared.scaled_poses)) if r != index]
-    n_objects = len(prepared.names)
-    length = len(validating)
-    m = prepared.min_samples
-    longest = max(2 * len(prepared.scaled_poses[r]) - 1 for r in training)
-    paths = np.zeros((len(training), n_objects, longest, 7))
-    shape = (len(training), n_objects, length, length)
-    errors = np.empty(shape)
-    first, second, before_last, last = (np.empty(shape, np.int32) for _ in range(4))
-    for i, r in enumerate(training):
-        for s in range(n_objects):
-            path = training_in_environment(
-                prepared.scaled_poses[r],
-                prepared.scaled_objects[r, s],
-                prepared.scaled_objects[index, s],
-                validating[0, 3:],
-            )
-            paths[i, s, : len(path)] = path
-            (errors[i, s], first[i, s], second[i, s], before_last[i, s], last[i, s]) = (
-                similar_tables(path, validating, m)
-            )
-    delicate = errors.max(axis=0)
-    start_of, start_sample, start_object, start_end, start_offsets = start_keys(
-        first, second, delicate
-    )
-    end_of, end_sample, end_object, end_start, end_offsets = end_keys(
-        before_last, last, delicate
-    )
-    start_pose, start_velocity = key_poses(
-        paths, first, second, start_object, start_sample, start_end, at_second=True
-    )
-    end_pose, end_velocity = key_poses(
-        paths, before_last, last, end_object, end_start, end_sample, at_second=False
-    )
-    b, c = moment_tables(validating)
-    gram = gram_tables(length)
-    accumulated, best_start, predecessor = dynamic_program(
-        validating, delicate, start_of, start_offsets, start_pose, start_velocity,
-        end_of, end_sample, end_offsets, end_pose, end_velocity, b, c, gram, m,
-    )  # fmt: skip
-    totals = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
-    if totals.size == 0 or not np.isfinite(totals.min()):
-        raise ValueError(
-            f"demonstration {index}: no motion index has a finite error (no delicate candidate "
-            "can be followed by every training demonstration)"
-        )
-    end = int(np.argmin(totals))
-    segments = []
-    while True:
-        n, l, s = int(best_start[end]), int(end_sample[end]), int(end_object[end])
-        segments.append((n, l, s))
-        end = int(predecessor[start_of[s, n, l]])
-        if end in (FROM_START, NO_PREDECESSOR):
-            break
-    return ValidationResult(float(totals.min()), tuple(reversed(segments)))
 
 
 def deduce(

@@ -1,0 +1,133 @@
+"""The optimum for one validating demonstration: tables, then the dynamic program.
+
+The search runs twice. First over short candidates only (at most ``2m`` samples): its optimum
+is a valid motion index, so its error bounds ``E*(V)`` from above. Then over all candidates with
+that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the optimum (every
+term of ``E`` is non-negative), so the similar function's passes stop there and the program
+ignores everything that cannot come in under it. The second result is the exact optimum.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from deduction.keys import end_keys, key_poses, start_keys
+from deduction.moves import gram_tables, moment_tables
+from deduction.preprocess import Prepared
+from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_moves
+from deduction.similar import similar_tables
+from deduction.transform import training_in_environment
+
+FIRST_PASS_LENGTH = 2  # first pass: candidates of at most this many times m samples
+BOUND_MARGIN = 1e-7  # relative slack on the first pass's bound: rounding never prunes E*
+
+
+@dataclass(frozen=True)
+class ValidationResult:
+    """The optimum for one validating demonstration."""
+
+    total_error: float  # E*(V), in scaled units
+    segments: tuple[tuple[int, int, int], ...]  # (n, l, s), inclusive samples, object index
+
+
+@dataclass(frozen=True, eq=False)
+class SimilarTables:
+    """The similar function of every (training demonstration, object, candidate).
+
+    ``paths`` (R', S, L_P max, 7) the resampled moved training trajectories; ``delicate``
+    (S, L, L) ``E_D``; ``first, second, before_last, last`` (R', S, L, L) path indices.
+    """
+
+    paths: np.ndarray
+    delicate: np.ndarray
+    first: np.ndarray
+    second: np.ndarray
+    before_last: np.ndarray
+    last: np.ndarray
+
+
+def similar_for(prepared: Prepared, index: int, max_samples: int, bound: float) -> SimilarTables:
+    """Tables of the validating demonstration ``index`` against every other one."""
+    validating = prepared.scaled_poses[index]
+    training = [r for r in range(len(prepared.scaled_poses)) if r != index]
+    n_objects, length = len(prepared.names), len(validating)
+    longest = max(2 * len(prepared.scaled_poses[r]) - 1 for r in training)
+    paths = np.zeros((len(training), n_objects, longest, 7))
+    shape = (len(training), n_objects, length, length)
+    errors = np.empty(shape)
+    first, second, before_last, last = (np.empty(shape, np.int32) for _ in range(4))
+    for i, r in enumerate(training):
+        for s in range(n_objects):
+            path = training_in_environment(
+                prepared.scaled_poses[r],
+                prepared.scaled_objects[r, s],
+                prepared.scaled_objects[index, s],
+                validating[0, 3:],
+            )
+            paths[i, s, : len(path)] = path
+            errors[i, s], first[i, s], second[i, s], before_last[i, s], last[i, s] = (
+                similar_tables(path, validating, prepared.min_samples, max_samples, bound)
+            )
+    return SimilarTables(paths, errors.max(axis=0), first, second, before_last, last)
+
+
+def solve(
+    validating: np.ndarray, tables: SimilarTables, min_samples: int, bound: float
+) -> ValidationResult | None:
+    """The least-error motion index below ``bound``, or None when there is none."""
+    delicate = tables.delicate
+    start_of, start_sample, start_object, start_end, start_offsets = start_keys(
+        tables.first, tables.second, delicate
+    )
+    end_of, end_sample, end_object, end_start, end_offsets = end_keys(
+        tables.before_last, tables.last, delicate
+    )
+    start_pose, start_velocity = key_poses(
+        tables.paths, tables.first, tables.second, start_object, start_sample, start_end, True
+    )
+    end_pose, end_velocity = key_poses(
+        tables.paths, tables.before_last, tables.last, end_object, end_start, end_sample, False
+    )
+    b, c = moment_tables(validating)
+    gram = gram_tables(len(validating))
+    accumulated, best_start, predecessor = dynamic_program(
+        validating, delicate, start_of, start_offsets, start_pose, start_velocity,
+        end_of, end_sample, end_offsets, end_pose, end_velocity, b, c, gram, min_samples, bound,
+    )  # fmt: skip
+    totals = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
+    if totals.size == 0 or not np.isfinite(totals.min()):
+        return None
+    end = int(np.argmin(totals))
+    segments = []
+    while True:
+        n, l, s = int(best_start[end]), int(end_sample[end]), int(end_object[end])
+        segments.append((n, l, s))
+        end = int(predecessor[start_of[s, n, l]])
+        if end in (FROM_START, NO_PREDECESSOR):
+            break
+    return ValidationResult(float(totals.min()), tuple(reversed(segments)))
+
+
+def validate(prepared: Prepared, index: int) -> ValidationResult:
+    """``E*(V)`` and its minimiser for the demonstration ``index`` as ``V``.
+
+    Raises
+    ------
+    ValueError
+        When no motion index has a finite error (no candidate every training demonstration can
+        follow: they are all much shorter than ``V``).
+    """
+    validating = prepared.scaled_poses[index]
+    m = prepared.min_samples
+    first = solve(validating, similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf), m,
+                  np.inf)  # fmt: skip
+    bound = np.inf if first is None else first.total_error * (1 + BOUND_MARGIN) + 1e-12
+    result = solve(validating, similar_for(prepared, index, len(validating), bound), m, bound)
+    if result is None:
+        raise ValueError(
+            f"demonstration {index}: no motion index has a finite error (no delicate candidate "
+            "can be followed by every training demonstration)"
+        )
+    return result
