@@ -79,10 +79,10 @@ def generate(
             targets[segment.obj],
         )
         _join(out, previous_end, segment.start, previous_pose, previous_velocity,
-              piece[0], piece[1] - piece[0])  # fmt: skip
+              piece[0], _velocity(piece, 0))  # fmt: skip
         out[segment.start : segment.end + 1] = piece
         previous_end, previous_pose = segment.end, piece[-1]
-        previous_velocity = piece[-1] - piece[-2]
+        previous_velocity = _velocity(piece, -1)
     if previous_end < length - 1 or not segments:
         _join(out, previous_end, length - 1, previous_pose, previous_velocity,
               end_pose, np.zeros(7))  # fmt: skip
@@ -91,6 +91,13 @@ def generate(
         out[0] = start_pose
     out[:, 3:] /= np.linalg.norm(out[:, 3:], axis=1, keepdims=True)
     return out
+
+
+def _velocity(piece: np.ndarray, at: int) -> np.ndarray:
+    """Finite difference per sample at the piece's first (``at=0``) or last (``-1``) sample."""
+    if len(piece) < 2:
+        return np.zeros(piece.shape[1])
+    return piece[1] - piece[0] if at == 0 else piece[-1] - piece[-2]
 
 
 def _join(out, t0, t1, p0, v0, p1, v1) -> None:

@@ -18,7 +18,7 @@ import numpy as np
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError
 
 MIN_DEMONSTRATIONS = 2  # SPEC.md: every demonstration validates against the others
-MIN_SAMPLES_FLOOR = 2  # the start and end velocities of a delicate motion need two samples
+MIN_SAMPLES_FLOOR = 1  # a one-sample delicate motion has zero start and end velocity
 
 
 def continuous_quaternions(quaternions: np.ndarray) -> np.ndarray:
@@ -68,14 +68,14 @@ class Prepared:
 
 
 def min_samples_for(min_duration: float, rate: float) -> int:
-    """``m = ceil(min_duration · rate)``, refused below two samples."""
+    """``m = ceil(min_duration · rate)`` (less 1e-9 against float noise: 0.3·10 is 3.0000000000000004)."""
     if not math.isfinite(min_duration) or min_duration <= 0:
         raise ValueError(f"min_duration must be a positive number of seconds; got {min_duration}")
     m = math.ceil(min_duration * rate - 1e-9)
     if m < MIN_SAMPLES_FLOOR:
         raise ValueError(
             f"min_duration {min_duration} s at {rate} Hz gives m = {m} samples; delicate motions "
-            f"need at least {MIN_SAMPLES_FLOOR} (their start and end velocities)"
+            f"need at least {MIN_SAMPLES_FLOOR}"
         )
     return m
 

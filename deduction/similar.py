@@ -67,7 +67,7 @@ def similar_tables(
         is longer than ``P`` can follow.
     first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
         ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index); -1 where
-        ``error`` is infinite.
+        ``error`` is infinite. A one-sample candidate has all four equal (zero velocities).
     """
     length_v = validating.shape[0]
     length_p = path.shape[0]
@@ -89,6 +89,14 @@ def similar_tables(
             h_prev[r] = cost[n, r]
             o1_prev[r] = r
             o2_prev[r] = -1
+        if min_samples <= 1:  # one-sample candidates: zero start and end velocity
+            arg = 0
+            for r in range(1, length_p):
+                if h_prev[r] < h_prev[arg]:
+                    arg = r
+            if h_prev[arg] <= bound:
+                error[n, n] = h_prev[arg]
+                first[n, n] = second[n, n] = before_last[n, n] = last[n, n] = arg
         for t in range(n + 1, min(length_v, n + max_samples)):
             step = t - n  # ς - 1: cells with ρ < step cannot be reached
             if step >= length_p:
