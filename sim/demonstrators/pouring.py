@@ -1,0 +1,203 @@
+"""The pouring demonstrator (dissertation section 4.2): vessel A held, poured into B..E.
+
+A person picks vessel A up from where it stands, carries it over each target in turn, tips
+it until its lip is over the target's opening and past the angle where granules flow, holds
+it there, sets it upright again, and finally puts it back. The pouring side is the same in
+the world every time (a person at a table pours with the same hand to the same side; shared
+DESIGN.md, facts about the method): the lip points to world -x, where the RV-2A reaches
+vessel A best.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from deduction import Demonstration
+from sim.demonstrators.motion import reach_duration
+from sim.demonstrators.rotations import tool_quaternion
+from sim.demonstrators.script import MotionScript
+from sim.demonstrators.tracker import FASTRAK, record
+from sim.layout import POURING_REGION, POURING_SEPARATION, sample_separated
+from sim.tools import TASK_OBJECTS, VESSEL, rotate
+
+VESSELS = TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E"), section 4.2
+ORDERS = ("same", "arbitrary")  # section 4.2
+POUR_YAW = float(np.pi)  # rad, yaw of vessel A: its lip (+x) towards world -x
+_LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A's frame
+
+# How the person pours (assumptions, chosen as a person pours and calibrated on Table 4.6).
+_YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between pours
+_TILT = (float(np.radians(105.0)), float(np.radians(125.0)))  # rad, past the ~90-110 deg flow
+_TILT_CREEP = float(np.radians(4.0))  # rad, further tipping while holding
+_LIP_OVER_CENTRE = (-0.004, 0.010)  # m, lip beyond the target's centre, along the pour
+_LIP_ABOVE_RIM = (0.010, 0.022)  # m, lip height above the target's rim
+_CARRY_ABOVE_RIM = (0.018, 0.035)  # m, bottom of A above the rims while it is upright
+_LIFT_HEIGHT = (0.035, 0.06)  # m, via point straight over the resting place
+_HOLD = (0.20, 0.45)  # s, time held tipped
+_TILT_TIME = 0.30  # s, mean time to tip
+_UNTILT_TIME = 0.26  # s, mean time to set upright
+_REACH_BASE, _REACH_PER_BIT = 0.08, 0.085  # s, s/bit: Fitts' law of the carrying reaches
+_PICK_TIME = 0.22  # s, mean time of the lift from the table to the via point
+_PLACE_TIME = 0.25  # s, mean time of the final set-down
+_STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
+_PUT_BACK = 0.01  # m, how far from the pick-up place vessel A is put down, at most
+_SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
+_HESITATION = (0.03, 0.16)  # s, pause before each carry when keeping the same order
+_DETOUR = (0.02, 0.07)  # m, sideways detour of a carry when keeping the same order
+
+
+@dataclass(frozen=True)
+class PouringEnvironment:
+    """Where the vessels stand: ``objects`` B..E as (x, y, 0, 0), vessel A's place (x, y)."""
+
+    objects: dict[str, tuple[float, float, float, float]]
+    vessel_a: tuple[float, float]
+
+
+def sample_pouring_environment(rng: np.random.Generator) -> PouringEnvironment:
+    """Five vessels at random in the pouring region, apart enough for a hand (section 4.2)."""
+    points = sample_separated(POURING_REGION, 5, POURING_SEPARATION, rng)
+    objects = {name: (float(x), float(y), 0.0, 0.0) for name, (x, y) in zip(VESSELS, points[1:])}
+    return PouringEnvironment(objects, (float(points[0, 0]), float(points[0, 1])))
+
+
+def _approach_point(env: PouringEnvironment, name: str) -> np.ndarray:
+    """Where vessel A hovers over target ``name`` before tipping, (x, y) m (nominal)."""
+    x, y = env.objects[name][:2]
+    return np.array([x - np.cos(POUR_YAW) * 0.068, y - np.sin(POUR_YAW) * 0.068])
+
+
+def route_length(env: PouringEnvironment, order: Sequence[str]) -> float:
+    """Horizontal length (m) of carrying A from its place over ``order`` and back."""
+    points = [np.array(env.vessel_a)] + [_approach_point(env, n) for n in order]
+    points.append(points[0])
+    return float(sum(np.linalg.norm(b - a) for a, b in itertools.pairwise(points)))
+
+
+def choose_order(env: PouringEnvironment, targets: Sequence[str], order: str,
+                 rng: np.random.Generator) -> tuple[str, ...]:
+    """The order of the pours: B, C, D, E as given (``"same"``), or a person's own choice
+    (``"arbitrary"``): the shortest route with probability 0.85, any other order else."""
+    if order not in ORDERS:
+        raise ValueError(f"order must be one of {ORDERS}; got {order!r}")
+    targets = tuple(targets)
+    if order == "same":
+        return targets
+    orders = sorted(itertools.permutations(targets), key=lambda o: route_length(env, o))
+    if len(orders) == 1 or rng.random() < _SHORTEST_ORDER:
+        return orders[0]
+    return orders[int(rng.integers(1, len(orders)))]
+
+
+def _tipped_pose(env: PouringEnvironment, name: str, rng: np.random.Generator
+                 ) -> tuple[np.ndarray, float, float]:
+    """Tool pose with the lip over target ``name``, and the yaw and tilt it uses."""
+    yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
+    tilt = rng.uniform(*_TILT)
+    quaternion = tool_quaternion(yaw, tilt)
+    direction = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    x, y = env.objects[name][:2]
+    lip = np.array([x, y, VESSEL.height + rng.uniform(*_LIP_ABOVE_RIM)])
+    lip += direction * rng.uniform(*_LIP_OVER_CENTRE)
+    return np.concatenate([lip - rotate(quaternion, _LIP), quaternion]), yaw, tilt
+
+
+def _pour(script: MotionScript, env: PouringEnvironment, name: str,
+          rng: np.random.Generator, hesitant: bool) -> None:
+    """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")."""
+    tipped, yaw, tilt = _tipped_pose(env, name, rng)
+    upright_quaternion = tool_quaternion(yaw)
+    carry_z = VESSEL.height + rng.uniform(*_CARRY_ABOVE_RIM)
+    hover = np.concatenate([tipped[:2] + rng.normal(0.0, 0.004, 2), [carry_z],
+                            upright_quaternion])
+    start = script.pose
+    distance = float(np.linalg.norm(hover[:3] - start[:3]))
+    if hesitant:
+        script.pause(rng.uniform(*_HESITATION))
+    if distance > 0.05:
+        middle = 0.5 * (start[:3] + hover[:3])
+        middle[2] = max(start[2], hover[2]) + rng.uniform(0.005, 0.02)
+        if hesitant:
+            across = np.cross(hover[:3] - start[:3], [0.0, 0.0, 1.0])
+            middle += across / max(np.linalg.norm(across), 1e-9) * rng.uniform(*_DETOUR) * (
+                rng.choice([-1.0, 1.0]))
+        blend = 0.5 * (start[3:] + hover[3:])
+        script.reach(np.concatenate([middle, blend / np.linalg.norm(blend)]),
+                     0.5 * reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
+        script.reach(hover, 0.5 * reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
+    else:
+        script.reach(hover, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
+    with script.action(f"pour:{name}"):
+        script.reach(tipped, _TILT_TIME)
+        creep = tool_quaternion(yaw, tilt + rng.uniform(0.0, _TILT_CREEP))
+        held = np.concatenate([tipped[:3] + rng.normal(0.0, 0.002, 3), creep])
+        script.reach(held, rng.uniform(*_HOLD), paced=False)
+        back = np.concatenate([hover[:3] + rng.normal(0.0, 0.004, 3), upright_quaternion])
+        back[2] = max(back[2], carry_z)
+        script.reach(back, _UNTILT_TIME)
+
+
+def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
+                          rng: np.random.Generator, hesitant: bool = False) -> Demonstration:
+    """One demonstration pouring into ``order`` in ``env``, labelled, as the FASTRAK records it.
+
+    ``hesitant`` adds the pauses and detours of a person keeping an imposed order (section
+    4.2.1: "human operator needs to pay more attentions to unnatural operating orders").
+    """
+    unknown = [name for name in order if name not in env.objects]
+    if unknown:
+        raise ValueError(f"no vessel {unknown[0]!r} to pour into; the vessels are "
+                         f"{', '.join(env.objects)}")
+    rest_yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
+    rest = np.array([*env.vessel_a, 0.0, *tool_quaternion(rest_yaw)])
+    script = MotionScript(rest, rng, reference=tool_quaternion(POUR_YAW))
+    script.pause(rng.uniform(*_STILL))
+    first = _approach_point(env, order[0])
+    toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
+    lift = np.concatenate([rest[:2] + 0.015 * toward, [rng.uniform(*_LIFT_HEIGHT)], rest[3:]])
+    script.reach(lift, _PICK_TIME, via=True)
+    for name in order:
+        _pour(script, env, name, rng, hesitant)
+    place = rest.copy()
+    place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
+    above = np.concatenate([place[:2], [rng.uniform(*_LIFT_HEIGHT)], place[3:]])
+    distance = float(np.linalg.norm(above[:3] - script.pose[:3]))
+    script.reach(above, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
+    script.reach(place, _PLACE_TIME)
+    script.pause(rng.uniform(*_STILL))
+    poses, labels = record(script, rng)
+    return Demonstration(poses, env.objects, FASTRAK.rate, labels)
+
+
+def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int = 18,
+            rng: np.random.Generator | None = None) -> list[Demonstration]:
+    """``count`` pouring demonstrations of one setting, each in a fresh random environment.
+
+    Parameters
+    ----------
+    targets : sequence of str
+        The vessels poured into, in the imposed order: ("B", "C"), ("B", "C", "D") or
+        ("B", "C", "D", "E") in the dissertation.
+    order : {"same", "arbitrary"}
+        Pour in ``targets`` order every time, or in the order the person chooses.
+    count : int
+        Number of demonstrations (18 per setting in section 4.2).
+    rng : numpy.random.Generator
+        The only source of randomness (required).
+    """
+    if rng is None:
+        raise ValueError("pouring needs an explicit numpy.random.Generator (rng=...)")
+    if count < 1:
+        raise ValueError(f"count must be at least 1; got {count}")
+    if not targets or len(set(targets)) != len(targets):
+        raise ValueError(f"targets must be distinct vessels; got {list(targets)}")
+    demonstrations = []
+    for _ in range(count):
+        env = sample_pouring_environment(rng)
+        sequence = choose_order(env, targets, order, rng)
+        demonstrations.append(pouring_demonstration(env, sequence, rng, order == "same"))
+    return demonstrations

@@ -1,0 +1,105 @@
+"""A demonstration as a script: the reaches a person makes, and what each part of it does.
+
+The task modules (pouring, coffee, jam) describe one demonstration by calling
+:meth:`MotionScript.reach`, :meth:`MotionScript.pause` and :meth:`MotionScript.action`; the
+script turns that into a :class:`~sim.demonstrators.motion.Trajectory` and into the
+ground-truth label of any instant.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+import numpy as np
+
+from sim.demonstrators.motion import Knot, Trajectory, movement_pace
+
+
+class MotionScript:
+    """Builds one demonstration's motion, movement by movement.
+
+    Parameters
+    ----------
+    start : numpy.ndarray, shape (7,)
+        Pose where the tool rests before it is picked up.
+    rng : numpy.random.Generator
+        Draws the pace of every movement.
+    pace : float
+        The person's overall pace this demonstration: a factor on every duration.
+    reference : numpy.ndarray, shape (4,), optional
+        Orientation the trajectory interpolates around (see Trajectory).
+    """
+
+    def __init__(self, start: np.ndarray, rng: np.random.Generator, pace: float = 1.0,
+                 reference: np.ndarray | None = None) -> None:
+        start = np.asarray(start, dtype=np.float64)
+        if start.shape != (7,):
+            raise ValueError(f"the start pose must have shape (7,); got {start.shape}")
+        self._rng = rng
+        self._pace = float(pace)
+        self._reference = reference
+        self._knots = [Knot(0.0, start, True)]
+        self._actions: list[tuple[float, float, str]] = []
+        self._open: tuple[float, str] | None = None
+
+    @property
+    def pose(self) -> np.ndarray:
+        """The pose the script has reached so far, shape (7,)."""
+        return self._knots[-1].pose
+
+    @property
+    def time(self) -> float:
+        """Seconds scripted so far."""
+        return self._knots[-1].time
+
+    def reach(self, pose: np.ndarray, duration: float, *, via: bool = False,
+              paced: bool = True) -> None:
+        """Move to ``pose`` in ``duration`` seconds (times a drawn pace unless ``paced=False``).
+
+        ``via=True`` passes through the pose without stopping.
+        """
+        pose = np.asarray(pose, dtype=np.float64)
+        if pose.shape != (7,) or not np.isfinite(pose).all():
+            raise ValueError(f"reach at {self.time:.3f} s: bad pose {pose!r}")
+        if duration <= 0:
+            raise ValueError(f"reach at {self.time:.3f} s: duration must be positive, got "
+                             f"{duration}")
+        factor = self._pace * (movement_pace(self._rng) if paced else 1.0)
+        self._knots.append(Knot(self.time + duration * factor, pose, not via))
+
+    def pause(self, duration: float) -> None:
+        """Stay at the current pose for ``duration`` seconds (not paced)."""
+        if duration > 0:
+            self._knots.append(Knot(self.time + duration, self.pose, True))
+
+    @contextmanager
+    def action(self, label: str) -> Iterator[None]:
+        """Label everything scripted inside the ``with`` block ``label`` (e.g. "pour:B")."""
+        if self._open is not None:
+            raise ValueError(f"action {label!r} starts inside action {self._open[1]!r}")
+        self._open = (self.time, label)
+        try:
+            yield
+        finally:
+            begin, _ = self._open
+            self._open = None
+        if self.time > begin:
+            self._actions.append((begin, self.time, label))
+
+    @property
+    def actions(self) -> tuple[tuple[float, float, str], ...]:
+        """Scripted actions in order: (begin s, end s, label)."""
+        return tuple(self._actions)
+
+    def trajectory(self) -> Trajectory:
+        """The smooth trajectory through every scripted pose."""
+        return Trajectory(self._knots, self._reference)
+
+    def labels_at(self, times: np.ndarray) -> np.ndarray:
+        """Ground-truth label at each time (s) of the motion, shape (N,) -> (N,) str."""
+        times = np.asarray(times, dtype=np.float64)
+        labels = np.full(times.shape, "", dtype=object)
+        for begin, end, label in self._actions:
+            labels[(times >= begin) & (times <= end)] = label
+        return labels.astype(np.str_)

@@ -1,0 +1,104 @@
+"""What the Polhemus FASTRAK makes of a motion: 30 Hz samples, its latency and its errors,
+plus the hand's physiological tremor.
+
+Table 4.1 gives a static accuracy of 0.03 in RMS in position and 0.15 degrees RMS in
+orientation, a resolution of 0.0002 in and 0.025 degrees, and a latency of 4 ms. Static
+accuracy is an error that changes slowly with where the sensor is (field distortion), not
+sample-to-sample jitter, so it is modelled as a first-order autoregressive error with that
+RMS per axis and a correlation time of half a second (assumption), plus white noise at the
+resolution.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.demonstrators.rotations import continuous, exp_map
+from sim.demonstrators.script import MotionScript
+from sim.tools import quaternion_multiply
+
+_INCH = 0.0254  # m
+
+
+@dataclass(frozen=True)
+class Tracker:
+    """A motion tracker's sampling and errors (defaults: FASTRAK, Table 4.1)."""
+
+    rate: float = 30.0  # Hz, section 4.1
+    latency: float = 0.004  # s, Table 4.1
+    position_accuracy: float = 0.03 * _INCH  # m RMS per axis, Table 4.1
+    orientation_accuracy: float = float(np.radians(0.15))  # rad RMS per axis, Table 4.1
+    position_resolution: float = 0.0002 * _INCH  # m, Table 4.1
+    orientation_resolution: float = float(np.radians(0.025))  # rad, Table 4.1
+    error_correlation_time: float = 0.5  # s, assumption (slowly varying static error)
+
+
+@dataclass(frozen=True)
+class Tremor:
+    """Physiological hand tremor: a few sinusoids at 8-12 Hz (assumption from the literature
+    on postural tremor, ~0.1-0.3 mm at the hand), absent while the tool rests on the table."""
+
+    position_amplitude: float = 0.00015  # m per axis and component (assumption)
+    orientation_amplitude: float = float(np.radians(0.08))  # rad per axis and component
+    frequency_range: tuple[float, float] = (8.0, 12.0)  # Hz
+    components: int = 3
+    onset: float = 0.15  # s: tremor fades in after pick-up and out before put-down
+
+
+FASTRAK = Tracker()
+TREMOR = Tremor()
+
+
+def _tremor(times: np.ndarray, duration: float, tremor: Tremor,
+            rng: np.random.Generator) -> np.ndarray:
+    """Tremor offsets at motion times (s): (N,) -> (N, 6) position (m) and rotation (rad)."""
+    shape = (tremor.components, 6)
+    frequency = rng.uniform(*tremor.frequency_range, size=shape)
+    phase = rng.uniform(0.0, 2.0 * np.pi, size=shape)
+    amplitude = np.repeat([[tremor.position_amplitude] * 3 + [tremor.orientation_amplitude] * 3],
+                          tremor.components, axis=0)
+    waves = amplitude * np.sin(2.0 * np.pi * frequency * times[:, None, None] + phase)
+    envelope = np.clip(np.minimum(times, duration - times) / tremor.onset, 0.0, 1.0)
+    return waves.sum(axis=1) * envelope[:, None]
+
+
+def _tracker_error(count: int, tracker: Tracker, rng: np.random.Generator) -> np.ndarray:
+    """Measurement errors of ``count`` samples, (count, 6): position (m), rotation (rad)."""
+    sigma = np.array([tracker.position_accuracy] * 3 + [tracker.orientation_accuracy] * 3)
+    keep = np.exp(-1.0 / (tracker.rate * tracker.error_correlation_time))
+    innovation = rng.normal(size=(count, 6)) * sigma * np.sqrt(1.0 - keep**2)
+    error = np.empty((count, 6))
+    error[0] = rng.normal(size=6) * sigma
+    for k in range(1, count):
+        error[k] = keep * error[k - 1] + innovation[k]
+    jitter = np.array([tracker.position_resolution] * 3 + [tracker.orientation_resolution] * 3)
+    return error + rng.normal(size=(count, 6)) * jitter
+
+
+def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FASTRAK,
+           tremor: Tremor = TREMOR) -> tuple[np.ndarray, np.ndarray]:
+    """Sample a scripted motion as the tracker records it.
+
+    Sample ``k`` is taken at ``k / rate`` and shows the hand ``latency`` earlier; its label is
+    the action the hand was doing then. Tremor and tracker errors are added; quaternions are
+    kept continuous in sign.
+
+    Returns
+    -------
+    poses : numpy.ndarray, shape (L, 7)
+        ``x, y, z`` (m), ``qw, qx, qy, qz``.
+    labels : numpy.ndarray of str, shape (L,)
+    """
+    trajectory = script.trajectory()
+    count = int(np.floor(trajectory.duration * tracker.rate + 1e-9)) + 1
+    motion_times = np.clip(np.arange(count) / tracker.rate - tracker.latency, 0.0, None)
+    poses = trajectory.poses_at(motion_times)
+    offsets = _tremor(motion_times, trajectory.duration, tremor, rng)
+    offsets += _tracker_error(count, tracker, rng)
+    positions = poses[:, :3] + offsets[:, :3]
+    quaternions = quaternion_multiply(exp_map(offsets[:, 3:]), poses[:, 3:])
+    quaternions /= np.linalg.norm(quaternions, axis=1, keepdims=True)
+    return np.concatenate([positions, continuous(quaternions)], axis=1), script.labels_at(
+        motion_times)

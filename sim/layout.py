@@ -1,0 +1,110 @@
+"""Where things stand on the table: regions for random placements and the fixed jar places.
+
+Every region was chosen from IK maps of the RV-2A (``sim.kinematics.reachable``) holding each
+task's tool with the grasp of ``sim/tools.py`` in the orientations its demonstrator uses;
+``tests/test_layout.py`` and the demonstrator tests check the tool poses over them. Positions
+are metres in the world frame (robot base at the origin, facing +x, table top z = 0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.tools import JAR, TOAST, VESSEL
+
+_PLACEMENT_TRIES = 10_000  # rejection-sampling attempts before a layout is declared impossible
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    """An axis-aligned area of the table top, metres."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def __post_init__(self) -> None:
+        if not (self.x_min < self.x_max and self.y_min < self.y_max):
+            raise ValueError(f"empty rectangle {self}")
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        """Centre ``(x, y)``, m."""
+        return 0.5 * (self.x_min + self.x_max), 0.5 * (self.y_min + self.y_max)
+
+    def contains(self, xy: np.ndarray) -> np.ndarray:
+        """Whether points lie inside, shape (..., 2) -> (...)."""
+        xy = np.asarray(xy, dtype=np.float64)
+        return ((xy[..., 0] >= self.x_min) & (xy[..., 0] <= self.x_max)
+                & (xy[..., 1] >= self.y_min) & (xy[..., 1] <= self.y_max))
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        """A uniformly random point ``(x, y)``, shape (2,)."""
+        return np.array([rng.uniform(self.x_min, self.x_max), rng.uniform(self.y_min, self.y_max)])
+
+
+# Pouring (section 4.2: five vessels placed at random on the table). Vessel A pours towards
+# world -x (its lip towards the robot), the direction whose IK map is widest; it stands
+# 0.07 m beyond a target in +x while it pours, still inside the RV-2A's reach.
+POURING_REGION = Rectangle(0.25, 0.39, -0.30, 0.12)
+# Centre distance between vessels: two outer radii plus a hand's gap (assumption).
+POURING_SEPARATION = 2 * VESSEL.outer_radius + 0.04  # m
+
+# Coffee (section 4.3): spoon A and cup B at random in a 0.21 m x 0.21 m area; jars C, D, E
+# at places that never change.
+COFFEE_AREA = Rectangle(0.40, 0.61, -0.12, 0.09)  # m, 0.21 x 0.21 (section 4.3)
+COFFEE_JAR_PLACES: dict[str, tuple[float, float, float, float]] = {
+    "C": (0.44, 0.21, 0.0, 0.0),
+    "D": (0.54, 0.21, 0.0, 0.0),
+    "E": (0.49, 0.30, 0.0, 0.0),
+}
+# Bowl of the resting spoon to cup B: clear of the cup and of its own handle (assumption).
+COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m
+
+# Fruit jam (section 4.4): knife, jar and toast at varied places; the toast's yaw varies by
+# up to 30 degrees either way (a square slice repeats every 90 degrees).
+JAM_REGION = Rectangle(0.40, 0.58, -0.16, 0.22)
+JAM_TOAST_YAW = float(np.radians(30.0))  # rad, largest |yaw| of the toast (assumption)
+# Centre distances: jar to toast clear of both with a gap; knife bowl clear of both.
+JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2 + 0.03  # m
+JAM_KNIFE_SEPARATION = 0.11  # m, resting blade centre to jar or toast centre (assumption)
+
+
+def sample_separated(region: Rectangle, count: int, separation: float | list[list[float]],
+                     rng: np.random.Generator) -> np.ndarray:
+    """``count`` random points of ``region``, pairwise at least ``separation`` apart.
+
+    Parameters
+    ----------
+    region : Rectangle
+    count : int
+    separation : float or (count, count) nested list
+        Minimum centre distance in m, one for all pairs or one per pair.
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    numpy.ndarray, shape (count, 2)
+
+    Raises
+    ------
+    ValueError
+        When no such layout turns up in many tries (the region is too small).
+    """
+    limits = np.broadcast_to(np.asarray(separation, dtype=np.float64), (count, count))
+    for _ in range(_PLACEMENT_TRIES):
+        points = np.empty((count, 2))
+        placed = 0
+        for _attempt in range(100 * count):
+            candidate = region.sample(rng)
+            gaps = np.linalg.norm(points[:placed] - candidate, axis=1)
+            if (gaps >= limits[placed, :placed]).all():
+                points[placed] = candidate
+                placed += 1
+                if placed == count:
+                    return points
+    raise ValueError(f"could not place {count} objects {separation} m apart in {region} in "
+                     f"{_PLACEMENT_TRIES} tries")
