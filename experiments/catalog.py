@@ -1,3 +1,4 @@
 """Imports every module that registers an experiment, in the order ``list`` shows them."""
 
-from experiments import table_4_6  # noqa: F401
+from experiments import pouring  # noqa: F401  table-4.4, fig-4.8, fig-4.9
+from experiments import table_4_6  # noqa: F401  table-4.6

@@ -13,22 +13,34 @@ import numpy as np
 
 from deduction import Demonstration
 from experiments.paper import targets_for
+from experiments.tasks import derived_seed
 
 #: The coffee jars C, D, E stand at fixed places: the deduction sees them as the background.
 COFFEE_FIXED_JARS = ("C", "D", "E")
 
 
-def _demonstrators():  # imported late: listing experiments must not need the simulator
-    import sim.demonstrators as demonstrators
+def pouring_seed(seed: int, cups: int, order: str) -> int:
+    """The seed of a pouring setting's demonstrations, shared by every pouring experiment."""
+    return derived_seed(seed, "pouring", cups, order)
 
-    return demonstrators
+
+def _demonstrator(task: str):
+    """The demonstrator function ``sim.demonstrators.<task>.<task>`` (imported late: listing
+    experiments must not need the simulator)."""
+    import importlib
+
+    package = importlib.import_module("sim.demonstrators")
+    function = getattr(package, task, None)
+    if not callable(function):
+        function = getattr(importlib.import_module(f"sim.demonstrators.{task}"), task)
+    return function
 
 
 @lru_cache(maxsize=16)
 def pouring(cups: int, order: str, count: int, seed: int) -> tuple[Demonstration, ...]:
     """``count`` demonstrations of pouring into ``cups`` vessels in ``order`` ("same"/"arbitrary")."""
     rng = np.random.default_rng(seed)
-    demos = _demonstrators().pouring(targets=targets_for(cups), order=order, count=count,
+    demos = _demonstrator("pouring")(targets=targets_for(cups), order=order, count=count,
                                      rng=rng)
     return _checked(demos, count, f"pouring {cups} cups, {order} order")
 
@@ -37,7 +49,7 @@ def pouring(cups: int, order: str, count: int, seed: int) -> tuple[Demonstration
 def coffee(task: int, count: int, seed: int) -> tuple[Demonstration, ...]:
     """``count`` demonstrations of coffee-making task 1 or 2."""
     rng = np.random.default_rng(seed)
-    return _checked(_demonstrators().coffee(task=task, count=count, rng=rng), count,
+    return _checked(_demonstrator("coffee")(task=task, count=count, rng=rng), count,
                     f"coffee task {task}")
 
 
@@ -45,7 +57,7 @@ def coffee(task: int, count: int, seed: int) -> tuple[Demonstration, ...]:
 def jam(count: int, seed: int) -> tuple[Demonstration, ...]:
     """``count`` demonstrations of the fruit-jam task."""
     rng = np.random.default_rng(seed)
-    return _checked(_demonstrators().jam(count=count, rng=rng), count, "fruit jam")
+    return _checked(_demonstrator("jam")(count=count, rng=rng), count, "fruit jam")
 
 
 def _checked(demos: object, count: int, what: str) -> tuple[Demonstration, ...]:

@@ -41,6 +41,9 @@ class SplitResult:
         ``E*(V*) / L_V*``.
     example : ndarray, shape (L_V*, 7) or None
         The trajectory generated for the first test demonstration's environment.
+    intentions : tuple of tuple of (start, end, object)
+        The derived events of every training demonstration as validating demonstration
+        (Figs. 4.6, 4.11, 4.12, 4.18), training order.
     """
 
     train: tuple[int, ...]
@@ -54,6 +57,7 @@ class SplitResult:
     deduce_seconds: float
     score: float
     example: np.ndarray | None
+    intentions: tuple[tuple[SegmentTuple, ...], ...] = ()
 
     @property
     def mean_error(self) -> float:
@@ -65,10 +69,30 @@ def _tuples(segments: Sequence[object]) -> tuple[SegmentTuple, ...]:
     return tuple((int(s.start), int(s.end), str(s.obj)) for s in segments)  # type: ignore[attr-defined]
 
 
-def timed_deduce(demos: Sequence[Demonstration]):
-    """``deduction.deduce`` with its wall time in seconds."""
+_warmed_up = False
+
+
+def _warm_up() -> None:
+    """Run the deduction once on a tiny input so numba's compile time is not measured."""
+    global _warmed_up
+    if _warmed_up:
+        return
     from deduction import deduce
 
+    t = np.linspace(0.0, 1.0, 12)[:, None]
+    poses = np.hstack([t, 0.5 * t, 0.1 + 0 * t, np.ones_like(t), 0 * t, 0 * t, 0 * t])
+    shift = np.array([0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    demos = [Demonstration(poses + shift * k, {"B": (0.3 + 0.01 * k, 0.0, 0.0, 0.0)}, 30.0)
+             for k in range(2)]
+    deduce(demos)
+    _warmed_up = True
+
+
+def timed_deduce(demos: Sequence[Demonstration]):
+    """``deduction.deduce`` with its wall time in seconds (compilation excluded)."""
+    from deduction import deduce
+
+    _warm_up()
     began = time.perf_counter()
     result = deduce(list(demos))
     return result, time.perf_counter() - began
@@ -109,6 +133,7 @@ def evaluate_split(
         Compare with at most this many test demonstrations (quick sizes).
     """
     from deduction import dtw_position_error
+    from deduction.events import merge_events
 
     training = [demos[i] for i in train]
     result, seconds = timed_deduce(training)
@@ -131,6 +156,8 @@ def evaluate_split(
         events=_tuples(result.events), order=order, correct=bool(correct),
         errors=tuple(errors), deduce_seconds=float(seconds), score=float(result.error),
         example=example,
+        intentions=tuple(_tuples(merge_events(mi, result.min_samples))
+                         for mi in result.motion_indices),
     )
 
 

@@ -17,7 +17,8 @@ from experiments.analysis import path_length
 from experiments.outcome import Outcome, Table
 from experiments.paper import POURING_SETTINGS, TABLE_4_6, setting_name
 from experiments.registry import Experiment, Tolerance, register
-from experiments.tasks import Task, derived_seed
+from experiments.demos import pouring_seed
+from experiments.tasks import Task
 
 NAME = "table-4.6"
 
@@ -29,11 +30,6 @@ class PathConfig:
     seed: int = 0
     count: int = 18
     settings: tuple[tuple[int, str], ...] = POURING_SETTINGS
-
-
-def pouring_seed(seed: int, cups: int, order: str) -> int:
-    """The seed of a pouring setting's demonstrations, shared by every pouring experiment."""
-    return derived_seed(seed, "pouring", cups, order)
 
 
 def make_tasks(config: PathConfig) -> list[Task]:

@@ -1,0 +1,220 @@
+"""The pouring experiments of section 4.2: Table 4.4 (with Figs. 4.6 and 4.7), Fig. 4.8 and
+Fig. 4.9.
+
+Protocol (4.2): per setting 18 demonstrations; 8 drawn at random for training, the others
+whose operating order equals the generated trajectory's as test data; 5 repetitions; the DTW
+position error (m) between the trajectory generated for each test demonstration's
+environment (from its start to its end pose) and the demonstration itself.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from experiments import demos
+from experiments.demos import pouring_seed
+from experiments.outcome import Outcome, Table
+from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, setting_name
+from experiments.plots import curves_figure, generated_vs_human_figure, intentions_figure
+from experiments.protocol import SplitResult, evaluate_split, random_split
+from experiments.registry import UNCHECKED, Experiment, Tolerance, register
+from experiments.tasks import Task
+
+_ERROR_TOLERANCE = Tolerance(rtol=1e-6, atol=1e-9)
+
+
+@dataclass(frozen=True)
+class PouringConfig:
+    """A pouring protocol: ``repetitions`` random splits of ``count`` demonstrations per
+    setting, with ``train_sizes`` training demonstrations each (Table 4.4: (8,))."""
+
+    seed: int = 0
+    count: int = 18
+    train_sizes: tuple[int, ...] = (8,)
+    repetitions: int = 5
+    settings: tuple[tuple[int, str], ...] = POURING_SETTINGS
+    max_tests: int | None = None  # None: every matching test demonstration
+
+
+def split_key(cups: int, order: str, train_size: int, repetition: int) -> str:
+    """The task key of one split."""
+    return f"{setting_name(cups, order)}/train-{train_size}/rep-{repetition}"
+
+
+def make_split_tasks(name: str, config: PouringConfig) -> list[Task]:
+    """One task per setting, training size and repetition."""
+    return [
+        Task(name, split_key(cups, order, size, rep), "experiments.pouring:pouring_split",
+             {"cups": cups, "order": order, "count": config.count, "train_size": size,
+              "demo_seed": pouring_seed(config.seed, cups, order),
+              "max_tests": config.max_tests}, config.seed)
+        for cups, order in config.settings for size in config.train_sizes
+        for rep in range(config.repetitions)
+    ]
+
+
+def pouring_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResult:
+    """Deduce on a random training set of one setting and test on the matching others."""
+    setting = demos.pouring(params["cups"], params["order"], params["count"],
+                            params["demo_seed"])
+    train, rest = random_split(params["count"], params["train_size"], rng)
+    return evaluate_split(setting, train, rest, match_order=True,
+                          max_tests=params["max_tests"])
+
+
+def _setting_stats(splits: list[SplitResult]) -> dict[str, Any]:
+    means = [s.mean_error for s in splits if s.errors]
+    return {
+        "repetitions": len(splits),
+        "repetitions_with_tests": len(means),
+        "comparisons": sum(len(s.errors) for s in splits),
+        "error_m": float(np.mean(means)) if means else None,
+        "error_sd_m": float(np.std(means)) if means else None,
+        "intention_found": sum(s.correct for s in splits),
+        "deduce_s": float(np.mean([s.deduce_seconds for s in splits])),
+    }
+
+
+def _splits(config: PouringConfig, results: Mapping[str, Any], cups: int, order: str,
+            size: int) -> list[SplitResult]:
+    return [results[split_key(cups, order, size, r)] for r in range(config.repetitions)]
+
+
+def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outcome:
+    """Table 4.4 beside the dissertation's, Fig. 4.6 and Fig. 4.7."""
+    size = config.train_sizes[0]
+    records = []
+    for cups, order in config.settings:
+        stats = _setting_stats(_splits(config, results, cups, order, size))
+        records.append({"cups": cups, "order": order, "training": size, **stats,
+                        "dissertation_error_m": TABLE_4_4_ERROR_M[(cups, order)]})
+    shown = (4, "same") if (4, "same") in config.settings else config.settings[-1]
+    figures = _figures(config, results[split_key(*shown, size, 0)], shown)
+    notes = (
+        "error_m: mean over repetitions of the mean DTW position error (m) between the "
+        "trajectory generated for a test demonstration's environment and that demonstration; "
+        "test data are the non-training demonstrations whose ground-truth operating order "
+        "equals the generated trajectory's. intention_found: repetitions whose derived "
+        "events (those covering an action of V*) name the right vessels in the right order. "
+        "deduce_s: wall time of one deduction here (2 workers on ~1 core of throughput). "
+        "Dissertation: Table 4.4."
+    )
+    summary = {f"{r['cups']} cups {r['order']}": (
+        f"error {_m(r['error_m'])} (dissertation {r['dissertation_error_m']} m), intention "
+        f"found {r['intention_found']}/{r['repetitions']}") for r in records}
+    return Outcome(Table.from_records(records), figures, notes, summary)
+
+
+def _m(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.3f} m"
+
+
+def _figures(config: PouringConfig, split: SplitResult, setting: tuple[int, str]):
+    cups, order = setting
+    setting_demos = demos.pouring(cups, order, config.count,
+                                  pouring_seed(config.seed, cups, order))
+    training = [setting_demos[i] for i in split.train]
+    figures = {"fig-4.6": intentions_figure(
+        training, split.intentions, split.train.index(split.validating), "tilt",
+        f"Fig. 4.6: derived intentions, pouring {cups} cups ({order} order), repetition 1")}
+    if split.example is not None and split.test:
+        human = setting_demos[split.test[0]]
+        figures["fig-4.7"] = generated_vs_human_figure(
+            human, split.example, split.segments,
+            f"Fig. 4.7: pouring {cups} cups ({order}) in a new environment: human (black) "
+            f"against generated (DTW error {split.errors[0]:.3f} m)")
+    return figures
+
+
+def reduce_errors_by_size(config: PouringConfig, results: Mapping[str, Any]) -> Outcome:
+    """Fig. 4.8: error against the number of training demonstrations."""
+    records, curves = [], {}
+    for cups, order in config.settings:
+        means, spreads = [], []
+        for size in config.train_sizes:
+            stats = _setting_stats(_splits(config, results, cups, order, size))
+            records.append({"cups": cups, "order": order, "training": size, **stats})
+            means.append(np.nan if stats["error_m"] is None else stats["error_m"])
+            spreads.append(np.nan if stats["error_sd_m"] is None else stats["error_sd_m"])
+        curves[f"{cups} cups, {order}"] = (means, spreads)
+    figure = curves_figure(config.train_sizes, curves, "training demonstrations",
+                           "DTW position error (m)",
+                           "Fig. 4.8: error against the number of training demonstrations")
+    notes = ("Mean over repetitions (sd as error bars) of the DTW position error, protocol of "
+             "Table 4.4 with 2 to 8 training demonstrations. The dissertation gives this "
+             "figure as a plot only (no numbers to quote).")
+    return Outcome(Table.from_records(records), {"fig-4.8": figure}, notes)
+
+
+def reduce_times_by_size(config: PouringConfig, results: Mapping[str, Any]) -> Outcome:
+    """Fig. 4.9: computation time against the number of demonstrations, with the fitted
+    exponent of time ~ R^k (the dissertation expects about 2)."""
+    records, curves = [], {}
+    for cups, order in config.settings:
+        times = []
+        for size in config.train_sizes:
+            splits = _splits(config, results, cups, order, size)
+            seconds = [s.deduce_seconds for s in splits]
+            times.append(float(np.mean(seconds)))
+            records.append({"cups": cups, "order": order, "demonstrations": size,
+                            "deduce_s": times[-1], "deduce_sd_s": float(np.std(seconds)),
+                            "samples": int(np.mean([sum(_lengths(config, cups, order, s.train))
+                                                    for s in splits]))})
+        slope = float(np.polyfit(np.log(config.train_sizes), np.log(times), 1)[0]) \
+            if len(config.train_sizes) > 1 else float("nan")
+        for record in records[-len(config.train_sizes):]:
+            record["fitted_exponent"] = slope
+        curves[f"{cups} cups, {order} (k={slope:.2f})"] = (times, [0.0] * len(times))
+    figure = curves_figure(config.train_sizes, curves, "demonstrations",
+                           "computation time (s)",
+                           "Fig. 4.9: deduction time against the number of demonstrations")
+    figure.axes[0].set_yscale("log")
+    figure.axes[0].set_xscale("log")
+    notes = ("Wall time of deduction.deduce (numba kernels compiled beforehand), tasks run one "
+             "at a time. fitted_exponent: slope of log(time) against log(demonstrations); the "
+             "dissertation reports roughly quadratic growth (figure only, no numbers).")
+    return Outcome(Table.from_records(records), {"fig-4.9": figure}, notes)
+
+
+def _lengths(config: PouringConfig, cups: int, order: str, indices: tuple[int, ...]):
+    setting = demos.pouring(cups, order, config.count, pouring_seed(config.seed, cups, order))
+    return [setting[i].length for i in indices]
+
+
+def _experiment(name: str, summary: str, full: PouringConfig, quick: PouringConfig,
+                reduce, tags: set[str], **extra: Any) -> Experiment:
+    return Experiment(name, summary, full, quick,
+                      lambda config, n=name: make_split_tasks(n, config), reduce,
+                      frozenset({"pouring", "deduction", *tags}), **extra)
+
+
+_QUICK_SETTINGS = ((2, "same"),)
+register(_experiment(
+    "table-4.4", "DTW error of generated pouring trajectories, six settings (Figs. 4.6, 4.7)",
+    PouringConfig(),
+    PouringConfig(count=5, train_sizes=(3,), repetitions=1, settings=_QUICK_SETTINGS,
+                  max_tests=2),
+    reduce_table_4_4, {"table"},
+    tolerances={"error_m": _ERROR_TOLERANCE, "deduce_s": UNCHECKED},
+))
+register(_experiment(
+    "fig-4.8", "pouring error against the number of training demonstrations (2 to 8)",
+    PouringConfig(train_sizes=(2, 3, 4, 5, 6, 7, 8), repetitions=3),
+    PouringConfig(count=5, train_sizes=(2, 3), repetitions=1, settings=_QUICK_SETTINGS,
+                  max_tests=1),
+    reduce_errors_by_size, {"figure"},
+    tolerances={"deduce_s": UNCHECKED},
+))
+register(_experiment(
+    "fig-4.9", "deduction time against the number of demonstrations, six pouring settings",
+    PouringConfig(train_sizes=(2, 3, 4, 5, 6, 7, 8), repetitions=1, max_tests=0),
+    PouringConfig(count=4, train_sizes=(2, 3), repetitions=1, settings=_QUICK_SETTINGS,
+                  max_tests=0),
+    reduce_times_by_size, {"figure", "timing"}, serial=True,
+    tolerances={"deduce_s": UNCHECKED, "deduce_sd_s": UNCHECKED,
+                "fitted_exponent": UNCHECKED},
+))
