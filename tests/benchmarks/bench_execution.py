@@ -1,0 +1,72 @@
+"""Wall time to convert and execute a 6 s tool trajectory on the RV-2A alone.
+
+Run as a script (prints medians)::
+
+    .venv/bin/python tests/benchmarks/bench_execution.py
+
+or through pytest-benchmark::
+
+    .venv/bin/python -m pytest tests/benchmarks/bench_execution.py --benchmark-only
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from sim import execution as ex
+from sim import kinematics as kin
+from sim import trajectory as traj
+
+_DURATION = 6.0  # s, the brief's benchmark length
+_RATE = 30.0  # Hz, demonstration rate (dissertation 4.1)
+_GRASP = np.array([0.0, 0.0, 0.1, 1.0, 0.0, 0.0, 0.0])  # tool 10 cm out along the flange axis
+_REPEATS = 7
+
+
+def six_second_tool_trajectory() -> np.ndarray:
+    """Tool poses (181, 7) at 30 Hz: out and back between two configurations, rest to rest."""
+    times = np.arange(int(_DURATION * _RATE) + 1) / _RATE
+    blend = 0.5 - 0.5 * np.cos(2.0 * np.pi * times / _DURATION)
+    start = np.deg2rad([-30.0, 10.0, 100.0, 10.0, 60.0, -30.0])
+    end = np.deg2rad([40.0, 45.0, 130.0, -40.0, 90.0, 80.0])
+    grasp = kin.poses_to_matrices(_GRASP)[0]
+    joints = start + blend[:, None] * (end - start)
+    return np.array([kin.matrix_to_pose(kin.forward_kinematics(q) @ grasp) for q in joints])
+
+
+def test_execute_six_seconds(benchmark) -> None:
+    model, data = ex.load_robot_scene()
+    trajectory = traj.tool_to_joint_trajectory(six_second_tool_trajectory(), _RATE, _GRASP)
+    result = benchmark(ex.execute, model, data, trajectory)
+    assert np.all(result.tracking_rms_deg < 0.1)
+
+
+def test_convert_six_seconds(benchmark) -> None:
+    tool = six_second_tool_trajectory()
+    trajectory = benchmark(traj.tool_to_joint_trajectory, tool, _RATE, _GRASP)
+    assert trajectory.times.size == int(_DURATION * traj.COMMAND_RATE) + 1
+
+
+def main() -> None:
+    tool = six_second_tool_trajectory()
+    model, data = ex.load_robot_scene()
+    conversion, execution = [], []
+    for _ in range(_REPEATS):
+        started = time.perf_counter()
+        trajectory = traj.tool_to_joint_trajectory(tool, _RATE, _GRASP)
+        conversion.append(time.perf_counter() - started)
+        result = ex.execute(model, data, trajectory)
+        execution.append(result.wall_time)
+    median = statistics.median(execution)
+    print(f"trajectory: {_DURATION:.0f} s, {trajectory.times.size} commands, {result.substeps} substeps each")
+    print(f"convert (resample + IK) median of {_REPEATS}: {statistics.median(conversion) * 1e3:.1f} ms")
+    print(f"execute median of {_REPEATS}: {median * 1e3:.1f} ms ({_DURATION / median:.0f}x real time)")
+    print("tracking RMS deg:", np.round(result.tracking_rms_deg, 4).tolist())
+    print("tracking max deg:", np.round(result.tracking_max_deg, 4).tolist())
+
+
+if __name__ == "__main__":
+    main()
