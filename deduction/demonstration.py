@@ -13,6 +13,7 @@ from types import MappingProxyType
 import numpy as np
 
 QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||, SPEC.md: farther is refused, closer renormalised
+UNIT_NORM_EXACT = 1e-12  # |1 - |q|| taken as unit already: a saved file reloads bit for bit
 DEFAULT_RATE = 30.0  # Hz, the FASTRAK sampling rate of the dissertation (section 4.1)
 BACKGROUND = "background"  # name of the background object (dissertation section 3.3)
 
@@ -40,7 +41,8 @@ def _as_poses(poses: object) -> np.ndarray:
             f"sample {far[0]} has a quaternion of norm {norms[far[0]]:.6g}, more than "
             f"{QUATERNION_NORM_TOLERANCE} from a unit quaternion"
         )
-    array[:, 3:] /= norms[:, None]
+    off_unit = np.abs(norms - 1.0) > UNIT_NORM_EXACT
+    array[off_unit, 3:] /= norms[off_unit, None]
     array.flags.writeable = False
     return array
 

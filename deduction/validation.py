@@ -97,7 +97,7 @@ def solve(
         end_of, end_sample, end_offsets, end_pose, end_velocity, b, c, gram, min_samples, bound,
     )  # fmt: skip
     totals = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
-    if totals.size == 0 or not np.isfinite(totals.min()):
+    if totals.size == 0 or not np.isfinite(totals.min()) or totals.min() > bound:
         return None
     end = int(np.argmin(totals))
     segments = []

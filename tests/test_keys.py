@@ -1,0 +1,57 @@
+"""Tests of deduction.keys: candidates grouped by the path indices their moves see."""
+
+import numpy as np
+
+from deduction.keys import end_keys, key_poses, start_keys
+
+
+def _tables(rng, trainings=2, objects=2, length=6):
+    shape = (trainings, objects, length, length)
+    first = rng.integers(0, 2, size=shape).astype(np.int32)
+    second = rng.integers(0, 2, size=shape).astype(np.int32)
+    delicate = rng.random(size=(objects, length, length))
+    delicate[rng.random(size=delicate.shape) < 0.3] = np.inf
+    delicate[:, np.tril_indices(length, -1)[0], np.tril_indices(length, -1)[1]] = np.inf
+    return first, second, delicate
+
+
+def test_start_keys_group_exactly_the_equal_index_tuples():
+    rng = np.random.default_rng(0)
+    first, second, delicate = _tables(rng)
+    key_of, sample, obj, end, offsets = start_keys(first, second, delicate)
+    seen = {}
+    for s in range(2):
+        for n in range(6):
+            for l in range(6):
+                if not np.isfinite(delicate[s, n, l]):
+                    assert key_of[s, n, l] == -1
+                    continue
+                key = int(key_of[s, n, l])
+                assert (sample[key], obj[key]) == (n, s)
+                assert offsets[n] <= key < offsets[n + 1]
+                signature = (n, s, tuple(first[:, s, n, l]), tuple(second[:, s, n, l]))
+                assert seen.setdefault(signature, key) == key
+    assert len(set(seen.values())) == len(seen) == len(sample)
+
+
+def test_end_keys_are_numbered_by_end_sample():
+    rng = np.random.default_rng(1)
+    before_last, last, delicate = _tables(rng)
+    key_of, sample, obj, start, offsets = end_keys(before_last, last, delicate)
+    for key in range(len(sample)):
+        l, s, n = sample[key], obj[key], start[key]
+        assert key_of[s, n, l] == key and offsets[l] <= key < offsets[l + 1]
+    assert np.all(np.diff(sample) >= 0)
+
+
+def test_key_poses_read_the_path():
+    paths = np.arange(2 * 1 * 4 * 7, dtype=float).reshape(2, 1, 4, 7)
+    a = np.zeros((2, 1, 3, 3), np.int32)
+    b = np.zeros((2, 1, 3, 3), np.int32)
+    a[0, 0, 0, 2], b[0, 0, 0, 2] = 1, 3
+    a[1, 0, 0, 2], b[1, 0, 0, 2] = 0, 2
+    pose, velocity = key_poses(paths, a, b, np.array([0]), np.array([0]), np.array([2]), True)
+    np.testing.assert_array_equal(pose[0, 0], paths[0, 0, 1])
+    np.testing.assert_array_equal(velocity[0, 1], paths[1, 0, 2] - paths[1, 0, 0])
+    pose, velocity = key_poses(paths, a, b, np.array([0]), np.array([0]), np.array([2]), False)
+    np.testing.assert_array_equal(pose[0, 0], paths[0, 0, 3])

@@ -1,0 +1,41 @@
+"""Tests of deduction.moves: Hermite curves and move errors from the tables."""
+
+import numpy as np
+import pytest
+import spec_reference as ref
+
+from deduction.moves import gram_tables, hermite_curve, moment_tables, move_error
+
+
+def test_hermite_meets_its_ends_and_slopes():
+    rng = np.random.default_rng(0)
+    p0, v0, p1, v1 = rng.normal(size=(4, 7))
+    curve = hermite_curve(p0, v0, p1, v1, 3, 11)
+    np.testing.assert_allclose(curve[0], p0)
+    np.testing.assert_allclose(curve[-1], p1)
+    fine = hermite_curve(p0, v0 / 1000, p1, v1 / 1000, 0, 8000)  # 1000 times finer sampling
+    np.testing.assert_allclose((fine[1] - fine[0]) * 1000, v0, atol=1e-2)
+    np.testing.assert_allclose((fine[-1] - fine[-2]) * 1000, v1, atol=1e-2)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_table_move_error_equals_the_direct_sum(seed):
+    rng = np.random.default_rng(seed)
+    validating = rng.normal(size=(15, 7))
+    b, c = moment_tables(validating)
+    gram = gram_tables(15)
+    for t0, t1 in [(0, 14), (2, 5), (3, 4), (6, 7), (1, 13), (4, 6)]:
+        p0, v0, p1, v1 = rng.normal(size=(4, 7))
+        direct = ref.move_error(validating, t0 + 1, t1 - 1, t0, p0[None], v0[None], t1,
+                                p1[None], v1[None])  # fmt: skip
+        assert move_error(b, c, gram, t0, t1, p0, v0, p1, v1) == pytest.approx(
+            direct, rel=1e-10, abs=1e-12
+        )
+
+
+def test_a_move_along_the_curve_has_no_error():
+    rng = np.random.default_rng(5)
+    p0, v0, p1, v1 = rng.normal(size=(4, 7))
+    validating = hermite_curve(p0, v0, p1, v1, 0, 9)
+    b, c = moment_tables(validating)
+    assert abs(move_error(b, c, gram_tables(10), 0, 9, p0, v0, p1, v1)) < 1e-12
