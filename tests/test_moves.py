@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import spec_reference as ref
 
 from deduction.moves import gram_tables, hermite_curve, moment_tables, move_error
 
@@ -26,8 +25,12 @@ def test_table_move_error_equals_the_direct_sum(seed):
     gram = gram_tables(15)
     for t0, t1 in [(0, 14), (2, 5), (3, 4), (6, 7), (1, 13), (4, 6)]:
         p0, v0, p1, v1 = rng.normal(size=(4, 7))
-        direct = ref.move_error(validating, t0 + 1, t1 - 1, t0, p0[None], v0[None], t1,
-                                p1[None], v1[None])  # fmt: skip
+        direct = 0.0
+        for t in range(t0 + 1, t1):
+            tau, h = (t - t0) / (t1 - t0), t1 - t0
+            curve = ((2 * tau**3 - 3 * tau**2 + 1) * p0 + (tau**3 - 2 * tau**2 + tau) * h * v0
+                     + (-2 * tau**3 + 3 * tau**2) * p1 + (tau**3 - tau**2) * h * v1)  # fmt: skip
+            direct += float(np.sum((validating[t] - curve) ** 2))
         assert move_error(b, c, gram, t0, t1, p0, v0, p1, v1) == pytest.approx(
             direct, rel=1e-10, abs=1e-12
         )
