@@ -12,6 +12,9 @@ from experiments.executors import DEFAULT_WORKERS, make_executor
 from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experiment
 
 
+QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
+
+
 def _executor_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", choices=("local", "ray"), default="local",
                         help="local process pool (default) or a Ray cluster")
@@ -74,7 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "quickstart":
         from experiments.quickstart import quickstart
 
-        return 0 if quickstart(args.out, seed=args.seed, video=not args.no_video).success else 1
+        result = quickstart(args.out, seed=args.seed, video=not args.no_video)
+        return 0 if result.success else QUICKSTART_TASK_FAILED
     executor = make_executor(args.executor, workers=args.workers, address=args.address)
     progress = not args.no_progress
     try:

@@ -70,3 +70,40 @@ def _checked(demos: object, count: int, what: str) -> tuple[Demonstration, ...]:
             raise RuntimeError(f"the {what} demonstrator's demonstration {index} is not a "
                                f"labelled deduction.Demonstration")
     return demos
+
+
+#: Every setting of chapter 4 by name: (task, demonstrator arguments).
+SETTINGS: dict[str, tuple[str, dict[str, object]]] = {
+    **{f"pour-{cups}-{order}": ("pouring", {"cups": cups, "order": order})
+       for cups in (2, 3, 4) for order in ("same", "arbitrary")},
+    "coffee-1": ("coffee", {"task": 1}),
+    "coffee-2": ("coffee", {"task": 2}),
+    "jam": ("jam", {}),
+}
+
+
+def task_of(setting: str) -> str:
+    """"pouring", "coffee" or "jam" for a setting name."""
+    if setting not in SETTINGS:
+        raise ValueError(f"unknown setting {setting!r}; known: {', '.join(SETTINGS)}")
+    return SETTINGS[setting][0]
+
+
+def setting_demos(setting: str, count: int, seed: int) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of a named setting (``"pour-2-same"``, ``"coffee-1"``, ``"jam"``)."""
+    task = task_of(setting)
+    arguments = SETTINGS[setting][1]
+    if task == "pouring":
+        return pouring(int(arguments["cups"]), str(arguments["order"]), count, seed)
+    if task == "coffee":
+        return coffee(int(arguments["task"]), count, seed)
+    return jam(count, seed)
+
+
+def setting_seed(seed: int, setting: str) -> int:
+    """The seed of a setting's demonstrations (pouring: the same as ``pouring_seed``)."""
+    task = task_of(setting)
+    if task == "pouring":
+        arguments = SETTINGS[setting][1]
+        return pouring_seed(seed, int(arguments["cups"]), str(arguments["order"]))
+    return derived_seed(seed, setting)

@@ -1,0 +1,74 @@
+"""Executing generated trajectories on the simulated RV-2A and saying why a run failed."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from deduction import Demonstration
+
+
+def intended_targets(task: str, demo: Demonstration) -> list[str] | None:
+    """What the scoring must see done, from the ground-truth labels of a demonstration:
+    the vessels poured into (pouring), the jars scooped from (coffee), None for jam."""
+    from sim.replay import intended_targets as from_labels
+
+    return from_labels(task, {}, list(demo.labels) if demo.labels is not None else None)
+
+
+def execute_generated(
+    task: str,
+    objects: Mapping[str, Sequence[float]],
+    trajectory: np.ndarray,
+    rate: float,
+    targets: Sequence[str] | None,
+    rng: np.random.Generator,
+    video: Path | None = None,
+) -> dict[str, Any]:
+    """Run ``trajectory`` on the robot with ``sim.replay.execute_and_score`` and score it.
+
+    Returns the outcome as a flat JSON-able dict with ``success`` and ``reason`` (empty on
+    success); a trajectory the robot cannot follow at all (out of reach, no IK solution) is a
+    failure whose reason is the error's message, not an exception.
+    """
+    from sim.replay import execute_and_score
+
+    try:
+        outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
+                                    video=video)
+    except (ValueError, RuntimeError) as error:
+        return {"task": task, "success": False, "reason": f"not executable: {error}"}
+    record = outcome.as_dict()
+    record["reason"] = "" if outcome.success else failure_reason(record)
+    return record
+
+
+def failure_reason(record: Mapping[str, Any]) -> str:
+    """A one-line account of a failed run from its scores and execution facts."""
+    parts = []
+    task = record.get("task")
+    if task == "pouring":
+        total = int(record.get("granules", 0)) or 1
+        received = record.get("received", {})
+        for target in record.get("targets", []):
+            parts.append(f"{target} got {received.get(target, 0)}/{total}")
+        strays = {n: c for n, c in received.items() if n not in record.get("targets", []) and c}
+        if strays:
+            parts.append("strays " + ", ".join(f"{n} {c}" for n, c in sorted(strays.items())))
+        parts.append(f"spilled {record.get('spilled', 0)}")
+    else:
+        for key, value in record.items():
+            if key not in ("task", "success", "execution", "reason") and \
+                    isinstance(value, int | float | bool | str):
+                parts.append(f"{key} {value:.3g}" if isinstance(value, float)
+                             else f"{key} {value}")
+    execution = record.get("execution", {})
+    if execution:
+        parts.append(f"tracking max {execution.get('tracking_max_deg', float('nan')):.1f} deg")
+        violations = execution.get("speed_violations", [])
+        if violations:
+            parts.append(f"{len(violations)} joints over their speed limit")
+    return "; ".join(parts)

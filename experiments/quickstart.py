@@ -1,0 +1,135 @@
+"""``python -m experiments quickstart``: the whole method once, end to end, in about a minute.
+
+1. A virtual person demonstrates pouring into B then C a few times (30 Hz tracker).
+2. The deduction finds the intention: which delicate motions act on which vessel.
+3. A trajectory is generated for a new environment (vessels placed elsewhere).
+4. The simulated RV-2A executes it in MuJoCo; the granules in the vessels decide success.
+5. Figures, the demonstrations, the outcome (JSON) and a video where GL works are written.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from experiments.analysis import acting_events, derived_order, expected_derived_order
+from experiments.tasks import derived_seed
+
+_TRAINING = 4  # demonstrations: enough for a clean 2-cup deduction in a few seconds
+_CUPS, _ORDER = 2, "same"
+
+
+@dataclass(frozen=True)
+class QuickstartResult:
+    """What the quickstart found and wrote."""
+
+    intention_found: bool
+    success: bool
+    dtw_error_m: float
+    folder: Path
+    files: tuple[str, ...]
+
+
+def _event_action(labels: np.ndarray, start: int, end: int) -> str:
+    window = [label.partition(":")[0] for label in labels[start : end + 1] if label]
+    return max(set(window), key=window.count) if window else "move"
+
+
+def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult:
+    """Run the pipeline once and print what happens at every step."""
+    os.environ.setdefault("MUJOCO_GL", "egl")  # CPU offscreen rendering (shared/DESIGN.md)
+    from deduction import save_demonstrations
+    from experiments import demos
+    from experiments.execution import execute_generated, intended_targets
+    from experiments.plots import generated_vs_human_figure, intentions_figure
+    from experiments.protocol import evaluate_split
+    from experiments.results import atomic_write_text
+
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"1. Demonstrating: a virtual person pours from vessel A into B, then C, "
+          f"{_TRAINING} times,")
+    print("   each time with the vessels placed anew (FASTRAK-like tracker, 30 Hz).")
+    training = demos.pouring(_CUPS, _ORDER, _TRAINING, derived_seed(seed, "quickstart demos"))
+    human = demos.pouring(_CUPS, _ORDER, 1, derived_seed(seed, "quickstart new place"))[0]
+    setting = list(training) + [human]
+    print(f"   lengths {[d.length for d in training]} samples "
+          f"({', '.join(f'{d.duration:.1f}' for d in training)} s)")
+
+    print("2. Deducing the intention (exact search, shared/SPEC.md) ...")
+    split = evaluate_split(setting, tuple(range(_TRAINING)), (_TRAINING,), match_order=False)
+    validating = setting[split.validating]
+    print(f"   {split.deduce_seconds:.1f} s; the best validating demonstration is "
+          f"{split.validating + 1} (E*/L = {split.score:.4f})")
+    from deduction import Segment
+
+    events = acting_events([Segment(*e) for e in split.events], validating.labels)
+    for event in events:
+        action = _event_action(validating.labels, event.start, event.end)
+        print(f"   - {action} on {event.obj}: samples {event.start}..{event.end} "
+              f"({event.start / validating.rate:.2f}-{event.end / validating.rate:.2f} s)")
+    expected = expected_derived_order(validating.labels)
+    print(f"   intention found: {' then '.join(split.order) or 'nothing'} "
+          f"({'correct' if split.correct else 'WRONG: expected ' + ' then '.join(expected)})")
+
+    print("3. Generating for a new environment:")
+    for name, (x, y, _, _) in human.objects.items():
+        print(f"   vessel {name} at x={x:+.3f} y={y:+.3f} m")
+    trajectory = split.example
+    print(f"   {len(trajectory)} samples ({(len(trajectory) - 1) / human.rate:.2f} s); DTW "
+          f"position error against a person doing it there: {split.errors[0]:.3f} m")
+
+    print("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
+    targets = intended_targets("pouring", human)
+    video_path = out / "quickstart.mp4" if video else None
+    record = _execute(execute_generated, human, trajectory, targets, seed, video_path)
+    if video_path is not None and not video_path.exists():
+        video_path = None
+    received = record.get("received", {})
+    print(f"   granules received: {json.dumps(received)}; spilled {record.get('spilled', '?')}")
+    print(f"   TASK {'SUCCEEDED' if record['success'] else 'FAILED'}"
+          + ("" if record["success"] else f": {record['reason']}"))
+
+    files = ["demonstrations.npz", "intentions.png", "generated-vs-human.png", "outcome.json"]
+    save_demonstrations(out / "demonstrations.npz", setting,
+                        metadata={"task": "pouring", "targets": list(targets or []),
+                                  "order": _ORDER, "seed": seed,
+                                  "note": f"first {_TRAINING} training, last the new place"})
+    figure = intentions_figure(training, split.intentions,
+                               split.train.index(split.validating), "tilt",
+                               "Quickstart: derived intentions (tilt of vessel A)")
+    figure.savefig(out / "intentions.png", dpi=110)
+    figure = generated_vs_human_figure(human, trajectory, split.segments,
+                                       "Quickstart: generated (colour) against a person "
+                                       "(black) in the new environment")
+    figure.savefig(out / "generated-vs-human.png", dpi=110)
+    summary = {"seed": seed, "intention": list(split.order), "intention_found": split.correct,
+               "dtw_error_m": split.errors[0], "deduce_seconds": split.deduce_seconds,
+               "robot": record}
+    atomic_write_text(out / "outcome.json", json.dumps(summary, indent=2, default=str) + "\n")
+    if video_path is not None:
+        files.append(video_path.name)
+    print(f"5. Wrote {', '.join(files)} to {out}")
+    return QuickstartResult(split.correct, bool(record["success"]), split.errors[0], out,
+                            tuple(files))
+
+
+def _execute(execute_generated, human, trajectory, targets, seed, video_path):
+    """Execute with a video; without one (saying why) when offscreen GL is unavailable."""
+    rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
+    if video_path is not None:
+        try:
+            from sim.render import RenderError
+        except ImportError:
+            RenderError = RuntimeError  # noqa: N806
+        try:
+            return execute_generated("pouring", dict(human.objects), trajectory, human.rate,
+                                     targets, rng, video=video_path)
+        except RenderError as error:
+            print(f"   (no video: offscreen rendering failed: {error})")
+            rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
+    return execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
+                             rng)

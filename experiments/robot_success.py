@@ -1,0 +1,119 @@
+"""Robot success (the dissertation's stage (b), shown there only qualitatively).
+
+For every setting, the deduction runs on ``training`` demonstrations; then, in each of
+``environments`` new environments (fresh demonstrations by the virtual person, whose object
+poses and tool rest poses the robot is given), the generated trajectory is executed by the
+simulated RV-2A and scored from the physics (``sim.replay.execute_and_score``) against the
+ground-truth intention of that setting. Target: at least 90 % success in every setting.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from experiments import demos
+from experiments.analysis import derived_order, expected_derived_order
+from experiments.demos import COFFEE_FIXED_JARS, setting_demos, setting_seed, task_of
+from experiments.execution import execute_generated, intended_targets
+from experiments.outcome import Outcome, Table
+from experiments.protocol import generate_for, timed_deduce
+from experiments.registry import UNCHECKED, Experiment, register
+from experiments.tasks import Task, derived_seed
+
+NAME = "robot-success"
+TARGET_RATE = 0.9  # the issue's target: at least 90 % in every setting
+_ALL_SETTINGS = tuple(demos.SETTINGS)
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """``environments`` executions per setting of a deduction on ``training`` demonstrations
+    (the jam setting uses ``jam_training``: its dissertation protocol has 10)."""
+
+    seed: int = 0
+    training: int = 8
+    jam_training: int = 10
+    environments: int = 10
+    settings: tuple[str, ...] = _ALL_SETTINGS
+
+
+def make_tasks(config: RobotConfig) -> list[Task]:
+    """One task per setting: one deduction, then every new environment."""
+    return [Task(NAME, setting, "experiments.robot_success:execute_setting",
+                 {"setting": setting,
+                  "training": config.jam_training if setting == "jam" else config.training,
+                  "environments": config.environments,
+                  "demo_seed": setting_seed(config.seed, setting),
+                  "environment_seed": derived_seed(config.seed, "new environments", setting)},
+                 config.seed)
+            for setting in config.settings]
+
+
+def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[str, Any]:
+    """Deduce once, then generate and execute in every new environment of one setting."""
+    setting, task = params["setting"], task_of(params["setting"])
+    background = COFFEE_FIXED_JARS if task == "coffee" else ()
+    training = setting_demos(setting, params["training"], params["demo_seed"])
+    result, seconds = timed_deduce(training)
+    labels = training[result.validating_index].labels
+    order = derived_order(result.events, labels)
+    runs = []
+    humans = setting_demos(setting, params["environments"], params["environment_seed"])
+    for human in tqdm(humans, desc=setting, leave=False, disable=len(humans) < 3):
+        trajectory = generate_for(result, human)
+        record = execute_generated(task, dict(human.objects), trajectory, human.rate,
+                                   intended_targets(task, human), rng)
+        record["human_order"] = list(expected_derived_order(human.labels, background))
+        runs.append(record)
+    return {"setting": setting, "task": task, "order": list(order),
+            "correct": order == expected_derived_order(labels, background),
+            "deduce_seconds": seconds, "runs": runs}
+
+
+def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
+    """Success rate per setting, with the reasons of the failures."""
+    records = []
+    for setting in config.settings:
+        outcome = results[setting]
+        runs = outcome["runs"]
+        successes = sum(bool(r["success"]) for r in runs)
+        rate = successes / len(runs) if runs else 0.0
+        reasons = [r["reason"] for r in runs if not r["success"]]
+        records.append({
+            "setting": setting, "derived_order": " ".join(outcome["order"]),
+            "intention_found": outcome["correct"], "executions": len(runs),
+            "successes": successes, "success_rate": rate,
+            "meets_target": rate >= TARGET_RATE,
+            "first_failure": reasons[0] if reasons else "",
+        })
+    below = [r for r in records if not r["meets_target"]]
+    notes = [f"Target: at least {TARGET_RATE:.0%} success in every setting. Each execution "
+             "is the trajectory generated for a new environment (a fresh demonstration's "
+             "objects and tool rest poses), run by the simulated RV-2A and scored from the "
+             "physics against that setting's ground-truth intention."]
+    for record in below:
+        failures = [r["reason"] for r in results[record["setting"]]["runs"] if not r["success"]]
+        notes.append(f"\n**{record['setting']}** below target ({record['successes']}/"
+                     f"{record['executions']}): " + ("the deduced intention is wrong "
+                                                      f"({record['derived_order']}); "
+                                                      if not record["intention_found"] else "")
+                     + "failures: " + " | ".join(failures[:5]))
+    summary = {r["setting"]: f"{r['successes']}/{r['executions']}" for r in records}
+    return Outcome(Table.from_records(records), {}, "\n".join(notes), summary)
+
+
+register(Experiment(
+    name=NAME,
+    summary="generated trajectories executed by the simulated RV-2A: success per setting",
+    full=RobotConfig(),
+    quick=RobotConfig(training=3, jam_training=3, environments=1, settings=("pour-2-same",)),
+    make_tasks=make_tasks,
+    reduce=reduce,
+    tags=frozenset({"robot", "deduction", "table"}),
+    tolerances={"deduce_seconds": UNCHECKED},
+))
