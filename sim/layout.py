@@ -57,19 +57,22 @@ POURING_SEPARATION = 2 * VESSEL.outer_radius + 0.04  # m
 # at places that never change.
 COFFEE_AREA = Rectangle(0.40, 0.61, -0.12, 0.09)  # m, 0.21 x 0.21 (section 4.3)
 COFFEE_JAR_PLACES: dict[str, tuple[float, float, float, float]] = {
-    "C": (0.44, 0.21, 0.0, 0.0),
-    "D": (0.54, 0.21, 0.0, 0.0),
-    "E": (0.49, 0.30, 0.0, 0.0),
+    "C": (0.47, 0.21, 0.0, 0.0),
+    "D": (0.57, 0.20, 0.0, 0.0),
+    "E": (0.52, 0.29, 0.0, 0.0),
 }
 # Bowl of the resting spoon to cup B: clear of the cup and of its own handle (assumption).
 COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m
 
 # Fruit jam (section 4.4): knife, jar and toast at varied places; the toast's yaw varies by
-# up to 30 degrees either way (a square slice repeats every 90 degrees).
-JAM_REGION = Rectangle(0.40, 0.58, -0.16, 0.22)
-JAM_TOAST_YAW = float(np.radians(30.0))  # rad, largest |yaw| of the toast (assumption)
-# Centre distances: jar to toast clear of both with a gap; knife bowl clear of both.
-JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2 + 0.03  # m
+# up to 20 degrees either way. Spreading with the blade flat, the knife held at its handle's
+# end (sim/tools.py) puts the RV-2A's wrist low and close to the base: the IK maps leave only
+# a small area for the toast; the jar and the resting knife have a larger one.
+JAM_TOAST_REGION = Rectangle(0.29, 0.37, -0.06, 0.06)
+JAM_REGION = Rectangle(0.42, 0.52, -0.10, 0.28)  # jar and resting knife
+JAM_TOAST_YAW = float(np.radians(20.0))  # rad, largest |yaw| of the toast (assumption)
+# Centre distances: jar to toast clear of both with a gap; knife blade clear of both.
+JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2 + 0.02  # m
 JAM_KNIFE_SEPARATION = 0.11  # m, resting blade centre to jar or toast centre (assumption)
 
 

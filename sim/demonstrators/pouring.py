@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import reach_duration
@@ -56,6 +57,11 @@ class PouringEnvironment:
 
     objects: dict[str, tuple[float, float, float, float]]
     vessel_a: tuple[float, float]
+
+    @property
+    def rest_pose(self) -> np.ndarray:
+        """Pose of vessel A standing at its place, shape (7,): where it is picked up."""
+        return np.array([*self.vessel_a, 0.0, *tool_quaternion(POUR_YAW)])
 
 
 def sample_pouring_environment(rng: np.random.Generator) -> PouringEnvironment:
@@ -174,7 +180,8 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
 
 
 def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int = 18,
-            rng: np.random.Generator | None = None) -> list[Demonstration]:
+            rng: np.random.Generator | None = None, progress: bool = False
+            ) -> list[Demonstration]:
     """``count`` pouring demonstrations of one setting, each in a fresh random environment.
 
     Parameters
@@ -188,6 +195,8 @@ def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int
         Number of demonstrations (18 per setting in section 4.2).
     rng : numpy.random.Generator
         The only source of randomness (required).
+    progress : bool
+        Show a progress bar.
     """
     if rng is None:
         raise ValueError("pouring needs an explicit numpy.random.Generator (rng=...)")
@@ -196,7 +205,7 @@ def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int
     if not targets or len(set(targets)) != len(targets):
         raise ValueError(f"targets must be distinct vessels; got {list(targets)}")
     demonstrations = []
-    for _ in range(count):
+    for _ in tqdm(range(count), desc="pouring", disable=not progress, leave=False):
         env = sample_pouring_environment(rng)
         sequence = choose_order(env, targets, order, rng)
         demonstrations.append(pouring_demonstration(env, sequence, rng, order == "same"))

@@ -92,3 +92,10 @@ def continuous(q: np.ndarray) -> np.ndarray:
         if np.dot(q[index], q[index - 1]) < 0.0:
             q[index] = -q[index]
     return q
+
+
+def tool_pose(position: np.ndarray, yaw: float, pitch: float = 0.0,
+              roll: float = 0.0) -> np.ndarray:
+    """7-vector pose from a position (m) and :func:`tool_quaternion` angles (rad), shape (7,)."""
+    return np.concatenate([np.asarray(position, dtype=np.float64),
+                           tool_quaternion(yaw, pitch, roll)])

@@ -1,0 +1,134 @@
+"""Command line of the virtual demonstrators: write a protocol setting to a file, plot, stats.
+
+Examples::
+
+    python -m sim.demonstrators pouring --cups 2 --order same --count 18 --seed 0 --out pour2-same.npz
+    python -m sim.demonstrators coffee --task 1 --count 22 --seed 0 --out coffee1.npz
+    python -m sim.demonstrators jam --count 10 --seed 0 --out jam.npz
+    python -m sim.demonstrators redundant --mix 2+1 --count 8 --seed 0 --out redundant-2+1.npz
+    python -m sim.demonstrators plot pour2-same.npz --index 3 --out pour2-same-3.png
+    python -m sim.demonstrators stats pour2-same.npz
+
+The same arguments give an identical file. Files are read by ``deduction.load_demonstrations``;
+their metadata (``deduction.load_metadata``) says the task, the intended targets, the order
+and the seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from deduction import Demonstration, load_demonstrations, load_metadata, save_demonstrations
+from sim.demonstrators.coffee import TASK_SCOOPS, coffee
+from sim.demonstrators.jam import jam
+from sim.demonstrators.labels import actions
+from sim.demonstrators.motion import path_length
+from sim.demonstrators.pouring import ORDERS, VESSELS, pouring
+from sim.demonstrators.redundant import INTENDED, REDUNDANT_MIXES, redundant
+
+GENERATOR = "sim.demonstrators/1"  # written into every file's metadata
+
+
+def generate(arguments: argparse.Namespace) -> tuple[list[Demonstration], dict[str, Any]]:
+    """The demonstrations and metadata a ``pouring``/``coffee``/``jam``/``redundant`` call asks."""
+    rng = np.random.default_rng(arguments.seed)
+    common = {"seed": arguments.seed, "count": arguments.count, "generator": GENERATOR,
+              "rate": 30.0}
+    if arguments.command == "pouring":
+        targets = VESSELS[: arguments.cups]
+        demos = pouring(targets, arguments.order, arguments.count, rng, progress=True)
+        meta = {"task": "pouring", "targets": list(targets), "order": arguments.order,
+                "cups": arguments.cups}
+    elif arguments.command == "coffee":
+        demos = coffee(arguments.task, arguments.count, rng, progress=True)
+        meta = {"task": "coffee", "coffee_task": arguments.task, "targets": ["B"],
+                "scoops": list(TASK_SCOOPS[arguments.task]), "background": ["C", "D", "E"]}
+    elif arguments.command == "jam":
+        demos = jam(arguments.count, rng, progress=True)
+        meta = {"task": "jam", "targets": ["jar", "toast"]}
+    else:
+        demos = redundant(arguments.mix, arguments.count, rng, arguments.order, progress=True)
+        meta = {"task": "pouring", "targets": list(INTENDED), "order": arguments.order,
+                "cups": len(INTENDED), "redundant_mix": arguments.mix,
+                "demonstration_targets": [sorted({t for _, t in actions(d)}) for d in demos]}
+    meta["actions"] = [[f"{a}:{t}" for a, t in actions(d)] for d in demos]
+    return demos, {**common, **meta}
+
+
+def _stats(path: Path) -> str:
+    demos = load_demonstrations(path)
+    lengths = [path_length(d.poses[:, :3]) for d in demos]
+    durations = [d.duration for d in demos]
+    meta = load_metadata(path)
+    return (f"{path}: {len(demos)} demonstrations of {meta.get('task', '?')} "
+            f"{meta.get('targets', '')} {meta.get('order', '')}\n"
+            f"  path length {np.mean(lengths):.3f} m (sd {np.std(lengths):.3f}), "
+            f"duration {np.mean(durations):.3f} s (sd {np.std(durations):.3f}), "
+            f"{np.mean([d.length for d in demos]):.1f} samples on average")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m sim.demonstrators",
+                                     description="Virtual human demonstrators (issue 3).")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    def setting(name: str, help_text: str, count: int) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help_text)
+        sub.add_argument("--count", type=int, default=count, help=f"default {count}")
+        sub.add_argument("--seed", type=int, default=0, help="default 0")
+        sub.add_argument("--out", type=Path, required=True, help="the .npz file to write")
+        return sub
+
+    pour = setting("pouring", "pour into 2, 3 or 4 vessels (section 4.2)", 18)
+    pour.add_argument("--cups", type=int, choices=(2, 3, 4), required=True)
+    pour.add_argument("--order", choices=ORDERS, required=True)
+    setting("coffee", "coffee-making task 1 or 2 (section 4.3)", 22).add_argument(
+        "--task", type=int, choices=sorted(TASK_SCOOPS), required=True)
+    setting("jam", "fruit jam (section 4.4)", 10)
+    mix = setting("redundant", "2-vessel pouring with redundant pours (Table 4.5)", 8)
+    mix.add_argument("--mix", choices=sorted(REDUNDANT_MIXES), required=True)
+    mix.add_argument("--order", choices=ORDERS, default="same", help="default same")
+    plot = commands.add_parser("plot", help="plot one demonstration of a file")
+    plot.add_argument("file", type=Path)
+    plot.add_argument("--index", type=int, default=0, help="which demonstration, default 0")
+    plot.add_argument("--out", type=Path, required=True, help="image file to write")
+    stats = commands.add_parser("stats", help="mean path length and duration of a file")
+    stats.add_argument("file", type=Path)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    arguments = _parser().parse_args(argv)
+    if arguments.command == "stats":
+        print(_stats(arguments.file))
+        return 0
+    if arguments.command == "plot":
+        from sim.demonstrators.plotting import plot_demonstration
+
+        demos = load_demonstrations(arguments.file)
+        if not 0 <= arguments.index < len(demos):
+            print(f"{arguments.file}: no demonstration {arguments.index}; it has "
+                  f"{len(demos)} (0 to {len(demos) - 1})", file=sys.stderr)
+            return 2
+        plot_demonstration(demos[arguments.index], arguments.out,
+                           title=f"{arguments.file.name} #{arguments.index}")
+        print(f"wrote {arguments.out}")
+        return 0
+    if arguments.count < 1:
+        print(f"--count must be at least 1; got {arguments.count}", file=sys.stderr)
+        return 2
+    demos, meta = generate(arguments)
+    save_demonstrations(arguments.out, demos, metadata=meta)
+    print(f"wrote {len(demos)} demonstrations to {arguments.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,193 @@
+"""The coffee-making demonstrator (dissertation section 4.3): spoon A, cup B, jars C, D, E.
+
+Task 1 scoops from C, D and E into B, then stirs in B; task 2 scoops from C, C and D into B,
+then stirs. Each scoop dips the bowl below the jar's rim, drags it across and lifts it out
+level; the spoon is then tipped over B to empty it ("pour:B") and finally stirs in circles
+inside B, below its rim. The spoon's handle points the same way in the world throughout
+(back and to the right, towards a right hand), as the deduction needs (shared/DESIGN.md).
+
+Durations (chosen, the dissertation gives none for coffee): about 11 s for either task.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from deduction import Demonstration
+from sim.demonstrators.motion import reach_duration
+from sim.demonstrators.rotations import tool_pose, tool_quaternion
+from sim.demonstrators.script import MotionScript
+from sim.demonstrators.tracker import FASTRAK, record
+from sim.layout import COFFEE_AREA, COFFEE_JAR_PLACES, COFFEE_SEPARATION, sample_separated
+from sim.tools import JAR, SPOON, VESSEL
+
+TASK_SCOOPS = {1: ("C", "D", "E"), 2: ("C", "C", "D")}  # section 4.3
+HANDLE_YAW = float(np.radians(-135.0))  # rad, spoon yaw: handle towards world -x, -y
+
+# How the person handles the spoon (assumptions, as a person does it).
+_YAW_JITTER = float(np.radians(5.0))  # rad
+_REST_PITCH = float(np.radians(-20.0))  # rad: resting bowl down on the table, handle propped
+_LIFT_HEIGHT = (0.07, 0.10)  # m, bowl height after the pick-up
+_ENTRY_PITCH = float(np.radians(-48.0))  # rad, handle raised while the bowl enters a jar
+_SCOOP_DEPTH = (0.018, 0.028)  # m, bowl centre below the jar's rim
+_DRAG = (0.008, 0.013)  # m, bowl dragged away from the handle along the jar's bottom
+_DRAG_PITCH = (float(np.radians(-37.0)), float(np.radians(-33.0)))  # rad, end of the drag
+_LEVEL_PITCH = (float(np.radians(-18.0)), float(np.radians(-12.0)))  # rad, bowl carried level
+_ABOVE_RIM = (0.020, 0.030)  # m, bowl centre over a rim when entering, leaving, emptying
+_EMPTY_ROLL = (float(np.radians(100.0)), float(np.radians(130.0)))  # rad, tipping the bowl
+_EMPTY_HOLD = (0.10, 0.25)  # s
+_STIR_PITCH = (float(np.radians(-75.0)), float(np.radians(-70.0)))  # rad, spoon steep in B
+_STIR_DEPTH = (0.035, 0.045)  # m, bowl centre below B's rim
+_STIR_RADIUS = (0.005, 0.009)  # m, circle of the bowl centre (B's inner radius 0.031)
+_STIR_CIRCLES = (2, 4)  # inclusive
+_STIR_PERIOD = (0.35, 0.50)  # s per circle
+_STIR_POINTS = 8  # via points per circle
+_REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying reaches
+_DIP_TIME, _DRAG_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
+_TIP_TIME = 0.25  # s, mean time to tip the bowl over and back
+_STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
+_PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at most
+
+
+@dataclass(frozen=True)
+class CoffeeEnvironment:
+    """Cup B as the demonstration's object, the spoon's resting place, the fixed jars."""
+
+    objects: dict[str, tuple[float, float, float, float]]
+    spoon: tuple[float, float, float]  # x, y (m) of the resting bowl, yaw (rad)
+    jars: dict[str, tuple[float, float, float, float]]
+
+    @property
+    def rest_pose(self) -> np.ndarray:
+        """Pose of the spoon where it rests before it is picked up, shape (7,)."""
+        x, y, yaw = self.spoon
+        return tool_pose([x, y, _rest_height(_REST_PITCH)], yaw, _REST_PITCH)
+
+
+def _rest_height(pitch: float) -> float:
+    """Bowl-centre height of a spoon resting bowl down with the handle at ``pitch``, m."""
+    return SPOON.bowl_depth * np.cos(pitch) + SPOON.bowl_radius * abs(np.sin(pitch))
+
+
+def _segment_distance(point: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
+    along = np.clip(np.dot(point - start, end - start) / np.dot(end - start, end - start), 0, 1)
+    return float(np.linalg.norm(point - (start + along * (end - start))))
+
+
+def sample_coffee_environment(rng: np.random.Generator) -> CoffeeEnvironment:
+    """Spoon A and cup B at random in the 0.21 m x 0.21 m area, jars at their places."""
+    while True:
+        bowl, cup = sample_separated(COFFEE_AREA, 2, COFFEE_SEPARATION, rng)
+        yaw = HANDLE_YAW + rng.normal(0.0, 2.0 * _YAW_JITTER)
+        end = bowl + SPOON.handle_end * np.array([np.cos(yaw), np.sin(yaw)])
+        if _segment_distance(cup, bowl, end) > VESSEL.outer_radius + SPOON.handle_width:
+            break
+    return CoffeeEnvironment({"B": (float(cup[0]), float(cup[1]), 0.0, 0.0)},
+                             (float(bowl[0]), float(bowl[1]), float(yaw)),
+                             dict(COFFEE_JAR_PLACES))
+
+
+def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
+    distance = float(np.linalg.norm(pose[:3] - script.pose[:3]))
+    script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
+
+
+def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],
+           rng: np.random.Generator) -> None:
+    """Move over jar ``jar`` and scoop from it (labelled "scoop:<jar>")."""
+    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    centre = np.array(place[:2])
+    away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the bowl
+    rim = JAR.height
+    _reach(script, tool_pose([*centre, rim + rng.uniform(*_ABOVE_RIM)], yaw, _ENTRY_PITCH))
+    with script.action(f"scoop:{jar}"):
+        depth = rim - rng.uniform(*_SCOOP_DEPTH)
+        script.reach(tool_pose([*centre, depth], yaw, _ENTRY_PITCH), _DIP_TIME)
+        dragged = centre + away * rng.uniform(*_DRAG)
+        script.reach(tool_pose([*dragged, depth - 0.002], yaw, rng.uniform(*_DRAG_PITCH)),
+                     _DRAG_TIME)
+        script.reach(tool_pose([*dragged, rim + rng.uniform(*_ABOVE_RIM)], yaw,
+                               rng.uniform(*_LEVEL_PITCH)), _OUT_TIME)
+
+
+def _empty_into_cup(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> None:
+    """Carry the full spoon over cup B and tip it out (labelled "pour:B")."""
+    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    pitch = rng.uniform(*_LEVEL_PITCH)
+    over = [*(cup[:2] + rng.normal(0.0, 0.003, 2)), VESSEL.height + rng.uniform(*_ABOVE_RIM)]
+    _reach(script, tool_pose(over, yaw, pitch))
+    with script.action("pour:B"):
+        roll = rng.uniform(*_EMPTY_ROLL)
+        script.reach(tool_pose(over, yaw, pitch, roll), _TIP_TIME)
+        script.pause(rng.uniform(*_EMPTY_HOLD))
+        script.reach(tool_pose(over, yaw, pitch), _TIP_TIME)
+
+
+def _stir(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> None:
+    """Stir in circles inside cup B, below its rim (labelled "stir:B")."""
+    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    pitch = rng.uniform(*_STIR_PITCH)
+    rim = VESSEL.height
+    _reach(script, tool_pose([*cup[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, pitch))
+    with script.action("stir:B"):
+        depth = rim - rng.uniform(*_STIR_DEPTH)
+        radius = rng.uniform(*_STIR_RADIUS)
+        start_angle = rng.uniform(0.0, 2.0 * np.pi)
+        first = cup[:2] + radius * np.array([np.cos(start_angle), np.sin(start_angle)])
+        script.reach(tool_pose([*first, depth], yaw, pitch), _DIP_TIME)
+        circles = int(rng.integers(_STIR_CIRCLES[0], _STIR_CIRCLES[1] + 1))
+        period = rng.uniform(*_STIR_PERIOD)
+        steps = circles * _STIR_POINTS
+        for step in range(1, steps + 1):
+            angle = start_angle + 2.0 * np.pi * step / _STIR_POINTS
+            point = cup[:2] + radius * np.array([np.cos(angle), np.sin(angle)])
+            script.reach(tool_pose([*point, depth + rng.normal(0.0, 0.001)], yaw, pitch),
+                         period / _STIR_POINTS, via=step < steps, paced=False)
+        script.reach(tool_pose([*cup[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, pitch),
+                     _OUT_TIME)
+
+
+def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
+                         rng: np.random.Generator) -> Demonstration:
+    """One coffee demonstration: scoop from each jar of ``scoops`` into B, then stir."""
+    unknown = [jar for jar in scoops if jar not in env.jars]
+    if unknown:
+        raise ValueError(f"no jar {unknown[0]!r}; the jars are {', '.join(env.jars)}")
+    x, y, yaw = env.spoon
+    rest = env.rest_pose
+    script = MotionScript(rest, rng, reference=tool_quaternion(HANDLE_YAW, _ENTRY_PITCH))
+    script.pause(rng.uniform(*_STILL))
+    script.reach(tool_pose([x, y, rng.uniform(*_LIFT_HEIGHT)], yaw, _ENTRY_PITCH / 2),
+                 _OUT_TIME, via=True)
+    cup = np.array(env.objects["B"][:3])
+    for jar in scoops:
+        _scoop(script, jar, env.jars[jar], rng)
+        _empty_into_cup(script, cup, rng)
+    _stir(script, cup, rng)
+    place = rest.copy()
+    place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
+    above = place.copy()
+    above[2] = rng.uniform(*_LIFT_HEIGHT)
+    _reach(script, above, via=True)
+    script.reach(place, _OUT_TIME)
+    script.pause(rng.uniform(*_STILL))
+    poses, labels = record(script, rng)
+    return Demonstration(poses, env.objects, FASTRAK.rate, labels)
+
+
+def coffee(task: int = 1, count: int = 22, rng: np.random.Generator | None = None,
+           progress: bool = False) -> list[Demonstration]:
+    """``count`` demonstrations of coffee-making task 1 or 2, each with B and the spoon placed
+    afresh (22 per task in section 4.3). ``rng`` is the only source of randomness;
+    ``progress`` shows a progress bar."""
+    if task not in TASK_SCOOPS:
+        raise ValueError(f"coffee task must be 1 or 2; got {task!r}")
+    if rng is None:
+        raise ValueError("coffee needs an explicit numpy.random.Generator (rng=...)")
+    if count < 1:
+        raise ValueError(f"count must be at least 1; got {count}")
+    return [coffee_demonstration(sample_coffee_environment(rng), TASK_SCOOPS[task], rng)
+            for _ in tqdm(range(count), desc="coffee", disable=not progress, leave=False)]

@@ -1,0 +1,178 @@
+"""The fruit-jam demonstrator (dissertation section 4.4): knife, jam jar, toast.
+
+The person picks the knife up, dips its blade into the jar and scoops jam out, spreads it on
+the toast in a zigzag with the blade flat on the toast's top face, and puts the knife back.
+The dip is made with the handle pointing the same way in the world every time; the zigzag
+follows the toast's yaw (the deduction moves a training motion with an object's yaw).
+
+Durations (chosen, the dissertation gives none): about 5 s per demonstration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from deduction import Demonstration
+from sim.demonstrators.motion import reach_duration
+from sim.demonstrators.rotations import tool_pose, tool_quaternion
+from sim.demonstrators.script import MotionScript
+from sim.demonstrators.tracker import FASTRAK, record
+from sim.layout import (
+    JAM_JAR_TOAST_SEPARATION,
+    JAM_KNIFE_SEPARATION,
+    JAM_REGION,
+    JAM_TOAST_REGION,
+    JAM_TOAST_YAW,
+    sample_separated,
+)
+from sim.tools import JAR, KNIFE, TOAST
+
+HANDLE_YAW = float(np.radians(-120.0))  # rad, knife yaw: handle towards world -x, -y
+
+# How the person handles the knife (assumptions, as a person does it).
+_YAW_JITTER = float(np.radians(5.0))  # rad
+_REST_PITCH = float(np.radians(-20.0))  # rad: resting blade tip on the table, handle propped
+_LIFT_HEIGHT = (0.07, 0.10)  # m, blade centre after the pick-up
+_DIP_PITCH = float(np.radians(-60.0))  # rad, handle raised steeply while the blade enters
+_DIP_DEPTH = (0.010, 0.020)  # m, blade centre below the jar's rim
+_SCOOP_SHIFT = (0.006, 0.012)  # m, blade moved away from the handle while scooping
+_SCOOP_PITCH = (float(np.radians(-50.0)), float(np.radians(-44.0)))  # rad, end of the scoop
+_OUT_PITCH = float(np.radians(-35.0))  # rad, handle pitch while carrying
+_ABOVE_RIM = (0.045, 0.055)  # m, blade centre over the rim when entering and leaving
+_SPREAD_PITCH = (float(np.radians(-5.5)), float(np.radians(-2.5)))  # rad, blade nearly flat
+_SPREAD_GAP = (0.002, 0.004)  # m, blade centre above the toast's top face
+_HOVER = (0.02, 0.035)  # m, blade centre above the toast before and after spreading
+_STROKES = (4, 6)  # inclusive, zigzag strokes
+_STROKE_HALF = (0.025, 0.035)  # m, half a stroke, across the blade
+_STROKE_SPAN = (0.010, 0.020)  # m, how far the zigzag advances along the blade, either way
+_STROKE_TIME = 0.28  # s, mean time per stroke
+_REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying reaches
+_DIP_TIME, _SCOOP_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
+_STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
+_PUT_BACK = 0.01  # m, how far from the pick-up place the knife is put down, at most
+
+
+@dataclass(frozen=True)
+class JamEnvironment:
+    """Jar and toast as the demonstration's objects; the knife's resting place."""
+
+    objects: dict[str, tuple[float, float, float, float]]
+    knife: tuple[float, float, float]  # x, y (m) of the resting blade centre, yaw (rad)
+
+    @property
+    def rest_pose(self) -> np.ndarray:
+        """Pose of the knife where it rests before it is picked up, shape (7,)."""
+        x, y, yaw = self.knife
+        return tool_pose([x, y, _rest_height(_REST_PITCH)], yaw, _REST_PITCH)
+
+
+def _segment_distance(point: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
+    along = np.clip(np.dot(point - start, end - start) / np.dot(end - start, end - start), 0, 1)
+    return float(np.linalg.norm(point - (start + along * (end - start))))
+
+
+def _rest_height(pitch: float) -> float:
+    """Blade-centre height of a knife resting on its blade tip, handle at ``pitch``, m."""
+    return 0.5 * KNIFE.blade_length * abs(np.sin(pitch)) + 0.5 * KNIFE.blade_thickness
+
+
+def sample_jam_environment(rng: np.random.Generator) -> JamEnvironment:
+    """Knife, jar and toast at varied places, the toast at a varied yaw (section 4.4)."""
+    toast_reach = 0.5 * np.hypot(TOAST.size_x, TOAST.size_y)
+    while True:
+        toast = JAM_TOAST_REGION.sample(rng)
+        jar, blade = sample_separated(JAM_REGION, 2, JAM_KNIFE_SEPARATION, rng)
+        yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+        end = blade + KNIFE.handle_end * np.array([np.cos(yaw), np.sin(yaw)])
+        if (np.linalg.norm(jar - toast) >= JAM_JAR_TOAST_SEPARATION
+                and np.linalg.norm(blade - toast) >= JAM_KNIFE_SEPARATION
+                and _segment_distance(jar, blade, end) > JAR.radius + 0.02
+                and _segment_distance(toast, blade, end) > toast_reach + 0.01):
+            break
+    toast_yaw = rng.uniform(-JAM_TOAST_YAW, JAM_TOAST_YAW)
+    objects = {"jar": (float(jar[0]), float(jar[1]), 0.0, 0.0),
+               "toast": (float(toast[0]), float(toast[1]), 0.0, float(toast_yaw))}
+    return JamEnvironment(objects, (float(blade[0]), float(blade[1]), float(yaw)))
+
+
+def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
+    distance = float(np.linalg.norm(pose[:3] - script.pose[:3]))
+    script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
+
+
+def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator) -> None:
+    """Dip the blade into the jar and scoop jam out (labelled "scoop:jar")."""
+    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the blade tip
+    rim = JAR.height
+    _reach(script, tool_pose([*jar[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, _DIP_PITCH))
+    with script.action("scoop:jar"):
+        script.reach(tool_pose([*jar[:2], rim - rng.uniform(*_DIP_DEPTH)], yaw, _DIP_PITCH),
+                     _DIP_TIME)
+        shifted = jar[:2] + away * rng.uniform(*_SCOOP_SHIFT)
+        script.reach(tool_pose([*shifted, rim - 0.5 * _DIP_DEPTH[0]], yaw,
+                               rng.uniform(*_SCOOP_PITCH)), _SCOOP_TIME)
+        script.reach(tool_pose([*shifted, rim + rng.uniform(*_ABOVE_RIM)], yaw, _OUT_PITCH),
+                     _OUT_TIME)
+
+
+def _spread(script: MotionScript, toast: tuple[float, ...], rng: np.random.Generator) -> None:
+    """Spread on the toast in a zigzag, the blade flat on its top (labelled "spread:toast")."""
+    x, y, _, toast_yaw = toast
+    yaw = toast_yaw + HANDLE_YAW + rng.normal(0.0, 0.5 * _YAW_JITTER)
+    along = np.array([np.cos(yaw), np.sin(yaw)])  # the blade's axis, towards the handle
+    across = np.array([-along[1], along[0]])
+    centre = np.array([x, y]) + rng.normal(0.0, 0.004, 2)
+    top = TOAST.thickness
+    strokes = int(rng.integers(_STROKES[0], _STROKES[1] + 1))
+    half, span = rng.uniform(*_STROKE_HALF), rng.uniform(*_STROKE_SPAN)
+    pitch = rng.uniform(*_SPREAD_PITCH)
+    points = [centre + across * half * (1 if k % 2 else -1) + along * span * (2 * k / strokes - 1)
+              for k in range(strokes + 1)]
+    _reach(script, tool_pose([*points[0], top + rng.uniform(*_HOVER)], yaw, pitch))
+    with script.action("spread:toast"):
+        gap = rng.uniform(*_SPREAD_GAP)
+        script.reach(tool_pose([*points[0], top + gap], yaw, pitch), _DIP_TIME)
+        for index, point in enumerate(points[1:], start=1):
+            z = top + gap + rng.normal(0.0, 0.0005)
+            script.reach(tool_pose([*point, z], yaw, pitch), _STROKE_TIME,
+                         via=index < strokes)
+        script.reach(tool_pose([*points[-1], top + rng.uniform(*_HOVER)], yaw, pitch),
+                     _DIP_TIME)
+
+
+def jam_demonstration(env: JamEnvironment, rng: np.random.Generator) -> Demonstration:
+    """One fruit-jam demonstration in ``env``, labelled, as the FASTRAK records it."""
+    x, y, yaw = env.knife
+    rest = env.rest_pose
+    script = MotionScript(rest, rng, reference=tool_quaternion(HANDLE_YAW, _OUT_PITCH))
+    script.pause(rng.uniform(*_STILL))
+    script.reach(tool_pose([x, y, rng.uniform(*_LIFT_HEIGHT)], yaw, _OUT_PITCH), _OUT_TIME,
+                 via=True)
+    _scoop(script, np.array(env.objects["jar"][:3]), rng)
+    _spread(script, env.objects["toast"], rng)
+    place = rest.copy()
+    place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
+    above = place.copy()
+    above[2] = rng.uniform(*_LIFT_HEIGHT)
+    _reach(script, above, via=True)
+    script.reach(place, _OUT_TIME)
+    script.pause(rng.uniform(*_STILL))
+    poses, labels = record(script, rng)
+    return Demonstration(poses, env.objects, FASTRAK.rate, labels)
+
+
+def jam(count: int = 10, rng: np.random.Generator | None = None, progress: bool = False
+        ) -> list[Demonstration]:
+    """``count`` fruit-jam demonstrations, each with knife, jar and toast placed afresh (ten
+    in section 4.4). ``rng`` is the only source of randomness; ``progress`` shows a progress
+    bar."""
+    if rng is None:
+        raise ValueError("jam needs an explicit numpy.random.Generator (rng=...)")
+    if count < 1:
+        raise ValueError(f"count must be at least 1; got {count}")
+    return [jam_demonstration(sample_jam_environment(rng), rng)
+            for _ in tqdm(range(count), desc="jam", disable=not progress, leave=False)]
