@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -13,6 +14,7 @@ from deduction.preprocess import prepare
 from deduction.validation import validate
 
 DEFAULT_MIN_DURATION = 0.3  # s, the shortest cognisable event (dissertation 3.1.2, [59])
+DEFAULT_WORKERS = 1  # threads: 2 gave no speed-up on these 2-core, ~1-core-throughput machines
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,6 +63,8 @@ def deduce(
     demonstrations: Sequence[Demonstration],
     min_duration: float = DEFAULT_MIN_DURATION,
     background: bool = True,
+    *,
+    workers: int | None = None,
 ) -> Deduction:
     """Deduce the intention from demonstrations (SPEC.md, Algorithm 1 of the dissertation).
 
@@ -72,6 +76,9 @@ def deduce(
         Shortest delicate motion, seconds; ``m = ceil(min_duration · rate)`` samples.
     background : bool
         Append a ``"background"`` object at the origin unless one is present.
+    workers : int, optional
+        Threads validating demonstrations in parallel (the numba kernels release the GIL);
+        default 1, as 2 measured no faster here. The result does not depend on it.
 
     Returns
     -------
@@ -84,7 +91,16 @@ def deduce(
         Naming the demonstration, sample or object that is wrong.
     """
     prepared = prepare(demonstrations, min_duration, background)
-    results = [validate(prepared, index) for index in range(len(demonstrations))]
+    if workers is None:
+        workers = DEFAULT_WORKERS
+    if workers < 1:
+        raise ValueError(f"workers must be at least 1; got {workers}")
+    indices = range(len(demonstrations))
+    if workers == 1:
+        results = [validate(prepared, index) for index in indices]
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(lambda index: validate(prepared, index), indices))
     scores = tuple(r.total_error / len(p) for r, p in zip(results, prepared.poses, strict=True))
     best = int(np.argmin(scores))
     names = prepared.names

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _same_indices(a: np.ndarray, b: np.ndarray, s: int, n0: int, l0: int, n1: int, l1: int):
     for i in range(a.shape[0]):
         if a[i, s, n0, l0] != a[i, s, n1, l1] or b[i, s, n0, l0] != b[i, s, n1, l1]:
@@ -22,7 +22,7 @@ def _same_indices(a: np.ndarray, b: np.ndarray, s: int, n0: int, l0: int, n1: in
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
     """Number the start keys, start sample major, object minor.
 
@@ -70,7 +70,7 @@ def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
     return key_of, sample[:count].copy(), obj[:count].copy(), end[:count].copy(), offsets
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def end_keys(before_last: np.ndarray, last: np.ndarray, delicate: np.ndarray):
     """Number the end keys, end sample major, object minor (as :func:`start_keys`).
 

@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def hermite_weights(tau: float, h: float) -> tuple[float, float, float, float]:
     """Weights of ``p0, v0, p1, v1`` in ``C`` at ``τ`` for a move of ``h`` samples."""
     t2 = tau * tau
@@ -42,7 +42,7 @@ def hermite_curve(
     return weights @ np.stack([p0, v0, p1, v1])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def gram_tables(length: int) -> np.ndarray:
     """``G(h)`` for ``h = 0 .. length - 1``, shape (length, 4, 4)."""
     gram = np.zeros((length, 4, 4))
@@ -55,7 +55,7 @@ def gram_tables(length: int) -> np.ndarray:
     return gram
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def moment_tables(validating: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``b(t0, t1)`` and ``c(t0, t1)`` for every ``t0 < t1``.
 
@@ -90,7 +90,7 @@ def moment_tables(validating: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return b, c
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def move_error(
     b: np.ndarray,
     c: np.ndarray,

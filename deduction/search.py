@@ -24,7 +24,7 @@ FROM_START = -1  # the first move, from (V[0], 0) at sample 0
 MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so no bound below
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _start_side(b, gram, t0, t1, p1, v1, side_out, g_out):
     """Per demonstration: the key's own quadratic terms and its cross coefficients."""
     g = gram[t1 - t0]
@@ -40,7 +40,7 @@ def _start_side(b, gram, t0, t1, p1, v1, side_out, g_out):
         side_out[i] = total
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _free_start_bound(b, c, gram, t0, t1, side, g_side):
     """Max over demonstrations of the least move error with a free start pose and velocity."""
     h = t1 - t0
@@ -63,7 +63,7 @@ def _free_start_bound(b, c, gram, t0, t1, side, g_side):
     return bound
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _end_side(b, gram, t0, t1, p0, v0, out):
     """Per demonstration: the predecessor's own quadratic terms of the move."""
     g = gram[t1 - t0]
@@ -77,7 +77,7 @@ def _end_side(b, gram, t0, t1, p0, v0, out):
         out[i] = total
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def dynamic_program(
     validating,
     delicate,
@@ -217,7 +217,7 @@ def dynamic_program(
     return accumulated, best_start, predecessor
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
     """Error of the last move from every end key to ``(V[L-1], 0)``, shape (K_e,)."""
     length = validating.shape[0]

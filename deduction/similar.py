@@ -16,7 +16,7 @@ from numba import njit
 WINDOW = 4  # SPEC.md: each step of D advances P by 1 to 4 half-samples
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
     """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P)."""
     rows, cols = validating.shape[0], path.shape[0]
@@ -31,7 +31,7 @@ def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def similar_tables(
     path: np.ndarray,
     validating: np.ndarray,

@@ -45,3 +45,11 @@ def test_bad_sets_are_refused_naming_the_demonstration():
     renamed = demos[2].with_objects({"Z": (0, 0, 0, 0)})
     with pytest.raises(ValueError, match="demonstration 2"):
         deduce([demos[0], demos[1], renamed])
+
+
+def test_threads_give_the_same_result():
+    demos = random_demonstrations(np.random.default_rng(8), 3, (7, 9), names=("B",))
+    one, two = deduce(demos, workers=1), deduce(demos, workers=2)
+    assert one.scores == two.scores and one.motion_indices == two.motion_indices
+    with pytest.raises(ValueError, match="workers"):
+        deduce(demos, workers=0)
