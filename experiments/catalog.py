@@ -1,6 +1,8 @@
 """Imports every module that registers an experiment, in the order ``list`` shows them."""
 
 from experiments import pouring  # noqa: F401  table-4.4, fig-4.8, fig-4.9
-from experiments import table_4_6  # noqa: F401  table-4.6
 from experiments import redundant  # noqa: F401  table-4.5
+from experiments import table_4_6  # noqa: F401  table-4.6
+from experiments import coffee  # noqa: F401  table-4.7
+from experiments import jam  # noqa: F401  fig-4.18
 from experiments import robot_success  # noqa: F401  robot-success

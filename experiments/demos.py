@@ -60,6 +60,15 @@ def jam(count: int, seed: int) -> tuple[Demonstration, ...]:
     return _checked(_demonstrator("jam")(count=count, rng=rng), count, "fruit jam")
 
 
+def redundant(three: int, four: int, total: int, order: str,
+              rng: np.random.Generator) -> tuple[Demonstration, ...]:
+    """``total`` two-vessel demonstrations of which ``three`` also pour into D and ``four``
+    into D and E (Table 4.5), in a random order."""
+    demos = _demonstrator("redundant")(mix=f"{three}+{four}", count=total, rng=rng,
+                                       order=order)
+    return _checked(demos, total, f"redundant {three}+{four}")
+
+
 def _checked(demos: object, count: int, what: str) -> tuple[Demonstration, ...]:
     demos = tuple(demos)  # type: ignore[arg-type]
     if len(demos) != count:

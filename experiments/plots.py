@@ -20,10 +20,11 @@ from experiments.analysis import label_runs, tilt_angle
 SegmentTuple = tuple[int, int, str]
 
 #: Object colours of the dissertation's figures (B yellow, C green, D blue, E purple; coffee:
-#: background green, B yellow; jam: jar green, toast blue).
+#: background green, B yellow; jam: jar green, toast blue). The background is an olive green
+#: so that it stays apart from the jam jar when the deduction uses both.
 OBJECT_COLOURS: dict[str, str] = {
     "B": "gold", "C": "tab:green", "D": "tab:blue", "E": "tab:purple",
-    "background": "tab:green", "jar": "tab:green", "toast": "tab:blue",
+    "background": "tab:olive", "jar": "tab:green", "toast": "tab:blue",
 }
 _MOVE_COLOUR = "tab:red"
 _OBJECT_HALF_SIZE = 0.035  # m, vessel radius (sim/tools.py), the drawn square's half side
@@ -98,7 +99,8 @@ def intentions_figure(
     axes[-1, 0].set_xlabel("time (s)")
     names = sorted({obj for events in motion_indices for *_, obj in events})
     handles = [plt.Rectangle((0, 0), 1, 1, color=colour(n), alpha=0.45) for n in names]
-    figure.legend(handles, names, loc="upper right", fontsize=7, ncol=len(names) or 1)
+    if handles:
+        axes[0, 0].legend(handles, names, loc="upper right", fontsize=6, ncol=len(names))
     figure.suptitle(title + "\nblocks: derived delicate motions; bar: ground truth", fontsize=9)
     figure.tight_layout()
     return figure

@@ -1,7 +1,8 @@
 """Table 4.5: deduction in the presence of redundant operations (section 4.2).
 
 Among ``total`` two-vessel pouring demonstrations (B then C), some are replaced by
-demonstrations that also pour into D (three vessels) or into D and E (four vessels). A test
+demonstrations that also pour into D (three vessels) or into D and E (four vessels), drawn
+by ``sim.demonstrators.redundant``. A test
 succeeds when the derived intention is still the two-vessel task: the events that cover an
 action of the validating demonstration name exactly B then C. 10 tests per mix.
 """
@@ -15,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from experiments.analysis import derived_order
-from experiments.demos import pouring
+from experiments.demos import redundant
 from experiments.outcome import Outcome, Table
 from experiments.paper import TABLE_4_5_SUCCESSES
 from experiments.protocol import timed_deduce
@@ -53,13 +54,7 @@ def make_tasks(config: RedundantConfig) -> list[Task]:
 def redundant_test(params: dict[str, Any], rng: np.random.Generator) -> dict[str, Any]:
     """Draw a mixed set of demonstrations, deduce, and say whether B, C was found."""
     three, four, total = params["three"], params["four"], params["total"]
-    if three + four >= total:
-        raise ValueError(f"mix ({three}, {four}) leaves no two-vessel demonstration of {total}")
-    seeds = rng.integers(0, 2**63, size=3)
-    demos = (list(pouring(2, params["order"], total - three - four, int(seeds[0])))
-             + (list(pouring(3, params["order"], three, int(seeds[1]))) if three else [])
-             + (list(pouring(4, params["order"], four, int(seeds[2]))) if four else []))
-    shuffled = [demos[i] for i in rng.permutation(len(demos))]
+    shuffled = redundant(three, four, total, params["order"], rng)
     result, seconds = timed_deduce(shuffled)
     validating = shuffled[result.validating_index]
     order = derived_order(result.events, validating.labels)

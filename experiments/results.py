@@ -6,7 +6,8 @@ Layout of ``<root>/<experiment>/``::
     table.md       the same table for reading, with the notes
     <figure>.png   figures
     config.json    written last: config, seed, size, package versions, task digests, files
-    _partial/      one pickle per finished task, keyed by its digest (gitignored): resume
+    _partial/      one pickle per finished task, keyed by the code fingerprint and the task
+                   digest (gitignored): resume
 
 Every file goes through a temporary file in the same folder and ``os.replace``, so a reader
 never sees half a file; ``config.json`` comes last, so a folder with a ``config.json`` whose
@@ -18,6 +19,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import datetime
+import hashlib
 import io
 import json
 import os
@@ -58,11 +60,27 @@ def atomic_write_text(path: Path, text: str) -> Path:
     return atomic_write(path, lambda tmp: tmp.write_text(text))
 
 
-class PartialCache:
-    """Finished task results under ``<folder>/_partial/<digest>.pkl``: what a rerun skips."""
+def code_fingerprint(root: Path) -> str:
+    """SHA-256 of the code and assets that shape results (``experiments``, ``deduction``,
+    ``sim`` sources and the MJCF files): cached task results of other code are not reused."""
+    digest = hashlib.sha256()
+    files = [p for package in ("experiments", "deduction", "sim") for p in
+             sorted((root / package).rglob("*.py"))] + sorted((root / "assets").rglob("*.xml"))
+    for path in files:
+        digest.update(str(path.relative_to(root)).encode())
+        try:
+            digest.update(path.read_bytes())
+        except OSError:  # a file removed while we read the tree
+            continue
+    return digest.hexdigest()[:16]
 
-    def __init__(self, folder: Path) -> None:
-        self.folder = folder / PARTIAL_DIR
+
+class PartialCache:
+    """Finished task results under ``<folder>/_partial/<code>/<digest>.pkl``: what a rerun of
+    the same code skips."""
+
+    def __init__(self, folder: Path, code: str) -> None:
+        self.folder = folder / PARTIAL_DIR / code
 
     def _path(self, task: Task) -> Path:
         return self.folder / f"{task.digest}.pkl"

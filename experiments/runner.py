@@ -18,6 +18,7 @@ from experiments.outcome import Outcome
 from experiments.registry import Experiment
 from experiments.results import (
     PartialCache,
+    code_fingerprint,
     config_json,
     git_commit,
     package_versions,
@@ -88,7 +89,8 @@ def run_experiment(
     config = experiment.config(quick)
     folder = results_folder(root, name, quick)
     tasks = _checked_tasks(experiment, config)
-    cache = PartialCache(folder)
+    code = code_fingerprint(PROJECT_ROOT)
+    cache = PartialCache(folder, code)
     values: dict[str, Any] = {}
     seconds: dict[str, float] = {}
     pending: list[Task] = []
@@ -118,6 +120,7 @@ def run_experiment(
         "config": config_json(config),
         "seed": config.seed,
         "config_digest": config_digest(experiment, quick),
+        "code_fingerprint": code,
         "executor": executor.name,
         "versions": package_versions(),
         "git_commit": git_commit(PROJECT_ROOT),
@@ -148,7 +151,7 @@ def run_all(
     """Run experiments in registration order, skipping those already complete.
 
     An experiment is complete when its folder holds a ``config.json`` with the same config
-    digest and all the files it lists; an interrupted ``all`` therefore resumes with the
+    digest and code fingerprint and all the files it lists; an interrupted ``all`` therefore resumes with the
     first incomplete experiment, and inside it with the first unfinished task.
     """
     records = []
@@ -157,7 +160,8 @@ def run_all(
         folder = results_folder(root, name, quick)
         previous = read_config(folder)
         if (not force and previous is not None
-                and previous.get("config_digest") == config_digest(experiment, quick)):
+                and previous.get("config_digest") == config_digest(experiment, quick)
+                and previous.get("code_fingerprint") == code_fingerprint(PROJECT_ROOT)):
             records.append(RunRecord(name, folder, None, 0, 0, 0.0, skipped=True))
             continue
         records.append(run_experiment(name, quick=quick, executor=executor, root=root,

@@ -9,6 +9,7 @@ from experiments.results import (
     PartialCache,
     atomic_write,
     atomic_write_text,
+    code_fingerprint,
     package_versions,
     read_config,
     read_table_csv,
@@ -49,7 +50,7 @@ def test_markdown_shows_na_and_notes():
 def test_partial_cache_round_trip_and_refuses_other_digests(tmp_path: Path):
     task = Task("toy-draws", "k", "experiments_toy:draw",
                 {"index": 0, "draws": 2, "fail_marker": ""}, 3)
-    cache = PartialCache(tmp_path)
+    cache = PartialCache(tmp_path, "code1")
     assert cache.load(task) is None
     result = run_task(task)
     cache.store(task, result)
@@ -57,8 +58,19 @@ def test_partial_cache_round_trip_and_refuses_other_digests(tmp_path: Path):
     other = Task("toy-draws", "k", "experiments_toy:draw",
                  {"index": 0, "draws": 2, "fail_marker": ""}, 4)
     assert cache.load(other) is None
-    (tmp_path / "_partial" / f"{task.digest}.pkl").write_bytes(b"garbage")
+    assert PartialCache(tmp_path, "code2").load(task) is None  # results of other code
+    (tmp_path / "_partial" / "code1" / f"{task.digest}.pkl").write_bytes(b"garbage")
     assert cache.load(task) is None
+
+
+def test_code_fingerprint_follows_the_sources(tmp_path: Path):
+    for package in ("experiments", "deduction", "sim"):
+        (tmp_path / package).mkdir()
+        (tmp_path / package / "a.py").write_text("x = 1\n")
+    before = code_fingerprint(tmp_path)
+    assert code_fingerprint(tmp_path) == before
+    (tmp_path / "deduction" / "a.py").write_text("x = 2\n")
+    assert code_fingerprint(tmp_path) != before
 
 
 def test_config_json_is_written_last_and_lists_the_files(tmp_path: Path):

@@ -28,7 +28,7 @@ def test_run_writes_table_figures_and_provenance(tmp_path: Path):
     assert config["size"] == "full" and config["seed"] == 7 and config["config"]["count"] == 5
     assert set(config["tasks"]) == {f"task-{i}" for i in range(5)}
     assert "numpy" in config["versions"]
-    assert len(list((folder / "_partial").glob("*.pkl"))) == 5
+    assert len(list((folder / "_partial").rglob("*.pkl"))) == 5
 
 
 def test_quick_runs_go_to_their_own_folder(tmp_path: Path):
@@ -45,7 +45,7 @@ def test_interrupted_run_resumes_with_the_unfinished_tasks(tmp_path: Path, monke
                         replace(toy, full=replace(toy.full, fail_marker=str(marker))))
     with pytest.raises(RuntimeError, match="interrupted on purpose"):
         run_experiment(NAME, executor=INLINE, root=tmp_path / "a", progress=False)
-    assert len(list((tmp_path / "a" / NAME / "_partial").glob("*.pkl"))) == 3  # tasks 0..2
+    assert len(list((tmp_path / "a" / NAME / "_partial").rglob("*.pkl"))) == 3  # tasks 0..2
     assert not (tmp_path / "a" / NAME / "config.json").exists()
     marker.unlink()
     resumed = run_experiment(NAME, executor=INLINE, root=tmp_path / "a", progress=False)

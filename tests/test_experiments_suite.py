@@ -52,8 +52,7 @@ def test_quick_run_is_finite_and_deterministic(name: str, tmp_path: Path):
         assert cells and all(math.isfinite(c) for c in cells), f"{name}: non-finite cells"
     # same seed, same task, same result: rerun the first task from scratch
     first = experiment.make_tasks(experiment.quick)[0]
-    cached = record.folder / "_partial" / f"{first.digest}.pkl"
-    assert cached.is_file()
+    [cached] = (record.folder / "_partial").rglob(f"{first.digest}.pkl")
     import pickle
 
     with open(cached, "rb") as handle:
