@@ -29,8 +29,9 @@ its +z out of the flange). The robot holds the tool rigidly, so
 - Vessel A is held from the side at mid-height with the flange axis along the vessel's
   +y: the pour axis is the flange axis, so a pour is a rotation of joint 6 alone. With the
   arm reaching forward (flange +z along world +x) the vessel pours towards world -y.
-- Spoon and knife are held at the end of the handle with the flange axis along the tool's
-  -x (the tool continues the flange axis), the tool's +z along the flange's +x.
+- Spoon and knife are held near the end of the handle; the flange axis runs along the
+  handle towards the working end (tool -x), bent down through the flat by the tool's
+  handle bend (knife 10 degrees, spoon 0), the tool's +z near the flange's +x.
 """
 
 from __future__ import annotations
@@ -43,6 +44,45 @@ import numpy as np
 GRIPPER_DEPTH = 0.06  # m, flange face to the grasp point between the fingertips (assumption)
 
 _SQRT_HALF = float(np.sqrt(0.5))
+
+
+def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a ⊗ b`` of (w, x, y, z) quaternions, shapes (..., 4) -> (..., 4)."""
+    aw, ax, ay, az = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
+    bw, bx, by, bz = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
+    return np.stack(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ],
+        axis=-1,
+    )
+
+
+def rotate(quaternion: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """Rotate ``vector`` (..., 3) by unit ``quaternion`` (..., 4); returns (..., 3)."""
+    q = np.asarray(quaternion, dtype=np.float64)
+    v = np.asarray(vector, dtype=np.float64)
+    w, u = q[..., :1], q[..., 1:]
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pose product ``a * b`` of 7-vector poses, shapes (..., 7) -> (..., 7)."""
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    position = a[..., :3] + rotate(a[..., 3:], b[..., :3])
+    return np.concatenate([position, quaternion_multiply(a[..., 3:], b[..., 3:])], axis=-1)
+
+
+def invert(pose: np.ndarray) -> np.ndarray:
+    """Inverse of 7-vector poses, shape (..., 7) -> (..., 7)."""
+    pose = np.asarray(pose, dtype=np.float64)
+    conjugate = pose[..., 3:] * np.array([1.0, -1.0, -1.0, -1.0])
+    return np.concatenate([-rotate(conjugate, pose[..., :3]), conjugate], axis=-1)
 
 
 @dataclass(frozen=True)
@@ -194,6 +234,9 @@ KNIFE = Knife()
 TOAST = Toast()
 TABLE = Table()
 GRANULE = Granule()
+# Coffee, sugar and creamer grains: smaller than the pouring granules so that the spoon's
+# 18 mm bowl holds several (assumption; real grains are far smaller than any we can simulate).
+COFFEE_GRANULE = Granule(radius=0.003)
 
 # Vessel A from the side, at mid-height. Tool axes in flange axes: tool x = flange y,
 # tool y = flange z, tool z = flange x, the 120-degree turn about (1, 1, 1).
@@ -208,25 +251,45 @@ VESSEL_A = HeldTool(
     ),
 )
 
-# Spoon and knife: held 2 cm from the handle end (assumption), the tool continuing the
-# flange axis. Tool axes in flange axes: tool x = -flange z, tool y = flange y,
-# tool z = flange x: a +90 degree turn about the flange y axis.
+# Spoon and knife: held 2 cm from the handle end (assumption), the handle leaving the
+# fingers at a bend to the flange axis, downwards from the wrist. The knife's 10 degrees keep
+# the wrist (link 5) off the table while the blade lies flat on the toast (in line, it struck
+# the table in every jam demonstration); 20 degrees and more drove the wrist through its
+# singularity during the dip (joint 4 flips). The spoon is held in line: its demonstrations
+# never bring the bowl flat near the table, and a bend only raised its joint speeds.
 _HANDLE_GRIP = 0.02  # m, from the handle end to the middle of the fingertips (assumption)
+KNIFE_HANDLE_BEND = float(np.radians(10.0))  # rad, knife handle against the flange axis
+SPOON_HANDLE_BEND = 0.0  # rad, spoon handle in line with the flange axis
+
+
+def _handle_grasp(grip_x: float, grip_z: float, bend: float) -> Pose:
+    """Grasp offset of a handled tool held at ``(grip_x, 0, grip_z)`` of its tool frame.
+
+    The flange axis, in tool axes, is ``(-cos bend, 0, -sin bend)``: towards the working end
+    and down through the tool's flat. Tool axes in flange axes are a turn of
+    ``pi/2 + bend`` about the flange's y axis (tool z = flange x when ``bend`` is 0).
+    """
+    turn = 0.5 * np.pi + bend
+    quaternion = (float(np.cos(turn / 2)), 0.0, float(np.sin(turn / 2)), 0.0)
+    axis_in_tool = np.array([-np.cos(bend), 0.0, -np.sin(bend)])
+    flange_in_tool = np.array([grip_x, 0.0, grip_z]) - GRIPPER_DEPTH * axis_in_tool
+    position = -rotate(np.array(quaternion), flange_in_tool)
+    return Pose(tuple(float(v) for v in position), quaternion)  # type: ignore[arg-type]
+
+
+SPOON_HANDLE_Z = 0.004  # m, handle mid-plane above the bowl centre (assets/props/spoon.xml)
+KNIFE_HANDLE_Z = KNIFE.handle_radius - 0.5 * KNIFE.blade_thickness  # m, handle axis height
 SPOON_TOOL = HeldTool(
     name="spoon",
     geometry=SPOON,
-    tool_in_flange=Pose(
-        position=(0.0, 0.0, GRIPPER_DEPTH + SPOON.handle_end - _HANDLE_GRIP),
-        quaternion=(_SQRT_HALF, 0.0, _SQRT_HALF, 0.0),
-    ),
+    tool_in_flange=_handle_grasp(SPOON.handle_end - _HANDLE_GRIP, SPOON_HANDLE_Z,
+                                  SPOON_HANDLE_BEND),
 )
 KNIFE_TOOL = HeldTool(
     name="knife",
     geometry=KNIFE,
-    tool_in_flange=Pose(
-        position=(0.0, 0.0, GRIPPER_DEPTH + KNIFE.handle_end - _HANDLE_GRIP),
-        quaternion=(_SQRT_HALF, 0.0, _SQRT_HALF, 0.0),
-    ),
+    tool_in_flange=_handle_grasp(KNIFE.handle_end - _HANDLE_GRIP, KNIFE_HANDLE_Z,
+                                  KNIFE_HANDLE_BEND),
 )
 
 TASKS = ("pouring", "coffee", "jam")
@@ -246,45 +309,6 @@ def held_tool(task: str) -> HeldTool:
         return HELD_TOOLS[task]
     except KeyError:
         raise ValueError(f"unknown task {task!r}; the tasks are {', '.join(TASKS)}") from None
-
-
-def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product ``a ⊗ b`` of (w, x, y, z) quaternions, shapes (..., 4) -> (..., 4)."""
-    aw, ax, ay, az = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
-    bw, bx, by, bz = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
-    return np.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
-
-
-def rotate(quaternion: np.ndarray, vector: np.ndarray) -> np.ndarray:
-    """Rotate ``vector`` (..., 3) by unit ``quaternion`` (..., 4); returns (..., 3)."""
-    q = np.asarray(quaternion, dtype=np.float64)
-    v = np.asarray(vector, dtype=np.float64)
-    w, u = q[..., :1], q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
-
-
-def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Pose product ``a * b`` of 7-vector poses, shapes (..., 7) -> (..., 7)."""
-    a = np.asarray(a, dtype=np.float64)
-    b = np.asarray(b, dtype=np.float64)
-    position = a[..., :3] + rotate(a[..., 3:], b[..., :3])
-    return np.concatenate([position, quaternion_multiply(a[..., 3:], b[..., 3:])], axis=-1)
-
-
-def invert(pose: np.ndarray) -> np.ndarray:
-    """Inverse of 7-vector poses, shape (..., 7) -> (..., 7)."""
-    pose = np.asarray(pose, dtype=np.float64)
-    conjugate = pose[..., 3:] * np.array([1.0, -1.0, -1.0, -1.0])
-    return np.concatenate([-rotate(conjugate, pose[..., :3]), conjugate], axis=-1)
 
 
 def flange_pose_from_tool(tool_poses: np.ndarray, tool: HeldTool) -> np.ndarray:

@@ -75,12 +75,31 @@ def test_vessel_held_level_pours_to_minus_y_when_flange_points_forward() -> None
     assert tool[2] == pytest.approx(0.2 - 0.5 * tools.VESSEL.height)
 
 
-@pytest.mark.parametrize("tool", [tools.SPOON_TOOL, tools.KNIFE_TOOL])
-def test_handled_tools_continue_the_flange_axis(tool: tools.HeldTool) -> None:
-    q = np.array(tool.tool_in_flange.quaternion)
-    np.testing.assert_allclose(tools.rotate(q, [1.0, 0.0, 0.0]), [0.0, 0.0, -1.0], atol=1e-12)
-    handle_end_in_flange = tool.tool_in_flange.position[2] - tool.geometry.handle_end
-    assert 0.0 < handle_end_in_flange < tools.GRIPPER_DEPTH  # the handle end is in the hand
+@pytest.mark.parametrize(
+    ("tool", "bend"),
+    [(tools.SPOON_TOOL, tools.SPOON_HANDLE_BEND), (tools.KNIFE_TOOL, tools.KNIFE_HANDLE_BEND)],
+)
+def test_handled_tools_leave_the_hand_at_the_bend(tool: tools.HeldTool, bend: float) -> None:
+    pose = tool.tool_in_flange.as_array()
+    flange_in_tool = tools.invert(pose)
+    axis = tools.rotate(flange_in_tool[3:], [0.0, 0.0, 1.0])  # flange +z in tool axes
+    np.testing.assert_allclose(axis, [-np.cos(bend), 0.0, -np.sin(bend)], atol=1e-12)
+    # The fingertips (GRIPPER_DEPTH out along the flange axis) hold the handle near its end.
+    grip = flange_in_tool[:3] + tools.GRIPPER_DEPTH * axis
+    assert 0.0 < tool.geometry.handle_end - grip[0] < 0.05
+    assert abs(grip[1]) < 1e-12
+
+
+def test_flat_knife_keeps_the_flange_above_the_blade() -> None:
+    # Blade flat on the toast (its centre 15 mm over the table): the flange cylinder of
+    # link 6 (radius 0.028 m, assets/rv2a/rv2a.xml) must clear the table; the in-line grasp
+    # (no bend) does not.
+    blade = np.array([0.5, 0, 0.015, 1, 0, 0, 0.0])
+    flange = tools.flange_pose_from_tool(blade, tools.KNIFE_TOOL)
+    assert flange[2] - 0.028 > 0.0
+    in_line = tools.HeldTool("knife", tools.KNIFE, tools._handle_grasp(
+        tools.KNIFE.handle_end - 0.02, tools.KNIFE_HANDLE_Z, 0.0))
+    assert tools.flange_pose_from_tool(blade, in_line)[2] - 0.028 < 0.0
 
 
 def test_grasp_offsets_keep_tools_close_to_the_flange() -> None:

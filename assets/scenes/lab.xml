@@ -1,0 +1,23 @@
+<mujoco model="lab">
+  <!-- The tabletop lab every task scene shares: physics options, lights, cameras, the table.
+       Timestep 1/564 s: 4 substeps per 141 Hz command (shared/DESIGN.md). CG with an elliptic
+       cone ran granules without leaks; 20 iterations at tolerance 1e-6 keep a 150-granule pour
+       faster than real time (tests/benchmarks/bench_pouring.py); solref 0.005 s on the props
+       and granules is more than 2 timesteps. implicitfast as the robot file uses (its joint
+       damping). Without the robot (sim/scene.py robot=False) this file is the whole world. -->
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.0017730496453900709" integrator="implicitfast" solver="CG" cone="elliptic"
+          iterations="20" tolerance="1e-6"/>
+  <size memory="64M"/>
+  <visual>
+    <quality offsamples="0" numslices="12" numstacks="6" shadowsize="0"/>
+    <global offwidth="640" offheight="480"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+  </visual>
+  <worldbody>
+    <light name="key" pos="0.6 -0.6 1.6" dir="-0.2 0.3 -1" castshadow="false" diffuse="0.5 0.5 0.5"/>
+    <camera name="front" pos="1.05 -0.75 0.65" xyaxes="0.731 0.682 0 -0.331 0.355 0.874" fovy="45"/>
+    <camera name="top" pos="0.35 0 1.2" xyaxes="0 -1 0 1 0 0" fovy="50"/>
+  </worldbody>
+  <include file="../props/table.xml"/>
+</mujoco>

@@ -1,0 +1,251 @@
+"""Execute a tool-pose trajectory in a task scene and score it from the physics.
+
+:func:`execute_and_score` is what the experiments and the gymnasium environments call for
+generated trajectories; :func:`replay` runs one demonstration of a dataset file
+(``python -m sim replay FILE.npz --demo K``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from deduction import load_demonstrations, load_metadata
+from sim import layout, scene as scenes, scoring, tools
+from sim.execution import execute, set_configuration
+from sim.kinematics import HOME, MAX_JOINT_SPEED
+from sim.trajectory import COMMAND_RATE, JointTrajectory, resample_poses, tool_to_joint_trajectory
+
+SETTLE_BEFORE = 0.25  # s held still at the first pose: the granules settle in their containers
+SETTLE_AFTER = 0.6  # s held still at the last pose: poured granules land and come to rest
+MAX_SLOWDOWN = 4.0  # largest uniform slow-down of a trajectory for the joint speed limits
+_SPEED_MARGIN = 1.1  # commanded peak speeds end 10 % below the limits (servo lag)
+_JITTER = 0.0002  # m, largest random shift of a granule's start (with an rng), < lattice gap
+_MOVE_MIN_DISTANCE = 0.12  # m, a moved target stands at least this far from where it was
+_MOVE_TRIES = 2000
+TASK_REGIONS = {"pouring": layout.POURING_REGION, "coffee": layout.COFFEE_AREA,
+                "jam": layout.JAM_REGION}
+
+
+def fixed_props(task: str) -> dict[str, tuple[float, float, float, float]]:
+    """Props that never move in ``task`` (the coffee jars at their places, sim/layout.py)."""
+    return dict(layout.COFFEE_JAR_PLACES) if task == "coffee" else {}
+
+
+def _hold(trajectory: JointTrajectory, before: float, after: float) -> JointTrajectory:
+    period = 1.0 / COMMAND_RATE
+    n_before, n_after = int(round(before / period)), int(round(after / period))
+    q = np.vstack([np.repeat(trajectory.q[:1], n_before, 0), trajectory.q,
+                   np.repeat(trajectory.q[-1:], n_after, 0)])
+    qd = np.vstack([np.zeros((n_before, 6)), trajectory.qd, np.zeros((n_after, 6))])
+    return JointTrajectory(times=np.arange(len(q)) * period, q=q, qd=qd)
+
+
+def speed_limit_scale(trajectory: JointTrajectory) -> float:
+    """Slow-down factor (1 to 4) that brings every commanded joint speed within Table 4.2."""
+    ratio = float((np.abs(trajectory.qd) / MAX_JOINT_SPEED).max()) * _SPEED_MARGIN
+    return float(np.clip(ratio, 1.0, MAX_SLOWDOWN))
+
+
+def _pad_poses(poses: np.ndarray, before: float, after: float) -> np.ndarray:
+    n_before, n_after = int(round(before * COMMAND_RATE)), int(round(after * COMMAND_RATE))
+    return np.vstack([np.repeat(poses[:1], n_before, 0), poses, np.repeat(poses[-1:], n_after, 0)])
+
+
+def execute_and_score(
+    task: str,
+    objects: Mapping[str, Sequence[float]],
+    tool_trajectory: np.ndarray,
+    rate: float,
+    *,
+    targets: Sequence[str] | None = None,
+    rng: np.random.Generator | None = None,
+    video: str | Path | None = None,
+    robot: bool = True,
+    slow_to_limits: bool = True,
+    progress: bool = False,
+) -> scoring.TaskOutcome:
+    """Run a tool trajectory on the RV-2A in the task's scene and score the physics.
+
+    Parameters
+    ----------
+    task : str
+        "pouring", "coffee" or "jam".
+    objects : Mapping[str, (x, y, z, yaw)]
+        Environment state (the demonstration objects; fixed props are added), m and rad.
+    tool_trajectory : np.ndarray, shape (L, 7)
+        Tool poses ``x, y, z, qw, qx, qy, qz`` at ``rate`` (tool frames of sim/tools.py).
+    rate : float
+        Sampling rate of ``tool_trajectory``, Hz.
+    targets : sequence of str, optional
+        Intended vessels (pouring; required) or jar kinds scooped (coffee; default C, D, E).
+    rng : numpy.random.Generator, optional
+        Shifts the granules' start positions by up to 0.2 mm; None starts them on the lattice.
+    video : path, optional
+        Write an mp4 of the run (camera "front", 320x240).
+    robot : bool
+        Execute on the RV-2A (IK, servos). False moves the flange kinematically along the
+        trajectory (a mocap body), for scoring without the arm.
+    slow_to_limits : bool
+        With the robot, slow the whole trajectory down uniformly (at most 4x) until no joint
+        is commanded faster than Table 4.2 allows, as a position-controlled arm replaying a
+        human demonstration must; the factor is reported as ``execution["time_scale"]``.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    scoring.TaskOutcome
+        Success, scores and, with the robot, tracking error and speed violations.
+    """
+    poses = np.asarray(tool_trajectory, dtype=np.float64)
+    if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
+        raise ValueError(f"tool_trajectory must have shape (L, 7), L >= 2; got {poses.shape}")
+    scene = scenes.build_scene(task, objects, fixed=fixed_props(task), robot=robot)
+    model = scene.model
+    data = mujoco.MjData(model)
+    monitor = scoring.make_monitor(scene, targets)
+    recorder = None
+    if video is not None:
+        from sim.render import FrameRecorder
+
+        recorder = FrameRecorder(model)
+
+    def observe(_: int, __: mujoco.MjModel, state: mujoco.MjData) -> None:
+        monitor.observe(state)
+        if recorder is not None:
+            recorder.observe(state)
+
+    execution: dict[str, Any]
+    if robot:
+        commanded = tool_to_joint_trajectory(poses, rate, scene.tool.tool_in_flange, HOME)
+        time_scale = 1.0
+        if slow_to_limits:
+            time_scale = speed_limit_scale(commanded)
+            if time_scale > 1.0:
+                commanded = tool_to_joint_trajectory(poses, rate / time_scale,
+                                                     scene.tool.tool_in_flange, HOME)
+        joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
+        set_configuration(model, data, joints.q[0])
+        _start_granules(scene, data, rng)
+        result = execute(model, data, joints, callback=observe, progress=progress)
+        execution = {
+            "time_scale": time_scale,
+            "tracking_rms_deg": float(result.tracking_rms_deg.max()),
+            "tracking_max_deg": float(result.tracking_max_deg.max()),
+            "speed_violations": [str(v) for v in result.speed_violations],
+            "wall_time_s": result.wall_time,
+        }
+    else:
+        _, resampled = resample_poses(poses, rate, COMMAND_RATE)
+        flanges = tools.flange_pose_from_tool(
+            _pad_poses(resampled, SETTLE_BEFORE, SETTLE_AFTER), scene.tool)
+        substeps = int(round(1.0 / (COMMAND_RATE * model.opt.timestep)))
+        scenes.set_mocap_flange(scene, data, flanges[0])
+        _start_granules(scene, data, rng)
+        for step in range(1, len(flanges)):
+            scenes.set_mocap_flange(scene, data, flanges[step])
+            mujoco.mj_step(model, data, nstep=substeps)
+            observe(step, model, data)
+        execution = {}
+    if recorder is not None:
+        from sim.render import write_video
+
+        write_video(recorder.frames, video)
+        recorder.close()
+    outcome = monitor.outcome(data)
+    return scoring.TaskOutcome(outcome.task, outcome.success, outcome.scores, execution)
+
+
+def _start_granules(scene: scenes.Scene, data: mujoco.MjData,
+                    rng: np.random.Generator | None) -> None:
+    scenes.place_granules(scene, data)
+    if rng is not None and scene.granule_bodies.size:
+        model = scene.model
+        for body in scene.granule_bodies:
+            address = model.jnt_qposadr[model.body_jntadr[body]]
+            data.qpos[address : address + 3] += rng.uniform(-_JITTER, _JITTER, 3)
+        mujoco.mj_forward(model, data)
+
+
+def intended_targets(task: str, metadata: Mapping[str, Any], labels: Sequence[str] | None
+                     ) -> list[str] | None:
+    """Targets of one demonstration: the metadata's ``targets``, else the labelled objects.
+
+    Labels are ``"<action>:<object>"``; for pouring the objects are the vessels poured into,
+    for coffee the jars scooped from ("scoop:C").
+    """
+    if task == "jam":
+        return None
+    if metadata.get("targets"):
+        return [str(t) for t in metadata["targets"]]
+    names = tools.TASK_OBJECTS["pouring"] if task == "pouring" else tools.COFFEE_JARS
+    found = [label.split(":", 1)[1] for label in (labels or ()) if ":" in label]
+    picked = [name for name in dict.fromkeys(found) if name in names]
+    return picked or None
+
+
+def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Sequence[str] | None,
+                 rng: np.random.Generator) -> dict[str, tuple[float, float, float, float]]:
+    """The environment with the intended target objects moved elsewhere in the task's region.
+
+    Pouring moves the target vessels; coffee moves cup B; jam moves the jar and the toast.
+    Each moved object lands at least 0.12 m from where it stood and clear of every other
+    object (sim/layout.py separations).
+    """
+    moving = {"pouring": list(targets or ()), "coffee": ["B"], "jam": ["jar", "toast"]}[task]
+    separation = {"pouring": layout.POURING_SEPARATION, "coffee": layout.COFFEE_SEPARATION,
+                  "jam": layout.JAM_JAR_TOAST_SEPARATION}[task]
+    region = TASK_REGIONS[task]
+    moved = {name: tuple(float(v) for v in pose) for name, pose in objects.items()}
+    others = [np.array(p[:2]) for n, p in moved.items() if n not in moving]
+    others += [np.array(p[:2]) for p in fixed_props(task).values()]
+    for name in moving:
+        old = np.array(moved[name][:2])
+        for _ in range(_MOVE_TRIES):
+            xy = region.sample(rng)
+            if np.linalg.norm(xy - old) >= _MOVE_MIN_DISTANCE and all(
+                    np.linalg.norm(xy - o) >= separation for o in others):
+                break
+        else:
+            raise ValueError(f"could not move object {name!r} of the {task} scene elsewhere "
+                             f"in {region}")
+        moved[name] = (float(xy[0]), float(xy[1]), moved[name][2], moved[name][3])
+        others.append(xy)
+    return moved
+
+
+def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path | None = None,
+           seed: int = 0, robot: bool = True, progress: bool = False) -> dict[str, Any]:
+    """Execute demonstration ``demo`` of a dataset file on the robot and score it.
+
+    Returns the JSON-able outcome (``success``, the task's scores, the execution facts, the
+    file, demonstration index and the environment used).
+    """
+    metadata = load_metadata(path) or {}
+    task = metadata.get("task")
+    if task not in tools.TASKS:
+        raise ValueError(f"{path}: metadata 'task' must be one of {', '.join(tools.TASKS)}; "
+                         f"got {task!r}")
+    demonstrations = load_demonstrations(path)
+    if not 0 <= demo < len(demonstrations):
+        raise ValueError(f"{path} holds demonstrations 0..{len(demonstrations) - 1}; "
+                         f"got --demo {demo}")
+    chosen = demonstrations[demo]
+    labels = None if chosen.labels is None else [str(s) for s in chosen.labels]
+    targets = intended_targets(task, metadata, labels)
+    if task == "pouring" and not targets:
+        raise ValueError(f"{path}: demonstration {demo} names no pouring targets (metadata "
+                         "'targets' or 'pour:<vessel>' labels)")
+    objects = dict(chosen.objects)
+    if move:
+        objects = move_targets(task, objects, targets, np.random.default_rng(seed))
+    outcome = execute_and_score(task, objects, np.asarray(chosen.poses), chosen.rate,
+                                targets=targets, rng=np.random.default_rng(seed), video=video,
+                                robot=robot, progress=progress)
+    return {**outcome.as_dict(), "file": str(path), "demo": demo, "moved_targets": move,
+            "objects": {k: list(v) for k, v in objects.items()}}

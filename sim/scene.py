@@ -1,0 +1,311 @@
+"""Compose a task's MuJoCo scene from an environment state.
+
+A scene is the task's world file (``assets/scenes/<task>.xml``: options, lights, cameras,
+table), the RV-2A attached at the origin (or, without the robot, a mocap body carrying the
+flange site), the props attached at their poses and the held tool attached to the flange site
+with its grasp offset (``sim/tools.py``). Granules are free spheres; :func:`place_granules`
+puts them into their containers wherever those are once the robot stands at its start.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from sim import tools
+
+ASSETS = Path(__file__).resolve().parent.parent / "assets"
+ROBOT_FILE = ASSETS / "rv2a" / "rv2a.xml"  # included by assets/scenes/<task>.xml
+FLANGE_SITE = "flange"  # shared conventions: the RV-2A's tool-flange site
+MOCAP_BODY = "flange_mocap"  # carries the flange site in scenes without the robot
+TOOL_PREFIX = "tool/"
+TOOL_SITE = "tool/frame"  # site at the held tool's frame (the poses of the demonstrations)
+
+# Prop file and top body of every kind of object, and which kind each object name is.
+_PROP_BODIES = {
+    "vessel": "vessel",
+    "coffee_jar": "coffee_jar",
+    "jam_jar": "jam_jar",
+    "toast": "toast",
+    "spoon": "spoon",
+    "knife": "knife",
+}
+_OBJECT_KINDS = {
+    "pouring": {"B": "vessel", "C": "vessel", "D": "vessel", "E": "vessel"},
+    "coffee": {"B": "vessel", "C": "coffee_jar", "D": "coffee_jar", "E": "coffee_jar"},
+    "jam": {"jar": "jam_jar", "toast": "toast"},
+}
+_TOOL_KINDS = {"pouring": "vessel", "coffee": "spoon", "jam": "knife"}
+
+POURING_GRANULES = 150  # shared/DESIGN.md: 150 spheres of 4 mm ran without leaks
+COFFEE_GRANULES_PER_JAR = 60  # two layers on a jar's floor (assumption; speed-bound)
+# Granule kinds: (container, colour). Pouring has one kind, in the held vessel A.
+_GRANULE_RGBA = {
+    "A": (0.2, 0.45, 0.9, 1.0),  # the content poured
+    "C": (0.3, 0.17, 0.08, 1.0),  # coffee
+    "D": (0.97, 0.97, 0.97, 1.0),  # sugar
+    "E": (0.95, 0.85, 0.55, 1.0),  # creamer
+}
+_ROBOT_CONTYPE, _ROBOT_CONAFFINITY = 2, 1  # assets/rv2a/rv2a.xml collision class
+_LATTICE_GAP = 0.0008  # m between neighbouring granules when placed (no initial overlap)
+
+
+class SceneError(ValueError):
+    """A scene that cannot be built from the given task and environment state."""
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """A compiled task scene and the names that the scoring and rendering need.
+
+    Attributes
+    ----------
+    task : str
+        "pouring", "coffee" or "jam".
+    model : mujoco.MjModel
+        The compiled model.
+    objects : Mapping[str, tuple[float, float, float, float]]
+        Pose ``(x, y, z, yaw)`` of every prop in the scene (demonstration objects and fixed
+        props), m and rad.
+    tool : tools.HeldTool
+        The held tool.
+    has_robot : bool
+        True when the RV-2A is in the scene, False when a mocap body carries the flange.
+    granule_bodies : np.ndarray, shape (G,)
+        Body ids of the granules.
+    granule_sources : tuple[str, ...], length G
+        The container each granule starts in ("A" is the held vessel).
+    """
+
+    task: str
+    model: mujoco.MjModel
+    objects: Mapping[str, tuple[float, float, float, float]]
+    tool: tools.HeldTool
+    has_robot: bool
+    granule_bodies: np.ndarray
+    granule_sources: tuple[str, ...]
+
+    @property
+    def tool_body(self) -> int:
+        """Body id of the held tool."""
+        return self.model.body(TOOL_PREFIX + _TOOL_KINDS[self.task]).id
+
+    def object_body(self, name: str) -> int:
+        """Body id of the prop called ``name`` in the demonstrations."""
+        if name not in self.objects:
+            raise SceneError(
+                f"no object {name!r} in the {self.task} scene; objects: {sorted(self.objects)}"
+            )
+        kind = _OBJECT_KINDS[self.task][name]
+        return self.model.body(f"{name}/{_PROP_BODIES[kind]}").id
+
+    def geom_id(self, name: str) -> int:
+        """Id of the geom called ``name`` (e.g. ``"tool/knife_blade"``, ``"toast/toast"``)."""
+        return self.model.geom(name).id
+
+
+def _load_prop(kind: str) -> mujoco.MjSpec:
+    return mujoco.MjSpec.from_file(str(ASSETS / "props" / f"{kind}.xml"))
+
+
+def _yaw_quaternion(yaw: float) -> list[float]:
+    return [float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2))]
+
+
+def _check_objects(task: str, objects: Mapping[str, object]) -> dict[str, tuple]:
+    expected = set(_OBJECT_KINDS[task])
+    unknown = set(objects) - expected
+    if unknown:
+        raise SceneError(
+            f"the {task} scene has no objects {sorted(unknown)}; its objects are "
+            f"{sorted(expected)}"
+        )
+    checked = {}
+    for name, pose in objects.items():
+        values = np.asarray(pose, dtype=np.float64)
+        if values.shape != (4,) or not np.isfinite(values).all():
+            raise SceneError(f"object {name!r} needs a finite pose (x, y, z, yaw); got {pose!r}")
+        checked[name] = tuple(float(v) for v in values)
+    return checked
+
+
+def build_scene(
+    task: str,
+    objects: Mapping[str, object],
+    *,
+    fixed: Mapping[str, object] | None = None,
+    robot: bool = True,
+    granules: bool = True,
+    coffee_granules_per_jar: int = COFFEE_GRANULES_PER_JAR,
+) -> Scene:
+    """Build and compile the scene of ``task`` in the environment ``objects``.
+
+    Parameters
+    ----------
+    task : str
+        "pouring", "coffee" or "jam".
+    objects : Mapping[str, (x, y, z, yaw)]
+        The environment state of a demonstration (its ``objects``), m and rad.
+    fixed : Mapping[str, (x, y, z, yaw)], optional
+        Props that never move (the coffee jars C, D, E); merged under ``objects``. Every
+        object of the task must be given by one of the two.
+    robot : bool
+        Attach the RV-2A (``assets/rv2a/rv2a.xml``); otherwise a mocap body carries the
+        flange site (for scoring tests that need no arm).
+    granules : bool
+        Add the task's granules (150 in vessel A for pouring; three kinds in C, D, E for
+        coffee). Call :func:`place_granules` on the data before simulating.
+    coffee_granules_per_jar : int
+        Granules of each kind in the coffee task.
+    """
+    tool = tools.held_tool(task)
+    state = _check_objects(task, {**(fixed or {}), **objects})
+    missing = set(_OBJECT_KINDS[task]) - set(state)
+    if missing:
+        raise SceneError(f"the {task} scene needs poses for objects {sorted(missing)}")
+    if robot:
+        spec = mujoco.MjSpec.from_file(str(ASSETS / "scenes" / f"{task}.xml"))
+        flange = spec.site(FLANGE_SITE)
+        if flange is None:
+            raise SceneError(f"{ROBOT_FILE} has no site {FLANGE_SITE!r}")
+    else:
+        spec = mujoco.MjSpec.from_file(str(ASSETS / "scenes" / "lab.xml"))
+        carrier = spec.worldbody.add_body(name=MOCAP_BODY, mocap=True, pos=[0.3, 0.0, 0.3])
+        flange = carrier.add_site(name=FLANGE_SITE, size=[0.005, 0.005, 0.005])
+
+    tool_kind = _TOOL_KINDS[task]
+    held = flange.attach_body(_load_prop(tool_kind).body(_PROP_BODIES[tool_kind]), TOOL_PREFIX, "")
+    held.pos = list(tool.tool_in_flange.position)
+    held.quat = list(tool.tool_in_flange.quaternion)
+    held.add_site(name=TOOL_SITE, size=[0.004, 0.004, 0.004], group=4)
+    for geom in held.geoms:  # like the robot's links: touch the world, not the arm
+        geom.contype, geom.conaffinity = _ROBOT_CONTYPE, _ROBOT_CONAFFINITY
+
+    for name, (x, y, z, yaw) in state.items():
+        kind = _OBJECT_KINDS[task][name]
+        frame = spec.worldbody.add_frame(pos=[x, y, z], quat=_yaw_quaternion(yaw))
+        spec.attach(_load_prop(kind), prefix=f"{name}/", frame=frame)
+
+    sources: list[str] = []
+    if granules:
+        counts = {"pouring": {"A": POURING_GRANULES}, "jam": {}}.get(
+            task, {jar: coffee_granules_per_jar for jar in tools.COFFEE_JARS}
+        )
+        grain = tools.GRANULE if task == "pouring" else tools.COFFEE_GRANULE
+        for source, count in counts.items():
+            for index in range(count):
+                body = spec.worldbody.add_body(name=f"granule/{source}/{index}", pos=[0, 0, -1 - index])
+                body.add_freejoint()
+                body.add_geom(
+                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                    size=[grain.radius, 0, 0],
+                    density=grain.density,
+                    rgba=list(_GRANULE_RGBA[source]),
+                    friction=[0.5, 0.005, 0.002],
+                    condim=6,
+                    solref=[0.005, 1.0],
+                )
+                sources.append(source)
+    try:
+        model = spec.compile()
+    except ValueError as error:
+        raise SceneError(f"the {task} scene does not compile: {error}") from error
+    granule_bodies = np.array(
+        [model.body(f"granule/{s}/{i}").id for s, i in _enumerate_sources(sources)], dtype=np.int64
+    )
+    return Scene(
+        task=task,
+        model=model,
+        objects=state,
+        tool=tool,
+        has_robot=robot,
+        granule_bodies=granule_bodies,
+        granule_sources=tuple(sources),
+    )
+
+
+def _enumerate_sources(sources: list[str]) -> list[tuple[str, int]]:
+    seen: dict[str, int] = {}
+    indexed = []
+    for source in sources:
+        indexed.append((source, seen.get(source, 0)))
+        seen[source] = seen.get(source, 0) + 1
+    return indexed
+
+
+def cavity_lattice(
+    inner_radius: float, floor: float, granule_radius: float, count: int
+) -> np.ndarray:
+    """Centres for ``count`` granules stacked in a round cavity, in the container's frame.
+
+    Parameters
+    ----------
+    inner_radius, floor, granule_radius : float
+        Cavity radius, height of its floor above the container's origin, granule radius (m).
+    count : int
+        Number of centres.
+
+    Returns
+    -------
+    np.ndarray, shape (count, 3)
+        Staggered square layers from the floor up, no two closer than ``2 granule_radius``.
+    """
+    pitch = 2.0 * granule_radius + _LATTICE_GAP
+    limit = inner_radius - granule_radius - _LATTICE_GAP
+    steps = np.arange(-int(limit / pitch) - 1, int(limit / pitch) + 2) * pitch
+    points: list[np.ndarray] = []
+    layer = 0
+    while len(points) < count:
+        shift = 0.5 * pitch * (layer % 2)
+        gx, gy = np.meshgrid(steps + shift, steps + shift)
+        inside = np.hypot(gx, gy) <= limit
+        z = floor + granule_radius + _LATTICE_GAP + layer * pitch
+        points.extend(np.column_stack([gx[inside], gy[inside], np.full(inside.sum(), z)]))
+        layer += 1
+    return np.array(points[:count])
+
+
+def place_granules(scene: Scene, data: mujoco.MjData) -> None:
+    """Put every granule into its container at the containers' current poses, at rest.
+
+    The robot (or the mocap flange) must already stand where the run starts; this calls
+    ``mj_forward`` first to know where the containers are and again afterwards.
+    """
+    model = scene.model
+    mujoco.mj_forward(model, data)
+    for source in dict.fromkeys(scene.granule_sources):
+        mask = np.array([s == source for s in scene.granule_sources])
+        bodies = scene.granule_bodies[mask]
+        if source == "A":
+            container, geometry = scene.tool_body, tools.VESSEL
+            inner = geometry.inner_radius
+        else:
+            container, geometry = scene.object_body(source), tools.JAR
+            inner = geometry.inner_radius
+        radius = float(model.geom_size[model.body_geomadr[bodies[0]], 0])
+        local = cavity_lattice(inner, geometry.bottom, radius, bodies.size)
+        if local[-1, 2] + radius > geometry.height:
+            raise SceneError(
+                f"{bodies.size} granules of radius {radius} m overflow container {source!r}"
+            )
+        world = data.xpos[container] + tools.rotate(data.xquat[container], local)
+        for body, position in zip(bodies, world, strict=True):
+            address = model.jnt_qposadr[model.body_jntadr[body]]
+            data.qpos[address : address + 3] = position
+            data.qpos[address + 3 : address + 7] = (1.0, 0.0, 0.0, 0.0)
+            velocity = model.jnt_dofadr[model.body_jntadr[body]]
+            data.qvel[velocity : velocity + 6] = 0.0
+    mujoco.mj_forward(model, data)
+
+
+def set_mocap_flange(scene: Scene, data: mujoco.MjData, flange_pose: np.ndarray) -> None:
+    """Move the mocap flange (scenes built with ``robot=False``) to a 7-vector pose."""
+    if scene.has_robot:
+        raise SceneError("this scene has the robot; its flange moves with the joints")
+    mocap = scene.model.body(MOCAP_BODY).mocapid[0]
+    data.mocap_pos[mocap] = flange_pose[:3]
+    data.mocap_quat[mocap] = flange_pose[3:]

@@ -1,0 +1,262 @@
+"""Physical task success, read from the simulated physics (not from the commanded path).
+
+Each task has a monitor that sees the state after every 141 Hz command (``observe``) and
+scores the end state (``outcome``):
+
+- pouring: where the granules of vessel A ended: in each vessel, still in A, spilled.
+- coffee: how many granules of each jar's kind ended in cup B, and whether the spoon's bowl
+  circled inside B below its rim (stirring).
+- jam: whether the knife's blade dipped into the jam in the jar, and which cells of the
+  toast's top the loaded blade then swept in contact (within the jam layer's thickness).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from sim import tools
+from sim.scene import Scene
+
+# Pouring: an intended vessel must receive at least this share of vessel A's granules. With
+# up to four targets an even split gives each 25 %; 5 % (8 of 150) is a pour that clearly
+# reached the vessel, not a few strays. Unintended vessels may hold at most 2 % (3 of 150):
+# granules bounce off rims and can hop into a neighbour without a pour.
+POUR_MIN_SHARE = 0.05
+POUR_MAX_STRAY_SHARE = 0.02
+# Coffee: "some granules of each intended kind" means at least 2 (one could bounce in);
+# unintended kinds at most 1. Stirring: the bowl circles B at least once (2 pi rad, swept
+# about B's axis while inside B below the rim, farther than 5 mm from the axis).
+COFFEE_MIN_GRANULES = 2
+COFFEE_MAX_STRAY = 1
+STIR_MIN_ANGLE = 2.0 * np.pi  # rad
+_STIR_MIN_RADIUS = 0.005  # m, the angle about B's axis is ill-defined closer in
+# Jam: the jam volume in the jar (assets/props/jam_jar.xml, geom "jam") and the layer on the
+# blade: the blade spreads where its underside comes within the layer of the toast.
+JAM_DEPTH = 0.03  # m, depth of the jam in the jar (assets/props/jam_jar.xml)
+JAM_LAYER = 0.002  # m, jam on the blade (assumption: a spread layer is ~2 mm)
+TOAST_CELLS = 20  # cells per toast edge: 5 mm cells
+JAM_MIN_COVERAGE = 0.5  # share of the toast's top covered for success (a zigzag covers most)
+_BLADE_PROBES = (-0.5, -0.25, 0.0, 0.25)  # blade points tested for the dip, x / blade length
+
+
+@dataclass(frozen=True)
+class TaskOutcome:
+    """Physical result of one execution.
+
+    Attributes
+    ----------
+    task : str
+        "pouring", "coffee" or "jam".
+    success : bool
+        Whether the task was done (criteria in the module constants).
+    scores : Mapping[str, Any]
+        JSON-able task scores (granule counts per vessel, coverage, ...).
+    execution : Mapping[str, Any]
+        JSON-able facts of the run (tracking error, speed violations, wall time).
+    """
+
+    task: str
+    success: bool
+    scores: Mapping[str, Any]
+    execution: Mapping[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        """One flat JSON-able dict: task, success, the scores, and ``execution``."""
+        return {"task": self.task, "success": self.success, **self.scores,
+                "execution": dict(self.execution)}
+
+
+def _to_local(position: np.ndarray, quaternion: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """World points (N, 3) in the frame at ``position`` (3,), ``quaternion`` (4,)."""
+    conjugate = np.asarray(quaternion) * np.array([1.0, -1.0, -1.0, -1.0])
+    return tools.rotate(np.broadcast_to(conjugate, (len(points), 4)), points - position)
+
+
+def _inside_round(local: np.ndarray, radius: float, height: float) -> np.ndarray:
+    """Whether local points (N, 3) lie in the upright cylinder of ``radius``, ``height``."""
+    return (np.hypot(local[:, 0], local[:, 1]) < radius) & (local[:, 2] > 0.0) & (
+        local[:, 2] < height)
+
+
+def _body_frame(data: mujoco.MjData, body: int) -> tuple[np.ndarray, np.ndarray]:
+    return data.xpos[body].copy(), data.xquat[body].copy()
+
+
+def granules_in(scene: Scene, data: mujoco.MjData, body: int, radius: float,
+                height: float) -> np.ndarray:
+    """Mask (G,) of the granules inside the round container ``body`` (cavity to its rim)."""
+    points = data.xpos[scene.granule_bodies]
+    return _inside_round(_to_local(*_body_frame(data, body), points), radius, height)
+
+
+class PouringMonitor:
+    """Scores a pour: every intended vessel got its share, the others next to none."""
+
+    def __init__(self, scene: Scene, targets: Sequence[str]) -> None:
+        unknown = [t for t in targets if t not in scene.objects]
+        if unknown or not targets:
+            raise ValueError(f"pouring targets {list(targets)} must be some of "
+                             f"{sorted(scene.objects)}")
+        self.scene, self.targets = scene, tuple(dict.fromkeys(targets))
+
+    def observe(self, data: mujoco.MjData) -> None:
+        """Nothing to follow during a pour: only where the granules end counts."""
+
+    def outcome(self, data: mujoco.MjData) -> TaskOutcome:
+        """Granules per vessel, still in A, spilled; success by the shares above."""
+        scene, v = self.scene, tools.VESSEL
+        total = scene.granule_bodies.size
+        received = {name: int(granules_in(scene, data, scene.object_body(name),
+                                          v.outer_radius, v.height).sum())
+                    for name in sorted(scene.objects)}
+        in_a = int(granules_in(scene, data, scene.tool_body, v.outer_radius, v.height).sum())
+        spilled = total - in_a - sum(received.values())
+        off_table = int((data.xpos[scene.granule_bodies][:, 2] < -0.01).sum())
+        delivered = all(received[t] >= POUR_MIN_SHARE * total for t in self.targets)
+        strays = [n for n in received if n not in self.targets]
+        clean = all(received[n] <= POUR_MAX_STRAY_SHARE * total for n in strays)
+        return TaskOutcome(
+            task="pouring",
+            success=bool(delivered and clean),
+            scores={"targets": list(self.targets), "received": received,
+                    "remaining_in_A": in_a, "spilled": spilled, "off_table": off_table,
+                    "granules": total},
+        )
+
+
+class CoffeeMonitor:
+    """Scores coffee making: granules of each intended jar in cup B, and a stir inside B."""
+
+    def __init__(self, scene: Scene, kinds: Sequence[str]) -> None:
+        unknown = [k for k in kinds if k not in tools.COFFEE_JARS]
+        if unknown or not kinds:
+            raise ValueError(f"coffee kinds {list(kinds)} must be some of {tools.COFFEE_JARS}")
+        self.scene, self.kinds = scene, tuple(dict.fromkeys(kinds))
+        self._bowl_in_b: list[np.ndarray] = []  # bowl centre in B's frame per command
+
+    def observe(self, data: mujoco.MjData) -> None:
+        """Record where the spoon's bowl centre is relative to cup B."""
+        scene = self.scene
+        bowl = data.xpos[scene.tool_body][None, :]
+        self._bowl_in_b.append(_to_local(*_body_frame(data, scene.object_body("B")), bowl)[0])
+
+    def stir_angle(self) -> float:
+        """Largest angle (rad) swept about B's axis in one stay of the bowl inside B."""
+        if not self._bowl_in_b:
+            return 0.0
+        local = np.array(self._bowl_in_b)
+        v = tools.VESSEL
+        radial = np.hypot(local[:, 0], local[:, 1])
+        inside = (radial < v.inner_radius) & (local[:, 2] > v.bottom) & (local[:, 2] < v.height)
+        best, swept, previous = 0.0, 0.0, None
+        for k in range(len(local)):
+            if not inside[k]:
+                swept, previous = 0.0, None
+                continue
+            if radial[k] < _STIR_MIN_RADIUS:
+                continue
+            angle = float(np.arctan2(local[k, 1], local[k, 0]))
+            if previous is not None:
+                swept += (angle - previous + np.pi) % (2.0 * np.pi) - np.pi
+                best = max(best, abs(swept))
+            previous = angle
+        return best
+
+    def outcome(self, data: mujoco.MjData) -> TaskOutcome:
+        """Granules of each kind in B and the stir; success when both hold."""
+        scene, v = self.scene, tools.VESSEL
+        in_b = granules_in(scene, data, scene.object_body("B"), v.outer_radius, v.height)
+        sources = np.array(scene.granule_sources)
+        carried = {kind: int((in_b & (sources == kind)).sum()) for kind in tools.COFFEE_JARS}
+        angle = self.stir_angle()
+        scooped = all(carried[k] >= COFFEE_MIN_GRANULES for k in self.kinds)
+        clean = all(carried[k] <= COFFEE_MAX_STRAY for k in tools.COFFEE_JARS
+                    if k not in self.kinds)
+        stirred = angle >= STIR_MIN_ANGLE
+        return TaskOutcome(
+            task="coffee",
+            success=bool(scooped and clean and stirred),
+            scores={"kinds": list(self.kinds), "carried_into_B": carried,
+                    "stir_turns": angle / (2.0 * np.pi), "stirred": bool(stirred)},
+        )
+
+
+class JamMonitor:
+    """Scores jam spreading: blade dipped into the jam, then the toast's top swept."""
+
+    def __init__(self, scene: Scene) -> None:
+        self.scene = scene
+        self.loaded = False
+        self.dip_step: int | None = None
+        self.covered = np.zeros((TOAST_CELLS, TOAST_CELLS), dtype=bool)
+        self.swept_unloaded = False  # the blade touched the toast before any jam
+        self._steps = 0
+        t = tools.TOAST
+        centres = (np.arange(TOAST_CELLS) + 0.5) / TOAST_CELLS - 0.5
+        gx, gy = np.meshgrid(centres * t.size_x, centres * t.size_y, indexing="ij")
+        self._cells = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, t.thickness)])
+        k = tools.KNIFE
+        self._probes = np.array([[f * k.blade_length, 0.0, 0.0] for f in _BLADE_PROBES])
+        self._blade = scene.geom_id("tool/knife_blade")
+        self._toast = scene.geom_id("toast/toast")
+        self._fromto = np.zeros(6)
+
+    def observe(self, data: mujoco.MjData) -> None:
+        """Check the dip into the jam and mark the toast cells the loaded blade sweeps."""
+        scene, k = self.scene, tools.KNIFE
+        self._steps += 1
+        blade_pos, blade_quat = _body_frame(data, scene.tool_body)
+        if not self.loaded:
+            probes = blade_pos + tools.rotate(np.broadcast_to(blade_quat, (len(self._probes), 4)),
+                                              self._probes)
+            local = _to_local(*_body_frame(data, scene.object_body("jar")), probes)
+            jar = tools.JAR
+            if _inside_round(local - [0.0, 0.0, jar.bottom], jar.inner_radius, JAM_DEPTH).any():
+                self.loaded, self.dip_step = True, self._steps
+        gap = mujoco.mj_geomDistance(scene.model, data, self._blade, self._toast,
+                                     JAM_LAYER * 2, self._fromto)
+        if gap > JAM_LAYER:
+            return
+        if not self.loaded:
+            self.swept_unloaded = True
+            return
+        toast_pos, toast_quat = _body_frame(data, scene.object_body("toast"))
+        world_cells = toast_pos + tools.rotate(np.broadcast_to(toast_quat, (len(self._cells), 4)),
+                                               self._cells)
+        in_blade = _to_local(blade_pos, blade_quat, world_cells)
+        under = ((np.abs(in_blade[:, 0]) <= 0.5 * k.blade_length)
+                 & (np.abs(in_blade[:, 1]) <= 0.5 * k.blade_width)
+                 & (np.abs(in_blade[:, 2]) <= 0.5 * k.blade_thickness + JAM_LAYER))
+        self.covered |= under.reshape(self.covered.shape)
+
+    @property
+    def coverage(self) -> float:
+        """Share of the toast's top cells covered with jam, 0..1."""
+        return float(self.covered.mean())
+
+    def outcome(self, data: mujoco.MjData) -> TaskOutcome:
+        """Dipped, coverage; success when dipped and the coverage reaches the threshold."""
+        return TaskOutcome(
+            task="jam",
+            success=bool(self.loaded and self.coverage >= JAM_MIN_COVERAGE),
+            scores={"dipped": bool(self.loaded), "coverage": self.coverage,
+                    "touched_toast_before_dip": bool(self.swept_unloaded)},
+        )
+
+
+Monitor = PouringMonitor | CoffeeMonitor | JamMonitor
+
+
+def make_monitor(scene: Scene, targets: Sequence[str] | None = None) -> Monitor:
+    """The monitor of ``scene.task``; ``targets`` are the intended vessels (pouring) or jar
+    kinds (coffee, default C, D, E); jam has none."""
+    if scene.task == "pouring":
+        return PouringMonitor(scene, targets or ())
+    if scene.task == "coffee":
+        return CoffeeMonitor(scene, targets or tools.COFFEE_JARS)
+    return JamMonitor(scene)
