@@ -8,8 +8,9 @@ enumeration of every motion index. The exactness tests compare ``deduction.deduc
 
 Readings of SPEC.md where it leaves room (the fast path must read it the same way):
 
-1. ``m = ceil(min_duration * rate - 1e-9)``: the 1e-9 absorbs float noise (``0.3 * 10`` is
-   ``3.0000000000000004`` in binary floating point, which a bare ceil would make 4).
+1. ``m = ceil(min_duration * rate - 1e-9)``: the 1e-9 absorbs float noise of the product
+   (``1.1 * 50`` is ``55.00000000000001``, which a bare ceil makes 56). Tenths of a second at
+   10 or 30 Hz multiply exactly, so both readings agree there.
 2. The flip of a transformed training demonstration compares its first quaternion with the
    first quaternion of the whole validating demonstration ``V[0]`` (not the candidate's first).
 3. The start/end velocity of a one-sample delicate motion is zero (reachable only with m = 1).
@@ -30,6 +31,7 @@ Readings of SPEC.md where it leaves room (the fast path must read it the same wa
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -47,7 +49,7 @@ State = tuple[int, int, int]  # (n, l, s): inclusive sample range and object ind
 
 # ----------------------------------------------------------------------------- preprocessing
 def continuous_quaternions(poses: np.ndarray) -> np.ndarray:
-    """Flip ``q[t]`` when ``q[t] . q[t-1] < 0`` (the already-flipped ``q[t-1]``); (L, 7) -> (L, 7)."""
+    """Flip ``q[t]`` when ``q[t] . q[t-1] < 0`` (against the already-flipped ``q[t-1]``), (L, 7)."""
     fixed = np.array(poses, dtype=np.float64, copy=True)
     for t in range(1, len(fixed)):
         if float(fixed[t, 3:] @ fixed[t - 1, 3:]) < 0.0:
@@ -64,7 +66,7 @@ def aligned_to(poses: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
 
 
 def position_scale(positions: Sequence[np.ndarray]) -> float:
-    """``sigma = sqrt(mean |p - p_mean|^2 / 3)`` over every sample of every (L_r, 3) array, metres."""
+    """``sigma = sqrt(mean |p - p_mean|^2 / 3)`` over all samples of the (L_r, 3) arrays, metres."""
     stacked = np.concatenate([np.asarray(p, dtype=np.float64) for p in positions])
     mean = stacked.mean(axis=0)
     return math.sqrt(float(np.mean(np.sum((stacked - mean) ** 2, axis=1) / 3.0)))
@@ -141,11 +143,10 @@ def quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def transform(poses: np.ndarray, source: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Move (L, 7) ``poses`` rigidly with an object from pose ``source`` to ``target`` (x, y, z, yaw)."""
+    """Move (L, 7) ``poses`` rigidly with an object from ``source`` to ``target`` (x, y, z, yaw)."""
     delta = float(target[3] - source[3])
-    rotation = np.array(
-        [[math.cos(delta), -math.sin(delta), 0.0], [math.sin(delta), math.cos(delta), 0.0], [0, 0, 1]]
-    )
+    c, s = math.cos(delta), math.sin(delta)
+    rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     moved = np.empty_like(poses, dtype=np.float64)
     moved[:, :3] = (poses[:, :3] - source[:3]) @ rotation.T + target[:3]
     moved[:, 3:] = quaternion_product(yaw_quaternion(delta), poses[:, 3:])
@@ -173,7 +174,7 @@ def resample(poses: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Match:
-    """The similar function's answer for one training demonstration: ``E_sim`` and the path's ends."""
+    """The similar function's answer for one training demonstration: ``E_sim``, the path's ends."""
 
     error: float
     path: tuple[int, ...]
@@ -184,7 +185,7 @@ class Match:
 
 
 def match(resampled: np.ndarray, candidate: np.ndarray) -> Match:
-    """The DTW-like recursion of eq. 3.18 of a (lambda, 7) candidate against (rho, 7) ``resampled``."""
+    """The DTW-like recursion of eq. 3.18: (lambda, 7) ``candidate`` on (rho, 7) ``resampled``."""
     steps, count = len(candidate), len(resampled)
     cost = np.sum((resampled[None, :, :] - candidate[:, None, :]) ** 2, axis=2)  # (lambda, rho)
     table = np.full((steps, count), np.inf)
@@ -212,14 +213,21 @@ def match(resampled: np.ndarray, candidate: np.ndarray) -> Match:
 
 
 @dataclass(frozen=True)
+class Knot:
+    """An end of a Hermite curve: sample ``time``, pose and velocity, (7,) or (R-1, 7)."""
+
+    time: int
+    poses: np.ndarray  # (..., 7), scaled units
+    velocities: np.ndarray  # (..., 7), scaled units per sample
+
+
+@dataclass(frozen=True)
 class Delicate:
-    """One delicate candidate of V: ``E_D`` and, per training demonstration (rows), the path ends."""
+    """One delicate candidate ``(n, l, s)`` of V: ``E_D`` and the path ends per training (rows)."""
 
     error: float
-    start_poses: np.ndarray  # (R-1, 7)
-    start_velocities: np.ndarray  # (R-1, 7)
-    end_poses: np.ndarray  # (R-1, 7)
-    end_velocities: np.ndarray  # (R-1, 7)
+    start: Knot  # at sample n: P[rho_1], P[rho_2] - P[rho_1], shape (R-1, 7)
+    end: Knot  # at sample l: P[rho_lambda], P[rho_lambda] - P[rho_lambda-1], shape (R-1, 7)
 
 
 def delicate_table(prepared: Prepared, validating: int) -> dict[State, Delicate]:
@@ -232,26 +240,32 @@ def delicate_table(prepared: Prepared, validating: int) -> dict[State, Delicate]
         for start in range(length):
             for end in range(start + prepared.m - 1, length):
                 candidate = prepared.scaled[validating][start : end + 1]
-                matches = [match(p, candidate) for p in resampled]
+                found = [match(p, candidate) for p in resampled]
                 table[(start, end, obj)] = Delicate(
-                    max(found.error for found in matches),
-                    np.array([found.start_pose for found in matches]),
-                    np.array([found.start_velocity for found in matches]),
-                    np.array([found.end_pose for found in matches]),
-                    np.array([found.end_velocity for found in matches]),
+                    max(f.error for f in found),
+                    Knot(
+                        start,
+                        np.array([f.start_pose for f in found]),
+                        np.array([f.start_velocity for f in found]),
+                    ),
+                    Knot(
+                        end,
+                        np.array([f.end_pose for f in found]),
+                        np.array([f.end_velocity for f in found]),
+                    ),
                 )
     return table
 
 
 # ----------------------------------------------------------------------------- moves
-def hermite(
-    times: np.ndarray, t0: float, p0: np.ndarray, v0: np.ndarray, t1: float, p1: np.ndarray,
-    v1: np.ndarray,
-) -> np.ndarray:
-    """Cubic Hermite curve at sample ``times`` (k,); ends (..., 7) -> (..., k, 7)."""
-    h = t1 - t0
-    tau = ((np.asarray(times, dtype=np.float64) - t0) / h)[:, None]
-    p0, v0, p1, v1 = (np.asarray(x, dtype=np.float64)[..., None, :] for x in (p0, v0, p1, v1))
+def hermite(times: np.ndarray, start: Knot, end: Knot) -> np.ndarray:
+    """Cubic Hermite curve at sample ``times`` (k,) between two knots; (..., 7) -> (..., k, 7)."""
+    h = end.time - start.time
+    tau = ((np.asarray(times, dtype=np.float64) - start.time) / h)[:, None]
+    p0, v0, p1, v1 = (
+        np.asarray(x, dtype=np.float64)[..., None, :]
+        for x in (start.poses, start.velocities, end.poses, end.velocities)
+    )
     return (
         (2 * tau**3 - 3 * tau**2 + 1) * p0
         + (tau**3 - 2 * tau**2 + tau) * h * v0
@@ -260,45 +274,41 @@ def hermite(
     )
 
 
-def move_error(
-    validating: np.ndarray, first: int, last: int, t0: int, p0: np.ndarray, v0: np.ndarray,
-    t1: int, p1: np.ndarray, v1: np.ndarray,
-) -> float:
-    """``E_M = max_i sum_{t=first..last} |V[t] - C_i(t)|^2``; ends (R-1, 7); empty moves give 0."""
+def move_error(validating: np.ndarray, first: int, last: int, start: Knot, end: Knot) -> np.ndarray:
+    """``E_M = max_i sum_{t=first..last} |V[t] - C_i(t)|^2``, knots (..., R-1, 7) -> (...).
+
+    Leading knot axes are a batch of moves (0-d for one move); empty moves give 0.
+    """
+    batch = np.broadcast_shapes(start.poses.shape, end.poses.shape)[:-2]
     if last < first:
-        return 0.0
+        return np.zeros(batch)
     times = np.arange(first, last + 1)
-    curves = hermite(times, t0, p0, v0, t1, p1, v1)  # (R-1, k, 7)
-    return float(np.max(np.sum((validating[times][None] - curves) ** 2, axis=(1, 2))))
+    curves = hermite(times, start, end)  # (..., R-1, k, 7)
+    return np.max(np.sum((validating[times] - curves) ** 2, axis=(-2, -1)), axis=-1)
 
 
-def first_move_error(validating: np.ndarray, start: int, nxt: Delicate) -> float:
-    """Move from ``(V[0], 0)`` at sample 0 to the delicate motion starting at ``start``."""
-    rest = np.broadcast_to(validating[0], nxt.start_poses.shape)
-    return move_error(
-        validating, 0, start - 1, 0, rest, np.zeros_like(rest), start, nxt.start_poses,
-        nxt.start_velocities,
-    )
+def _rest(validating: np.ndarray, time: int, shape: tuple[int, ...]) -> Knot:
+    pose = np.broadcast_to(validating[time], shape)
+    return Knot(time, pose, np.zeros(shape))
 
 
-def between_move_error(
-    validating: np.ndarray, end: int, previous: Delicate, start: int, nxt: Delicate
-) -> float:
-    """Move from the delicate motion ending at ``end`` to the one starting at ``start``."""
-    return move_error(
-        validating, end + 1, start - 1, end, previous.end_poses, previous.end_velocities, start,
-        nxt.start_poses, nxt.start_velocities,
-    )
+def first_move_error(validating: np.ndarray, nxt: Delicate) -> float:
+    """Move over samples ``0..n-1`` from ``(V[0], 0)`` at sample 0 to the start of ``nxt``."""
+    rest = _rest(validating, 0, nxt.start.poses.shape)
+    return float(move_error(validating, 0, nxt.start.time - 1, rest, nxt.start))
 
 
-def last_move_error(validating: np.ndarray, end: int, previous: Delicate) -> float:
-    """Move from the delicate motion ending at ``end`` to ``(V[L-1], 0)`` at sample L-1."""
-    final = len(validating) - 1
-    rest = np.broadcast_to(validating[final], previous.end_poses.shape)
-    return move_error(
-        validating, end + 1, final, end, previous.end_poses, previous.end_velocities, final, rest,
-        np.zeros_like(rest),
-    )
+def between_move_error(validating: np.ndarray, previous: Delicate, nxt: Delicate) -> float:
+    """Move over samples ``l_a+1..n_b-1`` from the end of ``previous`` to the start of ``nxt``."""
+    first, last = previous.end.time + 1, nxt.start.time - 1
+    return float(move_error(validating, first, last, previous.end, nxt.start))
+
+
+def last_move_error(validating: np.ndarray, previous: Delicate) -> float:
+    """Move over samples ``l+1..L-1`` from the end of ``previous`` to ``(V[L-1], 0)``."""
+    rest = _rest(validating, len(validating) - 1, previous.end.poses.shape)
+    last = len(validating) - 1
+    return float(move_error(validating, previous.end.time + 1, last, previous.end, rest))
 
 
 # ----------------------------------------------------------------------------- objective
@@ -329,12 +339,10 @@ def objective(
     table = delicate_table(prepared, validating) if table is None else table
     pieces = [table[tuple(state)] for state in motion_index]  # type: ignore[index]
     total = sum(piece.error for piece in pieces)
-    total += first_move_error(v_poses, motion_index[0][0], pieces[0])
-    for j in range(1, len(pieces)):
-        total += between_move_error(
-            v_poses, motion_index[j - 1][1], pieces[j - 1], motion_index[j][0], pieces[j]
-        )
-    return float(total + last_move_error(v_poses, motion_index[-1][1], pieces[-1]))
+    total += first_move_error(v_poses, pieces[0])
+    for previous, nxt in itertools.pairwise(pieces):
+        total += between_move_error(v_poses, previous, nxt)
+    return float(total + last_move_error(v_poses, pieces[-1]))
 
 
 def optimum(
@@ -344,21 +352,28 @@ def optimum(
     v_poses = prepared.scaled[validating]
     table = delicate_table(prepared, validating) if table is None else table
     states = sorted(table)  # by start: every predecessor (end < start) comes first
+    ending = {e: [s for s in states if s[1] == e] for e in range(len(v_poses))}
+    ends = {  # the end knots of all states ending at sample e, stacked: (K, R-1, 7)
+        e: Knot(
+            e,
+            np.stack([table[s].end.poses for s in group]),
+            np.stack([table[s].end.velocities for s in group]),
+        )
+        for e, group in ending.items()
+        if group
+    }
     best: dict[State, tuple[float, State | None]] = {}
     for state in states:
         piece = table[state]
-        value, link = first_move_error(v_poses, state[0], piece), None
-        for before in states:
-            if before[0] >= state[0]:
-                break
-            if before[1] < state[0]:
-                via = best[before][0] + between_move_error(
-                    v_poses, before[1], table[before], state[0], piece
-                )
-                if via < value:
-                    value, link = via, before
+        value, link = first_move_error(v_poses, piece), None
+        for end, knots in ((e, k) for e, k in ends.items() if e < state[0]):
+            moves = move_error(v_poses, end + 1, state[0] - 1, knots, piece.start)  # (K,)
+            totals = np.array([best[s][0] for s in ending[end]]) + moves
+            k = int(np.argmin(totals))
+            if totals[k] < value:
+                value, link = float(totals[k]), ending[end][k]
         best[state] = (value + piece.error, link)
-    finals = {s: best[s][0] + last_move_error(v_poses, s[1], table[s]) for s in states}
+    finals = {s: best[s][0] + last_move_error(v_poses, table[s]) for s in states}
     last = min(states, key=lambda s: finals[s])
     chain: list[State] = [last]
     while (link := best[chain[-1]][1]) is not None:
@@ -366,7 +381,9 @@ def optimum(
     return finals[last], tuple(reversed(chain))
 
 
-def motion_indices(length: int, m: int, objects: int, first: int = 0) -> Iterator[tuple[State, ...]]:
+def motion_indices(
+    length: int, m: int, objects: int, first: int = 0
+) -> Iterator[tuple[State, ...]]:
     """Every motion index of a length-``length`` trajectory using samples ``first..``."""
     for start in range(first, length):
         for end in range(start + m - 1, length):
@@ -405,6 +422,7 @@ class ReferenceDeduction:
     """The reference answer: ``optima[v] = E*(V)``, a minimiser per V, and ``MI**``."""
 
     prepared: Prepared
+    tables: tuple[dict[State, Delicate], ...]  # every delicate candidate per V
     optima: tuple[float, ...]
     minimisers: tuple[tuple[State, ...], ...]
     scores: tuple[float, ...]
@@ -418,13 +436,15 @@ def deduce(
 ) -> ReferenceDeduction:
     """The SPEC deduction by the plain dynamic program, every demonstration once as V."""
     prepared = prepare(demos, min_duration, background)
-    optima, minimisers = zip(*(optimum(prepared, v) for v in range(len(demos))), strict=True)
+    tables = tuple(delicate_table(prepared, v) for v in range(len(demos)))
+    optima, minimisers = zip(*(optimum(prepared, v, t) for v, t in enumerate(tables)), strict=True)
     scores = tuple(e / len(prepared.scaled[v]) for v, e in enumerate(optima))
     chosen = scores.index(min(scores))
-    segments = tuple(Segment(n, l, prepared.object_names[s]) for n, l, s in minimisers[chosen])
+    names = prepared.object_names
+    segments = tuple(Segment(start, end, names[s]) for start, end, s in minimisers[chosen])
+    merged = events(segments, prepared.m)
     return ReferenceDeduction(
-        prepared, tuple(optima), tuple(minimisers), scores, chosen, segments,
-        events(segments, prepared.m),
+        prepared, tables, optima, minimisers, scores, chosen, segments, merged
     )
 
 
@@ -441,7 +461,7 @@ def generate(
     poses = prepared.metres[validating]
     length = len(poses)
     out = np.empty((length, 7))
-    t0, p0, v0 = 0, np.asarray(start, dtype=np.float64), np.zeros(7)
+    previous = Knot(0, np.asarray(start, dtype=np.float64), np.zeros(7))
     first_sample = 0
     for segment in segments:
         obj = prepared.object_names.index(segment.obj)
@@ -451,18 +471,17 @@ def generate(
             target = np.zeros(4)
         else:
             raise ValueError(f"the new environment has no object {segment.obj!r}")
-        piece = transform(
-            poses[segment.start : segment.end + 1], prepared.objects_metres[validating, obj], target
-        )
-        start_velocity = piece[1] - piece[0] if len(piece) > 1 else np.zeros(7)
+        source = prepared.objects_metres[validating, obj]
+        piece = transform(poses[segment.start : segment.end + 1], source, target)
+        still = len(piece) == 1
+        entry = Knot(segment.start, piece[0], np.zeros(7) if still else piece[1] - piece[0])
         times = np.arange(first_sample, segment.start)
-        out[times] = hermite(times, t0, p0, v0, segment.start, piece[0], start_velocity)
+        out[times] = hermite(times, previous, entry)
         out[segment.start : segment.end + 1] = piece
-        t0, p0 = segment.end, piece[-1]
-        v0 = piece[-1] - piece[-2] if len(piece) > 1 else np.zeros(7)
+        previous = Knot(segment.end, piece[-1], np.zeros(7) if still else piece[-1] - piece[-2])
         first_sample = segment.end + 1
     times = np.arange(first_sample, length)
-    out[times] = hermite(times, t0, p0, v0, length - 1, np.asarray(end, dtype=float), np.zeros(7))
+    out[times] = hermite(times, previous, Knot(length - 1, np.asarray(end, float), np.zeros(7)))
     out[:, 3:] /= np.linalg.norm(out[:, 3:], axis=1, keepdims=True)
     return out
 

@@ -6,11 +6,11 @@ import functools
 import itertools
 import math
 
+import demo_factory as factory
 import numpy as np
 import pytest
-
-import demo_factory as factory
 import spec_reference as ref
+
 from deduction import BACKGROUND, Demonstration, Segment
 
 
@@ -97,7 +97,8 @@ def test_hermite_hits_ends_with_their_velocities_and_midpoint() -> None:
     rng = np.random.default_rng(0)
     p0, v0, p1, v1 = rng.normal(size=(4, 7))
     t0, t1, eps = 2.0, 7.0, 1e-6
-    curve = ref.hermite(np.array([t0, t0 + eps, t1 - eps, t1, 4.5]), t0, p0, v0, t1, p1, v1)
+    times = np.array([t0, t0 + eps, t1 - eps, t1, 4.5])
+    curve = ref.hermite(times, ref.Knot(t0, p0, v0), ref.Knot(t1, p1, v1))
     np.testing.assert_allclose(curve[0], p0, atol=1e-12)
     np.testing.assert_allclose(curve[3], p1, atol=1e-12)
     np.testing.assert_allclose((curve[1] - curve[0]) / eps, v0, atol=1e-4)
@@ -111,16 +112,16 @@ def test_move_error_hand_computed_max_over_training() -> None:
     p1 = np.zeros((2, 7))
     p1[:, 0] = [1.0, 2.0]
     zeros = np.zeros((2, 7))
-    assert ref.move_error(validating, 0, 1, 0, zeros, zeros, 2, p1, zeros) == 1.0
-    assert ref.move_error(validating, 1, 0, 0, zeros, zeros, 2, p1, zeros) == 0.0  # empty
+    start, end = ref.Knot(0, zeros, zeros), ref.Knot(2, p1, zeros)
+    assert ref.move_error(validating, 0, 1, start, end) == 1.0
+    assert ref.move_error(validating, 1, 0, start, end) == 0.0  # empty
 
 
 def test_move_error_is_zero_when_the_curve_reproduces_a_straight_line() -> None:
     validating = np.outer(np.arange(6.0), np.arange(1.0, 8.0))  # V[t] = t * w
     w = validating[1][None]
-    assert ref.move_error(validating, 2, 4, 1, validating[[1]], w, 5, validating[[5]], w) == (
-        pytest.approx(0.0, abs=1e-20)
-    )
+    start, end = ref.Knot(1, validating[[1]], w), ref.Knot(5, validating[[5]], w)
+    assert ref.move_error(validating, 2, 4, start, end) == pytest.approx(0.0, abs=1e-20)
 
 
 # ----------------------------------------------------------------------------- transform
@@ -181,7 +182,8 @@ def test_position_scale_hand_computed() -> None:
 
 
 @pytest.mark.parametrize(
-    ("min_duration", "rate", "m"), [(0.3, 30.0, 9), (0.3, 10.0, 3), (0.25, 10.0, 3), (0.2, 10.0, 2)]
+    ("min_duration", "rate", "m"),
+    [(0.3, 30.0, 9), (0.3, 10.0, 3), (0.25, 10.0, 3), (0.2, 10.0, 2), (1.1, 50.0, 55)],
 )
 def test_min_samples_is_the_ceiling_without_float_noise(
     min_duration: float, rate: float, m: int
@@ -286,20 +288,28 @@ def test_deduce_picks_the_smallest_normalised_optimum() -> None:
     assert result.validating_index == int(np.argmin(result.scores))
     names = result.prepared.object_names
     chosen = result.minimisers[result.validating_index]
-    assert result.segments == tuple(Segment(n, l, names[s]) for n, l, s in chosen)
+    assert result.segments == tuple(Segment(start, end, names[s]) for start, end, s in chosen)
 
 
 # ----------------------------------------------------------------------------- events
 def test_events_merge_runs_on_one_object_with_short_gaps() -> None:
     segments = [
-        Segment(0, 3, "B"), Segment(5, 8, "B"), Segment(11, 14, "B"),  # gaps 1 and 2
-        Segment(15, 17, "C"), Segment(20, 22, "B"),
+        Segment(0, 3, "B"),
+        Segment(5, 8, "B"),
+        Segment(11, 14, "B"),  # gaps 1 and 2
+        Segment(15, 17, "C"),
+        Segment(20, 22, "B"),
     ]
     assert ref.events(segments, 3) == (
-        Segment(0, 14, "B"), Segment(15, 17, "C"), Segment(20, 22, "B"),
+        Segment(0, 14, "B"),
+        Segment(15, 17, "C"),
+        Segment(20, 22, "B"),
     )
     assert ref.events(segments, 2) == (
-        Segment(0, 8, "B"), Segment(11, 14, "B"), Segment(15, 17, "C"), Segment(20, 22, "B"),
+        Segment(0, 8, "B"),
+        Segment(11, 14, "B"),
+        Segment(15, 17, "C"),
+        Segment(20, 22, "B"),
     )
     assert ref.events([Segment(0, 2, "B"), Segment(3, 5, "B")], 1) == (Segment(0, 5, "B"),)
 
@@ -341,7 +351,8 @@ def test_generate_in_the_same_environment_keeps_the_pieces() -> None:
     out = ref.generate(result.prepared, v, result.segments, same, poses[0], poses[-1])
     assert out.shape == poses.shape
     for segment in result.segments:
-        np.testing.assert_allclose(out[segment.start : segment.end + 1], poses[segment.start : segment.end + 1], atol=1e-12)
+        piece = slice(segment.start, segment.end + 1)
+        np.testing.assert_allclose(out[piece], poses[piece], atol=1e-12)
     np.testing.assert_allclose(out[[0, -1]], poses[[0, -1]], atol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(out[:, 3:], axis=1), 1.0, atol=1e-12)
 
@@ -356,10 +367,10 @@ def test_generate_moves_each_piece_with_its_object() -> None:
     for segment in result.segments:
         obj = prepared.object_names.index(segment.obj)
         target = np.array(new.get(segment.obj, (0.0, 0.0, 0.0, 0.0)))
-        expected = ref.transform(
-            prepared.metres[v][segment.start : segment.end + 1], prepared.objects_metres[v, obj], target
-        )
-        np.testing.assert_allclose(out[segment.start : segment.end + 1], expected, atol=1e-12)
+        piece = slice(segment.start, segment.end + 1)
+        source = prepared.objects_metres[v, obj]
+        expected = ref.transform(prepared.metres[v][piece], source, target)
+        np.testing.assert_allclose(out[piece], expected, atol=1e-12)
     if result.segments[0].start > 0:
         np.testing.assert_allclose(out[0], start, atol=1e-12)
     with pytest.raises(ValueError, match="no object"):
