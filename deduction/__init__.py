@@ -5,10 +5,10 @@ Public API::
     from deduction import Demonstration, Segment, Deduction, deduce, generate, dtw_position_error
 """
 
-from deduction.intention import Deduction, deduce
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError, Segment
 from deduction.dtw import dtw_position_error
 from deduction.generate import generate
+from deduction.intention import Deduction, deduce
 from deduction.io import (
     DemonstrationFileError,
     load_demonstration_csv,

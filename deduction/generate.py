@@ -42,7 +42,7 @@ def _object_poses(
 
 
 def generate(
-    result: "Deduction",  # noqa: F821  (deduction.intention.Deduction; kept apart to avoid a cycle)
+    result: Deduction,  # noqa: F821  (deduction.intention.Deduction; kept apart to avoid a cycle)
     objects: Mapping[str, Sequence[float]],
     start: Sequence[float] | np.ndarray,
     end: Sequence[float] | np.ndarray,

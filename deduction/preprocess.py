@@ -68,7 +68,7 @@ class Prepared:
 
 
 def min_samples_for(min_duration: float, rate: float) -> int:
-    """``m = ceil(min_duration · rate)`` (less 1e-9 against float noise: 0.3·10 is 3.0000000000000004)."""
+    """``m = ceil(min_duration · rate - 1e-9)``: the 1e-9 absorbs float noise (0.3 · 10 > 3)."""
     if not math.isfinite(min_duration) or min_duration <= 0:
         raise ValueError(f"min_duration must be a positive number of seconds; got {min_duration}")
     m = math.ceil(min_duration * rate - 1e-9)

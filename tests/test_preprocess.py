@@ -37,7 +37,8 @@ def test_sigma_and_scaling_follow_spec():
     centre = positions.mean(axis=0)
     sigma = np.sqrt(np.mean(np.sum((positions - centre) ** 2, axis=1)) / 3)
     assert prepared.sigma == pytest.approx(sigma, rel=1e-14)
-    np.testing.assert_allclose(prepared.scaled_poses[1][:, :3] * sigma + centre, demos[1].poses[:, :3])
+    restored = prepared.scaled_poses[1][:, :3] * sigma + centre
+    np.testing.assert_allclose(restored, demos[1].poses[:, :3])
     obj = demos[0].objects["B"]
     np.testing.assert_allclose(
         prepared.scaled_objects[0, 0, :3] * sigma + centre, obj[:3], rtol=0, atol=1e-12

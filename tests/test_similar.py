@@ -56,9 +56,8 @@ def test_bound_and_length_limit_only_drop_candidates_above_them():
     lengths = np.arange(14)[None, :] - np.arange(14)[:, None] + 1
     assert (full[~kept & (lengths <= 6) & (lengths >= 2)] > bound).all()
     assert not kept[lengths > 6].any()
-    finite = np.isfinite(full)
-    rows_monotone = [np.all(np.diff(row[np.isfinite(row)]) >= 0) for row in np.where(finite, full, np.nan)]
-    assert all(rows_monotone)
+    for row in full:
+        assert np.all(np.diff(row[np.isfinite(row)]) >= 0)  # E_sim never decreases with l
 
 
 def test_candidate_longer_than_the_training_cannot_be_followed():

@@ -30,7 +30,8 @@ def test_move_is_rigid_with_the_object(seed):
     source, target = rng.normal(size=4), rng.normal(size=4)
     moved = transform_by_object(poses, source, target)
     delta = target[3] - source[3]
-    rz = np.array([[np.cos(delta), -np.sin(delta), 0], [np.sin(delta), np.cos(delta), 0], [0, 0, 1]])
+    c, s = np.cos(delta), np.sin(delta)
+    rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
     np.testing.assert_allclose(moved[:, :3], (poses[:, :3] - source[:3]) @ rz.T + target[:3])
     for before, after in zip(poses[:, 3:], moved[:, 3:], strict=True):
         np.testing.assert_allclose(_rotation(after), rz @ _rotation(before), atol=1e-12)
