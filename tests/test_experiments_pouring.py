@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+
+from experiments import registry
+from experiments.paper import TABLE_4_4_ERROR_M
+from experiments.pouring import (
+    PouringConfig,
+    make_split_tasks,
+    pouring_split,
+    reduce_errors_by_size,
+    reduce_times_by_size,
+    split_key,
+)
+from experiments.protocol import SplitResult
+
+
+def _split(errors, correct=True, seconds=1.0, train=(0, 1)) -> SplitResult:
+    return SplitResult(train=train, test=tuple(range(2, 2 + len(errors))), validating=0,
+                       segments=((3, 9, "B"),), events=((3, 9, "B"),), order=("B", "C"),
+                       correct=correct, errors=tuple(errors), deduce_seconds=seconds,
+                       score=0.1, example=None, intentions=(((3, 9, "B"),), ()))
+
+
+def test_tasks_cover_every_setting_size_and_repetition():
+    config = PouringConfig(train_sizes=(2, 8), repetitions=3)
+    tasks = make_split_tasks("fig-4.8", config)
+    assert len(tasks) == 6 * 2 * 3 == len({t.key for t in tasks})
+    assert {t.params["demo_seed"] for t in tasks if t.params["cups"] == 2
+            and t.params["order"] == "same"} == {tasks[0].params["demo_seed"]}
+
+
+def test_split_task_is_deterministic_and_tests_only_matching_orders():
+    task = make_split_tasks("table-4.4", registry.get("table-4.4").quick)[0]
+    first = pouring_split(dict(task.params), task.rng())
+    again = pouring_split(dict(task.params), task.rng())
+    assert first.train == again.train and first.errors == again.errors
+    assert len(first.train) == task.params["train_size"]
+    assert set(first.test).isdisjoint(first.train)
+
+
+def test_error_table_is_the_mean_of_repetition_means():
+    config = PouringConfig(train_sizes=(2, 3), repetitions=2, settings=((2, "same"),))
+    results = {split_key(2, "same", 2, 0): _split([0.1, 0.3]),
+               split_key(2, "same", 2, 1): _split([0.4], correct=False),
+               split_key(2, "same", 3, 0): _split([]),  # no matching test demonstration
+               split_key(2, "same", 3, 1): _split([0.05])}
+    table = reduce_errors_by_size(config, results).table
+    size_2, size_3 = table.rows
+    record = dict(zip(table.columns, size_2, strict=True))
+    assert record["error_m"] == pytest.approx(np.mean([0.2, 0.4]))
+    assert record["intention_found"] == 1 and record["comparisons"] == 3
+    record = dict(zip(table.columns, size_3, strict=True))
+    assert record["error_m"] == pytest.approx(0.05) and record["repetitions_with_tests"] == 1
+
+
+def test_times_fit_the_exponent_of_the_growth(monkeypatch):
+    config = PouringConfig(train_sizes=(2, 4, 8), repetitions=1, settings=((2, "same"),))
+    results = {split_key(2, "same", r, 0): _split([], seconds=0.5 * r ** 2)
+               for r in (2, 4, 8)}
+    monkeypatch.setattr("experiments.pouring._lengths", lambda *a: [100, 100])
+    table = reduce_times_by_size(config, results).table
+    assert table.column("fitted_exponent")[0] == pytest.approx(2.0)
+    assert table.column("deduce_s") == [2.0, 8.0, 32.0]
+
+
+def test_table_4_4_quotes_the_dissertation():
+    assert TABLE_4_4_ERROR_M[(4, "arbitrary")] == 0.045 and len(TABLE_4_4_ERROR_M) == 6

@@ -1,0 +1,29 @@
+from experiments.robot_success import TARGET_RATE, RobotConfig, make_tasks, reduce
+
+
+def _run(success: bool, reason: str = "") -> dict:
+    return {"task": "pouring", "success": success, "reason": reason}
+
+
+def test_tasks_carry_the_jam_training_size():
+    tasks = {t.key: t for t in make_tasks(RobotConfig())}
+    assert len(tasks) == 9
+    assert tasks["jam"].params["training"] == 10 and tasks["pour-2-same"].params["training"] == 8
+    assert tasks["coffee-1"].params["demo_seed"] != tasks["coffee-2"].params["demo_seed"]
+
+
+def test_reduce_rates_against_the_target_and_says_why():
+    config = RobotConfig(environments=10, settings=("pour-2-same", "coffee-1"))
+    results = {
+        "pour-2-same": {"order": ["B", "C"], "correct": True,
+                        "runs": [_run(True)] * 9 + [_run(False, "B got 2/150")]},
+        "coffee-1": {"order": ["background", "B"], "correct": False,
+                     "runs": [_run(True)] * 5 + [_run(False, "stir_angle 1.2")] * 5},
+    }
+    outcome = reduce(config, results)
+    assert outcome.table.column("success_rate") == [0.9, 0.5]
+    assert outcome.table.column("meets_target") == [True, False]
+    assert TARGET_RATE == 0.9
+    assert "coffee-1" in outcome.notes and "stir_angle 1.2" in outcome.notes
+    assert "deduced intention is wrong" in outcome.notes
+    assert "pour-2-same**" not in outcome.notes
