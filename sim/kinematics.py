@@ -23,6 +23,7 @@ origin is the robot base on the table.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -142,36 +143,35 @@ def tool_to_flange(tool_poses: np.ndarray, tool_in_flange: object) -> np.ndarray
     return poses_to_matrices(as_poses(tool_poses, "tool poses")) @ np.linalg.inv(grasp)
 
 
-def dh_transforms(q: np.ndarray) -> np.ndarray:
-    """Frames 1 to 6 of the DH chain in the world frame.
+def dh_chain(q: np.ndarray, links: int = 6) -> np.ndarray:
+    """DH frames 1..``links`` in the world frame for a batch of joint vectors.
 
     Parameters
     ----------
-    q : ndarray, shape (6,)
-        Joint angles J1..J6, radians.
+    q : ndarray, shape (N, 6)
+        Joint angles J1..J6, radians (only the first ``links`` are used).
+    links : int
+        How many links of the chain to compose.
 
     Returns
     -------
-    ndarray, shape (6, 4, 4)
-        Homogeneous transform of DH frame i (i = 1..6) in the base frame; index 5 is the flange.
+    ndarray, shape (N, links, 4, 4)
+        Homogeneous transform of DH frame i in the world frame; frame 6 is the flange.
     """
     q = np.asarray(q, dtype=np.float64)
-    frames = np.empty((6, 4, 4))
-    current = np.eye(4)
-    for i in range(6):
-        theta = q[i] + DH_OFFSET[i]
+    frames = np.empty((len(q), links, 4, 4))
+    current = np.broadcast_to(np.eye(4), (len(q), 4, 4))
+    for i in range(links):
+        theta = q[:, i] + DH_OFFSET[i]
         ct, st = np.cos(theta), np.sin(theta)
         ca, sa = np.cos(DH_ALPHA[i]), np.sin(DH_ALPHA[i])
-        link = np.array(
-            [
-                [ct, -st * ca, st * sa, DH_A[i] * ct],
-                [st, ct * ca, -ct * sa, DH_A[i] * st],
-                [0.0, sa, ca, DH_D[i]],
-                [0.0, 0.0, 0.0, 1.0],
-            ]
-        )
+        link = np.zeros((len(q), 4, 4))
+        link[:, 0] = np.stack([ct, -st * ca, st * sa, DH_A[i] * ct], axis=-1)
+        link[:, 1] = np.stack([st, ct * ca, -ct * sa, DH_A[i] * st], axis=-1)
+        link[:, 2, 1:] = (sa, ca, DH_D[i])
+        link[:, 3, 3] = 1.0
         current = current @ link
-        frames[i] = current
+        frames[:, i] = current
     return frames
 
 
@@ -180,71 +180,133 @@ def forward_kinematics(q: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    q : array_like, shape (6,)
+    q : array_like, shape (6,) or (N, 6)
         Joint angles J1..J6, radians.
 
     Returns
     -------
-    ndarray, shape (4, 4)
+    ndarray, shape (4, 4) or (N, 4, 4)
         Homogeneous transform of the flange frame (metres) in the world frame.
     """
     q = np.asarray(q, dtype=np.float64)
-    if q.shape != (6,):
-        raise ValueError(f"joint vector must have shape (6,); got {q.shape}")
-    return dh_transforms(q)[5]
+    if q.ndim not in (1, 2) or q.shape[-1] != 6:
+        raise ValueError(f"joint vectors must have shape (6,) or (N, 6); got {q.shape}")
+    if q.ndim == 2:
+        return dh_chain(q)[:, 5]
+    flange = np.eye(4)
+    for i in range(6):  # the same product as dh_chain, cheaper for one joint vector
+        ct, st = math.cos(q[i] + DH_OFFSET[i]), math.sin(q[i] + DH_OFFSET[i])
+        ca, sa = math.cos(DH_ALPHA[i]), math.sin(DH_ALPHA[i])
+        flange = flange @ np.array(
+            [
+                [ct, -st * ca, st * sa, DH_A[i] * ct],
+                [st, ct * ca, -ct * sa, DH_A[i] * st],
+                [0.0, sa, ca, DH_D[i]],
+                [0.0, 0.0, 0.0, 1.0],
+            ]
+        )
+    return flange
 
 
 def _wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def _arm_candidates(wrist: np.ndarray, seed_q1: float) -> list[tuple[float, float, float] | None]:
-    """Joints 1-3 placing the wrist centre at ``wrist``: the forward and the overhead branch."""
-    radius = float(np.hypot(wrist[0], wrist[1]))
-    heading = float(np.arctan2(wrist[1], wrist[0])) if radius > _SINGULAR else seed_q1
-    branches: list[tuple[float, float, float] | None] = []
-    for q1, signed_radius in ((heading, radius), (float(_wrap(heading + np.pi)), -radius)):
-        across = signed_radius - A1  # m, wrist from the shoulder axis, in the arm plane
-        up = wrist[2] - D1
-        cos_bend = (across**2 + up**2 - A2**2 - _FOREARM**2) / (2.0 * A2 * _FOREARM)
-        if abs(cos_bend) > 1.0:
-            branches.append(None)
-            continue
-        bend = float(np.arccos(cos_bend))  # only the bend > 0 branch keeps J3 in 50..170 deg
-        q3 = bend + _FOREARM_ANGLE
-        q2 = float(
-            _wrap(
-                np.arctan2(across, up)
-                - np.arctan2(_FOREARM * np.sin(bend), A2 + _FOREARM * np.cos(bend))
-            )
-        )
-        branches.append((q1, q2, q3))
-    return branches
+@dataclass(frozen=True, eq=False)
+class IkCandidates:
+    """All closed-form IK solutions of a batch of flange poses.
+
+    Attributes
+    ----------
+    q : ndarray, shape (N, 8, 6)
+        Candidates per pose: 2 shoulder branches (forward, overhead) x 2 wrist flips x 2 turns
+        of J6 (q6 and q6 -/+ 2 pi), radians. Meaningless where ``valid`` is False.
+    valid : ndarray of bool, shape (N, 8)
+        Candidate solves the pose and lies inside the Table 4.2 limits.
+    reasons : tuple of str, length N
+        ``""`` where some candidate is valid, else ``"out of reach"`` or ``"joint limit J<k>"``
+        (the limit that excluded the candidate nearest to its limits).
+    singular : ndarray of bool, shape (N,)
+        Wrist (sin q5 ~ 0) or shoulder (wrist centre on the J1 axis) singularity: the free
+        angle (q4, resp. q1) was taken from the seed.
+    """
+
+    q: np.ndarray
+    valid: np.ndarray
+    reasons: tuple[str, ...]
+    singular: np.ndarray
 
 
-def _wrist_candidates(wrist_rotation: np.ndarray, seed_q4: float) -> list[tuple[float, float, float]]:
-    """Joints 4-6 with ``Rz(q4) Ry(-q5) Rz(q6) = wrist_rotation`` (both wrist flips)."""
-    r = wrist_rotation
-    sin5 = float(np.hypot(r[0, 2], r[1, 2]))
-    q5 = float(np.arctan2(sin5, r[2, 2]))
-    if sin5 < _SINGULAR:
-        q4 = seed_q4
-        q6 = float(_wrap(np.arctan2(r[1, 0], r[0, 0]) - q4))
-        return [(q4, q5, q6)]
-    q4 = float(np.arctan2(-r[1, 2], -r[0, 2]))
-    q6 = float(np.arctan2(-r[2, 1], r[2, 0]))
-    return [(q4, q5, q6), (float(_wrap(q4 + np.pi)), -q5, float(_wrap(q6 + np.pi)))]
+def _arm_branches(wrist: np.ndarray, seed_q1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joints 1-3 placing wrist centres ``(N, 3)``: ``(N, 2, 3)`` angles for the forward and the
+    overhead branch, their reachability ``(N, 2)`` and the shoulder singularity ``(N,)``."""
+    radius = np.hypot(wrist[:, 0], wrist[:, 1])
+    on_axis = radius < _SINGULAR
+    heading = np.where(on_axis, seed_q1, np.arctan2(wrist[:, 1], wrist[:, 0]))
+    q1 = np.stack([heading, _wrap(heading + np.pi)], axis=1)
+    across = np.stack([radius, -radius], axis=1) - A1  # m, wrist from the J2 axis, arm plane
+    up = (wrist[:, 2] - D1)[:, None]
+    cos_bend = (across**2 + up**2 - A2**2 - _FOREARM**2) / (2.0 * A2 * _FOREARM)
+    reached = np.abs(cos_bend) <= 1.0
+    bend = np.arccos(np.clip(cos_bend, -1.0, 1.0))  # only bend > 0 keeps J3 in 50..170 deg
+    q2 = _wrap(np.arctan2(across, up) - np.arctan2(_FOREARM * np.sin(bend), A2 + _FOREARM * np.cos(bend)))
+    return np.stack([q1, q2, bend + _FOREARM_ANGLE], axis=-1), reached, on_axis
 
 
-def _violated_joint(q: np.ndarray) -> int | None:
-    """1-based index of the joint farthest outside its limits, or None when all are inside."""
-    excess = np.maximum(JOINT_LOWER - q, q - JOINT_UPPER)
-    worst = int(np.argmax(excess))
-    return worst + 1 if excess[worst] > _LIMIT_SLACK else None
+def _wrist_flips(rotation: np.ndarray, seed_q4: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joints 4-6 with ``Rz(q4) Ry(-q5) Rz(q6) = rotation`` ``(M, 3, 3)``: ``(M, 2, 3)`` angles of
+    both wrist flips, and the wrist singularity ``(M,)``."""
+    r = rotation
+    sin5 = np.hypot(r[:, 0, 2], r[:, 1, 2])
+    singular = sin5 < _SINGULAR
+    q5 = np.arctan2(sin5, r[:, 2, 2])
+    q4 = np.where(singular, seed_q4, np.arctan2(-r[:, 1, 2], -r[:, 0, 2]))
+    q6 = np.where(singular, _wrap(np.arctan2(r[:, 1, 0], r[:, 0, 0]) - q4), np.arctan2(-r[:, 2, 1], r[:, 2, 0]))
+    first = np.stack([q4, q5, q6], axis=-1)
+    second = np.stack([_wrap(q4 + np.pi), -q5, _wrap(q6 + np.pi)], axis=-1)
+    return np.stack([first, second], axis=1), singular
+
+
+def ik_batch(flanges: np.ndarray, seeds: np.ndarray) -> IkCandidates:
+    """Every closed-form IK solution of flange poses ``(N, 4, 4)`` (metres, world frame).
+
+    ``seeds`` ``(N, 6)`` or ``(6,)`` (radians) fix the free angle at singularities.
+    """
+    flanges = np.asarray(flanges, dtype=np.float64).reshape(-1, 4, 4)
+    count = len(flanges)
+    seeds = np.broadcast_to(np.asarray(seeds, dtype=np.float64), (count, 6))
+    wrist = flanges[:, :3, 3] - D6 * flanges[:, :3, 2]
+    arm, reached, on_axis = _arm_branches(wrist, seeds[:, 0])
+    base_to_3 = dh_chain(np.concatenate([arm.reshape(-1, 3), np.zeros((2 * count, 3))], axis=1), 3)
+    rotation = np.swapaxes(base_to_3[:, 2, :3, :3], 1, 2) @ np.repeat(flanges[:, :3, :3], 2, axis=0)
+    wrist_angles, wrist_singular = _wrist_flips(rotation, np.repeat(seeds[:, 3], 2))
+    q = np.empty((count, 2, 2, 2, 6))  # branch, flip, turn, joint
+    q[..., :3] = arm[:, :, None, None, :]
+    q[..., 3:] = wrist_angles.reshape(count, 2, 2, 1, 3)
+    q[:, :, :, 1, 5] -= 2.0 * np.pi * np.sign(q[:, :, :, 0, 5])
+    q = q.reshape(count, 8, 6)
+    excess = np.maximum(JOINT_LOWER - q, q - JOINT_UPPER)  # rad, > 0 outside a limit
+    arm_ok = np.repeat(reached, 4, axis=1)
+    valid = arm_ok & (excess.max(axis=2) <= _LIMIT_SLACK)
+    reasons = []
+    for index in range(count):
+        if valid[index].any():
+            reasons.append("")
+        elif not arm_ok[index].any():
+            reasons.append(OUT_OF_REACH)
+        else:
+            first_turns = arm_ok[index] & (np.arange(8) % 2 == 0)
+            worst = np.where(first_turns, excess[index].max(axis=1), np.inf)
+            nearest = int(np.argmin(worst))
+            reasons.append(f"joint limit J{int(np.argmax(excess[index, nearest])) + 1}")
+    singular = on_axis | wrist_singular.reshape(count, 2).any(axis=1)
+    return IkCandidates(
+        q=np.clip(q, JOINT_LOWER, JOINT_UPPER), valid=valid, reasons=tuple(reasons), singular=singular
+    )
 
 
 def ik_candidates(flange: np.ndarray, seed: np.ndarray) -> tuple[list[np.ndarray], str]:
-    """Every joint solution of a flange pose within the joint limits.
+    """Every joint solution of one flange pose within the joint limits.
 
     Parameters
     ----------
@@ -261,29 +323,8 @@ def ik_candidates(flange: np.ndarray, seed: np.ndarray) -> tuple[list[np.ndarray
         Empty when there are solutions, otherwise why not: ``"out of reach"`` or
         ``"joint limit J<k>"`` (the joint limit that excluded the nearest candidate).
     """
-    wrist = flange[:3, 3] - D6 * flange[:3, 2]
-    solutions: list[np.ndarray] = []
-    nearest_violation: tuple[float, int] | None = None
-    for arm in _arm_candidates(wrist, float(seed[0])):
-        if arm is None:
-            continue
-        base_to_3 = dh_transforms(np.array([*arm, 0.0, 0.0, 0.0]))[2]
-        wrist_rotation = base_to_3[:3, :3].T @ flange[:3, :3]
-        for q4, q5, q6 in _wrist_candidates(wrist_rotation, float(seed[3])):
-            for turn in (0.0, -2.0 * np.pi * np.sign(q6)):
-                q = np.array([*arm, q4, q5, q6 + turn])
-                joint = _violated_joint(q)
-                if joint is None:
-                    solutions.append(np.clip(q, JOINT_LOWER, JOINT_UPPER))
-                elif turn == 0.0:
-                    excess = float(np.max(np.maximum(JOINT_LOWER - q, q - JOINT_UPPER)))
-                    if nearest_violation is None or excess < nearest_violation[0]:
-                        nearest_violation = (excess, joint)
-    if solutions:
-        return solutions, ""
-    if nearest_violation is None:
-        return [], OUT_OF_REACH
-    return [], f"joint limit J{nearest_violation[1]}"
+    batch = ik_batch(flange[None], seed)
+    return list(batch.q[0][batch.valid[0]]), batch.reasons[0]
 
 
 class UnreachableError(ValueError):
@@ -384,12 +425,7 @@ def reachable(tool_poses: np.ndarray, tool_in_flange: object) -> ReachReport:
     ReachReport
         Per sample: reachable or not, and the reason. Collisions are not checked.
     """
-    flanges = tool_to_flange(tool_poses, tool_in_flange)
-    ok = np.zeros(len(flanges), dtype=bool)
-    reasons: list[str] = []
-    for index, flange in enumerate(flanges):
-        solutions, reason = ik_candidates(flange, HOME)
-        ok[index] = bool(solutions)
-        reasons.append(reason)
+    batch = ik_batch(tool_to_flange(tool_poses, tool_in_flange), HOME)
+    ok = batch.valid.any(axis=1)
     ok.flags.writeable = False
-    return ReachReport(reachable=ok, reasons=tuple(reasons))
+    return ReachReport(reachable=ok, reasons=batch.reasons)

@@ -19,11 +19,13 @@ from sim.kinematics import (
     ReachReport,
     UnreachableError,
     as_poses,
+    ik_batch,
     ik_candidates,
     tool_to_flange,
 )
 
 COMMAND_RATE = 141.0  # Hz, 7.1 ms operation control time of the RV-2A, dissertation 4.1
+_RETIME_ATTEMPTS = 6  # slow-down refinements before fit_speed_limits gives up
 
 
 class TrajectoryUnreachableError(UnreachableError):
@@ -203,18 +205,18 @@ def solve_joint_path(flanges: np.ndarray, seed: np.ndarray = HOME) -> np.ndarray
     previous = np.asarray(seed, dtype=np.float64)
     if previous.shape != (6,):
         raise ValueError(f"seed must have shape (6,); got {previous.shape}")
-    path = np.empty((len(flanges), 6))
-    reasons = [""] * len(flanges)
-    for index, flange in enumerate(flanges):
-        solutions, reasons[index] = ik_candidates(flange, previous)
-        if not solutions:
-            continue
-        distances = [float(np.linalg.norm(solution - previous)) for solution in solutions]
-        path[index] = previous = solutions[int(np.argmin(distances))]
-    ok = np.array([reason == "" for reason in reasons])
-    if not ok.all():
-        report = ReachReport(reachable=ok, reasons=tuple(reasons))
+    batch = ik_batch(flanges, previous)
+    if not batch.valid.any(axis=1).all():
+        report = ReachReport(reachable=batch.valid.any(axis=1), reasons=batch.reasons)
         raise TrajectoryUnreachableError(f"tool trajectory: {report.summary()}", report)
+    path = np.empty((len(flanges), 6))
+    for index in range(len(flanges)):
+        if batch.singular[index]:  # the free angle must come from the previous solution
+            solutions = np.array(ik_candidates(flanges[index], previous)[0])
+        else:
+            solutions = batch.q[index][batch.valid[index]]
+        distances = np.einsum("kj,kj->k", solutions - previous, solutions - previous)
+        path[index] = previous = solutions[int(np.argmin(distances))]
     return path
 
 
@@ -224,6 +226,7 @@ def tool_to_joint_trajectory(
     tool_in_flange: object,
     seed: np.ndarray = HOME,
     command_rate: float = COMMAND_RATE,
+    slow_down: float = 1.0,
 ) -> JointTrajectory:
     """Joint trajectory at ``command_rate`` that moves the held tool along ``tool_poses``.
 
@@ -239,11 +242,14 @@ def tool_to_joint_trajectory(
         Configuration the first sample's solution is chosen nearest to, radians.
     command_rate : float
         Command rate, Hz.
+    slow_down : float
+        Play the tool trajectory this many times slower (the same path, uniformly retimed);
+        see :func:`fit_speed_limits`.
 
     Returns
     -------
     JointTrajectory
-        ``N = floor((L - 1) / rate * command_rate) + 1`` commands. A forced branch change
+        ``N = floor((L - 1) / rate * slow_down * command_rate) + 1`` commands. A forced branch change
         shows up as a joint-speed spike: check :func:`speed_violations`.
 
     Raises
@@ -251,9 +257,70 @@ def tool_to_joint_trajectory(
     TrajectoryUnreachableError
         When some resampled sample cannot be reached (indices are of the resampled samples).
     """
-    times, resampled = resample_poses(tool_poses, rate, command_rate)
+    if not slow_down > 0.0:
+        raise ValueError(f"slow_down must be positive; got {slow_down}")
+    times, resampled = resample_poses(tool_poses, rate / slow_down, command_rate)
     q = solve_joint_path(tool_to_flange(resampled, tool_in_flange), seed)
     return JointTrajectory(times=times, q=q, qd=np.gradient(q, times, axis=0))
+
+
+def fit_speed_limits(
+    tool_poses: np.ndarray,
+    rate: float,
+    tool_in_flange: object,
+    seed: np.ndarray = HOME,
+    margin: float = 0.95,
+    max_slow_down: float = 20.0,
+    command_rate: float = COMMAND_RATE,
+) -> tuple[JointTrajectory, float]:
+    """Joint trajectory of ``tool_poses`` slowed down uniformly until every joint stays within
+    ``margin`` times its Table 4.2 speed.
+
+    Parameters
+    ----------
+    tool_poses, rate, tool_in_flange, seed, command_rate
+        As for :func:`tool_to_joint_trajectory`.
+    margin : float
+        Fraction of the maximum joint speeds to stay under, in (0, 1].
+    max_slow_down : float
+        Largest slow-down factor to try.
+
+    Returns
+    -------
+    trajectory : JointTrajectory
+        The retimed joint trajectory (the unchanged one when it already fits).
+    slow_down : float
+        The factor applied (1.0 when none was needed); durations grow by this factor.
+
+    Raises
+    ------
+    ValueError
+        When more than ``max_slow_down`` would be needed, or slowing down does not lower the
+        peak speed (a jump between IK branches, which no retiming removes).
+    """
+    if not 0.0 < margin <= 1.0:
+        raise ValueError(f"margin must be in (0, 1]; got {margin}")
+    slow_down = 1.0
+    for _ in range(_RETIME_ATTEMPTS):
+        trajectory = tool_to_joint_trajectory(tool_poses, rate, tool_in_flange, seed, command_rate, slow_down)
+        excess = float(np.max(np.abs(trajectory.qd).max(axis=0) / (margin * MAX_JOINT_SPEED)))
+        if excess <= 1.0:
+            return trajectory, slow_down
+        needed = slow_down * excess * (1.0 + 1e-3)  # resampling shifts peaks a little: overshoot
+        violations = "; ".join(str(v) for v in speed_violations(trajectory))
+        if slow_down > 1.0 and excess > 1.5:
+            raise ValueError(
+                f"slowing the tool trajectory down {slow_down:.3g} times left the joints at "
+                f"{excess:.3g} times {margin:.0%} of their speeds ({violations}): a jump between "
+                "IK branches, which no retiming removes"
+            )
+        if needed > max_slow_down:
+            raise ValueError(
+                f"tool trajectory needs a slow-down of {needed:.3g}, more than max_slow_down = "
+                f"{max_slow_down:.3g}, to keep under {margin:.0%} of the joint speeds ({violations})"
+            )
+        slow_down = needed
+    raise ValueError(f"slow-down did not converge after {_RETIME_ATTEMPTS} attempts ({slow_down:.3g})")
 
 
 def speed_violations(

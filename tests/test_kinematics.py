@@ -43,11 +43,19 @@ def test_forward_kinematics_matches_mujoco_flange_site(robot) -> None:
         )
 
 
+def test_batched_forward_kinematics_equals_one_at_a_time() -> None:
+    q = _random_q(np.random.default_rng(8), 50)
+    single = np.array([kin.forward_kinematics(x) for x in q])
+    np.testing.assert_allclose(kin.forward_kinematics(q), single, rtol=0, atol=1e-15)
+
+
 def test_mjcf_limits_and_home_match_table_4_2(robot) -> None:
     model, _ = robot
     for i in range(6):
         joint = model.joint(f"joint{i + 1}")
-        np.testing.assert_allclose(joint.range, [kin.JOINT_LOWER[i], kin.JOINT_UPPER[i]], atol=1e-12)
+        np.testing.assert_allclose(
+            joint.range, [kin.JOINT_LOWER[i], kin.JOINT_UPPER[i]], atol=1e-12
+        )
         np.testing.assert_allclose(model.actuator(f"joint{i + 1}").ctrlrange, joint.range)
         np.testing.assert_allclose(
             model.actuator(f"joint{i + 1}_velocity").ctrlrange,
@@ -59,7 +67,9 @@ def test_mjcf_limits_and_home_match_table_4_2(robot) -> None:
 
 def test_home_flange_points_down_in_front_of_the_base() -> None:
     flange = kin.forward_kinematics(kin.HOME)
-    np.testing.assert_allclose(flange[:3, 3], [kin.A1 + kin.D4, 0.0, kin.D1 + kin.A2 + kin.A3 - kin.D6], atol=1e-12)
+    np.testing.assert_allclose(
+        flange[:3, 3], [kin.A1 + kin.D4, 0.0, kin.D1 + kin.A2 + kin.A3 - kin.D6], atol=1e-12
+    )
     np.testing.assert_allclose(flange[:3, 2], [0.0, 0.0, -1.0], atol=1e-12)
 
 
@@ -100,8 +110,23 @@ def test_wrist_singularity_keeps_the_seed_joint4() -> None:
     q = np.deg2rad([10.0, 20.0, 100.0, 30.0, 0.0, -20.0])
     seed = np.deg2rad([10.0, 20.0, 100.0, 25.0, 0.0, -15.0])
     solution = kin.inverse_kinematics(kin.forward_kinematics(q), seed=seed)
-    np.testing.assert_allclose(kin.forward_kinematics(solution), kin.forward_kinematics(q), atol=1e-9)
+    np.testing.assert_allclose(
+        kin.forward_kinematics(solution), kin.forward_kinematics(q), atol=1e-9
+    )
     assert solution[3] == pytest.approx(seed[3])
+
+
+def test_batch_marks_singular_samples_and_agrees_with_single_pose_ik() -> None:
+    rng = np.random.default_rng(9)
+    q = _random_q(rng, 40)
+    q[::10, 4] = 0.0  # wrist singularity
+    flanges = kin.forward_kinematics(q)
+    batch = kin.ik_batch(flanges, kin.HOME)
+    np.testing.assert_array_equal(batch.singular, np.arange(40) % 10 == 0)
+    for index in range(40):
+        solutions, reason = kin.ik_candidates(flanges[index], kin.HOME)
+        np.testing.assert_allclose(np.array(solutions), batch.q[index][batch.valid[index]])
+        assert reason == batch.reasons[index] == ""
 
 
 def test_pose_far_away_is_reported_out_of_reach() -> None:
@@ -114,7 +139,9 @@ def test_pose_needing_elbow_beyond_joint3_limit_is_reported() -> None:
     # Wrist centre 12 cm from the shoulder axis, forward and down: the elbow would have to fold
     # to about 182 deg, beyond J3's 170 deg (the nearest the J3 limit allows is 17 cm).
     flange = kin.forward_kinematics(np.deg2rad([0.0, 40.0, 160.0, 0.0, 30.0, 0.0]))
-    wrist = np.array([kin.A1 + 0.12 * np.sin(np.pi * 0.75), 0.0, kin.D1 + 0.12 * np.cos(np.pi * 0.75)])
+    wrist = np.array(
+        [kin.A1 + 0.12 * np.sin(np.pi * 0.75), 0.0, kin.D1 + 0.12 * np.cos(np.pi * 0.75)]
+    )
     flange[:3, 3] = wrist + kin.D6 * flange[:3, 2]
     with pytest.raises(kin.UnreachableError, match="joint limit J3"):
         kin.inverse_kinematics(flange)
@@ -125,7 +152,10 @@ def test_reachable_reports_each_failing_sample_and_its_reason() -> None:
     grasp = np.array([0.0, 0.0, 0.1, 1.0, 0.0, 0.0, 0.0])  # tool 10 cm out along the flange
     flange_in_tool = np.linalg.inv(kin.poses_to_matrices(grasp)[0])
     tool_poses = np.array(
-        [kin.matrix_to_pose(kin.forward_kinematics(q) @ np.linalg.inv(flange_in_tool)) for q in _random_q(rng, 20)]
+        [
+            kin.matrix_to_pose(kin.forward_kinematics(q) @ np.linalg.inv(flange_in_tool))
+            for q in _random_q(rng, 20)
+        ]
     )
     tool_poses[7, :3] = [2.0, 0.0, 0.0]
     report = kin.reachable(tool_poses, grasp)

@@ -13,7 +13,9 @@ _GRASP = np.array([0.0, 0.02, 0.09, np.cos(np.pi / 6), 0.0, np.sin(np.pi / 6), 0
 
 def _tool_poses_along(joint_path: np.ndarray, grasp: np.ndarray = _GRASP) -> np.ndarray:
     grasp_matrix = kin.poses_to_matrices(grasp)[0]
-    return np.array([kin.matrix_to_pose(kin.forward_kinematics(q) @ grasp_matrix) for q in joint_path])
+    return np.array(
+        [kin.matrix_to_pose(kin.forward_kinematics(q) @ grasp_matrix) for q in joint_path]
+    )
 
 
 def _smooth_joint_path(rate: float, duration: float) -> np.ndarray:
@@ -95,6 +97,19 @@ def test_joint6_keeps_turning_past_180_degrees_instead_of_wrapping() -> None:
     assert np.all(np.diff(result.q[:, 5]) > 0.0)
 
 
+def test_passing_through_the_wrist_singularity_keeps_one_branch() -> None:
+    rate = 30.0
+    joint_path = np.tile(np.deg2rad([10.0, 20.0, 110.0, 30.0, 0.0, -40.0]), (31, 1))
+    joint_path[:, 4] = np.deg2rad(np.linspace(20.0, -20.0, 31))  # q5 = 0 at sample 15
+    tool_poses = _tool_poses_along(joint_path)
+    result = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    # Between the 30 Hz samples the slerped pose is not on the joint-space line, and near q5 = 0
+    # that moves J4 a little; a flip of the wrist branch would move it by 180 degrees.
+    np.testing.assert_allclose(result.q[:, 3], np.deg2rad(30.0), atol=np.deg2rad(1.0))
+    assert np.all(np.diff(result.q[:, 4]) < 0.0)
+    np.testing.assert_allclose(result.q[-1], joint_path[-1], atol=1e-9)
+
+
 def test_unreachable_samples_are_reported_with_their_indices() -> None:
     rate = 30.0
     joint_path = _smooth_joint_path(rate, 1.0)
@@ -107,6 +122,34 @@ def test_unreachable_samples_are_reported_with_their_indices() -> None:
     assert failing.min() >= int(np.floor(9 / rate * 141.0))
     assert failing.max() <= int(np.ceil(13 / rate * 141.0))
     assert failing.size > 0
+
+
+def test_fit_speed_limits_slows_a_too_fast_trajectory_just_enough() -> None:
+    rate = 30.0
+    joint_path = _smooth_joint_path(rate, 0.3)  # J1 peaks near 236 deg/s, J6 near 367
+    tool_poses = _tool_poses_along(joint_path)
+    fast = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    assert {v.joint for v in traj.speed_violations(fast)} >= {1, 6}
+    slowed, factor = traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], margin=0.9)
+    ratio = np.abs(slowed.qd).max(axis=0) / kin.MAX_JOINT_SPEED
+    assert np.all(ratio <= 0.9)
+    assert ratio.max() > 0.85  # not slowed more than needed
+    assert slowed.duration == pytest.approx(fast.duration * factor, abs=1.0 / traj.COMMAND_RATE)
+    unchanged, one = traj.fit_speed_limits(tool_poses, rate / 10.0, _GRASP, seed=joint_path[0])
+    assert one == 1.0 and traj.speed_violations(unchanged) == ()
+
+
+def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> None:
+    rate = 30.0
+    joint_path = np.tile(np.deg2rad([0.0, 20.0, 110.0, 0.0, 60.0, 0.0]), (7, 1))
+    joint_path[:, 5] = np.deg2rad(np.linspace(170.0, 230.0, 7))  # past J6's +200 deg limit
+    tool_poses = _tool_poses_along(joint_path)
+    jumping = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    assert np.abs(np.diff(jumping.q[:, 5])).max() > np.deg2rad(300.0)  # the other J6 turn
+    with pytest.raises(ValueError, match="more than max_slow_down = 20"):
+        traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0])
+    with pytest.raises(ValueError, match="jump between IK branches"):
+        traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], max_slow_down=1e3)
 
 
 def test_speed_violations_name_the_joint_count_and_peak() -> None:
