@@ -73,7 +73,9 @@ def robot_handles(model: mujoco.MjModel, prefix: str = "") -> RobotHandles:
     return RobotHandles(
         qpos=model.jnt_qposadr[joints].copy(),
         dof=model.jnt_dofadr[joints].copy(),
-        position_actuators=np.array([_named_id(model, actuator, f"{prefix}joint{i}") for i in range(1, 7)]),
+        position_actuators=np.array(
+            [_named_id(model, actuator, f"{prefix}joint{i}") for i in range(1, 7)]
+        ),
         velocity_actuators=np.array(
             [_named_id(model, actuator, f"{prefix}joint{i}_velocity") for i in range(1, 7)]
         ),
@@ -241,11 +243,11 @@ def execute(
     for step in tqdm(range(count), desc="execute", disable=not progress, leave=False):
         if step > 0:
             for fraction in fractions:
-                data.ctrl[handles.position_actuators] = (
-                    trajectory.q[step - 1] + fraction * (trajectory.q[step] - trajectory.q[step - 1])
+                data.ctrl[handles.position_actuators] = trajectory.q[step - 1] + fraction * (
+                    trajectory.q[step] - trajectory.q[step - 1]
                 )
-                data.ctrl[handles.velocity_actuators] = (
-                    trajectory.qd[step - 1] + fraction * (trajectory.qd[step] - trajectory.qd[step - 1])
+                data.ctrl[handles.velocity_actuators] = trajectory.qd[step - 1] + fraction * (
+                    trajectory.qd[step] - trajectory.qd[step - 1]
                 )
                 mujoco.mj_step(model, data)
             mujoco.mj_forward(model, data)  # positions, contacts, sensors of the new state

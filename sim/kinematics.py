@@ -28,7 +28,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
 D1 = 0.35  # m, base to shoulder height, Table 4.3 (DESIGN.md)
 A1 = 0.10  # m, shoulder offset, Table 4.3
 A2 = 0.25  # m, upper arm, Table 4.3
@@ -96,7 +95,9 @@ def as_poses(poses: object, what: str = "poses") -> np.ndarray:
     single = array.ndim == 1
     array = np.atleast_2d(array)
     if array.ndim != 2 or array.shape[1] != 7:
-        raise ValueError(f"{what} must have shape (L, 7) or (7,) x,y,z,qw,qx,qy,qz; got {np.shape(poses)}")
+        raise ValueError(
+            f"{what} must have shape (L, 7) or (7,) x,y,z,qw,qx,qy,qz; got {np.shape(poses)}"
+        )
     bad = np.flatnonzero(~np.isfinite(array).all(axis=1))
     if bad.size:
         raise ValueError(f"{what}: sample {bad[0]} is not finite: {array[bad[0]].tolist()}")
@@ -237,7 +238,9 @@ class IkCandidates:
     singular: np.ndarray
 
 
-def _arm_branches(wrist: np.ndarray, seed_q1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _arm_branches(
+    wrist: np.ndarray, seed_q1: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Joints 1-3 placing wrist centres ``(N, 3)``: ``(N, 2, 3)`` angles for the forward and the
     overhead branch, their reachability ``(N, 2)`` and the shoulder singularity ``(N,)``."""
     radius = np.hypot(wrist[:, 0], wrist[:, 1])
@@ -249,7 +252,9 @@ def _arm_branches(wrist: np.ndarray, seed_q1: np.ndarray) -> tuple[np.ndarray, n
     cos_bend = (across**2 + up**2 - A2**2 - _FOREARM**2) / (2.0 * A2 * _FOREARM)
     reached = np.abs(cos_bend) <= 1.0
     bend = np.arccos(np.clip(cos_bend, -1.0, 1.0))  # only bend > 0 keeps J3 in 50..170 deg
-    q2 = _wrap(np.arctan2(across, up) - np.arctan2(_FOREARM * np.sin(bend), A2 + _FOREARM * np.cos(bend)))
+    q2 = _wrap(
+        np.arctan2(across, up) - np.arctan2(_FOREARM * np.sin(bend), A2 + _FOREARM * np.cos(bend))
+    )
     return np.stack([q1, q2, bend + _FOREARM_ANGLE], axis=-1), reached, on_axis
 
 
@@ -261,7 +266,11 @@ def _wrist_flips(rotation: np.ndarray, seed_q4: np.ndarray) -> tuple[np.ndarray,
     singular = sin5 < _SINGULAR
     q5 = np.arctan2(sin5, r[:, 2, 2])
     q4 = np.where(singular, seed_q4, np.arctan2(-r[:, 1, 2], -r[:, 0, 2]))
-    q6 = np.where(singular, _wrap(np.arctan2(r[:, 1, 0], r[:, 0, 0]) - q4), np.arctan2(-r[:, 2, 1], r[:, 2, 0]))
+    q6 = np.where(
+        singular,
+        _wrap(np.arctan2(r[:, 1, 0], r[:, 0, 0]) - q4),
+        np.arctan2(-r[:, 2, 1], r[:, 2, 0]),
+    )
     first = np.stack([q4, q5, q6], axis=-1)
     second = np.stack([_wrap(q4 + np.pi), -q5, _wrap(q6 + np.pi)], axis=-1)
     return np.stack([first, second], axis=1), singular
@@ -301,7 +310,10 @@ def ik_batch(flanges: np.ndarray, seeds: np.ndarray) -> IkCandidates:
             reasons.append(f"joint limit J{int(np.argmax(excess[index, nearest])) + 1}")
     singular = on_axis | wrist_singular.reshape(count, 2).any(axis=1)
     return IkCandidates(
-        q=np.clip(q, JOINT_LOWER, JOINT_UPPER), valid=valid, reasons=tuple(reasons), singular=singular
+        q=np.clip(q, JOINT_LOWER, JOINT_UPPER),
+        valid=valid,
+        reasons=tuple(reasons),
+        singular=singular,
     )
 
 

@@ -68,7 +68,9 @@ class JointTrajectory:
                 raise ValueError(f"{name}: sample {bad[0]} is not finite: {array[bad[0]].tolist()}")
         steps = np.diff(times)
         if not np.all(steps > 0.0):
-            raise ValueError(f"times must increase strictly; sample {int(np.argmin(steps)) + 1} does not")
+            raise ValueError(
+                f"times must increase strictly; sample {int(np.argmin(steps)) + 1} does not"
+            )
         for name, array in (("times", times), ("q", q), ("qd", qd)):
             array.flags.writeable = False
             object.__setattr__(self, name, array)
@@ -249,8 +251,8 @@ def tool_to_joint_trajectory(
     Returns
     -------
     JointTrajectory
-        ``N = floor((L - 1) / rate * slow_down * command_rate) + 1`` commands. A forced branch change
-        shows up as a joint-speed spike: check :func:`speed_violations`.
+        ``N = floor((L - 1) / rate * slow_down * command_rate) + 1`` commands. A forced
+        branch change shows up as a joint-speed spike: check :func:`speed_violations`.
 
     Raises
     ------
@@ -302,7 +304,9 @@ def fit_speed_limits(
         raise ValueError(f"margin must be in (0, 1]; got {margin}")
     slow_down = 1.0
     for _ in range(_RETIME_ATTEMPTS):
-        trajectory = tool_to_joint_trajectory(tool_poses, rate, tool_in_flange, seed, command_rate, slow_down)
+        trajectory = tool_to_joint_trajectory(
+            tool_poses, rate, tool_in_flange, seed, command_rate, slow_down
+        )
         excess = float(np.max(np.abs(trajectory.qd).max(axis=0) / (margin * MAX_JOINT_SPEED)))
         if excess <= 1.0:
             return trajectory, slow_down
@@ -317,10 +321,13 @@ def fit_speed_limits(
         if needed > max_slow_down:
             raise ValueError(
                 f"tool trajectory needs a slow-down of {needed:.3g}, more than max_slow_down = "
-                f"{max_slow_down:.3g}, to keep under {margin:.0%} of the joint speeds ({violations})"
+                f"{max_slow_down:.3g}, to keep under {margin:.0%} of the joint speeds "
+                f"({violations})"
             )
         slow_down = needed
-    raise ValueError(f"slow-down did not converge after {_RETIME_ATTEMPTS} attempts ({slow_down:.3g})")
+    raise ValueError(
+        f"slow-down did not converge after {_RETIME_ATTEMPTS} attempts ({slow_down:.3g})"
+    )
 
 
 def speed_violations(

@@ -14,7 +14,9 @@ _TRACKING_RMS_BOUND_DEG = 0.1  # per joint, on the smooth trajectory below (meas
 _TRACKING_MAX_BOUND_DEG = 0.2  # per joint (measured <= 0.09)
 
 
-def _smooth_trajectory(duration: float = 2.0, rate: float = traj.COMMAND_RATE) -> traj.JointTrajectory:
+def _smooth_trajectory(
+    duration: float = 2.0, rate: float = traj.COMMAND_RATE
+) -> traj.JointTrajectory:
     """Out and back between two configurations, rest to rest; peak J6 speed ~175 deg/s."""
     times = np.arange(int(round(duration * rate)) + 1) / rate
     blend = 0.5 - 0.5 * np.cos(2.0 * np.pi * times / duration)
@@ -53,7 +55,9 @@ def test_smooth_trajectory_is_tracked_within_the_stated_bound(robot) -> None:
     np.testing.assert_allclose(result.times, trajectory.times)
     np.testing.assert_allclose(result.q[0], trajectory.q[0], atol=1e-12)
     for achieved, pose in zip(result.q[::20], result.flange_poses[::20], strict=True):
-        np.testing.assert_allclose(kin.poses_to_matrices(pose)[0], kin.forward_kinematics(achieved), atol=1e-9)
+        np.testing.assert_allclose(
+            kin.poses_to_matrices(pose)[0], kin.forward_kinematics(achieved), atol=1e-9
+        )
     commanded = np.array([kin.forward_kinematics(q)[:3, 3] for q in trajectory.q])
     assert np.linalg.norm(result.flange_poses[:, :3] - commanded, axis=1).max() < 1e-3  # m
 
@@ -74,7 +78,9 @@ def test_tool_site_pose_is_recorded_and_the_callback_sees_every_command() -> Non
     data = mujoco.MjData(model)
     trajectory = _smooth_trajectory(duration=0.5)
     steps: list[int] = []
-    result = ex.execute(model, data, trajectory, tool_site="tool_tip", callback=lambda k, m, d: steps.append(k))
+    result = ex.execute(
+        model, data, trajectory, tool_site="tool_tip", callback=lambda k, m, d: steps.append(k)
+    )
     assert steps == list(range(1, trajectory.times.size))
     expected = kin.forward_kinematics(result.q[-1]) @ kin.poses_to_matrices(offset)[0]
     np.testing.assert_allclose(kin.poses_to_matrices(result.tool_poses[-1])[0], expected, atol=1e-9)
@@ -84,7 +90,9 @@ def test_joint_speed_above_table_4_2_is_reported(robot) -> None:
     model, data = robot
     times = np.arange(142) / traj.COMMAND_RATE
     q = np.tile(kin.HOME, (142, 1))
-    q[:, 0] = np.deg2rad(-60.0) + np.deg2rad(120.0) * (0.5 - 0.5 * np.cos(np.pi * times))  # peak 188 deg/s
+    q[:, 0] = np.deg2rad(-60.0) + np.deg2rad(120.0) * (
+        0.5 - 0.5 * np.cos(np.pi * times)
+    )  # peak 188 deg/s
     trajectory = traj.JointTrajectory(times=times, q=q, qd=np.gradient(q, times, axis=0))
     result = ex.execute(model, data, trajectory)
     assert [v.joint for v in result.speed_violations] == [1]
@@ -110,7 +118,9 @@ def test_timestep_that_does_not_divide_the_command_period_is_refused(robot) -> N
 
 
 def test_a_model_without_the_robot_is_refused_with_the_missing_name() -> None:
-    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='1 1 0.1' type='plane'/></worldbody></mujoco>")
+    model = mujoco.MjModel.from_xml_string(
+        "<mujoco><worldbody><geom size='1 1 0.1' type='plane'/></worldbody></mujoco>"
+    )
     with pytest.raises(ex.ExecutionError, match="'joint1'"):
         ex.execute(model, mujoco.MjData(model), _smooth_trajectory(duration=0.5))
 
@@ -119,7 +129,12 @@ def test_a_tool_trajectory_runs_end_to_end(robot) -> None:
     model, data = robot
     grasp = np.array([0.0, 0.0, 0.1, 1.0, 0.0, 0.0, 0.0])
     joint_path = _smooth_trajectory(duration=1.0, rate=30.0).q
-    tool = np.array([kin.matrix_to_pose(kin.forward_kinematics(q) @ kin.poses_to_matrices(grasp)[0]) for q in joint_path])
+    tool = np.array(
+        [
+            kin.matrix_to_pose(kin.forward_kinematics(q) @ kin.poses_to_matrices(grasp)[0])
+            for q in joint_path
+        ]
+    )
     trajectory = traj.tool_to_joint_trajectory(tool, 30.0, grasp, seed=joint_path[0])
     result = ex.execute(model, data, trajectory)
     achieved_tool = [kin.forward_kinematics(q) @ kin.poses_to_matrices(grasp)[0] for q in result.q]

@@ -61,9 +61,17 @@ def main() -> None:
         result = ex.execute(model, data, trajectory)
         execution.append(result.wall_time)
     median = statistics.median(execution)
-    print(f"trajectory: {_DURATION:.0f} s, {trajectory.times.size} commands, {result.substeps} substeps each")
-    print(f"convert (resample + IK) median of {_REPEATS}: {statistics.median(conversion) * 1e3:.1f} ms")
-    print(f"execute median of {_REPEATS}: {median * 1e3:.1f} ms ({_DURATION / median:.0f}x real time)")
+    print(
+        f"trajectory: {_DURATION:.0f} s, {trajectory.times.size} commands, "
+        f"{result.substeps} substeps each"
+    )
+    print(
+        f"convert (resample + IK) median of {_REPEATS}: "
+        f"{statistics.median(conversion) * 1e3:.1f} ms"
+    )
+    print(
+        f"execute median of {_REPEATS}: {median * 1e3:.1f} ms ({_DURATION / median:.0f}x real time)"
+    )
     print("tracking RMS deg:", np.round(result.tracking_rms_deg, 4).tolist())
     print("tracking max deg:", np.round(result.tracking_max_deg, 4).tolist())
 
