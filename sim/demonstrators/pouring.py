@@ -34,11 +34,13 @@ _LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A
 _YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between pours
 _TILT = (float(np.radians(105.0)), float(np.radians(125.0)))  # rad, past the ~90-110 deg flow
 _TILT_CREEP = float(np.radians(4.0))  # rad, further tipping while holding
-_LIP_OVER_CENTRE = (-0.004, 0.010)  # m, lip beyond the target's centre, along the pour
+_LIP_OVER_CENTRE = (-0.012, 0.002)  # m, lip beyond the target's centre, along the pour
 _LIP_ABOVE_RIM = (0.010, 0.022)  # m, lip height above the target's rim
-_CARRY_ABOVE_RIM = (0.018, 0.035)  # m, bottom of A above the rims while it is upright
-_LIFT_HEIGHT = (0.035, 0.06)  # m, via point straight over the resting place
+_CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is upright
+_LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
 _HOLD = (0.20, 0.45)  # s, time held tipped
+_FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
+_HOVER_OFFSET = 0.093  # m, nominal hover of A's axis behind a target's centre (from the above)
 _TILT_TIME = 0.30  # s, mean time to tip
 _UNTILT_TIME = 0.26  # s, mean time to set upright
 _REACH_BASE, _REACH_PER_BIT = 0.08, 0.085  # s, s/bit: Fitts' law of the carrying reaches
@@ -48,7 +50,7 @@ _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PUT_BACK = 0.01  # m, how far from the pick-up place vessel A is put down, at most
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
 _HESITATION = (0.03, 0.16)  # s, pause before each carry when keeping the same order
-_DETOUR = (0.02, 0.07)  # m, sideways detour of a carry when keeping the same order
+_DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
 
 
 @dataclass(frozen=True)
@@ -72,9 +74,9 @@ def sample_pouring_environment(rng: np.random.Generator) -> PouringEnvironment:
 
 
 def _approach_point(env: PouringEnvironment, name: str) -> np.ndarray:
-    """Where vessel A hovers over target ``name`` before tipping, (x, y) m (nominal)."""
+    """Where vessel A hovers beside target ``name`` before tipping, (x, y) m (nominal)."""
     x, y = env.objects[name][:2]
-    return np.array([x - np.cos(POUR_YAW) * 0.068, y - np.sin(POUR_YAW) * 0.068])
+    return np.array([x - np.cos(POUR_YAW) * _HOVER_OFFSET, y - np.sin(POUR_YAW) * _HOVER_OFFSET])
 
 
 def route_length(env: PouringEnvironment, order: Sequence[str]) -> float:
@@ -99,26 +101,33 @@ def choose_order(env: PouringEnvironment, targets: Sequence[str], order: str,
     return orders[int(rng.integers(1, len(orders)))]
 
 
-def _tipped_pose(env: PouringEnvironment, name: str, rng: np.random.Generator
-                 ) -> tuple[np.ndarray, float, float]:
-    """Tool pose with the lip over target ``name``, and the yaw and tilt it uses."""
-    yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
-    tilt = rng.uniform(*_TILT)
+def _lip_at(lip: np.ndarray, yaw: float, tilt: float) -> np.ndarray:
+    """Tool pose of vessel A tipped by ``tilt`` with its lip at ``lip`` (m), shape (7,)."""
     quaternion = tool_quaternion(yaw, tilt)
-    direction = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    return np.concatenate([lip - rotate(quaternion, _LIP), quaternion])
+
+
+def _lip_point(env: PouringEnvironment, name: str, yaw: float,
+               rng: np.random.Generator) -> np.ndarray:
+    """Where the lip is while pouring into ``name``: over its opening, above its rim (m)."""
     x, y = env.objects[name][:2]
     lip = np.array([x, y, VESSEL.height + rng.uniform(*_LIP_ABOVE_RIM)])
-    lip += direction * rng.uniform(*_LIP_OVER_CENTRE)
-    return np.concatenate([lip - rotate(quaternion, _LIP), quaternion]), yaw, tilt
+    return lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * rng.uniform(*_LIP_OVER_CENTRE)
 
 
 def _pour(script: MotionScript, env: PouringEnvironment, name: str,
           rng: np.random.Generator, hesitant: bool) -> None:
     """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")."""
-    tipped, yaw, tilt = _tipped_pose(env, name, rng)
+    yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
+    tilt = rng.uniform(*_TILT)
+    lip = _lip_point(env, name, yaw, rng)
+    tipped = _lip_at(lip, yaw, tilt)
     upright_quaternion = tool_quaternion(yaw)
     carry_z = VESSEL.height + rng.uniform(*_CARRY_ABOVE_RIM)
-    hover = np.concatenate([tipped[:2] + rng.normal(0.0, 0.004, 2), [carry_z],
+    # Hovering where A's axis would be at 60 % of the tilt with the lip over the opening,
+    # the lip stays over the opening from the flow angle on while A tips (checked in tests).
+    arriving = _lip_at(lip, yaw, _FLOW_APPROACH * tilt)
+    hover = np.concatenate([arriving[:2] + rng.normal(0.0, 0.002, 2), [carry_z],
                             upright_quaternion])
     start = script.pose
     distance = float(np.linalg.norm(hover[:3] - start[:3]))
@@ -138,11 +147,12 @@ def _pour(script: MotionScript, env: PouringEnvironment, name: str,
     else:
         script.reach(hover, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
     with script.action(f"pour:{name}"):
+        # The lip reaches the opening before the flow angle and leaves it after (via points).
         script.reach(tipped, _TILT_TIME)
-        creep = tool_quaternion(yaw, tilt + rng.uniform(0.0, _TILT_CREEP))
-        held = np.concatenate([tipped[:3] + rng.normal(0.0, 0.002, 3), creep])
+        creep = tilt + rng.uniform(0.0, _TILT_CREEP)
+        held = _lip_at(lip + rng.normal(0.0, 0.0015, 3), yaw, creep)
         script.reach(held, rng.uniform(*_HOLD), paced=False)
-        back = np.concatenate([hover[:3] + rng.normal(0.0, 0.004, 3), upright_quaternion])
+        back = np.concatenate([hover[:3] + rng.normal(0.0, 0.003, 3), upright_quaternion])
         back[2] = max(back[2], carry_z)
         script.reach(back, _UNTILT_TIME)
 

@@ -92,6 +92,14 @@ class MotionScript:
         """Scripted actions in order: (begin s, end s, label)."""
         return tuple(self._actions)
 
+    def moving_span(self) -> tuple[float, float]:
+        """When the tool leaves its start pose and when it last comes to rest, seconds."""
+        poses = np.array([k.pose for k in self._knots])
+        moving = np.flatnonzero(np.abs(np.diff(poses, axis=0)).max(axis=1) > 0.0)
+        if moving.size == 0:
+            return self.time, self.time
+        return self._knots[moving[0]].time, self._knots[moving[-1] + 1].time
+
     def trajectory(self) -> Trajectory:
         """The smooth trajectory through every scripted pose."""
         return Trajectory(self._knots, self._reference)

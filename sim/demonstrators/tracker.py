@@ -51,16 +51,18 @@ FASTRAK = Tracker()
 TREMOR = Tremor()
 
 
-def _tremor(times: np.ndarray, duration: float, tremor: Tremor,
+def _tremor(times: np.ndarray, span: tuple[float, float], tremor: Tremor,
             rng: np.random.Generator) -> np.ndarray:
-    """Tremor offsets at motion times (s): (N,) -> (N, 6) position (m) and rotation (rad)."""
+    """Tremor offsets at motion times (s): (N,) -> (N, 6) position (m) and rotation (rad).
+
+    ``span`` is when the hand holds the tool: from the pick-up to the put-down (s)."""
     shape = (tremor.components, 6)
     frequency = rng.uniform(*tremor.frequency_range, size=shape)
     phase = rng.uniform(0.0, 2.0 * np.pi, size=shape)
     amplitude = np.repeat([[tremor.position_amplitude] * 3 + [tremor.orientation_amplitude] * 3],
                           tremor.components, axis=0)
     waves = amplitude * np.sin(2.0 * np.pi * frequency * times[:, None, None] + phase)
-    envelope = np.clip(np.minimum(times, duration - times) / tremor.onset, 0.0, 1.0)
+    envelope = np.clip(np.minimum(times - span[0], span[1] - times) / tremor.onset, 0.0, 1.0)
     return waves.sum(axis=1) * envelope[:, None]
 
 
@@ -95,7 +97,7 @@ def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FA
     count = int(np.floor(trajectory.duration * tracker.rate + 1e-9)) + 1
     motion_times = np.clip(np.arange(count) / tracker.rate - tracker.latency, 0.0, None)
     poses = trajectory.poses_at(motion_times)
-    offsets = _tremor(motion_times, trajectory.duration, tremor, rng)
+    offsets = _tremor(motion_times, script.moving_span(), tremor, rng)
     offsets += _tracker_error(count, tracker, rng)
     positions = poses[:, :3] + offsets[:, :3]
     quaternions = quaternion_multiply(exp_map(offsets[:, 3:]), poses[:, 3:])

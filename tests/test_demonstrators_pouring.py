@@ -1,0 +1,165 @@
+"""The pouring demonstrator: labels agree with the motion, Table 4.6, reach, determinism."""
+
+import numpy as np
+import pytest
+
+from sim.demonstrators.labels import actions, label_runs
+from sim.demonstrators.motion import path_length
+from sim.demonstrators.pouring import (
+    POUR_YAW,
+    choose_order,
+    pouring,
+    route_length,
+    sample_pouring_environment,
+)
+from sim.demonstrators.rotations import tilt_angle, tool_axis
+from sim.kinematics import reachable
+from sim.tools import GRANULE, VESSEL, VESSEL_A, rotate
+
+TARGETS = {2: ("B", "C"), 3: ("B", "C", "D"), 4: ("B", "C", "D", "E")}
+# Table 4.6: mean path length (m) and demonstration time (s).
+TABLE_4_6 = {
+    (2, "same"): (1.017, 3.450),
+    (2, "arbitrary"): (0.973, 3.452),
+    (3, "same"): (1.436, 4.900),
+    (3, "arbitrary"): (1.320, 4.569),
+    (4, "same"): (1.776, 6.396),
+    (4, "arbitrary"): (1.523, 5.856),
+}
+FLOW_TILT = np.radians(90.0)  # granules flow past ~90-110 degrees (issue 3)
+LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])
+
+
+@pytest.fixture(scope="module")
+def demos():
+    return {
+        (cups, order): pouring(TARGETS[cups], order, 4, np.random.default_rng(cups))
+        for cups in TARGETS
+        for order in ("same", "arbitrary")
+    }
+
+
+def test_every_demo_pours_into_exactly_its_targets(demos):
+    for (cups, order), group in demos.items():
+        for demo in group:
+            done = actions(demo)
+            assert [a for a, _ in done] == ["pour"] * cups
+            if order == "same":
+                assert [t for _, t in done] == list(TARGETS[cups])
+            else:
+                assert sorted(t for _, t in done) == list(TARGETS[cups])
+            assert demo.object_names == ("B", "C", "D", "E")
+            assert demo.rate == 30.0
+
+
+def test_the_tilt_passes_the_flow_angle_only_inside_pour_labels(demos):
+    for group in demos.values():
+        for demo in group:
+            tilt = tilt_angle(demo.poses[:, 3:])
+            outside = demo.labels == ""
+            assert tilt[outside].max() < np.radians(60.0)
+            for run in label_runs(demo.labels):
+                held = tilt[run.start : run.end + 1] > FLOW_TILT
+                assert np.radians(100.0) < tilt[run.start : run.end + 1].max() < np.radians(135)
+                assert held.sum() >= 6  # tipped past the flow angle for 0.2 s or more
+
+
+def test_the_lip_is_over_the_target_opening_while_tipped(demos):
+    for group in demos.values():
+        for demo in group:
+            tilt = tilt_angle(demo.poses[:, 3:])
+            lip = demo.poses[:, :3] + rotate(
+                demo.poses[:, 3:], np.broadcast_to(LIP, (demo.length, 3))
+            )
+            for run in label_runs(demo.labels):
+                target = np.array(demo.objects[run.target][:2])
+                tipped = np.arange(run.start, run.end + 1)[
+                    tilt[run.start : run.end + 1] > FLOW_TILT
+                ]
+                off_centre = np.linalg.norm(lip[tipped, :2] - target, axis=1)
+                assert off_centre.max() < VESSEL.inner_radius - GRANULE.radius
+                assert (lip[tipped, 2] > VESSEL.height).all()
+
+
+def test_the_pouring_side_is_the_same_in_the_world(demos):
+    directions = []
+    for group in demos.values():
+        for demo in group:
+            tilt = tilt_angle(demo.poses[:, 3:])
+            lip_axis = tool_axis(demo.poses[tilt > FLOW_TILT, 3:], 2)[:, :2]  # the opening
+            directions.append(np.arctan2(lip_axis[:, 1], lip_axis[:, 0]))
+    spread = np.angle(np.exp(1j * (np.concatenate(directions) - POUR_YAW)))
+    assert np.abs(spread).max() < np.radians(20.0)
+
+
+def test_vessel_a_clears_the_other_rims_while_carried(demos):
+    for group in demos.values():
+        for demo in group:
+            bottom = demo.poses[:, :3]
+            for name, (x, y, _, _) in demo.objects.items():
+                near = np.linalg.norm(bottom[:, :2] - [x, y], axis=1) < 2 * VESSEL.outer_radius
+                assert (bottom[near, 2] > VESSEL.height).all(), name
+
+
+def test_starts_and_ends_standing_at_its_place(demos):
+    for group in demos.values():
+        for demo in group:
+            for pose in (demo.poses[0], demo.poses[-1]):
+                assert abs(pose[2]) < 0.004 and tilt_angle(pose[3:]) < np.radians(1.0)
+            assert np.linalg.norm(demo.poses[0, :2] - demo.poses[-1, :2]) < 0.015
+
+
+def test_every_sample_is_reachable_by_the_rv2a(demos):
+    for (cups, order), group in demos.items():
+        for index, demo in enumerate(group):
+            report = reachable(demo.poses, VESSEL_A.tool_in_flange)
+            assert report.all_reachable, f"{cups} {order} #{index}: {report.summary()}"
+
+
+def test_table_4_6_calibration():
+    measured = {}
+    for (cups, order), (length, duration) in TABLE_4_6.items():
+        group = pouring(TARGETS[cups], order, 40, np.random.default_rng(100 + cups))
+        measured[cups, order] = (
+            np.mean([path_length(d.poses[:, :3]) for d in group]),
+            np.mean([d.duration for d in group]),
+        )
+        assert measured[cups, order][0] == pytest.approx(length, rel=0.15), (cups, order)
+        assert measured[cups, order][1] == pytest.approx(duration, rel=0.15), (cups, order)
+    for cups in TARGETS:
+        assert measured[cups, "arbitrary"][0] < measured[cups, "same"][0], cups
+
+
+def test_arbitrary_order_is_usually_the_shortest_route():
+    rng = np.random.default_rng(7)
+    shortest = 0
+    for _ in range(200):
+        env = sample_pouring_environment(rng)
+        chosen = choose_order(env, TARGETS[4], "arbitrary", rng)
+        best = min(route_length(env, o) for o in __import__("itertools").permutations(TARGETS[4]))
+        shortest += route_length(env, chosen) == pytest.approx(best)
+    assert 0.75 < shortest / 200 < 0.97
+
+
+def test_same_seed_same_demonstrations_other_seed_other():
+    a = pouring(("B", "C"), "same", 2, np.random.default_rng(11))
+    b = pouring(("B", "C"), "same", 2, np.random.default_rng(11))
+    c = pouring(("B", "C"), "same", 2, np.random.default_rng(12))
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x.poses, y.poses)
+        np.testing.assert_array_equal(x.labels, y.labels)
+        assert dict(x.objects) == dict(y.objects)
+    assert not np.array_equal(a[0].poses[:50], c[0].poses[:50])
+
+
+def test_bad_requests_are_refused():
+    with pytest.raises(ValueError, match="explicit numpy.random.Generator"):
+        pouring(("B", "C"), "same", 1)
+    with pytest.raises(ValueError, match="order must be one of"):
+        pouring(("B", "C"), "random", 1, np.random.default_rng(0))
+    with pytest.raises(ValueError, match="no vessel 'F'"):
+        pouring(("B", "F"), "same", 1, np.random.default_rng(0))
+    with pytest.raises(ValueError, match="distinct"):
+        pouring(("B", "B"), "same", 1, np.random.default_rng(0))
+    with pytest.raises(ValueError, match="count"):
+        pouring(("B", "C"), "same", 0, np.random.default_rng(0))
