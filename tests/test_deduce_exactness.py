@@ -24,6 +24,10 @@ except ImportError as missing:  # the fast path is written in parallel with thes
     pytestmark = pytest.mark.skip(reason=f"deduction.deduce is not importable yet: {missing}")
 
 RELATIVE = 1e-9  # SPEC.md, Objective: the same E* to a relative 1e-9
+# An exact optimum of 0 (duplicated demonstrations) leaves float residue around 1e-31 from the
+# Hermite terms, where a relative comparison means nothing. 1e-24 (scaled units squared) is a
+# position difference of 1e-12 sigma; every other case here has E* of order 1.
+ZERO = 1e-24
 Builder = Callable[[np.random.Generator], list[Demonstration]]
 
 
@@ -58,6 +62,15 @@ def _own_background(builder: Builder) -> Builder:
     return build
 
 
+def _duplicated(builder: Builder) -> Builder:
+    """The first demonstration twice: E* = 0 for both, every score tied."""
+    return lambda rng: [builder(rng)[0]] * 2
+
+
+def _at_30_hz(rng: np.random.Generator) -> list[Demonstration]:
+    return factory.random_demonstrations(rng, 3, (10, 13), ("B",), rate=30.0)
+
+
 # name -> (builder, min_duration s, background); rate 10 Hz: m = 2 (0.2 s) or 3 (0.25 s).
 CASES: dict[str, tuple[Builder, float, bool]] = {
     **{f"random-2x1-{k}": (_random(2, (10, 14), ("B",)), 0.2, True) for k in range(4)},
@@ -76,6 +89,10 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     **{f"flipped-pouring-{k}": (_flipped(_pouring(3, ("B", "C"))), 0.25, True) for k in range(2)},
     "own-background": (_own_background(_random(3, (10, 12), ("B",))), 0.2, True),
     "random-m3-0.3s": (_random(3, (10, 12), ("B",)), 0.3, True),
+    "random-long": (_random(2, (24, 30), ("B",)), 0.25, True),
+    "random-five": (_random(5, (8, 10), ("B",)), 0.2, True),
+    "random-30hz": (_at_30_hz, 0.1, True),
+    "duplicated": (_duplicated(_random(2, (12, 12), ("B", "C"))), 0.2, True),
 }
 
 
@@ -88,7 +105,7 @@ def _case(name: str) -> tuple[list[Demonstration], ref.ReferenceDeduction, objec
 
 
 def _close(actual: float, expected: float) -> bool:
-    return abs(actual - expected) <= RELATIVE * max(abs(actual), abs(expected))
+    return abs(actual - expected) <= max(RELATIVE * max(abs(actual), abs(expected)), ZERO)
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

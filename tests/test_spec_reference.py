@@ -246,6 +246,20 @@ def test_training_moved_with_an_object_at_double_speed_matches_exactly() -> None
     assert ref.optimum(prepared, 0, table)[0] == pytest.approx(0.0, abs=1e-20)
 
 
+def test_delicate_error_is_the_worst_training_demonstration() -> None:
+    rng = np.random.default_rng(11)
+    demo, other = factory.random_demonstrations(rng, 2, (8, 8), ("B",))
+    prepared = ref.prepare([demo, demo, other], min_duration=0.2)
+    table = ref.delicate_table(prepared, 0)
+    for (start, end, obj), piece in table.items():
+        candidate = prepared.scaled[0][start : end + 1]
+        worst = ref.match(ref.resample(ref.training_in(prepared, 2, 0, obj)), candidate)
+        assert piece.error == worst.error > 0.0  # the copy (training 1) matches exactly
+        np.testing.assert_array_equal(piece.start.poses[1], worst.start_pose)
+        np.testing.assert_array_equal(piece.end.velocities[1], worst.end_velocity)
+        np.testing.assert_allclose(piece.start.poses[0], candidate[0], atol=1e-12)
+
+
 def test_objective_refuses_invalid_motion_indices() -> None:
     rng = np.random.default_rng(7)
     prepared = ref.prepare(factory.random_demonstrations(rng, 2, (8, 8)), min_duration=0.2)
