@@ -51,6 +51,12 @@ _LIMIT_SLACK = 1e-9  # rad, rounding allowed at a joint limit
 _SINGULAR = 1e-9  # sin(q5) or wrist radius below which the branch angle is taken from the seed
 
 OUT_OF_REACH = "out of reach"
+BELOW_TABLE = "arm below table"
+
+ARM_POINTS = ("shoulder", "elbow", "forearm", "wrist", "flange")
+# m, collision radius about each point (assets/rv2a/rv2a.xml): link2 capsule, link3 capsule,
+# forearm capsule, wrist housing (cylinder r 0.034, half-length 0.035: its corner), flange.
+ARM_POINT_RADII = np.array([0.05, 0.05, 0.045, 0.049, 0.028])
 
 
 def _quaternions_to_matrices(quaternions: np.ndarray) -> np.ndarray:
@@ -422,7 +428,28 @@ class ReachReport:
         )
 
 
-def reachable(tool_poses: np.ndarray, tool_in_flange: object) -> ReachReport:
+def arm_points(q: np.ndarray) -> np.ndarray:
+    """Points along the arm's centre line, for clearance checks against the table and props.
+
+    Parameters
+    ----------
+    q : array_like, shape (N, 6)
+        Joint angles, radians.
+
+    Returns
+    -------
+    ndarray, shape (N, 5, 3)
+        World positions (m) of ``ARM_POINTS``: shoulder (J2 axis), elbow (J3 axis), start of
+        the forearm, wrist centre, flange. The arm is the capsules between consecutive points,
+        of the ``ARM_POINT_RADII`` of ``assets/rv2a/rv2a.xml``'s collision geoms.
+    """
+    frames = dh_chain(np.asarray(q, dtype=np.float64).reshape(-1, 6))
+    return frames[:, [0, 1, 2, 3, 5]][:, :, :3, 3]
+
+
+def reachable(
+    tool_poses: np.ndarray, tool_in_flange: object, table_clearance: float | None = None
+) -> ReachReport:
     """Check whether every pose of a tool trajectory can be taken by the RV-2A.
 
     Parameters
@@ -431,13 +458,24 @@ def reachable(tool_poses: np.ndarray, tool_in_flange: object) -> ReachReport:
         Tool poses ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternion) in the world frame.
     tool_in_flange : array_like, shape (7,), or an object with ``as_array()``
         Pose of the tool frame in the flange frame (the grasp offset of ``sim/tools.py``).
+    table_clearance : float, optional
+        When given (m), a solution only counts if every ``arm_points`` capsule stays this far
+        above the table (z = 0); failing samples get the reason ``"arm below table"``.
 
     Returns
     -------
     ReachReport
-        Per sample: reachable or not, and the reason. Collisions are not checked.
+        Per sample: reachable or not, and the reason. Props are not checked for collisions.
     """
     batch = ik_batch(tool_to_flange(tool_poses, tool_in_flange), HOME)
-    ok = batch.valid.any(axis=1)
+    valid, reasons = batch.valid, list(batch.reasons)
+    if table_clearance is not None:
+        points = arm_points(batch.q.reshape(-1, 6)).reshape(*batch.valid.shape, 5, 3)
+        lowest = np.min(points[..., 2] - ARM_POINT_RADII, axis=-1)  # m, (L, 8)
+        clear = valid & (lowest >= table_clearance)
+        for index in np.flatnonzero(valid.any(axis=1) & ~clear.any(axis=1)):
+            reasons[index] = BELOW_TABLE
+        valid = clear
+    ok = valid.any(axis=1)
     ok.flags.writeable = False
-    return ReachReport(reachable=ok, reasons=batch.reasons)
+    return ReachReport(reachable=ok, reasons=tuple(reasons))

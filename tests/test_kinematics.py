@@ -192,3 +192,31 @@ def test_bad_poses_are_refused_with_the_sample_named() -> None:
         kin.reachable(poses, [0, 0, 0, 1, 0, 0, 0])
     with pytest.raises(ValueError, match="shape"):
         kin.reachable(np.zeros((4, 6)), [0, 0, 0, 1, 0, 0, 0])
+
+
+def test_arm_points_lie_on_the_mjcf_bodies(robot) -> None:
+    model, data = robot
+    q = _random_q(np.random.default_rng(10), 20)
+    points = kin.arm_points(q)
+    for joints, expected in zip(q, points, strict=True):
+        data.qpos[:6] = joints
+        mujoco.mj_kinematics(model, data)
+        np.testing.assert_allclose(expected[0], data.xpos[model.body("link2").id], atol=1e-9)
+        np.testing.assert_allclose(expected[1], data.xpos[model.body("link3").id], atol=1e-9)
+        np.testing.assert_allclose(expected[2], data.xpos[model.body("link4").id], atol=1e-9)
+        np.testing.assert_allclose(expected[3], data.xpos[model.body("link5").id], atol=1e-9)
+        np.testing.assert_allclose(expected[4], data.site_xpos[model.site("flange").id], atol=1e-9)
+
+
+def test_table_clearance_rejects_poses_that_put_the_wrist_on_the_table() -> None:
+    low_q = np.deg2rad([0.0, 100.0, 120.0, 0.0, 30.0, 0.0])  # wrist centre 3 cm above the table
+    low = kin.forward_kinematics(low_q)
+    high = kin.forward_kinematics(kin.HOME)
+    poses = np.array([kin.matrix_to_pose(low), kin.matrix_to_pose(high)])
+    identity = [0, 0, 0, 1, 0, 0, 0]
+    wrist_z = kin.arm_points(low_q[None])[0, 3, 2]
+    assert wrist_z < kin.ARM_POINT_RADII[3]  # the wrist housing reaches into the table
+    assert kin.reachable(poses, identity).all_reachable
+    report = kin.reachable(poses, identity, table_clearance=0.01)
+    assert report.reachable.tolist() == [False, True]
+    assert report.reasons[0] == kin.BELOW_TABLE
