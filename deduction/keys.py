@@ -15,14 +15,44 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def _same_indices(a: np.ndarray, b: np.ndarray, s: int, n0: int, l0: int, n1: int, l1: int):
+def _same_indices(a: np.ndarray, b: np.ndarray, s: int, x: int, y0: int, y1: int) -> bool:
     for i in range(a.shape[0]):
-        if a[i, s, n0, l0] != a[i, s, n1, l1] or b[i, s, n0, l0] != b[i, s, n1, l1]:
+        if a[i, s, x, y0] != a[i, s, x, y1] or b[i, s, x, y0] != b[i, s, x, y1]:
             return False
     return True
 
 
 @njit(cache=True, nogil=True)
+def _number_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
+    """Keys of candidates ``[s, x, y]`` by equal ``(a, b)`` for every ``i``, ``x`` major."""
+    n_objects, length = delicate.shape[0], delicate.shape[1]
+    key_of = np.full((n_objects, length, length), -1, np.int64)
+    sample = np.empty(n_objects * length * length, np.int64)
+    obj = np.empty_like(sample)
+    other = np.empty_like(sample)
+    offsets = np.zeros(length + 1, np.int64)
+    count = 0
+    for x in range(length):
+        offsets[x] = count
+        for s in range(n_objects):
+            begin = count
+            for y in range(length):
+                if not np.isfinite(delicate[s, x, y]):
+                    continue
+                found = -1
+                for key in range(begin, count):
+                    if _same_indices(a, b, s, x, other[key], y):
+                        found = key
+                        break
+                if found < 0:
+                    found = count
+                    sample[count], obj[count], other[count] = x, s, y
+                    count += 1
+                key_of[s, x, y] = found
+    offsets[length] = count
+    return key_of, sample[:count].copy(), obj[:count].copy(), other[:count].copy(), offsets
+
+
 def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
     """Number the start keys, start sample major, object minor.
 
@@ -36,73 +66,28 @@ def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
     Returns
     -------
     key_of : ndarray of int64, shape (S, L, L)
-        Start key of every candidate, -1 for none.
+        Start key of every candidate ``[s, n, l]``, -1 for none.
     key_sample, key_object, key_end : ndarray of int64, shape (K,)
         The start sample and object of each key, and the end sample of one candidate with it.
     offsets : ndarray of int64, shape (L + 1,)
         Keys of start sample ``n`` are ``offsets[n] .. offsets[n + 1] - 1``.
     """
-    n_objects, length = delicate.shape[0], delicate.shape[1]
-    key_of = np.full((n_objects, length, length), -1, np.int64)
-    sample = np.empty(n_objects * length * length, np.int64)
-    obj = np.empty_like(sample)
-    end = np.empty_like(sample)
-    offsets = np.zeros(length + 1, np.int64)
-    count = 0
-    for n in range(length):
-        offsets[n] = count
-        for s in range(n_objects):
-            begin = count
-            for l in range(n, length):
-                if not np.isfinite(delicate[s, n, l]):
-                    continue
-                found = -1
-                for key in range(begin, count):
-                    if _same_indices(first, second, s, n, end[key], n, l):
-                        found = key
-                        break
-                if found < 0:
-                    found = count
-                    sample[count], obj[count], end[count] = n, s, l
-                    count += 1
-                key_of[s, n, l] = found
-    offsets[length] = count
-    return key_of, sample[:count].copy(), obj[:count].copy(), end[:count].copy(), offsets
+    return _number_keys(first, second, delicate)
 
 
-@njit(cache=True, nogil=True)
 def end_keys(before_last: np.ndarray, last: np.ndarray, delicate: np.ndarray):
     """Number the end keys, end sample major, object minor (as :func:`start_keys`).
 
-    Returns ``key_of`` (S, L, L), ``key_sample`` (the end sample), ``key_object``,
-    ``key_start`` (the start sample of one candidate with the key) and ``offsets`` by end sample.
+    Returns ``key_of`` (S, L, L) indexed ``[s, n, l]``, ``key_sample`` (the end sample),
+    ``key_object``, ``key_start`` (the start sample of one candidate with the key) and
+    ``offsets`` by end sample.
     """
-    n_objects, length = delicate.shape[0], delicate.shape[1]
-    key_of = np.full((n_objects, length, length), -1, np.int64)
-    sample = np.empty(n_objects * length * length, np.int64)
-    obj = np.empty_like(sample)
-    start = np.empty_like(sample)
-    offsets = np.zeros(length + 1, np.int64)
-    count = 0
-    for l in range(length):
-        offsets[l] = count
-        for s in range(n_objects):
-            begin = count
-            for n in range(0, l + 1):
-                if not np.isfinite(delicate[s, n, l]):
-                    continue
-                found = -1
-                for key in range(begin, count):
-                    if _same_indices(before_last, last, s, start[key], l, n, l):
-                        found = key
-                        break
-                if found < 0:
-                    found = count
-                    sample[count], obj[count], start[count] = l, s, n
-                    count += 1
-                key_of[s, n, l] = found
-    offsets[length] = count
-    return key_of, sample[:count].copy(), obj[:count].copy(), start[:count].copy(), offsets
+    key_of, sample, obj, start, offsets = _number_keys(
+        np.ascontiguousarray(before_last.transpose(0, 1, 3, 2)),
+        np.ascontiguousarray(last.transpose(0, 1, 3, 2)),
+        np.ascontiguousarray(delicate.transpose(0, 2, 1)),
+    )
+    return np.ascontiguousarray(key_of.transpose(0, 2, 1)), sample, obj, start, offsets
 
 
 def key_poses(

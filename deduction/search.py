@@ -25,19 +25,33 @@ MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so n
 
 
 @njit(cache=True, nogil=True)
-def _start_side(b, gram, t0, t1, p1, v1, side_out, g_out):
-    """Per demonstration: the key's own quadratic terms and its cross coefficients."""
+def _own_terms(b, gram, t0, t1, pose, velocity, at, out):
+    """Per demonstration, the terms of the move error in one end's pose and velocity alone.
+
+    ``at = 0`` for the move's start ``(p0, v0)``, ``2`` for its end ``(p1, v1)``; ``pose`` and
+    ``velocity`` (R', 7); written to ``out`` (R',).
+    """
     g = gram[t1 - t0]
-    for i in range(p1.shape[0]):
+    for i in range(pose.shape[0]):
         total = 0.0
         for k in range(7):
-            x2, x3 = p1[i, k], v1[i, k]
+            x, v = pose[i, k], velocity[i, k]
             bk = b[t0, t1, k]
-            total += -2.0 * (x2 * bk[2] + x3 * bk[3])
-            total += g[2, 2] * x2 * x2 + 2.0 * g[2, 3] * x2 * x3 + g[3, 3] * x3 * x3
+            total += -2.0 * (x * bk[at] + v * bk[at + 1])
+            total += g[at, at] * x * x + 2.0 * g[at, at + 1] * x * v + g[at + 1, at + 1] * v * v
+        out[i] = total
+
+
+@njit(cache=True, nogil=True)
+def _start_side(b, gram, t0, t1, p1, v1, side_out, g_out):
+    """Per demonstration: the key's own terms, and its cross coefficients with ``(p0, v0)``."""
+    _own_terms(b, gram, t0, t1, p1, v1, 2, side_out)
+    g = gram[t1 - t0]
+    for i in range(p1.shape[0]):
+        for k in range(7):
+            x2, x3 = p1[i, k], v1[i, k]
             g_out[i, k, 0] = 2.0 * (g[0, 2] * x2 + g[0, 3] * x3)
             g_out[i, k, 1] = 2.0 * (g[1, 2] * x2 + g[1, 3] * x3)
-        side_out[i] = total
 
 
 @njit(cache=True, nogil=True)
@@ -61,20 +75,6 @@ def _free_start_bound(b, c, gram, t0, t1, side, g_side):
         if value > bound:
             bound = value
     return bound
-
-
-@njit(cache=True, nogil=True)
-def _end_side(b, gram, t0, t1, p0, v0, out):
-    """Per demonstration: the predecessor's own quadratic terms of the move."""
-    g = gram[t1 - t0]
-    for i in range(p0.shape[0]):
-        total = 0.0
-        for k in range(7):
-            x0, x1 = p0[i, k], v0[i, k]
-            bk = b[t0, t1, k]
-            total += -2.0 * (x0 * bk[0] + x1 * bk[1])
-            total += g[0, 0] * x0 * x0 + 2.0 * g[0, 1] * x0 * x1 + g[1, 1] * x1 * x1
-        out[i] = total
 
 
 @njit(cache=True, nogil=True)
@@ -184,8 +184,8 @@ def dynamic_program(
                     if so_far + move_bound >= best:
                         break
                     if end_terms_for[end] != n:
-                        _end_side(b, gram, before, n, end_pose[end], end_velocity[end],
-                                  end_terms[end])
+                        _own_terms(b, gram, before, n, end_pose[end], end_velocity[end], 0,
+                                   end_terms[end])
                         end_terms_for[end] = n
                     worst = 0.0
                     beaten = False

@@ -32,6 +32,16 @@ def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
+def _first_argmin(values: np.ndarray, lo: int, hi: int) -> int:
+    """Index of the least of ``values[lo:hi]``, the smallest index on ties."""
+    arg = lo
+    for i in range(lo + 1, hi):
+        if values[i] < values[arg]:
+            arg = i
+    return arg
+
+
+@njit(cache=True, nogil=True)
 def similar_tables(
     path: np.ndarray,
     validating: np.ndarray,
@@ -90,10 +100,7 @@ def similar_tables(
             o1_prev[r] = r
             o2_prev[r] = -1
         if min_samples <= 1:  # one-sample candidates: zero start and end velocity
-            arg = 0
-            for r in range(1, length_p):
-                if h_prev[r] < h_prev[arg]:
-                    arg = r
+            arg = _first_argmin(h_prev, 0, length_p)
             if h_prev[arg] <= bound:
                 error[n, n] = h_prev[arg]
                 first[n, n] = second[n, n] = before_last[n, n] = last[n, n] = arg
@@ -107,13 +114,8 @@ def similar_tables(
                 lo = r - WINDOW
                 if lo < step - 1:
                     lo = step - 1
-                best = h_prev[lo]
-                arg = lo
-                for i in range(lo + 1, r):
-                    if h_prev[i] < best:
-                        best = h_prev[i]
-                        arg = i
-                h_next[r] = cost[t, r] + best
+                arg = _first_argmin(h_prev, lo, r)
+                h_next[r] = cost[t, r] + h_prev[arg]
                 pred[r] = arg
                 o1_next[r] = o1_prev[arg]
                 o2_next[r] = r if step == 1 else o2_prev[arg]
@@ -121,15 +123,10 @@ def similar_tables(
             o1_prev, o1_next = o1_next, o1_prev
             o2_prev, o2_next = o2_next, o2_prev
             if step + 1 >= min_samples:
-                best = h_prev[step]
-                arg = step
-                for r in range(step + 1, length_p):
-                    if h_prev[r] < best:
-                        best = h_prev[r]
-                        arg = r
-                if best > bound:
+                arg = _first_argmin(h_prev, step, length_p)
+                if h_prev[arg] > bound:
                     break
-                error[n, t] = best
+                error[n, t] = h_prev[arg]
                 last[n, t] = arg
                 before_last[n, t] = pred[arg]
                 first[n, t] = o1_prev[arg]
