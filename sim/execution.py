@@ -229,6 +229,13 @@ def execute(
     started = time.perf_counter()
     handles = robot_handles(model, prefix)
     tool = None if tool_site is None else _named_id(model, mujoco.mjtObj.mjOBJ_SITE, tool_site)
+    steps = np.diff(trajectory.times)
+    uneven = np.flatnonzero(np.abs(steps - steps[0]) > _SUBSTEP_TOLERANCE * steps[0])
+    if uneven.size:
+        raise ExecutionError(
+            f"trajectory commands must be evenly spaced; the step to command {uneven[0] + 1} is "
+            f"{steps[uneven[0]]:.6g} s, the first {steps[0]:.6g} s"
+        )
     substeps = substeps_per_command(model, trajectory.period)
     count = trajectory.times.size
     # Reference at the start of each substep, as a fraction of the way from command k-1 to k.

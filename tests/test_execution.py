@@ -117,6 +117,16 @@ def test_timestep_that_does_not_divide_the_command_period_is_refused(robot) -> N
         ex.execute(model, data, _smooth_trajectory(duration=0.5))
 
 
+def test_unevenly_spaced_commands_are_refused(robot) -> None:
+    model, data = robot
+    even = _smooth_trajectory(duration=0.5)
+    times = even.times.copy()
+    times[10:] += 0.5 / traj.COMMAND_RATE
+    uneven = traj.JointTrajectory(times=times, q=even.q, qd=even.qd)
+    with pytest.raises(ex.ExecutionError, match="command 10"):
+        ex.execute(model, data, uneven)
+
+
 def test_a_model_without_the_robot_is_refused_with_the_missing_name() -> None:
     model = mujoco.MjModel.from_xml_string(
         "<mujoco><worldbody><geom size='1 1 0.1' type='plane'/></worldbody></mujoco>"
