@@ -111,10 +111,14 @@ def get(name: str) -> Experiment:
 
 
 def names(tags: Iterable[str] = ()) -> tuple[str, ...]:
-    """Registered names in registration order, optionally only those carrying all ``tags``."""
+    """Registered names in the catalog's order (then any others in registration order),
+    optionally only those carrying all ``tags``."""
+    from experiments.catalog import ORDER
+
     _load_catalog()
     wanted = frozenset(tags)
-    return tuple(n for n, e in _REGISTRY.items() if wanted <= e.tags)
+    ordered = sorted(_REGISTRY, key=lambda n: ORDER.index(n) if n in ORDER else len(ORDER))
+    return tuple(n for n in ordered if wanted <= _REGISTRY[n].tags)
 
 
 def _load_catalog() -> None:

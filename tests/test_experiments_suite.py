@@ -13,7 +13,7 @@ from experiments.results import read_config, read_table_csv
 from experiments.runner import run_experiment
 from experiments.tasks import run_task
 
-_TIMING_FIELDS = {"seconds", "deduce_seconds", "deduce_s", "wall_s"}
+_TIMING_FIELDS = {"seconds", "deduce_seconds", "deduce_s", "wall_time_s"}
 
 
 def _same(a, b, where="value") -> None:
