@@ -167,7 +167,7 @@ class ExecutionResult:
 
 
 def _warning_counts(data: mujoco.MjData) -> np.ndarray:
-    return np.array([data.warning[i].number for i in range(len(data.warning))])
+    return np.array(data.warning.number)
 
 
 def _check_stable(data: mujoco.MjData, warnings_before: np.ndarray, step: int, t: float) -> None:
@@ -238,8 +238,11 @@ def execute(
         )
     substeps = substeps_per_command(model, trajectory.period)
     count = trajectory.times.size
-    # Reference at the start of each substep, as a fraction of the way from command k-1 to k.
-    fractions = np.arange(substeps) / substeps if interpolate else np.ones(substeps)
+    # Servo references at the start of each substep of command k (from command k-1 to k),
+    # shape (N-1, substeps, 6).
+    fractions = (np.arange(substeps) / substeps if interpolate else np.ones(substeps))[:, None]
+    q_refs = trajectory.q[:-1, None] + fractions * np.diff(trajectory.q, axis=0)[:, None]
+    qd_refs = trajectory.qd[:-1, None] + fractions * np.diff(trajectory.qd, axis=0)[:, None]
     q = np.empty((count, 6))
     qd = np.empty((count, 6))
     flange_poses = np.empty((count, 7))
@@ -249,13 +252,9 @@ def execute(
     warnings_before = _warning_counts(data)
     for step in tqdm(range(count), desc="execute", disable=not progress, leave=False):
         if step > 0:
-            for fraction in fractions:
-                data.ctrl[handles.position_actuators] = trajectory.q[step - 1] + fraction * (
-                    trajectory.q[step] - trajectory.q[step - 1]
-                )
-                data.ctrl[handles.velocity_actuators] = trajectory.qd[step - 1] + fraction * (
-                    trajectory.qd[step] - trajectory.qd[step - 1]
-                )
+            for q_ref, qd_ref in zip(q_refs[step - 1], qd_refs[step - 1], strict=True):
+                data.ctrl[handles.position_actuators] = q_ref
+                data.ctrl[handles.velocity_actuators] = qd_ref
                 mujoco.mj_step(model, data)
             mujoco.mj_forward(model, data)  # positions, contacts, sensors of the new state
             _check_stable(data, warnings_before, step, float(trajectory.times[step]))
