@@ -73,6 +73,16 @@ def test_home_flange_points_down_in_front_of_the_base() -> None:
     np.testing.assert_allclose(flange[:3, 2], [0.0, 0.0, -1.0], atol=1e-12)
 
 
+def test_wrist_centre_reach_is_table_4_2s_621_mm() -> None:
+    # Independent check of the DH reading: with J3 at its 50 deg limit (arm most stretched) the
+    # wrist centre's largest distance from the J1 axis is the 621 mm reach radius of Table 4.2.
+    q = np.zeros((20001, 6))
+    q[:, 1] = np.linspace(kin.JOINT_LOWER[1], kin.JOINT_UPPER[1], 20001)
+    q[:, 2] = kin.JOINT_LOWER[2]
+    wrist = kin.arm_points(q)[:, 3]
+    assert np.hypot(wrist[:, 0], wrist[:, 1]).max() == pytest.approx(0.621, abs=1e-3)
+
+
 def test_inverse_kinematics_round_trip_on_random_reachable_poses() -> None:
     rng = np.random.default_rng(2)
     for q in _random_q(rng, 1000):
