@@ -50,8 +50,18 @@ def test_convert_six_seconds(benchmark) -> None:
     assert trajectory.times.size == int(_DURATION * traj.COMMAND_RATE) + 1
 
 
+def test_reachable_six_seconds(benchmark) -> None:
+    report = benchmark(kin.reachable, six_second_tool_trajectory(), _GRASP)
+    assert report.all_reachable
+
+
 def main() -> None:
     tool = six_second_tool_trajectory()
+    reach = []
+    for _ in range(_REPEATS):
+        started = time.perf_counter()
+        kin.reachable(tool, _GRASP)
+        reach.append(time.perf_counter() - started)
     model, data = ex.load_robot_scene()
     conversion, execution = [], []
     for _ in range(_REPEATS):
@@ -71,6 +81,10 @@ def main() -> None:
     )
     print(
         f"execute median of {_REPEATS}: {median * 1e3:.1f} ms ({_DURATION / median:.0f}x real time)"
+    )
+    print(
+        f"reachable() on the {len(tool)} samples at 30 Hz, median of {_REPEATS}: "
+        f"{statistics.median(reach) * 1e3:.2f} ms"
     )
     print("tracking RMS deg:", np.round(result.tracking_rms_deg, 4).tolist())
     print("tracking max deg:", np.round(result.tracking_max_deg, 4).tolist())
