@@ -71,7 +71,7 @@ def _at_30_hz(rng: np.random.Generator) -> list[Demonstration]:
     return factory.random_demonstrations(rng, 3, (10, 13), ("B",), rate=30.0)
 
 
-# name -> (builder, min_duration s, background); rate 10 Hz: m = 2 (0.2 s) or 3 (0.25 s).
+# name -> (builder, min_duration s, background); at 10 Hz m = 1 (0.05 s), 2 (0.2 s), 3 (0.25 s).
 CASES: dict[str, tuple[Builder, float, bool]] = {
     **{f"random-2x1-{k}": (_random(2, (10, 14), ("B",)), 0.2, True) for k in range(4)},
     **{f"random-3x2-{k}": (_random(3, (10, 14), ("B", "C")), 0.25, True) for k in range(4)},
@@ -91,6 +91,7 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     "random-m3-0.3s": (_random(3, (10, 12), ("B",)), 0.3, True),
     "random-long": (_random(2, (24, 30), ("B",)), 0.25, True),
     "random-five": (_random(5, (8, 10), ("B",)), 0.2, True),
+    "random-m1": (_random(3, (7, 9), ("B",)), 0.05, True),  # one-sample delicate motions
     "random-30hz": (_at_30_hz, 0.1, True),
     "duplicated": (_duplicated(_random(2, (12, 12), ("B", "C"))), 0.2, True),
 }
