@@ -113,9 +113,12 @@ def prepare(
     metres = tuple(aligned_to(poses, fixed[0][0, 3:]) for poses in fixed)
     sigma = position_scale([poses[:, :3] for poses in metres])
     scaled = tuple(np.concatenate([p[:, :3] / sigma, p[:, 3:]], axis=1) for p in metres)
-    objects = np.array(
-        [[demo.objects.get(name, (0.0, 0.0, 0.0, 0.0)) for name in names] for demo in demos]
-    )
+    for index, demo in enumerate(demos):
+        missing = [n for n in names if n not in demo.objects and n != BACKGROUND]
+        if missing:
+            raise ValueError(f"demonstration {index} has no object {missing[0]!r}")
+    rest = (0.0, 0.0, 0.0, 0.0)  # the background object's pose (SPEC.md, Data)
+    objects = np.array([[demo.objects.get(name, rest) for name in names] for demo in demos])
     objects_scaled = objects.copy()
     objects_scaled[:, :, :3] /= sigma
     return Prepared(metres, scaled, objects, objects_scaled, names, sigma, m, demos[0].rate)
@@ -348,7 +351,11 @@ def objective(
 def optimum(
     prepared: Prepared, validating: int, table: Mapping[State, Delicate] | None = None
 ) -> tuple[float, tuple[State, ...]]:
-    """``E*(V)`` and a minimiser by the plain dynamic program of eqs. 3.15/3.16 over all states."""
+    """``E*(V)`` and a minimiser by the plain dynamic program of eqs. 3.15/3.16 over all states.
+
+    Each state tries every predecessor ending before it; the predecessors that end at the same
+    sample are evaluated together (their moves cover the same samples), nothing else is shared.
+    """
     v_poses = prepared.scaled[validating]
     table = delicate_table(prepared, validating) if table is None else table
     states = sorted(table)  # by start: every predecessor (end < start) comes first
