@@ -185,14 +185,20 @@ def resample_poses(
 
 
 def solve_joint_path(flanges: np.ndarray, seed: np.ndarray = HOME) -> np.ndarray:
-    """Joint angles for a sequence of flange poses, each nearest the previous solution.
+    """Joint angles for a sequence of flange poses, along the smoothest chain of IK solutions.
+
+    Among the up to 8 solutions of every pose, picks the sequence minimising
+    ``|q[0] - seed|^2 + sum_k |q[k] - q[k-1]|^2`` (dynamic programming over the candidates), so
+    the path stays on one branch where one branch can do the whole trajectory, and takes the
+    other J6 turn early rather than jump at the J6 limit. At a singular pose the free angle is
+    taken from the sample before.
 
     Parameters
     ----------
     flanges : ndarray, shape (N, 4, 4)
         Homogeneous flange transforms in the world frame (metres).
     seed : array_like, shape (6,)
-        Configuration the first solution is chosen nearest to, radians.
+        Configuration the path should start near, radians.
 
     Returns
     -------
@@ -204,21 +210,32 @@ def solve_joint_path(flanges: np.ndarray, seed: np.ndarray = HOME) -> np.ndarray
     TrajectoryUnreachableError
         When any sample has no solution; its ``report`` lists every failing sample.
     """
-    previous = np.asarray(seed, dtype=np.float64)
-    if previous.shape != (6,):
-        raise ValueError(f"seed must have shape (6,); got {previous.shape}")
-    batch = ik_batch(flanges, previous)
+    seed = np.asarray(seed, dtype=np.float64)
+    if seed.shape != (6,):
+        raise ValueError(f"seed must have shape (6,); got {seed.shape}")
+    batch = ik_batch(flanges, seed)
     if not batch.valid.any(axis=1).all():
         report = ReachReport(reachable=batch.valid.any(axis=1), reasons=batch.reasons)
         raise TrajectoryUnreachableError(f"tool trajectory: {report.summary()}", report)
+    candidates = batch.q  # (N, 8, 6)
+    cost = np.where(batch.valid[0], np.sum((candidates[0] - seed) ** 2, axis=1), np.inf)
+    came_from = np.zeros((len(flanges), candidates.shape[1]), dtype=int)
+    for index in range(1, len(flanges)):
+        steps = candidates[index][None, :, :] - candidates[index - 1][:, None, :]  # (from, to, 6)
+        total = cost[:, None] + np.einsum("ftj,ftj->ft", steps, steps)
+        came_from[index] = np.argmin(total, axis=0)
+        cost = np.where(
+            batch.valid[index], total[came_from[index], np.arange(total.shape[1])], np.inf
+        )
     path = np.empty((len(flanges), 6))
-    for index in range(len(flanges)):
-        if batch.singular[index]:  # the free angle must come from the previous solution
-            solutions = np.array(ik_candidates(flanges[index], previous)[0])
-        else:
-            solutions = batch.q[index][batch.valid[index]]
-        distances = np.einsum("kj,kj->k", solutions - previous, solutions - previous)
-        path[index] = previous = solutions[int(np.argmin(distances))]
+    choice = int(np.argmin(cost))
+    for index in range(len(flanges) - 1, -1, -1):
+        path[index] = candidates[index, choice]
+        choice = came_from[index, choice]
+    for index in np.flatnonzero(batch.singular):  # re-seed the free angle from the sample before
+        previous = path[index - 1] if index > 0 else seed
+        solutions = np.array(ik_candidates(flanges[index], previous)[0])
+        path[index] = solutions[int(np.argmin(np.sum((solutions - previous) ** 2, axis=1)))]
     return path
 
 

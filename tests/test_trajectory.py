@@ -139,10 +139,22 @@ def test_fit_speed_limits_slows_a_too_fast_trajectory_just_enough() -> None:
     assert one == 1.0 and traj.speed_violations(unchanged) == ()
 
 
-def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> None:
+def test_takes_the_other_joint6_turn_early_instead_of_jumping_at_its_limit() -> None:
     rate = 30.0
     joint_path = np.tile(np.deg2rad([0.0, 20.0, 110.0, 0.0, 60.0, 0.0]), (7, 1))
     joint_path[:, 5] = np.deg2rad(np.linspace(170.0, 230.0, 7))  # past J6's +200 deg limit
+    tool_poses = _tool_poses_along(joint_path)
+    result = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=kin.HOME)
+    assert np.rad2deg(result.q[0, 5]) == pytest.approx(-190.0, abs=1e-6)
+    assert np.rad2deg(result.q[-1, 5]) == pytest.approx(-130.0, abs=1.0)  # 1.4 ms before the end
+    assert np.all(np.diff(result.q[:, 5]) > 0.0)
+    assert traj.speed_violations(result) == ()
+
+
+def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> None:
+    rate = 30.0
+    joint_path = np.tile(np.deg2rad([0.0, 20.0, 110.0, 0.0, 60.0, 0.0]), (31, 1))
+    joint_path[:, 5] = np.deg2rad(np.linspace(-190.0, 230.0, 31))  # 420 deg: J6 spans 400
     tool_poses = _tool_poses_along(joint_path)
     jumping = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
     assert np.abs(np.diff(jumping.q[:, 5])).max() > np.deg2rad(300.0)  # the other J6 turn
