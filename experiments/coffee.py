@@ -50,7 +50,7 @@ def make_tasks(config: CoffeeConfig) -> list[Task]:
     return [Task(NAME, split_key(task, size, rep), "experiments.coffee:coffee_split",
                  {"task": task, "count": config.count, "train_size": size,
                   "demo_seed": setting_seed(config.seed, f"coffee-{task}"),
-                  "max_tests": config.max_tests}, config.seed)
+                  "max_tests": config.max_tests, "keep_demos": rep == 0}, config.seed)
             for task in config.tasks for size in config.train_sizes
             for rep in range(config.repetitions)]
 
@@ -60,7 +60,8 @@ def coffee_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResul
     setting = demos.coffee(params["task"], params["count"], params["demo_seed"])
     train, rest = random_split(params["count"], params["train_size"], rng)
     return evaluate_split(setting, train, rest, match_order=False,
-                          background_objects=COFFEE_FIXED_JARS, max_tests=params["max_tests"])
+                          background_objects=COFFEE_FIXED_JARS, max_tests=params["max_tests"],
+                          keep_demos=params["keep_demos"])
 
 
 def _stats(splits: list[SplitResult]) -> dict[str, Any]:
@@ -110,14 +111,13 @@ def reduce(config: CoffeeConfig, results: Mapping[str, Any]) -> Outcome:
 
 
 def _task_figures(config: CoffeeConfig, task: int, split: SplitResult) -> dict[str, Any]:
-    setting = demos.coffee(task, config.count, setting_seed(config.seed, f"coffee-{task}"))
-    training = [setting[i] for i in split.train]
+    training = [d.demonstration() for d in split.kept_train]
     intentions, versus = ("fig-4.11", "fig-4.13") if task == 1 else ("fig-4.12", "fig-4.14")
     figures = {intentions: intentions_figure(
         training, split.intentions, split.train.index(split.validating), "height",
         f"Fig. {intentions[4:]}: derived intentions, coffee-making task {task}")}
-    if split.example is not None and split.test:
-        human = setting[split.test[0]]
+    if split.example is not None and split.kept_test:
+        human = split.kept_test[0].demonstration()
         figures[versus] = generated_vs_human_figure(
             human, split.example, split.segments,
             f"Fig. {versus[4:]}: coffee-making task {task}, new environment: human (black) "

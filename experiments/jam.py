@@ -53,14 +53,12 @@ def jam_deduction(params: dict[str, Any], rng: np.random.Generator) -> SplitResu
     setting = _setting(params)
     training = tuple(range(params["training"]))
     tests = tuple(range(params["training"], len(setting)))
-    return evaluate_split(setting, training, tests, match_order=False)
+    return evaluate_split(setting, training, tests, match_order=False, keep_demos=True)
 
 
 def reduce(config: JamConfig, results: Mapping[str, Any]) -> Outcome:
     """A one-row table (derived order, error) and Figs. 4.18 and 4.19."""
     split: SplitResult = results["jam"]
-    params = make_tasks(config)[0].params
-    setting = _setting(params)
     record = {
         "training": config.training, "validating": split.validating + 1,
         "derived_order": " ".join(split.order), "intention_found": split.correct,
@@ -71,11 +69,12 @@ def reduce(config: JamConfig, results: Mapping[str, Any]) -> Outcome:
         "dissertation_optimal_demonstration": 1,
     }
     figures = {"fig-4.18": intentions_figure(
-        setting[: config.training], split.intentions, split.validating, "height",
+        [d.demonstration() for d in split.kept_train], split.intentions, split.validating,
+        "height",
         f"Fig. 4.18: derived intentions for the {config.training} fruit-jam demonstrations")}
-    if split.example is not None:
+    if split.example is not None and split.kept_test:
         figures["fig-4.19"] = generated_vs_human_figure(
-            setting[split.test[0]], split.example, split.segments,
+            split.kept_test[0].demonstration(), split.example, split.segments,
             f"Fig. 4.19: fruit jam in a new environment: human (black) against generated "
             f"(DTW error {split.errors[0]:.3f} m)")
     notes = ("The dissertation shows this task as figures only: the jar (green) and toast "

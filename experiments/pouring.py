@@ -51,7 +51,7 @@ def make_split_tasks(name: str, config: PouringConfig) -> list[Task]:
         Task(name, split_key(cups, order, size, rep), "experiments.pouring:pouring_split",
              {"cups": cups, "order": order, "count": config.count, "train_size": size,
               "demo_seed": pouring_seed(config.seed, cups, order),
-              "max_tests": config.max_tests}, config.seed)
+              "max_tests": config.max_tests, "keep_demos": rep == 0}, config.seed)
         for cups, order in config.settings for size in config.train_sizes
         for rep in range(config.repetitions)
     ]
@@ -63,7 +63,7 @@ def pouring_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResu
                             params["demo_seed"])
     train, rest = random_split(params["count"], params["train_size"], rng)
     return evaluate_split(setting, train, rest, match_order=True,
-                          max_tests=params["max_tests"])
+                          max_tests=params["max_tests"], keep_demos=params["keep_demos"])
 
 
 def _setting_stats(splits: list[SplitResult]) -> dict[str, Any]:
@@ -115,14 +115,12 @@ def _m(value: float | None) -> str:
 
 def _figures(config: PouringConfig, split: SplitResult, setting: tuple[int, str]):
     cups, order = setting
-    setting_demos = demos.pouring(cups, order, config.count,
-                                  pouring_seed(config.seed, cups, order))
-    training = [setting_demos[i] for i in split.train]
+    training = [d.demonstration() for d in split.kept_train]
     figures = {"fig-4.6": intentions_figure(
         training, split.intentions, split.train.index(split.validating), "tilt",
         f"Fig. 4.6: derived intentions, pouring {cups} cups ({order} order), repetition 1")}
-    if split.example is not None and split.test:
-        human = setting_demos[split.test[0]]
+    if split.example is not None and split.kept_test:
+        human = split.kept_test[0].demonstration()
         figures["fig-4.7"] = generated_vs_human_figure(
             human, split.example, split.segments,
             f"Fig. 4.7: pouring {cups} cups ({order}) in a new environment: human (black) "
@@ -162,8 +160,7 @@ def reduce_times_by_size(config: PouringConfig, results: Mapping[str, Any]) -> O
             times.append(float(np.mean(seconds)))
             records.append({"cups": cups, "order": order, "demonstrations": size,
                             "deduce_s": times[-1], "deduce_sd_s": float(np.std(seconds)),
-                            "samples": int(np.mean([sum(_lengths(config, cups, order, s.train))
-                                                    for s in splits]))})
+                            "samples": int(np.mean([s.train_samples for s in splits]))})
         slope = float(np.polyfit(np.log(config.train_sizes), np.log(times), 1)[0]) \
             if len(config.train_sizes) > 1 else float("nan")
         for record in records[-len(config.train_sizes):]:
@@ -178,11 +175,6 @@ def reduce_times_by_size(config: PouringConfig, results: Mapping[str, Any]) -> O
              "at a time. fitted_exponent: slope of log(time) against log(demonstrations); the "
              "dissertation reports roughly quadratic growth (figure only, no numbers).")
     return Outcome(Table.from_records(records), {"fig-4.9": figure}, notes)
-
-
-def _lengths(config: PouringConfig, cups: int, order: str, indices: tuple[int, ...]):
-    setting = demos.pouring(cups, order, config.count, pouring_seed(config.seed, cups, order))
-    return [setting[i].length for i in indices]
 
 
 def _experiment(name: str, summary: str, full: PouringConfig, quick: PouringConfig,

@@ -18,6 +18,28 @@ SegmentTuple = tuple[int, int, str]
 
 
 @dataclass(frozen=True)
+class StoredDemonstration:
+    """A demonstration as plain arrays, kept in a task result for the figures (so reducers
+    never regenerate demonstrations, which would follow any later change of the
+    demonstrators)."""
+
+    poses: np.ndarray
+    labels: np.ndarray
+    objects: dict[str, tuple[float, float, float, float]]
+    rate: float
+
+    @classmethod
+    def of(cls, demo: Demonstration) -> StoredDemonstration:
+        """Store ``demo``."""
+        labels = np.asarray(demo.labels if demo.labels is not None else [""] * demo.length)
+        return cls(np.array(demo.poses), labels.copy(), dict(demo.objects), demo.rate)
+
+    def demonstration(self) -> Demonstration:
+        """The stored demonstration back."""
+        return Demonstration(self.poses, self.objects, self.rate, self.labels)
+
+
+@dataclass(frozen=True)
 class SplitResult:
     """The outcome of one train/test split (picklable: tuples, floats and arrays).
 
@@ -44,6 +66,11 @@ class SplitResult:
     intentions : tuple of tuple of (start, end, object)
         The derived events of every training demonstration as validating demonstration
         (Figs. 4.6, 4.11, 4.12, 4.18), training order.
+    train_samples : int
+        Samples in all training demonstrations together.
+    kept_train, kept_test : tuple of StoredDemonstration
+        With ``keep_demos``: the training demonstrations and the first test demonstration,
+        for the figures; empty otherwise.
     """
 
     train: tuple[int, ...]
@@ -58,6 +85,9 @@ class SplitResult:
     score: float
     example: np.ndarray | None
     intentions: tuple[tuple[SegmentTuple, ...], ...] = ()
+    train_samples: int = 0
+    kept_train: tuple[StoredDemonstration, ...] = ()
+    kept_test: tuple[StoredDemonstration, ...] = ()
 
     @property
     def mean_error(self) -> float:
@@ -113,6 +143,7 @@ def evaluate_split(
     match_order: bool,
     background_objects: Sequence[str] = (),
     max_tests: int | None = None,
+    keep_demos: bool = False,
 ) -> SplitResult:
     """Deduce on ``demos[train]`` and compare generations with the test demonstrations.
 
@@ -131,6 +162,8 @@ def evaluate_split(
         Objects fixed in every demonstration (coffee jars), seen as the background object.
     max_tests : int or None
         Compare with at most this many test demonstrations (quick sizes).
+    keep_demos : bool
+        Keep the training and the first test demonstration in the result (for figures).
     """
     from deduction import dtw_position_error
     from deduction.events import merge_events
@@ -158,6 +191,9 @@ def evaluate_split(
         example=example,
         intentions=tuple(_tuples(merge_events(mi, result.min_samples))
                          for mi in result.motion_indices),
+        train_samples=sum(d.length for d in training),
+        kept_train=tuple(StoredDemonstration.of(d) for d in training) if keep_demos else (),
+        kept_test=(StoredDemonstration.of(demos[test[0]]),) if keep_demos and test else (),
     )
 
 

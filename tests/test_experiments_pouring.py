@@ -18,7 +18,8 @@ def _split(errors, correct=True, seconds=1.0, train=(0, 1)) -> SplitResult:
     return SplitResult(train=train, test=tuple(range(2, 2 + len(errors))), validating=0,
                        segments=((3, 9, "B"),), events=((3, 9, "B"),), order=("B", "C"),
                        correct=correct, errors=tuple(errors), deduce_seconds=seconds,
-                       score=0.1, example=None, intentions=(((3, 9, "B"),), ()))
+                       score=0.1, example=None, intentions=(((3, 9, "B"),), ()),
+                       train_samples=7)
 
 
 def test_tasks_cover_every_setting_size_and_repetition():
@@ -53,14 +54,14 @@ def test_error_table_is_the_mean_of_repetition_means():
     assert record["error_m"] == pytest.approx(0.05) and record["repetitions_with_tests"] == 1
 
 
-def test_times_fit_the_exponent_of_the_growth(monkeypatch):
+def test_times_fit_the_exponent_of_the_growth():
     config = PouringConfig(train_sizes=(2, 4, 8), repetitions=1, settings=((2, "same"),))
     results = {split_key(2, "same", r, 0): _split([], seconds=0.5 * r ** 2)
                for r in (2, 4, 8)}
-    monkeypatch.setattr("experiments.pouring._lengths", lambda *a: [100, 100])
     table = reduce_times_by_size(config, results).table
     assert table.column("fitted_exponent")[0] == pytest.approx(2.0)
     assert table.column("deduce_s") == [2.0, 8.0, 32.0]
+    assert table.column("samples") == [7, 7, 7]
 
 
 def test_table_4_4_quotes_the_dissertation():
