@@ -2,7 +2,7 @@
 
 Two kinds: ``random_demonstrations`` (random walks of the tool, objects anywhere with any yaw)
 and ``pouring_demonstrations`` (a held vessel visiting objects and tilting over each, the
-tilt fixed in the object's frame so that it moves with the object's position and yaw, at a
+pour fixed in the object's frame so that it moves with the object's position and yaw, at a
 different speed and order per demonstration). ``with_flipped_signs`` negates quaternions of a
 recorded demonstration (q and -q are the same rotation), as trackers do.
 
@@ -52,13 +52,13 @@ def _rotate_z(vector: np.ndarray, yaw: float) -> np.ndarray:
 
 
 def random_objects(
-    rng: np.random.Generator, names: Sequence[str], rotated: bool = True
+    rng: np.random.Generator, names: Sequence[str], yaw_spread: float = math.pi
 ) -> dict[str, tuple[float, float, float, float]]:
-    """Objects on the table at random positions; random yaw in [-pi, pi) when ``rotated``."""
+    """Objects at random places on the table, yaw uniform in ``[-yaw_spread, yaw_spread)`` rad."""
     objects = {}
     for name in names:
         x, y = rng.uniform(-_TABLE, _TABLE, size=2)
-        yaw = float(rng.uniform(-math.pi, math.pi)) if rotated else 0.0
+        yaw = float(rng.uniform(-yaw_spread, yaw_spread))
         objects[name] = (float(x), float(y), float(rng.uniform(0.0, 0.05)), yaw)
     return objects
 
@@ -98,20 +98,23 @@ def _smoothstep(samples: int) -> np.ndarray:
 
 
 def _pour(obj: tuple[float, float, float, float], samples: int, rest: np.ndarray) -> np.ndarray:
-    """Tool poses (samples, 7) tilting over ``obj`` and back, the tilt axis in its frame."""
+    """Tool poses (samples, 7) tilting over ``obj`` and back, all in the object's frame (yaw)."""
     x, y, z, yaw = obj
     mouth = np.array([x, y, z]) + _rotate_z(_ABOVE, yaw)
-    axis = _rotate_z(np.array([1.0, 0.0, 0.0]), yaw)
+    turn = _axis_angle(np.array([0.0, 0.0, 1.0]), yaw)
     angles = _TILT * np.sin(np.pi * np.arange(samples) / (samples - 1))
     poses = np.empty((samples, 7))
     for k, angle in enumerate(angles):
         poses[k, :3] = mouth + _rotate_z(np.array([0.0, 0.03 * math.sin(angle), 0.0]), yaw)
-        poses[k, 3:] = _quaternion_product(_axis_angle(axis, float(angle)), rest)
+        tilt = _axis_angle(np.array([1.0, 0.0, 0.0]), float(angle))
+        poses[k, 3:] = _quaternion_product(turn, _quaternion_product(tilt, rest))
     return poses
 
 
 def _move(start: np.ndarray, goal: np.ndarray, samples: int) -> np.ndarray:
     """Smooth move (samples, 7) from pose ``start`` (excluded) to pose ``goal`` (included)."""
+    if float(start[3:] @ goal[3:]) < 0.0:  # interpolate the short way round
+        goal = np.concatenate([goal[:3], -goal[3:]])
     fractions = _smoothstep(samples)[:, None]
     poses = start + fractions * (goal - start)
     poses[:, 3:] /= np.linalg.norm(poses[:, 3:], axis=1, keepdims=True)
@@ -149,16 +152,22 @@ def pouring_demonstrations(
     pour_samples: tuple[int, int] = (4, 6),
     move_samples: tuple[int, int] = (2, 3),
     shuffle_order: bool = False,
+    yaw_spread: float = 0.0,
     rate: float = RATE,
 ) -> list[Demonstration]:
-    """``count`` pouring demonstrations, objects re-placed (with yaw) and speeds drawn per demo."""
+    """``count`` pouring demonstrations, objects re-placed and speeds drawn per demonstration.
+
+    Round cups have yaw 0 (``yaw_spread = 0``): every pour then tilts the same way in the world,
+    as a person standing at a table does. With ``yaw_spread > 0`` the objects turn and the
+    whole pour turns with them (keep it below pi/2 so quaternion signs stay comparable).
+    """
     demos = []
     for _ in range(count):
         order = list(rng.permutation(names)) if shuffle_order else list(names)
         demos.append(
             pouring_demonstration(
                 rng,
-                random_objects(rng, names),
+                random_objects(rng, names, yaw_spread),
                 order,
                 int(rng.integers(pour_samples[0], pour_samples[1] + 1)),
                 int(rng.integers(move_samples[0], move_samples[1] + 1)),

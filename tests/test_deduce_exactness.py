@@ -35,9 +35,11 @@ def _random(count: int, lengths: tuple[int, int], names: tuple[str, ...]) -> Bui
     return lambda rng: factory.random_demonstrations(rng, count, lengths, names)
 
 
-def _pouring(count: int, names: tuple[str, ...], shuffle: bool = True) -> Builder:
+def _pouring(
+    count: int, names: tuple[str, ...], shuffle: bool = True, yaw_spread: float = 0.0
+) -> Builder:
     return lambda rng: factory.pouring_demonstrations(
-        rng, count, names, pour_samples=(4, 6), move_samples=(2, 3), shuffle_order=shuffle
+        rng, count, names, (4, 6), (2, 3), shuffle_order=shuffle, yaw_spread=yaw_spread
     )
 
 
@@ -82,6 +84,7 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     },
     **{f"pouring-2obj-{k}": (_pouring(3, ("B", "C")), 0.25, True) for k in range(4)},
     **{f"pouring-3obj-{k}": (_pouring(2, ("B", "C", "D")), 0.25, True) for k in range(2)},
+    **{f"pouring-yawed-{k}": (_pouring(3, ("B", "C"), True, 1.2), 0.25, True) for k in range(2)},
     **{f"pouring-fixed-order-{k}": (_pouring(3, ("B", "C"), False), 0.2, True) for k in range(2)},
     **{
         f"flipped-random-{k}": (_flipped(_random(3, (10, 13), ("B",))), 0.2, True) for k in range(2)

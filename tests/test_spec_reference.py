@@ -389,3 +389,15 @@ def test_generate_moves_each_piece_with_its_object() -> None:
         np.testing.assert_allclose(out[0], start, atol=1e-12)
     with pytest.raises(ValueError, match="no object"):
         ref.generate(prepared, v, (Segment(0, 2, "B"),), {"C": (0, 0, 0, 0)}, start, start)
+
+
+def test_the_reference_finds_the_pours_of_structured_demonstrations() -> None:
+    rng = np.random.default_rng(2)
+    demos = factory.pouring_demonstrations(rng, 3, shuffle_order=True, yaw_spread=1.2)
+    result = ref.deduce(demos, 0.25)
+    labels = demos[result.validating_index].labels
+    poured = [e for e in result.events if e.obj != BACKGROUND]
+    truth = [str(labels[i]) for i in range(len(labels)) if labels[i] and labels[i] != labels[i - 1]]
+    assert [f"pour:{e.obj}" for e in poured] == truth
+    for event in poured:  # each event overlaps its labelled pour
+        assert (labels[event.start : event.end + 1] == f"pour:{event.obj}").any()
