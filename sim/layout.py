@@ -14,7 +14,8 @@ import numpy as np
 
 from sim.tools import JAR, TOAST, VESSEL
 
-_PLACEMENT_TRIES = 10_000  # rejection-sampling attempts before a layout is declared impossible
+_PLACEMENT_TRIES = 200  # fresh starts of the sequential placement before giving up
+_CANDIDATES_PER_OBJECT = 50  # candidate points per object and start
 
 
 @dataclass(frozen=True)
@@ -98,16 +99,17 @@ def sample_separated(region: Rectangle, count: int, separation: float | list[lis
         When no such layout turns up in many tries (the region is too small).
     """
     limits = np.broadcast_to(np.asarray(separation, dtype=np.float64), (count, count))
+    low, high = [region.x_min, region.y_min], [region.x_max, region.y_max]
     for _ in range(_PLACEMENT_TRIES):
         points = np.empty((count, 2))
-        placed = 0
-        for _attempt in range(100 * count):
-            candidate = region.sample(rng)
-            gaps = np.linalg.norm(points[:placed] - candidate, axis=1)
-            if (gaps >= limits[placed, :placed]).all():
-                points[placed] = candidate
-                placed += 1
-                if placed == count:
-                    return points
+        for placed in range(count):
+            candidates = rng.uniform(low, high, size=(_CANDIDATES_PER_OBJECT, 2))
+            gaps = np.linalg.norm(candidates[:, None, :] - points[None, :placed], axis=-1)
+            fits = np.flatnonzero((gaps >= limits[placed, :placed]).all(axis=1))
+            if fits.size == 0:
+                break
+            points[placed] = candidates[fits[0]]
+        else:
+            return points
     raise ValueError(f"could not place {count} objects {separation} m apart in {region} in "
-                     f"{_PLACEMENT_TRIES} tries")
+                     f"{_PLACEMENT_TRIES} tries: the region is too small for them")

@@ -1,5 +1,7 @@
 """The pouring demonstrator: labels agree with the motion, Table 4.6, reach, determinism."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -136,7 +138,7 @@ def test_arbitrary_order_is_usually_the_shortest_route():
     for _ in range(200):
         env = sample_pouring_environment(rng)
         chosen = choose_order(env, TARGETS[4], "arbitrary", rng)
-        best = min(route_length(env, o) for o in __import__("itertools").permutations(TARGETS[4]))
+        best = min(route_length(env, o) for o in itertools.permutations(TARGETS[4]))
         shortest += route_length(env, chosen) == pytest.approx(best)
     assert 0.75 < shortest / 200 < 0.97
 

@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import reach_duration
-from sim.demonstrators.rotations import tool_pose, tool_quaternion
+from sim.demonstrators.rotations import tool_axis, tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
 from sim.layout import (
@@ -37,11 +37,12 @@ _YAW_JITTER = float(np.radians(5.0))  # rad
 _REST_PITCH = float(np.radians(-20.0))  # rad: resting blade tip on the table, handle propped
 _LIFT_HEIGHT = (0.07, 0.10)  # m, blade centre after the pick-up
 _DIP_PITCH = float(np.radians(-60.0))  # rad, handle raised steeply while the blade enters
-_DIP_DEPTH = (0.010, 0.020)  # m, blade centre below the jar's rim
-_SCOOP_SHIFT = (0.006, 0.012)  # m, blade moved away from the handle while scooping
+_DIP_DEPTH = (0.040, 0.052)  # m, blade tip below the jar's rim (the jar is 0.08 m deep)
+_SCOOP_SHIFT = (0.006, 0.012)  # m, tip moved away from the handle while scooping
+_SCOOP_DEPTH = 0.02  # m, tip below the rim at the end of the scoop
 _SCOOP_PITCH = (float(np.radians(-50.0)), float(np.radians(-44.0)))  # rad, end of the scoop
 _OUT_PITCH = float(np.radians(-35.0))  # rad, handle pitch while carrying
-_ABOVE_RIM = (0.045, 0.055)  # m, blade centre over the rim when entering and leaving
+_TIP_ABOVE_RIM = (0.010, 0.020)  # m, blade tip over the rim when entering and leaving
 _SPREAD_PITCH = (float(np.radians(-5.5)), float(np.radians(-2.5)))  # rad, blade nearly flat
 _SPREAD_GAP = (0.002, 0.004)  # m, blade centre above the toast's top face
 _HOVER = (0.02, 0.035)  # m, blade centre above the toast before and after spreading
@@ -103,20 +104,30 @@ def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None
     script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
 
 
+def _blade_at_tip(tip: np.ndarray, yaw: float, pitch: float) -> np.ndarray:
+    """Knife pose whose blade tip is at ``tip`` (m), shape (7,)."""
+    pose = tool_pose(np.zeros(3), yaw, pitch)
+    pose[:3] = np.asarray(tip, dtype=np.float64) + 0.5 * KNIFE.blade_length * tool_axis(
+        pose[3:], 0)
+    return pose
+
+
 def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator) -> None:
     """Dip the blade into the jar and scoop jam out (labelled "scoop:jar")."""
     yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
     away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the blade tip
     rim = JAR.height
-    _reach(script, tool_pose([*jar[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, _DIP_PITCH))
+    centre = jar[:2] + rng.normal(0.0, 0.002, 2)
+    _reach(script, _blade_at_tip([*centre, rim + rng.uniform(*_TIP_ABOVE_RIM)], yaw,
+                                 _DIP_PITCH))
     with script.action("scoop:jar"):
-        script.reach(tool_pose([*jar[:2], rim - rng.uniform(*_DIP_DEPTH)], yaw, _DIP_PITCH),
+        script.reach(_blade_at_tip([*centre, rim - rng.uniform(*_DIP_DEPTH)], yaw, _DIP_PITCH),
                      _DIP_TIME)
-        shifted = jar[:2] + away * rng.uniform(*_SCOOP_SHIFT)
-        script.reach(tool_pose([*shifted, rim - 0.5 * _DIP_DEPTH[0]], yaw,
-                               rng.uniform(*_SCOOP_PITCH)), _SCOOP_TIME)
-        script.reach(tool_pose([*shifted, rim + rng.uniform(*_ABOVE_RIM)], yaw, _OUT_PITCH),
-                     _OUT_TIME)
+        shifted = centre + away * rng.uniform(*_SCOOP_SHIFT)
+        script.reach(_blade_at_tip([*shifted, rim - _SCOOP_DEPTH], yaw,
+                                   rng.uniform(*_SCOOP_PITCH)), _SCOOP_TIME)
+        script.reach(_blade_at_tip([*shifted, rim + rng.uniform(*_TIP_ABOVE_RIM)], yaw,
+                                   _OUT_PITCH), _OUT_TIME)
 
 
 def _spread(script: MotionScript, toast: tuple[float, ...], rng: np.random.Generator) -> None:

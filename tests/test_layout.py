@@ -1,0 +1,74 @@
+"""Table layout: regions, separated placements, fixed jar places, all within the RV-2A's reach."""
+
+import numpy as np
+import pytest
+
+from sim.demonstrators.rotations import tool_pose
+from sim.kinematics import reachable
+from sim.layout import (
+    COFFEE_AREA,
+    COFFEE_JAR_PLACES,
+    JAM_REGION,
+    JAM_TOAST_REGION,
+    POURING_REGION,
+    POURING_SEPARATION,
+    Rectangle,
+    sample_separated,
+)
+from sim.tools import JAR, VESSEL, VESSEL_A
+
+
+def _corners(region: Rectangle) -> np.ndarray:
+    return np.array([[x, y] for x in (region.x_min, region.x_max)
+                     for y in (region.y_min, region.y_max)] + [region.centre])
+
+
+def test_rectangle_contains_its_samples_and_refuses_empty():
+    region = Rectangle(0.1, 0.2, -0.1, 0.3)
+    rng = np.random.default_rng(0)
+    points = np.array([region.sample(rng) for _ in range(200)])
+    assert region.contains(points).all()
+    assert not region.contains(np.array([0.25, 0.0]))
+    assert region.centre == pytest.approx((0.15, 0.1))
+    with pytest.raises(ValueError, match="empty"):
+        Rectangle(0.2, 0.1, 0.0, 1.0)
+
+
+def test_separated_samples_keep_their_distance():
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        points = sample_separated(POURING_REGION, 5, POURING_SEPARATION, rng)
+        distances = np.linalg.norm(points[:, None] - points[None], axis=-1)
+        assert distances[~np.eye(5, dtype=bool)].min() >= POURING_SEPARATION
+        assert POURING_REGION.contains(points).all()
+
+
+def test_impossible_layouts_say_so():
+    with pytest.raises(ValueError, match="could not place 5 objects"):
+        sample_separated(Rectangle(0.0, 0.05, 0.0, 0.05), 5, 0.1, np.random.default_rng(0))
+
+
+def test_coffee_area_is_the_dissertations_and_clear_of_the_jars():
+    assert COFFEE_AREA.x_max - COFFEE_AREA.x_min == pytest.approx(0.21)
+    assert COFFEE_AREA.y_max - COFFEE_AREA.y_min == pytest.approx(0.21)
+    corners = _corners(COFFEE_AREA)
+    for name, (x, y, z, yaw) in COFFEE_JAR_PLACES.items():
+        assert z == 0.0 and yaw == 0.0
+        nearest = np.hypot(np.clip(x, COFFEE_AREA.x_min, COFFEE_AREA.x_max) - x,
+                           np.clip(y, COFFEE_AREA.y_min, COFFEE_AREA.y_max) - y)
+        assert nearest > JAR.radius + VESSEL.outer_radius, name
+        assert not COFFEE_AREA.contains(corners[:1] * 0 + [x, y]).any()
+    places = np.array([p[:2] for p in COFFEE_JAR_PLACES.values()])
+    gaps = np.linalg.norm(places[:, None] - places[None], axis=-1)
+    assert gaps[~np.eye(3, dtype=bool)].min() > 2 * JAR.radius
+
+
+@pytest.mark.parametrize("z, pitch, shift", [(0.0, 0.0, 0.0), (0.13, 0.0, 0.0), (0.13, 0.0, 0.1),
+                                             (0.17, np.radians(120.0), 0.07)])
+def test_vessel_a_is_reachable_over_the_pouring_region(z, pitch, shift):
+    # Vessel A stands anywhere in the region; it hovers up to 0.1 m and pours 0.07 m beyond a
+    # target in +x (its lip towards -x).
+    points = _corners(POURING_REGION) + [shift, 0.0]
+    poses = np.array([tool_pose([x, y, z], np.pi, pitch) for x, y in points])
+    report = reachable(poses, VESSEL_A.tool_in_flange)
+    assert report.all_reachable, report.summary()
