@@ -58,6 +58,19 @@ ARM_POINTS = ("shoulder", "elbow", "forearm", "wrist", "flange")
 # forearm capsule, wrist housing (cylinder r 0.034, half-length 0.035: its corner), flange.
 ARM_POINT_RADII = np.array([0.05, 0.05, 0.045, 0.049, 0.028])
 
+for _constant in (
+    DH_D,
+    DH_A,
+    DH_ALPHA,
+    DH_OFFSET,
+    JOINT_LOWER,
+    JOINT_UPPER,
+    MAX_JOINT_SPEED,
+    HOME,
+    ARM_POINT_RADII,
+):
+    _constant.flags.writeable = False  # shared module constants: read-only
+
 
 def _quaternions_to_matrices(quaternions: np.ndarray) -> np.ndarray:
     w, x, y, z = (quaternions[:, i] for i in range(4))
