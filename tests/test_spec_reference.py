@@ -329,6 +329,14 @@ def test_events_merge_runs_on_one_object_with_short_gaps() -> None:
 
 
 # ----------------------------------------------------------------------------- DTW error
+def test_dtw_position_error_prefers_the_diagonal_on_ties() -> None:
+    # a x = 0, 0, 0 and b x = 0, 2, 1: cost 3 either by the diagonal (3 pairs) or via (3, 2),
+    # (3, 1), (2, 1) (5 pairs); the diagonal is preferred, so 3 / 3 and not 3 / 5.
+    a, b = np.zeros((3, 3)), np.zeros((3, 3))
+    b[:, 0] = [0, 2, 1]
+    assert ref.dtw_position_error(a, b) == pytest.approx(1.0, rel=1e-12)
+
+
 def test_dtw_position_error_hand_computed() -> None:
     origin, far = [0.0, 0.0, 0.0], [3.0, 4.0, 0.0]
     assert ref.dtw_position_error(np.array([origin]), np.array([far])) == 5.0
