@@ -1,6 +1,5 @@
 """The command line: protocol settings to files, plot, stats; same seed, same file."""
 
-import numpy as np
 import pytest
 
 from deduction import load_demonstrations, load_metadata

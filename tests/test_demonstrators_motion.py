@@ -30,7 +30,7 @@ def test_passes_through_every_knot_and_holds_outside():
     knots = [Knot(0.0, START), Knot(0.5, tool_pose([0.1, 0.1, 0.05], 0.2), False), Knot(1.0, END)]
     trajectory = Trajectory(knots)
     poses = trajectory.poses_at(np.array([-1.0, 0.0, 0.5, 1.0, 5.0]))
-    for pose, knot in zip(poses[1:4], knots):
+    for pose, knot in zip(poses[1:4], knots, strict=True):
         np.testing.assert_allclose(pose, knot.pose, atol=1e-12)
     np.testing.assert_allclose(poses[0], START, atol=1e-12)
     np.testing.assert_allclose(poses[-1], END, atol=1e-12)

@@ -147,7 +147,7 @@ def test_same_seed_same_demonstrations_other_seed_other():
     a = pouring(("B", "C"), "same", 2, np.random.default_rng(11))
     b = pouring(("B", "C"), "same", 2, np.random.default_rng(11))
     c = pouring(("B", "C"), "same", 2, np.random.default_rng(12))
-    for x, y in zip(a, b):
+    for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x.poses, y.poses)
         np.testing.assert_array_equal(x.labels, y.labels)
         assert dict(x.objects) == dict(y.objects)

@@ -10,12 +10,13 @@ from sim.layout import (
     COFFEE_JAR_PLACES,
     JAM_REGION,
     JAM_TOAST_REGION,
+    JAM_TOAST_YAW,
     POURING_REGION,
     POURING_SEPARATION,
     Rectangle,
     sample_separated,
 )
-from sim.tools import JAR, VESSEL, VESSEL_A
+from sim.tools import JAR, KNIFE_TOOL, SPOON_TOOL, VESSEL, VESSEL_A
 
 
 def _corners(region: Rectangle) -> np.ndarray:
@@ -71,4 +72,25 @@ def test_vessel_a_is_reachable_over_the_pouring_region(z, pitch, shift):
     points = _corners(POURING_REGION) + [shift, 0.0]
     poses = np.array([tool_pose([x, y, z], np.pi, pitch) for x, y in points])
     report = reachable(poses, VESSEL_A.tool_in_flange)
+    assert report.all_reachable, report.summary()
+
+
+def test_the_coffee_jars_can_be_scooped_from_with_the_spoon():
+    from sim.demonstrators.coffee import HANDLE_YAW
+
+    poses = [tool_pose([x, y, z], HANDLE_YAW, np.radians(pitch))
+             for x, y, _, _ in COFFEE_JAR_PLACES.values()
+             for z, pitch in ((0.055, -48.0), (0.055, -40.0), (0.105, -15.0))]
+    report = reachable(np.array(poses), SPOON_TOOL.tool_in_flange)
+    assert report.all_reachable, report.summary()
+
+
+def test_the_knife_reaches_the_jam_regions():
+    from sim.demonstrators.jam import HANDLE_YAW
+
+    flat = [tool_pose([x, y, 0.015], HANDLE_YAW + yaw, np.radians(-4.0))
+            for x, y in _corners(JAM_TOAST_REGION) for yaw in (-JAM_TOAST_YAW, JAM_TOAST_YAW)]
+    dip = [tool_pose([x, y, z], HANDLE_YAW, np.radians(pitch)) for x, y in _corners(JAM_REGION)
+           for z, pitch in ((0.06, -60.0), (0.12, -35.0), (0.018, -20.0))]
+    report = reachable(np.array(flat + dip), KNIFE_TOOL.tool_in_flange)
     assert report.all_reachable, report.summary()

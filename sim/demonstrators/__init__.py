@@ -21,7 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.demonstrators.coffee import TASK_SCOOPS, CoffeeEnvironment, coffee, sample_coffee_environment
+from sim.demonstrators.coffee import (
+    TASK_SCOOPS,
+    CoffeeEnvironment,
+    coffee,
+    sample_coffee_environment,
+)
 from sim.demonstrators.jam import JamEnvironment, jam, sample_jam_environment
 from sim.demonstrators.labels import actions, deduction_object, ground_truth_segments, label_runs
 from sim.demonstrators.pouring import (

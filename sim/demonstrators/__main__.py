@@ -2,7 +2,8 @@
 
 Examples::
 
-    python -m sim.demonstrators pouring --cups 2 --order same --count 18 --seed 0 --out pour2-same.npz
+    python -m sim.demonstrators pouring --cups 2 --order same --count 18 --seed 0 \
+        --out pour2-same.npz
     python -m sim.demonstrators coffee --task 1 --count 22 --seed 0 --out coffee1.npz
     python -m sim.demonstrators jam --count 10 --seed 0 --out jam.npz
     python -m sim.demonstrators redundant --mix 2+1 --count 8 --seed 0 --out redundant-2+1.npz

@@ -14,9 +14,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
-
 import numpy as np  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from deduction import BACKGROUND, Demonstration, Segment  # noqa: E402
 from sim.demonstrators.labels import label_runs  # noqa: E402
@@ -105,7 +104,7 @@ def plot_demonstration(demonstration: Demonstration, path: str | os.PathLike[str
     series.plot(times, values, color="black", linewidth=1.2)
     series.set(xlabel="time (s)", ylabel=ylabel, xlim=(0, times[-1]), ylim=(0, top / 0.85))
     handles, names = series.get_legend_handles_labels()
-    unique = dict(zip(names, handles))
+    unique = dict(zip(names, handles, strict=True))
     if unique:
         series.legend(unique.values(), unique.keys(), fontsize=7, loc="upper right")
     _draw_objects(plane, demonstration, task)

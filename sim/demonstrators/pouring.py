@@ -69,7 +69,8 @@ class PouringEnvironment:
 def sample_pouring_environment(rng: np.random.Generator) -> PouringEnvironment:
     """Five vessels at random in the pouring region, apart enough for a hand (section 4.2)."""
     points = sample_separated(POURING_REGION, 5, POURING_SEPARATION, rng)
-    objects = {name: (float(x), float(y), 0.0, 0.0) for name, (x, y) in zip(VESSELS, points[1:])}
+    objects = {name: (float(x), float(y), 0.0, 0.0)
+               for name, (x, y) in zip(VESSELS, points[1:], strict=True)}
     return PouringEnvironment(objects, (float(points[0, 0]), float(points[0, 1])))
 
 

@@ -12,7 +12,11 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.pouring import choose_order, pouring_demonstration, sample_pouring_environment
+from sim.demonstrators.pouring import (
+    choose_order,
+    pouring_demonstration,
+    sample_pouring_environment,
+)
 
 INTENDED = ("B", "C")  # section 4.2.1: the analysis is based on the 2-vessel task
 # Table 4.5 rows: (number of 3-vessel, number of 4-vessel demonstrations) out of 8.
