@@ -62,6 +62,20 @@ def test_smooth_trajectory_is_tracked_within_the_stated_bound(robot) -> None:
     assert np.linalg.norm(result.flange_poses[:, :3] - commanded, axis=1).max() < 1e-3  # m
 
 
+def test_rated_payload_on_the_flange_is_tracked_within_the_stated_bound() -> None:
+    # 2 kg (Table 4.2's rated load) 10 cm out from the flange, without gravity compensation:
+    # the sag shows on J5 (measured 0.34 deg RMS, 0.48 deg max).
+    spec = mujoco.MjSpec.from_file(str(ex.ROBOT_SCENE))
+    load = spec.body("link6").add_body(name="load", pos=[0.0, 0.0, kin.D6 + 0.1])
+    load.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.03, 0, 0], mass=2.0, contype=0, conaffinity=0
+    )
+    model = spec.compile()
+    result = ex.execute(model, mujoco.MjData(model), _smooth_trajectory())
+    assert np.all(result.tracking_rms_deg < 0.5), result.tracking_rms_deg
+    assert np.all(result.tracking_max_deg < 0.7), result.tracking_max_deg
+
+
 def test_interpolating_the_servo_references_tracks_better_than_holding_them(robot) -> None:
     model, data = robot
     trajectory = _smooth_trajectory()

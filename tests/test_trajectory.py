@@ -83,6 +83,7 @@ def test_joint_trajectory_reproduces_the_tool_path_and_stays_continuous() -> Non
     dots = np.abs(np.sum(reached[:, 3:] * resampled[:, 3:], axis=1))
     np.testing.assert_allclose(dots, 1.0, atol=1e-12)
     assert np.abs(np.diff(result.q, axis=0)).max() < np.deg2rad(1.0)  # no branch flips
+    assert np.all(result.q >= kin.JOINT_LOWER) and np.all(result.q <= kin.JOINT_UPPER)
     np.testing.assert_allclose(result.qd, np.gradient(result.q, result.times, axis=0))
     assert traj.speed_violations(result) == ()
 
