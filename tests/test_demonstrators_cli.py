@@ -58,3 +58,9 @@ def test_bad_arguments_are_refused(tmp_path):
     with pytest.raises(SystemExit):
         main(["pouring", "--cups", "5", "--order", "same", "--out", str(tmp_path / "x.npz")])
     assert main(["jam", "--count", "0", "--out", str(tmp_path / "x.npz")]) == 2
+
+
+def test_calibration_prints_every_setting_of_table_4_6(capsys):
+    assert main(["calibration", "--count", "2", "--seed", "3"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 7 and lines[1].startswith("2 cups same") and "1.017" in lines[1]

@@ -9,6 +9,7 @@ Examples::
     python -m sim.demonstrators redundant --mix 2+1 --count 8 --seed 0 --out redundant-2+1.npz
     python -m sim.demonstrators plot pour2-same.npz --index 3 --out pour2-same-3.png
     python -m sim.demonstrators stats pour2-same.npz
+    python -m sim.demonstrators calibration --count 100 --seed 0   # against Table 4.6
 
 The same arguments give an identical file. Files are read by ``deduction.load_demonstrations``;
 their metadata (``deduction.load_metadata``) says the task, the intended targets, the order
@@ -34,6 +35,10 @@ from sim.demonstrators.pouring import ORDERS, VESSELS, pouring
 from sim.demonstrators.redundant import INTENDED, REDUNDANT_MIXES, redundant
 
 GENERATOR = "sim.demonstrators/1"  # written into every file's metadata
+# Table 4.6: mean path length (m) and demonstration time (s) of each pouring setting.
+TABLE_4_6 = {(2, "same"): (1.017, 3.450), (2, "arbitrary"): (0.973, 3.452),
+             (3, "same"): (1.436, 4.900), (3, "arbitrary"): (1.320, 4.569),
+             (4, "same"): (1.776, 6.396), (4, "arbitrary"): (1.523, 5.856)}
 
 
 def generate(arguments: argparse.Namespace) -> tuple[list[Demonstration], dict[str, Any]]:
@@ -74,6 +79,20 @@ def _stats(path: Path) -> str:
             f"{np.mean([d.length for d in demos]):.1f} samples on average")
 
 
+def calibration(count: int, seed: int) -> str:
+    """Mean path length and duration of every pouring setting against Table 4.6, as text."""
+    lines = ["setting            path (m)  Table 4.6      time (s)  Table 4.6"]
+    for (cups, order), (length, duration) in TABLE_4_6.items():
+        rng = np.random.default_rng([seed, cups, ORDERS.index(order)])
+        demos = pouring(VESSELS[:cups], order, count, rng, progress=True)
+        mean_length = float(np.mean([path_length(d.poses[:, :3]) for d in demos]))
+        mean_duration = float(np.mean([d.duration for d in demos]))
+        lines.append(f"{cups} cups {order:9s}  {mean_length:6.3f}  {length:6.3f} "
+                     f"({mean_length / length - 1:+6.1%})  {mean_duration:6.3f}  {duration:6.3f} "
+                     f"({mean_duration / duration - 1:+6.1%})")
+    return "\n".join(lines)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m sim.demonstrators",
                                      description="Virtual human demonstrators (issue 3).")
@@ -101,6 +120,10 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("--out", type=Path, required=True, help="image file to write")
     stats = commands.add_parser("stats", help="mean path length and duration of a file")
     stats.add_argument("file", type=Path)
+    check = commands.add_parser("calibration", help="pouring path lengths and durations "
+                                "against Table 4.6")
+    check.add_argument("--count", type=int, default=100, help="per setting, default 100")
+    check.add_argument("--seed", type=int, default=0, help="default 0")
     return parser
 
 
@@ -109,6 +132,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments = _parser().parse_args(argv)
     if arguments.command == "stats":
         print(_stats(arguments.file))
+        return 0
+    if arguments.command == "calibration":
+        print(calibration(arguments.count, arguments.seed))
         return 0
     if arguments.command == "plot":
         from sim.demonstrators.plotting import plot_demonstration
