@@ -11,7 +11,6 @@ from experiments import registry
 from experiments.executors import DEFAULT_WORKERS, make_executor
 from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experiment
 
-
 QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
 
 

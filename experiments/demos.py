@@ -38,7 +38,7 @@ def _demonstrator(task: str):
 
 @lru_cache(maxsize=16)
 def pouring(cups: int, order: str, count: int, seed: int) -> tuple[Demonstration, ...]:
-    """``count`` demonstrations of pouring into ``cups`` vessels in ``order`` ("same"/"arbitrary")."""
+    """``count`` demonstrations pouring into ``cups`` vessels, ``order`` "same" or "arbitrary"."""
     rng = np.random.default_rng(seed)
     demos = _demonstrator("pouring")(targets=targets_for(cups), order=order, count=count,
                                      rng=rng)
@@ -99,7 +99,7 @@ def task_of(setting: str) -> str:
 
 
 def setting_demos(setting: str, count: int, seed: int) -> tuple[Demonstration, ...]:
-    """``count`` demonstrations of a named setting (``"pour-2-same"``, ``"coffee-1"``, ``"jam"``)."""
+    """``count`` demonstrations of a named setting ("pour-2-same", "coffee-1", "jam", ...)."""
     task = task_of(setting)
     arguments = SETTINGS[setting][1]
     if task == "pouring":

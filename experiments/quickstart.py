@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from experiments.analysis import acting_events, derived_order, expected_derived_order
+from experiments.analysis import acting_events, expected_derived_order
 from experiments.tasks import derived_seed
 
 _TRAINING = 4  # demonstrations: enough for a clean 2-cup deduction in a few seconds

@@ -151,8 +151,9 @@ def run_all(
     """Run experiments in registration order, skipping those already complete.
 
     An experiment is complete when its folder holds a ``config.json`` with the same config
-    digest and code fingerprint and all the files it lists; an interrupted ``all`` therefore resumes with the
-    first incomplete experiment, and inside it with the first unfinished task.
+    digest and code fingerprint and all the files it lists; an interrupted ``all`` therefore
+    resumes with the first incomplete experiment, and inside it with the first unfinished
+    task.
     """
     records = []
     for name in names or registry.names():

@@ -14,10 +14,10 @@ import numpy as np
 
 from experiments import demos
 from experiments.analysis import path_length
+from experiments.demos import pouring_seed
 from experiments.outcome import Outcome, Table
 from experiments.paper import POURING_SETTINGS, TABLE_4_6, setting_name
 from experiments.registry import Experiment, Tolerance, register
-from experiments.demos import pouring_seed
 from experiments.tasks import Task
 
 NAME = "table-4.6"

@@ -2,6 +2,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from experiments_toy import NAME, ensure_registered
 
 from experiments import registry
 from experiments.check import check, compare_tables
@@ -10,7 +11,6 @@ from experiments.outcome import Table
 from experiments.registry import Tolerance
 from experiments.results import atomic_write_text, read_table_csv, table_csv
 from experiments.runner import run_experiment
-from experiments_toy import NAME, ensure_registered
 
 INLINE = LocalExecutor(workers=1)
 

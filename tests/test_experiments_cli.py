@@ -2,10 +2,10 @@ import json
 from pathlib import Path
 
 import pytest
+from experiments_toy import NAME, ensure_registered
 
 from experiments import registry
 from experiments.cli import build_parser, main
-from experiments_toy import NAME, ensure_registered
 
 
 @pytest.fixture(autouse=True)

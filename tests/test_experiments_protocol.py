@@ -1,9 +1,9 @@
 import math
 
+import demo_factory
 import numpy as np
 import pytest
 
-import demo_factory
 from deduction import Demonstration
 from experiments.protocol import evaluate_split, random_split
 

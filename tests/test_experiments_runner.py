@@ -3,12 +3,12 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from experiments_toy import NAME, TOY, ensure_registered
 
 from experiments import registry
 from experiments.executors import LocalExecutor
 from experiments.results import read_table_csv
 from experiments.runner import results_folder, run_all, run_experiment
-from experiments_toy import NAME, TOY, ensure_registered
 
 INLINE = LocalExecutor(workers=1)
 
@@ -50,7 +50,7 @@ def test_interrupted_run_resumes_with_the_unfinished_tasks(tmp_path: Path, monke
     marker.unlink()
     resumed = run_experiment(NAME, executor=INLINE, root=tmp_path / "a", progress=False)
     assert (resumed.tasks_cached, resumed.tasks_run) == (3, 2)
-    clean = run_experiment(NAME, executor=INLINE, root=tmp_path / "b", progress=False)
+    run_experiment(NAME, executor=INLINE, root=tmp_path / "b", progress=False)
     assert (tmp_path / "a" / NAME / "table.csv").read_text() == \
         (tmp_path / "b" / NAME / "table.csv").read_text()
 
