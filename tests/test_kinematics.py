@@ -157,6 +157,22 @@ def test_pose_needing_elbow_beyond_joint3_limit_is_reported() -> None:
         kin.inverse_kinematics(flange)
 
 
+@pytest.mark.parametrize(
+    ("position", "reason"),
+    [
+        ([-0.3, -0.02, 0.3], "joint limit J1"),  # behind the base: J1 would pass -160 deg
+        ([0.3, 0.0, -0.2], "joint limit J2"),  # under the table top: J2 would pass 135 deg
+        ([0.05, 0.0, 0.2], "joint limit J3"),  # against the column: the elbow folds too far
+    ],
+)
+def test_the_limit_that_blocks_a_pose_is_named(position: list[float], reason: str) -> None:
+    flange = np.eye(4)
+    flange[:3, :3] = np.diag([1.0, -1.0, -1.0])  # pointing down
+    flange[:3, 3] = position
+    with pytest.raises(kin.UnreachableError, match=reason):
+        kin.inverse_kinematics(flange)
+
+
 def test_reachable_reports_each_failing_sample_and_its_reason() -> None:
     rng = np.random.default_rng(5)
     grasp = np.array([0.0, 0.0, 0.1, 1.0, 0.0, 0.0, 0.0])  # tool 10 cm out along the flange
