@@ -55,6 +55,25 @@ def test_reachable_six_seconds(benchmark) -> None:
     assert report.all_reachable
 
 
+def ik_accuracy(count: int = 20000) -> tuple[float, float, float]:
+    """Worst position error (m) and rotation error (deg) of every IK solution of the flange
+    poses of ``count`` seeded random joint vectors, and the batch IK time per pose (s)."""
+    rng = np.random.default_rng(0)
+    flanges = kin.forward_kinematics(rng.uniform(kin.JOINT_LOWER, kin.JOINT_UPPER, (count, 6)))
+    started = time.perf_counter()
+    batch = kin.ik_batch(flanges, kin.HOME)
+    per_pose = (time.perf_counter() - started) / count
+    assert batch.valid.any(axis=1).all()
+    solutions = batch.q[batch.valid]
+    targets = np.repeat(flanges, batch.valid.sum(axis=1), axis=0)
+    reached = kin.forward_kinematics(solutions)
+    position = float(np.abs(reached[:, :3, 3] - targets[:, :3, 3]).max())
+    relative = np.swapaxes(reached[:, :3, :3], 1, 2) @ targets[:, :3, :3]
+    cosine = (np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0
+    rotation = float(np.rad2deg(np.arccos(np.clip(cosine, -1.0, 1.0))).max())
+    return position, rotation, per_pose
+
+
 def main() -> None:
     tool = six_second_tool_trajectory()
     reach = []
@@ -85,6 +104,11 @@ def main() -> None:
     print(
         f"reachable() on the {len(tool)} samples at 30 Hz, median of {_REPEATS}: "
         f"{statistics.median(reach) * 1e3:.2f} ms"
+    )
+    position, rotation, per_pose = ik_accuracy()
+    print(
+        f"IK on 20000 random reachable poses: worst {position:.1e} m, {rotation:.1e} deg, "
+        f"{per_pose * 1e6:.1f} us per pose (batch)"
     )
     print("tracking RMS deg:", np.round(result.tracking_rms_deg, 4).tolist())
     print("tracking max deg:", np.round(result.tracking_max_deg, 4).tolist())
