@@ -56,11 +56,11 @@ POURING_SEPARATION = 2 * VESSEL.outer_radius + 0.03  # m
 
 # Coffee (section 4.3): spoon A and cup B at random in a 0.21 m x 0.21 m area; jars C, D, E
 # at places that never change.
-COFFEE_AREA = Rectangle(0.40, 0.61, -0.12, 0.09)  # m, 0.21 x 0.21 (section 4.3)
+COFFEE_AREA = Rectangle(0.405, 0.615, -0.095, 0.115)  # m, 0.21 x 0.21 (section 4.3)
 COFFEE_JAR_PLACES: dict[str, tuple[float, float, float, float]] = {
-    "C": (0.47, 0.21, 0.0, 0.0),
-    "D": (0.57, 0.20, 0.0, 0.0),
-    "E": (0.52, 0.29, 0.0, 0.0),
+    "C": (0.47, 0.235, 0.0, 0.0),
+    "D": (0.57, 0.235, 0.0, 0.0),
+    "E": (0.52, 0.32, 0.0, 0.0),
 }
 # Bowl of the resting spoon to cup B: clear of the cup and of its own handle (assumption).
 COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m

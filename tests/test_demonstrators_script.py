@@ -60,3 +60,15 @@ def test_trajectory_ends_where_the_script_ends():
     np.testing.assert_allclose(
         trajectory.poses_at(np.array([script.time]))[0], script.pose, atol=1e-12
     )
+
+
+def test_hesitation_pauses_sometimes_and_briefly():
+    script = MotionScript(START, np.random.default_rng(0))
+    times = []
+    for _ in range(400):
+        before = script.time
+        script.hesitate(0.25, (0.1, 0.2))
+        times.append(script.time - before)
+    times = np.array(times)
+    assert 0.18 < np.mean(times > 0) < 0.32
+    assert ((times == 0) | ((times >= 0.1) & (times <= 0.2))).all()

@@ -17,7 +17,7 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.motion import reach_duration
+from sim.demonstrators.motion import bounded_normal, reach_duration
 from sim.demonstrators.rotations import tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
@@ -28,7 +28,8 @@ TASK_SCOOPS = {1: ("C", "D", "E"), 2: ("C", "C", "D")}  # section 4.3
 HANDLE_YAW = float(np.radians(-135.0))  # rad, spoon yaw: handle towards world -x, -y
 
 # How the person handles the spoon (assumptions, as a person does it).
-_YAW_JITTER = float(np.radians(5.0))  # rad
+_YAW_JITTER = float(np.radians(4.0))  # rad, spread of the handle's yaw
+_YAW_BOUND = float(np.radians(8.0))  # rad, largest deviation (the layout is reach-checked to it)
 _REST_PITCH = float(np.radians(-20.0))  # rad: resting bowl down on the table, handle propped
 _LIFT_HEIGHT = (0.07, 0.10)  # m, bowl height after the pick-up
 _ENTRY_PITCH = float(np.radians(-48.0))  # rad, handle raised while the bowl enters a jar
@@ -49,6 +50,7 @@ _REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying
 _DIP_TIME, _DRAG_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
 _TIP_TIME = 0.25  # s, mean time to tip the bowl over and back
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
+_PAUSE = (0.3, (0.05, 0.20))  # probability and duration range (s) of a pause before a reach
 _PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at most
 
 
@@ -81,7 +83,7 @@ def sample_coffee_environment(rng: np.random.Generator) -> CoffeeEnvironment:
     """Spoon A and cup B at random in the 0.21 m x 0.21 m area, jars at their places."""
     while True:
         bowl, cup = sample_separated(COFFEE_AREA, 2, COFFEE_SEPARATION, rng)
-        yaw = HANDLE_YAW + rng.normal(0.0, 2.0 * _YAW_JITTER)
+        yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
         end = bowl + SPOON.handle_end * np.array([np.cos(yaw), np.sin(yaw)])
         if _segment_distance(cup, bowl, end) > VESSEL.outer_radius + SPOON.handle_width:
             break
@@ -91,6 +93,9 @@ def sample_coffee_environment(rng: np.random.Generator) -> CoffeeEnvironment:
 
 
 def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
+    """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
+    if not via:
+        script.hesitate(*_PAUSE)
     distance = float(np.linalg.norm(pose[:3] - script.pose[:3]))
     script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
 
@@ -98,7 +103,7 @@ def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None
 def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],
            rng: np.random.Generator) -> None:
     """Move over jar ``jar`` and scoop from it (labelled "scoop:<jar>")."""
-    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
     centre = np.array(place[:2])
     away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the bowl
     rim = JAR.height
@@ -115,7 +120,7 @@ def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],
 
 def _empty_into_cup(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> None:
     """Carry the full spoon over cup B and tip it out (labelled "pour:B")."""
-    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
     pitch = rng.uniform(*_LEVEL_PITCH)
     over = [*(cup[:2] + rng.normal(0.0, 0.003, 2)), VESSEL.height + rng.uniform(*_ABOVE_RIM)]
     _reach(script, tool_pose(over, yaw, pitch))
@@ -128,7 +133,7 @@ def _empty_into_cup(script: MotionScript, cup: np.ndarray, rng: np.random.Genera
 
 def _stir(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> None:
     """Stir in circles inside cup B, below its rim (labelled "stir:B")."""
-    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+    yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
     pitch = rng.uniform(*_STIR_PITCH)
     rim = VESSEL.height
     _reach(script, tool_pose([*cup[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, pitch))

@@ -53,6 +53,7 @@ _STROKE_TIME = 0.28  # s, mean time per stroke
 _REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying reaches
 _DIP_TIME, _SCOOP_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
+_PAUSE = (0.3, (0.05, 0.20))  # probability and duration range (s) of a pause before a reach
 _PUT_BACK = 0.01  # m, how far from the pick-up place the knife is put down, at most
 
 
@@ -100,6 +101,9 @@ def sample_jam_environment(rng: np.random.Generator) -> JamEnvironment:
 
 
 def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
+    """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
+    if not via:
+        script.hesitate(*_PAUSE)
     distance = float(np.linalg.norm(pose[:3] - script.pose[:3]))
     script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
 

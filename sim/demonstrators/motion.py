@@ -123,6 +123,12 @@ def movement_pace(rng: np.random.Generator) -> float:
     return float(np.clip(factor, *PACE_RANGE))
 
 
+def bounded_normal(rng: np.random.Generator, sigma: float, bound: float) -> float:
+    """A normal deviate of spread ``sigma`` clipped to ``[-bound, bound]`` (a person's
+    jitter, which stays within what they would still call the same way of doing it)."""
+    return float(np.clip(rng.normal(0.0, sigma), -bound, bound))
+
+
 def reach_duration(distance: float, base: float, per_bit: float) -> float:
     """Mean duration of a reach over ``distance`` (m) by Fitts' law, seconds.
 

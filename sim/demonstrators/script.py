@@ -73,6 +73,12 @@ class MotionScript:
         if duration > 0:
             self._knots.append(Knot(self.time + duration, self.pose, True))
 
+    def hesitate(self, probability: float, duration: tuple[float, float]) -> None:
+        """With ``probability``, pause for a random time within ``duration`` (s): a person's
+        short stops between movements."""
+        if self._rng.random() < probability:
+            self.pause(self._rng.uniform(*duration))
+
     @contextmanager
     def action(self, label: str) -> Iterator[None]:
         """Label everything scripted inside the ``with`` block ``label`` (e.g. "pour:B")."""
