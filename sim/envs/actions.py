@@ -1,0 +1,113 @@
+"""How an environment action becomes the RV-2A's next joint command.
+
+Two action types (the ``action_type`` argument of every ToolHandling environment):
+
+- ``"joint_position"``: the action is the six joint angles to command next (rad), bounded by
+  the Table 4.2 joint limits, as the RV-2A controller takes them every 7.1 ms.
+- ``"tool_delta"``: the action, in [-1, 1]^6, moves the commanded tool pose by at most
+  :data:`TOOL_STEP` metres along world x, y, z and turns it by at most :data:`TOOL_TURN`
+  radians about world x, y, z (a rotation vector); the inverse kinematics turn the new tool
+  pose into joint angles nearest the previous command.
+
+Either way the command can be limited to the Table 4.2 joint speeds (:func:`limit_speed`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from gymnasium import spaces
+
+from sim import tools
+from sim.kinematics import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, UnreachableError, inverse_kinematics
+from sim.trajectory import COMMAND_RATE
+
+ActionType = Literal["joint_position", "tool_delta"]
+ACTION_TYPES: tuple[str, ...] = ("joint_position", "tool_delta")
+COMMAND_PERIOD = 1.0 / COMMAND_RATE  # s, 7.1 ms operation control time (dissertation 4.1)
+# Largest tool motion per command in "tool_delta" mode (assumption: 0.56 m/s and 4.2 rad/s,
+# above the peaks of the virtual demonstrators' brisk reaches, below the arm's limits).
+TOOL_STEP = 0.004  # m per command
+TOOL_TURN = 0.03  # rad per command
+
+
+def action_space(action_type: ActionType) -> spaces.Box:
+    """The action space of ``action_type``: joint angles (rad) or a unit tool delta, (6,)."""
+    if action_type == "joint_position":
+        return spaces.Box(JOINT_LOWER.copy(), JOINT_UPPER.copy(), dtype=np.float64)
+    if action_type == "tool_delta":
+        return spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float64)
+    raise ValueError(f"action_type must be one of {ACTION_TYPES}; got {action_type!r}")
+
+
+def limit_speed(target: np.ndarray, previous: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Move from ``previous`` towards ``target`` (both (6,), rad) no faster than Table 4.2.
+
+    Returns
+    -------
+    command : ndarray, shape (6,)
+        The joint angles reachable within one command period at the maximum joint speeds.
+    clipped : bool
+        True when some joint had to be slowed.
+    """
+    reach = MAX_JOINT_SPEED * COMMAND_PERIOD
+    command = np.clip(target, previous - reach, previous + reach)
+    return command, bool(np.any(command != target))
+
+
+def rotation_vector_quaternion(rotation: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) of a rotation vector (rad), shape (3,) -> (4,)."""
+    angle = float(np.linalg.norm(rotation))
+    if angle < 1e-12:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    axis = np.asarray(rotation, dtype=np.float64) / angle
+    return np.concatenate([[np.cos(angle / 2.0)], np.sin(angle / 2.0) * axis])
+
+
+@dataclass(frozen=True)
+class ToolCommand:
+    """Result of a tool-delta action: the tool pose now commanded and its joint angles.
+
+    Attributes
+    ----------
+    tool_pose : ndarray, shape (7,)
+        Commanded tool pose x, y, z, qw, qx, qy, qz (m, unit quaternion).
+    q : ndarray, shape (6,)
+        Joint angles that put the tool there, rad.
+    reachable : bool
+        False when the moved pose had no IK solution; then the previous command is kept.
+    """
+
+    tool_pose: np.ndarray
+    q: np.ndarray
+    reachable: bool
+
+
+def apply_tool_delta(action: np.ndarray, tool_pose: np.ndarray, q: np.ndarray,
+                     tool: tools.HeldTool) -> ToolCommand:
+    """Move the commanded ``tool_pose`` (7,) by a unit ``action`` (6,) and solve the IK.
+
+    Parameters
+    ----------
+    action : ndarray, shape (6,)
+        In [-1, 1] (clipped): translation along world x, y, z in units of :data:`TOOL_STEP`,
+        rotation vector about world x, y, z in units of :data:`TOOL_TURN`.
+    tool_pose : ndarray, shape (7,)
+        The tool pose commanded so far.
+    q : ndarray, shape (6,)
+        The joint angles commanded so far (the IK picks the solution nearest them), rad.
+    tool : tools.HeldTool
+        The held tool (its grasp offset).
+    """
+    action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+    position = tool_pose[:3] + TOOL_STEP * action[:3]
+    turn = rotation_vector_quaternion(TOOL_TURN * action[3:])
+    quaternion = tools.quaternion_multiply(turn, tool_pose[3:])
+    moved = np.concatenate([position, quaternion / np.linalg.norm(quaternion)])
+    try:
+        solution = inverse_kinematics(tools.flange_pose_from_tool(moved, tool), seed=q)
+    except UnreachableError:
+        return ToolCommand(tool_pose=tool_pose.copy(), q=q.copy(), reachable=False)
+    return ToolCommand(tool_pose=moved, q=solution, reachable=True)

@@ -1,0 +1,261 @@
+"""The MuJoCo environment all ToolHandling tasks share: the RV-2A holding a task's tool.
+
+Why ``gymnasium.Env`` and not ``gymnasium.envs.mujoco.MujocoEnv``: every reset samples a new
+table (the demonstrators' layouts) and :func:`sim.scene.build_scene` composes and compiles
+that scene in memory, with the held tool attached at the flange; ``MujocoEnv`` wants one
+model file for the env's lifetime. The step follows :func:`sim.execution.execute` (one 141 Hz
+command, 4 substeps of 1/564 s, first-order hold of the servo references, the reference
+velocity fed forward) and the reward comes from the task monitors of :mod:`sim.scoring`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import gymnasium
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from sim import demonstrators, tools
+from sim import scene as scenes
+from sim import scoring
+from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
+from sim.execution import ExecutionError, robot_handles, set_configuration, site_pose, substeps_per_command
+from sim.kinematics import HOME, UnreachableError, inverse_kinematics
+from sim.replay import SETTLE_BEFORE, fixed_props
+from sim.trajectory import COMMAND_RATE
+
+_TABLE_SPAN = 2.0  # m, bound of every world coordinate in the observation (reach 0.621 m)
+# sim.scene parks the granules far below the table until place_granules, so a compiled
+# model's extent (which scales the clipping planes) reaches ~150 m and the near plane cuts
+# the table out of the view; frames use the extent of the scene without granules (~2 m).
+_VIEW_EXTENT = 2.0  # m
+_RESET_TRIES = 20  # fresh tables tried when the tool's resting pose is out of the arm's reach
+RENDER_FPS = int(COMMAND_RATE)  # one frame per 141 Hz command
+
+
+@dataclass(frozen=True)
+class Assessment:
+    """What a task makes of the physical scores after one command.
+
+    Attributes
+    ----------
+    progress : ndarray, shape (P,)
+        The observation's ``progress``, each entry in [0, 1].
+    potential : dict[str, float]
+        Weighted terms whose sum is the shaping potential; the reward of a step is the change
+        of each term (``info["reward_terms"]``) plus the success reward.
+    success : bool
+        Whether the task is done (the episode terminates).
+    scores : dict[str, Any]
+        JSON-able physical scores (``info["scores"]``).
+    """
+
+    progress: np.ndarray
+    potential: dict[str, float]
+    success: bool
+    scores: dict[str, Any]
+
+
+class ToolHandlingEnv(gymnasium.Env):
+    """Base of the ToolHandling environments; the task classes document the interface."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}
+    task: ClassVar[str]
+    progress_names: ClassVar[tuple[str, ...]]
+
+    def __init__(self, *, action_type: ActionType, joint_speed_limit: bool, success_reward: float,
+                 render_mode: str | None, width: int, height: int, camera: str) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of "
+                             f"{self.metadata['render_modes']}; got {render_mode!r}")
+        if width < 1 or height < 1:
+            raise ValueError(f"width and height must be positive pixels; got {width}x{height}")
+        self.action_type, self.joint_speed_limit = action_type, joint_speed_limit
+        self.success_reward, self.render_mode = float(success_reward), render_mode
+        self.width, self.height, self.camera = width, height, camera
+        self.tool = tools.held_tool(self.task)
+        self.object_names: tuple[str, ...] = tools.TASK_OBJECTS[self.task]
+        self.action_space = action_space(action_type)
+        self.observation_space = spaces.Dict({
+            "joint_pos": spaces.Box(-2 * np.pi, 2 * np.pi, shape=(6,), dtype=np.float64),
+            "joint_vel": spaces.Box(-np.inf, np.inf, shape=(6,), dtype=np.float64),
+            "tool_pose": spaces.Box(np.r_[[-_TABLE_SPAN] * 3, [-1.0] * 4],
+                                    np.r_[[_TABLE_SPAN] * 3, [1.0] * 4], dtype=np.float64),
+            "object_poses": spaces.Box(
+                np.tile([-_TABLE_SPAN, -_TABLE_SPAN, -_TABLE_SPAN, -np.pi], (len(self.object_names), 1)),
+                np.tile([_TABLE_SPAN, _TABLE_SPAN, _TABLE_SPAN, np.pi], (len(self.object_names), 1)),
+                dtype=np.float64),
+            "progress": spaces.Box(0.0, 1.0, shape=(len(self.progress_names),), dtype=np.float64),
+        })
+        self.scene: scenes.Scene | None = None
+        self.data: mujoco.MjData | None = None
+        self.environment: demonstrators.Environment | None = None
+        self._recorder = None
+
+    # --- task hooks -------------------------------------------------------------------
+    def _build(self, objects: dict[str, tuple[float, ...]]) -> scenes.Scene:
+        """Compose the scene of ``objects`` (the task classes add their granule options)."""
+        return scenes.build_scene(self.task, objects, fixed=fixed_props(self.task))
+
+    def _begin_episode(self, scene: scenes.Scene) -> scoring.Monitor:
+        """Start the scoring of a new episode; returns the task's monitor."""
+        return scoring.make_monitor(scene)
+
+    def _assess(self, outcome: scoring.TaskOutcome) -> Assessment:
+        raise NotImplementedError
+
+    # --- gymnasium API ----------------------------------------------------------------
+    @property
+    def model(self) -> mujoco.MjModel:
+        """The compiled model of the current episode (a new one at every reset)."""
+        if self.scene is None:
+            raise gymnasium.error.ResetNeeded("call reset() before using the model")
+        return self.scene.model
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Sample a new table as the demonstrators do, hold the tool at its resting pose."""
+        super().reset(seed=seed)
+        for _ in range(_RESET_TRIES):
+            environment = demonstrators.sample_environment(self.task, self.np_random)
+            flange = tools.flange_pose_from_tool(environment.rest_pose, self.tool)
+            try:
+                start = inverse_kinematics(flange, HOME)
+                break
+            except UnreachableError:
+                continue
+        else:
+            raise UnreachableError(f"{type(self).__name__}: no table in {_RESET_TRIES} samples put "
+                                   "the resting tool within the RV-2A's reach")
+        self._close_recorder()
+        self.environment = environment
+        self.scene = self._build(dict(environment.objects))
+        self.data = mujoco.MjData(self.scene.model)
+        self._handles = robot_handles(self.scene.model)
+        self._substeps = substeps_per_command(self.scene.model, 1.0 / COMMAND_RATE)
+        self._tool_site = self.scene.model.site(scenes.TOOL_SITE).id
+        set_configuration(self.scene.model, self.data, start)
+        if self.scene.granule_bodies.size:
+            scenes.place_granules(self.scene, self.data)
+            for _ in range(int(round(SETTLE_BEFORE * COMMAND_RATE))):  # granules come to rest
+                mujoco.mj_step(self.scene.model, self.data, nstep=self._substeps)
+        self.data.time = 0.0
+        self._warnings = np.array([w.number for w in self.data.warning])
+        self._command = start.copy()
+        self._tool_command = self._tool_pose()
+        self._steps = 0
+        self._monitor = self._begin_episode(self.scene)
+        self._assessment = self._assess(self._monitor.outcome(self.data))
+        return self._observation(), self._info({}, clipped=False, reachable=True)
+
+    def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool,
+                                                dict[str, Any]]:
+        """Command the next joint angles for one 7.1 ms period and score the physics."""
+        if self.scene is None or self.data is None:
+            raise gymnasium.error.ResetNeeded("call reset() before step()")
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != self.action_space.shape or not np.isfinite(action).all():
+            raise ValueError(f"action must be a finite array of shape {self.action_space.shape}; "
+                             f"got {np.array2string(action, precision=4)}")
+        reachable = True
+        if self.action_type == "tool_delta":
+            command = apply_tool_delta(action, self._tool_command, self._command, self.tool)
+            target, reachable, self._tool_command = command.q, command.reachable, command.tool_pose
+        else:
+            target = np.clip(action, self.action_space.low, self.action_space.high)
+        clipped = False
+        if self.joint_speed_limit:
+            target, clipped = limit_speed(target, self._command)
+        self._advance(target)
+        self._monitor.observe(self.data)
+        before = self._assessment
+        self._assessment = self._assess(self._monitor.outcome(self.data))
+        terms = {name: value - before.potential[name]
+                 for name, value in self._assessment.potential.items()}
+        terms["success"] = self.success_reward if self._assessment.success else 0.0
+        reward = float(sum(terms.values()))
+        return (self._observation(), reward, self._assessment.success, False,
+                self._info(terms, clipped=clipped, reachable=reachable))
+
+    def _advance(self, target: np.ndarray) -> None:
+        """One command period from the previous command to ``target`` (sim.execution's law)."""
+        model, data, handles = self.scene.model, self.data, self._handles
+        previous = self._command
+        velocity = (target - previous) * COMMAND_RATE
+        for fraction in np.arange(self._substeps) / self._substeps:
+            data.ctrl[handles.position_actuators] = previous + fraction * (target - previous)
+            data.ctrl[handles.velocity_actuators] = velocity
+            mujoco.mj_step(model, data)
+        # Positions, orientations and geom frames of the new state: all the observation, the
+        # monitors and the renderer read (a full mj_forward would cost a quarter of a step).
+        mujoco.mj_kinematics(model, data)
+        self._command = target
+        self._steps += 1
+        if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+            raise ExecutionError(f"{type(self).__name__}: non-finite state at step {self._steps}")
+        warnings = np.array([w.number for w in data.warning])
+        if np.any(warnings > self._warnings):
+            names = [mujoco.mjtWarning(int(i)).name for i in np.flatnonzero(warnings > self._warnings)]
+            raise ExecutionError(f"{type(self).__name__}: MuJoCo warning {', '.join(names)} at "
+                                 f"step {self._steps}")
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        data, scene = self.data, self.scene
+        objects = np.empty((len(self.object_names), 4))
+        for row, name in enumerate(self.object_names):
+            body = scene.object_body(name)
+            w, _, _, z = data.xquat[body]
+            objects[row] = [*data.xpos[body], 2.0 * np.arctan2(z, w)]
+        objects[:, 3] = (objects[:, 3] + np.pi) % (2.0 * np.pi) - np.pi
+        return {
+            "joint_pos": data.qpos[self._handles.qpos].copy(),
+            "joint_vel": data.qvel[self._handles.dof].copy(),
+            "tool_pose": self._tool_pose(),
+            "object_poses": objects,
+            "progress": self._assessment.progress.astype(np.float64, copy=True),
+        }
+
+    def _tool_pose(self) -> np.ndarray:
+        """Achieved pose of the held tool's frame, (7,), its quaternion renormalised."""
+        pose = site_pose(self.data, self._tool_site)
+        pose[3:] = np.clip(pose[3:] / np.linalg.norm(pose[3:]), -1.0, 1.0)
+        return pose
+
+    def _info(self, terms: dict[str, float], *, clipped: bool, reachable: bool) -> dict[str, Any]:
+        return {
+            "success": self._assessment.success,
+            "scores": self._assessment.scores,
+            "reward_terms": terms,
+            "time": self._steps / COMMAND_RATE,
+            "command": self._command.copy(),
+            "speed_limited": clipped,
+            "reachable": reachable,
+        }
+
+    def render(self) -> np.ndarray | None:
+        """An RGB frame (height, width, 3) uint8 from ``camera``; None without a render mode."""
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() called without a render_mode; pass "
+                                  "render_mode='rgb_array' to gymnasium.make")
+            return None
+        if self.scene is None or self.data is None:
+            raise gymnasium.error.ResetNeeded("call reset() before render()")
+        if self._recorder is None:
+            from sim.render import FrameRecorder
+
+            model = self.scene.model
+            model.stat.extent = min(model.stat.extent, _VIEW_EXTENT)
+            self._recorder = FrameRecorder(model, self.width, self.height, self.camera)
+        return self._recorder.render(self.data)
+
+    def _close_recorder(self) -> None:
+        if self._recorder is not None:
+            self._recorder.close()
+            self._recorder = None
+
+    def close(self) -> None:
+        """Free the renderer's GL context (safe to call twice)."""
+        self._close_recorder()

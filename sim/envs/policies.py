@@ -1,0 +1,150 @@
+"""Policies that play a tool-pose trajectory in a ToolHandling environment.
+
+:class:`DeducedTrajectoryPolicy` is the method of the dissertation as a policy: at every
+reset it generates the deduced intention's trajectory for the table it observes
+(``deduction.generate``, from the tool's resting pose back to it), turns it into RV-2A joint
+commands at 141 Hz (``sim.trajectory.tool_to_joint_trajectory``: resampling, the grasp
+offset, inverse kinematics nearest the robot's configuration), slowed down uniformly where
+a joint would exceed its Table 4.2 speed as ``sim.replay.execute_and_score`` does (at most
+``sim.replay.MAX_SLOWDOWN`` times), and returns one command per step. :class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
+
+Both need ``action_type="joint_position"`` and read only the observation, so they work
+through wrappers that keep the observation a ``Dict``::
+
+    policy = DeducedTrajectoryPolicy(deduction.deduce(demos), "pouring")
+    observation, info = env.reset(seed=0)
+    policy.reset(observation)
+    while not policy.finished:
+        observation, reward, terminated, truncated, info = env.step(policy(observation))
+        if terminated or truncated:
+            break
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from deduction import BACKGROUND, Deduction, generate
+from sim import tools
+from sim.replay import SETTLE_AFTER, speed_limit_scale
+from sim.trajectory import COMMAND_RATE, tool_to_joint_trajectory
+
+
+class ToolTrajectoryPolicy:
+    """Plays a tool-pose trajectory as joint-position actions, then holds the last command.
+
+    Parameters
+    ----------
+    task : str
+        "pouring", "coffee" or "jam": which tool is held (its grasp offset) and which
+        objects the observation's ``object_poses`` rows are.
+    tool_poses : ndarray, shape (L, 7), optional
+        The trajectory to play at every episode (tool frame poses x, y, z, qw, qx, qy, qz);
+        subclasses plan one per episode instead (:meth:`plan`).
+    rate : float
+        Sampling rate of the tool trajectory, Hz (30 for demonstrations and generations).
+    hold : float
+        Seconds the last command is held before :attr:`finished` (granules land and rest).
+    slow_to_limits : bool
+        Play the trajectory uniformly slower where its joint speeds would exceed Table 4.2
+        (``sim.replay.speed_limit_scale``); the factor used is :attr:`time_scale`.
+    """
+
+    def __init__(self, task: str, tool_poses: np.ndarray | None = None, rate: float = 30.0,
+                 hold: float = SETTLE_AFTER, slow_to_limits: bool = True) -> None:
+        self.tool = tools.held_tool(task)
+        self.task, self.rate, self.hold = task, float(rate), float(hold)
+        self.slow_to_limits = slow_to_limits
+        self.time_scale = 1.0
+        self.object_names: tuple[str, ...] = tools.TASK_OBJECTS[task]
+        self._tool_poses = None if tool_poses is None else np.asarray(tool_poses, dtype=np.float64)
+        self._commands: np.ndarray | None = None
+        self._next = 0
+
+    def objects(self, observation: Mapping[str, np.ndarray]) -> dict[str, tuple[float, ...]]:
+        """The observed object poses by name, ``{name: (x, y, z, yaw)}``."""
+        rows = np.asarray(observation["object_poses"])
+        if rows.shape != (len(self.object_names), 4):
+            raise ValueError(f"object_poses must have shape ({len(self.object_names)}, 4) for the "
+                             f"{self.task} task (objects {self.object_names}); got {rows.shape}")
+        return {name: tuple(float(v) for v in row) for name, row in zip(self.object_names, rows,
+                                                                         strict=True)}
+
+    def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
+        """The tool trajectory (L, 7) at :attr:`rate` to play in the observed episode."""
+        if self._tool_poses is None:
+            raise ValueError("ToolTrajectoryPolicy needs tool_poses (or a subclass's plan())")
+        return self._tool_poses
+
+    def reset(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Plan for the episode that starts at ``observation``; returns the joint commands.
+
+        Returns
+        -------
+        ndarray, shape (N, 6)
+            Joint commands at 141 Hz, rad; the first is the robot's configuration.
+
+        Raises
+        ------
+        sim.trajectory.TrajectoryUnreachableError
+            When the arm cannot follow the planned trajectory (its report says where).
+        """
+        poses, seed = self.plan(observation), np.asarray(observation["joint_pos"])
+        joints = tool_to_joint_trajectory(poses, self.rate, self.tool.tool_in_flange, seed=seed)
+        self.time_scale = speed_limit_scale(joints) if self.slow_to_limits else 1.0
+        if self.time_scale > 1.0:
+            joints = tool_to_joint_trajectory(poses, self.rate, self.tool.tool_in_flange,
+                                              seed=seed, slow_down=self.time_scale)
+        self._commands = np.array(joints.q)
+        self._next = 1  # command 0 is where the robot already stands
+        return self._commands
+
+    @property
+    def finished(self) -> bool:
+        """Every command was given and the last one held for ``hold`` seconds."""
+        if self._commands is None:
+            return False
+        return self._next >= len(self._commands) + int(round(self.hold * COMMAND_RATE))
+
+    def __call__(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
+        """The next joint-position action, shape (6,), rad."""
+        if self._commands is None:
+            raise RuntimeError("call reset(observation) at the start of every episode")
+        action = self._commands[min(self._next, len(self._commands) - 1)].copy()
+        self._next += 1
+        return action
+
+
+class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
+    """Plays the trajectory generated from a deduced intention for each observed table.
+
+    Parameters
+    ----------
+    result : deduction.Deduction
+        The deduction (``deduction.deduce`` on demonstrations of the same task).
+    task : str
+        "pouring", "coffee" or "jam".
+    hold : float
+        Seconds the last command is held before :attr:`finished`.
+    slow_to_limits : bool
+        Slow the trajectory down to the joint speed limits (see :class:`ToolTrajectoryPolicy`).
+    """
+
+    def __init__(self, result: Deduction, task: str, hold: float = SETTLE_AFTER,
+                 slow_to_limits: bool = True) -> None:
+        super().__init__(task, rate=result.validating.rate, hold=hold,
+                         slow_to_limits=slow_to_limits)
+        unknown = set(result.object_names) - set(self.object_names) - {BACKGROUND}
+        if unknown:
+            raise ValueError(f"the deduction knows objects {sorted(unknown)} that the {task} "
+                             f"environment does not observe ({self.object_names})")
+        self.result = result
+        self.trajectory: np.ndarray | None = None
+
+    def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
+        """``deduction.generate`` for the observed objects, from the tool's pose back to it."""
+        start = np.asarray(observation["tool_pose"], dtype=np.float64)
+        self.trajectory = generate(self.result, self.objects(observation), start=start, end=start)
+        return self.trajectory

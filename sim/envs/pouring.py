@@ -1,0 +1,127 @@
+"""ToolHandling/Pouring-v0: pour the granules of vessel A into target vessels (section 4.2)."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+import numpy as np
+
+from sim import scene as scenes
+from sim import scoring, tools
+from sim.envs.actions import ActionType
+from sim.envs.base import Assessment, ToolHandlingEnv
+from sim.envs.docs import documented
+from sim.replay import fixed_props
+
+PouringOrder = Literal["same", "arbitrary"]
+_VESSELS = tools.TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E")
+
+
+@documented(objects="(4, 4)", names="vessels B, C, D, E")
+class PouringEnv(ToolHandlingEnv):
+    """The RV-2A holds vessel A, full of granules, and pours into the target vessels.
+
+    ## Description
+    Section 4.2 of the dissertation: five vessels stand at random on the table (sampled as
+    the pouring demonstrator does, ``sim.demonstrators.sample_pouring_environment``); the
+    robot holds vessel A (150 granules of 4 mm) and must pour into the first ``cups`` of B,
+    C, D, E, in that order when ``order="same"``, and into no other vessel.
+
+    ## Action Space
+    {action_space}
+
+    ## Observation Space
+    A ``Dict`` of float64 arrays:
+
+    | Key | Shape | Description |
+    |-----|-------|-------------|
+    {observation_rows}
+    | `progress` | (6,) | shares of the granules in B, C, D, E, still in A, and elsewhere (spilled or in flight) |
+
+    ## Rewards
+    The reward of a step is the change of a potential computed from the physical scoring
+    (``sim.scoring.PouringMonitor``), plus ``success_reward`` on the step that succeeds. Its
+    terms are ``info["reward_terms"]``:
+
+    - ``delivered``: change of the mean over the targets of min(received / needed, 1), needed
+      being ``sim.scoring.POUR_MIN_SHARE`` of the granules;
+    - ``stray``: minus the change of the share of granules in vessels that are not targets;
+    - ``spilled``: minus the change of the share of granules outside every vessel;
+    - ``success``: ``success_reward`` when the pour succeeds, else 0.
+
+    Without granules (``granules=False``) nothing is scored: every term is 0 and the episode
+    never succeeds (``info["scores"]["scored"]`` is False).
+
+    ## Success
+    Every target holds at least ``POUR_MIN_SHARE`` (5 %) of the granules, every other vessel
+    at most ``POUR_MAX_STRAY_SHARE`` (2 %) (``sim.scoring``), and with ``order="same"`` the
+    targets reached their share in the order B, C, D, E (``info["scores"]["fill_order"]``).
+
+    ## Starting State
+    ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
+    vessel A where it stands on the table (its rest pose, by inverse kinematics nearest the
+    ``home`` keyframe), the granules settle in A for ``sim.replay.SETTLE_BEFORE`` seconds.
+    The same seed gives the same episode.
+
+    ## Episode End
+    {episode_end}
+
+    ## Arguments
+    | Parameter | Type | Default | Description |
+    |-----------|------|---------|-------------|
+    | `cups` | `int` | `2` | number of target vessels: the first `cups` of B, C, D, E (1 to 4) |
+    | `order` | `PouringOrder` | `'same'` | `"same"`: pour in the order B, C, D, E; `"arbitrary"`: any order |
+    | `granules` | `bool` | `True` | put the 150 granules into vessel A (without them nothing is scored) |
+    {common_arguments}
+    """
+
+    task = "pouring"
+    progress_names = ("B", "C", "D", "E", "A", "elsewhere")
+
+    def __init__(self, cups: int = 2, order: PouringOrder = "same", granules: bool = True,
+                 action_type: ActionType = "joint_position", joint_speed_limit: bool = True,
+                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
+                 height: int = 240, camera: str = "front") -> None:
+        if not isinstance(cups, int | np.integer) or not 1 <= cups <= len(_VESSELS):
+            raise ValueError(f"cups must be an int from 1 to {len(_VESSELS)}; got {cups!r}")
+        if order not in ("same", "arbitrary"):
+            raise ValueError(f"order must be 'same' or 'arbitrary'; got {order!r}")
+        self.cups, self.order, self.granules = int(cups), order, bool(granules)
+        self.targets: tuple[str, ...] = _VESSELS[: self.cups]
+        super().__init__(action_type=action_type, joint_speed_limit=joint_speed_limit,
+                         success_reward=success_reward, render_mode=render_mode, width=width,
+                         height=height, camera=camera)
+
+    def _build(self, objects: dict[str, tuple[float, ...]]) -> scenes.Scene:
+        return scenes.build_scene(self.task, objects, fixed=fixed_props(self.task),
+                                  granules=self.granules)
+
+    def _begin_episode(self, scene: scenes.Scene) -> scoring.Monitor:
+        self._fill_order: list[str] = []
+        return scoring.PouringMonitor(scene, self.targets)
+
+    def _assess(self, outcome: scoring.TaskOutcome) -> Assessment:
+        scores: dict[str, Any] = dict(outcome.scores)
+        total = int(scores["granules"])
+        if total == 0:
+            scores.update(scored=False, fill_order=[], in_order=False)
+            return Assessment(np.zeros(len(self.progress_names)),
+                              {"delivered": 0.0, "stray": 0.0, "spilled": 0.0}, False, scores)
+        received = scores["received"]
+        needed = scoring.POUR_MIN_SHARE * total
+        for target in self.targets:
+            if received[target] >= needed and target not in self._fill_order:
+                self._fill_order.append(target)
+        in_order = self._fill_order == list(self.targets[: len(self._fill_order)])
+        shares = [received[name] / total for name in _VESSELS]
+        elsewhere = max(0.0, 1.0 - sum(shares) - scores["remaining_in_A"] / total)
+        progress = np.clip([*shares, scores["remaining_in_A"] / total, elsewhere], 0.0, 1.0)
+        stray = sum(received[name] for name in _VESSELS if name not in self.targets) / total
+        potential = {
+            "delivered": float(np.mean([min(received[t] / needed, 1.0) for t in self.targets])),
+            "stray": -stray,
+            "spilled": -elsewhere,
+        }
+        success = outcome.success and (self.order == "arbitrary" or in_order)
+        scores.update(scored=True, fill_order=list(self._fill_order), in_order=in_order)
+        return Assessment(progress, potential, bool(success), scores)
