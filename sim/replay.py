@@ -174,19 +174,24 @@ def _start_granules(scene: scenes.Scene, data: mujoco.MjData,
 
 def intended_targets(task: str, metadata: Mapping[str, Any], labels: Sequence[str] | None
                      ) -> list[str] | None:
-    """Targets of one demonstration: the metadata's ``targets``, else the labelled objects.
+    """What one demonstration intends: the vessels poured into (pouring) or the jar kinds
+    scooped from (coffee); None for jam.
 
-    Labels are ``"<action>:<object>"``; for pouring the objects are the vessels poured into,
-    for coffee the jars scooped from ("scoop:C").
+    The demonstration's own labels (``"pour:B"``, ``"scoop:C"``) decide first, as a file may
+    mix settings (redundant pours); without labels the metadata's ``targets`` (pouring) or
+    ``scoops`` (coffee, as ``sim.demonstrators`` writes them).
     """
     if task == "jam":
         return None
-    if metadata.get("targets"):
-        return [str(t) for t in metadata["targets"]]
     names = tools.TASK_OBJECTS["pouring"] if task == "pouring" else tools.COFFEE_JARS
-    found = [label.split(":", 1)[1] for label in (labels or ()) if ":" in label]
+    action = "pour" if task == "pouring" else "scoop"
+    found = [label.split(":", 1)[1] for label in (labels or ())
+             if label.startswith(action + ":")]
     picked = [name for name in dict.fromkeys(found) if name in names]
-    return picked or None
+    if picked:
+        return picked
+    listed = metadata.get("targets" if task == "pouring" else "scoops") or ()
+    return [str(name) for name in dict.fromkeys(listed) if str(name) in names] or None
 
 
 def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Sequence[str] | None,

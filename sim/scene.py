@@ -9,11 +9,16 @@ puts them into their containers wherever those are once the robot stands at its 
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-import mujoco
+# Offscreen rendering (sim/render.py) needs the GL backend chosen before mujoco is imported;
+# EGL works on the CPU here and without a display. An explicit MUJOCO_GL is kept.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco  # noqa: E402
 import numpy as np
 
 from sim import tools
@@ -42,7 +47,7 @@ _OBJECT_KINDS = {
 _TOOL_KINDS = {"pouring": "vessel", "coffee": "spoon", "jam": "knife"}
 
 POURING_GRANULES = 150  # shared/DESIGN.md: 150 spheres of 4 mm ran without leaks
-COFFEE_GRANULES_PER_JAR = 60  # two layers on a jar's floor (assumption; speed-bound)
+COFFEE_GRANULES_PER_JAR = 60  # one layer of 3 mm grains on the jar's content (speed-bound)
 # Granule kinds: (container, colour). Pouring has one kind, in the held vessel A.
 _GRANULE_RGBA = {
     "A": (0.2, 0.45, 0.9, 1.0),  # the content poured
@@ -205,7 +210,7 @@ def build_scene(
                     size=[grain.radius, 0, 0],
                     density=grain.density,
                     rgba=list(_GRANULE_RGBA[source]),
-                    friction=[0.5, 0.005, 0.002],
+                    friction=[0.2, 0.005, 0.0005],  # free-flowing grains (sugar, rice)
                     condim=6,
                     solref=[0.005, 1.0],
                 )
@@ -281,13 +286,11 @@ def place_granules(scene: Scene, data: mujoco.MjData) -> None:
         mask = np.array([s == source for s in scene.granule_sources])
         bodies = scene.granule_bodies[mask]
         if source == "A":
-            container, geometry = scene.tool_body, tools.VESSEL
-            inner = geometry.inner_radius
+            container, geometry, floor = scene.tool_body, tools.VESSEL, tools.VESSEL.bottom
         else:
-            container, geometry = scene.object_body(source), tools.JAR
-            inner = geometry.inner_radius
+            container, geometry, floor = scene.object_body(source), tools.JAR, tools.COFFEE_JAR_FILL
         radius = float(model.geom_size[model.body_geomadr[bodies[0]], 0])
-        local = cavity_lattice(inner, geometry.bottom, radius, bodies.size)
+        local = cavity_lattice(geometry.inner_radius - 0.0005, floor, radius, bodies.size)
         if local[-1, 2] + radius > geometry.height:
             raise SceneError(
                 f"{bodies.size} granules of radius {radius} m overflow container {source!r}"

@@ -16,7 +16,7 @@
   </visual>
   <worldbody>
     <light name="key" pos="0.6 -0.6 1.6" dir="-0.2 0.3 -1" castshadow="false" diffuse="0.5 0.5 0.5"/>
-    <camera name="front" pos="1.05 -0.75 0.65" xyaxes="0.731 0.682 0 -0.331 0.355 0.874" fovy="45"/>
+    <camera name="front" pos="1.2 -0.95 0.95" xyaxes="0.726 0.688 0 -0.349 0.368 0.862" fovy="42"/>
     <camera name="top" pos="0.35 0 1.2" xyaxes="0 -1 0 1 0 0" fovy="50"/>
   </worldbody>
   <include file="../props/table.xml"/>

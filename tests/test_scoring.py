@@ -1,0 +1,214 @@
+"""Tests of the physical task scoring (sim/scoring.py).
+
+The pouring and jam runs move the held tool kinematically (``robot=False``) along trajectories
+written here, so that they test the scoring and the granule physics, not the arm; the robot
+runs of the demonstrators' own trajectories are in tests/test_replay.py.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from sim import scene, scoring, tools
+from sim.layout import COFFEE_JAR_PLACES
+from sim.replay import execute_and_score, move_targets
+
+POURING = {"B": (0.30, 0.12, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.40, 0.02, 0, 0),
+           "E": (0.25, -0.30, 0, 0)}
+JAM = {"jar": (0.45, 0.15, 0, 0), "toast": (0.48, -0.06, 0, 0.0)}
+RATE = 30.0  # Hz
+
+
+def _quaternion(yaw: float, pitch: float) -> np.ndarray:
+    """Turn about world z by yaw, then about the tool's y by pitch (w, x, y, z)."""
+    return tools.quaternion_multiply(np.array([np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]),
+                                     np.array([np.cos(pitch / 2), 0, np.sin(pitch / 2), 0]))
+
+
+def _keyframes(keys: list[tuple[float, np.ndarray, float, float]]) -> np.ndarray:
+    """Smooth-step path through (time s, position, yaw, pitch) keys, sampled at RATE."""
+    times = np.array([k[0] for k in keys])
+    poses = []
+    for t in np.arange(0.0, times[-1] + 1e-9, 1.0 / RATE):
+        j = min(int(np.searchsorted(times, t, side="right")) - 1, len(keys) - 2)
+        u = (t - times[j]) / (times[j + 1] - times[j])
+        u = u * u * (3 - 2 * u)
+        position = (1 - u) * keys[j][1] + u * keys[j + 1][1]
+        yaw = (1 - u) * keys[j][2] + u * keys[j + 1][2]
+        pitch = (1 - u) * keys[j][3] + u * keys[j + 1][3]
+        poses.append(np.concatenate([position, _quaternion(yaw, pitch)]))
+    return np.array(poses)
+
+
+def _pour_trajectory(rest: tuple[float, float], pours: list[tuple[str, float]]) -> np.ndarray:
+    """Vessel A lifted, carried over each (vessel, tilt deg) and tipped towards world -x."""
+    lip = np.array([tools.VESSEL.outer_radius, 0.0, tools.VESSEL.height])
+    yaw = np.pi
+
+    def bottom(name: str, lip_height: float, tilt: float) -> np.ndarray:
+        x, y = POURING[name][:2]
+        beyond = 0.010 * (tilt > 0)  # lip 1 cm past the target's centre while tipped
+        return (np.array([x - beyond, y, lip_height])
+                - tools.rotate(_quaternion(yaw, tilt), lip))
+
+    start = np.array([*rest, 0.0])
+    keys = [(0.0, start, yaw, 0.0), (0.3, start, yaw, 0.0),
+            (0.9, start + [0, 0, 0.12], yaw, 0.0)]
+    t = 0.9
+    for name, tilt_deg in pours:
+        tilt = np.radians(tilt_deg)
+        keys += [(t + 1.0, bottom(name, 0.20, 0.0), yaw, 0.0),
+                 (t + 2.4, bottom(name, 0.10, tilt), yaw, tilt),
+                 (t + 3.0, bottom(name, 0.10, tilt), yaw, tilt),
+                 (t + 3.6, bottom(name, 0.20, 0.0), yaw, 0.0)]
+        t += 3.6
+    keys += [(t + 1.0, start + [0, 0, 0.12], yaw, 0.0), (t + 1.6, start, yaw, 0.0)]
+    return _keyframes(keys)
+
+
+@pytest.fixture(scope="module")
+def two_pours() -> np.ndarray:
+    # 100 degrees tips out part of the content (the flow starts near 90 degrees with A half
+    # full), 135 degrees the rest.
+    return _pour_trajectory((0.40, -0.22), [("B", 100.0), ("C", 135.0)])
+
+
+def test_pouring_into_the_intended_vessels_succeeds(two_pours: np.ndarray) -> None:
+    outcome = execute_and_score("pouring", POURING, two_pours, RATE, targets=["B", "C"],
+                                robot=False)
+    received = outcome.scores["received"]
+    assert outcome.success, outcome.scores
+    assert received["B"] >= 8 and received["C"] >= 8
+    assert received["D"] + received["E"] <= 3
+    total = received["B"] + received["C"] + received["D"] + received["E"]
+    assert total + outcome.scores["remaining_in_A"] + outcome.scores["spilled"] == 150
+    # The same end state fails when a vessel that got nothing was intended.
+    outcome_bcd = execute_and_score("pouring", POURING, two_pours, RATE,
+                                    targets=["B", "C", "D"], robot=False)
+    assert not outcome_bcd.success
+
+
+def test_pouring_fails_when_the_targets_stand_elsewhere(two_pours: np.ndarray) -> None:
+    moved = move_targets("pouring", POURING, ["B", "C"], np.random.default_rng(3))
+    outcome = execute_and_score("pouring", moved, two_pours, RATE, targets=["B", "C"],
+                                robot=False)
+    assert not outcome.success
+    assert outcome.scores["received"]["B"] + outcome.scores["received"]["C"] < 8
+    assert outcome.scores["spilled"] > 100
+
+
+def _jam_trajectory(dip: bool = True) -> np.ndarray:
+    """Knife: dip the blade tip into the jar (handle raised 60 deg), then zigzag on the toast."""
+    jar = np.array(JAM["jar"][:3])
+    toast = np.array(JAM["toast"][:3])
+    yaw, steep = np.pi, -np.radians(60.0)  # handle towards world -x
+    flat_z = tools.TOAST.thickness + 0.5 * tools.KNIFE.blade_thickness + 0.001
+    rest = np.array([0.40, -0.25, 0.05])
+    keys = [(0.0, rest, yaw, 0.0), (0.6, rest + [0, 0, 0.08], yaw, 0.0)]
+    t = 0.6
+    if dip:
+        keys += [(t + 1.0, jar + [0, 0, 0.14], yaw, steep), (t + 1.8, jar + [0, 0, 0.06], yaw, steep),
+                 (t + 2.6, jar + [0, 0, 0.14], yaw, steep)]
+        t += 2.6
+    keys.append((t + 1.0, toast + [-0.03, 0.04, 0.03], yaw, 0.0))
+    t += 1.0
+    for k, x in enumerate((-0.03, -0.01, 0.01, 0.03)):  # strokes across the blade (world y)
+        y = 0.04 if k % 2 == 0 else -0.04
+        keys += [(t + 0.3, toast + [x, y, flat_z], yaw, 0.0),
+                 (t + 1.0, toast + [x, -y, flat_z], yaw, 0.0)]
+        t += 1.0
+    keys += [(t + 0.6, toast + [0.03, 0.0, 0.05], yaw, 0.0), (t + 1.4, rest, yaw, 0.0)]
+    return _keyframes(keys)
+
+
+def test_jam_dipped_and_spread_covers_the_toast() -> None:
+    outcome = execute_and_score("jam", JAM, _jam_trajectory(), RATE, robot=False)
+    assert outcome.scores["dipped"]
+    assert outcome.scores["coverage"] > 0.6
+    assert outcome.success
+
+
+def test_jam_without_a_dip_spreads_nothing() -> None:
+    outcome = execute_and_score("jam", JAM, _jam_trajectory(dip=False), RATE, robot=False)
+    assert not outcome.scores["dipped"]
+    assert outcome.scores["touched_toast_before_dip"]
+    assert outcome.scores["coverage"] == 0.0
+    assert not outcome.success
+
+
+def test_jam_fails_when_jar_and_toast_stand_elsewhere() -> None:
+    moved = move_targets("jam", JAM, None, np.random.default_rng(0))
+    outcome = execute_and_score("jam", moved, _jam_trajectory(), RATE, robot=False)
+    assert outcome.scores["coverage"] < 0.05
+    assert not outcome.success
+
+
+def _coffee_state() -> tuple[scene.Scene, mujoco.MjData]:
+    built = scene.build_scene("coffee", {"B": (0.50, -0.05, 0, 0)}, fixed=COFFEE_JAR_PLACES,
+                              robot=False)
+    return built, mujoco.MjData(built.model)
+
+
+def _move_spoon(built: scene.Scene, data: mujoco.MjData, bowl: np.ndarray) -> None:
+    pose = np.concatenate([bowl, _quaternion(-3 * np.pi / 4, -np.radians(70.0))])
+    scene.set_mocap_flange(built, data, tools.flange_pose_from_tool(pose, built.tool))
+    mujoco.mj_kinematics(built.model, data)
+
+
+def _drop_into_b(built: scene.Scene, data: mujoco.MjData, counts: dict[str, int]) -> None:
+    """Put ``counts`` granules of each kind on cup B's floor (as if carried there)."""
+    centre = np.array(built.objects["B"][:3])
+    sources = np.array(built.granule_sources)
+    slot = 0
+    for kind, count in counts.items():
+        for body in built.granule_bodies[sources == kind][:count]:
+            angle = 2 * np.pi * slot / 12
+            address = built.model.jnt_qposadr[built.model.body_jntadr[body]]
+            data.qpos[address:address + 3] = centre + [0.02 * np.cos(angle),
+                                                       0.02 * np.sin(angle), 0.01]
+            slot += 1
+    mujoco.mj_kinematics(built.model, data)
+
+
+def _circle(monitor: scoring.CoffeeMonitor, built: scene.Scene, data: mujoco.MjData,
+            centre: np.ndarray, turns: float) -> None:
+    for angle in np.linspace(0.0, 2 * np.pi * turns, int(60 * turns)):
+        _move_spoon(built, data, centre + [0.008 * np.cos(angle), 0.008 * np.sin(angle), 0.0])
+        monitor.observe(data)
+
+
+def test_coffee_counts_kinds_in_b_and_needs_a_stir_inside_b() -> None:
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["C", "D"])
+    _circle(monitor, built, data, np.array([0.50, -0.05, 0.05]), 2.5)
+    _drop_into_b(built, data, {"C": 3, "D": 2})
+    outcome = monitor.outcome(data)
+    assert outcome.scores["carried_into_B"] == {"C": 3, "D": 2, "E": 0}
+    assert outcome.scores["stir_turns"] == pytest.approx(2.5, abs=0.05)
+    assert outcome.success
+    # E was intended but never arrived.
+    assert not scoring.CoffeeMonitor(built, ["C", "D", "E"]).outcome(data).success
+
+
+def test_coffee_stirring_above_the_rim_or_elsewhere_is_no_stir() -> None:
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["C"])
+    _circle(monitor, built, data, np.array([0.50, -0.05, 0.12]), 2.0)  # above B's rim
+    _circle(monitor, built, data, np.array([0.40, 0.05, 0.05]), 2.0)  # beside B
+    _drop_into_b(built, data, {"C": 4})
+    outcome = monitor.outcome(data)
+    assert outcome.scores["stir_turns"] < 0.1
+    assert not outcome.success
+
+
+def test_monitors_refuse_unknown_targets() -> None:
+    built, _ = _coffee_state()
+    with pytest.raises(ValueError, match="C, D, E|'C', 'D', 'E'"):
+        scoring.CoffeeMonitor(built, ["Z"])
+    pouring = scene.build_scene("pouring", POURING, robot=False, granules=False)
+    with pytest.raises(ValueError, match="B"):
+        scoring.PouringMonitor(pouring, ["Q"])
