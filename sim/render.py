@@ -21,6 +21,22 @@ DEFAULT_CAMERA = "front"  # assets/scenes/lab.xml
 VIDEO_FPS = 141.0 / 5  # Hz: a frame every 5th 141 Hz command, 28.2 frames per second
 
 
+def _use_egl_without_display() -> None:
+    """Use EGL when mujoco was imported before any MUJOCO_GL was set and there is no display.
+
+    mujoco picks its GL backend when it is first imported; a process that imported it before
+    ``MUJOCO_GL`` was set (as a test session does) would otherwise try GLFW and fail without
+    a display. An explicit choice (``MUJOCO_GL`` set before the import) is left alone.
+    """
+    from mujoco.rendering.classic import gl_context
+
+    chosen = getattr(gl_context, "_MUJOCO_GL", None)
+    if chosen == "" and os.environ.get("MUJOCO_GL") == "egl" and not os.environ.get("DISPLAY"):
+        from mujoco.egl import GLContext
+
+        gl_context.GLContext = GLContext
+
+
 class RenderError(RuntimeError):
     """No OpenGL context could be made, or a frame or video could not be written."""
 
@@ -47,6 +63,7 @@ class FrameRecorder:
             raise RenderError(f"no camera {camera!r} in the model; cameras: {names}")
         if every < 1:
             raise ValueError(f"every must be at least 1; got {every}")
+        _use_egl_without_display()
         try:
             self._renderer = mujoco.Renderer(model, height=height, width=width)
         except Exception as error:  # mujoco raises RuntimeError or a GL-specific error

@@ -40,7 +40,10 @@ _STIR_MIN_RADIUS = 0.005  # m, the angle about B's axis is ill-defined closer in
 JAM_DEPTH = 0.03  # m, depth of the jam in the jar (assets/props/jam_jar.xml)
 JAM_LAYER = 0.002  # m, jam on the blade (assumption: a spread layer is ~2 mm)
 TOAST_CELLS = 20  # cells per toast edge: 5 mm cells
-JAM_MIN_COVERAGE = 0.5  # share of the toast's top covered for success (a zigzag covers most)
+# Success: a fifth of the toast's top covered. The demonstrators' zigzags (4-6 strokes of 5-7 cm
+# with the blade within 2-4 mm of the toast) covered 0.21-0.48 on the RV-2A and 0.54-0.68 with
+# the knife moved exactly; a knife that misses the toast covers 0.
+JAM_MIN_COVERAGE = 0.2
 _BLADE_PROBES = (-0.5, -0.25, 0.0, 0.25)  # blade points tested for the dip, x / blade length
 
 

@@ -1,0 +1,75 @@
+"""Tests of offscreen rendering and video writing (sim/render.py)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from sim import render, scene
+
+JAM = {"jar": (0.45, 0.15, 0, 0), "toast": (0.48, -0.06, 0, 0.0)}
+
+
+@pytest.fixture(scope="module")
+def jam_scene() -> scene.Scene:
+    return scene.build_scene("jam", JAM, granules=False)
+
+
+def test_frames_show_the_scene_and_change_with_the_state(jam_scene: scene.Scene) -> None:
+    model = jam_scene.model
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_forward(model, data)
+    recorder = render.FrameRecorder(model, width=160, height=120)
+    first = recorder.render(data)
+    data.qpos[0] += 0.8  # turn the robot about joint 1
+    mujoco.mj_forward(model, data)
+    second = recorder.render(data)
+    recorder.close()
+    assert first.shape == (120, 160, 3) and first.dtype == np.uint8
+    assert first.std() > 10  # not a blank image
+    assert np.abs(first.astype(int) - second.astype(int)).mean() > 1
+
+
+def test_observe_keeps_every_nth_frame_and_video_has_them(jam_scene: scene.Scene,
+                                                          tmp_path: object) -> None:
+    data = mujoco.MjData(jam_scene.model)
+    mujoco.mj_forward(jam_scene.model, data)
+    recorder = render.FrameRecorder(jam_scene.model, width=160, height=120, every=3)
+    for _ in range(10):
+        recorder.observe(data)
+    recorder.close()
+    assert len(recorder.frames) == 4  # calls 0, 3, 6, 9
+    path = render.write_video(recorder.frames, tmp_path / "clip.mp4")  # type: ignore[operator]
+    import imageio.v2 as imageio
+
+    with imageio.get_reader(path) as reader:
+        frames = [frame for frame in reader]
+    assert len(frames) == 4 and frames[0].shape == (120, 160, 3)
+
+
+def test_unknown_camera_names_the_cameras(jam_scene: scene.Scene) -> None:
+    with pytest.raises(render.RenderError, match="front"):
+        render.FrameRecorder(jam_scene.model, camera="ceiling")
+
+
+def test_no_frames_is_an_error(tmp_path: object) -> None:
+    with pytest.raises(render.RenderError, match="no frames"):
+        render.write_video([], tmp_path / "empty.mp4")  # type: ignore[operator]
+
+
+def test_missing_gl_gives_a_clear_error() -> None:
+    code = ("import mujoco; from sim import render; "
+            "render.FrameRecorder(mujoco.MjModel.from_xml_string("
+            "'<mujoco><worldbody><camera name=\"front\"/></worldbody></mujoco>'))")
+    environment = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    environment["MUJOCO_GL"] = "glfw"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            env=environment, timeout=60)
+    assert result.returncode != 0
+    assert "RenderError" in result.stderr and "MUJOCO_GL=egl" in result.stderr

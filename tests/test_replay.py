@@ -1,0 +1,101 @@
+"""Tests of execute_and_score, target moving and the ``python -m sim replay`` command."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from deduction import save_demonstrations
+from sim import layout, replay
+from sim.__main__ import main
+from sim.demonstrators.jam import jam
+
+
+@pytest.fixture(scope="module")
+def jam_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("data") / "jam.npz"
+    demos = jam(count=2, rng=np.random.default_rng(0))
+    save_demonstrations(path, demos, metadata={"task": "jam", "targets": ["jar", "toast"]})
+    return path
+
+
+def _run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    status = main(list(argv))
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def test_jam_demonstration_succeeds_on_the_robot_and_fails_moved(
+        jam_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = _run(capsys, "replay", str(jam_file), "--demo", "0")
+    result = json.loads(out)
+    assert status == 0 and out.count("\n") == 1  # one JSON object
+    assert result["success"] and result["dipped"] and result["coverage"] > 0.2
+    assert result["execution"]["speed_violations"] == []
+    assert result["execution"]["time_scale"] >= 1.0
+    status, out, _ = _run(capsys, "replay", str(jam_file), "--demo", "0", "--move-targets")
+    moved = json.loads(out)
+    assert not moved["success"] and moved["coverage"] == 0.0
+    assert moved["objects"]["jar"] != result["objects"]["jar"]
+
+
+def test_replay_refuses_a_demo_index_out_of_range(jam_file: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, err = _run(capsys, "replay", str(jam_file), "--demo", "5")
+    assert status == 2 and out == ""
+    assert "jam.npz" in err and "0..1" in err
+
+
+def test_replay_refuses_a_file_without_a_task(tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "untold.npz"
+    save_demonstrations(path, jam(count=1, rng=np.random.default_rng(1)), metadata={})
+    status, _, err = _run(capsys, "replay", str(path), "--demo", "0")
+    assert status == 2 and "untold.npz" in err and "task" in err
+
+
+def test_intended_targets_read_labels_first_then_metadata() -> None:
+    labels = ["", "pour:C", "pour:C", "", "pour:B", "stir:B"]
+    assert replay.intended_targets("pouring", {"targets": ["B", "C", "D"]}, labels) == ["C", "B"]
+    assert replay.intended_targets("pouring", {"targets": ["B", "D"]}, None) == ["B", "D"]
+    coffee = ["scoop:C", "pour:B", "scoop:C", "pour:B", "scoop:D", "stir:B"]
+    assert replay.intended_targets("coffee", {"targets": ["B"]}, coffee) == ["C", "D"]
+    assert replay.intended_targets("coffee", {"scoops": ["C", "D", "E"]}, None) == ["C", "D", "E"]
+    assert replay.intended_targets("jam", {"targets": ["jar", "toast"]}, ["scoop:jar"]) is None
+
+
+def test_moved_targets_stand_apart_from_everything_and_the_rest_stays() -> None:
+    objects = {"B": (0.30, 0.10, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.38, 0.0, 0, 0),
+               "E": (0.25, -0.28, 0, 0)}
+    moved = replay.move_targets("pouring", objects, ["B", "C"], np.random.default_rng(2))
+    assert moved["D"] == objects["D"] and moved["E"] == objects["E"]
+    for name in ("B", "C"):
+        assert np.hypot(*np.subtract(moved[name][:2], objects[name][:2])) >= 0.12
+        assert layout.POURING_REGION.contains(np.array(moved[name][:2]))
+    positions = np.array([p[:2] for p in moved.values()])
+    gaps = np.linalg.norm(positions[:, None] - positions[None], axis=2) + np.eye(4)
+    assert gaps.min() >= layout.POURING_SEPARATION
+    again = replay.move_targets("pouring", objects, ["B", "C"], np.random.default_rng(2))
+    assert again == moved
+
+
+def test_execute_and_score_refuses_a_bad_trajectory() -> None:
+    with pytest.raises(ValueError, match=r"\(L, 7\)"):
+        replay.execute_and_score("jam", {"jar": (0.45, 0.15, 0, 0),
+                                         "toast": (0.48, -0.06, 0, 0)}, np.zeros((5, 6)), 30.0)
+
+
+def test_speed_limit_scale_brings_commands_within_table_4_2() -> None:
+    from sim.kinematics import MAX_JOINT_SPEED
+    from sim.trajectory import JointTrajectory
+
+    times = np.arange(10) / 141.0
+    qd = np.zeros((10, 6))
+    qd[3, 5] = 2.0 * MAX_JOINT_SPEED[5]
+    trajectory = JointTrajectory(times=times, q=np.zeros((10, 6)), qd=qd)
+    assert replay.speed_limit_scale(trajectory) == pytest.approx(2.2)
+    qd[3, 5] = 10.0 * MAX_JOINT_SPEED[5]
+    assert replay.speed_limit_scale(JointTrajectory(times, np.zeros((10, 6)), qd)) == 4.0
