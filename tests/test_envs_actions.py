@@ -1,0 +1,102 @@
+"""Actions to joint commands: speed limits and tool-pose deltas through the IK
+(sim/envs/actions.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim import tools
+from sim.envs.actions import (
+    COMMAND_PERIOD,
+    TOOL_STEP,
+    TOOL_TURN,
+    action_space,
+    apply_tool_delta,
+    limit_speed,
+    rotation_vector_quaternion,
+)
+from sim.envs.jam import FruitJamEnv
+from sim.kinematics import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics, matrix_to_pose
+
+TOOL = tools.KNIFE_TOOL
+
+
+def tool_pose_of(q: np.ndarray) -> np.ndarray:
+    return tools.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), TOOL)
+
+
+def test_spaces() -> None:
+    joints = action_space("joint_position")
+    np.testing.assert_array_equal(joints.low, JOINT_LOWER)
+    np.testing.assert_array_equal(joints.high, JOINT_UPPER)
+    delta = action_space("tool_delta")
+    assert delta.shape == (6,) and np.all(delta.low == -1.0) and np.all(delta.high == 1.0)
+    with pytest.raises(ValueError, match="action_type must be one of"):
+        action_space("torque")
+
+
+def test_limit_speed_clips_each_joint_to_its_table_speed() -> None:
+    previous = np.zeros(6)
+    reach = MAX_JOINT_SPEED * COMMAND_PERIOD
+    target = np.array([1.0, -1.0, 0.5 * reach[2], 0.0, 1.0, -0.5 * reach[5]])
+    command, clipped = limit_speed(target, previous)
+    np.testing.assert_allclose(command, [reach[0], -reach[1], 0.5 * reach[2], 0.0, reach[4],
+                                         -0.5 * reach[5]])
+    assert clipped
+    command, clipped = limit_speed(0.5 * reach, previous)
+    np.testing.assert_array_equal(command, 0.5 * reach)
+    assert not clipped
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_rotation_vector_quaternion_is_the_turn_about_the_axis(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    rotation = rng.normal(0.0, 1.0, 3)
+    rotation *= rng.uniform(0.1, 3.0) / np.linalg.norm(rotation)  # angle below pi
+    quaternion = rotation_vector_quaternion(rotation)
+    assert np.linalg.norm(quaternion) == pytest.approx(1.0)
+    axis = rotation / np.linalg.norm(rotation)
+    np.testing.assert_allclose(tools.rotate(quaternion, axis), axis, atol=1e-12)  # axis fixed
+    other = np.cross(axis, rng.normal(0.0, 1.0, 3))
+    other /= np.linalg.norm(other)
+    turned = tools.rotate(quaternion, other)
+    angle = np.arccos(np.clip(np.dot(turned, other), -1.0, 1.0))
+    assert angle == pytest.approx(np.linalg.norm(rotation), abs=1e-7)
+    assert np.dot(np.cross(other, turned), axis) > 0.0  # right-handed about the axis
+    np.testing.assert_array_equal(rotation_vector_quaternion(np.zeros(3)), [1.0, 0.0, 0.0, 0.0])
+
+
+def test_a_tool_delta_moves_the_tool_by_the_step_and_turn() -> None:
+    q = HOME + np.radians([10.0, 20.0, -10.0, 5.0, -20.0, 10.0])
+    pose = tool_pose_of(q)
+    command = apply_tool_delta(np.array([1.0, -0.5, 0.0, 0.0, 0.0, 1.0]), pose, q, TOOL)
+    assert command.reachable
+    np.testing.assert_allclose(command.tool_pose[:3] - pose[:3], [TOOL_STEP, -0.5 * TOOL_STEP, 0])
+    achieved = tool_pose_of(command.q)
+    np.testing.assert_allclose(achieved[:3], command.tool_pose[:3], atol=1e-9)
+    turn = abs(tools.quaternion_multiply(achieved[3:], pose[3:] * [1, -1, -1, -1])[3])
+    assert 2 * np.arcsin(turn) == pytest.approx(TOOL_TURN, abs=1e-9)  # about world z
+    assert np.abs(command.q - q).max() < 0.1  # the solution nearest the previous command
+
+
+def test_an_unreachable_delta_keeps_the_previous_command() -> None:
+    q = HOME.copy()
+    far = tool_pose_of(q)
+    far[:3] = [3.0, 0.0, 0.5]  # 3 m out: beyond the 0.621 m reach
+    command = apply_tool_delta(np.ones(6), far, q, TOOL)
+    assert not command.reachable
+    np.testing.assert_array_equal(command.q, q)
+    np.testing.assert_array_equal(command.tool_pose, far)
+
+
+def test_tool_delta_environment_lifts_the_knife() -> None:
+    env = FruitJamEnv(action_type="tool_delta")
+    observation, _ = env.reset(seed=0)
+    start = observation["tool_pose"].copy()
+    for _ in range(40):
+        observation, _, _, _, info = env.step(np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]))
+        assert info["reachable"]
+    lift = observation["tool_pose"][:3] - start[:3]
+    assert lift[2] == pytest.approx(40 * TOOL_STEP, abs=0.01)
+    assert np.hypot(lift[0], lift[1]) < 0.01

@@ -1,0 +1,53 @@
+"""Importing ``sim`` registers the three ToolHandling ids; each passes gymnasium's check_env."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import sim  # noqa: F401  (the import under test registers the ids)
+from sim.envs import ENVIRONMENTS
+
+# Light variants for check_env (it resets ~8 times and renders): pouring keeps its 150
+# granules (its scoring needs them), coffee gets 5 per jar, jam has none.
+LIGHT = {"ToolHandling/Pouring-v0": {}, "ToolHandling/Coffee-v0": {"granules_per_jar": 5},
+         "ToolHandling/FruitJam-v0": {}}
+# What check_env recommends and we decline, with the reason: joint angles in radians are the
+# RV-2A's own command (not a [-1, 1] box), and joint velocities have no physical bound.
+ACCEPTED_WARNINGS = ("we recommend using a symmetric and normalized space",
+                     "minimum value is -infinity", "maximum value is infinity")
+
+
+def test_every_id_is_registered_with_a_step_limit() -> None:
+    assert set(ENVIRONMENTS) == set(LIGHT)
+    for env_id, (entry_point, steps) in ENVIRONMENTS.items():
+        spec = gymnasium.spec(env_id)
+        assert spec.entry_point == entry_point
+        assert spec.max_episode_steps == steps > 1000
+
+
+def test_make_with_the_module_prefix_builds_the_task_class() -> None:
+    env = gymnasium.make("sim:ToolHandling/Coffee-v0", coffee_task=2, granules_per_jar=0)
+    assert type(env.unwrapped).__name__ == "CoffeeEnv"
+    assert env.unwrapped.kinds == ("C", "D")
+    env.close()
+
+
+def test_a_typed_variant_argument_is_checked() -> None:
+    with pytest.raises(ValueError, match="cups must be an int from 1 to 4"):
+        gymnasium.make("ToolHandling/Pouring-v0", cups=5)
+
+
+@pytest.mark.parametrize("env_id", sorted(LIGHT))
+def test_check_env_passes(env_id: str) -> None:
+    env = gymnasium.make(env_id, render_mode="rgb_array", **LIGHT[env_id])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped)
+    unexpected = [str(w.message) for w in caught
+                  if not any(text in str(w.message) for text in ACCEPTED_WARNINGS)]
+    assert not unexpected
+    env.close()
