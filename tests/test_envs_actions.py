@@ -67,17 +67,29 @@ def test_rotation_vector_quaternion_is_the_turn_about_the_axis(seed: int) -> Non
     np.testing.assert_array_equal(rotation_vector_quaternion(np.zeros(3)), [1.0, 0.0, 0.0, 0.0])
 
 
+Q = HOME + np.radians([10.0, 20.0, -10.0, 5.0, -20.0, 10.0])
+
+
 def test_a_tool_delta_moves_the_tool_by_the_step_and_turn() -> None:
-    q = HOME + np.radians([10.0, 20.0, -10.0, 5.0, -20.0, 10.0])
-    pose = tool_pose_of(q)
-    command = apply_tool_delta(np.array([1.0, -0.5, 0.0, 0.0, 0.0, 1.0]), pose, q, TOOL)
+    pose = tool_pose_of(Q)
+    command = apply_tool_delta(np.array([0.5, -0.25, 0.0, 0.0, 0.0, 1.0]), pose, Q, TOOL)
     assert command.reachable
-    np.testing.assert_allclose(command.tool_pose[:3] - pose[:3], [TOOL_STEP, -0.5 * TOOL_STEP, 0])
+    np.testing.assert_allclose(command.tool_pose[:3] - pose[:3],
+                               [0.5 * TOOL_STEP, -0.25 * TOOL_STEP, 0.0], atol=1e-12)
     achieved = tool_pose_of(command.q)
     np.testing.assert_allclose(achieved[:3], command.tool_pose[:3], atol=1e-9)
-    turn = abs(tools.quaternion_multiply(achieved[3:], pose[3:] * [1, -1, -1, -1])[3])
-    assert 2 * np.arcsin(turn) == pytest.approx(TOOL_TURN, abs=1e-9)  # about world z
-    assert np.abs(command.q - q).max() < 0.1  # the solution nearest the previous command
+    relative = tools.quaternion_multiply(achieved[3:], pose[3:] * [1, -1, -1, -1])
+    assert 2 * np.arcsin(abs(relative[3])) == pytest.approx(TOOL_TURN, abs=1e-9)  # about z
+    assert np.all(np.abs(command.q - Q) <= MAX_JOINT_SPEED * COMMAND_PERIOD)
+
+
+def test_a_delta_too_fast_for_the_joints_is_shortened() -> None:
+    pose = tool_pose_of(Q)
+    command = apply_tool_delta(np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), pose, Q, TOOL)
+    assert command.reachable  # at this pose 4 mm along x needs J3 ~14 % over its speed
+    step = command.tool_pose[:3] - pose[:3]
+    assert 0.8 * TOOL_STEP < step[0] < TOOL_STEP and abs(step[1]) < 1e-12 and abs(step[2]) < 1e-12
+    assert np.all(np.abs(command.q - Q) <= MAX_JOINT_SPEED * COMMAND_PERIOD)
 
 
 def test_an_unreachable_delta_keeps_the_previous_command() -> None:

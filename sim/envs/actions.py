@@ -7,7 +7,9 @@ Two action types (the ``action_type`` argument of every ToolHandling environment
 - ``"tool_delta"``: the action, in [-1, 1]^6, moves the commanded tool pose by at most
   :data:`TOOL_STEP` metres along world x, y, z and turns it by at most :data:`TOOL_TURN`
   radians about world x, y, z (a rotation vector); the inverse kinematics turn the new tool
-  pose into joint angles nearest the previous command.
+  pose into joint angles nearest the previous command. A delta too fast for the joints is
+  shortened; a pose out of reach, or one whose solution lies on another IK branch, is refused
+  and the previous command kept.
 
 Either way the command can be limited to the Table 4.2 joint speeds (:func:`limit_speed`).
 """
@@ -27,10 +29,12 @@ from sim.trajectory import COMMAND_RATE
 ActionType = Literal["joint_position", "tool_delta"]
 ACTION_TYPES: tuple[str, ...] = ("joint_position", "tool_delta")
 COMMAND_PERIOD = 1.0 / COMMAND_RATE  # s, 7.1 ms operation control time (dissertation 4.1)
-# Largest tool motion per command in "tool_delta" mode (assumption: 0.56 m/s and 4.2 rad/s,
+# Largest tool motion per command in "tool_delta" mode (assumption: 0.56 m/s and 1.4 rad/s,
 # above the peaks of the virtual demonstrators' brisk reaches, below the arm's limits).
 TOOL_STEP = 0.004  # m per command
-TOOL_TURN = 0.03  # rad per command
+TOOL_TURN = 0.01  # rad per command
+_BRANCH_JUMP = 5.0  # joint motion of one delta beyond this many command reaches: another branch
+_SHORTEN_MARGIN = 1.02  # a shortened delta ends 2 % inside the joint speeds
 
 
 def action_space(action_type: ActionType) -> spaces.Box:
@@ -77,7 +81,8 @@ class ToolCommand:
     q : ndarray, shape (6,)
         Joint angles that put the tool there, rad.
     reachable : bool
-        False when the moved pose had no IK solution; then the previous command is kept.
+        False when the moved pose had no IK solution within one command's joint motion at
+        the Table 4.2 speeds (even shortened); then the previous command is kept.
     """
 
     tool_pose: np.ndarray
@@ -85,9 +90,30 @@ class ToolCommand:
     reachable: bool
 
 
+def _moved(tool_pose: np.ndarray, action: np.ndarray) -> np.ndarray:
+    position = tool_pose[:3] + TOOL_STEP * action[:3]
+    turn = rotation_vector_quaternion(TOOL_TURN * action[3:])
+    quaternion = tools.quaternion_multiply(turn, tool_pose[3:])
+    return np.concatenate([position, quaternion / np.linalg.norm(quaternion)])
+
+
+def _solve(pose: np.ndarray, q: np.ndarray, tool: tools.HeldTool) -> tuple[np.ndarray | None, float]:
+    """IK nearest ``q`` and how many times its joint motion exceeds one command's reach."""
+    try:
+        solution = inverse_kinematics(tools.flange_pose_from_tool(pose, tool), seed=q)
+    except UnreachableError:
+        return None, np.inf
+    return solution, float(np.max(np.abs(solution - q) / (MAX_JOINT_SPEED * COMMAND_PERIOD)))
+
+
 def apply_tool_delta(action: np.ndarray, tool_pose: np.ndarray, q: np.ndarray,
                      tool: tools.HeldTool) -> ToolCommand:
     """Move the commanded ``tool_pose`` (7,) by a unit ``action`` (6,) and solve the IK.
+
+    A delta whose solution would move some joint faster than Table 4.2 allows is shortened
+    once to fit (the joint motion of a small delta is nearly proportional to it); one that
+    still does not fit, or needs a jump to another IK branch (more than
+    :data:`_BRANCH_JUMP` times the reach), or has no solution, keeps the previous command.
 
     Parameters
     ----------
@@ -102,12 +128,12 @@ def apply_tool_delta(action: np.ndarray, tool_pose: np.ndarray, q: np.ndarray,
         The held tool (its grasp offset).
     """
     action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-    position = tool_pose[:3] + TOOL_STEP * action[:3]
-    turn = rotation_vector_quaternion(TOOL_TURN * action[3:])
-    quaternion = tools.quaternion_multiply(turn, tool_pose[3:])
-    moved = np.concatenate([position, quaternion / np.linalg.norm(quaternion)])
-    try:
-        solution = inverse_kinematics(tools.flange_pose_from_tool(moved, tool), seed=q)
-    except UnreachableError:
+    moved = _moved(tool_pose, action)
+    solution, excess = _solve(moved, q, tool)
+    if 1.0 < excess <= _BRANCH_JUMP:
+        action = action / (excess * _SHORTEN_MARGIN)
+        moved = _moved(tool_pose, action)
+        solution, excess = _solve(moved, q, tool)
+    if solution is None or excess > 1.0:
         return ToolCommand(tool_pose=tool_pose.copy(), q=q.copy(), reachable=False)
     return ToolCommand(tool_pose=moved, q=solution, reachable=True)

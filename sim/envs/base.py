@@ -23,7 +23,7 @@ from sim import scene as scenes
 from sim import scoring
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
 from sim.execution import ExecutionError, robot_handles, set_configuration, site_pose, substeps_per_command
-from sim.kinematics import HOME, UnreachableError, inverse_kinematics
+from sim.kinematics import HOME, UnreachableError, forward_kinematics, inverse_kinematics, matrix_to_pose
 from sim.replay import SETTLE_BEFORE, fixed_props
 from sim.trajectory import COMMAND_RATE
 
@@ -57,6 +57,11 @@ class Assessment:
     potential: dict[str, float]
     success: bool
     scores: dict[str, Any]
+
+
+def commanded_tool_pose(q: np.ndarray, tool: tools.HeldTool) -> np.ndarray:
+    """Tool pose (7,) of the joint command ``q`` (6,) rad by forward kinematics."""
+    return tools.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), tool)
 
 
 class ToolHandlingEnv(gymnasium.Env):
@@ -145,7 +150,7 @@ class ToolHandlingEnv(gymnasium.Env):
         self.data.time = 0.0
         self._warnings = np.array([w.number for w in self.data.warning])
         self._command = start.copy()
-        self._tool_command = self._tool_pose()
+        self._tool_command = commanded_tool_pose(start, self.tool)  # not the sagging achieved one
         self._steps = 0
         self._monitor = self._begin_episode(self.scene)
         self._assessment = self._assess(self._monitor.outcome(self.data))

@@ -33,8 +33,9 @@ _ACTION_SPACE = f"""
     With ``action_type="tool_delta"`` the action is a ``Box(-1, 1, (6,))``: the commanded
     tool pose moves by up to {TOOL_STEP} m along world x, y, z (entries 0-2) and turns by up
     to {TOOL_TURN} rad about world x, y, z (entries 3-5, a rotation vector); the inverse
-    kinematics give the joint angles nearest the previous command. A pose out of reach keeps
-    the previous command (``info["reachable"]`` is False)."""
+    kinematics give the joint angles nearest the previous command. A delta too fast for the
+    Table 4.2 joint speeds is shortened to fit; a pose out of reach, or one only another IK
+    branch reaches, keeps the previous command (``info["reachable"]`` is False)."""
 
 _OBSERVATION_ROWS = """| `joint_pos` | (6,) | joint angles J1..J6, rad |
     | `joint_vel` | (6,) | joint velocities J1..J6, rad/s |
