@@ -30,14 +30,20 @@ _TABLE_SIZE = 8  # training demonstrations of Table 4.7
 
 @dataclass(frozen=True)
 class CoffeeConfig:
-    """``repetitions`` random splits of ``count`` demonstrations per task and training size."""
+    """``repetitions`` random splits of ``count`` demonstrations per task at the table's
+    training size (8), ``curve_repetitions`` at the other sizes of Figs. 4.15 and 4.16."""
 
     seed: int = 0
     count: int = 22
     tasks: tuple[int, ...] = (1, 2)
     train_sizes: tuple[int, ...] = (2, 3, 4, 5, 6, 7, 8)
     repetitions: int = 5
+    curve_repetitions: int = 2
     max_tests: int | None = None
+
+    def repetitions_at(self, size: int) -> int:
+        """Repetitions at one training size."""
+        return self.repetitions if size == _TABLE_SIZE else self.curve_repetitions
 
 
 def split_key(task: int, size: int, repetition: int) -> str:
@@ -52,7 +58,7 @@ def make_tasks(config: CoffeeConfig) -> list[Task]:
                   "demo_seed": setting_seed(config.seed, f"coffee-{task}"),
                   "max_tests": config.max_tests, "keep_demos": rep == 0}, config.seed)
             for task in config.tasks for size in config.train_sizes
-            for rep in range(config.repetitions)]
+            for rep in range(config.repetitions_at(size))]
 
 
 def coffee_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResult:
@@ -79,7 +85,8 @@ def reduce(config: CoffeeConfig, results: Mapping[str, Any]) -> Outcome:
     records, figures = [], {}
     error_curves, time_curves = {}, {}
     for task in config.tasks:
-        by_size = {size: [results[split_key(task, size, r)] for r in range(config.repetitions)]
+        by_size = {size: [results[split_key(task, size, r)]
+                          for r in range(config.repetitions_at(size))]
                    for size in config.train_sizes}
         stats = _stats(by_size[table_size])
         paper = TABLE_4_7_ERROR_M[task]
@@ -137,7 +144,8 @@ register(Experiment(
     name=NAME,
     summary="DTW error of generated coffee-making trajectories, two tasks (Figs. 4.11-4.16)",
     full=CoffeeConfig(),
-    quick=CoffeeConfig(count=3, tasks=(1,), train_sizes=(2,), repetitions=1, max_tests=1),
+    quick=CoffeeConfig(count=3, tasks=(1,), train_sizes=(2,), repetitions=1, curve_repetitions=1,
+                       max_tests=1),
     make_tasks=make_tasks,
     reduce=reduce,
     tags=frozenset({"coffee", "deduction", "table", "timing"}),

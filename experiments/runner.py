@@ -89,7 +89,7 @@ def run_experiment(
     config = experiment.config(quick)
     folder = results_folder(root, name, quick)
     tasks = _checked_tasks(experiment, config)
-    code = code_fingerprint(PROJECT_ROOT)
+    code, commit = code_fingerprint(PROJECT_ROOT), git_commit(PROJECT_ROOT)  # what runs
     cache = PartialCache(folder, code)
     values: dict[str, Any] = {}
     seconds: dict[str, float] = {}
@@ -123,7 +123,7 @@ def run_experiment(
         "code_fingerprint": code,
         "executor": executor.name,
         "versions": package_versions(),
-        "git_commit": git_commit(PROJECT_ROOT),
+        "git_commit": commit,
         "tasks": {t.key: {"digest": t.digest, "seconds": round(seconds[t.key], 4)}
                   for t in tasks},
     }

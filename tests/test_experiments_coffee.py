@@ -22,7 +22,7 @@ def test_coffee_split_sees_the_jars_as_background():
 
 
 def test_table_uses_eight_training_demonstrations_and_marks_the_illegible_source(monkeypatch):
-    config = CoffeeConfig(tasks=(1, 2), train_sizes=(2, 8), repetitions=1)
+    config = CoffeeConfig(tasks=(1, 2), train_sizes=(2, 8), repetitions=1, curve_repetitions=1)
     results = {split_key(t, s, 0): _split(0.01 * t + 0.001 * s, 0.1 * s)
                for t in (1, 2) for s in (2, 8)}
     monkeypatch.setattr("experiments.coffee._task_figures", lambda *a: {})
@@ -31,3 +31,9 @@ def test_table_uses_eight_training_demonstrations_and_marks_the_illegible_source
     assert outcome.table.column("error_m") == pytest.approx([0.018, 0.028])
     assert outcome.table.column("dissertation_error_m") == [ILLEGIBLE, ILLEGIBLE]
     assert {"fig-4.15", "fig-4.16"} <= set(outcome.figures)
+
+
+def test_the_table_size_gets_the_full_repetitions():
+    config = CoffeeConfig()
+    assert config.repetitions_at(8) == 5 and config.repetitions_at(4) == 2
+    assert len(make_tasks(config)) == 2 * (5 + 6 * 2)
