@@ -1,0 +1,96 @@
+"""Policies that play tool trajectories (sim/envs/policies.py), in the light FruitJam env."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import deduction
+from sim import demonstrators
+from sim.envs.actions import COMMAND_PERIOD
+from sim.envs.jam import FruitJamEnv
+from sim.envs.policies import DeducedTrajectoryPolicy, ToolTrajectoryPolicy
+from sim.replay import SETTLE_AFTER
+from sim.trajectory import COMMAND_RATE
+
+RATE = 30.0  # Hz
+
+
+def lift_and_back(start: np.ndarray, height: float, duration: float) -> np.ndarray:
+    """Tool poses (L, 7) at 30 Hz rising ``height`` m and coming back, rest to rest."""
+    t = np.linspace(0.0, 1.0, int(duration * RATE) + 1)
+    poses = np.repeat(start[None], len(t), axis=0)
+    poses[:, 2] += height * 0.5 * (1.0 - np.cos(2.0 * np.pi * t))
+    return poses
+
+
+def test_plays_the_trajectory_then_holds_and_finishes() -> None:
+    env = FruitJamEnv()
+    observation, _ = env.reset(seed=1)
+    start = observation["tool_pose"].copy()
+    policy = ToolTrajectoryPolicy("jam", lift_and_back(start, 0.05, 2.0), RATE)
+    commands = policy.reset(observation)
+    assert policy.time_scale == 1.0  # slow enough for the joints
+    assert len(commands) == int(2.0 * COMMAND_RATE) + 1
+    np.testing.assert_allclose(commands[0], observation["joint_pos"], atol=np.radians(2.0))
+    heights, steps = [], 0
+    while not policy.finished:
+        action = policy(observation)
+        observation, _, terminated, truncated, _ = env.step(action)
+        heights.append(observation["tool_pose"][2])
+        steps += 1
+        assert not (terminated or truncated)
+    assert steps == len(commands) - 1 + int(round(SETTLE_AFTER * COMMAND_RATE))
+    np.testing.assert_array_equal(action, commands[-1])  # the hold repeats the last command
+    assert max(heights) - start[2] == pytest.approx(0.05, abs=0.004)
+    assert heights[-1] == pytest.approx(start[2], abs=0.004)
+
+
+def test_a_trajectory_too_fast_for_the_joints_is_slowed_down() -> None:
+    env = FruitJamEnv()
+    observation, _ = env.reset(seed=1)
+    fast = lift_and_back(observation["tool_pose"], 0.2, 0.4)
+    slowed = ToolTrajectoryPolicy("jam", fast, RATE)
+    commands = slowed.reset(observation)
+    assert slowed.time_scale > 1.0
+    assert len(commands) == pytest.approx(0.4 * slowed.time_scale * COMMAND_RATE, abs=2)
+    assert np.abs(np.diff(commands, axis=0)).max(axis=0).max() < np.radians(330) * COMMAND_PERIOD
+    raw = ToolTrajectoryPolicy("jam", fast, RATE, slow_to_limits=False)
+    assert len(raw.reset(observation)) < len(commands) and raw.time_scale == 1.0
+
+
+def test_observed_objects_by_name_and_bad_shapes() -> None:
+    policy = ToolTrajectoryPolicy("jam", np.zeros((2, 7)))
+    objects = policy.objects({"object_poses": np.array([[0.4, 0.1, 0.0, 0.0],
+                                                        [0.3, 0.0, 0.0, 0.2]])})
+    assert objects == {"jar": (0.4, 0.1, 0.0, 0.0), "toast": (0.3, 0.0, 0.0, 0.2)}
+    with pytest.raises(ValueError, match=r"shape \(2, 4\) for the jam task"):
+        policy.objects({"object_poses": np.zeros((4, 4))})
+    with pytest.raises(RuntimeError, match="reset"):
+        policy({})
+    with pytest.raises(ValueError, match="tool_poses"):
+        ToolTrajectoryPolicy("jam").plan({})
+
+
+@pytest.fixture(scope="module")
+def jam_deduction() -> deduction.Deduction:
+    return deduction.deduce(demonstrators.jam(3, np.random.default_rng(0)))
+
+
+def test_deduced_policy_generates_for_the_observed_table(jam_deduction) -> None:
+    env = FruitJamEnv()
+    observation, _ = env.reset(seed=5)
+    policy = DeducedTrajectoryPolicy(jam_deduction, "jam")
+    planned = policy.plan(observation)
+    objects = {name: tuple(env.environment.objects[name]) for name in ("jar", "toast")}
+    expected = deduction.generate(jam_deduction, objects, start=observation["tool_pose"],
+                                  end=observation["tool_pose"])
+    np.testing.assert_allclose(planned, expected, atol=1e-9)
+    assert policy.rate == jam_deduction.validating.rate
+    other, _ = env.reset(seed=6)
+    assert not np.allclose(policy.plan(other)[len(planned) // 2], planned[len(planned) // 2])
+
+
+def test_deduced_policy_refuses_another_tasks_deduction(jam_deduction) -> None:
+    with pytest.raises(ValueError, match="does not observe"):
+        DeducedTrajectoryPolicy(jam_deduction, "coffee")
