@@ -50,7 +50,7 @@ class Rectangle:
 # Pouring (section 4.2: five vessels placed at random on the table). Vessel A pours towards
 # world -x (its lip towards the robot), the direction whose IK map is widest; it stands
 # 0.07 m beyond a target in +x while it pours, still inside the RV-2A's reach.
-POURING_REGION = Rectangle(0.26, 0.38, -0.25, 0.07)
+POURING_REGION = Rectangle(0.25, 0.39, -0.29, 0.11)
 # Centre distance between vessels: two outer radii plus a hand's gap (assumption).
 POURING_SEPARATION = 2 * VESSEL.outer_radius + 0.03  # m
 

@@ -60,10 +60,15 @@ def test_the_tilt_passes_the_flow_angle_only_inside_pour_labels(demos):
             tilt = tilt_angle(demo.poses[:, 3:])
             outside = demo.labels == ""
             assert tilt[outside].max() < np.radians(60.0)
+            peaks = []
             for run in label_runs(demo.labels):
                 held = tilt[run.start : run.end + 1] > FLOW_TILT
-                assert np.radians(100.0) < tilt[run.start : run.end + 1].max() < np.radians(135)
+                peaks.append(tilt[run.start : run.end + 1].max())
                 assert held.sum() >= 6  # tipped past the flow angle for 0.2 s or more
+            # Shared out: each pour tips further, the last one empties vessel A.
+            assert np.radians(96.0) < peaks[0] and peaks[-1] > np.radians(115.0)
+            assert max(peaks) < np.radians(130.0)
+            assert (np.diff(peaks) > 0).all()
 
 
 def test_the_lip_is_over_the_target_opening_while_tipped(demos):

@@ -32,13 +32,18 @@ _LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A
 
 # How the person pours (assumptions, chosen as a person pours and calibrated on Table 4.6).
 _YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between pours
-_TILT = (float(np.radians(105.0)), float(np.radians(125.0)))  # rad, past the ~90-110 deg flow
-_TILT_CREEP = float(np.radians(4.0))  # rad, further tipping while holding
+# Tilts: of the granules of the scoring scene (150 of 4 mm, ~2 cm deep in A) a single pour
+# to 92, 96, 100, 105 and 114 degrees let 0, 5, 25, 65 and 100 % run out (sim.replay's
+# kinematic flange, the demonstration played 4x slower as the RV-2A replays it).
+_TILT = (float(np.radians(116.0)), float(np.radians(124.0)))  # rad, the last pour: empty A
+_SHARE_TILT = (float(np.radians(98.0)), float(np.radians(108.0)))  # rad, band of partial pours
+_SHARE_JITTER = float(np.radians(1.5))  # rad
+_POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
 _LIP_OVER_CENTRE = (-0.012, 0.002)  # m, lip beyond the target's centre, along the pour
 _LIP_ABOVE_RIM = (0.010, 0.022)  # m, lip height above the target's rim
 _CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is upright
 _LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
-_HOLD = (0.20, 0.45)  # s, time held tipped
+_HOLD = (0.25, 0.50)  # s, the slow end of the tipping, while the granules run out
 _FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
 _HOVER_OFFSET = 0.093  # m, nominal hover of A's axis behind a target's centre (from the above)
 _TILT_TIME = 0.30  # s, mean time to tip
@@ -116,13 +121,25 @@ def _lip_point(env: PouringEnvironment, name: str, yaw: float,
     return lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * rng.uniform(*_LIP_OVER_CENTRE)
 
 
-def _pour(script: MotionScript, env: PouringEnvironment, name: str,
+def pour_tilt(index: int, count: int, rng: np.random.Generator) -> float:
+    """Largest tilt (rad) of pour ``index`` (0-based) of ``count`` from one vessel A.
+
+    A person sharing one vessel's content among several cups tips it a little further at each
+    pour and empties it at the last (``_TILT``); the earlier pours stop within the band where
+    the granules run out (``_SHARE_TILT``), the further the more has been poured already.
+    """
+    if index == count - 1:
+        return float(rng.uniform(*_TILT))
+    low, high = _SHARE_TILT
+    return float(low + (high - low) * (index + 1) / count + rng.uniform(-1.0, 1.0) * _SHARE_JITTER)
+
+
+def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
           rng: np.random.Generator, hesitant: bool) -> None:
-    """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")."""
+    """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")
+    tipping it to ``tilt`` (rad)."""
     yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
-    tilt = rng.uniform(*_TILT)
     lip = _lip_point(env, name, yaw, rng)
-    tipped = _lip_at(lip, yaw, tilt)
     upright_quaternion = tool_quaternion(yaw)
     carry_z = VESSEL.height + rng.uniform(*_CARRY_ABOVE_RIM)
     # Hovering where A's axis would be at 60 % of the tilt with the lip over the opening,
@@ -148,10 +165,11 @@ def _pour(script: MotionScript, env: PouringEnvironment, name: str,
     else:
         script.reach(hover, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
     with script.action(f"pour:{name}"):
-        # The lip reaches the opening before the flow angle and leaves it after (via points).
-        script.reach(tipped, _TILT_TIME)
-        creep = tilt + rng.uniform(0.0, _TILT_CREEP)
-        held = _lip_at(lip + rng.normal(0.0, 0.0015, 3), yaw, creep)
+        # Tip briskly to about where the granules begin to flow, then on slowly while they
+        # run out (a fast turn past the flow angle would fling them beyond the target).
+        brisk = tilt - rng.uniform(*_POUR_SWEEP)
+        script.reach(_lip_at(lip, yaw, brisk), _TILT_TIME)
+        held = _lip_at(lip + rng.normal(0.0, 0.0015, 3), yaw, tilt)
         script.reach(held, rng.uniform(*_HOLD), paced=False)
         back = np.concatenate([hover[:3] + rng.normal(0.0, 0.003, 3), upright_quaternion])
         back[2] = max(back[2], carry_z)
@@ -177,8 +195,8 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
     lift = np.concatenate([rest[:2] + 0.015 * toward, [rng.uniform(*_LIFT_HEIGHT)], rest[3:]])
     script.reach(lift, _PICK_TIME, via=True)
-    for name in order:
-        _pour(script, env, name, rng, hesitant)
+    for index, name in enumerate(order):
+        _pour(script, env, name, pour_tilt(index, len(order), rng), rng, hesitant)
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
     above = np.concatenate([place[:2], [rng.uniform(*_LIFT_HEIGHT)], place[3:]])
