@@ -113,3 +113,21 @@ def sample_separated(region: Rectangle, count: int, separation: float | list[lis
             return points
     raise ValueError(f"could not place {count} objects {separation} m apart in {region} in "
                      f"{_PLACEMENT_TRIES} tries: the region is too small for them")
+
+
+def placement_region(task: str, name: str) -> Rectangle:
+    """The region where object ``name`` of ``task`` is placed at random.
+
+    Moving an object to a new random place (a new environment) should draw from here: the
+    toast has a region of its own, apart from the jar's (and its yaw stays within
+    ``JAM_TOAST_YAW``).
+    """
+    regions = {("pouring", vessel): POURING_REGION for vessel in ("B", "C", "D", "E")}
+    regions |= {("coffee", "B"): COFFEE_AREA, ("jam", "jar"): JAM_REGION,
+                ("jam", "toast"): JAM_TOAST_REGION}
+    try:
+        return regions[task, name]
+    except KeyError:
+        known = ", ".join(f"{t}:{n}" for t, n in regions)
+        raise ValueError(f"no placement region for object {name!r} of task {task!r}; there are "
+                         f"{known}") from None

@@ -94,3 +94,14 @@ def test_the_knife_reaches_the_jam_regions():
            for z, pitch in ((0.06, -60.0), (0.12, -35.0), (0.018, -20.0))]
     report = reachable(np.array(flat + dip), KNIFE_TOOL.tool_in_flange)
     assert report.all_reachable, report.summary()
+
+
+def test_placement_regions_per_object():
+    from sim.layout import placement_region
+
+    assert placement_region("jam", "toast") is JAM_TOAST_REGION
+    assert placement_region("jam", "jar") is JAM_REGION
+    assert placement_region("coffee", "B") is COFFEE_AREA
+    assert placement_region("pouring", "E") is POURING_REGION
+    with pytest.raises(ValueError, match="jam:toast"):
+        placement_region("coffee", "C")
