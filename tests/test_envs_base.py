@@ -144,3 +144,24 @@ def test_rgb_array_frames_show_the_scene_also_with_granules() -> None:
 def test_the_base_class_is_abstract_in_its_assessment() -> None:
     with pytest.raises(NotImplementedError):
         ToolHandlingEnv._assess(FruitJamEnv(), None)
+
+
+def test_a_step_is_a_command_of_sim_execution() -> None:
+    from sim.execution import execute
+    from sim.trajectory import JointTrajectory
+
+    env = FruitJamEnv()
+    _, info = env.reset(seed=3)
+    times = np.arange(142) * COMMAND_PERIOD  # 1 s, each joint out 10 deg and back
+    offsets = np.radians(10.0) * 0.5 * (1.0 - np.cos(2.0 * np.pi * times / times[-1]))
+    q = info["command"] + offsets[:, None] * np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+    achieved = []
+    for command in q[1:]:
+        observation, *_ = env.step(command)
+        achieved.append(observation["joint_pos"])
+    data = mujoco.MjData(env.model)
+    reference = execute(env.model, data, JointTrajectory(times, q, np.gradient(q, times, axis=0)))
+    # Only the velocity feed-forward differs: the env knows no future command, so it feeds
+    # the backward difference where sim.execution interpolates central differences.
+    np.testing.assert_allclose(np.array(achieved), reference.q[1:], atol=np.radians(0.1))
+    assert np.abs(np.array(achieved) - q[1:]).max() < np.radians(0.5)  # and both track
