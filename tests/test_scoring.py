@@ -49,7 +49,10 @@ def _pour_trajectory(rest: tuple[float, float], pours: list[tuple[str, float]]) 
 
     def bottom(name: str, lip_height: float, tilt: float) -> np.ndarray:
         x, y = POURING[name][:2]
-        beyond = 0.010 * (tilt > 0)  # lip 1 cm past the target's centre while tipped
+        # While tipped the lip stays 2.5 cm short of the target's centre, over its near half: the
+        # granules leave across the whole opening, which overhangs the lip (lip beyond the
+        # centre spilled most of them).
+        beyond = -0.025 * (tilt > 0)
         return (np.array([x - beyond, y, lip_height])
                 - tools.rotate(_quaternion(yaw, tilt), lip))
 
