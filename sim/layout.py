@@ -56,11 +56,11 @@ POURING_SEPARATION = 2 * VESSEL.outer_radius + 0.03  # m
 
 # Coffee (section 4.3): spoon A and cup B at random in a 0.21 m x 0.21 m area; jars C, D, E
 # at places that never change.
-COFFEE_AREA = Rectangle(0.405, 0.615, -0.095, 0.115)  # m, 0.21 x 0.21 (section 4.3)
+COFFEE_AREA = Rectangle(0.43, 0.64, -0.08, 0.13)  # m, 0.21 x 0.21 (section 4.3)
 COFFEE_JAR_PLACES: dict[str, tuple[float, float, float, float]] = {
-    "C": (0.47, 0.235, 0.0, 0.0),
-    "D": (0.57, 0.235, 0.0, 0.0),
-    "E": (0.52, 0.32, 0.0, 0.0),
+    "C": (0.48, 0.25, 0.0, 0.0),
+    "D": (0.58, 0.25, 0.0, 0.0),
+    "E": (0.53, 0.335, 0.0, 0.0),
 }
 # Bowl of the resting spoon to cup B: clear of the cup and of its own handle (assumption).
 COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m
@@ -70,7 +70,7 @@ COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m
 # end (sim/tools.py) puts the RV-2A's wrist low and close to the base: the IK maps leave only
 # a small area for the toast; the jar and the resting knife have a larger one.
 JAM_TOAST_REGION = Rectangle(0.29, 0.37, -0.06, 0.06)
-JAM_REGION = Rectangle(0.42, 0.52, -0.10, 0.28)  # jar and resting knife
+JAM_REGION = Rectangle(0.44, 0.54, -0.10, 0.26)  # jar and resting knife
 JAM_TOAST_YAW = float(np.radians(20.0))  # rad, largest |yaw| of the toast (assumption)
 # Centre distances: jar to toast clear of both with a gap; knife blade clear of both.
 JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2 + 0.02  # m

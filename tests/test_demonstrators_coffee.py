@@ -71,7 +71,7 @@ def test_stirring_circles_inside_b_below_its_rim(demos):
             run = label_runs(demo.labels)[-1]
             assert run.action == "stir"
             bowl = demo.poses[run.start:run.end + 1, :3]
-            deep = bowl[bowl[:, 2] < VESSEL.height - 0.02]
+            deep = bowl[bowl[:, 2] < VESSEL.height - 0.015]
             offset = deep[:, :2] - demo.objects["B"][:2]
             assert len(deep) >= 15
             assert np.linalg.norm(offset, axis=1).max() < VESSEL.inner_radius - SPOON.bowl_radius
@@ -122,7 +122,7 @@ def test_environment_keeps_spoon_and_cup_in_the_area():
         assert env.jars == COFFEE_JAR_PLACES
 
 
-def test_a_person_takes_about_eleven_seconds(demos):
+def test_a_person_takes_about_twelve_seconds(demos):
     durations = [demo.duration for group in demos.values() for demo in group]
     assert 8.0 < np.mean(durations) < 14.0
 

@@ -11,6 +11,7 @@ from sim.demonstrators.pouring import (
     POUR_YAW,
     choose_order,
     pouring,
+    pouring_demonstration,
     route_length,
     sample_pouring_environment,
 )
@@ -133,8 +134,21 @@ def test_table_4_6_calibration():
         )
         assert measured[cups, order][0] == pytest.approx(length, rel=0.15), (cups, order)
         assert measured[cups, order][1] == pytest.approx(duration, rel=0.15), (cups, order)
-    for cups in TARGETS:
+    for cups in (3, 4):  # clearly apart in Table 4.6 (2 cups: 4 %, see the paired test)
         assert measured[cups, "arbitrary"][0] < measured[cups, "same"][0], cups
+
+
+@pytest.mark.parametrize("cups", [2, 3, 4])
+def test_arbitrary_order_is_shorter_on_the_same_tables(cups):
+    rng = np.random.default_rng(200 + cups)
+    lengths = {"same": [], "arbitrary": []}
+    for _ in range(40):
+        env = sample_pouring_environment(rng)
+        for order in lengths:
+            sequence = choose_order(env, TARGETS[cups], order, rng)
+            demo = pouring_demonstration(env, sequence, rng, hesitant=order == "same")
+            lengths[order].append(path_length(demo.poses[:, :3]))
+    assert np.mean(lengths["arbitrary"]) < np.mean(lengths["same"])
 
 
 def test_arbitrary_order_is_usually_the_shortest_route():

@@ -6,7 +6,7 @@ level; the spoon is then tipped over B to empty it ("pour:B") and finally stirs 
 inside B, below its rim. The spoon's handle points the same way in the world throughout
 (back and to the right, towards a right hand), as the deduction needs (shared/DESIGN.md).
 
-Durations (chosen, the dissertation gives none for coffee): about 11 s for either task.
+Durations (chosen, the dissertation gives none for coffee): about 12 s for either task.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.motion import bounded_normal, reach_duration
+from sim.demonstrators.motion import bounded_normal, move_duration
 from sim.demonstrators.rotations import tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
@@ -40,15 +40,15 @@ _LEVEL_PITCH = (float(np.radians(-18.0)), float(np.radians(-12.0)))  # rad, bowl
 _ABOVE_RIM = (0.020, 0.030)  # m, bowl centre over a rim when entering, leaving, emptying
 _EMPTY_ROLL = (float(np.radians(100.0)), float(np.radians(130.0)))  # rad, tipping the bowl
 _EMPTY_HOLD = (0.10, 0.25)  # s
-_STIR_PITCH = (float(np.radians(-75.0)), float(np.radians(-70.0)))  # rad, spoon steep in B
-_STIR_DEPTH = (0.035, 0.045)  # m, bowl centre below B's rim
+_STIR_PITCH = (float(np.radians(-64.0)), float(np.radians(-60.0)))  # rad, spoon steep in B
+_STIR_DEPTH = (0.022, 0.030)  # m, bowl centre below B's rim
 _STIR_RADIUS = (0.005, 0.009)  # m, circle of the bowl centre (B's inner radius 0.031)
 _STIR_CIRCLES = (2, 4)  # inclusive
 _STIR_PERIOD = (0.35, 0.50)  # s per circle
 _STIR_POINTS = 8  # via points per circle
 _REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying reaches
 _DIP_TIME, _DRAG_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
-_TIP_TIME = 0.25  # s, mean time to tip the bowl over and back
+_TIP_TIME = 0.40  # s, mean time to tip the bowl over, and to turn it back
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PAUSE = (0.3, (0.05, 0.20))  # probability and duration range (s) of a pause before a reach
 _PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at most
@@ -96,8 +96,7 @@ def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None
     """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
     if not via:
         script.hesitate(*_PAUSE)
-    distance = float(np.linalg.norm(pose[:3] - script.pose[:3]))
-    script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
+    script.reach(pose, move_duration(script.pose, pose, _REACH_BASE, _REACH_PER_BIT), via=via)
 
 
 def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],

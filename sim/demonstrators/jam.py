@@ -16,7 +16,7 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.motion import reach_duration
+from sim.demonstrators.motion import bounded_normal, move_duration
 from sim.demonstrators.rotations import tool_axis, tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
@@ -41,7 +41,10 @@ _DIP_DEPTH = (0.040, 0.052)  # m, blade tip below the jar's rim (the jar is 0.08
 _SCOOP_SHIFT = (0.006, 0.012)  # m, tip moved away from the handle while scooping
 _SCOOP_DEPTH = 0.02  # m, tip below the rim at the end of the scoop
 _SCOOP_PITCH = (float(np.radians(-50.0)), float(np.radians(-44.0)))  # rad, end of the scoop
-_OUT_PITCH = float(np.radians(-35.0))  # rad, handle pitch while carrying
+_OUT_PITCH = float(np.radians(-35.0))  # rad, handle pitch as the blade leaves the jar
+_LEVEL_PITCH = (float(np.radians(-15.0)), float(np.radians(-10.0)))  # rad, then while carrying
+_LEVEL_RISE = (0.02, 0.04)  # m, risen above the jar while levelling the blade
+_LEVEL_TIME = 0.22  # s, mean
 _TIP_ABOVE_RIM = (0.010, 0.020)  # m, blade tip over the rim when entering and leaving
 _SPREAD_PITCH = (float(np.radians(-5.5)), float(np.radians(-2.5)))  # rad, blade nearly flat
 _SPREAD_GAP = (0.002, 0.004)  # m, blade centre above the toast's top face
@@ -104,8 +107,7 @@ def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None
     """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
     if not via:
         script.hesitate(*_PAUSE)
-    distance = float(np.linalg.norm(pose[:3] - script.pose[:3]))
-    script.reach(pose, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=via)
+    script.reach(pose, move_duration(script.pose, pose, _REACH_BASE, _REACH_PER_BIT), via=via)
 
 
 def _blade_at_tip(tip: np.ndarray, yaw: float, pitch: float) -> np.ndarray:
@@ -168,6 +170,13 @@ def jam_demonstration(env: JamEnvironment, rng: np.random.Generator) -> Demonstr
     script.reach(tool_pose([x, y, rng.uniform(*_LIFT_HEIGHT)], yaw, _OUT_PITCH), _OUT_TIME,
                  via=True)
     _scoop(script, np.array(env.objects["jar"][:3]), rng)
+    # Level the blade while rising from the jar: a steep knife near the robot's base folds
+    # its elbow to the J3 limit (IK maps of the knife grasp).
+    risen = script.pose.copy()
+    risen[2] += rng.uniform(*_LEVEL_RISE)
+    risen[3:] = tool_quaternion(HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, 2 * _YAW_JITTER),
+                                rng.uniform(*_LEVEL_PITCH))
+    script.reach(risen, _LEVEL_TIME, via=True)
     _spread(script, env.objects["toast"], rng)
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)

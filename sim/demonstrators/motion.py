@@ -22,6 +22,7 @@ from sim.tools import quaternion_multiply
 PACE_RANGE = (0.5, 2.0)  # factor on the mean duration of a movement
 _PACE_SIGMA = 0.25  # log-normal spread of a movement's pace (assumption: ~25 % variation)
 _FITTS_WIDTH = 0.02  # m, target tolerance of a reach in Fitts' law (assumption: ~a cup rim)
+_TURN_RATE = float(np.radians(150.0))  # rad/s, mean wrist turning speed of a reach (assumption)
 
 
 @dataclass(frozen=True)
@@ -138,6 +139,19 @@ def reach_duration(distance: float, base: float, per_bit: float) -> float:
     if distance < 0:
         raise ValueError(f"a reach distance cannot be negative; got {distance} m")
     return base + per_bit * float(np.log2(1.0 + distance / _FITTS_WIDTH))
+
+
+def turn_angle(start: np.ndarray, end: np.ndarray) -> float:
+    """Angle (rad) of the rotation between two unit quaternions, shape (4,) each."""
+    return float(2.0 * np.arccos(np.clip(abs(np.dot(start, end)), 0.0, 1.0)))
+
+
+def move_duration(start: np.ndarray, end: np.ndarray, base: float, per_bit: float) -> float:
+    """Mean duration (s) of a reach from pose ``start`` to ``end`` (shape (7,) each): Fitts'
+    law on the distance, but never faster than the wrist turns (``_TURN_RATE``)."""
+    distance = float(np.linalg.norm(np.asarray(end[:3]) - np.asarray(start[:3])))
+    turning = base + turn_angle(start[3:], end[3:]) / _TURN_RATE
+    return max(reach_duration(distance, base, per_bit), turning)
 
 
 def path_length(positions: np.ndarray) -> float:

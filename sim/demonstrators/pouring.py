@@ -43,18 +43,18 @@ _LIP_OVER_CENTRE = (-0.012, 0.002)  # m, lip beyond the target's centre, along t
 _LIP_ABOVE_RIM = (0.010, 0.022)  # m, lip height above the target's rim
 _CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is upright
 _LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
-_HOLD = (0.25, 0.50)  # s, the slow end of the tipping, while the granules run out
+_HOLD = (0.25, 0.45)  # s, the slow end of the tipping, while the granules run out
 _FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
 _HOVER_OFFSET = 0.093  # m, nominal hover of A's axis behind a target's centre (from the above)
-_TILT_TIME = 0.30  # s, mean time to tip
-_UNTILT_TIME = 0.26  # s, mean time to set upright
-_REACH_BASE, _REACH_PER_BIT = 0.08, 0.085  # s, s/bit: Fitts' law of the carrying reaches
+_TILT_TIME = 0.34  # s, mean time to tip
+_UNTILT_TIME = 0.32  # s, mean time to set upright
+_REACH_BASE, _REACH_PER_BIT = 0.06, 0.075  # s, s/bit: Fitts' law of the carrying reaches
 _PICK_TIME = 0.22  # s, mean time of the lift from the table to the via point
 _PLACE_TIME = 0.25  # s, mean time of the final set-down
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PUT_BACK = 0.01  # m, how far from the pick-up place vessel A is put down, at most
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
-_HESITATION = (0.03, 0.16)  # s, pause before each carry when keeping the same order
+_HESITATION = (0.02, 0.10)  # s, pause before each carry when keeping the same order
 _DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
 
 
