@@ -17,7 +17,14 @@ from sim.envs.actions import (
     rotation_vector_quaternion,
 )
 from sim.envs.jam import FruitJamEnv
-from sim.kinematics import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics, matrix_to_pose
+from sim.kinematics import (
+    HOME,
+    JOINT_LOWER,
+    JOINT_UPPER,
+    MAX_JOINT_SPEED,
+    forward_kinematics,
+    matrix_to_pose,
+)
 
 TOOL = tools.KNIFE_TOOL
 

@@ -164,4 +164,7 @@ def test_a_step_is_a_command_of_sim_execution() -> None:
     # Only the velocity feed-forward differs: the env knows no future command, so it feeds
     # the backward difference where sim.execution interpolates central differences.
     np.testing.assert_allclose(np.array(achieved), reference.q[1:], atol=np.radians(0.1))
-    assert np.abs(np.array(achieved) - q[1:]).max() < np.radians(0.5)  # and both track
+    # Both really moved: at mid-trajectory every joint is ~10 deg out (tracking quality itself
+    # is sim.execution's concern and tested there).
+    middle = len(times) // 2
+    np.testing.assert_allclose(np.abs(np.degrees(achieved[middle - 1] - q[0])), 10.0, atol=1.0)

@@ -41,7 +41,8 @@ def code(cell: str) -> str:
 @pytest.mark.parametrize("cls", ENVIRONMENTS, ids=lambda c: c.__name__)
 def test_arguments_table_matches_the_signature(cls) -> None:
     rows = table(section(cls.__doc__, "Arguments"))
-    parameters = [p for p in inspect.signature(cls.__init__).parameters.values() if p.name != "self"]
+    signature = inspect.signature(cls.__init__)
+    parameters = [p for p in signature.parameters.values() if p.name != "self"]
     assert [code(r[0]) for r in rows] == [p.name for p in parameters]
     for row, parameter in zip(rows, parameters, strict=True):
         assert code(row[1]) == parameter.annotation, parameter.name

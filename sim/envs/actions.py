@@ -23,7 +23,13 @@ import numpy as np
 from gymnasium import spaces
 
 from sim import tools
-from sim.kinematics import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, UnreachableError, inverse_kinematics
+from sim.kinematics import (
+    JOINT_LOWER,
+    JOINT_UPPER,
+    MAX_JOINT_SPEED,
+    UnreachableError,
+    inverse_kinematics,
+)
 from sim.trajectory import COMMAND_RATE
 
 ActionType = Literal["joint_position", "tool_delta"]
@@ -97,7 +103,8 @@ def _moved(tool_pose: np.ndarray, action: np.ndarray) -> np.ndarray:
     return np.concatenate([position, quaternion / np.linalg.norm(quaternion)])
 
 
-def _solve(pose: np.ndarray, q: np.ndarray, tool: tools.HeldTool) -> tuple[np.ndarray | None, float]:
+def _solve(pose: np.ndarray, q: np.ndarray, tool: tools.HeldTool
+           ) -> tuple[np.ndarray | None, float]:
     """IK nearest ``q`` and how many times its joint motion exceeds one command's reach."""
     try:
         solution = inverse_kinematics(tools.flange_pose_from_tool(pose, tool), seed=q)

@@ -18,12 +18,18 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from sim import demonstrators, tools
+from sim import demonstrators, scoring, tools
 from sim import scene as scenes
-from sim import scoring
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
-from sim.execution import ExecutionError, robot_handles, set_configuration, site_pose, substeps_per_command
-from sim.kinematics import HOME, UnreachableError, forward_kinematics, inverse_kinematics, matrix_to_pose
+from sim.envs.start import sample_start
+from sim.execution import (
+    ExecutionError,
+    robot_handles,
+    set_configuration,
+    site_pose,
+    substeps_per_command,
+)
+from sim.kinematics import forward_kinematics, matrix_to_pose
 from sim.replay import SETTLE_BEFORE, fixed_props
 from sim.trajectory import COMMAND_RATE
 
@@ -32,7 +38,6 @@ _TABLE_SPAN = 2.0  # m, bound of every world coordinate in the observation (reac
 # model's extent (which scales the clipping planes) reaches ~150 m and the near plane cuts
 # the table out of the view; frames use the extent of the scene without granules (~2 m).
 _VIEW_EXTENT = 2.0  # m
-_RESET_TRIES = 20  # fresh tables tried when the tool's resting pose is out of the arm's reach
 RENDER_FPS = int(COMMAND_RATE)  # one frame per 141 Hz command
 
 
@@ -84,20 +89,22 @@ class ToolHandlingEnv(gymnasium.Env):
         self.tool = tools.held_tool(self.task)
         self.object_names: tuple[str, ...] = tools.TASK_OBJECTS[self.task]
         self.action_space = action_space(action_type)
+        rows = (len(self.object_names), 1)
         self.observation_space = spaces.Dict({
             "joint_pos": spaces.Box(-2 * np.pi, 2 * np.pi, shape=(6,), dtype=np.float64),
             "joint_vel": spaces.Box(-np.inf, np.inf, shape=(6,), dtype=np.float64),
             "tool_pose": spaces.Box(np.r_[[-_TABLE_SPAN] * 3, [-1.0] * 4],
                                     np.r_[[_TABLE_SPAN] * 3, [1.0] * 4], dtype=np.float64),
             "object_poses": spaces.Box(
-                np.tile([-_TABLE_SPAN, -_TABLE_SPAN, -_TABLE_SPAN, -np.pi], (len(self.object_names), 1)),
-                np.tile([_TABLE_SPAN, _TABLE_SPAN, _TABLE_SPAN, np.pi], (len(self.object_names), 1)),
+                np.tile([-_TABLE_SPAN, -_TABLE_SPAN, -_TABLE_SPAN, -np.pi], rows),
+                np.tile([_TABLE_SPAN, _TABLE_SPAN, _TABLE_SPAN, np.pi], rows),
                 dtype=np.float64),
             "progress": spaces.Box(0.0, 1.0, shape=(len(self.progress_names),), dtype=np.float64),
         })
         self.scene: scenes.Scene | None = None
         self.data: mujoco.MjData | None = None
         self.environment: demonstrators.Environment | None = None
+        self.refused_tables = 0  # tables sim.envs.start refused before the current episode's
         self._recorder = None
 
     # --- task hooks -------------------------------------------------------------------
@@ -124,33 +131,23 @@ class ToolHandlingEnv(gymnasium.Env):
               ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Sample a new table as the demonstrators do, hold the tool at its resting pose."""
         super().reset(seed=seed)
-        for _ in range(_RESET_TRIES):
-            environment = demonstrators.sample_environment(self.task, self.np_random)
-            flange = tools.flange_pose_from_tool(environment.rest_pose, self.tool)
-            try:
-                start = inverse_kinematics(flange, HOME)
-                break
-            except UnreachableError:
-                continue
-        else:
-            raise UnreachableError(f"{type(self).__name__}: no table in {_RESET_TRIES} samples put "
-                                   "the resting tool within the RV-2A's reach")
         self._close_recorder()
-        self.environment = environment
-        self.scene = self._build(dict(environment.objects))
+        start = sample_start(self.task, self._build, self.np_random)
+        self.environment, self.scene = start.environment, start.scene
+        self.refused_tables = start.refused
         self.data = mujoco.MjData(self.scene.model)
         self._handles = robot_handles(self.scene.model)
         self._substeps = substeps_per_command(self.scene.model, 1.0 / COMMAND_RATE)
         self._tool_site = self.scene.model.site(scenes.TOOL_SITE).id
-        set_configuration(self.scene.model, self.data, start)
+        set_configuration(self.scene.model, self.data, start.q)
         if self.scene.granule_bodies.size:
             scenes.place_granules(self.scene, self.data)
             for _ in range(int(round(SETTLE_BEFORE * COMMAND_RATE))):  # granules come to rest
                 mujoco.mj_step(self.scene.model, self.data, nstep=self._substeps)
         self.data.time = 0.0
         self._warnings = np.array([w.number for w in self.data.warning])
-        self._command = start.copy()
-        self._tool_command = commanded_tool_pose(start, self.tool)  # not the sagging achieved one
+        self._command = start.q.copy()
+        self._tool_command = commanded_tool_pose(start.q, self.tool)  # not the sagging achieved one
         self._steps = 0
         self._monitor = self._begin_episode(self.scene)
         self._assessment = self._assess(self._monitor.outcome(self.data))
@@ -203,7 +200,8 @@ class ToolHandlingEnv(gymnasium.Env):
             raise ExecutionError(f"{type(self).__name__}: non-finite state at step {self._steps}")
         warnings = np.array([w.number for w in data.warning])
         if np.any(warnings > self._warnings):
-            names = [mujoco.mjtWarning(int(i)).name for i in np.flatnonzero(warnings > self._warnings)]
+            new = np.flatnonzero(warnings > self._warnings)
+            names = [mujoco.mjtWarning(int(i)).name for i in new]
             raise ExecutionError(f"{type(self).__name__}: MuJoCo warning {', '.join(names)} at "
                                  f"step {self._steps}")
 

@@ -38,7 +38,7 @@ class CoffeeEnv(ToolHandlingEnv):
     | Key | Shape | Description |
     |-----|-------|-------------|
     {observation_rows}
-    | `progress` | (4,) | shares of the granules of C, D, E now in B, and the stir done: min(angle / one turn, 1) |
+    | `progress` | (4,) | shares of the C, D, E granules now in B; stir: min(angle / turn, 1) |
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring
@@ -62,7 +62,8 @@ class CoffeeEnv(ToolHandlingEnv):
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
     the spoon at its resting pose (bowl down on the table, by inverse kinematics nearest the
     ``home`` keyframe); the granules settle in the jars for ``sim.replay.SETTLE_BEFORE``
-    seconds. The same seed gives the same episode.
+    seconds. Tables where the arm cannot reach the resting tool, or would stand
+    inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
 
     ## Episode End
     {episode_end}
@@ -70,8 +71,8 @@ class CoffeeEnv(ToolHandlingEnv):
     ## Arguments
     | Parameter | Type | Default | Description |
     |-----------|------|---------|-------------|
-    | `coffee_task` | `CoffeeTask` | `1` | 1: scoop from C, D, E; 2: scoop from C, C, D (section 4.3) |
-    | `granules_per_jar` | `int` | `60` | granules in each of C, D, E (0: none, stirring only) |
+    | `coffee_task` | `CoffeeTask` | `1` | 1: scoop from C, D, E; 2: from C, C, D (section 4.3) |
+    | `granules_per_jar` | `int` | `15` | granules in each of C, D, E (0: none, stirring only) |
     {common_arguments}
     """
 
@@ -84,9 +85,11 @@ class CoffeeEnv(ToolHandlingEnv):
                  success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
                  height: int = 240, camera: str = "front") -> None:
         if coffee_task not in TASK_SCOOPS:
-            raise ValueError(f"coffee_task must be one of {sorted(TASK_SCOOPS)}; got {coffee_task!r}")
+            raise ValueError(f"coffee_task must be one of {sorted(TASK_SCOOPS)}; "
+                             f"got {coffee_task!r}")
         if not isinstance(granules_per_jar, int | np.integer) or granules_per_jar < 0:
-            raise ValueError(f"granules_per_jar must be a non-negative int; got {granules_per_jar!r}")
+            raise ValueError(f"granules_per_jar must be a non-negative int; "
+                             f"got {granules_per_jar!r}")
         self.coffee_task, self.granules_per_jar = int(coffee_task), int(granules_per_jar)
         self.scoops: tuple[str, ...] = TASK_SCOOPS[self.coffee_task]
         self.kinds: tuple[str, ...] = tuple(dict.fromkeys(self.scoops))

@@ -39,10 +39,10 @@ _ACTION_SPACE = f"""
 
 _OBSERVATION_ROWS = """| `joint_pos` | (6,) | joint angles J1..J6, rad |
     | `joint_vel` | (6,) | joint velocities J1..J6, rad/s |
-    | `tool_pose` | (7,) | pose of the held tool's frame (sim/tools.py): x, y, z (m), qw, qx, qy, qz |
+    | `tool_pose` | (7,) | held tool frame (sim/tools.py): x, y, z (m), qw, qx, qy, qz |
     | `object_poses` | {objects} | x, y, z (m), yaw (rad) of {names}, rows in that order |"""
 
-_COMMON_ARGUMENTS = """| `action_type` | `ActionType` | `'joint_position'` | `"joint_position"` (joint angles) or `"tool_delta"` (tool pose deltas through the IK) |
+_COMMON_ARGUMENTS = """| `action_type` | `ActionType` | `'joint_position'` | see the action space |
     | `joint_speed_limit` | `bool` | `True` | limit each command to the Table 4.2 joint speeds |
     | `success_reward` | `float` | `1.0` | reward added on the step that succeeds |
     | `render_mode` | `str \\| None` | `None` | `None` or `"rgb_array"` |

@@ -50,7 +50,8 @@ class FruitJamEnv(ToolHandlingEnv):
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
     the knife at its resting pose (blade tip on the table, by inverse kinematics nearest the
-    ``home`` keyframe). The same seed gives the same episode.
+    ``home`` keyframe). Tables where the arm cannot reach the resting tool, or would stand
+    inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
 
     ## Episode End
     {episode_end}

@@ -6,7 +6,8 @@ reset it generates the deduced intention's trajectory for the table it observes
 commands at 141 Hz (``sim.trajectory.tool_to_joint_trajectory``: resampling, the grasp
 offset, inverse kinematics nearest the robot's configuration), slowed down uniformly where
 a joint would exceed its Table 4.2 speed as ``sim.replay.execute_and_score`` does (at most
-``sim.replay.MAX_SLOWDOWN`` times), and returns one command per step. :class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
+``sim.replay.MAX_SLOWDOWN`` times), and returns one command per step.
+:class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
 
 Both need ``action_type="joint_position"`` and read only the observation, so they work
 through wrappers that keep the observation a ``Dict``::

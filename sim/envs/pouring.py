@@ -36,7 +36,7 @@ class PouringEnv(ToolHandlingEnv):
     | Key | Shape | Description |
     |-----|-------|-------------|
     {observation_rows}
-    | `progress` | (6,) | shares of the granules in B, C, D, E, still in A, and elsewhere (spilled or in flight) |
+    | `progress` | (6,) | granule shares in B, C, D, E, in A, elsewhere (spilled or in flight) |
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring
@@ -61,7 +61,8 @@ class PouringEnv(ToolHandlingEnv):
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
     vessel A where it stands on the table (its rest pose, by inverse kinematics nearest the
     ``home`` keyframe), the granules settle in A for ``sim.replay.SETTLE_BEFORE`` seconds.
-    The same seed gives the same episode.
+    Tables where the arm cannot reach the resting tool, or would stand
+    inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
 
     ## Episode End
     {episode_end}
@@ -70,8 +71,8 @@ class PouringEnv(ToolHandlingEnv):
     | Parameter | Type | Default | Description |
     |-----------|------|---------|-------------|
     | `cups` | `int` | `2` | number of target vessels: the first `cups` of B, C, D, E (1 to 4) |
-    | `order` | `PouringOrder` | `'same'` | `"same"`: pour in the order B, C, D, E; `"arbitrary"`: any order |
-    | `granules` | `bool` | `True` | put the 150 granules into vessel A (without them nothing is scored) |
+    | `order` | `PouringOrder` | `'same'` | `"same"`: in the order B, C, D, E; `"arbitrary"`: any |
+    | `granules` | `bool` | `True` | the 150 granules in vessel A (without, nothing is scored) |
     {common_arguments}
     """
 

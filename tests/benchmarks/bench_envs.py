@@ -24,12 +24,13 @@ import numpy as np
 import pytest
 
 import sim  # noqa: F401  (registers the environments)
+from sim.scene import COFFEE_GRANULES_PER_JAR
 
 # (label, id, keyword arguments): the default task scenes and their granule-free variants.
 CASES = (
     ("pouring, 150 granules", "ToolHandling/Pouring-v0", {}),
     ("pouring, no granules", "ToolHandling/Pouring-v0", {"granules": False}),
-    ("coffee, 3 x 60 granules", "ToolHandling/Coffee-v0", {}),
+    (f"coffee, 3 x {COFFEE_GRANULES_PER_JAR} granules", "ToolHandling/Coffee-v0", {}),
     ("coffee, no granules", "ToolHandling/Coffee-v0", {"granules_per_jar": 0}),
     ("fruit jam (no granules)", "ToolHandling/FruitJam-v0", {}),
 )
