@@ -47,7 +47,13 @@ _OBJECT_KINDS = {
 _TOOL_KINDS = {"pouring": "vessel", "coffee": "spoon", "jam": "knife"}
 
 POURING_GRANULES = 150  # shared/DESIGN.md: 150 spheres of 4 mm ran without leaks
-COFFEE_GRANULES_PER_JAR = 60  # one layer of 3 mm grains on the jar's content (speed-bound)
+# Coffee: each jar's loose content is a contact-free volume (a spoon cannot scoop 6 mm spheres
+# from a layer of them: a physical trial carried 1 granule in 3 scoops); its granules wait on
+# a shelf under the table until sim/scoring.py puts a spoonful into the bowl. Enough for the
+# two scoops from one jar of coffee-making task 2, with room to spare.
+COFFEE_GRANULES_PER_JAR = 15
+RESERVE_SHELF_Z = -0.5  # m, top of the shelf the waiting granules rest on (under the table)
+_RESERVE_PITCH = 0.012  # m between waiting granules (they never touch each other)
 # Granule kinds: (container, colour). Pouring has one kind, in the held vessel A.
 _GRANULE_RGBA = {
     "A": (0.2, 0.45, 0.9, 1.0),  # the content poured
@@ -195,6 +201,12 @@ def build_scene(
         frame = spec.worldbody.add_frame(pos=[x, y, z], quat=_yaw_quaternion(yaw))
         spec.attach(_load_prop(kind), prefix=f"{name}/", frame=frame)
 
+    if task == "coffee":
+        for jar in tools.COFFEE_JARS:
+            spec.geom(f"{jar}/content").rgba = list(_GRANULE_RGBA[jar])
+        spec.worldbody.add_geom(name="reserve_shelf", type=mujoco.mjtGeom.mjGEOM_BOX,
+                                size=[0.3, 0.3, 0.01], pos=[0.3, 0.0, RESERVE_SHELF_Z - 0.01],
+                                rgba=[0.3, 0.3, 0.3, 1])
     sources: list[str] = []
     if granules:
         counts = {"pouring": {"A": POURING_GRANULES}, "jam": {}}.get(
@@ -275,34 +287,45 @@ def cavity_lattice(
 
 
 def place_granules(scene: Scene, data: mujoco.MjData) -> None:
-    """Put every granule into its container at the containers' current poses, at rest.
+    """Put every granule where a run starts, at rest: vessel A's into A (at A's current pose),
+    the coffee jars' on the waiting shelf.
 
     The robot (or the mocap flange) must already stand where the run starts; this calls
     ``mj_forward`` first to know where the containers are and again afterwards.
     """
     model = scene.model
     mujoco.mj_forward(model, data)
-    for source in dict.fromkeys(scene.granule_sources):
+    for row, source in enumerate(dict.fromkeys(scene.granule_sources)):
         mask = np.array([s == source for s in scene.granule_sources])
         bodies = scene.granule_bodies[mask]
-        if source == "A":
-            container, geometry, floor = scene.tool_body, tools.VESSEL, tools.VESSEL.bottom
-        else:
-            container, geometry, floor = scene.object_body(source), tools.JAR, tools.COFFEE_JAR_FILL
         radius = float(model.geom_size[model.body_geomadr[bodies[0]], 0])
-        local = cavity_lattice(geometry.inner_radius - 0.0005, floor, radius, bodies.size)
-        if local[-1, 2] + radius > geometry.height:
-            raise SceneError(
-                f"{bodies.size} granules of radius {radius} m overflow container {source!r}"
-            )
-        world = data.xpos[container] + tools.rotate(data.xquat[container], local)
+        if source == "A":
+            container = scene.tool_body
+            local = cavity_lattice(tools.VESSEL.inner_radius, tools.VESSEL.bottom, radius,
+                                   bodies.size)
+            if local[-1, 2] + radius > tools.VESSEL.height:
+                raise SceneError(f"{bodies.size} granules of radius {radius} m overflow "
+                                 f"vessel {source!r}")
+            world = data.xpos[container] + tools.rotate(data.xquat[container], local)
+        else:  # a coffee jar's granules wait on the shelf, one row per jar
+            column = np.arange(bodies.size)
+            world = np.column_stack([0.1 + _RESERVE_PITCH * column,
+                                     np.full(bodies.size, -0.1 + 0.05 * row),
+                                     np.full(bodies.size, RESERVE_SHELF_Z + radius)])
         for body, position in zip(bodies, world, strict=True):
-            address = model.jnt_qposadr[model.body_jntadr[body]]
-            data.qpos[address : address + 3] = position
-            data.qpos[address + 3 : address + 7] = (1.0, 0.0, 0.0, 0.0)
-            velocity = model.jnt_dofadr[model.body_jntadr[body]]
-            data.qvel[velocity : velocity + 6] = 0.0
+            set_granule(model, data, int(body), position, np.zeros(3))
     mujoco.mj_forward(model, data)
+
+
+def set_granule(model: mujoco.MjModel, data: mujoco.MjData, body: int, position: np.ndarray,
+                velocity: np.ndarray) -> None:
+    """Put a granule's free body at ``position`` (3,) m moving at ``velocity`` (3,) m/s."""
+    joint = model.body_jntadr[body]
+    address, dof = model.jnt_qposadr[joint], model.jnt_dofadr[joint]
+    data.qpos[address : address + 3] = position
+    data.qpos[address + 3 : address + 7] = (1.0, 0.0, 0.0, 0.0)
+    data.qvel[dof : dof + 3] = velocity
+    data.qvel[dof + 3 : dof + 6] = 0.0
 
 
 def set_mocap_flange(scene: Scene, data: mujoco.MjData, flange_pose: np.ndarray) -> None:

@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 
 from sim import tools
-from sim.scene import Scene
+from sim.scene import Scene, set_granule
 
 # Pouring: an intended vessel must receive at least this share of vessel A's granules. With
 # up to four targets an even split gives each 25 %; 5 % (8 of 150) is a pour that clearly
@@ -35,6 +35,11 @@ COFFEE_MIN_GRANULES = 2
 COFFEE_MAX_STRAY = 1
 STIR_MIN_ANGLE = 2.0 * np.pi  # rad
 _STIR_MIN_RADIUS = 0.005  # m, the angle about B's axis is ill-defined closer in
+SPOONFUL = 5  # granules per scoop (a level teaspoon of 3 mm grains: one layer in the bowl)
+# Where a spoonful rests in the bowl (tool frame, m): one grain on the axis and four around
+# it, 0.2 mm above the bowl's floor (z = -4 mm, assets/props/spoon.xml).
+_SPOONFUL_PLACES = np.array([[0.0, 0.0, 0.0], [0.0068, 0.0, 0.0], [-0.0068, 0.0, 0.0],
+                             [0.0, 0.0068, 0.0], [0.0, -0.0068, 0.0]]) + [0.0, 0.0, -0.0008]
 # Jam: the jam volume in the jar (assets/props/jam_jar.xml, geom "jam") and the layer on the
 # blade: the blade spreads where its underside comes within the layer of the toast.
 JAM_DEPTH = 0.03  # m, depth of the jam in the jar (assets/props/jam_jar.xml)
@@ -133,7 +138,15 @@ class PouringMonitor:
 
 
 class CoffeeMonitor:
-    """Scores coffee making: granules of each intended jar in cup B, and a stir inside B."""
+    """Coffee making: spoonfuls taken from the jars, then scored in cup B with the stir.
+
+    Scooping itself is a model (the jars' loose content is a contact-free volume): when the
+    spoon's bowl centre, having dipped below a jar's content surface, comes back up through
+    it, a spoonful of that jar's granules is put into the bowl, resting on its floor and
+    moving with it. From there on it is physics: the grains ride in the bowl, fall out when
+    it tips, land in cup B or spill. The score counts the grains of each kind in B at the end
+    and the stir (the bowl circling inside B below its rim).
+    """
 
     def __init__(self, scene: Scene, kinds: Sequence[str]) -> None:
         unknown = [k for k in kinds if k not in tools.COFFEE_JARS]
@@ -141,11 +154,41 @@ class CoffeeMonitor:
             raise ValueError(f"coffee kinds {list(kinds)} must be some of {tools.COFFEE_JARS}")
         self.scene, self.kinds = scene, tuple(dict.fromkeys(kinds))
         self._bowl_in_b: list[np.ndarray] = []  # bowl centre in B's frame per command
+        self._dipped: dict[str, bool] = {jar: False for jar in tools.COFFEE_JARS}
+        self.scoops: list[str] = []  # jars a spoonful was taken from, in order
+        sources = np.array(scene.granule_sources)
+        self._waiting = {jar: list(scene.granule_bodies[sources == jar])
+                         for jar in tools.COFFEE_JARS}
+        self._velocity = np.zeros(6)
+
+    def _take_spoonful(self, data: mujoco.MjData, jar: str) -> None:
+        scene, waiting = self.scene, self._waiting[jar]
+        count = min(SPOONFUL, len(waiting))
+        if count == 0:
+            return
+        bowl_pos, bowl_quat = _body_frame(data, scene.tool_body)
+        mujoco.mj_objectVelocity(scene.model, data, mujoco.mjtObj.mjOBJ_BODY, scene.tool_body,
+                                 self._velocity, 0)
+        world = bowl_pos + tools.rotate(np.broadcast_to(bowl_quat, (count, 4)),
+                                        _SPOONFUL_PLACES[:count])
+        for position in world:
+            set_granule(scene.model, data, int(waiting.pop(0)), position, self._velocity[3:])
+        self.scoops.append(jar)
 
     def observe(self, data: mujoco.MjData) -> None:
-        """Record where the spoon's bowl centre is relative to cup B."""
+        """Take spoonfuls (see the class) and record the bowl centre relative to cup B."""
         scene = self.scene
         bowl = data.xpos[scene.tool_body][None, :]
+        for jar in tools.COFFEE_JARS:
+            local = _to_local(*_body_frame(data, scene.object_body(jar)), bowl)[0]
+            over = np.hypot(local[0], local[1]) < tools.JAR.inner_radius
+            below = over and local[2] < tools.COFFEE_JAR_FILL
+            if self._dipped[jar] and not below:
+                self._dipped[jar] = False
+                if over:  # came up through the content surface, still inside the jar
+                    self._take_spoonful(data, jar)
+            elif below:
+                self._dipped[jar] = True
         self._bowl_in_b.append(_to_local(*_body_frame(data, scene.object_body("B")), bowl)[0])
 
     def stir_angle(self) -> float:
@@ -184,7 +227,8 @@ class CoffeeMonitor:
         return TaskOutcome(
             task="coffee",
             success=bool(scooped and clean and stirred),
-            scores={"kinds": list(self.kinds), "carried_into_B": carried,
+            scores={"kinds": list(self.kinds), "scooped_from": list(self.scoops),
+                    "carried_into_B": carried,
                     "stir_turns": angle / (2.0 * np.pi), "stirred": bool(stirred)},
         )
 

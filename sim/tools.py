@@ -300,10 +300,10 @@ TASK_OBJECTS = {
     "coffee": ("B",),
     "jam": ("jar", "toast"),
 }
-# Top of the solid content of a coffee jar (assets/props/coffee_jar.xml): the loose granules
-# lie on it, so that the spoon reaches them where the demonstrator dips (bowl 18-28 mm below
+# Top of the loose content of a coffee jar (assets/props/coffee_jar.xml, a contact-free
+# volume): 15 mm below the rim, where the demonstrator dips the spoon's bowl (18-28 mm below
 # the rim, sim/demonstrators/coffee.py).
-COFFEE_JAR_FILL = 0.042  # m above the jar's bottom face
+COFFEE_JAR_FILL = 0.065  # m above the jar's bottom face
 COFFEE_JARS = ("C", "D", "E")  # fixed places in sim/layout.py, the background object
 
 

@@ -42,6 +42,25 @@ def test_jam_demonstration_succeeds_on_the_robot_and_fails_moved(
     assert moved["objects"]["jar"] != result["objects"]["jar"]
 
 
+def test_coffee_demonstration_succeeds_on_the_robot_and_fails_with_b_moved() -> None:
+    from sim.demonstrators.coffee import coffee
+
+    demo = coffee(2, count=1, rng=np.random.default_rng(0))[0]
+    labels = [str(s) for s in demo.labels]
+    kinds = replay.intended_targets("coffee", {}, labels)
+    assert kinds == ["C", "D"]
+    poses = np.asarray(demo.poses)
+    done = replay.execute_and_score("coffee", dict(demo.objects), poses, demo.rate,
+                                    targets=kinds)
+    assert done.success, done.scores
+    assert done.scores["scooped_from"] == ["C", "C", "D"]
+    assert done.scores["carried_into_B"]["E"] == 0
+    moved = replay.move_targets("coffee", dict(demo.objects), kinds, np.random.default_rng(0))
+    failed = replay.execute_and_score("coffee", moved, poses, demo.rate, targets=kinds)
+    assert not failed.success
+    assert sum(failed.scores["carried_into_B"].values()) <= 1 and not failed.scores["stirred"]
+
+
 def test_replay_refuses_a_demo_index_out_of_range(jam_file: Path,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
     status, out, err = _run(capsys, "replay", str(jam_file), "--demo", "5")

@@ -208,6 +208,33 @@ def test_coffee_stirring_above_the_rim_or_elsewhere_is_no_stir() -> None:
     assert not outcome.success
 
 
+def test_a_dip_into_a_jar_puts_a_spoonful_of_its_kind_into_the_bowl() -> None:
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["D"])
+    jar = np.array(COFFEE_JAR_PLACES["D"][:3])
+    for height in (0.12, 0.09, 0.06, 0.05, 0.06, 0.09, 0.12):  # into D's content and out
+        _move_spoon(built, data, jar + [0, 0, height])
+        monitor.observe(data)
+        if monitor.scoops:  # the spoonful appears as the bowl comes up out of the content
+            break
+    assert monitor.scoops == ["D"]
+    mujoco.mj_kinematics(built.model, data)
+    bowl_pos, bowl_quat = data.xpos[built.tool_body], data.xquat[built.tool_body]
+    conjugate = bowl_quat * np.array([1, -1, -1, -1])
+    sources = np.array(built.granule_sources)
+    local = tools.rotate(np.broadcast_to(conjugate, (len(sources), 4)),
+                         data.xpos[built.granule_bodies] - bowl_pos)
+    in_bowl = (np.hypot(local[:, 0], local[:, 1]) < tools.SPOON.bowl_radius) & (
+        np.abs(local[:, 2]) < tools.SPOON.bowl_depth)
+    assert in_bowl.sum() == scoring.SPOONFUL
+    assert set(sources[in_bowl]) == {"D"}
+    for height in (0.12, 0.05, 0.12):  # beside the jars: no content there, no spoonful
+        _move_spoon(built, data, np.array([0.40, 0.05, height]))
+        monitor.observe(data)
+    assert monitor.scoops == ["D"]
+
+
 def test_monitors_refuse_unknown_targets() -> None:
     built, _ = _coffee_state()
     with pytest.raises(ValueError, match="C, D, E|'C', 'D', 'E'"):

@@ -1,7 +1,7 @@
 <mujoco model="coffee_jar">
-  <!-- A coffee-task jar (C, D, E: coffee, sugar, creamer). The content below the top layers is a solid
-       cylinder (geom content, up to 0.042 m): only the top is loose, and sim/scene.py puts the loose granules on it
-       (a jar full of simulated 3 mm grains would need thousands).
+  <!-- A coffee-task jar (C, D, E: coffee, sugar, creamer). Its loose content is a contact-free volume
+       (geom content, up to 0.065 m, coloured by sim/scene.py): loose grains yield to a spoon. sim/scoring.py
+       puts a spoonful of the jar's granules into the spoon's bowl when the bowl comes back up out of it.
        Hollow from primitives (sim/tools.py Jar): radius 0.04 m, height 0.08 m,
        walls 0.004 m, 12 box walls on a cylinder bottom. Origin at the centre of
        the bottom face, +z up. -->
@@ -26,7 +26,7 @@
       <geom name="coffee_jar_wall9" class="coffee_jar" type="box" size="0.0020 0.01122 0.0380" pos="-0.00000 -0.03800 0.0420" euler="0 0 270.00"/>
       <geom name="coffee_jar_wall10" class="coffee_jar" type="box" size="0.0020 0.01122 0.0380" pos="0.01900 -0.03291 0.0420" euler="0 0 300.00"/>
       <geom name="coffee_jar_wall11" class="coffee_jar" type="box" size="0.0020 0.01122 0.0380" pos="0.03291 -0.01900 0.0420" euler="0 0 330.00"/>
-      <geom name="content" type="cylinder" size="0.0355 0.0190" pos="0 0 0.0230" rgba="0.5 0.4 0.3 1" friction="0.6 0.005 0.0001" solref="0.005 1"/>
+      <geom name="content" type="cylinder" size="0.0355 0.0305" pos="0 0 0.0345" contype="0" conaffinity="0" group="1" rgba="0.5 0.4 0.3 1" mass="0"/>
     </body>
   </worldbody>
 </mujoco>
