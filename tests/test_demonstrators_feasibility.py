@@ -1,0 +1,30 @@
+"""The RV-2A can follow the virtual demonstrations: reach, limit margin, slow-down."""
+
+import numpy as np
+import pytest
+
+from deduction import Demonstration
+from sim.demonstrators import coffee, jam, pouring
+from sim.demonstrators.feasibility import robot_demand
+from sim.demonstrators.rotations import tool_pose
+
+REPLAY_SLOW_DOWN = 4.0  # the replay slows a demonstration by at most this (sim/replay.py)
+
+
+@pytest.mark.parametrize("task", ["pouring", "coffee", "jam"])
+def test_demonstrations_need_at_most_the_replays_slow_down(task):
+    rng = np.random.default_rng(31)
+    demos = {"pouring": lambda: pouring(("B", "C", "D", "E"), "arbitrary", 3, rng),
+             "coffee": lambda: coffee(1, 2, rng), "jam": lambda: jam(3, rng)}[task]()
+    for index, demo in enumerate(demos):
+        demand = robot_demand(demo, task)
+        assert demand.reachable, f"{task} #{index}: {demand.summary}"
+        assert demand.limit_margin > 2.0, f"{task} #{index}: {demand.limit_margin:.1f} deg"
+        assert demand.slow_down < 1.1 * REPLAY_SLOW_DOWN, f"{task} #{index}"
+        assert demand.slow_down > 1.0  # a person's pace is faster than the robot's limits
+
+
+def test_an_unreachable_demonstration_is_reported():
+    poses = np.array([tool_pose([2.0, 0.0, 0.0], 0.0)] * 3)
+    demand = robot_demand(Demonstration(poses, {}), "pouring")
+    assert not demand.reachable and "unreachable" in demand.summary
