@@ -8,6 +8,7 @@ from sim.demonstrators.labels import actions, label_runs
 from sim.demonstrators.rotations import tilt_angle, tool_axis
 from sim.kinematics import reachable
 from sim.layout import JAM_REGION, JAM_TOAST_REGION, JAM_TOAST_YAW
+from sim.scoring import JAM_DEPTH
 from sim.tools import JAR, KNIFE, KNIFE_TOOL, TOAST
 
 
@@ -32,7 +33,7 @@ def test_the_blade_dips_into_the_jar(demos):
         blade = demo.poses[run.start:run.end + 1]
         tip = blade[:, :3] - 0.5 * KNIFE.blade_length * tool_axis(blade[:, 3:], 0)
         jar = np.array(demo.objects["jar"][:2])
-        assert tip[:, 2].min() < JAR.height - 0.035  # into the jam
+        assert tip[:, 2].min() < JAR.bottom + JAM_DEPTH - 0.006  # well into the jam
         for along in np.linspace(-0.5, 0.5, 11) * KNIFE.blade_length:  # the whole blade
             point = blade[:, :3] + along * tool_axis(blade[:, 3:], 0)
             deep = point[:, 2] < JAR.height

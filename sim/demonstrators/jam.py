@@ -37,7 +37,8 @@ _YAW_JITTER = float(np.radians(5.0))  # rad
 _REST_PITCH = float(np.radians(-20.0))  # rad: resting blade tip on the table, handle propped
 _LIFT_HEIGHT = (0.07, 0.10)  # m, blade centre after the pick-up
 _DIP_PITCH = float(np.radians(-60.0))  # rad, handle raised steeply while the blade enters
-_DIP_DEPTH = (0.040, 0.052)  # m, blade tip below the jar's rim (the jar is 0.08 m deep)
+_DIP_DEPTH = (0.050, 0.058)  # m, blade tip below the jar's rim: into the 3 cm of jam (scoring)
+_DIP_STAY = (0.08, 0.18)  # s, the blade rests in the jam before scooping
 _SCOOP_SHIFT = (0.006, 0.012)  # m, tip moved away from the handle while scooping
 _SCOOP_DEPTH = 0.02  # m, tip below the rim at the end of the scoop
 _SCOOP_PITCH = (float(np.radians(-50.0)), float(np.radians(-44.0)))  # rad, end of the scoop
@@ -129,6 +130,7 @@ def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator) -> N
     with script.action("scoop:jar"):
         script.reach(_blade_at_tip([*centre, rim - rng.uniform(*_DIP_DEPTH)], yaw, _DIP_PITCH),
                      _DIP_TIME)
+        script.pause(rng.uniform(*_DIP_STAY))
         shifted = centre + away * rng.uniform(*_SCOOP_SHIFT)
         script.reach(_blade_at_tip([*shifted, rim - _SCOOP_DEPTH], yaw,
                                    rng.uniform(*_SCOOP_PITCH)), _SCOOP_TIME)
