@@ -27,6 +27,7 @@ _SPEED_MARGIN = 1.1  # commanded peak speeds end 10 % below the limits (servo la
 _JITTER = 0.0002  # m, largest random shift of a granule's start (with an rng), < lattice gap
 _MOVE_MIN_DISTANCE = 0.12  # m, a moved target stands at least this far from where it was
 _MOVE_TRIES = 2000
+_MOVE_MARGIN = 0.10  # m, moved targets may stand this far outside the task's placement region
 TASK_REGIONS = {"pouring": layout.POURING_REGION, "coffee": layout.COFFEE_AREA,
                 "jam": layout.JAM_REGION}
 
@@ -196,24 +197,29 @@ def intended_targets(task: str, metadata: Mapping[str, Any], labels: Sequence[st
 
 def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Sequence[str] | None,
                  rng: np.random.Generator) -> dict[str, tuple[float, float, float, float]]:
-    """The environment with the intended target objects moved elsewhere in the task's region.
+    """The environment with the intended target objects moved elsewhere on the table.
+
+    They land in the task's placement region (sim/layout.py) grown by 0.1 m on every side.
 
     Pouring moves the target vessels; coffee moves cup B; jam moves the jar and the toast.
-    Each moved object lands at least 0.12 m from where it stood and clear of every other
-    object (sim/layout.py separations).
+    Each moved object lands at least 0.12 m from where any moved object stood (so that no
+    target takes another's place under the trajectory) and clear of every other object
+    (sim/layout.py separations).
     """
     moving = {"pouring": list(targets or ()), "coffee": ["B"], "jam": ["jar", "toast"]}[task]
     separation = {"pouring": layout.POURING_SEPARATION, "coffee": layout.COFFEE_SEPARATION,
                   "jam": layout.JAM_JAR_TOAST_SEPARATION}[task]
-    region = TASK_REGIONS[task]
+    inner = TASK_REGIONS[task]
+    region = layout.Rectangle(inner.x_min - _MOVE_MARGIN, inner.x_max + _MOVE_MARGIN,
+                              inner.y_min - _MOVE_MARGIN, inner.y_max + _MOVE_MARGIN)
     moved = {name: tuple(float(v) for v in pose) for name, pose in objects.items()}
     others = [np.array(p[:2]) for n, p in moved.items() if n not in moving]
     others += [np.array(p[:2]) for p in fixed_props(task).values()]
+    vacated = [np.array(moved[name][:2]) for name in moving]  # where the trajectory acts
     for name in moving:
-        old = np.array(moved[name][:2])
         for _ in range(_MOVE_TRIES):
             xy = region.sample(rng)
-            if np.linalg.norm(xy - old) >= _MOVE_MIN_DISTANCE and all(
+            if all(np.linalg.norm(xy - v) >= _MOVE_MIN_DISTANCE for v in vacated) and all(
                     np.linalg.norm(xy - o) >= separation for o in others):
                 break
         else:
