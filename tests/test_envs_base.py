@@ -168,3 +168,11 @@ def test_a_step_is_a_command_of_sim_execution() -> None:
     # is sim.execution's concern and tested there).
     middle = len(times) // 2
     np.testing.assert_allclose(np.abs(np.degrees(achieved[middle - 1] - q[0])), 10.0, atol=1.0)
+
+
+def test_the_dict_observation_flattens_for_vector_learners() -> None:
+    env = gymnasium.wrappers.FlattenObservation(gymnasium.make("ToolHandling/FruitJam-v0"))
+    observation, _ = env.reset(seed=0)
+    assert observation.shape == (6 + 6 + 7 + 2 * 4 + 2,)
+    assert observation in env.observation_space
+    env.close()

@@ -101,3 +101,14 @@ def test_tipping_vessel_a_pours_out_and_rewards_telescope() -> None:
     assert observation["progress"][5] > 0.3  # onto the table, not into the targets
     assert total == pytest.approx(sum(env._assessment.potential.values()) - start)
     assert total < 0.0
+
+
+def test_same_seed_same_granules() -> None:
+    first, second = PouringEnv(), PouringEnv()
+    runs = []
+    for env in (first, second):
+        observation, _ = env.reset(seed=4)
+        for _ in range(20):
+            observation, *_ = env.step(observation["joint_pos"] + 0.002)
+        runs.append(env.data.qpos.copy())
+    np.testing.assert_array_equal(runs[0], runs[1])

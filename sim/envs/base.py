@@ -252,6 +252,7 @@ class ToolHandlingEnv(gymnasium.Env):
             model = self.scene.model
             model.stat.extent = min(model.stat.extent, _VIEW_EXTENT)
             self._recorder = FrameRecorder(model, self.width, self.height, self.camera)
+        mujoco.mj_camlight(self.scene.model, self.data)  # a step updates only the kinematics
         return self._recorder.render(self.data)
 
     def _close_recorder(self) -> None:
