@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 
 from deduction import load_demonstrations, load_metadata
-from sim import layout, scene as scenes, scoring, tools
+from sim import layout, scoring, tools
+from sim import scene as scenes
 from sim.execution import execute, set_configuration
 from sim.kinematics import HOME, MAX_JOINT_SPEED
 from sim.trajectory import COMMAND_RATE, JointTrajectory, resample_poses, tool_to_joint_trajectory

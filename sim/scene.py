@@ -215,7 +215,8 @@ def build_scene(
         grain = tools.GRANULE if task == "pouring" else tools.COFFEE_GRANULE
         for source, count in counts.items():
             for index in range(count):
-                body = spec.worldbody.add_body(name=f"granule/{source}/{index}", pos=[0, 0, -1 - index])
+                body = spec.worldbody.add_body(name=f"granule/{source}/{index}",
+                                               pos=[0, 0, -1 - index])
                 body.add_freejoint()
                 body.add_geom(
                     type=mujoco.mjtGeom.mjGEOM_SPHERE,

@@ -112,7 +112,8 @@ def _jam_trajectory(dip: bool = True) -> np.ndarray:
     keys = [(0.0, rest, yaw, 0.0), (0.6, rest + [0, 0, 0.08], yaw, 0.0)]
     t = 0.6
     if dip:
-        keys += [(t + 1.0, jar + [0, 0, 0.14], yaw, steep), (t + 1.8, jar + [0, 0, 0.06], yaw, steep),
+        keys += [(t + 1.0, jar + [0, 0, 0.14], yaw, steep),
+                 (t + 1.8, jar + [0, 0, 0.06], yaw, steep),
                  (t + 2.6, jar + [0, 0, 0.14], yaw, steep)]
         t += 2.6
     keys.append((t + 1.0, toast + [-0.03, 0.04, 0.03], yaw, 0.0))
