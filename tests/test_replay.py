@@ -61,6 +61,23 @@ def test_coffee_demonstration_succeeds_on_the_robot_and_fails_with_b_moved() -> 
     assert sum(failed.scores["carried_into_B"].values()) <= 1 and not failed.scores["stirred"]
 
 
+def test_pouring_demonstration_succeeds_on_the_robot_and_fails_moved(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from sim.demonstrators.pouring import pouring
+
+    path = tmp_path / "pour.npz"
+    demos = pouring(("B", "C"), "same", count=1, rng=np.random.default_rng(0))
+    save_demonstrations(path, demos, metadata={"task": "pouring", "targets": ["B", "C"]})
+    status, out, _ = _run(capsys, "replay", str(path), "--demo", "0")
+    result = json.loads(out)
+    assert status == 0 and result["success"], result
+    assert min(result["received"]["B"], result["received"]["C"]) >= 8
+    status, out, _ = _run(capsys, "replay", str(path), "--demo", "0", "--move-targets")
+    moved = json.loads(out)
+    assert not moved["success"]
+    assert moved["received"]["B"] + moved["received"]["C"] < 8
+
+
 def test_replay_refuses_a_demo_index_out_of_range(jam_file: Path,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
     status, out, err = _run(capsys, "replay", str(jam_file), "--demo", "5")
