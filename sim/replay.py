@@ -66,6 +66,7 @@ def execute_and_score(
     *,
     targets: Sequence[str] | None = None,
     rng: np.random.Generator | None = None,
+    seed: int | None = None,
     video: str | Path | None = None,
     robot: bool = True,
     slow_to_limits: bool = True,
@@ -87,11 +88,15 @@ def execute_and_score(
         Intended vessels (pouring; required) or jar kinds scooped (coffee; default C, D, E).
     rng : numpy.random.Generator, optional
         Shifts the granules' start positions by up to 0.2 mm; None starts them on the lattice.
+    seed : int, optional
+        Instead of ``rng``: ``numpy.random.default_rng(seed)``.
     video : path, optional
         Write an mp4 of the run (camera "front", 320x240).
     robot : bool
         Execute on the RV-2A (IK, servos). False moves the flange kinematically along the
-        trajectory (a mocap body), for scoring without the arm.
+        trajectory (a mocap body), for scoring without the arm; the tool then passes through
+        the props (MuJoCo does not collide two bodies without degrees of freedom) while the
+        granules still collide with both, and moving granules are not carried by friction.
     slow_to_limits : bool
         With the robot, slow the whole trajectory down uniformly (at most 4x) until no joint
         is commanded faster than Table 4.2 allows, as a position-controlled arm replaying a
@@ -104,6 +109,8 @@ def execute_and_score(
     scoring.TaskOutcome
         Success, scores and, with the robot, tracking error and speed violations.
     """
+    if rng is None and seed is not None:
+        rng = np.random.default_rng(seed)
     poses = np.asarray(tool_trajectory, dtype=np.float64)
     if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
         raise ValueError(f"tool_trajectory must have shape (L, 7), L >= 2; got {poses.shape}")
