@@ -17,7 +17,7 @@
   </visual>
   <worldbody>
     <light name="key" pos="0.6 -0.6 1.6" dir="-0.2 0.3 -1" castshadow="false" diffuse="0.5 0.5 0.5"/>
-    <camera name="front" pos="1.2 -0.95 0.95" xyaxes="0.726 0.688 0 -0.349 0.368 0.862" fovy="42"/>
+    <camera name="front" pos="1.2 -0.95 0.95" xyaxes="0.726 0.688 0 -0.349 0.368 0.862" fovy="52"/>
     <camera name="top" pos="0.35 0 1.2" xyaxes="0 -1 0 1 0 0" fovy="50"/>
   </worldbody>
   <include file="../props/table.xml"/>
