@@ -207,34 +207,12 @@ def build_scene(
         spec.worldbody.add_geom(name="reserve_shelf", type=mujoco.mjtGeom.mjGEOM_BOX,
                                 size=[0.3, 0.3, 0.01], pos=[0.3, 0.0, RESERVE_SHELF_Z - 0.01],
                                 rgba=[0.3, 0.3, 0.3, 1])
-    sources: list[str] = []
-    if granules:
-        counts = {"pouring": {"A": POURING_GRANULES}, "jam": {}}.get(
-            task, {jar: coffee_granules_per_jar for jar in tools.COFFEE_JARS}
-        )
-        grain = tools.GRANULE if task == "pouring" else tools.COFFEE_GRANULE
-        for source, count in counts.items():
-            for index in range(count):
-                body = spec.worldbody.add_body(name=f"granule/{source}/{index}",
-                                               pos=[0, 0, -1 - index])
-                body.add_freejoint()
-                body.add_geom(
-                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                    size=[grain.radius, 0, 0],
-                    density=grain.density,
-                    rgba=list(_GRANULE_RGBA[source]),
-                    friction=[0.2, 0.005, 0.0005],  # free-flowing grains (sugar, rice)
-                    condim=6,
-                    solref=[0.005, 1.0],
-                )
-                sources.append(source)
+    names, sources = _add_granules(spec, task, coffee_granules_per_jar) if granules else ([], [])
     try:
         model = spec.compile()
     except ValueError as error:
         raise SceneError(f"the {task} scene does not compile: {error}") from error
-    granule_bodies = np.array(
-        [model.body(f"granule/{s}/{i}").id for s, i in _enumerate_sources(sources)], dtype=np.int64
-    )
+    granule_bodies = np.array([model.body(name).id for name in names], dtype=np.int64)
     return Scene(
         task=task,
         model=model,
@@ -246,13 +224,31 @@ def build_scene(
     )
 
 
-def _enumerate_sources(sources: list[str]) -> list[tuple[str, int]]:
-    seen: dict[str, int] = {}
-    indexed = []
-    for source in sources:
-        indexed.append((source, seen.get(source, 0)))
-        seen[source] = seen.get(source, 0) + 1
-    return indexed
+def _add_granules(spec: mujoco.MjSpec, task: str, per_jar: int) -> tuple[list[str], list[str]]:
+    """Add the task's granules as free spheres; returns their body names and sources."""
+    counts = {"pouring": {"A": POURING_GRANULES}, "jam": {}}.get(
+        task, {jar: per_jar for jar in tools.COFFEE_JARS})
+    grain = tools.GRANULE if task == "pouring" else tools.COFFEE_GRANULE
+    names, sources = [], []
+    for source, count in counts.items():
+        for index in range(count):
+            name = f"granule/{source}/{index}"
+            body = spec.worldbody.add_body(name=name, pos=[0, 0, -1 - index])
+            body.add_freejoint()
+            body.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[grain.radius, 0, 0],
+                density=grain.density,
+                rgba=list(_GRANULE_RGBA[source]),
+                # Free-flowing grains (sugar, rice): with friction 0.5 a half-full vessel A
+                # held nothing back until 115 degrees and then emptied at once.
+                friction=[0.2, 0.005, 0.0005],
+                condim=6,  # rolling friction slows spilled grains (many still roll off the table)
+                solref=[0.005, 1.0],
+            )
+            names.append(name)
+            sources.append(source)
+    return names, sources
 
 
 def cavity_lattice(
