@@ -5,7 +5,9 @@ scores the end state (``outcome``):
 
 - pouring: where the granules of vessel A ended: in each vessel, still in A, spilled.
 - coffee: how many granules of each jar's kind ended in cup B, and whether the spoon's bowl
-  circled inside B below its rim (stirring).
+  circled inside B below its rim (stirring). The scoop is a model: a spoonful of the jar's
+  granules is put into the bowl when it comes back up out of a jar's content; the carrying
+  and tipping into B are physics (:class:`CoffeeMonitor`).
 - jam: whether the knife's blade dipped into the jam in the jar, and which cells of the
   toast's top the loaded blade then swept in contact (within the jam layer's thickness).
 """
