@@ -8,6 +8,7 @@ are metres in the world frame (robot base at the origin, facing +x, table top z 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -50,7 +51,10 @@ class Rectangle:
 # Pouring (section 4.2: five vessels placed at random on the table). Vessel A pours towards
 # world -x (its lip towards the robot), the direction whose IK map is widest; it stands
 # 0.07 m beyond a target in +x while it pours, still inside the RV-2A's reach.
-POURING_REGION = Rectangle(0.25, 0.39, -0.29, 0.11)
+POURING_REGION = Rectangle(0.25, 0.39, -0.31, 0.13)
+# Vessel A's own place: 5 cm further out, where it stands nearer the spots it pours
+# from (0.1 m beyond each target in +x).
+VESSEL_A_REGION = Rectangle(0.30, 0.42, -0.29, 0.08)
 # Centre distance between vessels: two outer radii plus a hand's gap (assumption).
 POURING_SEPARATION = 2 * VESSEL.outer_radius + 0.03  # m
 
@@ -77,13 +81,15 @@ JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2
 JAM_KNIFE_SEPARATION = 0.11  # m, resting blade centre to jar or toast centre (assumption)
 
 
-def sample_separated(region: Rectangle, count: int, separation: float | list[list[float]],
+def sample_separated(region: Rectangle | Sequence[Rectangle], count: int,
+                     separation: float | list[list[float]],
                      rng: np.random.Generator) -> np.ndarray:
-    """``count`` random points of ``region``, pairwise at least ``separation`` apart.
+    """``count`` random points, pairwise at least ``separation`` apart.
 
     Parameters
     ----------
-    region : Rectangle
+    region : Rectangle, or a sequence of ``count`` of them
+        Where the points lie: one region for all, or one per point.
     count : int
     separation : float or (count, count) nested list
         Minimum centre distance in m, one for all pairs or one per pair.
@@ -99,11 +105,15 @@ def sample_separated(region: Rectangle, count: int, separation: float | list[lis
         When no such layout turns up in many tries (the region is too small).
     """
     limits = np.broadcast_to(np.asarray(separation, dtype=np.float64), (count, count))
-    low, high = [region.x_min, region.y_min], [region.x_max, region.y_max]
+    regions = [region] * count if isinstance(region, Rectangle) else list(region)
+    if len(regions) != count:
+        raise ValueError(f"{len(regions)} regions for {count} objects")
+    low = np.array([[r.x_min, r.y_min] for r in regions])
+    high = np.array([[r.x_max, r.y_max] for r in regions])
     for _ in range(_PLACEMENT_TRIES):
         points = np.empty((count, 2))
         for placed in range(count):
-            candidates = rng.uniform(low, high, size=(_CANDIDATES_PER_OBJECT, 2))
+            candidates = rng.uniform(low[placed], high[placed], size=(_CANDIDATES_PER_OBJECT, 2))
             gaps = np.linalg.norm(candidates[:, None, :] - points[None, :placed], axis=-1)
             fits = np.flatnonzero((gaps >= limits[placed, :placed]).all(axis=1))
             if fits.size == 0:

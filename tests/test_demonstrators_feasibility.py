@@ -22,9 +22,21 @@ def test_demonstrations_need_at_most_the_replays_slow_down(task):
         assert demand.limit_margin > 2.0, f"{task} #{index}: {demand.limit_margin:.1f} deg"
         assert demand.slow_down < 1.1 * REPLAY_SLOW_DOWN, f"{task} #{index}"
         assert np.isfinite(demand.slow_down) and demand.slow_down > 0.0
+        # The arm's collision radii are conservative (the wrist housing's corner): allow 1 cm.
+        assert demand.clearance > -0.01, f"{task} #{index}: arm {demand.clearance:.3f} m"
 
 
 def test_an_unreachable_demonstration_is_reported():
     poses = np.array([tool_pose([2.0, 0.0, 0.0], 0.0)] * 3)
     demand = robot_demand(Demonstration(poses, {}), "pouring")
     assert not demand.reachable and "unreachable" in demand.summary
+
+
+def test_an_arm_through_a_vessel_has_negative_clearance():
+    from sim.demonstrators.feasibility import arm_clearance
+    from sim.kinematics import HOME, arm_points
+
+    wrist = arm_points(HOME[None])[0, 3]
+    gaps = arm_clearance(HOME[None], {"in": (wrist[0], wrist[1], 0.03, wrist[2] + 0.1),
+                                      "far": (wrist[0] + 1.0, wrist[1], 0.03, 0.09)})
+    assert gaps["in"] < -0.03 and gaps["far"] > 0.5

@@ -184,3 +184,13 @@ def test_bad_requests_are_refused():
         pouring(("B", "B"), "same", 1, np.random.default_rng(0))
     with pytest.raises(ValueError, match="count"):
         pouring(("B", "C"), "same", 0, np.random.default_rng(0))
+
+
+def test_nothing_stands_on_the_side_vessel_a_is_grasped_from():
+    rng = np.random.default_rng(17)
+    for _ in range(100):
+        env = sample_pouring_environment(rng)
+        a = np.array(env.vessel_a)
+        for x, y, _, _ in env.objects.values():
+            beside = (a[1] < y < a[1] + 0.21) and abs(x - a[0]) < VESSEL.outer_radius + 0.06
+            assert not beside  # the wrist comes down on world +y of A (lip towards -x)

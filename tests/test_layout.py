@@ -13,6 +13,7 @@ from sim.layout import (
     JAM_TOAST_YAW,
     POURING_REGION,
     POURING_SEPARATION,
+    VESSEL_A_REGION,
     Rectangle,
     sample_separated,
 )
@@ -70,6 +71,8 @@ def test_vessel_a_is_reachable_over_the_pouring_region(z, pitch, shift):
     # Vessel A stands anywhere in the region; it hovers up to 0.1 m and pours 0.07 m beyond a
     # target in +x (its lip towards -x).
     points = _corners(POURING_REGION) + [shift, 0.0]
+    if shift == 0.0:  # where vessel A itself stands
+        points = np.concatenate([points, _corners(VESSEL_A_REGION)])
     poses = np.array([tool_pose([x, y, z], np.pi, pitch) for x, y in points])
     report = reachable(poses, VESSEL_A.tool_in_flange)
     assert report.all_reachable, report.summary()
@@ -105,3 +108,11 @@ def test_placement_regions_per_object():
     assert placement_region("pouring", "E") is POURING_REGION
     with pytest.raises(ValueError, match="jam:toast"):
         placement_region("coffee", "C")
+
+
+def test_one_region_per_object():
+    near, far = Rectangle(0.0, 0.1, 0.0, 0.1), Rectangle(1.0, 1.1, 0.0, 0.1)
+    points = sample_separated([near, far, near], 3, 0.02, np.random.default_rng(2))
+    assert near.contains(points[[0, 2]]).all() and far.contains(points[1])
+    with pytest.raises(ValueError, match="2 regions for 3 objects"):
+        sample_separated([near, far], 3, 0.02, np.random.default_rng(2))

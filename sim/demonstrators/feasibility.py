@@ -13,9 +13,67 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction import Demonstration
-from sim.kinematics import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, reachable
-from sim.tools import held_tool
+from sim.kinematics import (
+    ARM_POINT_RADII,
+    JOINT_LOWER,
+    JOINT_UPPER,
+    MAX_JOINT_SPEED,
+    arm_points,
+    reachable,
+)
+from sim.layout import COFFEE_JAR_PLACES
+from sim.tools import JAR, TOAST, VESSEL, held_tool
 from sim.trajectory import tool_to_joint_trajectory
+
+_POINTS_PER_SEGMENT = 8  # samples along each arm capsule for the clearance check
+
+
+def _object_cylinders(demonstration: Demonstration, task: str) -> dict[str, tuple[float, ...]]:
+    """Every prop of the task's table as an upright cylinder (x, y, radius, height), m."""
+    props = dict(demonstration.objects)
+    if task == "coffee":
+        props |= COFFEE_JAR_PLACES
+    shapes = {"jar": (JAR.radius, JAR.height),
+              "toast": (0.5 * float(np.hypot(TOAST.size_x, TOAST.size_y)), TOAST.thickness)}
+    cylinders = {}
+    for name, (x, y, _, _) in props.items():
+        if name in COFFEE_JAR_PLACES and task == "coffee":
+            radius, height = JAR.radius, JAR.height
+        else:
+            radius, height = shapes.get(name, (VESSEL.outer_radius, VESSEL.height))
+        cylinders[name] = (x, y, radius, height)
+    return cylinders
+
+
+def arm_clearance(q: np.ndarray, cylinders: dict[str, tuple[float, ...]]) -> dict[str, float]:
+    """Smallest gap (m) between the RV-2A's arm capsules and each upright cylinder.
+
+    Parameters
+    ----------
+    q : numpy.ndarray, shape (N, 6)
+        Joint angles along a path, rad.
+    cylinders : dict
+        Name -> (x, y, radius, height) in m, standing on the table.
+
+    Returns
+    -------
+    dict
+        Name -> gap in m (negative: the arm runs into it). The held tool and the gripper are
+        not part of the arm here.
+    """
+    points = arm_points(q)  # (N, 5, 3)
+    fractions = np.linspace(0.0, 1.0, _POINTS_PER_SEGMENT)[None, None, :, None]
+    samples = points[:, :-1, None, :] + fractions * (points[:, 1:, None, :] - points[:, :-1,
+                                                                                   None, :])
+    radii = np.maximum(ARM_POINT_RADII[:-1], ARM_POINT_RADII[1:])[None, :, None]
+    gaps = {}
+    for name, (x, y, radius, height) in cylinders.items():
+        horizontal = np.hypot(samples[..., 0] - x, samples[..., 1] - y) - radius
+        above = samples[..., 2] - height
+        outside = np.hypot(np.maximum(horizontal, 0.0), np.maximum(above, 0.0))
+        inside = np.minimum(np.maximum(horizontal, above), 0.0)
+        gaps[name] = float((outside + inside - radii).min())
+    return gaps
 
 
 @dataclass(frozen=True)
@@ -31,6 +89,9 @@ class RobotDemand:
     slow_down : float
         Factor by which the demonstration must be slowed for every joint to stay within its
         Table 4.2 speed (1 or less: it can be played as recorded).
+    clearance : float
+        Smallest gap between the arm (without the gripper and the held tool) and any prop on
+        the table, m; negative when the arm would run into one.
     summary : str
         Unreachable samples, if any (``sim.kinematics.ReachReport.summary``).
     """
@@ -38,6 +99,7 @@ class RobotDemand:
     reachable: bool
     limit_margin: float
     slow_down: float
+    clearance: float
     summary: str
 
 
@@ -46,9 +108,11 @@ def robot_demand(demonstration: Demonstration, task: str) -> RobotDemand:
     tool = held_tool(task)
     report = reachable(demonstration.poses, tool.tool_in_flange)
     if not report.all_reachable:
-        return RobotDemand(False, 0.0, float("inf"), report.summary())
+        return RobotDemand(False, 0.0, float("inf"), float("-inf"), report.summary())
     path = tool_to_joint_trajectory(demonstration.poses, demonstration.rate,
                                     tool.tool_in_flange)
     margin = np.minimum(path.q - JOINT_LOWER, JOINT_UPPER - path.q).min()
     slow_down = (np.abs(path.qd).max(axis=0) / MAX_JOINT_SPEED).max()
-    return RobotDemand(True, float(np.degrees(margin)), float(slow_down), report.summary())
+    gaps = arm_clearance(path.q, _object_cylinders(demonstration, task))
+    return RobotDemand(True, float(np.degrees(margin)), float(slow_down),
+                       min(gaps.values(), default=float("inf")), report.summary())

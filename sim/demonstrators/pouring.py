@@ -22,7 +22,7 @@ from sim.demonstrators.motion import reach_duration
 from sim.demonstrators.rotations import tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
-from sim.layout import POURING_REGION, POURING_SEPARATION, sample_separated
+from sim.layout import POURING_REGION, POURING_SEPARATION, VESSEL_A_REGION, sample_separated
 from sim.tools import TASK_OBJECTS, VESSEL, rotate
 
 VESSELS = TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E"), section 4.2
@@ -37,10 +37,10 @@ _YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between 
 # kinematic flange, the demonstration played 4x slower as the RV-2A replays it).
 _TILT = (float(np.radians(116.0)), float(np.radians(124.0)))  # rad, the last pour: empty A
 _SHARE_TILT = (float(np.radians(98.0)), float(np.radians(108.0)))  # rad, band of partial pours
-_SHARE_JITTER = float(np.radians(1.5))  # rad
+_SHARE_JITTER = float(np.radians(1.0))  # rad, less than half a step of the shares
 _POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
 _LIP_OVER_CENTRE = (-0.012, 0.002)  # m, lip beyond the target's centre, along the pour
-_LIP_ABOVE_RIM = (0.010, 0.022)  # m, lip height above the target's rim
+_LIP_ABOVE_RIM = (0.020, 0.030)  # m, lip height above the target's rim
 _CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is upright
 _LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
 _HOLD = (0.25, 0.45)  # s, the slow end of the tipping, while the granules run out
@@ -53,6 +53,10 @@ _PICK_TIME = 0.22  # s, mean time of the lift from the table to the via point
 _PLACE_TIME = 0.25  # s, mean time of the final set-down
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PUT_BACK = 0.01  # m, how far from the pick-up place vessel A is put down, at most
+# The RV-2A grasps vessel A from the side (sim/tools.py): its gripper, flange and wrist
+# housing (radius 0.049 m, sim/kinematics.py) stand out to ~0.21 m from A's axis, low down.
+_HAND_REACH = 0.21  # m, from A's axis along its grasp direction
+_HAND_CLEARANCE = VESSEL.outer_radius + 0.06  # m, vessel centre to that corridor's axis
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
 _HESITATION = (0.02, 0.10)  # s, pause before each carry when keeping the same order
 _DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
@@ -71,9 +75,31 @@ class PouringEnvironment:
         return np.array([*self.vessel_a, 0.0, *tool_quaternion(POUR_YAW)])
 
 
+def _hand_side_clear(points: np.ndarray) -> bool:
+    """Whether no vessel stands where the hand (the RV-2A's wrist) reaches vessel A from.
+
+    The flange axis runs along vessel A's +y (``sim/tools.py``), so gripper, flange and wrist
+    stand on A's -y side: with the lip towards world -x, on world +y. The corridor starts at
+    A's wall and runs ``_HAND_REACH`` out from A's axis that way.
+    """
+    grasp = -np.array([-np.sin(POUR_YAW), np.cos(POUR_YAW)])  # from A's axis to the wrist
+    start = points[0] + grasp * VESSEL.outer_radius
+    end = points[0] + grasp * _HAND_REACH
+    for other in points[1:]:
+        along = np.clip(np.dot(other - start, end - start) / np.dot(end - start, end - start),
+                        0.0, 1.0)
+        if np.linalg.norm(other - (start + along * (end - start))) < _HAND_CLEARANCE:
+            return False
+    return True
+
+
 def sample_pouring_environment(rng: np.random.Generator) -> PouringEnvironment:
-    """Five vessels at random in the pouring region, apart enough for a hand (section 4.2)."""
-    points = sample_separated(POURING_REGION, 5, POURING_SEPARATION, rng)
+    """Five vessels at random in the pouring region, apart enough for a hand (section 4.2),
+    and none on the side vessel A is grasped from."""
+    regions = [VESSEL_A_REGION] + [POURING_REGION] * len(VESSELS)
+    points = sample_separated(regions, 5, POURING_SEPARATION, rng)
+    while not _hand_side_clear(points):
+        points = sample_separated(regions, 5, POURING_SEPARATION, rng)
     objects = {name: (float(x), float(y), 0.0, 0.0)
                for name, (x, y) in zip(VESSELS, points[1:], strict=True)}
     return PouringEnvironment(objects, (float(points[0, 0]), float(points[0, 1])))
