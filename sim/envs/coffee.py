@@ -15,10 +15,13 @@ from sim.envs.docs import documented
 from sim.replay import fixed_props
 
 CoffeeTask = Literal[1, 2]
-_STRAY_PENALTY = 0.25  # per granule of an unintended kind in B: two of them cost a half kind
+# Per granule of an unintended kind in B: COFFEE_MIN_GRANULES (2) of them cost half a kind.
+_STRAY_PENALTY = 0.25
 
 
-@documented(objects="(1, 4)", names="cup B")
+@documented(objects="(1, 4)", names="cup B", min_granules=str(scoring.COFFEE_MIN_GRANULES),
+            max_stray=str(scoring.COFFEE_MAX_STRAY),
+            radius=f"{tools.COFFEE_GRANULE.radius * 1000:g} mm")
 class CoffeeEnv(ToolHandlingEnv):
     """The RV-2A holds spoon A, scoops from the jars into cup B and stirs.
 
@@ -26,7 +29,8 @@ class CoffeeEnv(ToolHandlingEnv):
     Section 4.3 of the dissertation: cup B and the spoon's resting place are sampled in a
     0.21 m x 0.21 m area as the coffee demonstrator does
     (``sim.demonstrators.sample_coffee_environment``); jars C (coffee), D (sugar) and E
-    (creamer) stand at fixed places, each holding ``granules_per_jar`` granules of 3 mm.
+    (creamer) stand at fixed places, each holding ``granules_per_jar`` granules of radius
+    {radius}.
     Task 1 scoops from C, D and E, task 2 from C, C and D; then the spoon stirs inside B.
 
     ## Action Space
@@ -54,9 +58,9 @@ class CoffeeEnv(ToolHandlingEnv):
     With ``granules_per_jar=0`` only the stir can be scored; the task never succeeds.
 
     ## Success
-    At least ``COFFEE_MIN_GRANULES`` (2) granules of every intended kind in B, at most
-    ``COFFEE_MAX_STRAY`` (1) of any other, and the bowl circled B's axis once inside B
-    below its rim (``sim.scoring``).
+    At least ``COFFEE_MIN_GRANULES`` ({min_granules}) granules of every intended kind in B, at
+    most ``COFFEE_MAX_STRAY`` ({max_stray}) of any other, and the bowl circled B's axis once
+    inside B below its rim (``sim.scoring``).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds

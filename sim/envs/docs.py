@@ -58,21 +58,23 @@ _EPISODE_END = """The episode terminates on the step the task succeeds (``info["
 T = TypeVar("T", bound=type)
 
 
-def documented(objects: str, names: str):
+def documented(objects: str, names: str, **values: str):
     """Class decorator filling the shared sections into the class docstring.
 
     ``objects`` is the shape of ``object_poses`` as written in the table (e.g. ``"(4, 4)"``)
-    and ``names`` the objects in row order.
+    and ``names`` the objects in row order; ``values`` fill further ``{name}`` fields (the
+    current values of other modules' constants, so that the text follows them).
     """
 
     def fill(cls: T) -> T:
         if cls.__doc__ is None:  # python -OO strips docstrings
             return cls
         cls.__doc__ = cls.__doc__.format(
-            action_space=_ACTION_SPACE.strip("\n"),
+            action_space=_ACTION_SPACE.strip(),
             observation_rows=_OBSERVATION_ROWS.format(objects=objects, names=names),
             common_arguments=_COMMON_ARGUMENTS,
             episode_end=_EPISODE_END,
+            **values,
         )
         return cls
 

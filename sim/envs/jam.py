@@ -12,7 +12,8 @@ from sim.envs.base import Assessment, ToolHandlingEnv
 from sim.envs.docs import documented
 
 
-@documented(objects="(2, 4)", names="the jar and the toast")
+@documented(objects="(2, 4)", names="the jar and the toast",
+            min_coverage=f"{scoring.JAM_MIN_COVERAGE:.0%}")
 class FruitJamEnv(ToolHandlingEnv):
     """The RV-2A holds a knife, dips it into the jam jar and spreads the jam on the toast.
 
@@ -44,8 +45,8 @@ class FruitJamEnv(ToolHandlingEnv):
     - ``success``: ``success_reward`` when the task succeeds, else 0.
 
     ## Success
-    The blade dipped into the jam and then covered at least ``JAM_MIN_COVERAGE`` (half) of
-    the toast's top (``sim.scoring``).
+    The blade dipped into the jam and then covered at least ``JAM_MIN_COVERAGE``
+    ({min_coverage}) of the toast's top (``sim.scoring``).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds

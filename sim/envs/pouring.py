@@ -17,15 +17,20 @@ PouringOrder = Literal["same", "arbitrary"]
 _VESSELS = tools.TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E")
 
 
-@documented(objects="(4, 4)", names="vessels B, C, D, E")
+@documented(objects="(4, 4)", names="vessels B, C, D, E",
+            min_share=f"{scoring.POUR_MIN_SHARE:.0%}",
+            max_stray=f"{scoring.POUR_MAX_STRAY_SHARE:.0%}",
+            granules=str(scenes.POURING_GRANULES),
+            radius=f"{tools.GRANULE.radius * 1000:g} mm")
 class PouringEnv(ToolHandlingEnv):
     """The RV-2A holds vessel A, full of granules, and pours into the target vessels.
 
     ## Description
     Section 4.2 of the dissertation: five vessels stand at random on the table (sampled as
     the pouring demonstrator does, ``sim.demonstrators.sample_pouring_environment``); the
-    robot holds vessel A (150 granules of 4 mm) and must pour into the first ``cups`` of B,
-    C, D, E, in that order when ``order="same"``, and into no other vessel.
+    robot holds vessel A ({granules} granules of radius {radius}) and must pour into the
+    first ``cups`` of B, C, D, E, in that order when ``order="same"``, and into no other
+    vessel.
 
     ## Action Space
     {action_space}
@@ -53,9 +58,10 @@ class PouringEnv(ToolHandlingEnv):
     never succeeds (``info["scores"]["scored"]`` is False).
 
     ## Success
-    Every target holds at least ``POUR_MIN_SHARE`` (5 %) of the granules, every other vessel
-    at most ``POUR_MAX_STRAY_SHARE`` (2 %) (``sim.scoring``), and with ``order="same"`` the
-    targets reached their share in the order B, C, D, E (``info["scores"]["fill_order"]``).
+    Every target holds at least ``POUR_MIN_SHARE`` ({min_share}) of the granules, every other
+    vessel at most ``POUR_MAX_STRAY_SHARE`` ({max_stray}) (``sim.scoring``), and with
+    ``order="same"`` the targets reached their share in the order B, C, D, E
+    (``info["scores"]["fill_order"]``).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
@@ -72,7 +78,7 @@ class PouringEnv(ToolHandlingEnv):
     |-----------|------|---------|-------------|
     | `cups` | `int` | `2` | number of target vessels: the first `cups` of B, C, D, E (1 to 4) |
     | `order` | `PouringOrder` | `'same'` | `"same"`: in the order B, C, D, E; `"arbitrary"`: any |
-    | `granules` | `bool` | `True` | the 150 granules in vessel A (without, nothing is scored) |
+    | `granules` | `bool` | `True` | the {granules} granules in vessel A (without: no scoring) |
     {common_arguments}
     """
 
