@@ -1,8 +1,9 @@
 """The pouring demonstrator (dissertation section 4.2): vessel A held, poured into B..E.
 
-A person picks vessel A up from where it stands, carries it over each target in turn, tips
-it until its lip is over the target's opening and past the angle where granules flow, holds
-it there, sets it upright again, and finally puts it back. The pouring side is the same in
+A person picks vessel A up from where it stands, carries it beside each target in turn,
+tips it briskly until its lip is over the target's opening, then slowly on past the angle
+where the granules flow, a little further at each pour so that every target gets a share
+and the last empties A, sets it upright again, and finally puts it back. The pouring side is the same in
 the world every time (a person at a table pours with the same hand to the same side; shared
 DESIGN.md, facts about the method): the lip points to world -x, where the RV-2A reaches
 vessel A best.
@@ -45,7 +46,7 @@ _CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is u
 _LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
 _HOLD = (0.25, 0.45)  # s, the slow end of the tipping, while the granules run out
 _FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
-_HOVER_OFFSET = 0.093  # m, nominal hover of A's axis behind a target's centre (from the above)
+_HOVER_OFFSET = 0.10  # m, typical hover of A's axis behind a target (from the two above)
 _TILT_TIME = 0.34  # s, mean time to tip
 _UNTILT_TIME = 0.32  # s, mean time to set upright
 _REACH_BASE, _REACH_PER_BIT = 0.06, 0.075  # s, s/bit: Fitts' law of the carrying reaches
