@@ -79,11 +79,12 @@ def test_without_granules_nothing_is_scored() -> None:
 
 
 @pytest.mark.xfail(strict=False, reason="upstream: at assets/scenes/lab.xml's 10 solver "
-                   "iterations (b4c097d) granules held still in vessel A blow up on some seeds")
-@pytest.mark.parametrize("seed", [0, 5])
-def test_granules_rest_in_vessel_a_after_reset(seed: int) -> None:
-    observation, _ = PouringEnv().reset(seed=seed)
-    assert observation["progress"][4] > 0.95
+                   "iterations (b4c097d) granules held still in vessel A blow up on some seeds "
+                   "(here 2, 4: up to 15 % thrown out while the robot holds still)")
+def test_granules_rest_in_vessel_a_after_reset() -> None:
+    env = PouringEnv()
+    in_a = [env.reset(seed=seed)[0]["progress"][4] for seed in range(6)]
+    assert min(in_a) > 0.95, in_a
 
 
 def test_tipping_vessel_a_pours_out_and_rewards_telescope() -> None:

@@ -33,7 +33,6 @@ def test_a_held_vessel_inside_another_is_found() -> None:
 
 
 def test_the_start_is_clear_reachable_and_seeded() -> None:
-    refused = 0
     for seed in range(6):
         start = sample_start("pouring", build_pouring, np.random.default_rng(seed))
         again = sample_start("pouring", build_pouring, np.random.default_rng(seed))
@@ -42,8 +41,6 @@ def test_the_start_is_clear_reachable_and_seeded() -> None:
         data = mujoco.MjData(start.scene.model)
         set_configuration(start.scene.model, data, start.q)
         assert not robot_penetrations(start.scene.model, data)
-        refused += start.refused
-    assert refused > 0  # the pouring layouts do put vessels in the arm's way (about half)
 
 
 def test_a_task_without_any_feasible_table_is_refused(monkeypatch) -> None:

@@ -27,7 +27,9 @@ from sim.kinematics import HOME, UnreachableError, inverse_kinematics
 TABLE_PENETRATION = 0.005  # m
 PROP_PENETRATION = 0.001  # m
 TABLE_BODY = "table"  # assets/props/table.xml
-START_TRIES = 50  # tables tried before giving up (about half the pouring tables are refused)
+# Tables tried before giving up. Before 29f9bd9 kept vessel A's grasp side clear, about half
+# of the pouring tables put the forearm through a vessel; now hardly any is refused.
+START_TRIES = 50
 ROBOT_ROOT = "base_link"  # the RV-2A's base body; the held tool hangs below its flange
 
 
