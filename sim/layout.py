@@ -81,6 +81,15 @@ JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2
 JAM_KNIFE_SEPARATION = 0.11  # m, resting blade centre to jar or toast centre (assumption)
 
 
+def segment_distance(point: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
+    """Distance (m) from ``point`` to the segment ``start``-``end`` (all (x, y), m): how
+    close a lying handle comes to something standing on the table."""
+    point, start, end = (np.asarray(v, dtype=np.float64) for v in (point, start, end))
+    span = end - start
+    along = np.clip(np.dot(point - start, span) / max(float(np.dot(span, span)), 1e-18), 0, 1)
+    return float(np.linalg.norm(point - (start + along * span)))
+
+
 def sample_separated(region: Rectangle | Sequence[Rectangle], count: int,
                      separation: float | list[list[float]],
                      rng: np.random.Generator) -> np.ndarray:

@@ -116,3 +116,11 @@ def test_one_region_per_object():
     assert near.contains(points[[0, 2]]).all() and far.contains(points[1])
     with pytest.raises(ValueError, match="2 regions for 3 objects"):
         sample_separated([near, far], 3, 0.02, np.random.default_rng(2))
+
+
+def test_segment_distance_hand_cases():
+    from sim.layout import segment_distance
+
+    assert segment_distance([0.0, 1.0], [-1.0, 0.0], [1.0, 0.0]) == pytest.approx(1.0)
+    assert segment_distance([3.0, 4.0], [-1.0, 0.0], [0.0, 0.0]) == pytest.approx(5.0)
+    assert segment_distance([2.0, 0.0], [1.0, 1.0], [1.0, 1.0]) == pytest.approx(np.sqrt(2.0))

@@ -21,7 +21,13 @@ from sim.demonstrators.motion import bounded_normal, move_duration
 from sim.demonstrators.rotations import tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
-from sim.layout import COFFEE_AREA, COFFEE_JAR_PLACES, COFFEE_SEPARATION, sample_separated
+from sim.layout import (
+    COFFEE_AREA,
+    COFFEE_JAR_PLACES,
+    COFFEE_SEPARATION,
+    sample_separated,
+    segment_distance,
+)
 from sim.tools import JAR, SPOON, VESSEL
 
 TASK_SCOOPS = {1: ("C", "D", "E"), 2: ("C", "C", "D")}  # section 4.3
@@ -74,18 +80,13 @@ def _rest_height(pitch: float) -> float:
     return SPOON.bowl_depth * np.cos(pitch) + SPOON.bowl_radius * abs(np.sin(pitch))
 
 
-def _segment_distance(point: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
-    along = np.clip(np.dot(point - start, end - start) / np.dot(end - start, end - start), 0, 1)
-    return float(np.linalg.norm(point - (start + along * (end - start))))
-
-
 def sample_coffee_environment(rng: np.random.Generator) -> CoffeeEnvironment:
     """Spoon A and cup B at random in the 0.21 m x 0.21 m area, jars at their places."""
     while True:
         bowl, cup = sample_separated(COFFEE_AREA, 2, COFFEE_SEPARATION, rng)
         yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
         end = bowl + SPOON.handle_end * np.array([np.cos(yaw), np.sin(yaw)])
-        if _segment_distance(cup, bowl, end) > VESSEL.outer_radius + SPOON.handle_width:
+        if segment_distance(cup, bowl, end) > VESSEL.outer_radius + SPOON.handle_width:
             break
     return CoffeeEnvironment({"B": (float(cup[0]), float(cup[1]), 0.0, 0.0)},
                              (float(bowl[0]), float(bowl[1]), float(yaw)),

@@ -27,6 +27,7 @@ from sim.layout import (
     JAM_TOAST_REGION,
     JAM_TOAST_YAW,
     sample_separated,
+    segment_distance,
 )
 from sim.tools import JAR, KNIFE, TOAST
 
@@ -75,11 +76,6 @@ class JamEnvironment:
         return tool_pose([x, y, _rest_height(_REST_PITCH)], yaw, _REST_PITCH)
 
 
-def _segment_distance(point: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
-    along = np.clip(np.dot(point - start, end - start) / np.dot(end - start, end - start), 0, 1)
-    return float(np.linalg.norm(point - (start + along * (end - start))))
-
-
 def _rest_height(pitch: float) -> float:
     """Blade-centre height of a knife resting on its blade tip, handle at ``pitch``, m."""
     return 0.5 * KNIFE.blade_length * abs(np.sin(pitch)) + 0.5 * KNIFE.blade_thickness
@@ -95,8 +91,8 @@ def sample_jam_environment(rng: np.random.Generator) -> JamEnvironment:
         end = blade + KNIFE.handle_end * np.array([np.cos(yaw), np.sin(yaw)])
         if (np.linalg.norm(jar - toast) >= JAM_JAR_TOAST_SEPARATION
                 and np.linalg.norm(blade - toast) >= JAM_KNIFE_SEPARATION
-                and _segment_distance(jar, blade, end) > JAR.radius + 0.02
-                and _segment_distance(toast, blade, end) > toast_reach + 0.01):
+                and segment_distance(jar, blade, end) > JAR.radius + 0.02
+                and segment_distance(toast, blade, end) > toast_reach + 0.01):
             break
     toast_yaw = rng.uniform(-JAM_TOAST_YAW, JAM_TOAST_YAW)
     objects = {"jar": (float(jar[0]), float(jar[1]), 0.0, 0.0),

@@ -2,11 +2,11 @@
 
 A person picks vessel A up from where it stands, carries it beside each target in turn,
 tips it briskly until its lip is over the target's opening, then slowly on past the angle
-where the granules flow, a little further at each pour so that every target gets a share
-and the last empties A, sets it upright again, and finally puts it back. The pouring side is the same in
-the world every time (a person at a table pours with the same hand to the same side; shared
-DESIGN.md, facts about the method): the lip points to world -x, where the RV-2A reaches
-vessel A best.
+where the granules flow (a little further at each pour, so that every target gets a share
+and the last pour empties A), sets it upright again, and finally puts it back. The pouring side
+is the same in the world every time (a person at a table pours with the same hand to the
+same side; shared DESIGN.md, facts about the method): the lip points to world -x, where the
+RV-2A reaches vessel A best.
 """
 
 from __future__ import annotations
