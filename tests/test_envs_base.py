@@ -176,3 +176,14 @@ def test_the_dict_observation_flattens_for_vector_learners() -> None:
     assert observation.shape == (6 + 6 + 7 + 2 * 4 + 2,)
     assert observation in env.observation_space
     env.close()
+
+
+def test_reset_on_a_given_table() -> None:
+    from sim import demonstrators
+
+    table = demonstrators.sample_environment("jam", np.random.default_rng(11))
+    env = FruitJamEnv()
+    observation, _ = env.reset(seed=0, options={"environment": table})
+    assert env.environment is table
+    np.testing.assert_allclose(observation["object_poses"],
+                               [table.objects["jar"], table.objects["toast"]], atol=1e-9)

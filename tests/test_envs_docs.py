@@ -74,7 +74,7 @@ def test_every_section_is_there_and_filled(cls) -> None:
     for title in ("Description", "Action Space", "Observation Space", "Rewards", "Success",
                   "Starting State", "Episode End", "Arguments"):
         assert section(cls.__doc__, title).strip(), title
-    assert "{" not in cls.__doc__, "a shared section was not filled in"
+    assert not re.search(r"\{[a-z_]+\}", cls.__doc__), "a shared section was not filled in"
 
 
 def test_a_drifted_docstring_is_caught() -> None:

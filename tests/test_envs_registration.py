@@ -43,7 +43,15 @@ def test_a_typed_variant_argument_is_checked() -> None:
 
 @pytest.mark.parametrize("env_id", sorted(LIGHT))
 def test_check_env_passes(env_id: str) -> None:
-    env = gymnasium.make(env_id, render_mode="rgb_array", **LIGHT[env_id])
+    check(gymnasium.make(env_id, render_mode="rgb_array", **LIGHT[env_id]))
+
+
+def test_check_env_passes_with_tool_delta_actions() -> None:
+    check(gymnasium.make("ToolHandling/FruitJam-v0", action_type="tool_delta"))
+
+
+def check(env: gymnasium.Env) -> None:
+    """check_env on the unwrapped env; only the declined recommendations may be warned."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env.unwrapped)

@@ -54,3 +54,22 @@ def test_a_task_without_any_feasible_table_is_refused(monkeypatch) -> None:
     with pytest.raises(ValueError, match="no feasible pouring table in 3 samples; the last: "
                                          "the arm at the resting tool stands in a prop: tool/"):
         sample_start("pouring", build_pouring, np.random.default_rng(0))
+
+
+def test_a_given_table_is_used_as_it_is() -> None:
+    table = demonstrators.sample_environment("jam", np.random.default_rng(9))
+    start = sample_start("jam", lambda o: scenes.build_scene("jam", o), np.random.default_rng(0),
+                         table)
+    assert start.environment is table and start.refused == 0
+    with pytest.raises(TypeError, match="JamEnvironment"):
+        sample_start("jam", build_pouring, np.random.default_rng(0),
+                     demonstrators.sample_environment("pouring", np.random.default_rng(0)))
+
+
+def test_an_infeasible_given_table_is_refused() -> None:
+    environment = demonstrators.sample_environment("pouring", np.random.default_rng(0))
+    x, y = environment.rest_pose[:2]
+    blocked = demonstrators.PouringEnvironment({**environment.objects, "B": (x, y, 0.0, 0.0)},
+                                               environment.vessel_a)
+    with pytest.raises(ValueError, match="the given pouring table is not a feasible start"):
+        sample_start("pouring", build_pouring, np.random.default_rng(0), blocked)

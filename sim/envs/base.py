@@ -129,10 +129,16 @@ class ToolHandlingEnv(gymnasium.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-        """Sample a new table as the demonstrators do, hold the tool at its resting pose."""
+        """Sample a new table as the demonstrators do, hold the tool at its resting pose.
+
+        ``options={"environment": table}`` starts on a given table instead (an environment of
+        ``sim.demonstrators``, e.g. ``sample_environment(task, rng)`` or one rebuilt from a
+        demonstration's objects and tool rest place).
+        """
         super().reset(seed=seed)
         self._close_recorder()
-        start = sample_start(self.task, self._build, self.np_random)
+        given = (options or {}).get("environment")
+        start = sample_start(self.task, self._build, self.np_random, given)
         self.environment, self.scene = start.environment, start.scene
         self.refused_tables = start.refused
         self.data = mujoco.MjData(self.scene.model)

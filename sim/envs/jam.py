@@ -53,6 +53,7 @@ class FruitJamEnv(ToolHandlingEnv):
     the knife at its resting pose (blade tip on the table, by inverse kinematics nearest the
     ``home`` keyframe). Tables where the arm cannot reach the resting tool, or would stand
     inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
+    ``reset(options={{"environment": table}})`` starts on a given ``sim.demonstrators`` table.
 
     ## Episode End
     {episode_end}

@@ -69,6 +69,7 @@ class PouringEnv(ToolHandlingEnv):
     ``home`` keyframe), the granules settle in A for ``sim.replay.SETTLE_BEFORE`` seconds.
     Tables where the arm cannot reach the resting tool, or would stand
     inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
+    ``reset(options={{"environment": table}})`` starts on a given ``sim.demonstrators`` table.
 
     ## Episode End
     {episode_end}

@@ -31,6 +31,9 @@ TABLE_BODY = "table"  # assets/props/table.xml
 # of the pouring tables put the forearm through a vessel; now hardly any is refused.
 START_TRIES = 50
 ROBOT_ROOT = "base_link"  # the RV-2A's base body; the held tool hangs below its flange
+_ENVIRONMENT_TYPES = {"pouring": demonstrators.PouringEnvironment,
+                      "coffee": demonstrators.CoffeeEnvironment,
+                      "jam": demonstrators.JamEnvironment}
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,8 +64,8 @@ def robot_penetrations(model: mujoco.MjModel, data: mujoco.MjData) -> list[str]:
     return found
 
 
-def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.random.Generator
-                 ) -> Start:
+def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.random.Generator,
+                 environment: demonstrators.Environment | None = None) -> Start:
     """Draw tables of ``task`` from ``rng`` until one is a feasible start (module docstring).
 
     Parameters
@@ -73,16 +76,23 @@ def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.rando
         Composes the scene of a table's objects (the environment's granule options).
     rng : numpy.random.Generator
         The only source of randomness.
+    environment : demonstrators.Environment, optional
+        A given table (e.g. a demonstration's) instead of sampled ones; it must be feasible.
 
     Raises
     ------
     sim.kinematics.UnreachableError
-        When none of :data:`START_TRIES` tables is feasible; says why the last one was not.
+        When none of :data:`START_TRIES` tables (or the given one) is feasible; says why the
+        last one was not.
     """
     tool = tools.held_tool(task)
-    reason = ""
-    for refused in range(START_TRIES):
-        environment = demonstrators.sample_environment(task, rng)
+    expected = _ENVIRONMENT_TYPES[task]
+    if environment is not None and not isinstance(environment, expected):
+        raise TypeError(f"a {task} episode starts on a {expected.__name__}; got "
+                        f"{type(environment).__name__}")
+    reason, given = "", environment
+    for refused in range(1 if given is not None else START_TRIES):
+        environment = given if given is not None else demonstrators.sample_environment(task, rng)
         try:
             q = inverse_kinematics(tools.flange_pose_from_tool(environment.rest_pose, tool), HOME)
         except UnreachableError as error:
@@ -95,4 +105,6 @@ def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.rando
         if not inside:
             return Start(environment, scene, q, refused)
         reason = "the arm at the resting tool stands in a prop: " + "; ".join(inside[:3])
+    if given is not None:
+        raise UnreachableError(f"the given {task} table is not a feasible start: {reason}")
     raise UnreachableError(f"no feasible {task} table in {START_TRIES} samples; the last: {reason}")
