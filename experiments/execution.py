@@ -61,10 +61,8 @@ def failure_reason(record: Mapping[str, Any]) -> str:
         parts.append(f"spilled {record.get('spilled', 0)}")
     else:
         for key, value in record.items():
-            if key not in ("task", "success", "execution", "reason") and \
-                    isinstance(value, int | float | bool | str):
-                parts.append(f"{key} {value:.3g}" if isinstance(value, float)
-                             else f"{key} {value}")
+            if key not in ("task", "success", "execution", "reason"):
+                parts.append(f"{key} {_compact(value)}")
     execution = record.get("execution", {})
     if execution:
         parts.append(f"tracking max {execution.get('tracking_max_deg', float('nan')):.1f} deg")
@@ -72,3 +70,16 @@ def failure_reason(record: Mapping[str, Any]) -> str:
         if violations:
             parts.append(f"{len(violations)} joints over their speed limit")
     return "; ".join(parts)
+
+
+def _compact(value: Any) -> str:
+    """A score value in a few characters: floats to 3 digits, dicts as k=v lists."""
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.3g}"
+    if isinstance(value, Mapping):
+        return "{" + ", ".join(f"{k}={_compact(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_compact(v) for v in value) + "]"
+    return str(value)

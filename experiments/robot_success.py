@@ -5,6 +5,10 @@ For every setting, the deduction runs on ``training`` demonstrations; then, in e
 poses and tool rest poses the robot is given), the generated trajectory is executed by the
 simulated RV-2A and scored from the physics (``sim.replay.execute_and_score``) against the
 ground-truth intention of that setting. Target: at least 90 % success in every setting.
+
+As a control (``baseline``), the robot also executes the person's own trajectory in the same
+environment: when that fails too, the failure lies in the simulated execution or scoring,
+not in the deduced intention.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ class RobotConfig:
     jam_training: int = 10
     environments: int = 10
     settings: tuple[str, ...] = _ALL_SETTINGS
+    baseline: bool = True
 
 
 def make_tasks(config: RobotConfig) -> list[Task]:
@@ -49,7 +54,8 @@ def make_tasks(config: RobotConfig) -> list[Task]:
                   "training": config.jam_training if setting == "jam" else config.training,
                   "environments": config.environments,
                   "demo_seed": setting_seed(config.seed, setting),
-                  "environment_seed": derived_seed(config.seed, "new environments", setting)},
+                  "environment_seed": derived_seed(config.seed, "new environments", setting),
+                  "baseline": config.baseline},
                  config.seed)
             for setting in config.settings]
 
@@ -69,6 +75,11 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
         record = execute_generated(task, dict(human.objects), trajectory, human.rate,
                                    intended_targets(task, human), rng)
         record["human_order"] = list(expected_derived_order(human.labels, background))
+        if params["baseline"]:
+            control = execute_generated(task, dict(human.objects), np.array(human.poses),
+                                        human.rate, intended_targets(task, human), rng)
+            record["human_trajectory_success"] = bool(control["success"])
+            record["human_trajectory_reason"] = control["reason"]
         runs.append(record)
     return {"setting": setting, "task": task, "order": list(order),
             "correct": order == expected_derived_order(labels, background),
@@ -84,25 +95,34 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
         successes = sum(bool(r["success"]) for r in runs)
         rate = successes / len(runs) if runs else 0.0
         reasons = [r["reason"] for r in runs if not r["success"]]
+        controls = [r["human_trajectory_success"] for r in runs if "human_trajectory_success" in r]
         records.append({
             "setting": setting, "derived_order": " ".join(outcome["order"]),
             "intention_found": outcome["correct"], "executions": len(runs),
             "successes": successes, "success_rate": rate,
             "meets_target": rate >= TARGET_RATE,
+            "human_trajectory_successes": sum(controls) if controls else None,
             "first_failure": reasons[0] if reasons else "",
         })
     below = [r for r in records if not r["meets_target"]]
     notes = [f"Target: at least {TARGET_RATE:.0%} success in every setting. Each execution "
              "is the trajectory generated for a new environment (a fresh demonstration's "
              "objects and tool rest poses), run by the simulated RV-2A and scored from the "
-             "physics against that setting's ground-truth intention."]
+             "physics against that setting's ground-truth intention. "
+             "human_trajectory_successes: the robot executing the person's own trajectory in "
+             "the same environments (control): where it fails as well, the failure lies in the "
+             "simulated execution or scoring, not in the deduction."]
     for record in below:
-        failures = [r["reason"] for r in results[record["setting"]]["runs"] if not r["success"]]
+        runs = results[record["setting"]]["runs"]
+        failures = [r["reason"] for r in runs if not r["success"]]
+        control = record["human_trajectory_successes"]
+        cause = ("the deduced intention is wrong "
+                 f"({record['derived_order']}); " if not record["intention_found"] else "")
+        if control is not None and control < len(runs) * TARGET_RATE:
+            cause += (f"the robot also fails the person's own trajectory ({control}/"
+                      f"{len(runs)} succeed): execution/scoring, not the deduction; ")
         notes.append(f"\n**{record['setting']}** below target ({record['successes']}/"
-                     f"{record['executions']}): " + ("the deduced intention is wrong "
-                                                      f"({record['derived_order']}); "
-                                                      if not record["intention_found"] else "")
-                     + "failures: " + " | ".join(failures[:5]))
+                     f"{record['executions']}): {cause}failures: " + " | ".join(failures[:5]))
     summary = {r["setting"]: f"{r['successes']}/{r['executions']}" for r in records}
     return Outcome(Table.from_records(records), {}, "\n".join(notes), summary)
 
@@ -111,7 +131,8 @@ register(Experiment(
     name=NAME,
     summary="generated trajectories executed by the simulated RV-2A: success per setting",
     full=RobotConfig(),
-    quick=RobotConfig(training=3, jam_training=3, environments=1, settings=("pour-2-same",)),
+    quick=RobotConfig(training=3, jam_training=3, environments=1, settings=("pour-2-same",),
+                      baseline=False),
     make_tasks=make_tasks,
     reduce=reduce,
     tags=frozenset({"robot", "deduction", "table"}),

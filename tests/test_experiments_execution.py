@@ -16,6 +16,9 @@ def test_failure_reason_of_other_tasks_lists_the_scores():
     text = failure_reason({"task": "jam", "success": False, "coverage": 0.123456,
                            "dipped": False, "execution": {}})
     assert text == "coverage 0.123; dipped False"
+    text = failure_reason({"task": "coffee", "success": False, "kinds": ["C", "D"],
+                           "carried_into_B": {"C": 0, "D": 3}, "stirred": True})
+    assert text == "kinds [C, D]; carried_into_B {C=0, D=3}; stirred True"
 
 
 def test_targets_come_from_the_ground_truth_labels():

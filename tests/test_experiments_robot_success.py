@@ -1,8 +1,11 @@
 from experiments.robot_success import TARGET_RATE, RobotConfig, make_tasks, reduce
 
 
-def _run(success: bool, reason: str = "") -> dict:
-    return {"task": "pouring", "success": success, "reason": reason}
+def _run(success: bool, reason: str = "", control: bool | None = None) -> dict:
+    run = {"task": "pouring", "success": success, "reason": reason}
+    if control is not None:
+        run["human_trajectory_success"] = control
+    return run
 
 
 def test_tasks_carry_the_jam_training_size():
@@ -18,7 +21,8 @@ def test_reduce_rates_against_the_target_and_says_why():
         "pour-2-same": {"order": ["B", "C"], "correct": True,
                         "runs": [_run(True)] * 9 + [_run(False, "B got 2/150")]},
         "coffee-1": {"order": ["background", "B"], "correct": False,
-                     "runs": [_run(True)] * 5 + [_run(False, "stir_angle 1.2")] * 5},
+                     "runs": [_run(True, control=False)] * 5
+                     + [_run(False, "stir_angle 1.2", control=False)] * 5},
     }
     outcome = reduce(config, results)
     assert outcome.table.column("success_rate") == [0.9, 0.5]
@@ -27,3 +31,5 @@ def test_reduce_rates_against_the_target_and_says_why():
     assert "coffee-1" in outcome.notes and "stir_angle 1.2" in outcome.notes
     assert "deduced intention is wrong" in outcome.notes
     assert "pour-2-same**" not in outcome.notes
+    assert outcome.table.column("human_trajectory_successes") == [None, 0]
+    assert "also fails the person's own trajectory (0/10" in outcome.notes
