@@ -40,6 +40,7 @@ _TILT = (float(np.radians(116.0)), float(np.radians(124.0)))  # rad, the last po
 _SHARE_TILT = (float(np.radians(98.0)), float(np.radians(108.0)))  # rad, band of partial pours
 _SHARE_JITTER = float(np.radians(1.0))  # rad, less than half a step of the shares
 _POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
+_BEFORE_FLOW = float(np.radians(4.0))  # rad: the brisk part stops short of where A's rest runs
 _LIP_OVER_CENTRE = (-0.012, 0.002)  # m, lip beyond the target's centre, along the pour
 _LIP_ABOVE_RIM = (0.020, 0.030)  # m, lip height above the target's rim
 _CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is upright
@@ -162,9 +163,9 @@ def pour_tilt(index: int, count: int, rng: np.random.Generator) -> float:
 
 
 def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
-          rng: np.random.Generator, hesitant: bool) -> None:
+          flowing: float, rng: np.random.Generator, hesitant: bool) -> None:
     """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")
-    tipping it to ``tilt`` (rad)."""
+    tipping it to ``tilt`` (rad); what is left in A begins to run at ``flowing`` (rad)."""
     yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
     lip = _lip_point(env, name, yaw, rng)
     upright_quaternion = tool_quaternion(yaw)
@@ -194,7 +195,7 @@ def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
     with script.action(f"pour:{name}"):
         # Tip briskly to about where the granules begin to flow, then on slowly while they
         # run out (a fast turn past the flow angle would fling them beyond the target).
-        brisk = tilt - rng.uniform(*_POUR_SWEEP)
+        brisk = min(tilt - rng.uniform(*_POUR_SWEEP), flowing - _BEFORE_FLOW)
         script.reach(_lip_at(lip, yaw, brisk), _TILT_TIME)
         held = _lip_at(lip + rng.normal(0.0, 0.0015, 3), yaw, tilt)
         script.reach(held, rng.uniform(*_HOLD), paced=False)
@@ -222,8 +223,11 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
     lift = np.concatenate([rest[:2] + 0.015 * toward, [rng.uniform(*_LIFT_HEIGHT)], rest[3:]])
     script.reach(lift, _PICK_TIME, via=True)
+    flowing = _SHARE_TILT[0]  # what A holds begins to run here; later where the last pour ended
     for index, name in enumerate(order):
-        _pour(script, env, name, pour_tilt(index, len(order), rng), rng, hesitant)
+        tilt = pour_tilt(index, len(order), rng)
+        _pour(script, env, name, tilt, flowing, rng, hesitant)
+        flowing = tilt
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
     above = np.concatenate([place[:2], [rng.uniform(*_LIFT_HEIGHT)], place[3:]])
