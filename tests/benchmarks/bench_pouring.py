@@ -8,7 +8,7 @@ or as a script that prints the median of 3 runs, and optionally the physical suc
 of the virtual demonstrators' own trajectories executed on the robot, as they are and with
 their targets moved (the full-rate check of the scoring):
 
-    .venv/bin/python tests/benchmarks/bench_pouring.py [--rates N]
+    .venv/bin/python tests/benchmarks/bench_pouring.py [--rates N [--only pouring] [--no-timing]]
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def test_pouring_execution_time(benchmark: pytest.FixtureRequest) -> None:
     assert median <= LIMIT
 
 
-def success_rates(count: int) -> None:
+def success_rates(count: int, only: str = "") -> None:
     """Print the demonstrators' physical success on the robot, as recorded and moved."""
     from sim.demonstrators.coffee import coffee
     from sim.demonstrators.jam import jam
@@ -84,11 +84,15 @@ def success_rates(count: int) -> None:
     settings = {
         "jam": lambda rng: jam(count=count, rng=rng),
         "pouring B,C": lambda rng: pouring(("B", "C"), "same", count=count, rng=rng),
+        "pouring B,C,D,E": lambda rng: pouring(("B", "C", "D", "E"), "arbitrary", count=count,
+                                               rng=rng),
         "coffee 1": lambda rng: coffee(1, count=count, rng=rng),
+        "coffee 2": lambda rng: coffee(2, count=count, rng=rng),
     }
-    task_of = {"jam": "jam", "pouring B,C": "pouring", "coffee 1": "coffee"}
     for name, make in settings.items():
-        task = task_of[name]
+        if only not in name:
+            continue
+        task = name.split()[0]
         rng = np.random.default_rng(2026)
         done, moved_done, reasons = 0, 0, []
         demos = make(rng)
@@ -116,7 +120,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--rates", type=int, default=0,
                         help="also measure the demonstrators' success on N demonstrations")
+    parser.add_argument("--only", default="",
+                        help="settings whose name contains this (jam, pouring, coffee 2, ...)")
+    parser.add_argument("--no-timing", action="store_true", help="skip the timing runs")
     arguments = parser.parse_args()
+    if arguments.no_timing:
+        success_rates(arguments.rates, arguments.only)
+        return
     walls, cpus = [], []
     for _ in range(3):
         started, cpu = time.perf_counter(), time.process_time()
@@ -130,7 +140,7 @@ def main() -> None:
           f"{result['received']['B']}/150, spilled {result['spilled']}, time scale "
           f"{result['execution']['time_scale']:.2f}")
     if arguments.rates:
-        success_rates(arguments.rates)
+        success_rates(arguments.rates, arguments.only)
 
 
 if __name__ == "__main__":
