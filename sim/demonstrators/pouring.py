@@ -37,7 +37,7 @@ _YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between 
 # to 92, 96, 100, 105 and 114 degrees let 0, 5, 25, 65 and 100 % run out (sim.replay's
 # kinematic flange, the demonstration played 4x slower as the RV-2A replays it).
 _TILT = (float(np.radians(116.0)), float(np.radians(124.0)))  # rad, the last pour: empty A
-_SHARE_TILT = (float(np.radians(98.0)), float(np.radians(108.0)))  # rad, band of partial pours
+_SHARE_TILT = (float(np.radians(97.0)), float(np.radians(105.0)))  # rad, band of partial pours
 _SHARE_JITTER = float(np.radians(1.0))  # rad, less than half a step of the shares
 _POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
 _BEFORE_FLOW = float(np.radians(4.0))  # rad: the brisk part stops short of where A's rest runs
