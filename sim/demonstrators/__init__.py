@@ -13,6 +13,11 @@ Python API (every function takes its randomness only from ``rng``)::
     sample_environment("pouring" | "coffee" | "jam", rng)            # a fresh table
     actions(demo)               # [("pour", "C"), ("pour", "B")]
     ground_truth_segments(demo) # the labels as deduction Segments (jars C-E -> background)
+    sim.demonstrators.feasibility.robot_demand(demo, task)  # reach, limits, slow-down, clearance
+    sim.demonstrators.plotting.plot_demonstration(demo, "out.png")  # Figs. 4.6, 4.11, 4.18
+
+Labels: ``pour:<B..E>`` (pouring; in coffee ``pour:B`` is emptying the spoon into cup B),
+``scoop:<C|D|E>`` and ``stir:B`` (coffee), ``scoop:jar`` and ``spread:toast`` (jam).
 
 Command line: ``python -m sim.demonstrators --help``.
 """
