@@ -104,6 +104,15 @@ def granules_in(scene: Scene, data: mujoco.MjData, body: int, radius: float,
     return _inside_round(_to_local(*_body_frame(data, body), points), radius, height)
 
 
+def pouring_success(received: Mapping[str, int], targets: Sequence[str], total: int) -> bool:
+    """Every target got at least POUR_MIN_SHARE of the ``total`` granules, every other
+    vessel at most POUR_MAX_STRAY_SHARE (``received``: granules per vessel)."""
+    delivered = all(received[t] >= POUR_MIN_SHARE * total for t in targets)
+    clean = all(count <= POUR_MAX_STRAY_SHARE * total
+                for name, count in received.items() if name not in targets)
+    return bool(delivered and clean)
+
+
 class PouringMonitor:
     """Scores a pour: every intended vessel got its share, the others next to none."""
 
@@ -127,12 +136,9 @@ class PouringMonitor:
         in_a = int(granules_in(scene, data, scene.tool_body, v.outer_radius, v.height).sum())
         spilled = total - in_a - sum(received.values())
         off_table = int((data.xpos[scene.granule_bodies][:, 2] < -0.01).sum())
-        delivered = all(received[t] >= POUR_MIN_SHARE * total for t in self.targets)
-        strays = [n for n in received if n not in self.targets]
-        clean = all(received[n] <= POUR_MAX_STRAY_SHARE * total for n in strays)
         return TaskOutcome(
             task="pouring",
-            success=bool(delivered and clean),
+            success=pouring_success(received, self.targets, total),
             scores={"targets": list(self.targets), "received": received,
                     "remaining_in_A": in_a, "spilled": spilled, "off_table": off_table,
                     "granules": total},

@@ -87,10 +87,10 @@ def test_pouring_into_the_intended_vessels_succeeds(two_pours: np.ndarray) -> No
     assert received["D"] + received["E"] <= 3
     total = received["B"] + received["C"] + received["D"] + received["E"]
     assert total + outcome.scores["remaining_in_A"] + outcome.scores["spilled"] == 150
-    # The same end state fails when a vessel that got nothing was intended.
-    outcome_bcd = execute_and_score("pouring", POURING, two_pours, RATE,
-                                    targets=["B", "C", "D"], robot=False)
-    assert not outcome_bcd.success
+    # The same end state fails when a vessel that got nothing was intended, or when a
+    # vessel that got a share was not.
+    assert not scoring.pouring_success(received, ["B", "C", "D"], 150)
+    assert not scoring.pouring_success(received, ["B"], 150)
 
 
 def test_pouring_fails_when_the_targets_stand_elsewhere(two_pours: np.ndarray) -> None:
