@@ -62,6 +62,7 @@ _GRANULE_RGBA = {
     "E": (0.95, 0.85, 0.55, 1.0),  # creamer
 }
 _ROBOT_CONTYPE, _ROBOT_CONAFFINITY = 2, 1  # assets/rv2a/rv2a.xml collision class
+GRANULE_SPIN_DAMPING = 1e-7  # N m s/rad: a spin decays in ~17 ms (implicitfast integrates it)
 _LATTICE_GAP = 0.0008  # m between neighbouring granules when placed (no initial overlap)
 
 
@@ -213,6 +214,7 @@ def build_scene(
     except ValueError as error:
         raise SceneError(f"the {task} scene does not compile: {error}") from error
     granule_bodies = np.array([model.body(name).id for name in names], dtype=np.int64)
+    _damp_granule_spin(model, granule_bodies)
     return Scene(
         task=task,
         model=model,
@@ -249,6 +251,17 @@ def _add_granules(spec: mujoco.MjSpec, task: str, per_jar: int) -> tuple[list[st
             names.append(name)
             sources.append(source)
     return names, sources
+
+
+def _damp_granule_spin(model: mujoco.MjModel, bodies: np.ndarray) -> None:
+    """Damp the granules' rotation (not their motion). A 4 mm grain has a rotational inertia
+    of ~2e-9 kg m^2; its rolling-friction rows are then so ill-conditioned that 10 CG
+    iterations let grains held still in vessel A spin up and fly out (up to 15 % of them,
+    tests/test_envs_pouring.py). A free joint's damping applies to all six dofs, so it is set
+    on the three rotational ones of the compiled model."""
+    for body in bodies:
+        dof = model.jnt_dofadr[model.body_jntadr[body]]
+        model.dof_damping[dof + 3 : dof + 6] = GRANULE_SPIN_DAMPING
 
 
 def cavity_lattice(
