@@ -74,7 +74,10 @@ COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m
 # end (sim/tools.py) puts the RV-2A's wrist low and close to the base: the IK maps leave only
 # a small area for the toast; the jar and the resting knife have a larger one.
 JAM_TOAST_REGION = Rectangle(0.29, 0.37, -0.06, 0.06)
-JAM_REGION = Rectangle(0.44, 0.54, -0.10, 0.26)  # jar and resting knife
+JAM_REGION = Rectangle(0.44, 0.54, -0.10, 0.26)  # the resting knife
+# The jar: dipping the knife steeply into it bends the RV-2A's wrist nearly straight (J5
+# within 15 degrees of 0, a singularity) beyond y = 0.12 m.
+JAM_JAR_REGION = Rectangle(0.44, 0.56, -0.12, 0.10)
 JAM_TOAST_YAW = float(np.radians(20.0))  # rad, largest |yaw| of the toast (assumption)
 # Centre distances: jar to toast clear of both with a gap; knife blade clear of both.
 JAM_JAR_TOAST_SEPARATION = JAR.radius + np.hypot(TOAST.size_x, TOAST.size_y) / 2 + 0.02  # m
@@ -142,7 +145,7 @@ def placement_region(task: str, name: str) -> Rectangle:
     ``JAM_TOAST_YAW``).
     """
     regions = {("pouring", vessel): POURING_REGION for vessel in ("B", "C", "D", "E")}
-    regions |= {("coffee", "B"): COFFEE_AREA, ("jam", "jar"): JAM_REGION,
+    regions |= {("coffee", "B"): COFFEE_AREA, ("jam", "jar"): JAM_JAR_REGION,
                 ("jam", "toast"): JAM_TOAST_REGION}
     try:
         return regions[task, name]

@@ -21,6 +21,7 @@ def test_demonstrations_need_at_most_the_replays_slow_down(task):
         assert demand.reachable, f"{task} #{index}: {demand.summary}"
         assert demand.limit_margin > 2.0, f"{task} #{index}: {demand.limit_margin:.1f} deg"
         assert demand.slow_down < 1.1 * REPLAY_SLOW_DOWN, f"{task} #{index}"
+        assert demand.wrist_margin > 12.0, f"{task} #{index}: J5 {demand.wrist_margin:.1f} deg"
         assert np.isfinite(demand.slow_down) and demand.slow_down > 0.0
         # The arm's collision radii are conservative (the wrist housing's corner): allow 1 cm.
         assert demand.clearance > -0.01, f"{task} #{index}: arm {demand.clearance:.3f} m"

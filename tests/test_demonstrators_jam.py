@@ -7,7 +7,7 @@ from sim.demonstrators.jam import HANDLE_YAW, jam, sample_jam_environment
 from sim.demonstrators.labels import actions, label_runs
 from sim.demonstrators.rotations import tilt_angle, tool_axis
 from sim.kinematics import reachable
-from sim.layout import JAM_REGION, JAM_TOAST_REGION, JAM_TOAST_YAW
+from sim.layout import JAM_JAR_REGION, JAM_REGION, JAM_TOAST_REGION, JAM_TOAST_YAW
 from sim.scoring import JAM_DEPTH
 from sim.tools import JAR, KNIFE, KNIFE_TOOL, TOAST
 
@@ -80,7 +80,7 @@ def test_environment_places_things_apart_in_their_regions():
     for _ in range(50):
         env = sample_jam_environment(rng)
         jar, toast = np.array(env.objects["jar"]), np.array(env.objects["toast"])
-        assert JAM_REGION.contains(jar[:2]) and JAM_REGION.contains(np.array(env.knife[:2]))
+        assert JAM_JAR_REGION.contains(jar[:2]) and JAM_REGION.contains(np.array(env.knife[:2]))
         assert JAM_TOAST_REGION.contains(toast[:2]) and abs(toast[3]) <= JAM_TOAST_YAW
         assert np.linalg.norm(jar[:2] - toast[:2]) > JAR.radius + TOAST.size_x * np.sqrt(0.5)
 

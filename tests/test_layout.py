@@ -8,6 +8,7 @@ from sim.kinematics import reachable
 from sim.layout import (
     COFFEE_AREA,
     COFFEE_JAR_PLACES,
+    JAM_JAR_REGION,
     JAM_REGION,
     JAM_TOAST_REGION,
     JAM_TOAST_YAW,
@@ -93,8 +94,10 @@ def test_the_knife_reaches_the_jam_regions():
 
     flat = [tool_pose([x, y, 0.015], HANDLE_YAW + yaw, np.radians(-4.0))
             for x, y in _corners(JAM_TOAST_REGION) for yaw in (-JAM_TOAST_YAW, JAM_TOAST_YAW)]
-    dip = [tool_pose([x, y, z], HANDLE_YAW, np.radians(pitch)) for x, y in _corners(JAM_REGION)
-           for z, pitch in ((0.06, -60.0), (0.12, -35.0), (0.018, -20.0))]
+    dip = [tool_pose([x, y, z], HANDLE_YAW, np.radians(pitch))
+           for x, y in _corners(JAM_JAR_REGION) for z, pitch in ((0.06, -60.0), (0.12, -35.0))]
+    dip += [tool_pose([x, y, 0.018], HANDLE_YAW, np.radians(-20.0))  # the resting knife
+            for x, y in _corners(JAM_REGION)]
     report = reachable(np.array(flat + dip), KNIFE_TOOL.tool_in_flange)
     assert report.all_reachable, report.summary()
 
@@ -103,7 +106,7 @@ def test_placement_regions_per_object():
     from sim.layout import placement_region
 
     assert placement_region("jam", "toast") is JAM_TOAST_REGION
-    assert placement_region("jam", "jar") is JAM_REGION
+    assert placement_region("jam", "jar") is JAM_JAR_REGION
     assert placement_region("coffee", "B") is COFFEE_AREA
     assert placement_region("pouring", "E") is POURING_REGION
     with pytest.raises(ValueError, match="jam:toast"):

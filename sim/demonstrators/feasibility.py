@@ -89,6 +89,9 @@ class RobotDemand:
     slow_down : float
         Factor by which the demonstration must be slowed for every joint to stay within its
         Table 4.2 speed (1 or less: it can be played as recorded).
+    wrist_margin : float
+        Smallest |J5| along the path, degrees: near 0 the wrist is singular and J4 and J6
+        swing fast for small changes of the tool's orientation.
     clearance : float
         Smallest gap between the arm (without the gripper and the held tool) and any prop on
         the table, m; negative when the arm would run into one.
@@ -99,6 +102,7 @@ class RobotDemand:
     reachable: bool
     limit_margin: float
     slow_down: float
+    wrist_margin: float
     clearance: float
     summary: str
 
@@ -108,11 +112,12 @@ def robot_demand(demonstration: Demonstration, task: str) -> RobotDemand:
     tool = held_tool(task)
     report = reachable(demonstration.poses, tool.tool_in_flange)
     if not report.all_reachable:
-        return RobotDemand(False, 0.0, float("inf"), float("-inf"), report.summary())
+        return RobotDemand(False, 0.0, float("inf"), 0.0, float("-inf"), report.summary())
     path = tool_to_joint_trajectory(demonstration.poses, demonstration.rate,
                                     tool.tool_in_flange)
     margin = np.minimum(path.q - JOINT_LOWER, JOINT_UPPER - path.q).min()
     slow_down = (np.abs(path.qd).max(axis=0) / MAX_JOINT_SPEED).max()
     gaps = arm_clearance(path.q, _object_cylinders(demonstration, task))
-    return RobotDemand(True, float(np.degrees(margin)), float(slow_down),
+    wrist = float(np.degrees(np.abs(path.q[:, 4]).min()))
+    return RobotDemand(True, float(np.degrees(margin)), float(slow_down), wrist,
                        min(gaps.values(), default=float("inf")), report.summary())

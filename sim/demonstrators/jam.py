@@ -21,6 +21,7 @@ from sim.demonstrators.rotations import tool_axis, tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
 from sim.layout import (
+    JAM_JAR_REGION,
     JAM_JAR_TOAST_SEPARATION,
     JAM_KNIFE_SEPARATION,
     JAM_REGION,
@@ -86,7 +87,8 @@ def sample_jam_environment(rng: np.random.Generator) -> JamEnvironment:
     toast_reach = 0.5 * np.hypot(TOAST.size_x, TOAST.size_y)
     while True:
         toast = JAM_TOAST_REGION.sample(rng)
-        jar, blade = sample_separated(JAM_REGION, 2, JAM_KNIFE_SEPARATION, rng)
+        jar, blade = sample_separated([JAM_JAR_REGION, JAM_REGION], 2, JAM_KNIFE_SEPARATION,
+                                      rng)
         yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
         end = blade + KNIFE.handle_end * np.array([np.cos(yaw), np.sin(yaw)])
         if (np.linalg.norm(jar - toast) >= JAM_JAR_TOAST_SEPARATION
