@@ -235,7 +235,9 @@ def _add_granules(spec: mujoco.MjSpec, task: str, per_jar: int) -> tuple[list[st
     for source, count in counts.items():
         for index in range(count):
             name = f"granule/{source}/{index}"
-            body = spec.worldbody.add_body(name=name, pos=[0, 0, -1 - index])
+            # Compiled in a compact block under the table; place_granules moves them.
+            body = spec.worldbody.add_body(name=name, pos=[0.01 * (index % 20),
+                                                           0.01 * (index // 20), -0.3])
             body.add_freejoint()
             body.add_geom(
                 type=mujoco.mjtGeom.mjGEOM_SPHERE,

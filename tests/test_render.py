@@ -36,6 +36,23 @@ def test_frames_show_the_scene_and_change_with_the_state(jam_scene: scene.Scene)
     assert np.abs(first.astype(int) - second.astype(int)).mean() > 1
 
 
+def test_a_scene_with_granules_is_not_clipped_away() -> None:
+    # Granules compiled far away once stretched the model's extent, and with it every
+    # camera's near plane, until the robot and the props vanished from the frames.
+    objects = {"B": (0.30, 0.10, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.38, 0.0, 0, 0),
+               "E": (0.25, -0.28, 0, 0)}
+    built = scene.build_scene("pouring", objects)
+    data = mujoco.MjData(built.model)
+    mujoco.mj_resetDataKeyframe(built.model, data, 0)
+    scene.place_granules(built, data)
+    recorder = render.FrameRecorder(built.model, width=160, height=120, camera="top")
+    frame = recorder.render(data).astype(int)
+    recorder.close()
+    table = (frame[..., 0] > frame[..., 2] + 30)  # brown table top (red well above blue)
+    white = frame.min(axis=2) > 170  # the robot's white links
+    assert table.mean() > 0.5 and white.mean() > 0.02
+
+
 def test_observe_keeps_every_nth_frame_and_video_has_them(jam_scene: scene.Scene,
                                                           tmp_path: object) -> None:
     data = mujoco.MjData(jam_scene.model)

@@ -10,6 +10,9 @@
   <option timestep="0.0017730496453900709" integrator="implicitfast" solver="CG" cone="elliptic"
           iterations="10" tolerance="1e-5"/>
   <size memory="64M"/>
+  <!-- Fixed, so that free bodies compiled far away (granules before they are placed) do not
+       stretch the extent, which scales the near clipping plane of every camera. -->
+  <statistic center="0.3 0 0.2" extent="1.2"/>
   <visual>
     <quality offsamples="0" numslices="12" numstacks="6" shadowsize="0"/>
     <global offwidth="640" offheight="480"/>
@@ -17,7 +20,7 @@
   </visual>
   <worldbody>
     <light name="key" pos="0.6 -0.6 1.6" dir="-0.2 0.3 -1" castshadow="false" diffuse="0.5 0.5 0.5"/>
-    <camera name="front" pos="1.2 -0.95 0.95" xyaxes="0.726 0.688 0 -0.349 0.368 0.862" fovy="52"/>
+    <camera name="front" pos="1.1 -0.85 0.8" xyaxes="0.695 0.719 0 -0.308 0.298 0.904" fovy="50"/>
     <camera name="top" pos="0.35 0 1.2" xyaxes="0 -1 0 1 0 0" fovy="50"/>
   </worldbody>
   <include file="../props/table.xml"/>
