@@ -78,9 +78,6 @@ def test_without_granules_nothing_is_scored() -> None:
     assert reward == 0.0 and not terminated
 
 
-@pytest.mark.xfail(strict=False, reason="upstream: at assets/scenes/lab.xml's 10 solver "
-                   "iterations (b4c097d) granules held still in vessel A blow up on some seeds "
-                   "(here 2, 4: up to 15 % thrown out while the robot holds still)")
 def test_granules_rest_in_vessel_a_after_reset() -> None:
     env = PouringEnv()
     in_a = [env.reset(seed=seed)[0]["progress"][4] for seed in range(6)]
