@@ -121,6 +121,10 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
         if control is not None and control < len(runs) * TARGET_RATE:
             cause += (f"the robot also fails the person's own trajectory ({control}/"
                       f"{len(runs)} succeed): execution/scoring, not the deduction; ")
+        elif control is not None and record["intention_found"]:
+            cause += (f"the intention is right and the person's own trajectory succeeds "
+                      f"({control}/{len(runs)}) in the same environments, so the generated "
+                      "trajectory itself fails physically; ")
         notes.append(f"\n**{record['setting']}** below target ({record['successes']}/"
                      f"{record['executions']}): {cause}failures: " + " | ".join(failures[:5]))
     summary = {r["setting"]: f"{r['successes']}/{r['executions']}" for r in records}

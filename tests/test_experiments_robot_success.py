@@ -16,20 +16,23 @@ def test_tasks_carry_the_jam_training_size():
 
 
 def test_reduce_rates_against_the_target_and_says_why():
-    config = RobotConfig(environments=10, settings=("pour-2-same", "coffee-1"))
+    config = RobotConfig(environments=10, settings=("pour-2-same", "coffee-1", "pour-3-same"))
     results = {
         "pour-2-same": {"order": ["B", "C"], "correct": True,
                         "runs": [_run(True)] * 9 + [_run(False, "B got 2/150")]},
+        "pour-3-same": {"order": ["B", "C", "D"], "correct": True,
+                        "runs": [_run(False, "spilled 140", control=True)] * 10},
         "coffee-1": {"order": ["background", "B"], "correct": False,
                      "runs": [_run(True, control=False)] * 5
                      + [_run(False, "stir_angle 1.2", control=False)] * 5},
     }
     outcome = reduce(config, results)
-    assert outcome.table.column("success_rate") == [0.9, 0.5]
-    assert outcome.table.column("meets_target") == [True, False]
+    assert outcome.table.column("success_rate") == [0.9, 0.5, 0.0]
+    assert outcome.table.column("meets_target") == [True, False, False]
     assert TARGET_RATE == 0.9
     assert "coffee-1" in outcome.notes and "stir_angle 1.2" in outcome.notes
     assert "deduced intention is wrong" in outcome.notes
     assert "pour-2-same**" not in outcome.notes
-    assert outcome.table.column("human_trajectory_successes") == [None, 0]
+    assert outcome.table.column("human_trajectory_successes") == [None, 0, 10]
+    assert "generated trajectory itself fails physically" in outcome.notes
     assert "also fails the person's own trajectory (0/10" in outcome.notes
