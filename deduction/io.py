@@ -29,7 +29,7 @@ import csv
 import json
 import os
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -47,8 +47,11 @@ class DemonstrationFileError(DemonstrationError):
     """A demonstration file that cannot be read; the message names the file."""
 
 
-def _atomic_write(path: Path, write: Any) -> None:
-    """Write through a temporary file in the same folder, then rename: nothing half-written."""
+def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it to ``path``.
+
+    Nothing half-written is ever left under ``path``; returns ``path``.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
@@ -58,6 +61,7 @@ def _atomic_write(path: Path, write: Any) -> None:
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+    return path
 
 
 def save_demonstrations(
@@ -105,7 +109,7 @@ def save_demonstrations(
         with open(tmp, "wb") as handle:
             np.savez_compressed(handle, **arrays)
 
-    _atomic_write(path, write)
+    atomic_write(path, write)
     return path
 
 
@@ -212,8 +216,8 @@ def save_demonstration_csv(path: str | os.PathLike[str], demonstration: Demonstr
             for name, pose in demonstration.objects.items():
                 writer.writerow([name] + [repr(float(v)) for v in pose])
 
-    _atomic_write(objects_path_for(path), write_objects)
-    _atomic_write(path, write_poses)
+    atomic_write(objects_path_for(path), write_objects)
+    atomic_write(path, write_poses)
     return path
 
 

@@ -22,16 +22,15 @@ import datetime
 import hashlib
 import io
 import json
-import os
 import pickle
 import platform
 import subprocess
-import tempfile
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from deduction.io import atomic_write
 from experiments.outcome import Outcome, Table, format_cell
 from experiments.tasks import Task, TaskResult
 
@@ -39,20 +38,6 @@ CONFIG_FILE = "config.json"
 PARTIAL_DIR = "_partial"
 _PACKAGES = ("numpy", "numba", "mujoco", "dm-control", "gymnasium", "matplotlib",
              "tool-handling-intention", "ray")
-
-
-def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
-    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it to ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
 
 
 def atomic_write_text(path: Path, text: str) -> Path:
