@@ -72,3 +72,31 @@ def test_hesitation_pauses_sometimes_and_briefly():
     times = np.array(times)
     assert 0.18 < np.mean(times > 0) < 0.32
     assert ((times == 0) | ((times >= 0.1) & (times <= 0.2))).all()
+
+
+def test_put_back_lowers_the_tool_near_its_rest_from_above():
+    rest = tool_pose([0.3, -0.2, 0.01], 0.5, 0.0)
+    script = MotionScript(rest, np.random.default_rng(4))
+    script.reach(tool_pose([0.4, 0.0, 0.2], 0.5, 0.0), 1.0)
+    aboves = []
+
+    def above_reach(pose: np.ndarray) -> None:
+        aboves.append(pose.copy())
+        script.carry(pose, 0.1, 0.09, (0.0, (0.1, 0.2)), via=True)
+
+    script.put_back(rest, 0.01, (0.08, 0.12), above_reach, 0.3)
+    assert len(aboves) == 1 and 0.08 <= aboves[0][2] <= 0.12
+    np.testing.assert_allclose(aboves[0][:2], script.pose[:2])
+    assert np.linalg.norm(script.pose[:2] - rest[:2]) <= 0.01
+    np.testing.assert_array_equal(script.pose[2:], rest[2:])
+
+
+def test_carry_hesitates_only_when_it_stops():
+    start = tool_pose([0.3, 0.0, 0.1], 0.0, 0.0)
+    always = (1.0, (0.5, 0.5))
+    stopping = MotionScript(start, np.random.default_rng(5), pace=1.0)
+    stopping.carry(tool_pose([0.4, 0.0, 0.1], 0.0, 0.0), 0.1, 0.09, always)
+    passing = MotionScript(start, np.random.default_rng(5), pace=1.0)
+    passing.carry(tool_pose([0.4, 0.0, 0.1], 0.0, 0.0), 0.1, 0.09, always, via=True)
+    assert stopping.moving_span()[0] == pytest.approx(0.5)  # left after the 0.5 s pause
+    assert passing.moving_span()[0] == 0.0

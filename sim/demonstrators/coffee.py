@@ -17,7 +17,7 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.motion import bounded_normal, move_duration
+from sim.demonstrators.motion import bounded_normal
 from sim.demonstrators.rotations import tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
@@ -95,9 +95,7 @@ def sample_coffee_environment(rng: np.random.Generator) -> CoffeeEnvironment:
 
 def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
     """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
-    if not via:
-        script.hesitate(*_PAUSE)
-    script.reach(pose, move_duration(script.pose, pose, _REACH_BASE, _REACH_PER_BIT), via=via)
+    script.carry(pose, _REACH_BASE, _REACH_PER_BIT, _PAUSE, via=via)
 
 
 def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],
@@ -172,12 +170,8 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
         _scoop(script, jar, env.jars[jar], rng)
         _empty_into_cup(script, cup, rng)
     _stir(script, cup, rng)
-    place = rest.copy()
-    place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
-    above = place.copy()
-    above[2] = rng.uniform(*_LIFT_HEIGHT)
-    _reach(script, above, via=True)
-    script.reach(place, _OUT_TIME)
+    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT, lambda above: _reach(script, above, via=True),
+                    _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng)
     return Demonstration(poses, env.objects, FASTRAK.rate, labels)

@@ -16,7 +16,7 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.motion import bounded_normal, move_duration
+from sim.demonstrators.motion import bounded_normal
 from sim.demonstrators.rotations import tool_axis, tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
@@ -104,9 +104,7 @@ def sample_jam_environment(rng: np.random.Generator) -> JamEnvironment:
 
 def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
     """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
-    if not via:
-        script.hesitate(*_PAUSE)
-    script.reach(pose, move_duration(script.pose, pose, _REACH_BASE, _REACH_PER_BIT), via=via)
+    script.carry(pose, _REACH_BASE, _REACH_PER_BIT, _PAUSE, via=via)
 
 
 def _blade_at_tip(tip: np.ndarray, yaw: float, pitch: float) -> np.ndarray:
@@ -178,12 +176,8 @@ def jam_demonstration(env: JamEnvironment, rng: np.random.Generator) -> Demonstr
                                 rng.uniform(*_LEVEL_PITCH))
     script.reach(risen, _LEVEL_TIME, via=True)
     _spread(script, env.objects["toast"], rng)
-    place = rest.copy()
-    place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
-    above = place.copy()
-    above[2] = rng.uniform(*_LIFT_HEIGHT)
-    _reach(script, above, via=True)
-    script.reach(place, _OUT_TIME)
+    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT, lambda above: _reach(script, above, via=True),
+                    _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng)
     return Demonstration(poses, env.objects, FASTRAK.rate, labels)

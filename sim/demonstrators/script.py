@@ -8,12 +8,12 @@ ground-truth label of any instant.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 import numpy as np
 
-from sim.demonstrators.motion import Knot, Trajectory, movement_pace
+from sim.demonstrators.motion import Knot, Trajectory, move_duration, movement_pace
 
 
 class MotionScript:
@@ -78,6 +78,27 @@ class MotionScript:
         short stops between movements."""
         if self._rng.random() < probability:
             self.pause(self._rng.uniform(*duration))
+
+    def carry(self, pose: np.ndarray, base: float, per_bit: float,
+              pause: tuple[float, tuple[float, float]], *, via: bool = False) -> None:
+        """A carrying reach to ``pose`` paced by Fitts' law (``base`` s, ``per_bit`` s/bit),
+        after a :meth:`hesitate` with ``pause = (probability, (min, max) s)`` unless it only
+        passes through (``via=True``)."""
+        if not via:
+            self.hesitate(*pause)
+        self.reach(pose, move_duration(self.pose, pose, base, per_bit), via=via)
+
+    def put_back(self, rest: np.ndarray, spread: float, lift_height: tuple[float, float],
+                 above_reach: Callable[[np.ndarray], None], lower_time: float) -> None:
+        """Put the tool down within ``spread`` (m) of ``rest``: reach above the place at a
+        height drawn from ``lift_height`` (m) with ``above_reach``, then lower it in
+        ``lower_time`` (s, paced)."""
+        place = np.array(rest, dtype=np.float64)
+        place[:2] += self._rng.uniform(-spread, spread, 2) / np.sqrt(2.0)
+        above = place.copy()
+        above[2] = self._rng.uniform(*lift_height)
+        above_reach(above)
+        self.reach(place, lower_time)
 
     @contextmanager
     def action(self, label: str) -> Iterator[None]:
