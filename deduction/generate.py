@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from deduction.demonstration import BACKGROUND, DemonstrationError
 from deduction.moves import hermite_curve
 from deduction.transform import transform_by_object
+
+if TYPE_CHECKING:  # deduction.intention imports nothing from here; the hint only
+    from deduction.intention import Deduction
 
 
 def _pose7(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
@@ -42,7 +46,7 @@ def _object_poses(
 
 
 def generate(
-    result: Deduction,  # noqa: F821  (deduction.intention.Deduction; kept apart to avoid a cycle)
+    result: Deduction,
     objects: Mapping[str, Sequence[float]],
     start: Sequence[float] | np.ndarray,
     end: Sequence[float] | np.ndarray,
@@ -83,12 +87,7 @@ def generate(
         out[segment.start : segment.end + 1] = piece
         previous_end, previous_pose = segment.end, piece[-1]
         previous_velocity = _velocity(piece, -1)
-    if previous_end < length - 1 or not segments:
-        _join(out, previous_end, length - 1, previous_pose, previous_velocity,
-              end_pose, np.zeros(7))  # fmt: skip
-        out[length - 1] = end_pose
-    if not segments:
-        out[0] = start_pose
+    _join(out, previous_end, length - 1, previous_pose, previous_velocity, end_pose, np.zeros(7))
     out[:, 3:] /= np.linalg.norm(out[:, 3:], axis=1, keepdims=True)
     return out
 
