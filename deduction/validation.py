@@ -73,10 +73,32 @@ def similar_for(prepared: Prepared, index: int, max_samples: int, bound: float) 
     return SimilarTables(paths, errors.max(axis=0), first, second, before_last, last)
 
 
+@dataclass(frozen=True, eq=False)
+class MoveTables:
+    """The move tables of one validating demonstration (:mod:`deduction.moves`)."""
+
+    b: np.ndarray  # (L, L, 7, 4)
+    c: np.ndarray  # (L, L)
+    gram: np.ndarray  # (L, 4, 4)
+
+    @classmethod
+    def of(cls, validating: np.ndarray) -> MoveTables:
+        """Tabulate for ``validating``, shape (L, 7) in scaled coordinates."""
+        b, c = moment_tables(validating)
+        return cls(b, c, gram_tables(len(validating)))
+
+
 def solve(
-    validating: np.ndarray, tables: SimilarTables, min_samples: int, bound: float
+    validating: np.ndarray,
+    tables: SimilarTables,
+    min_samples: int,
+    bound: float,
+    moves: MoveTables | None = None,
 ) -> ValidationResult | None:
-    """The least-error motion index below ``bound``, or None when there is none."""
+    """The least-error motion index below ``bound``, or None when there is none.
+
+    ``moves`` are the validating demonstration's move tables, computed when not given.
+    """
     delicate = tables.delicate
     start_of, start_sample, start_object, start_end, start_offsets = start_keys(
         tables.first, tables.second, delicate
@@ -90,8 +112,8 @@ def solve(
     end_pose, end_velocity = key_poses(
         tables.paths, tables.before_last, tables.last, end_object, end_start, end_sample, False
     )
-    b, c = moment_tables(validating)
-    gram = gram_tables(len(validating))
+    moves = MoveTables.of(validating) if moves is None else moves
+    b, c, gram = moves.b, moves.c, moves.gram
     accumulated, best_start, predecessor = dynamic_program(
         validating, delicate, start_of, start_offsets, start_pose, start_velocity,
         end_of, end_sample, end_offsets, end_pose, end_velocity, b, c, gram, min_samples, bound,
@@ -121,10 +143,12 @@ def validate(prepared: Prepared, index: int) -> ValidationResult:
     """
     validating = prepared.scaled_poses[index]
     m = prepared.min_samples
-    first = solve(validating, similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf), m,
-                  np.inf)  # fmt: skip
+    moves = MoveTables.of(validating)
+    short = similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf)
+    first = solve(validating, short, m, np.inf, moves)
     bound = np.inf if first is None else first.total_error * (1 + BOUND_MARGIN) + 1e-12
-    result = solve(validating, similar_for(prepared, index, len(validating), bound), m, bound)
+    full = similar_for(prepared, index, len(validating), bound)
+    result = solve(validating, full, m, bound, moves)
     if result is None:
         raise ValueError(
             f"demonstration {index}: no motion index has a finite error (no delicate candidate "
