@@ -27,18 +27,20 @@ def execute_generated(
     targets: Sequence[str] | None,
     rng: np.random.Generator,
     video: Path | None = None,
+    delicate: Sequence[tuple[int, int]] | None = None,
 ) -> dict[str, Any]:
     """Run ``trajectory`` on the robot with ``sim.replay.execute_and_score`` and score it.
 
     Returns the outcome as a flat JSON-able dict with ``success`` and ``reason`` (empty on
     success); a trajectory the robot cannot follow at all (out of reach, no IK solution) is a
-    failure whose reason is the error's message, not an exception.
+    failure whose reason is the error's message, not an exception. ``delicate`` (the
+    deduction's segments) lifts the move motions clear of the props (``sim.clearance``).
     """
     from sim.replay import execute_and_score
 
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
-                                    video=video)
+                                    video=video, delicate=delicate)
     except (ValueError, RuntimeError) as error:
         return {"task": task, "success": False, "reason": f"not executable: {error}"}
     record = outcome.as_dict()

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from deduction import load_demonstrations, load_metadata
-from sim import layout, scoring, tools
+from sim import clearance, layout, scoring, tools
 from sim import scene as scenes
 from sim.execution import execute, set_configuration
 from sim.kinematics import HOME, MAX_JOINT_SPEED
@@ -70,6 +70,7 @@ def execute_and_score(
     video: str | Path | None = None,
     robot: bool = True,
     slow_to_limits: bool = True,
+    delicate: Sequence[tuple[int, int]] | None = None,
     progress: bool = False,
 ) -> scoring.TaskOutcome:
     """Run a tool trajectory on the RV-2A in the task's scene and score the physics.
@@ -116,6 +117,13 @@ def execute_and_score(
         raise ValueError(f"tool_trajectory must have shape (L, 7), L >= 2; got {poses.shape}")
     scene = scenes.build_scene(task, objects, fixed=fixed_props(task), robot=robot)
     model = scene.model
+    lifted = None
+    if delicate is not None:
+        obstacles = clearance.scene_obstacles(
+            model, {name: scene.object_body(name) for name in scene.objects})
+        lifted = clearance.lift_moves(poses, delicate,
+                                      clearance.tool_corners(model, scene.tool_body), obstacles)
+        poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)
     recorder = None
@@ -161,6 +169,8 @@ def execute_and_score(
             mujoco.mj_step(model, data, nstep=substeps)
             observe(step, model, data)
         execution = {}
+    if lifted is not None:
+        execution["move_lifts_m"] = [round(lift, 4) for lift in lifted.lifts]
     if recorder is not None:
         from sim.render import write_video
 

@@ -1,0 +1,232 @@
+"""Lifting a generated trajectory's move motions clear of the props in their way.
+
+A generated trajectory (SPEC.md, eqs. 3.1-3.3) joins the delicate motions by cubic Hermite
+curves in pose space. Those move motions know nothing of the other objects: in a new
+environment the straight-ish curve from the tool's rest pose to the first pour, or between
+two pours, often runs the held vessel through a vessel standing between them (the person
+lifted the cup over it; the curve of V*'s timing does not). On the robot that is a collision
+that knocks props over and stalls the arm.
+
+:func:`lift_moves` adds a vertical bump to every move sample (never to a delicate motion):
+``z(t) += h * s(tau)``, with ``s`` a smooth plateau that is 0 with zero slope at both ends
+of the move, so positions and velocities where the moves meet the delicate motions are
+unchanged and the trajectory stays C1. ``h`` is the smallest lift that brings the lowest
+point of the tool ``clearance`` above every prop box the tool overlaps horizontally.
+Props the tool overlaps, lower than their top plus ``clearance``, at the move's own end
+poses are the objects it works on there (leaving one pour, arriving at the next); they are
+not obstacles of that move.
+
+:func:`scene_obstacles` and :func:`tool_corners` read the geometry from a compiled scene.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from sim.tools import rotate
+
+CLEARANCE = 0.02  # m, lowest tool point above a prop's top while passing over it (assumption)
+MAX_LIFT = 0.2  # m, largest lift of a move (assumption: keeps the tool in the RV-2A's reach)
+RAMP = 0.25  # fraction of a move's duration over which the lift rises (and, at its end, falls)
+_RAMP_FLOOR = 0.3  # the lift is sized only where the plateau has risen to this fraction
+
+
+@dataclass(frozen=True)
+class PropBox:
+    """A prop as a world-frame axis-aligned box (from its collision geoms).
+
+    Attributes
+    ----------
+    name : str
+        The object's name in the demonstrations.
+    low, high : tuple of float
+        Box corners ``(x, y, z)``, metres; ``high[2]`` is the prop's top.
+    """
+
+    name: str
+    low: tuple[float, float, float]
+    high: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class LiftedMoves:
+    """A trajectory with its move motions lifted.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (L, 7)
+        The trajectory; delicate motions unchanged.
+    moves : tuple of (int, int)
+        Each move's first and last free sample (those outside every delicate motion).
+    lifts : tuple of float
+        Height added at the plateau of each move, metres (0 where nothing was in the way).
+    capped : tuple of bool
+        Per move: the needed lift exceeded :data:`MAX_LIFT` and was cut to it.
+    """
+
+    poses: np.ndarray
+    moves: tuple[tuple[int, int], ...]
+    lifts: tuple[float, ...]
+    capped: tuple[bool, ...]
+
+
+def move_ranges(length: int, delicate: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
+    """The free samples of a trajectory of ``length`` samples, as inclusive ranges.
+
+    Parameters
+    ----------
+    length : int
+        Samples of the trajectory.
+    delicate : sequence of (start, end)
+        Inclusive sample ranges of the delicate motions, in time order, not overlapping.
+
+    Returns
+    -------
+    list of (first, last)
+        Every maximal run of samples outside the delicate motions (empty moves left out).
+    """
+    ranges, cursor = [], 0
+    for start, end in sorted((int(s), int(e)) for s, e in delicate):
+        if not 0 <= start <= end < length:
+            raise ValueError(f"delicate motion {start}..{end} lies outside samples 0..{length - 1}")
+        if start < cursor:
+            raise ValueError(f"delicate motion {start}..{end} overlaps the one before it")
+        if start > cursor:
+            ranges.append((cursor, start - 1))
+        cursor = end + 1
+    if cursor < length:
+        ranges.append((cursor, length - 1))
+    return ranges
+
+
+def plateau(count: int, before: bool, after: bool) -> np.ndarray:
+    """The lift profile ``s`` over the ``count`` samples of one move, values in [0, 1].
+
+    The profile is 0, with zero slope, at the poses that must not move: the delicate
+    motion's sample just before the move (``before``) or, at the trajectory's start, the
+    move's own first sample, where the tool rests; likewise ``after`` at the end. It rises
+    by smoothstep over :data:`RAMP` of the time between them and is 1 in between.
+    """
+    # times of the samples as fractions of the span between the fixed poses around them
+    first = -1 if before else 0
+    last = count if after else count - 1
+    span = max(last - first, 1)
+    tau = (np.arange(count) - first) / span
+    u = np.clip(np.minimum(tau, 1.0 - tau) / RAMP, 0.0, 1.0)
+    return u * u * (3.0 - 2.0 * u)
+
+
+def _overlapping(points_xy_low: np.ndarray, points_xy_high: np.ndarray, box: PropBox,
+                 margin: float) -> np.ndarray:
+    """Per sample: the tool's horizontal extent overlaps ``box`` grown by ``margin``."""
+    low = np.array(box.low[:2]) - margin
+    high = np.array(box.high[:2]) + margin
+    return np.all((points_xy_high >= low) & (points_xy_low <= high), axis=1)
+
+
+def lift_moves(
+    poses: np.ndarray,
+    delicate: Sequence[tuple[int, int]],
+    corners: np.ndarray,
+    obstacles: Sequence[PropBox],
+    clearance: float = CLEARANCE,
+) -> LiftedMoves:
+    """Raise the move motions of ``poses`` over the props in their way.
+
+    Parameters
+    ----------
+    poses : ndarray, shape (L, 7)
+        Tool poses ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternions).
+    delicate : sequence of (start, end)
+        Inclusive sample ranges of the delicate motions (``Deduction.segments``); these
+        samples are never changed.
+    corners : ndarray, shape (P, 3)
+        Points bounding the held tool, in the tool frame (:func:`tool_corners`), metres.
+    obstacles : sequence of PropBox
+        The props standing in the scene (:func:`scene_obstacles`).
+    clearance : float
+        Height of the tool's lowest point above a prop's top when passing over it, metres.
+
+    Returns
+    -------
+    LiftedMoves
+    """
+    poses = np.asarray(poses, dtype=np.float64)
+    if poses.ndim != 2 or poses.shape[1] != 7:
+        raise ValueError(f"poses must have shape (L, 7); got {poses.shape}")
+    corners = np.asarray(corners, dtype=np.float64).reshape(-1, 3)
+    out = poses.copy()
+    moves = move_ranges(len(poses), delicate)
+    lifts, capped = [], []
+    # world positions of the tool's corners at every sample, shape (L, P, 3)
+    world = poses[:, None, :3] + rotate(poses[:, None, 3:], corners[None, :, :])
+    lowest = world[..., 2].min(axis=1)
+    xy_low, xy_high = world[..., :2].min(axis=1), world[..., :2].max(axis=1)
+    for first, last in moves:
+        samples = np.arange(first, last + 1)
+        ends = [first - 1 if first > 0 else first, last + 1 if last < len(poses) - 1 else last]
+        profile = plateau(len(samples), before=first > 0, after=last < len(poses) - 1)
+        sized = profile >= _RAMP_FLOOR
+        needed = 0.0
+        for box in obstacles:
+            at_ends = _overlapping(xy_low[ends], xy_high[ends], box, clearance)
+            if (at_ends & (lowest[ends] < box.high[2] + clearance)).any():
+                continue  # the object worked on just before or after this move
+            over = _overlapping(xy_low[samples], xy_high[samples], box, clearance) & sized
+            if over.any():
+                gaps = box.high[2] + clearance - lowest[samples][over]
+                needed = max(needed, float(np.max(gaps / profile[over])))
+        lift = min(needed, MAX_LIFT)
+        lifts.append(lift)
+        capped.append(needed > MAX_LIFT)
+        out[samples, 2] += lift * profile
+    return LiftedMoves(out, tuple(moves), tuple(lifts), tuple(capped))
+
+
+def _geom_corners(model: mujoco.MjModel, geom: int) -> np.ndarray:
+    """The 8 corners of a geom's bounding box in its own frame, shape (8, 3)."""
+    centre, half = model.geom_aabb[geom, :3], model.geom_aabb[geom, 3:]
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    return centre + signs * half
+
+
+def _colliding_geoms(model: mujoco.MjModel, body: int) -> np.ndarray:
+    geoms = np.flatnonzero(model.geom_bodyid == body)
+    return geoms[(model.geom_contype[geoms] | model.geom_conaffinity[geoms]) != 0]
+
+
+def tool_corners(model: mujoco.MjModel, tool_body: int) -> np.ndarray:
+    """Corners of the bounding boxes of the tool body's collision geoms, in the body's frame.
+
+    Returns
+    -------
+    ndarray, shape (8 G, 3)
+        Metres, for the ``G`` collision geoms of ``tool_body``.
+    """
+    points = []
+    for geom in _colliding_geoms(model, tool_body):
+        local = _geom_corners(model, geom)
+        quaternion = np.broadcast_to(model.geom_quat[geom], (len(local), 4))
+        points.append(model.geom_pos[geom] + rotate(quaternion, local))
+    if not points:
+        raise ValueError(f"body {model.body(tool_body).name!r} has no collision geoms")
+    return np.vstack(points)
+
+
+def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int]) -> list[PropBox]:
+    """World boxes of the props ``bodies`` (name -> body id) where the model places them."""
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    boxes = []
+    for name, body in bodies.items():
+        corners = [data.geom_xpos[g] + _geom_corners(model, g) @ data.geom_xmat[g].reshape(3, 3).T
+                   for g in _colliding_geoms(model, body)]
+        if not corners:
+            continue
+        points = np.vstack(corners)
+        boxes.append(PropBox(name, tuple(points.min(axis=0)), tuple(points.max(axis=0))))
+    return boxes

@@ -1,0 +1,161 @@
+"""Tests of sim.clearance: lifting move motions over the props in their way."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from deduction.moves import hermite_curve
+from sim import clearance, replay
+from sim import scene as scenes
+from sim.tools import rotate
+
+_UPRIGHT = np.array([1.0, 0.0, 0.0, 0.0])
+_POINT = np.zeros((1, 3))  # a tool that is a single point at its frame's origin
+
+
+def _line(length: int, x0: float, x1: float, z: float) -> np.ndarray:
+    poses = np.zeros((length, 7))
+    poses[:, 0] = np.linspace(x0, x1, length)
+    poses[:, 2] = z
+    poses[:, 3:] = _UPRIGHT
+    return poses
+
+
+def _box(name: str, x0: float, x1: float, top: float) -> clearance.PropBox:
+    return clearance.PropBox(name, (x0, -0.05, 0.0), (x1, 0.05, top))
+
+
+def test_move_ranges_are_the_samples_outside_the_delicate_motions() -> None:
+    assert clearance.move_ranges(20, [(3, 5), (6, 9), (15, 19)]) == [(0, 2), (10, 14)]
+    assert clearance.move_ranges(5, []) == [(0, 4)]
+    assert clearance.move_ranges(5, [(0, 4)]) == []
+    with pytest.raises(ValueError, match="outside samples"):
+        clearance.move_ranges(5, [(3, 5)])
+    with pytest.raises(ValueError, match="overlaps"):
+        clearance.move_ranges(10, [(2, 5), (4, 7)])
+
+
+def test_plateau_starts_flat_at_fixed_poses_and_reaches_one() -> None:
+    profile = clearance.plateau(21, before=True, after=True)
+    assert profile.max() == pytest.approx(1.0)
+    assert profile[10] == pytest.approx(1.0)
+    assert profile[0] < 0.1 and profile[-1] < 0.1  # one sample after a fixed pose
+    assert np.all(np.diff(profile[:6]) > 0)  # rising, then flat
+    resting = clearance.plateau(21, before=False, after=False)
+    assert resting[0] == 0.0 and resting[-1] == 0.0  # the tool rests on those samples
+
+
+def test_a_move_through_a_prop_is_lifted_over_it_and_delicate_samples_stay() -> None:
+    poses = _line(40, 0.0, 1.0, 0.01)
+    delicate = [(0, 4), (35, 39)]
+    obstacle = _box("E", 0.45, 0.55, 0.09)
+    lifted = clearance.lift_moves(poses, delicate, _POINT, [obstacle], clearance=0.02)
+    assert lifted.moves == ((5, 34),)
+    assert lifted.lifts[0] > 0.1 - 0.01 and not lifted.capped[0]
+    np.testing.assert_array_equal(lifted.poses[:5], poses[:5])
+    np.testing.assert_array_equal(lifted.poses[35:], poses[35:])
+    np.testing.assert_array_equal(lifted.poses[:, [0, 1, 3, 4, 5, 6]],
+                                  poses[:, [0, 1, 3, 4, 5, 6]])  # only z changes
+    over = (lifted.poses[:, 0] >= 0.45 - 0.02) & (lifted.poses[:, 0] <= 0.55 + 0.02)
+    assert np.all(lifted.poses[over, 2] >= 0.09 + 0.02 - 1e-12)
+    # C1 where the move meets a delicate motion: the first step changes by a small fraction
+    step_before, step_after = np.diff(poses[4:6, 2])[0], np.diff(lifted.poses[4:6, 2])[0]
+    assert abs(step_after - step_before) < 0.05 * lifted.lifts[0]
+
+
+def test_nothing_in_the_way_leaves_the_trajectory_as_it_is() -> None:
+    poses = _line(40, 0.0, 1.0, 0.2)  # above the prop
+    beside = clearance.PropBox("D", (0.45, 0.3, 0.0), (0.55, 0.4, 0.09))  # beside the path
+    lifted = clearance.lift_moves(poses, [(0, 4), (35, 39)], _POINT,
+                                  [_box("E", 0.45, 0.55, 0.09), beside])
+    np.testing.assert_array_equal(lifted.poses, poses)
+    assert lifted.lifts == (0.0,)
+
+
+def test_the_object_worked_on_at_a_move_end_is_no_obstacle_of_that_move() -> None:
+    poses = _line(40, 0.0, 0.5, 0.05)  # ends inside the prop's box, below its top: a pour
+    worked_on = _box("B", 0.45, 0.55, 0.09)
+    lifted = clearance.lift_moves(poses, [(0, 4), (35, 39)], _POINT, [worked_on])
+    np.testing.assert_array_equal(lifted.poses, poses)
+    above = _line(40, 0.0, 0.6, 0.0)  # over the prop from sample 28 on
+    above[34:, 2] = 0.2  # arrives above the prop, coming through it low
+    lifted = clearance.lift_moves(above, [(0, 4), (35, 39)], _POINT, [worked_on])
+    assert lifted.lifts[0] > 0.0
+
+
+def test_the_lift_is_capped() -> None:
+    poses = _line(40, 0.0, 1.0, 0.0)
+    tower = _box("E", 0.45, 0.55, 1.0)
+    lifted = clearance.lift_moves(poses, [(0, 4), (35, 39)], _POINT, [tower])
+    assert lifted.capped == (True,) and lifted.lifts == (clearance.MAX_LIFT,)
+
+
+def test_lift_moves_refuses_bad_poses() -> None:
+    with pytest.raises(ValueError, match=r"shape \(L, 7\)"):
+        clearance.lift_moves(np.zeros((5, 3)), [], _POINT, [])
+
+
+def test_scene_geometry_bounds_the_vessels() -> None:
+    objects = {"B": (0.3, -0.2, 0.0, 0.3), "C": (0.4, 0.0, 0.0, 0.0),
+               "D": (0.3, 0.2, 0.0, 0.0), "E": (0.45, -0.3, 0.0, 0.0)}
+    scene = scenes.build_scene("pouring", objects, robot=False, granules=False)
+    boxes = clearance.scene_obstacles(scene.model,
+                                      {name: scene.object_body(name) for name in objects})
+    assert [box.name for box in boxes] == ["B", "C", "D", "E"]
+    for box in boxes:
+        x, y = objects[box.name][:2]
+        assert box.low[0] < x < box.high[0] and box.low[1] < y < box.high[1]
+        assert box.high[2] == pytest.approx(0.09, abs=1e-6)  # sim/tools.py Vessel.height
+        assert 0.069 < box.high[0] - box.low[0] < 0.09  # 2 x 0.035 m, a little more yawed
+    corners = clearance.tool_corners(scene.model, scene.tool_body)
+    assert corners[:, 2].min() == pytest.approx(0.0, abs=1e-9)
+    assert corners[:, 2].max() == pytest.approx(0.09, abs=1e-9)
+    assert np.abs(corners[:, :2]).max() == pytest.approx(0.035, abs=2e-3)
+
+
+@pytest.fixture(scope="module")
+def crossing() -> tuple[dict, np.ndarray, list[tuple[int, int]]]:
+    """A person's 2-vessel pour whose approach to B is replaced by the Hermite move of
+    eq. 3.3 (as a generated trajectory has it), with vessel E standing in that move's way."""
+    from sim.demonstrators.pouring import pouring
+
+    demo = pouring(("B", "C"), "same", count=1, rng=np.random.default_rng(0))[0]
+    poses = np.array(demo.poses)
+    first_pour = int(np.flatnonzero(np.asarray(demo.labels) == "pour:B")[0])
+    poses[: first_pour + 1] = hermite_curve(poses[0], np.zeros(7), poses[first_pour],
+                                            poses[first_pour + 1] - poses[first_pour],
+                                            0, first_pour)
+    objects = dict(demo.objects)
+    middle = poses[first_pour // 2, :2]
+    objects["E"] = (float(middle[0]), float(middle[1]), 0.0, 0.0)
+    return objects, poses, [(first_pour, len(poses) - 1)]
+
+
+def test_the_crossing_move_runs_through_the_prop_unless_lifted(crossing) -> None:
+    objects, poses, delicate = crossing
+    scene = scenes.build_scene("pouring", objects, robot=False, granules=False)
+    boxes = clearance.scene_obstacles(scene.model, {"E": scene.object_body("E")})
+    corners = clearance.tool_corners(scene.model, scene.tool_body)
+
+    def lowest_over_e(trajectory: np.ndarray) -> float:
+        world = trajectory[:, None, :3] + rotate(trajectory[:, None, 3:], corners[None])
+        low, high = world[..., :2].min(axis=1), world[..., :2].max(axis=1)
+        over = np.all((high >= boxes[0].low[:2]) & (low <= boxes[0].high[:2]), axis=1)
+        return float(world[over][..., 2].min())
+
+    assert lowest_over_e(poses) < boxes[0].high[2]  # the held vessel passes through E
+    lifted = clearance.lift_moves(poses, delicate, corners, boxes)
+    assert lowest_over_e(lifted.poses) >= boxes[0].high[2] + clearance.CLEARANCE - 1e-9
+
+
+def test_the_robot_pours_after_the_lifted_move_and_fails_without(crossing) -> None:
+    objects, poses, delicate = crossing
+    knocked = replay.execute_and_score("pouring", objects, poses, 30.0, targets=["B", "C"],
+                                       seed=0)
+    assert not knocked.success and knocked.scores["spilled"] > 75, knocked.scores
+    done = replay.execute_and_score("pouring", objects, poses, 30.0, targets=["B", "C"],
+                                    seed=0, delicate=delicate)
+    assert done.success, done.scores
+    assert done.execution["move_lifts_m"][0] > 0.0
+    assert done.scores["received"]["E"] == 0
