@@ -65,6 +65,20 @@ def test_the_bowl_enters_jars_and_cup_only_inside_their_actions(demos):
                 assert (demo.labels[low] != "").all(), name
 
 
+def test_the_spoon_is_carried_over_cup_b_not_through_it():
+    """Outside its actions in B the bowl passes near the cup only above the rim (the way
+    from the resting spoon to the first jar often crosses the cup)."""
+    crossings = 0
+    for demo in coffee(1, 24, np.random.default_rng(7)):
+        bowl, (x, y) = demo.poses[:, :3], demo.objects["B"][:2]
+        reach = VESSEL.outer_radius + SPOON.bowl_radius
+        near = np.linalg.norm(bowl[:, :2] - [x, y], axis=1) < reach
+        free = ~np.char.endswith(demo.labels.astype(str), ":B")
+        crossings += bool((near & free).any())
+        assert (bowl[near & free, 2] > VESSEL.height + 0.01).all()
+    assert crossings >= 3  # the case arises
+
+
 def test_stirring_circles_inside_b_below_its_rim(demos):
     for group in demos.values():
         for demo in group:

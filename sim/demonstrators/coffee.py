@@ -17,7 +17,7 @@ import numpy as np
 from tqdm import tqdm
 
 from deduction import Demonstration
-from sim.demonstrators.motion import bounded_normal
+from sim.demonstrators.motion import bounded_normal, move_duration
 from sim.demonstrators.rotations import tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
@@ -58,6 +58,10 @@ _TIP_TIME = 0.40  # s, mean time to tip the bowl over, and to turn it back
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PAUSE = (0.3, (0.05, 0.20))  # probability and duration range (s) of a pause before a reach
 _PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at most
+# The way from the resting spoon to the first jar may pass over cup B: the person then lifts
+# the bowl over the cup (the spoon would otherwise knock it over).
+_CUP_IN_THE_WAY = VESSEL.outer_radius + SPOON.bowl_radius + 0.02  # m, path to cup axis
+_OVER_CUP = VESSEL.height + 0.05  # m, bowl-centre height carried over the cup
 
 
 @dataclass(frozen=True)
@@ -163,9 +167,17 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
     rest = env.rest_pose
     script = MotionScript(rest, rng, reference=tool_quaternion(HANDLE_YAW, _ENTRY_PITCH))
     script.pause(rng.uniform(*_STILL))
-    script.reach(tool_pose([x, y, rng.uniform(*_LIFT_HEIGHT)], yaw, _ENTRY_PITCH / 2),
-                 _OUT_TIME, via=True)
     cup = np.array(env.objects["B"][:3])
+    first_jar = np.array(env.jars[scoops[0]][:2])
+    lift = rng.uniform(*_LIFT_HEIGHT)
+    cup_in_the_way = segment_distance(cup[:2], np.array([x, y]), first_jar) < _CUP_IN_THE_WAY
+    if cup_in_the_way:
+        lift = max(lift, _OVER_CUP)
+    script.reach(tool_pose([x, y, lift], yaw, _ENTRY_PITCH / 2), _OUT_TIME, via=True)
+    if cup_in_the_way:  # carry the spoon over the cup at that height, then down to the jar
+        over_jar = tool_pose([*first_jar, lift], yaw, _ENTRY_PITCH)
+        script.reach(over_jar, move_duration(script.pose, over_jar, _REACH_BASE,
+                                             _REACH_PER_BIT), via=True, paced=False)
     for jar in scoops:
         _scoop(script, jar, env.jars[jar], rng)
         _empty_into_cup(script, cup, rng)
