@@ -40,6 +40,10 @@ _REST_PITCH = float(np.radians(-20.0))  # rad: resting blade tip on the table, h
 _LIFT_HEIGHT = (0.07, 0.10)  # m, blade centre after the pick-up
 _DIP_PITCH = float(np.radians(-60.0))  # rad, handle raised steeply while the blade enters
 _DIP_DEPTH = (0.050, 0.058)  # m, blade tip below the jar's rim: into the 3 cm of jam (scoring)
+# The steep blade leans towards the handle by ~3 cm at the rim: the tip goes in off the
+# jar's axis, away from the handle, so the blade passes the rim near the axis (with the tip
+# on the axis it struck the inner wall, in 5 of 40 demonstrations by up to 14 mm).
+_DIP_OFFSET = 0.015  # m, blade tip from the jar's axis, away from the handle
 _DIP_STAY = (0.08, 0.18)  # s, the blade rests in the jam before scooping
 _SCOOP_SHIFT = (0.006, 0.012)  # m, tip moved away from the handle while scooping
 _SCOOP_DEPTH = 0.02  # m, tip below the rim at the end of the scoop
@@ -49,6 +53,8 @@ _LEVEL_PITCH = (float(np.radians(-15.0)), float(np.radians(-10.0)))  # rad, then
 _LEVEL_RISE = (0.02, 0.04)  # m, risen above the jar while levelling the blade
 _LEVEL_TIME = 0.22  # s, mean
 _TIP_ABOVE_RIM = (0.010, 0.020)  # m, blade tip over the rim when entering and leaving
+_APPROACH_ABOVE_RIM = 0.04  # m, blade tip over the rim where the steep blade arrives
+_LOWER_TIME = 0.15  # s, mean, from there down to the entry
 _SPREAD_PITCH = (float(np.radians(-5.5)), float(np.radians(-2.5)))  # rad, blade nearly flat
 _SPREAD_GAP = (0.002, 0.004)  # m, blade centre above the toast's top face
 _HOVER = (0.02, 0.035)  # m, blade centre above the toast before and after spreading
@@ -120,9 +126,13 @@ def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator) -> N
     yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
     away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the blade tip
     rim = JAR.height
-    centre = jar[:2] + rng.normal(0.0, 0.002, 2)
-    _reach(script, _blade_at_tip([*centre, rim + rng.uniform(*_TIP_ABOVE_RIM)], yaw,
-                                 _DIP_PITCH))
+    centre = jar[:2] + away * _DIP_OFFSET + rng.normal(0.0, 0.002, 2)
+    # From above, then down to the entry: steepening the blade on the way over lowers its
+    # tip, which otherwise clipped the jar's rim on the near side.
+    _reach(script, _blade_at_tip([*centre, rim + _APPROACH_ABOVE_RIM], yaw, _DIP_PITCH),
+           via=True)
+    script.reach(_blade_at_tip([*centre, rim + rng.uniform(*_TIP_ABOVE_RIM)], yaw, _DIP_PITCH),
+                 _LOWER_TIME)
     with script.action("scoop:jar"):
         script.reach(_blade_at_tip([*centre, rim - rng.uniform(*_DIP_DEPTH)], yaw, _DIP_PITCH),
                      _DIP_TIME)
