@@ -3,7 +3,8 @@
 1. A virtual person demonstrates pouring into B then C a few times (30 Hz tracker).
 2. The deduction finds the intention: which delicate motions act on which vessel.
 3. A trajectory is generated for a new environment (vessels placed elsewhere).
-4. The simulated RV-2A executes it in MuJoCo; the granules in the vessels decide success.
+4. The simulated RV-2A executes it in MuJoCo (its moves lifted over vessels in their way);
+   the granules in the vessels decide success.
 5. Figures, the demonstrations, the outcome (JSON) and a video where GL works are written.
 """
 
@@ -85,7 +86,12 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     print("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
     targets = intended_targets("pouring", human)
     video_path = out / "quickstart.mp4" if video else None
-    record = _execute(execute_generated, human, trajectory, targets, seed, video_path)
+    delicate = [(start, end) for start, end, _ in split.segments]
+    print("   (the moves between the delicate motions lifted over vessels in their way)")
+    record = _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate)
+    lifts = record.get("execution", {}).get("move_lifts_m", [])
+    if any(lifts):
+        print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")
     if video_path is not None and not video_path.exists():
         video_path = None
     received = record.get("received", {})
@@ -117,7 +123,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
                             tuple(files))
 
 
-def _execute(execute_generated, human, trajectory, targets, seed, video_path):
+def _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate):
     """Execute with a video; without one (saying why) when offscreen GL is unavailable."""
     rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
     if video_path is not None:
@@ -127,9 +133,9 @@ def _execute(execute_generated, human, trajectory, targets, seed, video_path):
             RenderError = RuntimeError  # noqa: N806
         try:
             return execute_generated("pouring", dict(human.objects), trajectory, human.rate,
-                                     targets, rng, video=video_path)
+                                     targets, rng, video=video_path, delicate=delicate)
         except RenderError as error:
             print(f"   (no video: offscreen rendering failed: {error})")
             rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
     return execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
-                             rng)
+                             rng, delicate=delicate)

@@ -6,6 +6,12 @@ poses and tool rest poses the robot is given), the generated trajectory is execu
 simulated RV-2A and scored from the physics (``sim.replay.execute_and_score``) against the
 ground-truth intention of that setting. Target: at least 90 % success in every setting.
 
+The generated trajectory is executed with its move motions lifted over the props in their
+way (``sim.clearance``: the delicate motions are left as generated; the Hermite moves of
+eq. 3.3 know nothing of the other objects and ran the held vessel through them). With
+``spec_moves`` the trajectory exactly as ``deduction.generate`` returns it is executed too,
+and its successes are reported beside.
+
 As a control (``baseline``), the robot also executes the person's own trajectory in the same
 environment: when that fails too, the failure lies in the simulated execution or scoring,
 not in the deduced intention.
@@ -37,7 +43,9 @@ _ALL_SETTINGS = tuple(demos.SETTINGS)
 @dataclass(frozen=True)
 class RobotConfig:
     """``environments`` executions per setting of a deduction on ``training`` demonstrations
-    (the jam setting uses ``jam_training``: its dissertation protocol has 10)."""
+    (the jam setting uses ``jam_training``: its dissertation protocol has 10). ``baseline``
+    also executes the person's own trajectories, ``spec_moves`` the generated trajectories
+    without lifting their moves."""
 
     seed: int = 0
     training: int = 8
@@ -45,6 +53,7 @@ class RobotConfig:
     environments: int = 10
     settings: tuple[str, ...] = _ALL_SETTINGS
     baseline: bool = True
+    spec_moves: bool = True
 
 
 def make_tasks(config: RobotConfig) -> list[Task]:
@@ -55,7 +64,7 @@ def make_tasks(config: RobotConfig) -> list[Task]:
                   "environments": config.environments,
                   "demo_seed": setting_seed(config.seed, setting),
                   "environment_seed": derived_seed(config.seed, "new environments", setting),
-                  "baseline": config.baseline},
+                  "baseline": config.baseline, "spec_moves": config.spec_moves},
                  config.seed)
             for setting in config.settings]
 
@@ -68,16 +77,22 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
     result, seconds = timed_deduce(training)
     labels = training[result.validating_index].labels
     order = derived_order(result.events, labels)
+    delicate = [(segment.start, segment.end) for segment in result.segments]
     runs = []
     humans = setting_demos(setting, params["environments"], params["environment_seed"])
     for human in tqdm(humans, desc=setting, leave=False, disable=len(humans) < 3):
         trajectory = generate_for(result, human)
-        record = execute_generated(task, dict(human.objects), trajectory, human.rate,
-                                   intended_targets(task, human), rng)
+        objects, targets = dict(human.objects), intended_targets(task, human)
+        record = execute_generated(task, objects, trajectory, human.rate, targets, rng,
+                                   delicate=delicate)
         record["human_order"] = list(expected_derived_order(human.labels, background))
+        if params.get("spec_moves", False):
+            literal = execute_generated(task, objects, trajectory, human.rate, targets, rng)
+            record["spec_moves_success"] = bool(literal["success"])
+            record["spec_moves_reason"] = literal["reason"]
         if params["baseline"]:
-            control = execute_generated(task, dict(human.objects), np.array(human.poses),
-                                        human.rate, intended_targets(task, human), rng)
+            control = execute_generated(task, objects, np.array(human.poses), human.rate,
+                                        targets, rng)
             record["human_trajectory_success"] = bool(control["success"])
             record["human_trajectory_reason"] = control["reason"]
         runs.append(record)
@@ -96,11 +111,13 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
         rate = successes / len(runs) if runs else 0.0
         reasons = [r["reason"] for r in runs if not r["success"]]
         controls = [r["human_trajectory_success"] for r in runs if "human_trajectory_success" in r]
+        literal = [r["spec_moves_success"] for r in runs if "spec_moves_success" in r]
         records.append({
             "setting": setting, "derived_order": " ".join(outcome["order"]),
             "intention_found": outcome["correct"], "executions": len(runs),
             "successes": successes, "success_rate": rate,
             "meets_target": rate >= TARGET_RATE,
+            "spec_moves_successes": sum(literal) if literal else None,
             "human_trajectory_successes": sum(controls) if controls else None,
             "first_failure": reasons[0] if reasons else "",
         })
@@ -108,7 +125,12 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
     notes = [f"Target: at least {TARGET_RATE:.0%} success in every setting. Each execution "
              "is the trajectory generated for a new environment (a fresh demonstration's "
              "objects and tool rest poses), run by the simulated RV-2A and scored from the "
-             "physics against that setting's ground-truth intention. "
+             "physics against that setting's ground-truth intention. The generated "
+             "trajectory's move motions are lifted over the props in their way "
+             "(sim.clearance; delicate motions unchanged). spec_moves_successes: the same "
+             "trajectories exactly as deduction.generate returns them (Hermite moves of "
+             "eq. 3.3, which know nothing of the other objects: the held vessel or spoon runs "
+             "through props standing between two delicate motions). "
              "human_trajectory_successes: the robot executing the person's own trajectory in "
              "the same environments (control): where it fails as well, the failure lies in the "
              "simulated execution or scoring, not in the deduction."]
@@ -136,7 +158,7 @@ register(Experiment(
     summary="generated trajectories executed by the simulated RV-2A: success per setting",
     full=RobotConfig(),
     quick=RobotConfig(training=3, jam_training=3, environments=1, settings=("pour-2-same",),
-                      baseline=False),
+                      baseline=False, spec_moves=False),
     make_tasks=make_tasks,
     reduce=reduce,
     tags=frozenset({"robot", "deduction", "table"}),

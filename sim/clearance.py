@@ -16,18 +16,23 @@ Props the tool overlaps, lower than their top plus ``clearance``, at the move's 
 poses are the objects it works on there (leaving one pour, arriving at the next); they are
 not obstacles of that move.
 
-:func:`scene_obstacles` and :func:`tool_corners` read the geometry from a compiled scene.
+:func:`scene_obstacles` and :func:`tool_corners` read the geometry from a compiled scene;
+:func:`lift_moves_in_scene` does it all for a task scene (``sim.scene.build_scene``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from sim.tools import rotate
+
+if TYPE_CHECKING:  # sim.scene imports nothing from here; the hint only
+    from sim.scene import Scene
 
 CLEARANCE = 0.02  # m, lowest tool point above a prop's top while passing over it (assumption)
 MAX_LIFT = 0.2  # m, largest lift of a move (assumption: keeps the tool in the RV-2A's reach)
@@ -230,3 +235,21 @@ def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int]) -> list[PropB
         points = np.vstack(corners)
         boxes.append(PropBox(name, tuple(points.min(axis=0)), tuple(points.max(axis=0))))
     return boxes
+
+
+def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tuple[int, int]],
+                        clearance: float = CLEARANCE) -> LiftedMoves:
+    """:func:`lift_moves` over the props of ``scene``, for the tool it holds.
+
+    Parameters
+    ----------
+    scene : sim.scene.Scene
+        A task scene (with or without the robot and granules: only the props' and the held
+        tool's collision geoms are read).
+    poses, delicate, clearance
+        As for :func:`lift_moves`.
+    """
+    obstacles = scene_obstacles(scene.model,
+                                {name: scene.object_body(name) for name in scene.objects})
+    return lift_moves(poses, delicate, tool_corners(scene.model, scene.tool_body), obstacles,
+                      clearance)

@@ -119,10 +119,7 @@ def execute_and_score(
     model = scene.model
     lifted = None
     if delicate is not None:
-        obstacles = clearance.scene_obstacles(
-            model, {name: scene.object_body(name) for name in scene.objects})
-        lifted = clearance.lift_moves(poses, delicate,
-                                      clearance.tool_corners(model, scene.tool_body), obstacles)
+        lifted = clearance.lift_moves_in_scene(scene, poses, delicate)
         poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)

@@ -80,12 +80,19 @@ def jam_deduction() -> deduction.Deduction:
 def test_deduced_policy_generates_for_the_observed_table(jam_deduction) -> None:
     env = FruitJamEnv()
     observation, _ = env.reset(seed=5)
-    policy = DeducedTrajectoryPolicy(jam_deduction, "jam")
+    policy = DeducedTrajectoryPolicy(jam_deduction, "jam", clear_moves=False)
     planned = policy.plan(observation)
     objects = {name: tuple(env.environment.objects[name]) for name in ("jar", "toast")}
     expected = deduction.generate(jam_deduction, objects, start=observation["tool_pose"],
                                   end=observation["tool_pose"])
     np.testing.assert_allclose(planned, expected, atol=1e-9)
+    cleared = DeducedTrajectoryPolicy(jam_deduction, "jam").plan(observation)
+    np.testing.assert_allclose(cleared[:, [0, 1, 3, 4, 5, 6]], expected[:, [0, 1, 3, 4, 5, 6]],
+                               atol=1e-12)  # moves only rise
+    assert np.all(cleared[:, 2] >= expected[:, 2] - 1e-12)
+    for segment in jam_deduction.segments:
+        np.testing.assert_allclose(cleared[segment.start : segment.end + 1],
+                                   expected[segment.start : segment.end + 1], atol=1e-12)
     assert policy.rate == jam_deduction.validating.rate
     other, _ = env.reset(seed=6)
     assert not np.allclose(policy.plan(other)[len(planned) // 2], planned[len(planned) // 2])

@@ -1,10 +1,13 @@
 from experiments.robot_success import TARGET_RATE, RobotConfig, make_tasks, reduce
 
 
-def _run(success: bool, reason: str = "", control: bool | None = None) -> dict:
+def _run(success: bool, reason: str = "", control: bool | None = None,
+         literal: bool | None = None) -> dict:
     run = {"task": "pouring", "success": success, "reason": reason}
     if control is not None:
         run["human_trajectory_success"] = control
+    if literal is not None:
+        run["spec_moves_success"] = literal
     return run
 
 
@@ -13,13 +16,15 @@ def test_tasks_carry_the_jam_training_size():
     assert len(tasks) == 9
     assert tasks["jam"].params["training"] == 10 and tasks["pour-2-same"].params["training"] == 8
     assert tasks["coffee-1"].params["demo_seed"] != tasks["coffee-2"].params["demo_seed"]
+    assert tasks["jam"].params["spec_moves"] and tasks["jam"].params["baseline"]
 
 
 def test_reduce_rates_against_the_target_and_says_why():
     config = RobotConfig(environments=10, settings=("pour-2-same", "coffee-1", "pour-3-same"))
     results = {
         "pour-2-same": {"order": ["B", "C"], "correct": True,
-                        "runs": [_run(True)] * 9 + [_run(False, "B got 2/150")]},
+                        "runs": [_run(True, literal=False)] * 9
+                        + [_run(False, "B got 2/150", literal=False)]},
         "pour-3-same": {"order": ["B", "C", "D"], "correct": True,
                         "runs": [_run(False, "spilled 140", control=True)] * 10},
         "coffee-1": {"order": ["background", "B"], "correct": False,
@@ -34,5 +39,6 @@ def test_reduce_rates_against_the_target_and_says_why():
     assert "deduced intention is wrong" in outcome.notes
     assert "pour-2-same**" not in outcome.notes
     assert outcome.table.column("human_trajectory_successes") == [None, 0, 10]
+    assert outcome.table.column("spec_moves_successes") == [0, None, None]
     assert "generated trajectory itself fails physically" in outcome.notes
     assert "also fails the person's own trajectory (0/10" in outcome.notes

@@ -2,7 +2,8 @@
 
 :class:`DeducedTrajectoryPolicy` is the method of the dissertation as a policy: at every
 reset it generates the deduced intention's trajectory for the table it observes
-(``deduction.generate``, from the tool's resting pose back to it), turns it into RV-2A joint
+(``deduction.generate``, from the tool's resting pose back to it; its move motions lifted
+over the props in their way, ``sim.clearance``), turns it into RV-2A joint
 commands at 141 Hz (``sim.trajectory.tool_to_joint_trajectory``: resampling, the grasp
 offset, inverse kinematics nearest the robot's configuration), slowed down uniformly where
 a joint would exceed its Table 4.2 speed as ``sim.replay.execute_and_score`` does (at most
@@ -29,7 +30,9 @@ import numpy as np
 
 from deduction import BACKGROUND, Deduction, generate
 from sim import tools
-from sim.replay import SETTLE_AFTER, speed_limit_scale
+from sim.clearance import lift_moves_in_scene
+from sim.replay import SETTLE_AFTER, fixed_props, speed_limit_scale
+from sim.scene import build_scene
 from sim.trajectory import COMMAND_RATE, tool_to_joint_trajectory
 
 
@@ -131,12 +134,16 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
         Seconds the last command is held before :attr:`finished`.
     slow_to_limits : bool
         Slow the trajectory down to the joint speed limits (see :class:`ToolTrajectoryPolicy`).
+    clear_moves : bool
+        Lift the generated move motions over the props in their way
+        (``sim.clearance.lift_moves``), as ``experiments robot-success`` executes them.
     """
 
     def __init__(self, result: Deduction, task: str, hold: float = SETTLE_AFTER,
-                 slow_to_limits: bool = True) -> None:
+                 slow_to_limits: bool = True, clear_moves: bool = True) -> None:
         super().__init__(task, rate=result.validating.rate, hold=hold,
                          slow_to_limits=slow_to_limits)
+        self.clear_moves = clear_moves
         unknown = set(result.object_names) - set(self.object_names) - {BACKGROUND}
         if unknown:
             raise ValueError(f"the deduction knows objects {sorted(unknown)} that the {task} "
@@ -145,7 +152,15 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
         self.trajectory: np.ndarray | None = None
 
     def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
-        """``deduction.generate`` for the observed objects, from the tool's pose back to it."""
+        """``deduction.generate`` for the observed objects, from the tool's pose back to it,
+        with the moves lifted clear of the props (``clear_moves``)."""
         start = np.asarray(observation["tool_pose"], dtype=np.float64)
-        self.trajectory = generate(self.result, self.objects(observation), start=start, end=start)
+        objects = self.objects(observation)
+        trajectory = generate(self.result, objects, start=start, end=start)
+        if self.clear_moves:
+            scene = build_scene(self.task, objects, fixed=fixed_props(self.task), robot=False,
+                                granules=False)
+            delicate = [(segment.start, segment.end) for segment in self.result.segments]
+            trajectory = lift_moves_in_scene(scene, trajectory, delicate).poses
+        self.trajectory = trajectory
         return self.trajectory
