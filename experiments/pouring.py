@@ -195,7 +195,7 @@ register(_experiment(
 ))
 register(_experiment(
     "fig-4.8", "pouring error against the number of training demonstrations (2 to 8)",
-    PouringConfig(train_sizes=(2, 3, 4, 5, 6, 7, 8), repetitions=2),
+    PouringConfig(train_sizes=(2, 3, 4, 5, 6, 7, 8)),  # 5 repetitions, as Table 4.4
     PouringConfig(count=5, train_sizes=(2, 3), repetitions=1, settings=_QUICK_SETTINGS,
                   max_tests=1),
     reduce_errors_by_size, {"figure"},
