@@ -18,7 +18,8 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from sim.trajectory import JointTrajectory, SpeedViolation, speed_violations
+from sim.joint_trajectory import JointTrajectory
+from sim.speed import SpeedViolation, speed_violations
 
 ROBOT_SCENE = Path(__file__).resolve().parent.parent / "assets" / "rv2a" / "scene_robot.xml"
 FLANGE_SITE = "flange"  # site name in assets/rv2a/rv2a.xml

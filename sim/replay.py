@@ -18,8 +18,10 @@ from deduction import load_demonstrations, load_metadata
 from sim import clearance, layout, scoring, tools
 from sim import scene as scenes
 from sim.execution import execute, set_configuration
-from sim.kinematics import HOME, MAX_JOINT_SPEED
-from sim.trajectory import COMMAND_RATE, JointTrajectory, resample_poses, tool_to_joint_trajectory
+from sim.joint_trajectory import JointTrajectory
+from sim.resampling import COMMAND_RATE, resample_poses
+from sim.rv2a import HOME, MAX_JOINT_SPEED
+from sim.trajectory import tool_to_joint_trajectory
 
 SETTLE_BEFORE = 0.25  # s held still at the first pose: the granules settle in their containers
 SETTLE_AFTER = 0.6  # s held still at the last pose: poured granules land and come to rest

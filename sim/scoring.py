@@ -22,7 +22,8 @@ import mujoco
 import numpy as np
 
 from sim import tools
-from sim.scene import Scene, set_granule
+from sim.granules import set_granule
+from sim.scene import Scene
 
 # Pouring: an intended vessel must receive at least this share of vessel A's granules. With
 # up to four targets an even split gives each 25 %; 5 % (8 of 150) is a pour that clearly

@@ -35,7 +35,7 @@ def test_an_unreachable_demonstration_is_reported():
 
 def test_an_arm_through_a_vessel_has_negative_clearance():
     from sim.demonstrators.feasibility import arm_clearance
-    from sim.kinematics import HOME, arm_points
+    from sim.rv2a import HOME, arm_points
 
     wrist = arm_points(HOME[None])[0, 3]
     gaps = arm_clearance(HOME[None], {"in": (wrist[0], wrist[1], 0.03, wrist[2] + 0.1),

@@ -17,14 +17,8 @@ from sim.envs.actions import (
     rotation_vector_quaternion,
 )
 from sim.envs.jam import FruitJamEnv
-from sim.kinematics import (
-    HOME,
-    JOINT_LOWER,
-    JOINT_UPPER,
-    MAX_JOINT_SPEED,
-    forward_kinematics,
-    matrix_to_pose,
-)
+from sim.poses import matrix_to_pose
+from sim.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
 
 TOOL = tools.KNIFE_TOOL
 

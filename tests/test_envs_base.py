@@ -14,7 +14,7 @@ from sim.envs.actions import COMMAND_PERIOD
 from sim.envs.base import ToolHandlingEnv
 from sim.envs.coffee import CoffeeEnv
 from sim.envs.jam import FruitJamEnv
-from sim.kinematics import MAX_JOINT_SPEED, forward_kinematics
+from sim.rv2a import MAX_JOINT_SPEED, forward_kinematics
 
 
 def test_same_seed_same_episode_other_seed_other_table() -> None:
@@ -148,7 +148,7 @@ def test_the_base_class_is_abstract_in_its_assessment() -> None:
 
 def test_a_step_is_a_command_of_sim_execution() -> None:
     from sim.execution import execute
-    from sim.trajectory import JointTrajectory
+    from sim.joint_trajectory import JointTrajectory
 
     env = FruitJamEnv()
     _, info = env.reset(seed=3)

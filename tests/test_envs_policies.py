@@ -11,7 +11,7 @@ from sim.envs.actions import COMMAND_PERIOD
 from sim.envs.jam import FruitJamEnv
 from sim.envs.policies import DeducedTrajectoryPolicy, ToolTrajectoryPolicy
 from sim.replay import SETTLE_AFTER
-from sim.trajectory import COMMAND_RATE
+from sim.resampling import COMMAND_RATE
 
 RATE = 30.0  # Hz
 

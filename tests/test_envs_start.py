@@ -11,7 +11,8 @@ from sim import demonstrators, tools
 from sim import scene as scenes
 from sim.envs.start import robot_penetrations, sample_start
 from sim.execution import set_configuration
-from sim.kinematics import HOME, inverse_kinematics
+from sim.inverse_kinematics import inverse_kinematics
+from sim.rv2a import HOME
 
 
 def build_pouring(objects: dict) -> scenes.Scene:

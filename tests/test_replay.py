@@ -129,8 +129,8 @@ def test_execute_and_score_refuses_a_bad_trajectory() -> None:
 
 
 def test_speed_limit_scale_brings_commands_within_table_4_2() -> None:
-    from sim.kinematics import MAX_JOINT_SPEED
-    from sim.trajectory import JointTrajectory
+    from sim.joint_trajectory import JointTrajectory
+    from sim.rv2a import MAX_JOINT_SPEED
 
     times = np.arange(10) / 141.0
     qd = np.zeros((10, 6))

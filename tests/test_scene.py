@@ -79,16 +79,6 @@ def test_granules_start_inside_vessel_a_and_stay_there() -> None:
     assert _warnings(data) == {}
 
 
-def test_cavity_lattice_packs_without_overlap_inside_the_wall() -> None:
-    radius, inner = 0.004, tools.VESSEL.inner_radius
-    points = scene.cavity_lattice(inner, tools.VESSEL.bottom, radius, 150)
-    assert points.shape == (150, 3)
-    gaps = np.linalg.norm(points[:, None] - points[None], axis=2) + np.eye(150)
-    assert gaps.min() >= 2 * radius
-    assert np.hypot(points[:, 0], points[:, 1]).max() <= inner - radius
-    assert points[:, 2].min() >= tools.VESSEL.bottom + radius
-
-
 def test_vessel_file_matches_the_contract() -> None:
     model = mujoco.MjModel.from_xml_path(str(scene.ASSETS / "props" / "vessel.xml"))
     data = mujoco.MjData(model)
@@ -139,3 +129,12 @@ def test_mocap_flange_is_refused_when_the_robot_is_in_the_scene() -> None:
     built = scene.build_scene("jam", ENVIRONMENTS["jam"], granules=False)
     with pytest.raises(scene.SceneError, match="robot"):
         scene.set_mocap_flange(built, mujoco.MjData(built.model), np.zeros(7))
+
+
+def test_the_names_moved_to_sim_granules_are_re_exported() -> None:
+    from sim import granules
+
+    shared = set(scene.__all__) & set(vars(granules))
+    assert shared
+    for name in shared:
+        assert getattr(scene, name) is getattr(granules, name), name

@@ -1,4 +1,5 @@
-"""Resampling to 141 Hz, tool-to-joint conversion with continuity, joint-speed reports."""
+"""Tool-to-joint conversion with continuity at 141 Hz and fitting the joint speed limits
+(sim/trajectory.py), and the names it re-exports."""
 
 from __future__ import annotations
 
@@ -24,49 +25,6 @@ def _smooth_joint_path(rate: float, duration: float) -> np.ndarray:
     start = np.deg2rad([-20.0, 10.0, 100.0, 10.0, 60.0, -30.0])
     end = np.deg2rad([25.0, 35.0, 120.0, -20.0, 80.0, 40.0])
     return start + blend[:, None] * (end - start)
-
-
-def _z_turn(angle: float) -> np.ndarray:
-    return np.array([np.cos(angle / 2), 0.0, 0.0, np.sin(angle / 2)])
-
-
-def test_resampling_a_linear_ramp_is_exact_and_ends_on_the_last_sample() -> None:
-    rate = 30.0
-    times_in = np.arange(31) / rate
-    poses = np.zeros((31, 7))
-    poses[:, 0] = 0.2 + 0.3 * times_in
-    poses[:, 2] = 0.1 - 0.05 * times_in
-    poses[:, 3:] = _z_turn(0.4)
-    times, resampled = traj.resample_poses(poses, rate)
-    assert times.size == 142  # 1 s at 141 Hz, both ends included
-    assert times[-1] == pytest.approx(1.0)
-    np.testing.assert_allclose(np.diff(times), 1.0 / 141.0)
-    np.testing.assert_allclose(resampled[:, 0], 0.2 + 0.3 * times, atol=1e-12)
-    np.testing.assert_allclose(resampled[:, 2], 0.1 - 0.05 * times, atol=1e-12)
-    np.testing.assert_allclose(resampled[:, 3:], np.tile(_z_turn(0.4), (142, 1)), atol=1e-12)
-
-
-def test_slerp_of_a_constant_rate_turn_is_exact() -> None:
-    rate, speed = 30.0, 1.2  # rad/s about +z
-    times_in = np.arange(16) / rate
-    poses = np.zeros((16, 7))
-    poses[:, 3:] = np.array([_z_turn(speed * t) for t in times_in])
-    times, resampled = traj.resample_poses(poses, rate)
-    expected = np.array([_z_turn(speed * t) for t in times])
-    np.testing.assert_allclose(resampled[:, 3:], expected, atol=1e-12)
-
-
-def test_slerp_takes_the_short_way_between_q_and_minus_q() -> None:
-    start = np.tile(_z_turn(0.3), (5, 1))
-    result = traj.slerp(start, -start, np.linspace(0.0, 1.0, 5))
-    np.testing.assert_allclose(result, start, atol=1e-12)
-
-
-def test_short_trajectory_ends_one_period_before_an_off_grid_end() -> None:
-    poses = np.tile([0.3, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0], (4, 1))  # 0.1 s at 30 Hz
-    times, _ = traj.resample_poses(poses, 30.0)
-    assert times.size == 15  # floor(0.1 * 141) + 1
-    assert 0.1 - 1.0 / 141.0 < times[-1] <= 0.1
 
 
 def test_joint_trajectory_reproduces_the_tool_path_and_stays_continuous() -> None:
@@ -165,29 +123,11 @@ def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> N
         traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], max_slow_down=1e3)
 
 
-def test_speed_violations_name_the_joint_count_and_peak() -> None:
-    qd = np.zeros((50, 6))
-    qd[20:23, 1] = np.deg2rad([160.0, 200.0, 155.0])  # J2 limit 150 deg/s
-    qd[40, 5] = -np.deg2rad(320.0)  # J6 limit 330 deg/s: fine
-    violations = traj.speed_violations(qd)
-    assert len(violations) == 1
-    assert violations[0].joint == 2
-    assert violations[0].samples == 3
-    assert violations[0].first_sample == 20
-    assert violations[0].peak_speed == pytest.approx(np.deg2rad(200.0))
-    assert "J2" in str(violations[0])
+def test_the_names_moved_to_the_step_modules_are_re_exported() -> None:
+    from sim import joint_trajectory, resampling, speed
 
-
-def test_joint_trajectory_refuses_bad_values() -> None:
-    times = np.arange(5) / 141.0
-    with pytest.raises(ValueError, match="shape"):
-        traj.JointTrajectory(times=times, q=np.zeros((5, 5)), qd=np.zeros((5, 6)))
-    q = np.zeros((5, 6))
-    q[3, 2] = np.inf
-    with pytest.raises(ValueError, match="sample 3"):
-        traj.JointTrajectory(times=times, q=q, qd=np.zeros((5, 6)))
-    with pytest.raises(ValueError, match="increase"):
-        traj.JointTrajectory(times=times[::-1], q=np.zeros((5, 6)), qd=np.zeros((5, 6)))
-    frozen = traj.JointTrajectory(times=times, q=np.zeros((5, 6)), qd=np.zeros((5, 6)))
-    with pytest.raises(ValueError):
-        frozen.q[0, 0] = 1.0
+    for module in (resampling, joint_trajectory, speed):
+        shared = set(traj.__all__) & set(vars(module))
+        assert shared
+        for name in shared:
+            assert getattr(traj, name) is getattr(module, name), name

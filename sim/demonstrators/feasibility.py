@@ -13,15 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction import Demonstration
-from sim.kinematics import (
-    ARM_POINT_RADII,
-    JOINT_LOWER,
-    JOINT_UPPER,
-    MAX_JOINT_SPEED,
-    arm_points,
-    reachable,
-)
+from sim.kinematics import reachable
 from sim.layout import COFFEE_JAR_PLACES
+from sim.rv2a import ARM_POINT_RADII, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, arm_points
 from sim.tools import JAR, TOAST, VESSEL, held_tool
 from sim.trajectory import tool_to_joint_trajectory
 

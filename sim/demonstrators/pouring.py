@@ -56,7 +56,7 @@ _PLACE_TIME = 0.25  # s, mean time of the final set-down
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PUT_BACK = 0.01  # m, how far from the pick-up place vessel A is put down, at most
 # The RV-2A grasps vessel A from the side (sim/tools.py): its gripper, flange and wrist
-# housing (radius 0.049 m, sim/kinematics.py) stand out to ~0.21 m from A's axis, low down.
+# housing (radius 0.049 m, sim/rv2a.py) stand out to ~0.21 m from A's axis, low down.
 _HAND_REACH = 0.21  # m, from A's axis along its grasp direction
 _HAND_CLEARANCE = VESSEL.outer_radius + 0.06  # m, vessel centre to that corridor's axis
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route

@@ -23,14 +23,9 @@ import numpy as np
 from gymnasium import spaces
 
 from sim import tools
-from sim.kinematics import (
-    JOINT_LOWER,
-    JOINT_UPPER,
-    MAX_JOINT_SPEED,
-    UnreachableError,
-    inverse_kinematics,
-)
-from sim.trajectory import COMMAND_RATE
+from sim.inverse_kinematics import UnreachableError, inverse_kinematics
+from sim.resampling import COMMAND_RATE
+from sim.rv2a import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED
 
 ActionType = Literal["joint_position", "tool_delta"]
 ACTION_TYPES: tuple[str, ...] = ("joint_position", "tool_delta")

@@ -29,9 +29,10 @@ from sim.execution import (
     site_pose,
     substeps_per_command,
 )
-from sim.kinematics import forward_kinematics, matrix_to_pose
+from sim.poses import matrix_to_pose
 from sim.replay import SETTLE_BEFORE, fixed_props
-from sim.trajectory import COMMAND_RATE
+from sim.resampling import COMMAND_RATE
+from sim.rv2a import forward_kinematics
 
 _TABLE_SPAN = 2.0  # m, bound of every world coordinate in the observation (reach 0.621 m)
 # sim.scene parks the granules far below the table until place_granules, so a compiled

@@ -28,7 +28,7 @@ from deduction import Demonstration, deduce
 from sim import demonstrators, tools
 from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
 from sim.envs.policies import DeducedTrajectoryPolicy
-from sim.trajectory import TrajectoryUnreachableError
+from sim.joint_trajectory import TrajectoryUnreachableError
 
 ENV_IDS = {"pouring": POURING_ID, "coffee": COFFEE_ID, "jam": FRUIT_JAM_ID}
 

@@ -32,8 +32,9 @@ from deduction import BACKGROUND, Deduction, generate
 from sim import tools
 from sim.clearance import lift_moves_in_scene
 from sim.replay import SETTLE_AFTER, fixed_props, speed_limit_scale
+from sim.resampling import COMMAND_RATE
 from sim.scene import build_scene
-from sim.trajectory import COMMAND_RATE, tool_to_joint_trajectory
+from sim.trajectory import tool_to_joint_trajectory
 
 
 class ToolTrajectoryPolicy:

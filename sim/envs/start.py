@@ -19,7 +19,8 @@ import numpy as np
 from sim import demonstrators, tools
 from sim import scene as scenes
 from sim.execution import set_configuration
-from sim.kinematics import HOME, UnreachableError, inverse_kinematics
+from sim.inverse_kinematics import UnreachableError, inverse_kinematics
+from sim.rv2a import HOME
 
 # Deepest contacts of the arm allowed at the start. The hand grasping vessel A at mid-height
 # dips up to ~3.5 mm into the table top; a forearm through a vessel goes 1-3 cm deep (and
