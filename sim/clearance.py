@@ -10,8 +10,10 @@ that knocks props over and stalls the arm.
 :func:`lift_moves` adds a vertical bump to every move sample (never to a delicate motion):
 ``z(t) += h * s(tau)``, with ``s`` a smooth plateau that is 0 with zero slope at both ends
 of the move, so positions and velocities where the moves meet the delicate motions are
-unchanged and the trajectory stays C1. ``h`` is the smallest lift that brings the lowest
-point of the tool ``clearance`` above every prop box the tool overlaps horizontally.
+unchanged and the trajectory stays C1 (moves shorter than :data:`MIN_LIFTED_SAMPLES` are
+left as they are: they have no room for a smooth rise). ``h`` is the smallest lift that
+brings the lowest point of the tool ``clearance`` above every prop box the tool overlaps
+horizontally.
 Props the tool overlaps, lower than their top plus ``clearance``, at the move's own end
 poses are the objects it works on there (leaving one pour, arriving at the next); they are
 not obstacles of that move.
@@ -38,6 +40,7 @@ CLEARANCE = 0.02  # m, lowest tool point above a prop's top while passing over i
 MAX_LIFT = 0.2  # m, largest lift of a move (assumption: keeps the tool in the RV-2A's reach)
 RAMP = 0.25  # fraction of a move's duration over which the lift rises (and, at its end, falls)
 _RAMP_FLOOR = 0.3  # the lift is sized only where the plateau has risen to this fraction
+MIN_LIFTED_SAMPLES = 6  # moves shorter than this (0.2 s at 30 Hz) barely travel: never lifted
 
 
 @dataclass(frozen=True)
@@ -173,6 +176,10 @@ def lift_moves(
     xy_low, xy_high = world[..., :2].min(axis=1), world[..., :2].max(axis=1)
     for first, last in moves:
         samples = np.arange(first, last + 1)
+        if len(samples) < MIN_LIFTED_SAMPLES:  # no room for a smooth rise and fall
+            lifts.append(0.0)
+            capped.append(False)
+            continue
         ends = [first - 1 if first > 0 else first, last + 1 if last < len(poses) - 1 else last]
         profile = plateau(len(samples), before=first > 0, after=last < len(poses) - 1)
         sized = profile >= _RAMP_FLOOR

@@ -84,6 +84,15 @@ def test_the_object_worked_on_at_a_move_end_is_no_obstacle_of_that_move() -> Non
     assert lifted.lifts[0] > 0.0
 
 
+def test_a_move_too_short_for_a_smooth_rise_is_not_lifted() -> None:
+    poses = _line(40, 0.0, 1.0, 0.0)
+    short = (17, 17 + clearance.MIN_LIFTED_SAMPLES - 2)  # the samples between two pieces
+    lifted = clearance.lift_moves(poses, [(0, short[0] - 1), (short[1] + 1, 39)], _POINT,
+                                  [_box("E", 0.4, 0.6, 0.09)])
+    assert lifted.moves == (short,) and lifted.lifts == (0.0,)
+    np.testing.assert_array_equal(lifted.poses, poses)
+
+
 def test_the_lift_is_capped() -> None:
     poses = _line(40, 0.0, 1.0, 0.0)
     tower = _box("E", 0.45, 0.55, 1.0)
