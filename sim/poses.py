@@ -100,3 +100,28 @@ def tool_to_flange(tool_poses: np.ndarray, tool_in_flange: object) -> np.ndarray
     offset = tool_in_flange.as_array() if hasattr(tool_in_flange, "as_array") else tool_in_flange
     grasp = poses_to_matrices(as_poses(offset, "tool_in_flange").reshape(1, 7))[0]
     return poses_to_matrices(as_poses(tool_poses, "tool poses")) @ np.linalg.inv(grasp)
+
+
+def same_hemisphere(pose: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """``pose`` with its quaternion negated where that brings it nearer ``reference``'s.
+
+    ``q`` and ``-q`` are the same orientation, but component-wise interpolation between
+    quaternions of opposite signs (the Hermite moves of ``deduction.generate``) passes near
+    ``q = 0`` and through arbitrary orientations. A start or end pose observed from the
+    simulation (MuJoCo reports ``w >= 0``) is therefore put on the side of the demonstration
+    it joins.
+
+    Parameters
+    ----------
+    pose, reference : array_like, shape (7,)
+        Poses ``x, y, z, qw, qx, qy, qz``.
+
+    Returns
+    -------
+    ndarray, shape (7,)
+        The same pose; its quaternion has a non-negative dot product with ``reference``'s.
+    """
+    pose = np.array(pose, dtype=np.float64)
+    if float(np.dot(pose[3:], np.asarray(reference, dtype=np.float64)[3:])) < 0.0:
+        pose[3:] = -pose[3:]
+    return pose

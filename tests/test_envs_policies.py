@@ -98,6 +98,20 @@ def test_deduced_policy_generates_for_the_observed_table(jam_deduction) -> None:
     assert not np.allclose(policy.plan(other)[len(planned) // 2], planned[len(planned) // 2])
 
 
+def test_deduced_policy_plans_the_same_for_either_sign_of_the_observed_quaternion(
+        jam_deduction) -> None:
+    env = FruitJamEnv()
+    observation, _ = env.reset(seed=5)
+    policy = DeducedTrajectoryPolicy(jam_deduction, "jam")
+    planned = policy.plan(observation).copy()
+    flipped = dict(observation)
+    flipped["tool_pose"] = np.concatenate([observation["tool_pose"][:3],
+                                           -observation["tool_pose"][3:]])
+    np.testing.assert_allclose(policy.plan(flipped), planned, atol=1e-12)
+    quaternions = planned[:, 3:]
+    assert np.all(np.sum(quaternions[1:] * quaternions[:-1], axis=1) > 0.9)  # no flip inside
+
+
 def test_deduced_policy_refuses_another_tasks_deduction(jam_deduction) -> None:
     with pytest.raises(ValueError, match="does not observe"):
         DeducedTrajectoryPolicy(jam_deduction, "coffee")

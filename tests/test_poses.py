@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.poses import matrix_to_pose, poses_to_matrices, tool_to_flange
+from sim.poses import matrix_to_pose, poses_to_matrices, same_hemisphere, tool_to_flange
 from sim.rv2a import JOINT_LOWER, JOINT_UPPER, forward_kinematics
 
 
@@ -30,3 +30,12 @@ def test_matrix_to_pose_round_trips_through_quaternions() -> None:
         back = matrix_to_pose(matrix)
         np.testing.assert_allclose(back[:3], pose[:3])
         assert abs(abs(np.dot(back[3:], pose[3:])) - 1.0) < 1e-12  # q and -q: same rotation
+
+
+def test_same_hemisphere_flips_only_an_opposite_quaternion() -> None:
+    reference = np.array([0.0, 0.0, 0.0, 0.6, 0.8, 0.0, 0.0])
+    pose = np.array([0.1, 0.2, 0.3, -0.6, -0.8, 0.0, 0.0])
+    flipped = same_hemisphere(pose, reference)
+    np.testing.assert_array_equal(flipped, [0.1, 0.2, 0.3, 0.6, 0.8, 0.0, 0.0])
+    np.testing.assert_array_equal(same_hemisphere(flipped, reference), flipped)
+    assert pose[3] == -0.6  # the input is not changed

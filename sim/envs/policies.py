@@ -31,6 +31,7 @@ import numpy as np
 from deduction import BACKGROUND, Deduction, generate
 from sim import tools
 from sim.clearance import lift_moves_in_scene
+from sim.poses import same_hemisphere
 from sim.replay import SETTLE_AFTER, fixed_props, speed_limit_scale
 from sim.resampling import COMMAND_RATE
 from sim.scene import build_scene
@@ -153,11 +154,14 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
         self.trajectory: np.ndarray | None = None
 
     def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
-        """``deduction.generate`` for the observed objects, from the tool's pose back to it,
+        """``deduction.generate`` for the observed objects, from the tool's pose back to it
+        (its quaternion on the validating demonstration's side, ``sim.poses.same_hemisphere``),
         with the moves lifted clear of the props (``clear_moves``)."""
-        start = np.asarray(observation["tool_pose"], dtype=np.float64)
+        validating = np.asarray(self.result.validating.poses)
+        start = same_hemisphere(observation["tool_pose"], validating[0])
         objects = self.objects(observation)
-        trajectory = generate(self.result, objects, start=start, end=start)
+        end = same_hemisphere(start, validating[-1])
+        trajectory = generate(self.result, objects, start=start, end=end)
         if self.clear_moves:
             scene = build_scene(self.task, objects, fixed=fixed_props(self.task), robot=False,
                                 granules=False)
