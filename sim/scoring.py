@@ -32,12 +32,13 @@ from sim.scene import Scene
 POUR_MIN_SHARE = 0.05
 POUR_MAX_STRAY_SHARE = 0.02
 # Coffee: "some granules of each intended kind" means at least 2 (one could bounce in);
-# unintended kinds at most 1. Stirring: the bowl circles B at least once (2 pi rad, swept
-# about B's axis while inside B below the rim, farther than 5 mm from the axis).
+# unintended kinds at most 1. Stirring: the bowl circles at least once (2 pi rad) in one stay
+# inside B below the rim, swept about the centre of its path there (samples farther than
+# 2 mm from it).
 COFFEE_MIN_GRANULES = 2
 COFFEE_MAX_STRAY = 1
 STIR_MIN_ANGLE = 2.0 * np.pi  # rad
-_STIR_MIN_RADIUS = 0.005  # m, the angle about B's axis is ill-defined closer in
+_STIR_MIN_RADIUS = 0.002  # m, closer to a stir's centre its angle is the tracker's noise
 SPOONFUL = 5  # granules per scoop (a level teaspoon of 3 mm grains: one layer in the bowl)
 # Where a spoonful rests in the bowl (tool frame, m): one grain on the axis and four around
 # it, 0.2 mm above the bowl's floor (z = -4 mm, assets/props/spoon.xml).
@@ -201,25 +202,24 @@ class CoffeeMonitor:
         self._bowl_in_b.append(_to_local(*_body_frame(data, scene.object_body("B")), bowl)[0])
 
     def stir_angle(self) -> float:
-        """Largest angle (rad) swept about B's axis in one stay of the bowl inside B."""
+        """Largest angle (rad) the bowl sweeps in one stay inside B, about the centre of its
+        path in that stay: stirring is circling, wherever in the cup the circle lies (about
+        B's axis, a small circle a few millimetres off it sweeps almost nothing)."""
         if not self._bowl_in_b:
             return 0.0
         local = np.array(self._bowl_in_b)
         v = tools.VESSEL
         radial = np.hypot(local[:, 0], local[:, 1])
         inside = (radial < v.inner_radius) & (local[:, 2] > v.bottom) & (local[:, 2] < v.height)
-        best, swept, previous = 0.0, 0.0, None
-        for k in range(len(local)):
-            if not inside[k]:
-                swept, previous = 0.0, None
+        best = 0.0
+        for stay in _runs(inside):
+            offsets = local[stay, :2] - local[stay, :2].mean(axis=0)
+            offsets = offsets[np.hypot(offsets[:, 0], offsets[:, 1]) >= _STIR_MIN_RADIUS]
+            if len(offsets) < 2:
                 continue
-            if radial[k] < _STIR_MIN_RADIUS:
-                continue
-            angle = float(np.arctan2(local[k, 1], local[k, 0]))
-            if previous is not None:
-                swept += (angle - previous + np.pi) % (2.0 * np.pi) - np.pi
-                best = max(best, abs(swept))
-            previous = angle
+            turns = np.diff(np.arctan2(offsets[:, 1], offsets[:, 0]))
+            swept = np.cumsum((turns + np.pi) % (2.0 * np.pi) - np.pi)
+            best = max(best, float(np.abs(swept).max()))
         return best
 
     def outcome(self, data: mujoco.MjData) -> TaskOutcome:
@@ -316,3 +316,9 @@ def make_monitor(scene: Scene, targets: Sequence[str] | None = None) -> Monitor:
     if scene.task == "coffee":
         return CoffeeMonitor(scene, targets or tools.COFFEE_JARS)
     return JamMonitor(scene)
+
+
+def _runs(mask: np.ndarray) -> list[np.ndarray]:
+    """Index arrays of the maximal runs of True in ``mask``, shape (N,) of bool."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(np.int8), [0]])))
+    return [np.arange(start, end) for start, end in zip(edges[::2], edges[1::2], strict=True)]

@@ -197,6 +197,20 @@ def test_coffee_counts_kinds_in_b_and_needs_a_stir_inside_b() -> None:
     assert not scoring.CoffeeMonitor(built, ["C", "D", "E"]).outcome(data).success
 
 
+def test_a_small_stir_off_b_axis_counts_its_turns() -> None:
+    """Circling 5 mm round a point 7 mm off B's axis (B's axis outside the circle)."""
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["C"])
+    centre = np.array([*built.objects["B"][:2], 0.0]) + [0.007, 0.0, 0.065]
+    noise = np.random.default_rng(0)
+    for angle in np.linspace(0.0, 2 * np.pi * 2.0, 120):
+        point = centre + [0.005 * np.cos(angle), 0.005 * np.sin(angle), 0.0]
+        _move_spoon(built, data, point + noise.normal(0.0, 0.0005, 3))
+        monitor.observe(data)
+    assert monitor.stir_angle() / (2 * np.pi) == pytest.approx(2.0, abs=0.1)
+
+
 def test_coffee_stirring_above_the_rim_or_elsewhere_is_no_stir() -> None:
     built, data = _coffee_state()
     scene.place_granules(built, data)
