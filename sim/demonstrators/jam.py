@@ -42,7 +42,7 @@ _DIP_PITCH = float(np.radians(-60.0))  # rad, handle raised steeply while the bl
 _DIP_DEPTH = (0.050, 0.058)  # m, blade tip below the jar's rim: into the 3 cm of jam (scoring)
 # The steep blade leans towards the handle by ~3 cm at the rim: the tip goes in off the
 # jar's axis, away from the handle, so the blade passes the rim near the axis (with the tip
-# on the axis it struck the inner wall, in 5 of 40 demonstrations by up to 14 mm).
+# on the axis it reached into the wall in 5 of 40 demonstrations, by up to 3 mm; now 0).
 _DIP_OFFSET = 0.015  # m, blade tip from the jar's axis, away from the handle
 _DIP_STAY = (0.08, 0.18)  # s, the blade rests in the jam before scooping
 _SCOOP_SHIFT = (0.006, 0.012)  # m, tip moved away from the handle while scooping
