@@ -1,7 +1,8 @@
 """Experiments reproducing chapter 4 of the dissertation.
 
-A tagged registry of experiments (one per table or figure), executors (a local process pool
-by default, Ray optionally), atomic results with resume, and the command line::
+A tagged registry of experiments (one per table or figure; ``experiments.catalog`` lists
+them), executors (a local process pool by default, Ray optionally), atomic results with
+resume, and the command line::
 
     python -m experiments list
     python -m experiments run NAME [--quick] [--executor ray --address ADDRESS]
@@ -11,7 +12,7 @@ by default, Ray optionally), atomic results with resume, and the command line::
 """
 
 from experiments.outcome import Outcome, Table
-from experiments.registry import Experiment, RegistryError, Tolerance, get, names, register
+from experiments.registry import Experiment, RegistryError, Tolerance, register
 from experiments.tasks import Task, TaskResult, derived_seed, run_task
 
 __all__ = [
@@ -23,8 +24,6 @@ __all__ = [
     "TaskResult",
     "Tolerance",
     "derived_seed",
-    "get",
-    "names",
     "register",
     "run_task",
 ]

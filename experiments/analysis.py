@@ -84,7 +84,7 @@ def acting_events(events: Sequence[Segment], labels: Sequence[str] | np.ndarray,
 
     An event counts when at least ``min_share`` of its samples carry a non-empty ground-truth
     label in the validating demonstration ``V*``; this drops the short pieces that untouched
-    objects pick up where the tool rests at the start and end (shared/DESIGN.md). The event's
+    objects pick up where the tool rests at the start and end (measured here). The event's
     object is the one the deduction chose, right or wrong.
     """
     labels = np.asarray(labels, dtype=np.str_)

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from experiments import registry
+from experiments import catalog
 from experiments.executors import Executor
 from experiments.outcome import Table
 from experiments.registry import Experiment
@@ -77,8 +77,8 @@ def check(
 ) -> list[CheckReport]:
     """Rerun each experiment that has committed results and compare its table."""
     reports = []
-    for name in names or registry.names():
-        experiment = registry.get(name)
+    for name in names or catalog.names():
+        experiment = catalog.get(name)
         committed_folder = results_folder(root, name, quick=False)
         record = read_config(committed_folder)
         if record is None:

@@ -7,7 +7,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from experiments import registry
+from experiments import catalog, registry
 from experiments.executors import DEFAULT_WORKERS, make_executor
 from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experiment
 
@@ -68,8 +68,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     args = build_parser().parse_args(argv)
     if args.command == "list":
-        for name in registry.names(args.tag):
-            experiment = registry.get(name)
+        for name in catalog.names(args.tag):
+            experiment = catalog.get(name)
             tags = ",".join(sorted(experiment.tags))
             print(f"{name:16s} {experiment.summary}  [{tags}]")
         return 0

@@ -134,8 +134,8 @@ def _task_figures(config: CoffeeConfig, task: int, split: SplitResult) -> dict[s
 
 
 def _fixed_jars() -> dict[str, tuple[float, float, float, float]]:
-    """Where the jars C, D, E stand (sim/layout.py), for the XY panels."""
-    from sim import layout
+    """Where the jars C, D, E stand (sim/world/layout.py), for the XY panels."""
+    from sim.world import layout
 
     return dict(layout.COFFEE_JAR_PLACES)
 

@@ -14,7 +14,7 @@ from deduction import Demonstration
 def intended_targets(task: str, demo: Demonstration) -> list[str] | None:
     """What the scoring must see done, from the ground-truth labels of a demonstration:
     the vessels poured into (pouring), the jars scooped from (coffee), None for jam."""
-    from sim.replay import intended_targets as from_labels
+    from sim.task.replay import intended_targets as from_labels
 
     return from_labels(task, {}, list(demo.labels) if demo.labels is not None else None)
 
@@ -29,14 +29,14 @@ def execute_generated(
     video: Path | None = None,
     delicate: Sequence[tuple[int, int]] | None = None,
 ) -> dict[str, Any]:
-    """Run ``trajectory`` on the robot with ``sim.replay.execute_and_score`` and score it.
+    """Run ``trajectory`` on the robot with ``sim.task.replay.execute_and_score`` and score it.
 
     Returns the outcome as a flat JSON-able dict with ``success`` and ``reason`` (empty on
     success); a trajectory the robot cannot follow at all (out of reach, no IK solution) is a
     failure whose reason is the error's message, not an exception. ``delicate`` (the
-    deduction's segments) lifts the move motions clear of the props (``sim.clearance``).
+    deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``).
     """
-    from sim.replay import execute_and_score
+    from sim.task.replay import execute_and_score
 
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,

@@ -1,7 +1,8 @@
 """The dissertation's own numbers, for the "dissertation" column beside ours.
 
-Quoted from the seed text (shared/seed/000_fb6215078e34c657.txt, chapter 4). Where the text
-is garbled the value is None and the tables print "n/a (illegible in source)".
+Quoted from the dissertation *Intention Deduction by Demonstration for Tool-Handling Tasks*
+(chapter 4). Where the text is garbled the value is None and the tables print
+"n/a (illegible in source)".
 """
 
 from __future__ import annotations

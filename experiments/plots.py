@@ -27,7 +27,7 @@ OBJECT_COLOURS: dict[str, str] = {
     "background": "tab:olive", "jar": "tab:green", "toast": "tab:blue",
 }
 _MOVE_COLOUR = "tab:red"
-_OBJECT_HALF_SIZE = 0.035  # m, vessel radius (sim/tools.py), the drawn square's half side
+_OBJECT_HALF_SIZE = 0.035  # m, vessel radius (sim/world/props.py), the drawn square's half side
 
 
 def _pyplot():

@@ -42,7 +42,7 @@ def _event_action(labels: np.ndarray, start: int, end: int) -> str:
 
 def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult:
     """Run the pipeline once and print what happens at every step."""
-    os.environ.setdefault("MUJOCO_GL", "egl")  # CPU offscreen rendering (shared/DESIGN.md)
+    os.environ.setdefault("MUJOCO_GL", "egl")  # CPU offscreen rendering (measured here)
     from deduction import save_demonstrations
     from experiments import demos
     from experiments.execution import execute_generated, intended_targets
@@ -60,7 +60,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     print(f"   lengths {[d.length for d in training]} samples "
           f"({', '.join(f'{d.duration:.1f}' for d in training)} s)")
 
-    print("2. Deducing the intention (exact search, shared/SPEC.md) ...")
+    print("2. Deducing the intention (exact search, docs/method.md) ...")
     split = evaluate_split(setting, tuple(range(_TRAINING)), (_TRAINING,), match_order=False)
     validating = setting[split.validating]
     print(f"   {split.deduce_seconds:.1f} s; the best validating demonstration is "
@@ -128,7 +128,7 @@ def _execute(execute_generated, human, trajectory, targets, seed, video_path, de
     rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
     if video_path is not None:
         try:
-            from sim.render import RenderError
+            from sim.world.render import RenderError
         except ImportError:
             RenderError = RuntimeError  # noqa: N806
         try:

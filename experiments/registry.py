@@ -9,7 +9,7 @@ other.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -99,28 +99,10 @@ def register(experiment: Experiment) -> Experiment:
     return experiment
 
 
-def get(name: str) -> Experiment:
-    """The experiment registered as ``name``; the error lists the names that exist."""
-    _load_catalog()
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise RegistryError(
-            f"no experiment named {name!r}; registered: {', '.join(names())}"
-        ) from None
+def registered() -> dict[str, Experiment]:
+    """Every experiment registered so far, by name, in registration order (a copy).
 
-
-def names(tags: Iterable[str] = ()) -> tuple[str, ...]:
-    """Registered names in the catalog's order (then any others in registration order),
-    optionally only those carrying all ``tags``."""
-    from experiments.catalog import ORDER
-
-    _load_catalog()
-    wanted = frozenset(tags)
-    ordered = sorted(_REGISTRY, key=lambda n: ORDER.index(n) if n in ORDER else len(ORDER))
-    return tuple(n for n in ordered if wanted <= _REGISTRY[n].tags)
-
-
-def _load_catalog() -> None:
-    """Import the modules that register the chapter-4 experiments (once)."""
-    import experiments.catalog  # noqa: F401  (registers on import)
+    The registry only collects; :mod:`experiments.catalog` imports the modules that register
+    the chapter-4 experiments and looks them up by name, in the dissertation's order.
+    """
+    return dict(_REGISTRY)

@@ -3,11 +3,11 @@
 For every setting, the deduction runs on ``training`` demonstrations; then, in each of
 ``environments`` new environments (fresh demonstrations by the virtual person, whose object
 poses and tool rest poses the robot is given), the generated trajectory is executed by the
-simulated RV-2A and scored from the physics (``sim.replay.execute_and_score``) against the
+simulated RV-2A and scored from the physics (``sim.task.replay.execute_and_score``) against the
 ground-truth intention of that setting. Target: at least 90 % success in every setting.
 
 The generated trajectory is executed with its move motions lifted over the props in their
-way (``sim.clearance``: the delicate motions are left as generated; the Hermite moves of
+way (``sim.world.clearance``: the delicate motions are left as generated; the Hermite moves of
 eq. 3.3 know nothing of the other objects and ran the held vessel through them). With
 ``spec_moves`` the trajectory exactly as ``deduction.generate`` returns it is executed too,
 and its successes are reported beside.
@@ -127,7 +127,7 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
              "objects and tool rest poses), run by the simulated RV-2A and scored from the "
              "physics against that setting's ground-truth intention. The generated "
              "trajectory's move motions are lifted over the props in their way "
-             "(sim.clearance; delicate motions unchanged). spec_moves_successes: the same "
+             "(sim.world.clearance; delicate motions unchanged). spec_moves_successes: the same "
              "trajectories exactly as deduction.generate returns them (Hermite moves of "
              "eq. 3.3, which know nothing of the other objects: the held vessel or spoon runs "
              "through props standing between two delicate motions). "

@@ -12,7 +12,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from experiments import registry
+from experiments import catalog
 from experiments.executors import Executor, LocalExecutor
 from experiments.outcome import Outcome
 from experiments.registry import Experiment
@@ -85,7 +85,7 @@ def run_experiment(
     Finished tasks are cached under ``_partial/``; with ``resume`` a rerun (after an
     interruption) only runs the tasks that have no cached result.
     """
-    experiment = registry.get(name)
+    experiment = catalog.get(name)
     config = experiment.config(quick)
     folder = results_folder(root, name, quick)
     tasks = _checked_tasks(experiment, config)
@@ -156,8 +156,8 @@ def run_all(
     task.
     """
     records = []
-    for name in names or registry.names():
-        experiment = registry.get(name)
+    for name in names or catalog.names():
+        experiment = catalog.get(name)
         folder = results_folder(root, name, quick)
         previous = read_config(folder)
         if (not force and previous is not None

@@ -38,7 +38,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         import os
 
         os.environ.setdefault("MUJOCO_GL", "egl")
-    from sim.replay import replay
+    from sim.task.replay import replay
 
     try:
         result = replay(arguments.file, arguments.demo, move=arguments.move_targets,

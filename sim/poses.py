@@ -1,46 +1,216 @@
-"""Poses as 7-vectors and as homogeneous transforms, and the grasp offset of a held tool.
+"""Pose and rotation algebra of the whole of ``sim``: one home for "how do I rotate a pose".
 
-Poses are 7-vectors ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternion scalar first) in the
-world frame, whose origin is the robot base on the table; transforms are ``(4, 4)`` homogeneous
-matrices. :func:`tool_to_flange` turns poses of a held tool's frame into flange transforms
-through the tool's grasp offset (``sim.tools.HeldTool.tool_in_flange``).
+Conventions
+-----------
+Quaternions are ``(w, x, y, z)``, scalar first, as MuJoCo writes them. Poses are 7-vectors
+``x, y, z, qw, qx, qy, qz`` (metres, unit quaternion) in the world frame, whose origin is the
+robot base on the table (+z up); transforms are ``(4, 4)`` homogeneous matrices. Every function
+takes stacks ``(..., 4)``, ``(..., 3)`` or ``(..., 7)`` and broadcasts their leading axes.
+
+The arithmetic is :class:`scipy.spatial.transform.Rotation` (composition, application,
+inversion, rotation vectors, matrices) and its spherical interpolation; nothing here is
+hand-written rotation algebra except :func:`continuous` (a sign walk no library offers) and the
+input checks of :func:`as_poses`. Quaternion signs are kept as the products give them
+(``canonical=False``): ``q`` and ``-q`` are one orientation, but the demonstrations' sign
+continuity matters to component-wise interpolation (the Hermite moves of
+``deduction.generate``, which keeps its own small numba kernels and imports no ``sim``).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+from scipy.spatial.transform import Rotation
+
+_CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
 
 
-def _quaternions_to_matrices(quaternions: np.ndarray) -> np.ndarray:
-    w, x, y, z = (quaternions[:, i] for i in range(4))
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=-2,
-    )
+@dataclass(frozen=True)
+class Pose:
+    """A rigid transform: position (m) and unit quaternion ``(w, x, y, z)``."""
+
+    position: tuple[float, float, float]
+    quaternion: tuple[float, float, float, float]
+
+    def as_array(self) -> np.ndarray:
+        """The pose as a 7-vector ``x, y, z, qw, qx, qy, qz``, shape (7,)."""
+        return np.array(self.position + self.quaternion, dtype=np.float64)
 
 
-def _matrix_to_quaternion(rotation: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) with w >= 0 of a rotation matrix (Shepperd's method)."""
-    r = rotation
-    trace = r[0, 0] + r[1, 1] + r[2, 2]
-    if trace > 0.0:
-        s = 2.0 * np.sqrt(trace + 1.0)
-        q = [0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s]
-    else:
-        i = int(np.argmax(np.diag(r)))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * np.sqrt(1.0 + r[i, i] - r[j, j] - r[k, k])
-        q = [0.0, 0.0, 0.0, 0.0]
-        q[0] = (r[k, j] - r[j, k]) / s
-        q[1 + i] = 0.25 * s
-        q[1 + j] = (r[j, i] + r[i, j]) / s
-        q[1 + k] = (r[k, i] + r[i, k]) / s
-    quaternion = np.asarray(q)
-    return quaternion * (1.0 if quaternion[0] >= 0.0 else -1.0) / np.linalg.norm(quaternion)
+def _rotations(quaternions: np.ndarray) -> Rotation:
+    """A flat stack of scipy rotations of ``(N, 4)`` w-first quaternions."""
+    return Rotation.from_quat(np.array(quaternions, dtype=np.float64).reshape(-1, 4),
+                              scalar_first=True)
+
+
+def _broadcast(a: object, b: object, size_a: int, size_b: int
+               ) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
+    """Broadcast the leading axes of ``a (..., size_a)`` and ``b (..., size_b)``."""
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    shape = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    return (np.array(np.broadcast_to(a, shape + (size_a,))).reshape(-1, size_a),
+            np.array(np.broadcast_to(b, shape + (size_b,))).reshape(-1, size_b), shape)
+
+
+def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a ⊗ b`` of unit quaternions, shapes (..., 4) -> (..., 4)."""
+    a, b, shape = _broadcast(a, b, 4, 4)
+    product = (_rotations(a) * _rotations(b)).as_quat(scalar_first=True)
+    return product.reshape(shape + (4,))
+
+
+def conjugate(q: np.ndarray) -> np.ndarray:
+    """Inverse of unit quaternions, shape (..., 4) -> (..., 4)."""
+    return np.asarray(q, dtype=np.float64) * _CONJUGATE
+
+
+def rotate(quaternion: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """Rotate ``vector`` (..., 3) by unit ``quaternion`` (..., 4); returns (..., 3)."""
+    q, v, shape = _broadcast(quaternion, vector, 4, 3)
+    return _rotations(q).apply(v).reshape(shape + (3,))
+
+
+def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pose product ``a * b`` of 7-vector poses, shapes (..., 7) -> (..., 7)."""
+    a, b, shape = _broadcast(a, b, 7, 7)
+    rotation_a = _rotations(a[:, 3:])
+    position = a[:, :3] + rotation_a.apply(b[:, :3])
+    quaternion = (rotation_a * _rotations(b[:, 3:])).as_quat(scalar_first=True)
+    return np.concatenate([position, quaternion], axis=-1).reshape(shape + (7,))
+
+
+def invert(pose: np.ndarray) -> np.ndarray:
+    """Inverse of 7-vector poses, shape (..., 7) -> (..., 7)."""
+    pose = np.asarray(pose, dtype=np.float64)
+    inverse = conjugate(pose[..., 3:])
+    return np.concatenate([-rotate(inverse, pose[..., :3]), inverse], axis=-1)
+
+
+def axis_angle(axis: tuple[float, float, float], angle: float) -> np.ndarray:
+    """Unit quaternion of a rotation by ``angle`` (rad) about ``axis``, shape (4,)."""
+    direction = np.asarray(axis, dtype=np.float64)
+    return exp_map(angle * direction / np.linalg.norm(direction))
+
+
+def exp_map(rotation_vectors: np.ndarray) -> np.ndarray:
+    """Unit quaternions of rotation vectors (axis times angle, rad), (..., 3) -> (..., 4).
+
+    ``w = cos(angle / 2)``, so angles beyond pi give ``w < 0`` (no sign is canonicalised).
+    """
+    r = np.asarray(rotation_vectors, dtype=np.float64)
+    quaternions = Rotation.from_rotvec(r.reshape(-1, 3)).as_quat(scalar_first=True)
+    return quaternions.reshape(r.shape[:-1] + (4,))
+
+
+def log_map(q: np.ndarray) -> np.ndarray:
+    """Rotation vectors (rad) of unit quaternions, the shorter way round, (..., 4) -> (..., 3)."""
+    q = np.asarray(q, dtype=np.float64)
+    return _rotations(q).as_rotvec().reshape(q.shape[:-1] + (3,))
+
+
+def tool_quaternion(yaw: float, pitch: float = 0.0, roll: float = 0.0) -> np.ndarray:
+    """``qz(yaw) ⊗ qy(pitch) ⊗ qx(roll)``: a tool turned about world +z, then its own y, x.
+
+    Parameters
+    ----------
+    yaw, pitch, roll : float
+        Radians. For vessel A a positive ``pitch`` tilts its opening (+z) towards its lip
+        (+x), i.e. pours; for spoon and knife a negative ``pitch`` raises the handle (+x).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+    """
+    q = quaternion_multiply(axis_angle((0, 0, 1), yaw), axis_angle((0, 1, 0), pitch))
+    return quaternion_multiply(q, axis_angle((1, 0, 0), roll))
+
+
+def tool_pose(position: np.ndarray, yaw: float, pitch: float = 0.0,
+              roll: float = 0.0) -> np.ndarray:
+    """7-vector pose from a position (m) and :func:`tool_quaternion` angles (rad), shape (7,)."""
+    return np.concatenate([np.asarray(position, dtype=np.float64),
+                           tool_quaternion(yaw, pitch, roll)])
+
+
+def tool_axis(q: np.ndarray, axis: int) -> np.ndarray:
+    """World direction of the tool's x (0), y (1) or z (2) axis, shape (..., 4) -> (..., 3)."""
+    unit = np.zeros(3)
+    unit[axis] = 1.0
+    return rotate(q, unit)
+
+
+def tilt_angle(q: np.ndarray) -> np.ndarray:
+    """Angle between the tool's +z axis and world +z, rad, shape (..., 4) -> (...).
+
+    For vessel A this is how far it is tipped from upright (Fig. 4.6's tilt angle).
+    """
+    return np.arccos(np.clip(tool_axis(q, 2)[..., 2], -1.0, 1.0))
+
+
+def continuous(q: np.ndarray) -> np.ndarray:
+    """Flip quaternions of a sequence so consecutive ones have a non-negative dot product.
+
+    Parameters
+    ----------
+    q : numpy.ndarray, shape (L, 4)
+
+    Returns
+    -------
+    numpy.ndarray, shape (L, 4)
+    """
+    q = np.array(q, dtype=np.float64, copy=True)
+    for index in range(1, len(q)):
+        if np.dot(q[index], q[index - 1]) < 0.0:
+            q[index] = -q[index]
+    return q
+
+
+def same_hemisphere(pose: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """``pose`` with its quaternion negated where that brings it nearer ``reference``'s.
+
+    ``q`` and ``-q`` are the same orientation, but component-wise interpolation between
+    quaternions of opposite signs (the Hermite moves of ``deduction.generate``) passes near
+    ``q = 0`` and through arbitrary orientations. A start or end pose observed from the
+    simulation (MuJoCo reports ``w >= 0``) is therefore put on the side of the demonstration
+    it joins.
+
+    Parameters
+    ----------
+    pose, reference : array_like, shape (7,)
+        Poses ``x, y, z, qw, qx, qy, qz``.
+
+    Returns
+    -------
+    ndarray, shape (7,)
+        The same pose; its quaternion has a non-negative dot product with ``reference``'s.
+    """
+    pose = np.array(pose, dtype=np.float64)
+    if float(np.dot(pose[3:], np.asarray(reference, dtype=np.float64)[3:])) < 0.0:
+        pose[3:] = -pose[3:]
+    return pose
+
+
+def slerp(start: np.ndarray, end: np.ndarray, fraction: np.ndarray) -> np.ndarray:
+    """Spherical linear interpolation of unit quaternions, along the shorter arc.
+
+    Parameters
+    ----------
+    start, end : ndarray, shape (N, 4)
+        Unit quaternions (w, x, y, z).
+    fraction : ndarray, shape (N,)
+        Interpolation parameter, 0 gives ``start`` and 1 gives ``end``.
+
+    Returns
+    -------
+    ndarray, shape (N, 4)
+        Unit quaternions, in the hemisphere of ``start``.
+    """
+    first = _rotations(np.asarray(start, dtype=np.float64))
+    step = (first.inv() * _rotations(np.asarray(end, dtype=np.float64))).as_rotvec()
+    partial = Rotation.from_rotvec(np.asarray(fraction, dtype=np.float64)[:, None] * step)
+    return (first * partial).as_quat(scalar_first=True)
 
 
 def as_poses(poses: object, what: str = "poses") -> np.ndarray:
@@ -71,7 +241,7 @@ def poses_to_matrices(poses: np.ndarray) -> np.ndarray:
     """Homogeneous transforms ``(L, 4, 4)`` of poses ``(L, 7)`` (metres, w-first quaternions)."""
     poses = as_poses(poses).reshape(-1, 7)
     matrices = np.zeros((len(poses), 4, 4))
-    matrices[:, :3, :3] = _quaternions_to_matrices(poses[:, 3:])
+    matrices[:, :3, :3] = _rotations(poses[:, 3:]).as_matrix()
     matrices[:, :3, 3] = poses[:, :3]
     matrices[:, 3, 3] = 1.0
     return matrices
@@ -79,49 +249,5 @@ def poses_to_matrices(poses: np.ndarray) -> np.ndarray:
 
 def matrix_to_pose(matrix: np.ndarray) -> np.ndarray:
     """Pose ``(7,)`` x, y, z, qw, qx, qy, qz (qw >= 0) of a homogeneous transform ``(4, 4)``."""
-    return np.concatenate([matrix[:3, 3], _matrix_to_quaternion(matrix[:3, :3])])
-
-
-def tool_to_flange(tool_poses: np.ndarray, tool_in_flange: object) -> np.ndarray:
-    """Flange poses holding the tool at ``tool_poses``: ``flange = tool * inverse(tool_in_flange)``.
-
-    Parameters
-    ----------
-    tool_poses : array_like, shape (L, 7)
-        Tool frame poses in the world frame (metres, w-first unit quaternions).
-    tool_in_flange : array_like, shape (7,), or an object with ``as_array()``
-        Pose of the tool frame in the flange frame (``sim.tools.HeldTool.tool_in_flange``).
-
-    Returns
-    -------
-    ndarray, shape (L, 4, 4)
-        Homogeneous flange transforms in the world frame.
-    """
-    offset = tool_in_flange.as_array() if hasattr(tool_in_flange, "as_array") else tool_in_flange
-    grasp = poses_to_matrices(as_poses(offset, "tool_in_flange").reshape(1, 7))[0]
-    return poses_to_matrices(as_poses(tool_poses, "tool poses")) @ np.linalg.inv(grasp)
-
-
-def same_hemisphere(pose: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """``pose`` with its quaternion negated where that brings it nearer ``reference``'s.
-
-    ``q`` and ``-q`` are the same orientation, but component-wise interpolation between
-    quaternions of opposite signs (the Hermite moves of ``deduction.generate``) passes near
-    ``q = 0`` and through arbitrary orientations. A start or end pose observed from the
-    simulation (MuJoCo reports ``w >= 0``) is therefore put on the side of the demonstration
-    it joins.
-
-    Parameters
-    ----------
-    pose, reference : array_like, shape (7,)
-        Poses ``x, y, z, qw, qx, qy, qz``.
-
-    Returns
-    -------
-    ndarray, shape (7,)
-        The same pose; its quaternion has a non-negative dot product with ``reference``'s.
-    """
-    pose = np.array(pose, dtype=np.float64)
-    if float(np.dot(pose[3:], np.asarray(reference, dtype=np.float64)[3:])) < 0.0:
-        pose[3:] = -pose[3:]
-    return pose
+    quaternion = Rotation.from_matrix(matrix[:3, :3]).as_quat(canonical=True, scalar_first=True)
+    return np.concatenate([matrix[:3, 3], quaternion])

@@ -60,9 +60,9 @@ TOY = Experiment(NAME, "toy draws for the machinery tests", ToyConfig(), ToyConf
 
 def ensure_registered() -> Experiment:
     """Register the toy experiment once per process."""
-    from experiments import registry
+    from experiments import catalog, registry
 
-    registry.names()  # load the catalog first, as the CLI does
-    if NAME not in registry._REGISTRY:
+    catalog.names()  # register the catalog first, as the CLI does
+    if NAME not in registry.registered():
         register(TOY)
     return TOY

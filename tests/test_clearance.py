@@ -1,4 +1,4 @@
-"""Tests of sim.clearance: lifting move motions over the props in their way."""
+"""Tests of sim.world.clearance: lifting move motions over the props in their way."""
 
 from __future__ import annotations
 
@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from deduction.moves import hermite_curve
-from sim import clearance, replay
-from sim import scene as scenes
-from sim.tools import rotate
+from sim.poses import rotate
+from sim.task import replay
+from sim.world import clearance
+from sim.world import scene as scenes
 
 _UPRIGHT = np.array([1.0, 0.0, 0.0, 0.0])
 _POINT = np.zeros((1, 3))  # a tool that is a single point at its frame's origin
@@ -115,7 +116,7 @@ def test_scene_geometry_bounds_the_vessels() -> None:
     for box in boxes:
         x, y = objects[box.name][:2]
         assert box.low[0] < x < box.high[0] and box.low[1] < y < box.high[1]
-        assert box.high[2] == pytest.approx(0.09, abs=1e-6)  # sim/tools.py Vessel.height
+        assert box.high[2] == pytest.approx(0.09, abs=1e-6)  # sim/world/props.py Vessel.height
         assert 0.069 < box.high[0] - box.low[0] < 0.09  # 2 x 0.035 m, a little more yawed
     corners = clearance.tool_corners(scene.model, scene.tool_body)
     assert corners[:, 2].min() == pytest.approx(0.0, abs=1e-9)

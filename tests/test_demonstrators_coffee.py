@@ -5,10 +5,11 @@ import pytest
 
 from sim.demonstrators.coffee import HANDLE_YAW, TASK_SCOOPS, coffee, sample_coffee_environment
 from sim.demonstrators.labels import actions, label_runs
-from sim.demonstrators.rotations import tool_axis
-from sim.kinematics import reachable
-from sim.layout import COFFEE_AREA, COFFEE_JAR_PLACES
-from sim.tools import JAR, SPOON, SPOON_TOOL, VESSEL
+from sim.poses import tool_axis
+from sim.robot.grasps import SPOON_TOOL
+from sim.robot.kinematics import reachable
+from sim.world.layout import COFFEE_AREA, COFFEE_JAR_PLACES
+from sim.world.props import JAR, SPOON, VESSEL
 
 
 @pytest.fixture(scope="module")

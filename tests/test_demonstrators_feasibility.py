@@ -6,9 +6,9 @@ import pytest
 from deduction import Demonstration
 from sim.demonstrators import coffee, jam, pouring
 from sim.demonstrators.feasibility import robot_demand
-from sim.demonstrators.rotations import tool_pose
+from sim.poses import tool_pose
 
-REPLAY_SLOW_DOWN = 4.0  # the replay slows a demonstration by at most this (sim/replay.py)
+REPLAY_SLOW_DOWN = 4.0  # the replay slows a demonstration by at most this (sim/task/replay.py)
 
 
 @pytest.mark.parametrize("task", ["pouring", "coffee", "jam"])
@@ -35,7 +35,7 @@ def test_an_unreachable_demonstration_is_reported():
 
 def test_an_arm_through_a_vessel_has_negative_clearance():
     from sim.demonstrators.feasibility import arm_clearance
-    from sim.rv2a import HOME, arm_points
+    from sim.robot.rv2a import HOME, arm_points
 
     wrist = arm_points(HOME[None])[0, 3]
     gaps = arm_clearance(HOME[None], {"in": (wrist[0], wrist[1], 0.03, wrist[2] + 0.1),

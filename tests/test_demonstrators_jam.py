@@ -5,11 +5,12 @@ import pytest
 
 from sim.demonstrators.jam import HANDLE_YAW, jam, sample_jam_environment
 from sim.demonstrators.labels import actions, label_runs
-from sim.demonstrators.rotations import tilt_angle, tool_axis
-from sim.kinematics import reachable
-from sim.layout import JAM_JAR_REGION, JAM_REGION, JAM_TOAST_REGION, JAM_TOAST_YAW
-from sim.scoring import JAM_DEPTH
-from sim.tools import JAR, KNIFE, KNIFE_TOOL, TOAST
+from sim.poses import tilt_angle, tool_axis
+from sim.robot.grasps import KNIFE_TOOL
+from sim.robot.kinematics import reachable
+from sim.task.scoring import JAM_DEPTH
+from sim.world.layout import JAM_JAR_REGION, JAM_REGION, JAM_TOAST_REGION, JAM_TOAST_YAW
+from sim.world.props import JAR, KNIFE, TOAST
 
 
 @pytest.fixture(scope="module")

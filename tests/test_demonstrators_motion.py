@@ -11,7 +11,7 @@ from sim.demonstrators.motion import (
     path_length,
     reach_duration,
 )
-from sim.demonstrators.rotations import tilt_angle, tool_pose
+from sim.poses import tilt_angle, tool_pose
 
 START = tool_pose([0.0, 0.0, 0.0], 0.0)
 END = tool_pose([0.3, 0.0, 0.1], 0.0, 1.0)

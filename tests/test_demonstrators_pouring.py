@@ -15,9 +15,10 @@ from sim.demonstrators.pouring import (
     route_length,
     sample_pouring_environment,
 )
-from sim.demonstrators.rotations import tilt_angle, tool_axis
-from sim.kinematics import reachable
-from sim.tools import GRANULE, VESSEL, VESSEL_A, rotate
+from sim.poses import rotate, tilt_angle, tool_axis
+from sim.robot.grasps import VESSEL_A
+from sim.robot.kinematics import reachable
+from sim.world.props import GRANULE, VESSEL
 
 TARGETS = {2: ("B", "C"), 3: ("B", "C", "D"), 4: ("B", "C", "D", "E")}
 # Table 4.6: mean path length (m) and demonstration time (s).

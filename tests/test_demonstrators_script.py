@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from sim.demonstrators.rotations import tool_pose
 from sim.demonstrators.script import MotionScript
+from sim.poses import tool_pose
 
 START = tool_pose([0.0, 0.0, 0.0], 0.0)
 

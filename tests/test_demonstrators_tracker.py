@@ -3,10 +3,9 @@
 import numpy as np
 import pytest
 
-from sim.demonstrators.rotations import log_map, tool_pose
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, TREMOR, Tracker, Tremor, record
-from sim.tools import quaternion_multiply
+from sim.poses import log_map, quaternion_multiply, tool_pose
 
 SILENT = Tracker(
     position_accuracy=0.0,

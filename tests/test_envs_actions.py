@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim import tools
 from sim.envs.actions import (
     COMMAND_PERIOD,
     TOOL_STEP,
@@ -17,14 +16,15 @@ from sim.envs.actions import (
     rotation_vector_quaternion,
 )
 from sim.envs.jam import FruitJamEnv
-from sim.poses import matrix_to_pose
-from sim.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
+from sim.poses import matrix_to_pose, quaternion_multiply, rotate
+from sim.robot import grasps
+from sim.robot.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
 
-TOOL = tools.KNIFE_TOOL
+TOOL = grasps.KNIFE_TOOL
 
 
 def tool_pose_of(q: np.ndarray) -> np.ndarray:
-    return tools.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), TOOL)
+    return grasps.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), TOOL)
 
 
 def test_spaces() -> None:
@@ -58,10 +58,10 @@ def test_rotation_vector_quaternion_is_the_turn_about_the_axis(seed: int) -> Non
     quaternion = rotation_vector_quaternion(rotation)
     assert np.linalg.norm(quaternion) == pytest.approx(1.0)
     axis = rotation / np.linalg.norm(rotation)
-    np.testing.assert_allclose(tools.rotate(quaternion, axis), axis, atol=1e-12)  # axis fixed
+    np.testing.assert_allclose(rotate(quaternion, axis), axis, atol=1e-12)  # axis fixed
     other = np.cross(axis, rng.normal(0.0, 1.0, 3))
     other /= np.linalg.norm(other)
-    turned = tools.rotate(quaternion, other)
+    turned = rotate(quaternion, other)
     angle = np.arccos(np.clip(np.dot(turned, other), -1.0, 1.0))
     assert angle == pytest.approx(np.linalg.norm(rotation), abs=1e-7)
     assert np.dot(np.cross(other, turned), axis) > 0.0  # right-handed about the axis
@@ -79,7 +79,7 @@ def test_a_tool_delta_moves_the_tool_by_the_step_and_turn() -> None:
                                [0.5 * TOOL_STEP, -0.25 * TOOL_STEP, 0.0], atol=1e-12)
     achieved = tool_pose_of(command.q)
     np.testing.assert_allclose(achieved[:3], command.tool_pose[:3], atol=1e-9)
-    relative = tools.quaternion_multiply(achieved[3:], pose[3:] * [1, -1, -1, -1])
+    relative = quaternion_multiply(achieved[3:], pose[3:] * [1, -1, -1, -1])
     assert 2 * np.arcsin(abs(relative[3])) == pytest.approx(TOOL_TURN, abs=1e-9)  # about z
     assert np.all(np.abs(command.q - Q) <= MAX_JOINT_SPEED * COMMAND_PERIOD)
 

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 import sim  # noqa: F401
-from sim import tools
 from sim.envs.actions import COMMAND_PERIOD
 from sim.envs.base import ToolHandlingEnv
 from sim.envs.coffee import CoffeeEnv
 from sim.envs.jam import FruitJamEnv
-from sim.rv2a import MAX_JOINT_SPEED, forward_kinematics
+from sim.robot import grasps
+from sim.robot.rv2a import MAX_JOINT_SPEED, forward_kinematics
 
 
 def test_same_seed_same_episode_other_seed_other_table() -> None:
@@ -88,7 +88,7 @@ def test_tool_pose_is_the_held_tool_frame() -> None:
     env = FruitJamEnv()
     observation, _ = env.reset(seed=4)
     flange = forward_kinematics(observation["joint_pos"])
-    position = flange[:3, 3] + flange[:3, :3] @ np.array(tools.KNIFE_TOOL.tool_in_flange.position)
+    position = flange[:3, 3] + flange[:3, :3] @ np.array(grasps.KNIFE_TOOL.tool_in_flange.position)
     np.testing.assert_allclose(observation["tool_pose"][:3], position, atol=1e-6)
 
 
@@ -147,8 +147,8 @@ def test_the_base_class_is_abstract_in_its_assessment() -> None:
 
 
 def test_a_step_is_a_command_of_sim_execution() -> None:
-    from sim.execution import execute
-    from sim.joint_trajectory import JointTrajectory
+    from sim.robot.execution import execute
+    from sim.robot.joint_trajectory import JointTrajectory
 
     env = FruitJamEnv()
     _, info = env.reset(seed=3)
@@ -162,10 +162,10 @@ def test_a_step_is_a_command_of_sim_execution() -> None:
     data = mujoco.MjData(env.model)
     reference = execute(env.model, data, JointTrajectory(times, q, np.gradient(q, times, axis=0)))
     # Only the velocity feed-forward differs: the env knows no future command, so it feeds
-    # the backward difference where sim.execution interpolates central differences.
+    # the backward difference where sim.robot.execution interpolates central differences.
     np.testing.assert_allclose(np.array(achieved), reference.q[1:], atol=np.radians(0.1))
     # Both really moved: at mid-trajectory every joint is ~10 deg out (tracking quality itself
-    # is sim.execution's concern and tested there).
+    # is sim.robot.execution's concern and tested there).
     middle = len(times) // 2
     np.testing.assert_allclose(np.abs(np.degrees(achieved[middle - 1] - q[0])), 10.0, atol=1.0)
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim import scoring
 from sim.envs.coffee import CoffeeEnv
-from sim.scoring import TaskOutcome
+from sim.task import scoring
+from sim.task.scoring import TaskOutcome
 
 
 def outcome(carried: dict[str, int], stir_turns: float, success: bool = False) -> TaskOutcome:

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim import scoring
 from sim.envs.jam import FruitJamEnv
-from sim.scoring import TaskOutcome
+from sim.task import scoring
+from sim.task.scoring import TaskOutcome
 
 
 def outcome(dipped: bool, coverage: float, success: bool = False) -> TaskOutcome:

@@ -10,8 +10,8 @@ from sim import demonstrators
 from sim.envs.actions import COMMAND_PERIOD
 from sim.envs.jam import FruitJamEnv
 from sim.envs.policies import DeducedTrajectoryPolicy, ToolTrajectoryPolicy
-from sim.replay import SETTLE_AFTER
-from sim.resampling import COMMAND_RATE
+from sim.robot.resampling import COMMAND_RATE
+from sim.task.replay import SETTLE_AFTER
 
 RATE = 30.0  # Hz
 

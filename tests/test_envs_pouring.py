@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim import scoring
 from sim.envs.pouring import PouringEnv
-from sim.scoring import TaskOutcome
+from sim.task import scoring
+from sim.task.scoring import TaskOutcome
 
 
 def outcome(received: dict[str, int], in_a: int, success: bool = False) -> TaskOutcome:

@@ -7,12 +7,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import demonstrators, tools
-from sim import scene as scenes
+from sim import demonstrators
 from sim.envs.start import robot_penetrations, sample_start
-from sim.execution import set_configuration
-from sim.inverse_kinematics import inverse_kinematics
-from sim.rv2a import HOME
+from sim.robot import grasps
+from sim.robot.execution import set_configuration
+from sim.robot.inverse_kinematics import inverse_kinematics
+from sim.robot.rv2a import HOME
+from sim.world import scene as scenes
 
 
 def build_pouring(objects: dict) -> scenes.Scene:
@@ -21,7 +22,7 @@ def build_pouring(objects: dict) -> scenes.Scene:
 
 def test_a_held_vessel_inside_another_is_found() -> None:
     environment = demonstrators.sample_environment("pouring", np.random.default_rng(0))
-    q = inverse_kinematics(tools.flange_pose_from_tool(environment.rest_pose, tools.VESSEL_A),
+    q = inverse_kinematics(grasps.flange_pose_from_tool(environment.rest_pose, grasps.VESSEL_A),
                            HOME)
     objects = dict(environment.objects)
     objects["B"] = (environment.rest_pose[0] + 0.02, environment.rest_pose[1], 0.0, 0.0)

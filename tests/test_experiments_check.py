@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 from experiments_toy import NAME, ensure_registered
 
-from experiments import registry
+from experiments import catalog
 from experiments.check import check, compare_tables
 from experiments.executors import LocalExecutor
 from experiments.outcome import Table
@@ -46,4 +46,4 @@ def test_check_passes_on_a_faithful_rerun_and_fails_on_altered_results(tmp_path:
     report = check([NAME], root=tmp_path, executor=INLINE, progress=False)[0]
     assert report.status == "fail"
     assert [(m.row, m.column) for m in report.mismatches] == [(0, "sum")]
-    assert registry.get(NAME).name == NAME
+    assert catalog.get(NAME).name == NAME

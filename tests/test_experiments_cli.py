@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 from experiments_toy import NAME, ensure_registered
 
-from experiments import registry
+from experiments import catalog
 from experiments.cli import build_parser, main
 
 
@@ -16,7 +16,7 @@ def toy():
 def test_list_shows_every_experiment(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
-    for name in registry.names():
+    for name in catalog.names():
         assert name in out
     assert main(["list", "--tag", "timing"]) == 0
     assert "fig-4.9" in capsys.readouterr().out.split("\n")[0]

@@ -1,6 +1,6 @@
 import pytest
 
-from experiments import registry
+from experiments import catalog
 from experiments.coffee import CoffeeConfig, coffee_split, make_tasks, reduce, split_key
 from experiments.paper import ILLEGIBLE
 from experiments.protocol import SplitResult
@@ -13,7 +13,7 @@ def _split(error: float, seconds: float) -> SplitResult:
 
 
 def test_coffee_split_sees_the_jars_as_background():
-    task = make_tasks(registry.get("table-4.7").quick)[0]
+    task = make_tasks(catalog.get("table-4.7").quick)[0]
     split = coffee_split(dict(task.params), task.rng())
     assert set(split.order) <= {"background", "B"}
     assert split.correct == (split.order == ("background", "B", "background", "B",

@@ -1,9 +1,9 @@
-from experiments import registry
+from experiments import catalog
 from experiments.jam import jam_deduction, make_tasks, reduce
 
 
 def test_jam_deduction_finds_jar_then_toast_and_plots_both_figures():
-    config = registry.get("fig-4.18").quick
+    config = catalog.get("fig-4.18").quick
     task = make_tasks(config)[0]
     split = jam_deduction(dict(task.params), task.rng())
     assert split.train == tuple(range(config.training))

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from experiments import registry
+from experiments import catalog
 from experiments.paper import TABLE_4_4_ERROR_M
 from experiments.pouring import (
     PouringConfig,
@@ -31,7 +31,7 @@ def test_tasks_cover_every_setting_size_and_repetition():
 
 
 def test_split_task_is_deterministic_and_tests_only_matching_orders():
-    task = make_split_tasks("table-4.4", registry.get("table-4.4").quick)[0]
+    task = make_split_tasks("table-4.4", catalog.get("table-4.4").quick)[0]
     first = pouring_split(dict(task.params), task.rng())
     again = pouring_split(dict(task.params), task.rng())
     assert first.train == again.train and first.errors == again.errors

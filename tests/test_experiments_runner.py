@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 from experiments_toy import NAME, TOY, ensure_registered
 
-from experiments import registry
+from experiments import catalog, registry
 from experiments.executors import LocalExecutor
 from experiments.results import read_table_csv
 from experiments.runner import results_folder, run_all, run_experiment
@@ -40,7 +40,7 @@ def test_quick_runs_go_to_their_own_folder(tmp_path: Path):
 def test_interrupted_run_resumes_with_the_unfinished_tasks(tmp_path: Path, monkeypatch):
     marker = tmp_path / "interrupt"
     marker.touch()
-    toy = registry.get(NAME)
+    toy = catalog.get(NAME)
     monkeypatch.setitem(registry._REGISTRY, NAME,
                         replace(toy, full=replace(toy.full, fail_marker=str(marker))))
     with pytest.raises(RuntimeError, match="interrupted on purpose"):
@@ -63,14 +63,14 @@ def test_run_all_skips_complete_experiments_and_reruns_changed_ones(tmp_path: Pa
     assert again[0].skipped
     forced = run_all([NAME], executor=INLINE, root=tmp_path, force=True, progress=False)
     assert not forced[0].skipped and forced[0].tasks_cached == 5
-    toy = registry.get(NAME)
+    toy = catalog.get(NAME)
     monkeypatch.setitem(registry._REGISTRY, NAME, replace(toy, full=replace(toy.full, draws=2)))
     changed = run_all([NAME], executor=INLINE, root=tmp_path, progress=False)
     assert not changed[0].skipped and changed[0].tasks_run == 5
 
 
 def test_duplicate_task_keys_are_refused(tmp_path: Path, monkeypatch):
-    toy = registry.get(NAME)
+    toy = catalog.get(NAME)
     monkeypatch.setitem(registry._REGISTRY, NAME,
                         replace(toy, make_tasks=lambda c: list(TOY.make_tasks(c)) * 2))
     with pytest.raises(ValueError, match="two tasks keyed 'task-0'"):

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from experiments import registry
+from experiments import catalog
 from experiments.executors import LocalExecutor
 from experiments.results import read_config, read_table_csv
 from experiments.runner import run_experiment
@@ -37,9 +37,9 @@ def _same(a, b, where="value") -> None:
         assert a == b, where
 
 
-@pytest.mark.parametrize("name", registry.names())
+@pytest.mark.parametrize("name", catalog.names())
 def test_quick_run_is_finite_and_deterministic(name: str, tmp_path: Path):
-    experiment = registry.get(name)
+    experiment = catalog.get(name)
     record = run_experiment(name, quick=True, executor=LocalExecutor(workers=1),
                             root=tmp_path, progress=False)
     config = read_config(record.folder)

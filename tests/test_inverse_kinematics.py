@@ -1,4 +1,4 @@
-"""Closed-form inverse kinematics of the RV-2A (sim/inverse_kinematics.py): round trips,
+"""Closed-form inverse kinematics of the RV-2A (sim/robot/inverse_kinematics.py): round trips,
 branches, singularities and the joint limit that blocks a pose."""
 
 from __future__ import annotations
@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim import inverse_kinematics as ik
 from sim.poses import matrix_to_pose
-from sim.rv2a import A1, D1, D6, HOME, JOINT_LOWER, JOINT_UPPER, forward_kinematics
+from sim.robot import inverse_kinematics as ik
+from sim.robot.rv2a import A1, D1, D6, HOME, JOINT_LOWER, JOINT_UPPER, forward_kinematics
 
 _POSITION_TOLERANCE = 1e-3  # m, the brief: at most 1 mm off
 _ANGLE_TOLERANCE = np.deg2rad(0.5)  # rad, the brief: at most 0.5 degrees off

@@ -1,11 +1,11 @@
-"""The joint trajectory container (sim/joint_trajectory.py)."""
+"""The joint trajectory container (sim/robot/joint_trajectory.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from sim.joint_trajectory import JointTrajectory
+from sim.robot.joint_trajectory import JointTrajectory
 
 
 def test_joint_trajectory_refuses_bad_values() -> None:

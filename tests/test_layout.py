@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from sim.demonstrators.rotations import tool_pose
-from sim.kinematics import reachable
-from sim.layout import (
+from sim.poses import tool_pose
+from sim.robot.grasps import KNIFE_TOOL, SPOON_TOOL, VESSEL_A
+from sim.robot.kinematics import reachable
+from sim.world.layout import (
     COFFEE_AREA,
     COFFEE_JAR_PLACES,
     JAM_JAR_REGION,
@@ -18,7 +19,7 @@ from sim.layout import (
     Rectangle,
     sample_separated,
 )
-from sim.tools import JAR, KNIFE_TOOL, SPOON_TOOL, VESSEL, VESSEL_A
+from sim.world.props import JAR, VESSEL
 
 
 def _corners(region: Rectangle) -> np.ndarray:
@@ -103,7 +104,7 @@ def test_the_knife_reaches_the_jam_regions():
 
 
 def test_placement_regions_per_object():
-    from sim.layout import placement_region
+    from sim.world.layout import placement_region
 
     assert placement_region("jam", "toast") is JAM_TOAST_REGION
     assert placement_region("jam", "jar") is JAM_JAR_REGION
@@ -122,7 +123,7 @@ def test_one_region_per_object():
 
 
 def test_segment_distance_hand_cases():
-    from sim.layout import segment_distance
+    from sim.world.layout import segment_distance
 
     assert segment_distance([0.0, 1.0], [-1.0, 0.0], [1.0, 0.0]) == pytest.approx(1.0)
     assert segment_distance([3.0, 4.0], [-1.0, 0.0], [0.0, 0.0]) == pytest.approx(5.0)

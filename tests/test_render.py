@@ -1,4 +1,4 @@
-"""Tests of offscreen rendering and video writing (sim/render.py)."""
+"""Tests of offscreen rendering and video writing (sim/world/render.py)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import render, scene
+from sim.world import render, scene
 
 JAM = {"jar": (0.45, 0.15, 0, 0), "toast": (0.48, -0.06, 0, 0.0)}
 
@@ -81,7 +81,7 @@ def test_no_frames_is_an_error(tmp_path: object) -> None:
 
 
 def test_missing_gl_gives_a_clear_error() -> None:
-    code = ("import mujoco; from sim import render; "
+    code = ("import mujoco; from sim.world import render; "
             "render.FrameRecorder(mujoco.MjModel.from_xml_string("
             "'<mujoco><worldbody><camera name=\"front\"/></worldbody></mujoco>'))")
     environment = {k: v for k, v in os.environ.items() if k != "DISPLAY"}

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from deduction import save_demonstrations
-from sim import layout, replay
 from sim.__main__ import main
 from sim.demonstrators.jam import jam
+from sim.task import replay
+from sim.world import layout
 
 
 @pytest.fixture(scope="module")
@@ -129,8 +130,8 @@ def test_execute_and_score_refuses_a_bad_trajectory() -> None:
 
 
 def test_speed_limit_scale_brings_commands_within_table_4_2() -> None:
-    from sim.joint_trajectory import JointTrajectory
-    from sim.rv2a import MAX_JOINT_SPEED
+    from sim.robot.joint_trajectory import JointTrajectory
+    from sim.robot.rv2a import MAX_JOINT_SPEED
 
     times = np.arange(10) / 141.0
     qd = np.zeros((10, 6))

@@ -1,11 +1,11 @@
-"""Resampling pose trajectories to 141 Hz and slerp (sim/resampling.py)."""
+"""Resampling pose trajectories to 141 Hz (sim/robot/resampling.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from sim.resampling import resample_poses, slerp
+from sim.robot.resampling import resample_poses
 
 
 def _z_turn(angle: float) -> np.ndarray:
@@ -28,6 +28,13 @@ def test_resampling_a_linear_ramp_is_exact_and_ends_on_the_last_sample() -> None
     np.testing.assert_allclose(resampled[:, 3:], np.tile(_z_turn(0.4), (142, 1)), atol=1e-12)
 
 
+def test_short_trajectory_ends_one_period_before_an_off_grid_end() -> None:
+    poses = np.tile([0.3, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0], (4, 1))  # 0.1 s at 30 Hz
+    times, _ = resample_poses(poses, 30.0)
+    assert times.size == 15  # floor(0.1 * 141) + 1
+    assert 0.1 - 1.0 / 141.0 < times[-1] <= 0.1
+
+
 def test_slerp_of_a_constant_rate_turn_is_exact() -> None:
     rate, speed = 30.0, 1.2  # rad/s about +z
     times_in = np.arange(16) / rate
@@ -36,16 +43,3 @@ def test_slerp_of_a_constant_rate_turn_is_exact() -> None:
     times, resampled = resample_poses(poses, rate)
     expected = np.array([_z_turn(speed * t) for t in times])
     np.testing.assert_allclose(resampled[:, 3:], expected, atol=1e-12)
-
-
-def test_slerp_takes_the_short_way_between_q_and_minus_q() -> None:
-    start = np.tile(_z_turn(0.3), (5, 1))
-    result = slerp(start, -start, np.linspace(0.0, 1.0, 5))
-    np.testing.assert_allclose(result, start, atol=1e-12)
-
-
-def test_short_trajectory_ends_one_period_before_an_off_grid_end() -> None:
-    poses = np.tile([0.3, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0], (4, 1))  # 0.1 s at 30 Hz
-    times, _ = resample_poses(poses, 30.0)
-    assert times.size == 15  # floor(0.1 * 141) + 1
-    assert 0.1 - 1.0 / 141.0 < times[-1] <= 0.1

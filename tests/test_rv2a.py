@@ -1,4 +1,4 @@
-"""DH kinematics of the RV-2A (sim/rv2a.py) against its MJCF model and Table 4.2."""
+"""DH kinematics of the RV-2A (sim/robot/rv2a.py) against its MJCF model and Table 4.2."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import rv2a
+from sim.robot import rv2a
 
 _SCENE = Path(__file__).resolve().parents[1] / "assets" / "rv2a" / "scene_robot.xml"
 

@@ -1,4 +1,4 @@
-"""Tests of scene composition (sim/scene.py) and of the prop files against sim/tools.py."""
+"""Scene composition (sim/world/scene.py), and the prop files against sim/world/props.py."""
 
 from __future__ import annotations
 
@@ -6,8 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import scene, tools
-from sim.layout import COFFEE_JAR_PLACES
+from sim.robot import grasps
+from sim.world import props, scene
+from sim.world.layout import COFFEE_JAR_PLACES
 
 ENVIRONMENTS = {
     "pouring": {"B": (0.30, 0.10, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.38, 0.0, 0, 0),
@@ -23,7 +24,7 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
             for i in range(len(data.warning)) if data.warning[i].number}
 
 
-@pytest.mark.parametrize("task", tools.TASKS)
+@pytest.mark.parametrize("task", grasps.TASKS)
 def test_every_scene_compiles_and_steps_without_warnings(task: str) -> None:
     built = scene.build_scene(task, ENVIRONMENTS[task], fixed=FIXED[task])
     model = built.model
@@ -47,7 +48,7 @@ def test_held_tool_sits_at_the_grasp_offset_of_the_flange() -> None:
     flange_q = np.empty(4)
     mujoco.mju_mat2Quat(flange_q, data.site_xmat[site])
     flange = np.concatenate([data.site_xpos[site], flange_q])
-    expected = tools.tool_pose_from_flange(flange, tools.KNIFE_TOOL)
+    expected = grasps.tool_pose_from_flange(flange, grasps.KNIFE_TOOL)
     body = built.tool_body
     np.testing.assert_allclose(data.xpos[body], expected[:3], atol=1e-9)
     assert abs(np.dot(data.xquat[body], expected[3:])) == pytest.approx(1.0, abs=1e-9)
@@ -68,14 +69,14 @@ def test_granules_start_inside_vessel_a_and_stay_there() -> None:
     built = scene.build_scene("pouring", ENVIRONMENTS["pouring"], robot=False)
     data = mujoco.MjData(built.model)
     rest = np.array([0.35, -0.2, 0.0, 1.0, 0.0, 0.0, 0.0])
-    scene.set_mocap_flange(built, data, tools.flange_pose_from_tool(rest, built.tool))
+    scene.set_mocap_flange(built, data, grasps.flange_pose_from_tool(rest, built.tool))
     scene.place_granules(built, data)
     mujoco.mj_step(built.model, data, nstep=280)  # 0.5 s
     local = data.xpos[built.granule_bodies] - rest[:3]
     radial = np.hypot(local[:, 0], local[:, 1])
-    assert radial.max() < tools.VESSEL.inner_radius
-    assert local[:, 2].min() > tools.VESSEL.bottom
-    assert local[:, 2].max() < tools.VESSEL.height
+    assert radial.max() < props.VESSEL.inner_radius
+    assert local[:, 2].min() > props.VESSEL.bottom
+    assert local[:, 2].max() < props.VESSEL.height
     assert _warnings(data) == {}
 
 
@@ -84,14 +85,14 @@ def test_vessel_file_matches_the_contract() -> None:
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     walls = [g for g in range(model.ngeom) if "wall" in model.geom(g).name]
-    assert len(walls) == tools.VESSEL.wall_segments
+    assert len(walls) == props.VESSEL.wall_segments
     bottom = model.geom("vessel_bottom")
-    assert bottom.size[0] == pytest.approx(tools.VESSEL.outer_radius)
+    assert bottom.size[0] == pytest.approx(props.VESSEL.outer_radius)
     centres = data.geom_xpos[walls]
     outer = np.hypot(centres[:, 0], centres[:, 1]) + model.geom_size[walls, 0]
-    np.testing.assert_allclose(outer, tools.VESSEL.outer_radius, atol=1e-5)  # 5 decimals
+    np.testing.assert_allclose(outer, props.VESSEL.outer_radius, atol=1e-5)  # 5 decimals
     tops = centres[:, 2] + model.geom_size[walls, 2]
-    np.testing.assert_allclose(tops, tools.VESSEL.height, atol=1e-6)
+    np.testing.assert_allclose(tops, props.VESSEL.height, atol=1e-6)
 
 
 def test_jar_toast_knife_and_spoon_files_match_the_contract() -> None:
@@ -99,18 +100,18 @@ def test_jar_toast_knife_and_spoon_files_match_the_contract() -> None:
         return mujoco.MjModel.from_xml_path(str(scene.ASSETS / "props" / f"{name}.xml"))
 
     jar = load("jam_jar")
-    assert jar.geom("jam_jar_bottom").size[0] == pytest.approx(tools.JAR.radius)
+    assert jar.geom("jam_jar_bottom").size[0] == pytest.approx(props.JAR.radius)
     assert jar.geom("jam").size[1] * 2 == pytest.approx(0.03)  # scoring.JAM_DEPTH
     toast = load("toast").geom("toast")
-    np.testing.assert_allclose(toast.size * 2, [tools.TOAST.size_x, tools.TOAST.size_y,
-                                                tools.TOAST.thickness])
+    np.testing.assert_allclose(toast.size * 2, [props.TOAST.size_x, props.TOAST.size_y,
+                                                props.TOAST.thickness])
     blade = load("knife").geom("knife_blade")
-    np.testing.assert_allclose(blade.size[:2] * 2, [tools.KNIFE.blade_length,
-                                                    tools.KNIFE.blade_width])
+    np.testing.assert_allclose(blade.size[:2] * 2, [props.KNIFE.blade_length,
+                                                    props.KNIFE.blade_width])
     spoon = load("spoon")
     handle = spoon.geom("spoon_handle")
-    assert handle.pos[0] + handle.size[0] == pytest.approx(tools.SPOON.handle_end, abs=1e-4)
-    assert spoon.geom("spoon_bowl").size[0] == pytest.approx(tools.SPOON.bowl_radius)
+    assert handle.pos[0] + handle.size[0] == pytest.approx(props.SPOON.handle_end, abs=1e-4)
+    assert spoon.geom("spoon_bowl").size[0] == pytest.approx(props.SPOON.bowl_radius)
 
 
 def test_bad_environments_are_refused_with_the_object_named() -> None:
@@ -132,7 +133,7 @@ def test_mocap_flange_is_refused_when_the_robot_is_in_the_scene() -> None:
 
 
 def test_the_names_moved_to_sim_granules_are_re_exported() -> None:
-    from sim import granules
+    from sim.world import granules
 
     shared = set(scene.__all__) & set(vars(granules))
     assert shared

@@ -1,4 +1,4 @@
-"""Tests of the physical task scoring (sim/scoring.py).
+"""Tests of the physical task scoring (sim/task/scoring.py).
 
 The pouring and jam runs move the held tool kinematically (``robot=False``) along trajectories
 written here, so that they test the scoring and the granule physics, not the arm; the robot
@@ -11,9 +11,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import scene, scoring, tools
-from sim.layout import COFFEE_JAR_PLACES
-from sim.replay import execute_and_score, move_targets
+from sim.poses import quaternion_multiply, rotate
+from sim.robot import grasps
+from sim.task import scoring
+from sim.task.replay import execute_and_score, move_targets
+from sim.world import props, scene
+from sim.world.layout import COFFEE_JAR_PLACES
 
 POURING = {"B": (0.30, 0.12, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.40, 0.02, 0, 0),
            "E": (0.25, -0.30, 0, 0)}
@@ -23,7 +26,7 @@ RATE = 30.0  # Hz
 
 def _quaternion(yaw: float, pitch: float) -> np.ndarray:
     """Turn about world z by yaw, then about the tool's y by pitch (w, x, y, z)."""
-    return tools.quaternion_multiply(np.array([np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]),
+    return quaternion_multiply(np.array([np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]),
                                      np.array([np.cos(pitch / 2), 0, np.sin(pitch / 2), 0]))
 
 
@@ -44,7 +47,7 @@ def _keyframes(keys: list[tuple[float, np.ndarray, float, float]]) -> np.ndarray
 
 def _pour_trajectory(rest: tuple[float, float], pours: list[tuple[str, float]]) -> np.ndarray:
     """Vessel A lifted, carried over each (vessel, tilt deg) and tipped towards world -x."""
-    lip = np.array([tools.VESSEL.outer_radius, 0.0, tools.VESSEL.height])
+    lip = np.array([props.VESSEL.outer_radius, 0.0, props.VESSEL.height])
     yaw = np.pi
 
     def bottom(name: str, lip_height: float, tilt: float) -> np.ndarray:
@@ -54,7 +57,7 @@ def _pour_trajectory(rest: tuple[float, float], pours: list[tuple[str, float]]) 
         # centre spilled most of them).
         beyond = -0.025 * (tilt > 0)
         return (np.array([x - beyond, y, lip_height])
-                - tools.rotate(_quaternion(yaw, tilt), lip))
+                - rotate(_quaternion(yaw, tilt), lip))
 
     start = np.array([*rest, 0.0])
     keys = [(0.0, start, yaw, 0.0), (0.3, start, yaw, 0.0),
@@ -107,7 +110,7 @@ def _jam_trajectory(dip: bool = True) -> np.ndarray:
     jar = np.array(JAM["jar"][:3])
     toast = np.array(JAM["toast"][:3])
     yaw, steep = np.pi, -np.radians(60.0)  # handle towards world -x
-    flat_z = tools.TOAST.thickness + 0.5 * tools.KNIFE.blade_thickness + 0.001
+    flat_z = props.TOAST.thickness + 0.5 * props.KNIFE.blade_thickness + 0.001
     rest = np.array([0.40, -0.25, 0.05])
     keys = [(0.0, rest, yaw, 0.0), (0.6, rest + [0, 0, 0.08], yaw, 0.0)]
     t = 0.6
@@ -157,7 +160,7 @@ def _coffee_state() -> tuple[scene.Scene, mujoco.MjData]:
 
 def _move_spoon(built: scene.Scene, data: mujoco.MjData, bowl: np.ndarray) -> None:
     pose = np.concatenate([bowl, _quaternion(-3 * np.pi / 4, -np.radians(70.0))])
-    scene.set_mocap_flange(built, data, tools.flange_pose_from_tool(pose, built.tool))
+    scene.set_mocap_flange(built, data, grasps.flange_pose_from_tool(pose, built.tool))
     mujoco.mj_kinematics(built.model, data)
 
 
@@ -238,10 +241,10 @@ def test_a_dip_into_a_jar_puts_a_spoonful_of_its_kind_into_the_bowl() -> None:
     bowl_pos, bowl_quat = data.xpos[built.tool_body], data.xquat[built.tool_body]
     conjugate = bowl_quat * np.array([1, -1, -1, -1])
     sources = np.array(built.granule_sources)
-    local = tools.rotate(np.broadcast_to(conjugate, (len(sources), 4)),
+    local = rotate(np.broadcast_to(conjugate, (len(sources), 4)),
                          data.xpos[built.granule_bodies] - bowl_pos)
-    in_bowl = (np.hypot(local[:, 0], local[:, 1]) < tools.SPOON.bowl_radius) & (
-        np.abs(local[:, 2]) < tools.SPOON.bowl_depth)
+    in_bowl = (np.hypot(local[:, 0], local[:, 1]) < props.SPOON.bowl_radius) & (
+        np.abs(local[:, 2]) < props.SPOON.bowl_depth)
     assert in_bowl.sum() == scoring.SPOONFUL
     assert set(sources[in_bowl]) == {"D"}
     for height in (0.12, 0.05, 0.12):  # beside the jars: no content there, no spoonful

@@ -1,11 +1,11 @@
-"""Joint-speed reports against Table 4.2 (sim/speed.py)."""
+"""Joint-speed reports against Table 4.2 (sim/robot/speed.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from sim.speed import speed_violations
+from sim.robot.speed import speed_violations
 
 
 def test_speed_violations_name_the_joint_count_and_peak() -> None:

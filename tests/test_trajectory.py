@@ -1,21 +1,25 @@
 """Tool-to-joint conversion with continuity at 141 Hz and fitting the joint speed limits
-(sim/trajectory.py), and the names it re-exports."""
+(sim/robot/trajectory.py), and the names it re-exports."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from sim import kinematics as kin
-from sim import trajectory as traj
+from sim.poses import matrix_to_pose, poses_to_matrices
+from sim.robot.joint_trajectory import TrajectoryUnreachableError
+from sim.robot.resampling import COMMAND_RATE, resample_poses
+from sim.robot.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
+from sim.robot.speed import speed_violations
+from sim.robot.trajectory import fit_speed_limits, tool_to_joint_trajectory
 
 _GRASP = np.array([0.0, 0.02, 0.09, np.cos(np.pi / 6), 0.0, np.sin(np.pi / 6), 0.0])  # assumed
 
 
 def _tool_poses_along(joint_path: np.ndarray, grasp: np.ndarray = _GRASP) -> np.ndarray:
-    grasp_matrix = kin.poses_to_matrices(grasp)[0]
+    grasp_matrix = poses_to_matrices(grasp)[0]
     return np.array(
-        [kin.matrix_to_pose(kin.forward_kinematics(q) @ grasp_matrix) for q in joint_path]
+        [matrix_to_pose(forward_kinematics(q) @ grasp_matrix) for q in joint_path]
     )
 
 
@@ -31,8 +35,8 @@ def test_joint_trajectory_reproduces_the_tool_path_and_stays_continuous() -> Non
     rate = 30.0
     joint_path = _smooth_joint_path(rate, 3.0)
     tool_poses = _tool_poses_along(joint_path)
-    result = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
-    times, resampled = traj.resample_poses(tool_poses, rate)
+    result = tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    times, resampled = resample_poses(tool_poses, rate)
     np.testing.assert_allclose(result.times, times)
     np.testing.assert_allclose(result.q[0], joint_path[0], atol=1e-9)
     np.testing.assert_allclose(result.q[-1], joint_path[-1], atol=1e-9)
@@ -41,9 +45,9 @@ def test_joint_trajectory_reproduces_the_tool_path_and_stays_continuous() -> Non
     dots = np.abs(np.sum(reached[:, 3:] * resampled[:, 3:], axis=1))
     np.testing.assert_allclose(dots, 1.0, atol=1e-12)
     assert np.abs(np.diff(result.q, axis=0)).max() < np.deg2rad(1.0)  # no branch flips
-    assert np.all(result.q >= kin.JOINT_LOWER) and np.all(result.q <= kin.JOINT_UPPER)
+    assert np.all(result.q >= JOINT_LOWER) and np.all(result.q <= JOINT_UPPER)
     np.testing.assert_allclose(result.qd, np.gradient(result.q, result.times, axis=0))
-    assert traj.speed_violations(result) == ()
+    assert speed_violations(result) == ()
 
 
 def test_joint6_keeps_turning_past_180_degrees_instead_of_wrapping() -> None:
@@ -51,7 +55,7 @@ def test_joint6_keeps_turning_past_180_degrees_instead_of_wrapping() -> None:
     joint_path = np.tile(np.deg2rad([0.0, 20.0, 110.0, 0.0, 60.0, 0.0]), (31, 1))
     joint_path[:, 5] = np.deg2rad(np.linspace(150.0, 195.0, 31))
     tool_poses = _tool_poses_along(joint_path)
-    result = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    result = tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
     assert np.rad2deg(result.q[-1, 5]) == pytest.approx(195.0, abs=1e-6)
     assert np.all(np.diff(result.q[:, 5]) > 0.0)
 
@@ -61,7 +65,7 @@ def test_passing_through_the_wrist_singularity_keeps_one_branch() -> None:
     joint_path = np.tile(np.deg2rad([10.0, 20.0, 110.0, 30.0, 0.0, -40.0]), (31, 1))
     joint_path[:, 4] = np.deg2rad(np.linspace(20.0, -20.0, 31))  # q5 = 0 at sample 15
     tool_poses = _tool_poses_along(joint_path)
-    result = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    result = tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
     # Between the 30 Hz samples the slerped pose is not on the joint-space line, and near q5 = 0
     # that moves J4 a little; a flip of the wrist branch would move it by 180 degrees.
     np.testing.assert_allclose(result.q[:, 3], np.deg2rad(30.0), atol=np.deg2rad(1.0))
@@ -74,8 +78,8 @@ def test_unreachable_samples_are_reported_with_their_indices() -> None:
     joint_path = _smooth_joint_path(rate, 1.0)
     tool_poses = _tool_poses_along(joint_path)
     tool_poses[10:13, :3] += [1.0, 0.0, 0.0]  # a metre further than the arm reaches
-    with pytest.raises(traj.TrajectoryUnreachableError, match="out of reach") as caught:
-        traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    with pytest.raises(TrajectoryUnreachableError, match="out of reach") as caught:
+        tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
     failing = caught.value.report.failing_samples
     # Resampled samples interpolated from input samples 9..13 are the affected ones.
     assert failing.min() >= int(np.floor(9 / rate * 141.0))
@@ -87,15 +91,15 @@ def test_fit_speed_limits_slows_a_too_fast_trajectory_just_enough() -> None:
     rate = 30.0
     joint_path = _smooth_joint_path(rate, 0.3)  # J1 peaks near 236 deg/s, J6 near 367
     tool_poses = _tool_poses_along(joint_path)
-    fast = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
-    assert {v.joint for v in traj.speed_violations(fast)} >= {1, 6}
-    slowed, factor = traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], margin=0.9)
-    ratio = np.abs(slowed.qd).max(axis=0) / kin.MAX_JOINT_SPEED
+    fast = tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    assert {v.joint for v in speed_violations(fast)} >= {1, 6}
+    slowed, factor = fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], margin=0.9)
+    ratio = np.abs(slowed.qd).max(axis=0) / MAX_JOINT_SPEED
     assert np.all(ratio <= 0.9)
     assert ratio.max() > 0.85  # not slowed more than needed
-    assert slowed.duration == pytest.approx(fast.duration * factor, abs=1.0 / traj.COMMAND_RATE)
-    unchanged, one = traj.fit_speed_limits(tool_poses, rate / 10.0, _GRASP, seed=joint_path[0])
-    assert one == 1.0 and traj.speed_violations(unchanged) == ()
+    assert slowed.duration == pytest.approx(fast.duration * factor, abs=1.0 / COMMAND_RATE)
+    unchanged, one = fit_speed_limits(tool_poses, rate / 10.0, _GRASP, seed=joint_path[0])
+    assert one == 1.0 and speed_violations(unchanged) == ()
 
 
 def test_takes_the_other_joint6_turn_early_instead_of_jumping_at_its_limit() -> None:
@@ -103,11 +107,11 @@ def test_takes_the_other_joint6_turn_early_instead_of_jumping_at_its_limit() -> 
     joint_path = np.tile(np.deg2rad([0.0, 20.0, 110.0, 0.0, 60.0, 0.0]), (7, 1))
     joint_path[:, 5] = np.deg2rad(np.linspace(170.0, 230.0, 7))  # past J6's +200 deg limit
     tool_poses = _tool_poses_along(joint_path)
-    result = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=kin.HOME)
+    result = tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=HOME)
     assert np.rad2deg(result.q[0, 5]) == pytest.approx(-190.0, abs=1e-6)
     assert np.rad2deg(result.q[-1, 5]) == pytest.approx(-130.0, abs=1.0)  # 1.4 ms before the end
     assert np.all(np.diff(result.q[:, 5]) > 0.0)
-    assert traj.speed_violations(result) == ()
+    assert speed_violations(result) == ()
 
 
 def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> None:
@@ -115,19 +119,10 @@ def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> N
     joint_path = np.tile(np.deg2rad([0.0, 20.0, 110.0, 0.0, 60.0, 0.0]), (31, 1))
     joint_path[:, 5] = np.deg2rad(np.linspace(-190.0, 230.0, 31))  # 420 deg: J6 spans 400
     tool_poses = _tool_poses_along(joint_path)
-    jumping = traj.tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
+    jumping = tool_to_joint_trajectory(tool_poses, rate, _GRASP, seed=joint_path[0])
     assert np.abs(np.diff(jumping.q[:, 5])).max() > np.deg2rad(300.0)  # the other J6 turn
     with pytest.raises(ValueError, match="more than max_slow_down = 20"):
-        traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0])
+        fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0])
     with pytest.raises(ValueError, match="jump between IK branches"):
-        traj.fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], max_slow_down=1e3)
+        fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], max_slow_down=1e3)
 
-
-def test_the_names_moved_to_the_step_modules_are_re_exported() -> None:
-    from sim import joint_trajectory, resampling, speed
-
-    for module in (resampling, joint_trajectory, speed):
-        shared = set(traj.__all__) & set(vars(module))
-        assert shared
-        for name in shared:
-            assert getattr(traj, name) is getattr(module, name), name

@@ -1,8 +1,8 @@
 <mujoco model="coffee_jar">
   <!-- A coffee-task jar (C, D, E: coffee, sugar, creamer). Its loose content is a contact-free volume
-       (geom content, up to 0.065 m, coloured by sim/scene.py): loose grains yield to a spoon. sim/scoring.py
+       (geom content, up to 0.065 m, coloured by sim/world/scene.py): loose grains yield to a spoon. sim/task/scoring.py
        puts a spoonful of the jar's granules into the spoon's bowl when the bowl comes back up out of it.
-       Hollow from primitives (sim/tools.py Jar): radius 0.04 m, height 0.08 m,
+       Hollow from primitives (sim/world/props.py Jar): radius 0.04 m, height 0.08 m,
        walls 0.004 m, 12 box walls on a cylinder bottom. Origin at the centre of
        the bottom face, +z up. -->
   <default>

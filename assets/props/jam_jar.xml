@@ -1,7 +1,7 @@
 <mujoco model="jam_jar">
   <!-- The jam jar. The jam is a contact-free volume (geom jam, 0.03 m deep): viscous jam does not push
-       a knife back, it sticks to it; sim/scoring.py marks the knife loaded when its blade dips into the volume.
-       Hollow from primitives (sim/tools.py Jar): radius 0.04 m, height 0.08 m,
+       a knife back, it sticks to it; sim/task/scoring.py marks the knife loaded when its blade dips into the volume.
+       Hollow from primitives (sim/world/props.py Jar): radius 0.04 m, height 0.08 m,
        walls 0.004 m, 12 box walls on a cylinder bottom. Origin at the centre of
        the bottom face, +z up. -->
   <default>

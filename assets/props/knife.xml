@@ -1,5 +1,5 @@
 <mujoco model="knife">
-  <!-- The jam knife (sim/tools.py Knife): blade 0.1 x 0.02 x 0.002 m,
+  <!-- The jam knife (sim/world/props.py Knife): blade 0.1 x 0.02 x 0.002 m,
        handle 0.1 m. Tool frame: origin at the centre of the blade, +x along the blade
        towards the handle, +z normal to the flat. The handle sits flush with the blade's underside
        so that the blade can lie flat on the toast. -->

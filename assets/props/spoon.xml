@@ -1,5 +1,5 @@
 <mujoco model="spoon">
-  <!-- The coffee spoon (sim/tools.py Spoon): length 0.16 m, bowl radius 0.018 m, bowl
+  <!-- The coffee spoon (sim/world/props.py Spoon): length 0.16 m, bowl radius 0.018 m, bowl
        depth 0.008 m. Tool frame: origin at the bowl centre (half way up the bowl), +x along the
        handle towards its end, +z normal to the bowl's opening. The bowl is a thin disc and a
        ring of 10 boxes so that it can hold granules (mesh collision would be convex). -->

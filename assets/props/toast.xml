@@ -1,5 +1,5 @@
 <mujoco model="toast">
-  <!-- A slice of toast (sim/tools.py Toast): 0.1 x 0.1 x 0.012 m, lying flat.
+  <!-- A slice of toast (sim/world/props.py Toast): 0.1 x 0.1 x 0.012 m, lying flat.
        Origin at the centre of the bottom face; its edges are the body's x and y axes. -->
   <worldbody>
     <body name="toast">

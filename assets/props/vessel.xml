@@ -1,5 +1,5 @@
 <mujoco model="vessel">
-  <!-- A round cup, hollow from primitives (sim/tools.py Vessel): outer radius 0.035 m,
+  <!-- A round cup, hollow from primitives (sim/world/props.py Vessel): outer radius 0.035 m,
        height 0.09 m, walls 0.004 m; 8 box walls on a cylinder bottom.
        Body frame: origin at the centre of the bottom face, +z towards the opening, +x the lip. -->
   <default>

@@ -1,10 +1,10 @@
 <mujoco model="lab">
   <!-- The tabletop lab every task scene shares: physics options, lights, cameras, the table.
-       Timestep 1/564 s: 4 substeps per 141 Hz command (shared/DESIGN.md). CG with an elliptic
+       Timestep 1/564 s: 4 substeps per 141 Hz command (measured here). CG with an elliptic
        cone ran granules without leaks; 10 iterations at tolerance 1e-5 pour the same as 20 at
        1e-6 in half the time (tests/benchmarks/bench_pouring.py), 6 at 1e-4 leaked every
        granule. solref 0.005 s on props and granules is more than 2 timesteps. implicitfast as
-       the robot file uses (its joint damping). Without the robot (sim/scene.py robot=False)
+       the robot file uses (its joint damping). Without the robot (sim/world/scene.py robot=False)
        this file is the whole world. -->
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.0017730496453900709" integrator="implicitfast" solver="CG" cone="elliptic"

@@ -4,7 +4,7 @@ Task 1 scoops from C, D and E into B, then stirs in B; task 2 scoops from C, C a
 then stirs. Each scoop dips the bowl below the jar's rim, drags it across and lifts it out
 level; the spoon is then tipped over B to empty it ("pour:B") and finally stirs in circles
 inside B, below its rim. The spoon's handle points the same way in the world throughout
-(back and to the right, towards a right hand), as the deduction needs (shared/DESIGN.md).
+(back and to the right, towards a right hand), as the deduction needs (measured here).
 
 Durations (chosen, the dissertation gives none for coffee): about 12 s for either task.
 """
@@ -18,17 +18,17 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import bounded_normal, move_duration
-from sim.demonstrators.rotations import tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
-from sim.layout import (
+from sim.poses import tool_pose, tool_quaternion
+from sim.world.layout import (
     COFFEE_AREA,
     COFFEE_JAR_PLACES,
     COFFEE_SEPARATION,
     sample_separated,
     segment_distance,
 )
-from sim.tools import JAR, SPOON, VESSEL
+from sim.world.props import JAR, SPOON, VESSEL
 
 TASK_SCOOPS = {1: ("C", "D", "E"), 2: ("C", "C", "D")}  # section 4.3
 HANDLE_YAW = float(np.radians(-135.0))  # rad, spoon yaw: handle towards world -x, -y

@@ -13,11 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction import Demonstration
-from sim.kinematics import reachable
-from sim.layout import COFFEE_JAR_PLACES
-from sim.rv2a import ARM_POINT_RADII, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, arm_points
-from sim.tools import JAR, TOAST, VESSEL, held_tool
-from sim.trajectory import tool_to_joint_trajectory
+from sim.robot.grasps import held_tool
+from sim.robot.kinematics import reachable
+from sim.robot.rv2a import ARM_POINT_RADII, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, arm_points
+from sim.robot.trajectory import tool_to_joint_trajectory
+from sim.world.layout import COFFEE_JAR_PLACES
+from sim.world.props import JAR, TOAST, VESSEL
 
 _POINTS_PER_SEGMENT = 8  # samples along each arm capsule for the clearance check
 
@@ -90,7 +91,7 @@ class RobotDemand:
         Smallest gap between the arm (without the gripper and the held tool) and any prop on
         the table, m; negative when the arm would run into one.
     summary : str
-        Unreachable samples, if any (``sim.kinematics.ReachReport.summary``).
+        Unreachable samples, if any (``sim.robot.kinematics.ReachReport.summary``).
     """
 
     reachable: bool

@@ -17,10 +17,10 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import bounded_normal
-from sim.demonstrators.rotations import tool_axis, tool_pose, tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
-from sim.layout import (
+from sim.poses import tool_axis, tool_pose, tool_quaternion
+from sim.world.layout import (
     JAM_JAR_REGION,
     JAM_JAR_TOAST_SEPARATION,
     JAM_KNIFE_SEPARATION,
@@ -30,7 +30,7 @@ from sim.layout import (
     sample_separated,
     segment_distance,
 )
-from sim.tools import JAR, KNIFE, TOAST
+from sim.world.props import JAR, KNIFE, TOAST
 
 HANDLE_YAW = float(np.radians(-120.0))  # rad, knife yaw: handle towards world -x, -y
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction import BACKGROUND, Demonstration, Segment
-from sim.tools import COFFEE_JARS
+from sim.world.props import COFFEE_JARS
 
 ACTIONS = ("pour", "scoop", "stir", "spread")
 

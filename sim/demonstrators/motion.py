@@ -15,8 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.demonstrators.rotations import conjugate, exp_map, log_map
-from sim.tools import quaternion_multiply
+from sim.poses import conjugate, exp_map, log_map, quaternion_multiply
 
 # Pacing (issue 3: each movement at its own pace, 0.5x to 2x the mean).
 PACE_RANGE = (0.5, 2.0)  # factor on the mean duration of a movement

@@ -19,9 +19,9 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from deduction import BACKGROUND, Demonstration, Segment  # noqa: E402
 from sim.demonstrators.labels import label_runs  # noqa: E402
-from sim.demonstrators.rotations import tilt_angle  # noqa: E402
-from sim.layout import COFFEE_JAR_PLACES  # noqa: E402
-from sim.tools import JAR, TOAST, VESSEL  # noqa: E402
+from sim.poses import tilt_angle  # noqa: E402
+from sim.world.layout import COFFEE_JAR_PLACES  # noqa: E402
+from sim.world.props import JAR, TOAST, VESSEL  # noqa: E402
 
 # The dissertation's block colours: B yellow, C green, D blue, E purple (Fig. 4.6); in coffee
 # the background (jars C, D, E) green and B yellow (Fig. 4.11); jam: jar green, toast blue.

@@ -20,11 +20,11 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import reach_duration
-from sim.demonstrators.rotations import tool_quaternion
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
-from sim.layout import POURING_REGION, POURING_SEPARATION, VESSEL_A_REGION, sample_separated
-from sim.tools import TASK_OBJECTS, VESSEL, rotate
+from sim.poses import rotate, tool_quaternion
+from sim.world.layout import POURING_REGION, POURING_SEPARATION, VESSEL_A_REGION, sample_separated
+from sim.world.props import TASK_OBJECTS, VESSEL
 
 VESSELS = TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E"), section 4.2
 ORDERS = ("same", "arbitrary")  # section 4.2
@@ -34,7 +34,7 @@ _LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A
 # How the person pours (assumptions, chosen as a person pours and calibrated on Table 4.6).
 _YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between pours
 # Tilts: of the granules of the scoring scene (150 of 4 mm, ~2 cm deep in A) a single pour
-# to 92, 96, 100, 105 and 114 degrees let 0, 5, 25, 65 and 100 % run out (sim.replay's
+# to 92, 96, 100, 105 and 114 degrees let 0, 5, 25, 65 and 100 % run out (sim.task.replay's
 # kinematic flange, the demonstration played 4x slower as the RV-2A replays it).
 _TILT = (float(np.radians(116.0)), float(np.radians(124.0)))  # rad, the last pour: empty A
 _SHARE_TILT = (float(np.radians(97.0)), float(np.radians(105.0)))  # rad, band of partial pours
@@ -55,8 +55,8 @@ _PICK_TIME = 0.22  # s, mean time of the lift from the table to the via point
 _PLACE_TIME = 0.25  # s, mean time of the final set-down
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
 _PUT_BACK = 0.01  # m, how far from the pick-up place vessel A is put down, at most
-# The RV-2A grasps vessel A from the side (sim/tools.py): its gripper, flange and wrist
-# housing (radius 0.049 m, sim/rv2a.py) stand out to ~0.21 m from A's axis, low down.
+# The RV-2A grasps vessel A from the side (sim/robot/grasps.py): its gripper, flange and wrist
+# housing (radius 0.049 m, sim/robot/rv2a.py) stand out to ~0.21 m from A's axis, low down.
 _HAND_REACH = 0.21  # m, from A's axis along its grasp direction
 _HAND_CLEARANCE = VESSEL.outer_radius + 0.06  # m, vessel centre to that corridor's axis
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
@@ -80,7 +80,7 @@ class PouringEnvironment:
 def _hand_side_clear(points: np.ndarray) -> bool:
     """Whether no vessel stands where the hand (the RV-2A's wrist) reaches vessel A from.
 
-    The flange axis runs along vessel A's +y (``sim/tools.py``), so gripper, flange and wrist
+    The flange axis runs along vessel A's +y (``sim/robot/grasps.py``), so gripper, flange and wrist
     stand on A's -y side: with the lip towards world -x, on world +y. The corridor starts at
     A's wall and runs ``_HAND_REACH`` out from A's axis that way.
     """

@@ -15,9 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.demonstrators.rotations import continuous, exp_map
 from sim.demonstrators.script import MotionScript
-from sim.tools import quaternion_multiply
+from sim.poses import continuous, exp_map, quaternion_multiply
 
 _INCH = 0.0254  # m
 

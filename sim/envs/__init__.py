@@ -16,13 +16,13 @@ import os
 
 import gymnasium
 
-# Offscreen rendering on a machine without a display (shared/DESIGN.md); mujoco reads this
+# Offscreen rendering on a machine without a display (measured here); mujoco reads this
 # when it is first imported, so it is set before any environment module imports mujoco.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 # Commands of 7.1 ms per episode: the longest demonstration of each task (the virtual
 # four-vessel pour lasts up to ~6.5 s, coffee ~11 s, jam ~5.5 s) slowed down to the joint
-# speed limits as sim.replay does (at most MAX_SLOWDOWN = 4 times), plus time to settle.
+# speed limits as sim.task.replay does (at most MAX_SLOWDOWN = 4 times), plus time to settle.
 POURING_ID, COFFEE_ID, FRUIT_JAM_ID = ("ToolHandling/Pouring-v0", "ToolHandling/Coffee-v0",
                                        "ToolHandling/FruitJam-v0")
 ENVIRONMENTS: dict[str, tuple[str, int]] = {

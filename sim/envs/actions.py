@@ -22,10 +22,11 @@ from typing import Literal
 import numpy as np
 from gymnasium import spaces
 
-from sim import tools
-from sim.inverse_kinematics import UnreachableError, inverse_kinematics
-from sim.resampling import COMMAND_RATE
-from sim.rv2a import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED
+from sim.poses import quaternion_multiply
+from sim.robot import grasps
+from sim.robot.inverse_kinematics import UnreachableError, inverse_kinematics
+from sim.robot.resampling import COMMAND_RATE
+from sim.robot.rv2a import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED
 
 ActionType = Literal["joint_position", "tool_delta"]
 ACTION_TYPES: tuple[str, ...] = ("joint_position", "tool_delta")
@@ -94,22 +95,22 @@ class ToolCommand:
 def _moved(tool_pose: np.ndarray, action: np.ndarray) -> np.ndarray:
     position = tool_pose[:3] + TOOL_STEP * action[:3]
     turn = rotation_vector_quaternion(TOOL_TURN * action[3:])
-    quaternion = tools.quaternion_multiply(turn, tool_pose[3:])
+    quaternion = quaternion_multiply(turn, tool_pose[3:])
     return np.concatenate([position, quaternion / np.linalg.norm(quaternion)])
 
 
-def _solve(pose: np.ndarray, q: np.ndarray, tool: tools.HeldTool
+def _solve(pose: np.ndarray, q: np.ndarray, tool: grasps.HeldTool
            ) -> tuple[np.ndarray | None, float]:
     """IK nearest ``q`` and how many times its joint motion exceeds one command's reach."""
     try:
-        solution = inverse_kinematics(tools.flange_pose_from_tool(pose, tool), seed=q)
+        solution = inverse_kinematics(grasps.flange_pose_from_tool(pose, tool), seed=q)
     except UnreachableError:
         return None, np.inf
     return solution, float(np.max(np.abs(solution - q) / (MAX_JOINT_SPEED * COMMAND_PERIOD)))
 
 
 def apply_tool_delta(action: np.ndarray, tool_pose: np.ndarray, q: np.ndarray,
-                     tool: tools.HeldTool) -> ToolCommand:
+                     tool: grasps.HeldTool) -> ToolCommand:
     """Move the commanded ``tool_pose`` (7,) by a unit ``action`` (6,) and solve the IK.
 
     A delta whose solution would move some joint faster than Table 4.2 allows is shortened
@@ -126,7 +127,7 @@ def apply_tool_delta(action: np.ndarray, tool_pose: np.ndarray, q: np.ndarray,
         The tool pose commanded so far.
     q : ndarray, shape (6,)
         The joint angles commanded so far (the IK picks the solution nearest them), rad.
-    tool : tools.HeldTool
+    tool : grasps.HeldTool
         The held tool (its grasp offset).
     """
     action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)

@@ -1,11 +1,11 @@
 """The MuJoCo environment all ToolHandling tasks share: the RV-2A holding a task's tool.
 
 Why ``gymnasium.Env`` and not ``gymnasium.envs.mujoco.MujocoEnv``: every reset samples a new
-table (the demonstrators' layouts) and :func:`sim.scene.build_scene` composes and compiles
+table (the demonstrators' layouts) and :func:`sim.world.scene.build_scene` composes and compiles
 that scene in memory, with the held tool attached at the flange; ``MujocoEnv`` wants one
-model file for the env's lifetime. The step follows :func:`sim.execution.execute` (one 141 Hz
+model file for the env's lifetime. The step follows :func:`sim.robot.execution.execute` (one 141 Hz
 command, 4 substeps of 1/564 s, first-order hold of the servo references, the reference
-velocity fed forward) and the reward comes from the task monitors of :mod:`sim.scoring`.
+velocity fed forward) and the reward comes from the task monitors of :mod:`sim.task.scoring`.
 """
 
 from __future__ import annotations
@@ -18,24 +18,27 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from sim import demonstrators, scoring, tools
-from sim import scene as scenes
+from sim import demonstrators
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
 from sim.envs.start import sample_start
-from sim.execution import (
+from sim.poses import matrix_to_pose
+from sim.robot import grasps
+from sim.robot.execution import (
     ExecutionError,
     robot_handles,
     set_configuration,
     site_pose,
     substeps_per_command,
 )
-from sim.poses import matrix_to_pose
-from sim.replay import SETTLE_BEFORE, fixed_props
-from sim.resampling import COMMAND_RATE
-from sim.rv2a import forward_kinematics
+from sim.robot.resampling import COMMAND_RATE
+from sim.robot.rv2a import forward_kinematics
+from sim.task import scoring
+from sim.task.replay import SETTLE_BEFORE, fixed_props
+from sim.world import props
+from sim.world import scene as scenes
 
 _TABLE_SPAN = 2.0  # m, bound of every world coordinate in the observation (reach 0.621 m)
-# sim.scene parks the granules far below the table until place_granules, so a compiled
+# sim.world.scene parks the granules far below the table until place_granules, so a compiled
 # model's extent (which scales the clipping planes) reaches ~150 m and the near plane cuts
 # the table out of the view; frames use the extent of the scene without granules (~2 m).
 _VIEW_EXTENT = 2.0  # m
@@ -65,9 +68,9 @@ class Assessment:
     scores: dict[str, Any]
 
 
-def commanded_tool_pose(q: np.ndarray, tool: tools.HeldTool) -> np.ndarray:
+def commanded_tool_pose(q: np.ndarray, tool: grasps.HeldTool) -> np.ndarray:
     """Tool pose (7,) of the joint command ``q`` (6,) rad by forward kinematics."""
-    return tools.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), tool)
+    return grasps.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), tool)
 
 
 class ToolHandlingEnv(gymnasium.Env):
@@ -87,8 +90,8 @@ class ToolHandlingEnv(gymnasium.Env):
         self.action_type, self.joint_speed_limit = action_type, joint_speed_limit
         self.success_reward, self.render_mode = float(success_reward), render_mode
         self.width, self.height, self.camera = width, height, camera
-        self.tool = tools.held_tool(self.task)
-        self.object_names: tuple[str, ...] = tools.TASK_OBJECTS[self.task]
+        self.tool = grasps.held_tool(self.task)
+        self.object_names: tuple[str, ...] = props.TASK_OBJECTS[self.task]
         self.action_space = action_space(action_type)
         rows = (len(self.object_names), 1)
         self.observation_space = spaces.Dict({
@@ -190,7 +193,7 @@ class ToolHandlingEnv(gymnasium.Env):
                 self._info(terms, clipped=clipped, reachable=reachable))
 
     def _advance(self, target: np.ndarray) -> None:
-        """One command period from the previous command to ``target`` (sim.execution's law)."""
+        """One command period from the previous command to ``target`` (execution's law)."""
         model, data, handles = self.scene.model, self.data, self._handles
         previous = self._command
         velocity = (target - previous) * COMMAND_RATE
@@ -254,7 +257,7 @@ class ToolHandlingEnv(gymnasium.Env):
         if self.scene is None or self.data is None:
             raise gymnasium.error.ResetNeeded("call reset() before render()")
         if self._recorder is None:
-            from sim.render import FrameRecorder
+            from sim.world.render import FrameRecorder
 
             model = self.scene.model
             model.stat.extent = min(model.stat.extent, _VIEW_EXTENT)

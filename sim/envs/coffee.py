@@ -6,13 +6,14 @@ from typing import Any, Literal
 
 import numpy as np
 
-from sim import scene as scenes
-from sim import scoring, tools
 from sim.demonstrators import TASK_SCOOPS
 from sim.envs.actions import ActionType
 from sim.envs.base import Assessment, ToolHandlingEnv
 from sim.envs.docs import documented
-from sim.replay import fixed_props
+from sim.task import scoring
+from sim.task.replay import fixed_props
+from sim.world import props
+from sim.world import scene as scenes
 
 CoffeeTask = Literal[1, 2]
 # Per granule of an unintended kind in B: COFFEE_MIN_GRANULES (2) of them cost half a kind.
@@ -21,7 +22,7 @@ _STRAY_PENALTY = 0.25
 
 @documented(objects="(1, 4)", names="cup B", min_granules=str(scoring.COFFEE_MIN_GRANULES),
             max_stray=str(scoring.COFFEE_MAX_STRAY),
-            radius=f"{tools.COFFEE_GRANULE.radius * 1000:g} mm")
+            radius=f"{props.COFFEE_GRANULE.radius * 1000:g} mm")
 class CoffeeEnv(ToolHandlingEnv):
     """The RV-2A holds spoon A, scoops from the jars into cup B and stirs.
 
@@ -46,7 +47,7 @@ class CoffeeEnv(ToolHandlingEnv):
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring
-    (``sim.scoring.CoffeeMonitor``), plus ``success_reward`` on the step that succeeds. Its
+    (``sim.task.scoring.CoffeeMonitor``), plus ``success_reward`` on the step that succeeds. Its
     terms are ``info["reward_terms"]``:
 
     - ``scooped``: change of 0.5 times the mean over the intended kinds of
@@ -60,12 +61,12 @@ class CoffeeEnv(ToolHandlingEnv):
     ## Success
     At least ``COFFEE_MIN_GRANULES`` ({min_granules}) granules of every intended kind in B, at
     most ``COFFEE_MAX_STRAY`` ({max_stray}) of any other, and the bowl circled B's axis once
-    inside B below its rim (``sim.scoring``).
+    inside B below its rim (``sim.task.scoring``).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
     the spoon at its resting pose (bowl down on the table, by inverse kinematics nearest the
-    ``home`` keyframe); the granules settle in the jars for ``sim.replay.SETTLE_BEFORE``
+    ``home`` keyframe); the granules settle in the jars for ``sim.task.replay.SETTLE_BEFORE``
     seconds. Tables where the arm cannot reach the resting tool, or would stand
     inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
     ``reset(options={{"environment": table}})`` starts on a given ``sim.demonstrators`` table.
@@ -115,9 +116,9 @@ class CoffeeEnv(ToolHandlingEnv):
         carried = scores["carried_into_B"]
         per_jar = max(self.granules_per_jar, 1)
         stir = min(scores["stir_turns"] * 2.0 * np.pi / scoring.STIR_MIN_ANGLE, 1.0)
-        progress = np.clip([carried[k] / per_jar for k in tools.COFFEE_JARS] + [stir], 0.0, 1.0)
+        progress = np.clip([carried[k] / per_jar for k in props.COFFEE_JARS] + [stir], 0.0, 1.0)
         scooped = np.mean([min(carried[k] / scoring.COFFEE_MIN_GRANULES, 1.0) for k in self.kinds])
-        strays = sum(carried[k] for k in tools.COFFEE_JARS if k not in self.kinds)
+        strays = sum(carried[k] for k in props.COFFEE_JARS if k not in self.kinds)
         potential = {"scooped": 0.5 * float(scooped), "stirred": 0.5 * stir,
                      "stray": -_STRAY_PENALTY * strays}
         scores["scored_scoops"] = self.granules_per_jar > 0

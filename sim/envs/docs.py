@@ -18,7 +18,7 @@ _ACTION_SPACE = f"""
     dtype float64: the RV-2A joint angles to command for the next 7.1 ms period (141 Hz),
     bounded by the joint limits of Table 4.2. The servos follow the line from the previous
     command to this one over the 4 substeps of 1/564 s, the reference velocity fed forward
-    (as ``sim.execution.execute``). With ``joint_speed_limit=True`` a command is moved no
+    (as ``sim.robot.execution.execute``). With ``joint_speed_limit=True`` a command is moved no
     farther from the previous one than the Table 4.2 joint speeds allow in 7.1 ms.
 
     | Num | Action | Min | Max | Unit |
@@ -39,7 +39,7 @@ _ACTION_SPACE = f"""
 
 _OBSERVATION_ROWS = """| `joint_pos` | (6,) | joint angles J1..J6, rad |
     | `joint_vel` | (6,) | joint velocities J1..J6, rad/s |
-    | `tool_pose` | (7,) | held tool frame (sim/tools.py): x, y, z (m), qw, qx, qy, qz |
+    | `tool_pose` | (7,) | held tool frame (sim/robot/grasps.py): x, y, z (m), qw, qx, qy, qz |
     | `object_poses` | {objects} | x, y, z (m), yaw (rad) of {names}, rows in that order |"""
 
 _COMMON_ARGUMENTS = """| `action_type` | `ActionType` | `'joint_position'` | see the action space |
@@ -53,7 +53,7 @@ _COMMON_ARGUMENTS = """| `action_type` | `ActionType` | `'joint_position'` | see
 _EPISODE_END = """The episode terminates on the step the task succeeds (``info["success"]``). It is
     truncated after ``max_episode_steps`` commands (in the registration, ``sim/envs/__init__.py``).
     Unstable physics (a non-finite state or any MuJoCo warning) raises
-    ``sim.execution.ExecutionError`` naming the step."""
+    ``sim.robot.execution.ExecutionError`` naming the step."""
 
 T = TypeVar("T", bound=type)
 

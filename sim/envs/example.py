@@ -25,10 +25,11 @@ from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
 from deduction import Demonstration, deduce
-from sim import demonstrators, tools
+from sim import demonstrators
 from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
 from sim.envs.policies import DeducedTrajectoryPolicy
-from sim.joint_trajectory import TrajectoryUnreachableError
+from sim.robot.joint_trajectory import TrajectoryUnreachableError
+from sim.world import props
 
 ENV_IDS = {"pouring": POURING_ID, "coffee": COFFEE_ID, "jam": FRUIT_JAM_ID}
 
@@ -49,7 +50,7 @@ def demonstrate(task: str, count: int, rng: np.random.Generator, *, cups: int = 
                 order: str = "same", coffee_task: int = 1) -> list[Demonstration]:
     """``count`` demonstrations of the task variant by the virtual demonstrator."""
     if task == "pouring":
-        return demonstrators.pouring(tools.TASK_OBJECTS["pouring"][:cups], order, count, rng)
+        return demonstrators.pouring(props.TASK_OBJECTS["pouring"][:cups], order, count, rng)
     if task == "coffee":
         return demonstrators.coffee(coffee_task, count, rng)
     if task == "jam":

@@ -6,10 +6,10 @@ from typing import Any
 
 import numpy as np
 
-from sim import scoring
 from sim.envs.actions import ActionType
 from sim.envs.base import Assessment, ToolHandlingEnv
 from sim.envs.docs import documented
+from sim.task import scoring
 
 
 @documented(objects="(2, 4)", names="the jar and the toast",
@@ -23,7 +23,7 @@ class FruitJamEnv(ToolHandlingEnv):
     (``sim.demonstrators.sample_jam_environment``). The jam is not simulated as a fluid: the
     blade is loaded once it dips into the jar's jam volume, and a loaded blade covers the
     cells of the toast's top that its underside sweeps within the jam layer
-    (``sim.scoring.JamMonitor``).
+    (``sim.task.scoring.JamMonitor``).
 
     ## Action Space
     {action_space}
@@ -46,7 +46,7 @@ class FruitJamEnv(ToolHandlingEnv):
 
     ## Success
     The blade dipped into the jam and then covered at least ``JAM_MIN_COVERAGE``
-    ({min_coverage}) of the toast's top (``sim.scoring``).
+    ({min_coverage}) of the toast's top (``sim.task.scoring``).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds

@@ -3,11 +3,11 @@
 :class:`DeducedTrajectoryPolicy` is the method of the dissertation as a policy: at every
 reset it generates the deduced intention's trajectory for the table it observes
 (``deduction.generate``, from the tool's resting pose back to it; its move motions lifted
-over the props in their way, ``sim.clearance``), turns it into RV-2A joint
-commands at 141 Hz (``sim.trajectory.tool_to_joint_trajectory``: resampling, the grasp
+over the props in their way, ``sim.world.clearance``), turns it into RV-2A joint
+commands at 141 Hz (``sim.robot.trajectory.tool_to_joint_trajectory``: resampling, the grasp
 offset, inverse kinematics nearest the robot's configuration), slowed down uniformly where
-a joint would exceed its Table 4.2 speed as ``sim.replay.execute_and_score`` does (at most
-``sim.replay.MAX_SLOWDOWN`` times), and returns one command per step.
+a joint would exceed its Table 4.2 speed as ``sim.task.replay.execute_and_score`` does (at most
+``sim.task.replay.MAX_SLOWDOWN`` times), and returns one command per step.
 :class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
 
 Both need ``action_type="joint_position"`` and read only the observation, so they work
@@ -29,13 +29,14 @@ from collections.abc import Mapping
 import numpy as np
 
 from deduction import BACKGROUND, Deduction, generate
-from sim import tools
-from sim.clearance import lift_moves_in_scene
 from sim.poses import same_hemisphere
-from sim.replay import SETTLE_AFTER, fixed_props, speed_limit_scale
-from sim.resampling import COMMAND_RATE
-from sim.scene import build_scene
-from sim.trajectory import tool_to_joint_trajectory
+from sim.robot import grasps
+from sim.robot.resampling import COMMAND_RATE
+from sim.robot.trajectory import tool_to_joint_trajectory
+from sim.task.replay import SETTLE_AFTER, fixed_props, speed_limit_scale
+from sim.world import props
+from sim.world.clearance import lift_moves_in_scene
+from sim.world.scene import build_scene
 
 
 class ToolTrajectoryPolicy:
@@ -55,16 +56,16 @@ class ToolTrajectoryPolicy:
         Seconds the last command is held before :attr:`finished` (granules land and rest).
     slow_to_limits : bool
         Play the trajectory uniformly slower where its joint speeds would exceed Table 4.2
-        (``sim.replay.speed_limit_scale``); the factor used is :attr:`time_scale`.
+        (``sim.task.replay.speed_limit_scale``); the factor used is :attr:`time_scale`.
     """
 
     def __init__(self, task: str, tool_poses: np.ndarray | None = None, rate: float = 30.0,
                  hold: float = SETTLE_AFTER, slow_to_limits: bool = True) -> None:
-        self.tool = tools.held_tool(task)
+        self.tool = grasps.held_tool(task)
         self.task, self.rate, self.hold = task, float(rate), float(hold)
         self.slow_to_limits = slow_to_limits
         self.time_scale = 1.0
-        self.object_names: tuple[str, ...] = tools.TASK_OBJECTS[task]
+        self.object_names: tuple[str, ...] = props.TASK_OBJECTS[task]
         self._tool_poses = None if tool_poses is None else np.asarray(tool_poses, dtype=np.float64)
         self._commands: np.ndarray | None = None
         self._next = 0
@@ -94,7 +95,7 @@ class ToolTrajectoryPolicy:
 
         Raises
         ------
-        sim.trajectory.TrajectoryUnreachableError
+        sim.robot.trajectory.TrajectoryUnreachableError
             When the arm cannot follow the planned trajectory (its report says where).
         """
         poses, seed = self.plan(observation), np.asarray(observation["joint_pos"])
@@ -138,7 +139,7 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
         Slow the trajectory down to the joint speed limits (see :class:`ToolTrajectoryPolicy`).
     clear_moves : bool
         Lift the generated move motions over the props in their way
-        (``sim.clearance.lift_moves``), as ``experiments robot-success`` executes them.
+        (``sim.world.clearance.lift_moves``), as ``experiments robot-success`` executes them.
     """
 
     def __init__(self, result: Deduction, task: str, hold: float = SETTLE_AFTER,

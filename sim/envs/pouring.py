@@ -6,22 +6,23 @@ from typing import Any, Literal
 
 import numpy as np
 
-from sim import scene as scenes
-from sim import scoring, tools
 from sim.envs.actions import ActionType
 from sim.envs.base import Assessment, ToolHandlingEnv
 from sim.envs.docs import documented
-from sim.replay import fixed_props
+from sim.task import scoring
+from sim.task.replay import fixed_props
+from sim.world import props
+from sim.world import scene as scenes
 
 PouringOrder = Literal["same", "arbitrary"]
-_VESSELS = tools.TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E")
+_VESSELS = props.TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E")
 
 
 @documented(objects="(4, 4)", names="vessels B, C, D, E",
             min_share=f"{scoring.POUR_MIN_SHARE:.0%}",
             max_stray=f"{scoring.POUR_MAX_STRAY_SHARE:.0%}",
             granules=str(scenes.POURING_GRANULES),
-            radius=f"{tools.GRANULE.radius * 1000:g} mm")
+            radius=f"{props.GRANULE.radius * 1000:g} mm")
 class PouringEnv(ToolHandlingEnv):
     """The RV-2A holds vessel A, full of granules, and pours into the target vessels.
 
@@ -45,11 +46,11 @@ class PouringEnv(ToolHandlingEnv):
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring
-    (``sim.scoring.PouringMonitor``), plus ``success_reward`` on the step that succeeds. Its
+    (``sim.task.scoring.PouringMonitor``), plus ``success_reward`` on the step that succeeds. Its
     terms are ``info["reward_terms"]``:
 
     - ``delivered``: change of the mean over the targets of min(received / needed, 1), needed
-      being ``sim.scoring.POUR_MIN_SHARE`` of the granules;
+      being ``sim.task.scoring.POUR_MIN_SHARE`` of the granules;
     - ``stray``: minus the change of the share of granules in vessels that are not targets;
     - ``spilled``: minus the change of the share of granules outside every vessel;
     - ``success``: ``success_reward`` when the pour succeeds, else 0.
@@ -59,14 +60,14 @@ class PouringEnv(ToolHandlingEnv):
 
     ## Success
     Every target holds at least ``POUR_MIN_SHARE`` ({min_share}) of the granules, every other
-    vessel at most ``POUR_MAX_STRAY_SHARE`` ({max_stray}) (``sim.scoring``), and with
+    vessel at most ``POUR_MAX_STRAY_SHARE`` ({max_stray}) (``sim.task.scoring``), and with
     ``order="same"`` the targets reached their share in the order B, C, D, E
     (``info["scores"]["fill_order"]``).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
     vessel A where it stands on the table (its rest pose, by inverse kinematics nearest the
-    ``home`` keyframe), the granules settle in A for ``sim.replay.SETTLE_BEFORE`` seconds.
+    ``home`` keyframe), the granules settle in A for ``sim.task.replay.SETTLE_BEFORE`` seconds.
     Tables where the arm cannot reach the resting tool, or would stand
     inside a prop, are redrawn (``sim.envs.start``). The same seed gives the same episode.
     ``reset(options={{"environment": table}})`` starts on a given ``sim.demonstrators`` table.

@@ -16,11 +16,12 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim import demonstrators, tools
-from sim import scene as scenes
-from sim.execution import set_configuration
-from sim.inverse_kinematics import UnreachableError, inverse_kinematics
-from sim.rv2a import HOME
+from sim import demonstrators
+from sim.robot import grasps
+from sim.robot.execution import set_configuration
+from sim.robot.inverse_kinematics import UnreachableError, inverse_kinematics
+from sim.robot.rv2a import HOME
+from sim.world import scene as scenes
 
 # Deepest contacts of the arm allowed at the start. The hand grasping vessel A at mid-height
 # dips up to ~3.5 mm into the table top; a forearm through a vessel goes 1-3 cm deep (and
@@ -82,11 +83,11 @@ def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.rando
 
     Raises
     ------
-    sim.kinematics.UnreachableError
+    sim.robot.kinematics.UnreachableError
         When none of :data:`START_TRIES` tables (or the given one) is feasible; says why the
         last one was not.
     """
-    tool = tools.held_tool(task)
+    tool = grasps.held_tool(task)
     expected = _ENVIRONMENT_TYPES[task]
     if environment is not None and not isinstance(environment, expected):
         raise TypeError(f"a {task} episode starts on a {expected.__name__}; got "
@@ -95,7 +96,7 @@ def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.rando
     for refused in range(1 if given is not None else START_TRIES):
         environment = given if given is not None else demonstrators.sample_environment(task, rng)
         try:
-            q = inverse_kinematics(tools.flange_pose_from_tool(environment.rest_pose, tool), HOME)
+            q = inverse_kinematics(grasps.flange_pose_from_tool(environment.rest_pose, tool), HOME)
         except UnreachableError as error:
             reason = f"resting tool out of reach: {error}"
             continue

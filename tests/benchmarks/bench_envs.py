@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 import sim  # noqa: F401  (registers the environments)
-from sim.granules import COFFEE_GRANULES_PER_JAR
+from sim.world.granules import COFFEE_GRANULES_PER_JAR
 
 # (label, id, keyword arguments): the default task scenes and their granule-free variants.
 CASES = (

@@ -16,9 +16,13 @@ import time
 
 import numpy as np
 
-from sim import execution as ex
-from sim import kinematics as kin
-from sim import trajectory as traj
+from sim.poses import matrix_to_pose, poses_to_matrices
+from sim.robot import execution as ex
+from sim.robot.inverse_kinematics import ik_batch
+from sim.robot.kinematics import reachable
+from sim.robot.resampling import COMMAND_RATE
+from sim.robot.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, forward_kinematics
+from sim.robot.trajectory import tool_to_joint_trajectory
 
 _DURATION = 6.0  # s, the brief's benchmark length
 _RATE = 30.0  # Hz, demonstration rate (dissertation 4.1)
@@ -32,26 +36,26 @@ def six_second_tool_trajectory() -> np.ndarray:
     blend = 0.5 - 0.5 * np.cos(2.0 * np.pi * times / _DURATION)
     start = np.deg2rad([-30.0, 10.0, 100.0, 10.0, 60.0, -30.0])
     end = np.deg2rad([40.0, 45.0, 130.0, -40.0, 90.0, 80.0])
-    grasp = kin.poses_to_matrices(_GRASP)[0]
+    grasp = poses_to_matrices(_GRASP)[0]
     joints = start + blend[:, None] * (end - start)
-    return np.array([kin.matrix_to_pose(kin.forward_kinematics(q) @ grasp) for q in joints])
+    return np.array([matrix_to_pose(forward_kinematics(q) @ grasp) for q in joints])
 
 
 def test_execute_six_seconds(benchmark) -> None:
     model, data = ex.load_robot_scene()
-    trajectory = traj.tool_to_joint_trajectory(six_second_tool_trajectory(), _RATE, _GRASP)
+    trajectory = tool_to_joint_trajectory(six_second_tool_trajectory(), _RATE, _GRASP)
     result = benchmark(ex.execute, model, data, trajectory)
     assert np.all(result.tracking_rms_deg < 0.1)
 
 
 def test_convert_six_seconds(benchmark) -> None:
     tool = six_second_tool_trajectory()
-    trajectory = benchmark(traj.tool_to_joint_trajectory, tool, _RATE, _GRASP)
-    assert trajectory.times.size == int(_DURATION * traj.COMMAND_RATE) + 1
+    trajectory = benchmark(tool_to_joint_trajectory, tool, _RATE, _GRASP)
+    assert trajectory.times.size == int(_DURATION * COMMAND_RATE) + 1
 
 
 def test_reachable_six_seconds(benchmark) -> None:
-    report = benchmark(kin.reachable, six_second_tool_trajectory(), _GRASP)
+    report = benchmark(reachable, six_second_tool_trajectory(), _GRASP)
     assert report.all_reachable
 
 
@@ -59,14 +63,14 @@ def ik_accuracy(count: int = 20000) -> tuple[float, float, float]:
     """Worst position error (m) and rotation error (deg) of every IK solution of the flange
     poses of ``count`` seeded random joint vectors, and the batch IK time per pose (s)."""
     rng = np.random.default_rng(0)
-    flanges = kin.forward_kinematics(rng.uniform(kin.JOINT_LOWER, kin.JOINT_UPPER, (count, 6)))
+    flanges = forward_kinematics(rng.uniform(JOINT_LOWER, JOINT_UPPER, (count, 6)))
     started = time.perf_counter()
-    batch = kin.ik_batch(flanges, kin.HOME)
+    batch = ik_batch(flanges, HOME)
     per_pose = (time.perf_counter() - started) / count
     assert batch.valid.any(axis=1).all()
     solutions = batch.q[batch.valid]
     targets = np.repeat(flanges, batch.valid.sum(axis=1), axis=0)
-    reached = kin.forward_kinematics(solutions)
+    reached = forward_kinematics(solutions)
     position = float(np.abs(reached[:, :3, 3] - targets[:, :3, 3]).max())
     relative = np.swapaxes(reached[:, :3, :3], 1, 2) @ targets[:, :3, :3]
     cosine = (np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0
@@ -79,13 +83,13 @@ def main() -> None:
     reach = []
     for _ in range(_REPEATS):
         started = time.perf_counter()
-        kin.reachable(tool, _GRASP)
+        reachable(tool, _GRASP)
         reach.append(time.perf_counter() - started)
     model, data = ex.load_robot_scene()
     conversion, execution = [], []
     for _ in range(_REPEATS):
         started = time.perf_counter()
-        trajectory = traj.tool_to_joint_trajectory(tool, _RATE, _GRASP)
+        trajectory = tool_to_joint_trajectory(tool, _RATE, _GRASP)
         conversion.append(time.perf_counter() - started)
         result = ex.execute(model, data, trajectory)
         execution.append(result.wall_time)

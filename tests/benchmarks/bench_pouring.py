@@ -20,8 +20,9 @@ import time
 import numpy as np
 import pytest
 
-from sim import tools
-from sim.replay import execute_and_score, intended_targets, move_targets
+from sim.poses import quaternion_multiply, rotate
+from sim.task.replay import execute_and_score, intended_targets, move_targets
+from sim.world import props
 
 LIMIT = 15.0  # s wall, issue 4
 OBJECTS = {"B": (0.30, 0.12, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.40, 0.02, 0, 0),
@@ -32,16 +33,16 @@ RATE = 30.0  # Hz
 def pour_trajectory() -> np.ndarray:
     """6.0 s: lift vessel A, carry it over B, tip it to 135 degrees (lip to -x), put it back."""
     yaw = np.pi
-    lip = np.array([tools.VESSEL.outer_radius, 0.0, tools.VESSEL.height])
+    lip = np.array([props.VESSEL.outer_radius, 0.0, props.VESSEL.height])
 
     def pose(position: np.ndarray, tilt: float) -> np.ndarray:
-        q = tools.quaternion_multiply(np.array([np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]),
+        q = quaternion_multiply(np.array([np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]),
                                       np.array([np.cos(tilt / 2), 0, np.sin(tilt / 2), 0]))
         return np.concatenate([position, q])
 
     def over_b(lip_height: float, tilt: float) -> np.ndarray:
         q = pose(np.zeros(3), tilt)[3:]
-        return np.array([0.325, 0.12, lip_height]) - tools.rotate(q, lip)  # lip 2.5 cm short of B
+        return np.array([0.325, 0.12, lip_height]) - rotate(q, lip)  # lip 2.5 cm short of B
 
     rest = np.array([0.40, -0.22, 0.0])
     tilt = np.radians(135.0)

@@ -1,6 +1,6 @@
 """The Mitsubishi RV-2A: its Denavit-Hartenberg table, joint limits and forward kinematics.
 
-The table (dissertation Table 4.3, lengths as confirmed in shared/DESIGN.md) in the classic
+The table (dissertation Table 4.3, lengths of a public RV-2A controller program) in the classic
 convention ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` with ``theta_i = q_i + offset_i``:
 
 ====  =======  =======  ========  ==========
@@ -18,7 +18,7 @@ Frame 6 is the ``flange`` site of ``assets/rv2a/rv2a.xml``. The joint limits, jo
 ``home`` configuration are those of Table 4.2; :func:`arm_points` gives points along the arm's
 centre line, with the radii of its collision geoms, for clearance checks. Transforms are in the
 world frame, whose origin is the robot base on the table. The inverse kinematics are in
-``sim.inverse_kinematics``.
+``sim.robot.inverse_kinematics``.
 """
 
 from __future__ import annotations

@@ -21,9 +21,10 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from sim import tools
-from sim.granules import set_granule
-from sim.scene import Scene
+from sim.poses import rotate
+from sim.world import props
+from sim.world.granules import set_granule
+from sim.world.scene import Scene
 
 # Pouring: an intended vessel must receive at least this share of vessel A's granules. With
 # up to four targets an even split gives each 25 %; 5 % (8 of 150) is a pour that clearly
@@ -86,7 +87,7 @@ class TaskOutcome:
 def _to_local(position: np.ndarray, quaternion: np.ndarray, points: np.ndarray) -> np.ndarray:
     """World points (N, 3) in the frame at ``position`` (3,), ``quaternion`` (4,)."""
     conjugate = np.asarray(quaternion) * np.array([1.0, -1.0, -1.0, -1.0])
-    return tools.rotate(np.broadcast_to(conjugate, (len(points), 4)), points - position)
+    return rotate(np.broadcast_to(conjugate, (len(points), 4)), points - position)
 
 
 def _inside_round(local: np.ndarray, radius: float, height: float) -> np.ndarray:
@@ -130,7 +131,7 @@ class PouringMonitor:
 
     def outcome(self, data: mujoco.MjData) -> TaskOutcome:
         """Granules per vessel, still in A, spilled; success by the shares above."""
-        scene, v = self.scene, tools.VESSEL
+        scene, v = self.scene, props.VESSEL
         total = scene.granule_bodies.size
         received = {name: int(granules_in(scene, data, scene.object_body(name),
                                           v.outer_radius, v.height).sum())
@@ -159,16 +160,16 @@ class CoffeeMonitor:
     """
 
     def __init__(self, scene: Scene, kinds: Sequence[str]) -> None:
-        unknown = [k for k in kinds if k not in tools.COFFEE_JARS]
+        unknown = [k for k in kinds if k not in props.COFFEE_JARS]
         if unknown or not kinds:
-            raise ValueError(f"coffee kinds {list(kinds)} must be some of {tools.COFFEE_JARS}")
+            raise ValueError(f"coffee kinds {list(kinds)} must be some of {props.COFFEE_JARS}")
         self.scene, self.kinds = scene, tuple(dict.fromkeys(kinds))
         self._bowl_in_b: list[np.ndarray] = []  # bowl centre in B's frame per command
-        self._dipped: dict[str, bool] = {jar: False for jar in tools.COFFEE_JARS}
+        self._dipped: dict[str, bool] = {jar: False for jar in props.COFFEE_JARS}
         self.scoops: list[str] = []  # jars a spoonful was taken from, in order
         sources = np.array(scene.granule_sources)
         self._waiting = {jar: list(scene.granule_bodies[sources == jar])
-                         for jar in tools.COFFEE_JARS}
+                         for jar in props.COFFEE_JARS}
         self._velocity = np.zeros(6)
 
     def _take_spoonful(self, data: mujoco.MjData, jar: str) -> None:
@@ -179,7 +180,7 @@ class CoffeeMonitor:
         bowl_pos, bowl_quat = _body_frame(data, scene.tool_body)
         mujoco.mj_objectVelocity(scene.model, data, mujoco.mjtObj.mjOBJ_BODY, scene.tool_body,
                                  self._velocity, 0)
-        world = bowl_pos + tools.rotate(np.broadcast_to(bowl_quat, (count, 4)),
+        world = bowl_pos + rotate(np.broadcast_to(bowl_quat, (count, 4)),
                                         _SPOONFUL_PLACES[:count])
         for position in world:
             set_granule(scene.model, data, int(waiting.pop(0)), position, self._velocity[3:])
@@ -189,10 +190,10 @@ class CoffeeMonitor:
         """Take spoonfuls (see the class) and record the bowl centre relative to cup B."""
         scene = self.scene
         bowl = data.xpos[scene.tool_body][None, :]
-        for jar in tools.COFFEE_JARS:
+        for jar in props.COFFEE_JARS:
             local = _to_local(*_body_frame(data, scene.object_body(jar)), bowl)[0]
-            over = np.hypot(local[0], local[1]) < tools.JAR.inner_radius
-            below = over and local[2] < tools.COFFEE_JAR_FILL
+            over = np.hypot(local[0], local[1]) < props.JAR.inner_radius
+            below = over and local[2] < props.COFFEE_JAR_FILL
             if self._dipped[jar] and not below:
                 self._dipped[jar] = False
                 if over:  # came up through the content surface, still inside the jar
@@ -208,7 +209,7 @@ class CoffeeMonitor:
         if not self._bowl_in_b:
             return 0.0
         local = np.array(self._bowl_in_b)
-        v = tools.VESSEL
+        v = props.VESSEL
         radial = np.hypot(local[:, 0], local[:, 1])
         inside = (radial < v.inner_radius) & (local[:, 2] > v.bottom) & (local[:, 2] < v.height)
         best = 0.0
@@ -224,13 +225,13 @@ class CoffeeMonitor:
 
     def outcome(self, data: mujoco.MjData) -> TaskOutcome:
         """Granules of each kind in B and the stir; success when both hold."""
-        scene, v = self.scene, tools.VESSEL
+        scene, v = self.scene, props.VESSEL
         in_b = granules_in(scene, data, scene.object_body("B"), v.outer_radius, v.height)
         sources = np.array(scene.granule_sources)
-        carried = {kind: int((in_b & (sources == kind)).sum()) for kind in tools.COFFEE_JARS}
+        carried = {kind: int((in_b & (sources == kind)).sum()) for kind in props.COFFEE_JARS}
         angle = self.stir_angle()
         scooped = all(carried[k] >= COFFEE_MIN_GRANULES for k in self.kinds)
-        clean = all(carried[k] <= COFFEE_MAX_STRAY for k in tools.COFFEE_JARS
+        clean = all(carried[k] <= COFFEE_MAX_STRAY for k in props.COFFEE_JARS
                     if k not in self.kinds)
         stirred = angle >= STIR_MIN_ANGLE
         return TaskOutcome(
@@ -252,11 +253,11 @@ class JamMonitor:
         self.covered = np.zeros((TOAST_CELLS, TOAST_CELLS), dtype=bool)
         self.swept_unloaded = False  # the blade touched the toast before any jam
         self._steps = 0
-        t = tools.TOAST
+        t = props.TOAST
         centres = (np.arange(TOAST_CELLS) + 0.5) / TOAST_CELLS - 0.5
         gx, gy = np.meshgrid(centres * t.size_x, centres * t.size_y, indexing="ij")
         self._cells = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, t.thickness)])
-        k = tools.KNIFE
+        k = props.KNIFE
         self._probes = np.array([[f * k.blade_length, 0.0, 0.0] for f in _BLADE_PROBES])
         self._blade = scene.geom_id("tool/knife_blade")
         self._toast = scene.geom_id("toast/toast")
@@ -264,14 +265,14 @@ class JamMonitor:
 
     def observe(self, data: mujoco.MjData) -> None:
         """Check the dip into the jam and mark the toast cells the loaded blade sweeps."""
-        scene, k = self.scene, tools.KNIFE
+        scene, k = self.scene, props.KNIFE
         self._steps += 1
         blade_pos, blade_quat = _body_frame(data, scene.tool_body)
         if not self.loaded:
-            probes = blade_pos + tools.rotate(np.broadcast_to(blade_quat, (len(self._probes), 4)),
+            probes = blade_pos + rotate(np.broadcast_to(blade_quat, (len(self._probes), 4)),
                                               self._probes)
             local = _to_local(*_body_frame(data, scene.object_body("jar")), probes)
-            jar = tools.JAR
+            jar = props.JAR
             if _inside_round(local - [0.0, 0.0, jar.bottom], jar.inner_radius, JAM_DEPTH).any():
                 self.loaded, self.dip_step = True, self._steps
         gap = mujoco.mj_geomDistance(scene.model, data, self._blade, self._toast,
@@ -282,7 +283,7 @@ class JamMonitor:
             self.swept_unloaded = True
             return
         toast_pos, toast_quat = _body_frame(data, scene.object_body("toast"))
-        world_cells = toast_pos + tools.rotate(np.broadcast_to(toast_quat, (len(self._cells), 4)),
+        world_cells = toast_pos + rotate(np.broadcast_to(toast_quat, (len(self._cells), 4)),
                                                self._cells)
         in_blade = _to_local(blade_pos, blade_quat, world_cells)
         under = ((np.abs(in_blade[:, 0]) <= 0.5 * k.blade_length)
@@ -314,7 +315,7 @@ def make_monitor(scene: Scene, targets: Sequence[str] | None = None) -> Monitor:
     if scene.task == "pouring":
         return PouringMonitor(scene, targets or ())
     if scene.task == "coffee":
-        return CoffeeMonitor(scene, targets or tools.COFFEE_JARS)
+        return CoffeeMonitor(scene, targets or props.COFFEE_JARS)
     return JamMonitor(scene)
 
 

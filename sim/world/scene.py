@@ -3,7 +3,7 @@
 A scene is the task's world file (``assets/scenes/<task>.xml``: options, lights, cameras,
 table), the RV-2A attached at the origin (or, without the robot, a mocap body carrying the
 flange site), the props attached at their poses and the held tool attached to the flange site
-with its grasp offset (``sim/tools.py``). Granules are free spheres (``sim.granules``);
+with its grasp offset (``sim/robot/grasps.py``). Granules are free spheres (``sim.world.granules``);
 :func:`place_granules` puts them into their containers wherever those are once the robot stands
 at its start.
 """
@@ -15,15 +15,17 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-# Offscreen rendering (sim/render.py) needs the GL backend chosen before mujoco is imported;
+# Offscreen rendering (sim/world/render.py) needs the GL backend chosen before mujoco is imported;
 # EGL works on the CPU here and without a display. An explicit MUJOCO_GL is kept.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import mujoco  # noqa: E402
 import numpy as np
 
-from sim import tools
-from sim.granules import (
+from sim.poses import rotate
+from sim.robot import grasps
+from sim.world import props
+from sim.world.granules import (
     COFFEE_GRANULES_PER_JAR,
     GRANULE_RGBA,
     GRANULE_SPIN_DAMPING,
@@ -54,7 +56,7 @@ __all__ = [
     "set_mocap_flange",
 ]
 
-ASSETS = Path(__file__).resolve().parent.parent / "assets"
+ASSETS = Path(__file__).resolve().parents[2] / "assets"
 ROBOT_FILE = ASSETS / "rv2a" / "rv2a.xml"  # included by assets/scenes/<task>.xml
 FLANGE_SITE = "flange"  # shared conventions: the RV-2A's tool-flange site
 MOCAP_BODY = "flange_mocap"  # carries the flange site in scenes without the robot
@@ -99,7 +101,7 @@ class Scene:
     objects : Mapping[str, tuple[float, float, float, float]]
         Pose ``(x, y, z, yaw)`` of every prop in the scene (demonstration objects and fixed
         props), m and rad.
-    tool : tools.HeldTool
+    tool : grasps.HeldTool
         The held tool.
     has_robot : bool
         True when the RV-2A is in the scene, False when a mocap body carries the flange.
@@ -112,7 +114,7 @@ class Scene:
     task: str
     model: mujoco.MjModel
     objects: Mapping[str, tuple[float, float, float, float]]
-    tool: tools.HeldTool
+    tool: grasps.HeldTool
     has_robot: bool
     granule_bodies: np.ndarray
     granule_sources: tuple[str, ...]
@@ -190,7 +192,7 @@ def build_scene(
     coffee_granules_per_jar : int
         Granules of each kind in the coffee task.
     """
-    tool = tools.held_tool(task)
+    tool = grasps.held_tool(task)
     state = _check_objects(task, {**(fixed or {}), **objects})
     missing = set(_OBJECT_KINDS[task]) - set(state)
     if missing:
@@ -219,7 +221,7 @@ def build_scene(
         spec.attach(_load_prop(kind), prefix=f"{name}/", frame=frame)
 
     if task == "coffee":
-        for jar in tools.COFFEE_JARS:
+        for jar in props.COFFEE_JARS:
             spec.geom(f"{jar}/content").rgba = list(GRANULE_RGBA[jar])
         spec.worldbody.add_geom(name="reserve_shelf", type=mujoco.mjtGeom.mjGEOM_BOX,
                                 size=[0.3, 0.3, 0.01], pos=[0.3, 0.0, RESERVE_SHELF_Z - 0.01],
@@ -257,12 +259,12 @@ def place_granules(scene: Scene, data: mujoco.MjData) -> None:
         radius = float(model.geom_size[model.body_geomadr[bodies[0]], 0])
         if source == "A":
             container = scene.tool_body
-            local = cavity_lattice(tools.VESSEL.inner_radius, tools.VESSEL.bottom, radius,
+            local = cavity_lattice(props.VESSEL.inner_radius, props.VESSEL.bottom, radius,
                                    bodies.size)
-            if local[-1, 2] + radius > tools.VESSEL.height:
+            if local[-1, 2] + radius > props.VESSEL.height:
                 raise SceneError(f"{bodies.size} granules of radius {radius} m overflow "
                                  f"vessel {source!r}")
-            world = data.xpos[container] + tools.rotate(data.xquat[container], local)
+            world = data.xpos[container] + rotate(data.xquat[container], local)
         else:  # a coffee jar's granules wait on the shelf, one row per jar
             column = np.arange(bodies.size)
             world = np.column_stack([0.1 + _RESERVE_PITCH * column,

@@ -2,45 +2,17 @@
 
 The dissertation (section 4.1) resamples the generated trajectory at the robot's 7.1 ms
 operation control time (about 141 Hz). Here positions are interpolated linearly and quaternions
-by slerp between neighbouring samples; poses are 7-vectors ``x, y, z, qw, qx, qy, qz``
-(metres, unit quaternions scalar first).
+by slerp between neighbouring samples (:func:`sim.poses.slerp`); poses are 7-vectors
+``x, y, z, qw, qx, qy, qz`` (metres, unit quaternions scalar first).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from sim.poses import as_poses
+from sim.poses import as_poses, slerp
 
 COMMAND_RATE = 141.0  # Hz, 7.1 ms operation control time of the RV-2A, dissertation 4.1
-
-
-def slerp(start: np.ndarray, end: np.ndarray, fraction: np.ndarray) -> np.ndarray:
-    """Spherical linear interpolation of unit quaternions, along the shorter arc.
-
-    Parameters
-    ----------
-    start, end : ndarray, shape (N, 4)
-        Unit quaternions (w, x, y, z).
-    fraction : ndarray, shape (N,)
-        Interpolation parameter, 0 gives ``start`` and 1 gives ``end``.
-
-    Returns
-    -------
-    ndarray, shape (N, 4)
-        Unit quaternions, in the hemisphere of ``start``.
-    """
-    dot = np.sum(start * end, axis=1)
-    end = np.where(dot[:, None] < 0.0, -end, end)
-    dot = np.abs(dot)
-    angle = np.arccos(np.clip(dot, -1.0, 1.0))
-    sin_angle = np.sin(angle)
-    near = sin_angle < 1e-9
-    safe = np.where(near, 1.0, sin_angle)
-    w_start = np.where(near, 1.0 - fraction, np.sin((1.0 - fraction) * angle) / safe)
-    w_end = np.where(near, fraction, np.sin(fraction * angle) / safe)
-    result = w_start[:, None] * start + w_end[:, None] * end
-    return result / np.linalg.norm(result, axis=1, keepdims=True)
 
 
 def resample_poses(

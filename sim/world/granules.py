@@ -3,8 +3,8 @@
 :func:`add_granules` adds a task's granules to its scene spec (none for jam), parked in a block
 under the table; :func:`damp_granule_spin` damps their rotation in the compiled model.
 :func:`cavity_lattice` stacks granule centres in a round cavity without overlap and
-:func:`set_granule` puts one granule at a position and velocity; ``sim.scene.place_granules``
-uses them to put every granule where a run starts. Sizes and densities are ``sim/tools.py``'s.
+:func:`set_granule` puts one granule at a position and velocity; ``sim.world.scene.place_granules``
+uses them to put every granule where a run starts. Sizes and densities are ``sim/world/props.py``'s.
 """
 
 from __future__ import annotations
@@ -12,12 +12,12 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from sim import tools
+from sim.world import props
 
-POURING_GRANULES = 150  # shared/DESIGN.md: 150 spheres of 4 mm ran without leaks
+POURING_GRANULES = 150  # measured here: 150 spheres of 4 mm ran without leaks
 # Coffee: each jar's loose content is a contact-free volume (a spoon cannot scoop 6 mm spheres
 # from a layer of them: a physical trial carried 1 granule in 3 scoops); its granules wait on
-# a shelf under the table until sim/scoring.py puts a spoonful into the bowl. Enough for the
+# a shelf under the table until sim/task/scoring.py puts a spoonful into the bowl. Enough for the
 # two scoops from one jar of coffee-making task 2, with room to spare.
 COFFEE_GRANULES_PER_JAR = 15
 # Granule kinds: (container, colour). Pouring has one kind, in the held vessel A.
@@ -34,8 +34,8 @@ _LATTICE_GAP = 0.0008  # m between neighbouring granules when placed (no initial
 def add_granules(spec: mujoco.MjSpec, task: str, per_jar: int) -> tuple[list[str], list[str]]:
     """Add the task's granules as free spheres; returns their body names and sources."""
     counts = {"pouring": {"A": POURING_GRANULES}, "jam": {}}.get(
-        task, {jar: per_jar for jar in tools.COFFEE_JARS})
-    grain = tools.GRANULE if task == "pouring" else tools.COFFEE_GRANULE
+        task, {jar: per_jar for jar in props.COFFEE_JARS})
+    grain = props.GRANULE if task == "pouring" else props.COFFEE_GRANULE
     names, sources = [], []
     for source, count in counts.items():
         for index in range(count):

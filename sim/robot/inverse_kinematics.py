@@ -1,4 +1,4 @@
-"""Closed-form inverse kinematics of the RV-2A, from the DH table of ``sim.rv2a``.
+"""Closed-form inverse kinematics of the RV-2A, from the DH table of ``sim.robot.rv2a``.
 
 The wrist is spherical (axes 4, 5 and 6 meet at the wrist centre), so the inverse kinematics
 is closed form: the wrist centre fixes joints 1 to 3, the orientation left over fixes joints 4
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.poses import as_poses, poses_to_matrices
-from sim.rv2a import A1, A2, A3, D1, D4, D6, HOME, JOINT_LOWER, JOINT_UPPER, dh_chain
+from sim.robot.rv2a import A1, A2, A3, D1, D4, D6, HOME, JOINT_LOWER, JOINT_UPPER, dh_chain
 
 _FOREARM = float(np.hypot(A3, D4))  # m, elbow axis to wrist centre
 _FOREARM_ANGLE = float(np.arctan2(A3, D4))  # rad, forearm line against the d4 direction

@@ -1,17 +1,11 @@
-"""Forward and inverse kinematics of the Mitsubishi RV-2A, and which tool poses it can reach.
+"""Which tool poses the RV-2A can reach: a whole trajectory checked in a :class:`ReachReport`.
 
-The kinematics are split by concept; this module re-exports them all, so that
-``from sim.kinematics import X`` works for every one of them:
-
-- ``sim.rv2a``: the Denavit-Hartenberg table (Table 4.3), the joint limits and speeds
-  (Table 4.2), forward kinematics and the points along the arm;
-- ``sim.poses``: poses as 7-vectors ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternion
-  scalar first) and as homogeneous transforms in the world frame, whose origin is the robot
-  base on the table, and the grasp offset of a held tool;
-- ``sim.inverse_kinematics``: the closed-form inverse kinematics (the wrist is spherical).
-
-Here :func:`reachable` checks a whole tool trajectory: which samples the RV-2A can take within
-its joint limits (and, if asked, with the arm clear of the table), in a :class:`ReachReport`.
+:func:`reachable` checks a tool trajectory sample by sample: which samples the RV-2A can take
+within its joint limits (and, if asked, with the arm clear of the table). The pieces it uses
+live by concept: :mod:`sim.robot.rv2a` (the Denavit-Hartenberg table of Table 4.3, the joint
+limits and speeds of Table 4.2, forward kinematics), :mod:`sim.robot.inverse_kinematics` (the
+closed form; the wrist is spherical), :mod:`sim.poses` (pose algebra) and
+:mod:`sim.robot.grasps` (the held tool's grasp offset).
 """
 
 from __future__ import annotations
@@ -20,71 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.inverse_kinematics import (
-    OUT_OF_REACH,
-    IkCandidates,
-    UnreachableError,
-    ik_batch,
-    ik_candidates,
-    inverse_kinematics,
-)
-from sim.poses import as_poses, matrix_to_pose, poses_to_matrices, tool_to_flange
-from sim.rv2a import (
-    A1,
-    A2,
-    A3,
-    ARM_POINT_RADII,
-    ARM_POINTS,
-    D1,
-    D4,
-    D6,
-    DH_A,
-    DH_ALPHA,
-    DH_D,
-    DH_OFFSET,
-    HOME,
-    JOINT_LOWER,
-    JOINT_UPPER,
-    MAX_JOINT_SPEED,
-    arm_points,
-    dh_chain,
-    forward_kinematics,
-)
-
-__all__ = [
-    "A1",
-    "A2",
-    "A3",
-    "ARM_POINT_RADII",
-    "ARM_POINTS",
-    "BELOW_TABLE",
-    "D1",
-    "D4",
-    "D6",
-    "DH_A",
-    "DH_ALPHA",
-    "DH_D",
-    "DH_OFFSET",
-    "HOME",
-    "JOINT_LOWER",
-    "JOINT_UPPER",
-    "MAX_JOINT_SPEED",
-    "OUT_OF_REACH",
-    "IkCandidates",
-    "ReachReport",
-    "UnreachableError",
-    "arm_points",
-    "as_poses",
-    "dh_chain",
-    "forward_kinematics",
-    "ik_batch",
-    "ik_candidates",
-    "inverse_kinematics",
-    "matrix_to_pose",
-    "poses_to_matrices",
-    "reachable",
-    "tool_to_flange",
-]
+from sim.robot.grasps import tool_to_flange
+from sim.robot.inverse_kinematics import ik_batch
+from sim.robot.rv2a import ARM_POINT_RADII, HOME, arm_points
 
 BELOW_TABLE = "arm below table"
 
@@ -139,7 +71,8 @@ def reachable(
     tool_poses : array_like, shape (L, 7)
         Tool poses ``x, y, z, qw, qx, qy, qz`` (metres, unit quaternion) in the world frame.
     tool_in_flange : array_like, shape (7,), or an object with ``as_array()``
-        Pose of the tool frame in the flange frame (the grasp offset of ``sim/tools.py``).
+        Pose of the tool frame in the flange frame
+        (:attr:`sim.robot.grasps.HeldTool.tool_in_flange`).
     table_clearance : float, optional
         When given (m), a solution only counts if every ``arm_points`` capsule stays this far
         above the table (z = 0); failing samples get the reason ``"arm below table"``.

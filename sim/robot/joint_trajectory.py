@@ -1,7 +1,7 @@
 """RV-2A joint trajectories, and the joint path that follows a sequence of flange poses.
 
 A :class:`JointTrajectory` holds joint commands at a fixed rate (141 Hz from
-``sim.trajectory``). :func:`solve_joint_path` solves every flange pose by inverse kinematics
+``sim.robot.trajectory``). :func:`solve_joint_path` solves every flange pose by inverse kinematics
 and chains the candidates with the smallest joint steps from the seed on, so the joint path
 stays on one branch where one branch can do the whole trajectory; unreachable samples raise a
 :class:`TrajectoryUnreachableError` whose report lists every one of them.
@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.inverse_kinematics import UnreachableError, ik_batch, ik_candidates
-from sim.kinematics import ReachReport
-from sim.rv2a import HOME
+from sim.robot.inverse_kinematics import UnreachableError, ik_batch, ik_candidates
+from sim.robot.kinematics import ReachReport
+from sim.robot.rv2a import HOME
 
 
 class TrajectoryUnreachableError(UnreachableError):

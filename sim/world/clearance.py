@@ -1,6 +1,6 @@
 """Lifting a generated trajectory's move motions clear of the props in their way.
 
-A generated trajectory (SPEC.md, eqs. 3.1-3.3) joins the delicate motions by cubic Hermite
+A generated trajectory (docs/method.md, eqs. 3.1-3.3) joins the delicate motions by cubic Hermite
 curves in pose space. Those move motions know nothing of the other objects: in a new
 environment the straight-ish curve from the tool's rest pose to the first pour, or between
 two pours, often runs the held vessel through a vessel standing between them (the person
@@ -19,7 +19,7 @@ poses are the objects it works on there (leaving one pour, arriving at the next)
 not obstacles of that move.
 
 :func:`scene_obstacles` and :func:`tool_corners` read the geometry from a compiled scene;
-:func:`lift_moves_in_scene` does it all for a task scene (``sim.scene.build_scene``).
+:func:`lift_moves_in_scene` does it all for a task scene (``sim.world.scene.build_scene``).
 """
 
 from __future__ import annotations
@@ -31,10 +31,10 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
-from sim.tools import rotate
+from sim.poses import rotate
 
-if TYPE_CHECKING:  # sim.scene imports nothing from here; the hint only
-    from sim.scene import Scene
+if TYPE_CHECKING:  # sim.world.scene imports nothing from here; the hint only
+    from sim.world.scene import Scene
 
 CLEARANCE = 0.02  # m, lowest tool point above a prop's top while passing over it (assumption)
 MAX_LIFT = 0.2  # m, largest lift of a move (assumption: keeps the tool in the RV-2A's reach)
@@ -250,7 +250,7 @@ def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tupl
 
     Parameters
     ----------
-    scene : sim.scene.Scene
+    scene : sim.world.scene.Scene
         A task scene (with or without the robot and granules: only the props' and the held
         tool's collision geoms are read).
     poses, delicate, clearance

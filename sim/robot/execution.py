@@ -18,10 +18,10 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from sim.joint_trajectory import JointTrajectory
-from sim.speed import SpeedViolation, speed_violations
+from sim.robot.joint_trajectory import JointTrajectory
+from sim.robot.speed import SpeedViolation, speed_violations
 
-ROBOT_SCENE = Path(__file__).resolve().parent.parent / "assets" / "rv2a" / "scene_robot.xml"
+ROBOT_SCENE = Path(__file__).resolve().parents[2] / "assets" / "rv2a" / "scene_robot.xml"
 FLANGE_SITE = "flange"  # site name in assets/rv2a/rv2a.xml
 _SUBSTEP_TOLERANCE = 1e-6  # relative; the command period must be a whole number of timesteps
 
@@ -204,7 +204,7 @@ def execute(
     model, data : mujoco.MjModel, mujoco.MjData
         A compiled model containing the RV-2A and its data (modified in place).
     trajectory : JointTrajectory
-        Joint commands at a fixed rate (141 Hz from :mod:`sim.trajectory`).
+        Joint commands at a fixed rate (141 Hz from :mod:`sim.robot.trajectory`).
     tool_site : str, optional
         Full name of a site whose achieved pose is recorded (e.g. the held tool's frame).
     prefix : str

@@ -1,7 +1,7 @@
 """Where things stand on the table: regions for random placements and the fixed jar places.
 
-Every region was chosen from IK maps of the RV-2A (``sim.kinematics.reachable``) holding each
-task's tool with the grasp of ``sim/tools.py`` in the orientations its demonstrator uses;
+Every region was chosen from IK maps of the RV-2A (``sim.robot.kinematics.reachable``) holding each
+task's tool with the grasp of ``sim/robot/grasps.py`` in the orientations its demonstrator uses;
 ``tests/test_layout.py`` and the demonstrator tests check the tool poses over them. Positions
 are metres in the world frame (robot base at the origin, facing +x, table top z = 0).
 """
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.tools import JAR, TOAST, VESSEL
+from sim.world.props import JAR, TOAST, VESSEL
 
 _PLACEMENT_TRIES = 200  # fresh starts of the sequential placement before giving up
 _CANDIDATES_PER_OBJECT = 50  # candidate points per object and start
@@ -71,7 +71,7 @@ COFFEE_SEPARATION = VESSEL.outer_radius + 0.05  # m
 
 # Fruit jam (section 4.4): knife, jar and toast at varied places; the toast's yaw varies by
 # up to 20 degrees either way. Spreading with the blade flat, the knife held at its handle's
-# end (sim/tools.py) puts the RV-2A's wrist low and close to the base: the IK maps leave only
+# end (sim/world/props.py) puts the RV-2A's wrist low and close to the base: the IK maps leave only
 # a small area for the toast; the jar and the resting knife have a larger one.
 JAM_TOAST_REGION = Rectangle(0.29, 0.37, -0.06, 0.06)
 JAM_REGION = Rectangle(0.44, 0.54, -0.10, 0.26)  # the resting knife

@@ -1,6 +1,6 @@
 """Offscreen frames and mp4 videos of an execution.
 
-Rendering runs on the CPU with ``MUJOCO_GL=egl`` (Mesa llvmpipe; shared/DESIGN.md): the lab's
+Rendering runs on the CPU with ``MUJOCO_GL=egl`` (Mesa llvmpipe; measured here): the lab's
 ``<quality>`` settings and shadow-free lights keep a 150-granule frame at ~8 ms at 320x240.
 Set ``MUJOCO_GL`` before mujoco is first imported; :func:`ensure_gl` sets ``egl`` when nothing
 was chosen, for a process that has not yet imported mujoco.

@@ -6,33 +6,20 @@ positions are interpolated linearly and quaternions by slerp, the grasp offset t
 poses into flange poses, and each flange pose is solved nearest the previous solution, so the
 joint path stays on one branch; joint velocities are finite differences of that path.
 
-The steps are modules of their own, re-exported here: ``sim.resampling`` (resampling and
-slerp), ``sim.joint_trajectory`` (:class:`JointTrajectory` and the joint path) and
-``sim.speed`` (joint-speed violations). This module chains them for a tool trajectory.
+The steps are modules of their own: :mod:`sim.robot.resampling` (resampling),
+:mod:`sim.robot.joint_trajectory` (:class:`JointTrajectory` and the joint path) and
+:mod:`sim.robot.speed` (joint-speed violations). This module chains them for a tool trajectory.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from sim.joint_trajectory import JointTrajectory, TrajectoryUnreachableError, solve_joint_path
-from sim.poses import tool_to_flange
-from sim.resampling import COMMAND_RATE, resample_poses, slerp
-from sim.rv2a import HOME, MAX_JOINT_SPEED
-from sim.speed import SpeedViolation, speed_violations
-
-__all__ = [
-    "COMMAND_RATE",
-    "JointTrajectory",
-    "SpeedViolation",
-    "TrajectoryUnreachableError",
-    "fit_speed_limits",
-    "resample_poses",
-    "slerp",
-    "solve_joint_path",
-    "speed_violations",
-    "tool_to_joint_trajectory",
-]
+from sim.robot.grasps import tool_to_flange
+from sim.robot.joint_trajectory import JointTrajectory, solve_joint_path
+from sim.robot.resampling import COMMAND_RATE, resample_poses
+from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
+from sim.robot.speed import speed_violations
 
 _RETIME_ATTEMPTS = 6  # slow-down refinements before fit_speed_limits gives up
 
@@ -54,7 +41,7 @@ def tool_to_joint_trajectory(
     rate : float
         Sampling rate of ``tool_poses``, Hz (30 for demonstrations).
     tool_in_flange : array_like, shape (7,), or an object with ``as_array()``
-        Grasp offset: pose of the tool frame in the flange frame (``sim/tools.py``).
+        Grasp offset: pose of the tool frame in the flange frame (``sim/robot/grasps.py``).
     seed : array_like, shape (6,)
         Configuration the first sample's solution is chosen nearest to, radians.
     command_rate : float

@@ -15,13 +15,15 @@ import mujoco
 import numpy as np
 
 from deduction import load_demonstrations, load_metadata
-from sim import clearance, layout, scoring, tools
-from sim import scene as scenes
-from sim.execution import execute, set_configuration
-from sim.joint_trajectory import JointTrajectory
-from sim.resampling import COMMAND_RATE, resample_poses
-from sim.rv2a import HOME, MAX_JOINT_SPEED
-from sim.trajectory import tool_to_joint_trajectory
+from sim.robot import grasps
+from sim.robot.execution import execute, set_configuration
+from sim.robot.joint_trajectory import JointTrajectory
+from sim.robot.resampling import COMMAND_RATE, resample_poses
+from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
+from sim.robot.trajectory import tool_to_joint_trajectory
+from sim.task import scoring
+from sim.world import clearance, layout, props
+from sim.world import scene as scenes
 
 SETTLE_BEFORE = 0.25  # s held still at the first pose: the granules settle in their containers
 SETTLE_AFTER = 0.6  # s held still at the last pose: poured granules land and come to rest
@@ -36,7 +38,7 @@ TASK_REGIONS = {"pouring": layout.POURING_REGION, "coffee": layout.COFFEE_AREA,
 
 
 def fixed_props(task: str) -> dict[str, tuple[float, float, float, float]]:
-    """Props that never move in ``task`` (the coffee jars at their places, sim/layout.py)."""
+    """Props that never move in ``task`` (the coffee jars at their places, sim/world/layout.py)."""
     return dict(layout.COFFEE_JAR_PLACES) if task == "coffee" else {}
 
 
@@ -84,7 +86,7 @@ def execute_and_score(
     objects : Mapping[str, (x, y, z, yaw)]
         Environment state (the demonstration objects; fixed props are added), m and rad.
     tool_trajectory : np.ndarray, shape (L, 7)
-        Tool poses ``x, y, z, qw, qx, qy, qz`` at ``rate`` (tool frames of sim/tools.py).
+        Tool poses ``x, y, z, qw, qx, qy, qz`` at ``rate`` (tool frames of sim/robot/grasps.py).
     rate : float
         Sampling rate of ``tool_trajectory``, Hz.
     targets : sequence of str, optional
@@ -127,7 +129,7 @@ def execute_and_score(
     monitor = scoring.make_monitor(scene, targets)
     recorder = None
     if video is not None:
-        from sim.render import FrameRecorder
+        from sim.world.render import FrameRecorder
 
         recorder = FrameRecorder(model)
 
@@ -158,7 +160,7 @@ def execute_and_score(
         }
     else:
         _, resampled = resample_poses(poses, rate, COMMAND_RATE)
-        flanges = tools.flange_pose_from_tool(
+        flanges = grasps.flange_pose_from_tool(
             _pad_poses(resampled, SETTLE_BEFORE, SETTLE_AFTER), scene.tool)
         substeps = int(round(1.0 / (COMMAND_RATE * model.opt.timestep)))
         scenes.set_mocap_flange(scene, data, flanges[0])
@@ -171,7 +173,7 @@ def execute_and_score(
     if lifted is not None:
         execution["move_lifts_m"] = [round(lift, 4) for lift in lifted.lifts]
     if recorder is not None:
-        from sim.render import write_video
+        from sim.world.render import write_video
 
         write_video(recorder.frames, video)
         recorder.close()
@@ -201,7 +203,7 @@ def intended_targets(task: str, metadata: Mapping[str, Any], labels: Sequence[st
     """
     if task == "jam":
         return None
-    names = tools.TASK_OBJECTS["pouring"] if task == "pouring" else tools.COFFEE_JARS
+    names = props.TASK_OBJECTS["pouring"] if task == "pouring" else props.COFFEE_JARS
     action = "pour" if task == "pouring" else "scoop"
     found = [label.split(":", 1)[1] for label in (labels or ())
              if label.startswith(action + ":")]
@@ -216,12 +218,12 @@ def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Seq
                  rng: np.random.Generator) -> dict[str, tuple[float, float, float, float]]:
     """The environment with the intended target objects moved elsewhere on the table.
 
-    They land in the task's placement region (sim/layout.py) grown by 0.1 m on every side.
+    They land in the task's placement region (sim/world/layout.py) grown by 0.1 m on every side.
 
     Pouring moves the target vessels; coffee moves cup B; jam moves the jar and the toast.
     Each moved object lands at least 0.12 m from where any moved object stood (so that no
     target takes another's place under the trajectory) and clear of every other object
-    (sim/layout.py separations).
+    (sim/world/layout.py separations).
     """
     moving = {"pouring": list(targets or ()), "coffee": ["B"], "jam": ["jar", "toast"]}[task]
     separation = {"pouring": layout.POURING_SEPARATION, "coffee": layout.COFFEE_SEPARATION,
@@ -256,8 +258,8 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
     """
     metadata = load_metadata(path) or {}
     task = metadata.get("task")
-    if task not in tools.TASKS:
-        raise ValueError(f"{path}: metadata 'task' must be one of {', '.join(tools.TASKS)}; "
+    if task not in grasps.TASKS:
+        raise ValueError(f"{path}: metadata 'task' must be one of {', '.join(grasps.TASKS)}; "
                          f"got {task!r}")
     demonstrations = load_demonstrations(path)
     if not 0 <= demo < len(demonstrations):

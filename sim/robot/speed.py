@@ -1,8 +1,8 @@
 """Joint speeds of an RV-2A joint trajectory against the limits of Table 4.2.
 
 :func:`speed_violations` names every joint that moves faster than its maximum speed
-(``sim.rv2a.MAX_JOINT_SPEED``, rad/s) somewhere, as a :class:`SpeedViolation`; a forced
-change of IK branch shows up as such a spike. ``sim.trajectory.fit_speed_limits`` slows a tool
+(``sim.robot.rv2a.MAX_JOINT_SPEED``, rad/s) somewhere, as a :class:`SpeedViolation`; a forced
+change of IK branch shows up as such a spike. ``sim.robot.trajectory.fit_speed_limits`` slows a tool
 trajectory down uniformly until its joints keep under their limits.
 """
 
@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.joint_trajectory import JointTrajectory
-from sim.rv2a import MAX_JOINT_SPEED
+from sim.robot.joint_trajectory import JointTrajectory
+from sim.robot.rv2a import MAX_JOINT_SPEED
 
 
 @dataclass(frozen=True)
