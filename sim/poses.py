@@ -8,9 +8,10 @@ robot base on the table (+z up); transforms are ``(4, 4)`` homogeneous matrices.
 takes stacks ``(..., 4)``, ``(..., 3)`` or ``(..., 7)`` and broadcasts their leading axes.
 
 The arithmetic is :class:`scipy.spatial.transform.Rotation` (composition, application,
-inversion, rotation vectors, matrices) and its spherical interpolation; nothing here is
-hand-written rotation algebra except :func:`continuous` (a sign walk no library offers) and the
-input checks of :func:`as_poses`. Quaternion signs are kept as the products give them
+rotation vectors, matrices, spherical interpolation). Written here are only what no library
+offers: :func:`conjugate` (the sign flip that keeps a quaternion's sign convention),
+:func:`continuous` (a sign walk along a sequence), :func:`yaw_angle` (a swing-twist split)
+and the input checks of :func:`as_poses`. Quaternion signs are kept as the products give them
 (``canonical=False``): ``q`` and ``-q`` are one orientation, but the demonstrations' sign
 continuity matters to component-wise interpolation (the Hermite moves of
 ``deduction.generate``, which keeps its own small numba kernels and imports no ``sim``).
@@ -92,6 +93,22 @@ def axis_angle(axis: tuple[float, float, float], angle: float) -> np.ndarray:
     """Unit quaternion of a rotation by ``angle`` (rad) about ``axis``, shape (4,)."""
     direction = np.asarray(axis, dtype=np.float64)
     return exp_map(angle * direction / np.linalg.norm(direction))
+
+
+def yaw_quaternion(yaw: float) -> np.ndarray:
+    """``qz(yaw)``: the turn about world +z of an object pose ``(x, y, z, yaw)``, shape (4,)."""
+    return axis_angle((0.0, 0.0, 1.0), yaw)
+
+
+def yaw_angle(q: np.ndarray) -> np.ndarray:
+    """Twist about world +z of orientations, rad in [-pi, pi): ``2 atan2(qz, qw)``, wrapped.
+
+    The twist of the swing-twist decomposition (no library offers it): ``yaw`` for
+    :func:`yaw_quaternion`, and a tipped object keeps the heading of its turn about +z.
+    Shape (..., 4) -> (...).
+    """
+    q = np.asarray(q, dtype=np.float64)
+    return (2.0 * np.arctan2(q[..., 3], q[..., 0]) + np.pi) % (2.0 * np.pi) - np.pi
 
 
 def exp_map(rotation_vectors: np.ndarray) -> np.ndarray:

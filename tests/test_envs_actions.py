@@ -13,10 +13,9 @@ from sim.envs.actions import (
     action_space,
     apply_tool_delta,
     limit_speed,
-    rotation_vector_quaternion,
 )
 from sim.envs.jam import FruitJamEnv
-from sim.poses import matrix_to_pose, quaternion_multiply, rotate
+from sim.poses import matrix_to_pose, quaternion_multiply
 from sim.robot import grasps
 from sim.robot.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
 
@@ -48,24 +47,6 @@ def test_limit_speed_clips_each_joint_to_its_table_speed() -> None:
     command, clipped = limit_speed(0.5 * reach, previous)
     np.testing.assert_array_equal(command, 0.5 * reach)
     assert not clipped
-
-
-@pytest.mark.parametrize("seed", range(5))
-def test_rotation_vector_quaternion_is_the_turn_about_the_axis(seed: int) -> None:
-    rng = np.random.default_rng(seed)
-    rotation = rng.normal(0.0, 1.0, 3)
-    rotation *= rng.uniform(0.1, 3.0) / np.linalg.norm(rotation)  # angle below pi
-    quaternion = rotation_vector_quaternion(rotation)
-    assert np.linalg.norm(quaternion) == pytest.approx(1.0)
-    axis = rotation / np.linalg.norm(rotation)
-    np.testing.assert_allclose(rotate(quaternion, axis), axis, atol=1e-12)  # axis fixed
-    other = np.cross(axis, rng.normal(0.0, 1.0, 3))
-    other /= np.linalg.norm(other)
-    turned = rotate(quaternion, other)
-    angle = np.arccos(np.clip(np.dot(turned, other), -1.0, 1.0))
-    assert angle == pytest.approx(np.linalg.norm(rotation), abs=1e-7)
-    assert np.dot(np.cross(other, turned), axis) > 0.0  # right-handed about the axis
-    np.testing.assert_array_equal(rotation_vector_quaternion(np.zeros(3)), [1.0, 0.0, 0.0, 0.0])
 
 
 Q = HOME + np.radians([10.0, 20.0, -10.0, 5.0, -20.0, 10.0])

@@ -23,6 +23,8 @@ from sim.poses import (
     tool_axis,
     tool_pose,
     tool_quaternion,
+    yaw_angle,
+    yaw_quaternion,
 )
 from sim.robot.rv2a import JOINT_LOWER, JOINT_UPPER
 
@@ -141,3 +143,29 @@ def test_slerp_takes_the_short_way_between_q_and_minus_q() -> None:
     start = np.tile(_z_turn(0.3), (5, 1))
     result = slerp(start, -start, np.linspace(0.0, 1.0, 5))
     np.testing.assert_allclose(result, start, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_exp_map_is_the_turn_about_the_axis(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    rotation = rng.normal(0.0, 1.0, 3)
+    rotation *= rng.uniform(0.1, 3.0) / np.linalg.norm(rotation)  # angle below pi
+    quaternion = exp_map(rotation)
+    assert np.linalg.norm(quaternion) == pytest.approx(1.0)
+    axis = rotation / np.linalg.norm(rotation)
+    np.testing.assert_allclose(rotate(quaternion, axis), axis, atol=1e-12)  # axis fixed
+    other = np.cross(axis, rng.normal(0.0, 1.0, 3))
+    other /= np.linalg.norm(other)
+    turned = rotate(quaternion, other)
+    angle = np.arccos(np.clip(np.dot(turned, other), -1.0, 1.0))
+    assert angle == pytest.approx(np.linalg.norm(rotation), abs=1e-7)
+    assert np.dot(np.cross(other, turned), axis) > 0.0  # right-handed about the axis
+    np.testing.assert_array_equal(exp_map(np.zeros(3)), [1.0, 0.0, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("yaw", [-3.0, -0.4, 0.0, 1.2, 3.1])
+def test_yaw_angle_inverts_yaw_quaternion_and_ignores_a_tip(yaw: float) -> None:
+    assert yaw_angle(yaw_quaternion(yaw)) == pytest.approx(yaw)
+    assert yaw_angle(-yaw_quaternion(yaw)) == pytest.approx(yaw)  # q and -q alike
+    tipped = quaternion_multiply(yaw_quaternion(yaw), axis_angle((1.0, 0.0, 0.0), 0.3))
+    assert yaw_angle(tipped) == pytest.approx(yaw, abs=1e-12)

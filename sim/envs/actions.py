@@ -22,7 +22,7 @@ from typing import Literal
 import numpy as np
 from gymnasium import spaces
 
-from sim.poses import quaternion_multiply
+from sim.poses import exp_map, quaternion_multiply
 from sim.robot import grasps
 from sim.robot.inverse_kinematics import UnreachableError, inverse_kinematics
 from sim.robot.resampling import COMMAND_RATE
@@ -63,15 +63,6 @@ def limit_speed(target: np.ndarray, previous: np.ndarray) -> tuple[np.ndarray, b
     return command, bool(np.any(command != target))
 
 
-def rotation_vector_quaternion(rotation: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) of a rotation vector (rad), shape (3,) -> (4,)."""
-    angle = float(np.linalg.norm(rotation))
-    if angle < 1e-12:
-        return np.array([1.0, 0.0, 0.0, 0.0])
-    axis = np.asarray(rotation, dtype=np.float64) / angle
-    return np.concatenate([[np.cos(angle / 2.0)], np.sin(angle / 2.0) * axis])
-
-
 @dataclass(frozen=True)
 class ToolCommand:
     """Result of a tool-delta action: the tool pose now commanded and its joint angles.
@@ -94,7 +85,7 @@ class ToolCommand:
 
 def _moved(tool_pose: np.ndarray, action: np.ndarray) -> np.ndarray:
     position = tool_pose[:3] + TOOL_STEP * action[:3]
-    turn = rotation_vector_quaternion(TOOL_TURN * action[3:])
+    turn = exp_map(TOOL_TURN * action[3:])
     quaternion = quaternion_multiply(turn, tool_pose[3:])
     return np.concatenate([position, quaternion / np.linalg.norm(quaternion)])
 

@@ -21,7 +21,7 @@ from gymnasium import spaces
 from sim import demonstrators
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
 from sim.envs.start import sample_start
-from sim.poses import matrix_to_pose
+from sim.poses import matrix_to_pose, yaw_angle
 from sim.robot import grasps
 from sim.robot.execution import (
     ExecutionError,
@@ -220,9 +220,7 @@ class ToolHandlingEnv(gymnasium.Env):
         objects = np.empty((len(self.object_names), 4))
         for row, name in enumerate(self.object_names):
             body = scene.object_body(name)
-            w, _, _, z = data.xquat[body]
-            objects[row] = [*data.xpos[body], 2.0 * np.arctan2(z, w)]
-        objects[:, 3] = (objects[:, 3] + np.pi) % (2.0 * np.pi) - np.pi
+            objects[row] = [*data.xpos[body], yaw_angle(data.xquat[body])]
         return {
             "joint_pos": data.qpos[self._handles.qpos].copy(),
             "joint_vel": data.qvel[self._handles.dof].copy(),

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.poses import Pose, as_poses, compose, invert, poses_to_matrices, rotate
+from sim.poses import Pose, as_poses, axis_angle, compose, invert, poses_to_matrices, rotate
 from sim.world.props import (
     KNIFE,
     KNIFE_HANDLE_Z,
@@ -90,10 +90,10 @@ def _handle_grasp(grip_x: float, grip_z: float, bend: float) -> Pose:
     ``pi/2 + bend`` about the flange's y axis (tool z = flange x when ``bend`` is 0).
     """
     turn = 0.5 * np.pi + bend
-    quaternion = (float(np.cos(turn / 2)), 0.0, float(np.sin(turn / 2)), 0.0)
+    quaternion = tuple(float(v) for v in axis_angle((0.0, 1.0, 0.0), turn))
     axis_in_tool = np.array([-np.cos(bend), 0.0, -np.sin(bend)])
     flange_in_tool = np.array([grip_x, 0.0, grip_z]) - GRIPPER_DEPTH * axis_in_tool
-    position = -rotate(np.array(quaternion), flange_in_tool)
+    position = -rotate(quaternion, flange_in_tool)
     return Pose(tuple(float(v) for v in position), quaternion)  # type: ignore[arg-type]
 
 

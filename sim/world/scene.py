@@ -22,7 +22,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco  # noqa: E402
 import numpy as np
 
-from sim.poses import rotate
+from sim.poses import rotate, yaw_quaternion
 from sim.robot import grasps
 from sim.world import props
 from sim.world.granules import (
@@ -142,8 +142,6 @@ def _load_prop(kind: str) -> mujoco.MjSpec:
     return mujoco.MjSpec.from_file(str(ASSETS / "props" / f"{kind}.xml"))
 
 
-def _yaw_quaternion(yaw: float) -> list[float]:
-    return [float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2))]
 
 
 def _check_objects(task: str, objects: Mapping[str, object]) -> dict[str, tuple]:
@@ -217,7 +215,7 @@ def build_scene(
 
     for name, (x, y, z, yaw) in state.items():
         kind = _OBJECT_KINDS[task][name]
-        frame = spec.worldbody.add_frame(pos=[x, y, z], quat=_yaw_quaternion(yaw))
+        frame = spec.worldbody.add_frame(pos=[x, y, z], quat=yaw_quaternion(yaw).tolist())
         spec.attach(_load_prop(kind), prefix=f"{name}/", frame=frame)
 
     if task == "coffee":
