@@ -1,4 +1,4 @@
-"""Intention deduction by demonstration for tool-handling tasks (shared/SPEC.md).
+"""Intention deduction by demonstration for tool-handling tasks (docs/method.md).
 
 Public API::
 

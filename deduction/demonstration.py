@@ -1,7 +1,7 @@
 """The values the deduction works on: demonstrations and segments of them.
 
 A demonstration is what a motion tracker records while a person does a task once: the pose of
-the held tool at a fixed rate, and the pose of every object on the table (shared/SPEC.md, Data).
+the held tool at a fixed rate, and the pose of every object on the table (docs/method.md, Data).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||, SPEC.md: farther is refused, closer renormalised
+QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||, docs/method.md: farther is refused, closer renormalised
 UNIT_NORM_EXACT = 1e-12  # |1 - |q|| taken as unit already: a saved file reloads bit for bit
 DEFAULT_RATE = 30.0  # Hz, the FASTRAK sampling rate of the dissertation (section 4.1)
 BACKGROUND = "background"  # name of the background object (dissertation section 3.3)

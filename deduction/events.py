@@ -1,4 +1,4 @@
-"""Events: the raw optimum's pieces merged into actions (SPEC.md, Events)."""
+"""Events: the raw optimum's pieces merged into actions (docs/method.md, Events)."""
 
 from __future__ import annotations
 

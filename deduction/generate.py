@@ -1,4 +1,4 @@
-"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, SPEC.md)."""
+"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, docs/method.md)."""
 
 from __future__ import annotations
 

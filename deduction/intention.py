@@ -1,4 +1,4 @@
-"""Algorithm 1: every demonstration validates once against all the others (SPEC.md)."""
+"""Algorithm 1: every demonstration validates once against all the others (docs/method.md)."""
 
 from __future__ import annotations
 
@@ -66,7 +66,7 @@ def deduce(
     *,
     workers: int | None = None,
 ) -> Deduction:
-    """Deduce the intention from demonstrations (SPEC.md, Algorithm 1 of the dissertation).
+    """Deduce the intention from demonstrations (docs/method.md, Algorithm 1 of the dissertation).
 
     Parameters
     ----------

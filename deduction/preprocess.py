@@ -1,4 +1,4 @@
-"""Checks across demonstrations and the preprocessing of SPEC.md.
+"""Checks across demonstrations and the preprocessing of docs/method.md.
 
 Quaternion continuity, the common position scale ``σ``, the background object and the
 shortest delicate motion ``m``. The search works in *scaled* coordinates: tool and object
@@ -17,7 +17,7 @@ import numpy as np
 
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError
 
-MIN_DEMONSTRATIONS = 2  # SPEC.md: every demonstration validates against the others
+MIN_DEMONSTRATIONS = 2  # docs/method.md: every demonstration validates against the others
 MIN_SAMPLES_FLOOR = 1  # a one-sample delicate motion has zero start and end velocity
 
 
@@ -49,7 +49,7 @@ class Prepared:
     centre : ndarray, shape (3,)
         Mean tool position over all samples, metres.
     sigma : float
-        Position scale of SPEC.md, metres.
+        Position scale of docs/method.md, metres.
     min_samples : int
         ``m``, samples in the shortest delicate motion.
     rate : float
@@ -122,7 +122,7 @@ def object_names_with_background(names: tuple[str, ...], background: bool) -> tu
 def prepare(
     demonstrations: Sequence[Demonstration], min_duration: float, background: bool
 ) -> Prepared:
-    """Check, then preprocess as SPEC.md: continuity, hemisphere, background, scale."""
+    """Check, then preprocess as docs/method.md: continuity, hemisphere, background, scale."""
     if len(demonstrations) == 0:
         raise DemonstrationError(f"need at least {MIN_DEMONSTRATIONS} demonstrations; got 0")
     rate = demonstrations[0].rate

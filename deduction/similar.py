@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-WINDOW = 4  # SPEC.md: each step of D advances P by 1 to 4 half-samples
+WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
 
 
 @njit(cache=True, nogil=True)

@@ -1,4 +1,4 @@
-"""Moving a trajectory rigidly with an object from one environment into another (SPEC.md).
+"""Moving a trajectory rigidly with an object from one environment into another (docs/method.md).
 
 ``p' = Rz(Δ)(p - o_T) + o_V`` and ``q' = qz(Δ) ⊗ q`` with ``Δ = yaw_V - yaw_T`` and
 ``qz(Δ) = (cos Δ/2, 0, 0, sin Δ/2)``; quaternions scalar first.

@@ -1,4 +1,4 @@
-"""A slow, obviously-correct reference of the deduction, written straight from shared/SPEC.md.
+"""A slow, obviously-correct reference of the deduction, written straight from docs/method.md.
 
 Plain Python and numpy, no numba, no pruning, nothing shared between candidates: every delicate
 candidate ``(n, l, s)`` runs its own similar-function recursion against every training
@@ -6,7 +6,7 @@ demonstration, every move error is a direct sample-by-sample Hermite evaluation,
 is a plain dynamic program over all states (eqs. 3.15/3.16) or, for tiny inputs, a brute-force
 enumeration of every motion index. The exactness tests compare ``deduction.deduce`` with it.
 
-Readings of SPEC.md where it leaves room (the fast path must read it the same way):
+Readings of docs/method.md where it leaves room (the fast path must read it the same way):
 
 1. ``m = ceil(min_duration * rate - 1e-9)``: the 1e-9 absorbs float noise of the product
    (``1.1 * 50`` is ``55.00000000000001``, which a bare ceil makes 56). Tenths of a second at
@@ -79,7 +79,7 @@ def min_samples(min_duration: float, rate: float) -> int:
 
 @dataclass(frozen=True)
 class Prepared:
-    """Demonstrations after SPEC preprocessing.
+    """Demonstrations after the preprocessing of docs/method.md.
 
     ``metres[r]`` (L_r, 7): continuity-fixed and aligned poses in metres; ``scaled[r]`` the same
     with positions divided by ``sigma``; ``objects_metres`` / ``objects_scaled`` (R, S, 4):
@@ -99,7 +99,7 @@ class Prepared:
 def prepare(
     demos: Sequence[Demonstration], min_duration: float = 0.3, background: bool = True
 ) -> Prepared:
-    """SPEC preprocessing of ``demos`` (steps 1-3 and the background object)."""
+    """The preprocessing (docs/method.md) of ``demos`` (steps 1-3 and the background object)."""
     if len(demos) < 2:
         raise ValueError(f"the deduction needs at least two demonstrations; got {len(demos)}")
     names = demos[0].object_names
@@ -117,7 +117,7 @@ def prepare(
         missing = [n for n in names if n not in demo.objects and n != BACKGROUND]
         if missing:
             raise ValueError(f"demonstration {index} has no object {missing[0]!r}")
-    rest = (0.0, 0.0, 0.0, 0.0)  # the background object's pose (SPEC.md, Data)
+    rest = (0.0, 0.0, 0.0, 0.0)  # the background object's pose (docs/method.md, Data)
     objects = np.array([[demo.objects.get(name, rest) for name in names] for demo in demos])
     objects_scaled = objects.copy()
     objects_scaled[:, :, :3] /= sigma
@@ -441,7 +441,7 @@ class ReferenceDeduction:
 def deduce(
     demos: Sequence[Demonstration], min_duration: float = 0.3, background: bool = True
 ) -> ReferenceDeduction:
-    """The SPEC deduction by the plain dynamic program, every demonstration once as V."""
+    """The deduction of docs/method.md by the plain dynamic program, every demonstration once as V."""
     prepared = prepare(demos, min_duration, background)
     tables = tuple(delicate_table(prepared, v) for v in range(len(demos)))
     optima, minimisers = zip(*(optimum(prepared, v, t) for v, t in enumerate(tables)), strict=True)

@@ -1,8 +1,8 @@
 """The fast ``deduction.deduce`` / ``generate`` / ``dtw_position_error`` against the slow reference.
 
-SPEC.md asks for an exact optimum: ``E*(V)`` to a relative 1e-9 for every validating
+docs/method.md asks for an exact optimum: ``E*(V)`` to a relative 1e-9 for every validating
 demonstration, whatever pruning the fast path does. Every case below is a seeded input small
-enough for the plain-numpy reference (``tests/spec_reference.py``, written from SPEC.md alone).
+enough for the plain-numpy reference (``tests/spec_reference.py``, written from docs/method.md alone).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ try:
 except ImportError as missing:  # the fast path is written in parallel with these tests
     pytestmark = pytest.mark.skip(reason=f"deduction.deduce is not importable yet: {missing}")
 
-RELATIVE = 1e-9  # SPEC.md, Objective: the same E* to a relative 1e-9
+RELATIVE = 1e-9  # docs/method.md, Objective: the same E* to a relative 1e-9
 # An exact optimum of 0 (duplicated demonstrations) leaves float residue around 1e-31 from the
 # Hermite terms, where a relative comparison means nothing. 1e-24 (scaled units squared) is a
 # position difference of 1e-12 sigma; every other case here has E* of order 1.

@@ -1,4 +1,4 @@
-"""Tests of deduction.preprocess: SPEC.md preprocessing and the checks across demonstrations."""
+"""Tests of deduction.preprocess: the preprocessing of docs/method.md and the checks across demonstrations."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Tests of the slow SPEC reference itself: hand-computed tiny cases and brute force vs DP."""
+"""Tests of the slow reference (docs/method.md) itself: hand-computed tiny cases and brute force vs DP."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 <!-- Mitsubishi RV-2A, built from its Denavit-Hartenberg table (dissertation Table 4.3, with the
-     lengths confirmed in shared/DESIGN.md). How each body pose follows from the table, and
+     lengths of a public RV-2A controller program). How each body pose follows from the table, and
      which numbers are assumptions, is written down in README.md beside this file. -->
 <mujoco model="rv2a">
   <compiler angle="radian" autolimits="true"/>

@@ -1,6 +1,6 @@
 <mujoco model="lab">
   <!-- The tabletop lab every task scene shares: physics options, lights, cameras, the table.
-       Timestep 1/564 s: 4 substeps per 141 Hz command (shared/DESIGN.md). CG with an elliptic
+       Timestep 1/564 s: 4 substeps per 141 Hz command. CG with an elliptic
        cone ran granules without leaks; 10 iterations at tolerance 1e-5 pour the same as 20 at
        1e-6 in half the time (tests/benchmarks/bench_pouring.py), 6 at 1e-4 leaked every
        granule. solref 0.005 s on props and granules is more than 2 timesteps. implicitfast as

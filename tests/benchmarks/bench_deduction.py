@@ -3,7 +3,7 @@
 Run ``python tests/benchmarks/bench_deduction.py`` (``--quick`` for a short check). Every size
 runs in a fresh subprocess, so its peak resident memory is its own; numba's compilation is done
 (and cached) before the timed calls. Printed: the median wall time over ``--repeats`` runs, the
-peak RSS, and E*/L of the chosen demonstration; then the plain dynamic program of the SPEC
+peak RSS, and E*/L of the chosen demonstration; then the plain dynamic program of the slow
 reference (tests/spec_reference.py) against the fast path on one size where it finishes.
 
 Targets (issue 2): the 4-cup size (R = 8 demonstrations of about 6 s at 30 Hz, S = 5 objects)
@@ -73,7 +73,7 @@ def in_child(count: int, seconds: float, seed: int, repeats: int, cups: int = 4)
 
 
 def plain_program_ratio(seed: int) -> dict:
-    """The SPEC reference's plain dynamic program against the fast path on one small size."""
+    """The slow reference's plain dynamic program against the fast path on one small size."""
     import spec_reference
 
     from deduction import deduce
@@ -125,7 +125,7 @@ def main() -> None:
     durations = (2.0, 4.0) if args.quick else (2.0, 4.0, 6.0, 8.0, 10.0)
     for seconds in durations:
         print("  " + _row(in_child(8, seconds, args.seed, repeats)))
-    print("plain dynamic program of the SPEC reference against the fast path:")
+    print("plain dynamic program of the slow reference against the fast path:")
     ratio = plain_program_ratio(args.seed)
     print(f"  R={ratio['R']} L={ratio['L']:.0f} S=2: plain {ratio['plain_s']:.1f} s, fast "
           f"{ratio['fast_s']:.3f} s, ratio {ratio['ratio']:.0f}x, same optimum: "

@@ -1,4 +1,4 @@
-"""Seed sweep: the fast deduction against the slow SPEC reference on many seeded inputs.
+"""Seed sweep: the fast deduction against the slow reference on many seeded inputs.
 
 Heavier than the unit tests of ``tests/test_deduce_exactness.py`` (which fix a few dozen
 cases); run it by hand when the fast path changes::
@@ -28,7 +28,7 @@ import spec_reference as ref  # noqa: E402
 
 from deduction import BACKGROUND, Demonstration, deduce, generate  # noqa: E402
 
-RELATIVE = 1e-9  # SPEC.md: the same E* to a relative 1e-9
+RELATIVE = 1e-9  # docs/method.md: the same E* to a relative 1e-9
 ZERO = 1e-24  # scaled units squared: float residue of an exact optimum of 0
 MIN_DURATIONS = (0.2, 0.25, 0.3)  # s; m = 2, 3, 3 at 10 Hz
 
