@@ -17,10 +17,12 @@ from deduction.io import (
     save_demonstration_csv,
     save_demonstrations,
 )
+from deduction.serialization import DeductionFileError, load_deduction, save_deduction
 
 __all__ = [
     "BACKGROUND",
     "Deduction",
+    "DeductionFileError",
     "Demonstration",
     "DemonstrationError",
     "DemonstrationFileError",
@@ -28,9 +30,11 @@ __all__ = [
     "deduce",
     "dtw_position_error",
     "generate",
+    "load_deduction",
     "load_demonstration_csv",
     "load_demonstrations",
     "load_metadata",
+    "save_deduction",
     "save_demonstration_csv",
     "save_demonstrations",
 ]

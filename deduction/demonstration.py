@@ -12,7 +12,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||, docs/method.md: farther is refused, closer renormalised
+QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||: farther is refused, closer renormalised
 UNIT_NORM_EXACT = 1e-12  # |1 - |q|| taken as unit already: a saved file reloads bit for bit
 DEFAULT_RATE = 30.0  # Hz, the FASTRAK sampling rate of the dissertation (section 4.1)
 BACKGROUND = "background"  # name of the background object (dissertation section 3.3)

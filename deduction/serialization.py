@@ -70,7 +70,7 @@ def deduction_to_dict(result: Deduction) -> dict[str, Any]:
         "motion_indices": [_segments(mi) for mi in result.motion_indices],
         "validating": {
             "rate": float(validating.rate),
-            "objects": {name: [float(v) for v in pose] for name, pose in validating.objects.items()},
+            "objects": {n: [float(v) for v in pose] for n, pose in validating.objects.items()},
             "poses": np.asarray(validating.poses, dtype=np.float64).tolist(),
             "labels": labels,
         },
@@ -109,7 +109,9 @@ def _read_segments(value: Any, names: tuple[str, ...], length: int, where: str
             isinstance(v, int) and not isinstance(v, bool) for v in item[:2])
             and isinstance(item[2], str))
         if not ok:
-            raise DeductionFileError(f"{where}[{k}]: must be [start, end, object]; got {item!r:.60}")
+            raise DeductionFileError(
+                f"{where}[{k}]: must be [start, end, object]; got {item!r:.60}"
+            )
         start, end, obj = item
         if not 0 <= start <= end < length:
             raise DeductionFileError(
@@ -138,7 +140,9 @@ def _read_validating(data: Mapping[str, Any], names: tuple[str, ...], where: str
     try:
         poses = np.array(poses_in, dtype=np.float64)
     except (TypeError, ValueError) as error:
-        raise DeductionFileError(f"{where}.poses: not an (L, 7) array of numbers ({error})") from error
+        raise DeductionFileError(
+            f"{where}.poses: not an (L, 7) array of numbers ({error})"
+        ) from error
     labels_in = data.get("labels")
     if labels_in is not None and not (
         isinstance(labels_in, list) and all(isinstance(v, str) for v in labels_in)
@@ -175,7 +179,8 @@ def deduction_from_dict(data: Any, source: str = "deduction") -> Deduction:
     if version != VERSION:
         raise DeductionFileError(f"{source}: version {version} is not supported (only {VERSION})")
     names = tuple(_field(data, "object_names", list, source))
-    if not names or not all(isinstance(n, str) and n for n in names) or len(set(names)) < len(names):
+    distinct = len(set(names)) == len(names)
+    if not names or not distinct or not all(isinstance(n, str) and n for n in names):
         raise DeductionFileError(f"{source}: 'object_names' must be distinct non-empty strings")
     validating = _read_validating(_field(data, "validating", dict, source), names, source)
     length = validating.length
