@@ -1,0 +1,164 @@
+"""Bringing a researcher's own tracker recording into the deduction's frame and rate.
+
+Three steps, in this order (all optional):
+
+1. **Tool offset** ``O = (x, y, z, qw, qx, qy, qz)``, the tool's pose in the sensor's frame,
+   right-multiplied: ``T_tool = T_sensor ⊗ O``, i.e. ``p = p_s + R(q_s) o``, ``q = q_s ⊗ q_o``.
+2. **Frame** ``F``, the tracker frame's pose in the robot (world) frame, left-multiplied on tool
+   poses, ``T = F ⊗ T_tool``, and on object poses: ``p = R(q_f) p_o + t_f`` and the new yaw is
+   the heading of the object's x axis after the rotation. Objects carry only a yaw, so ``F``
+   must keep the vertical vertical: its rotation maps +z to +z or -z (a tracker mounted with z
+   down is fine), within ``VERTICAL_TOLERANCE``.
+3. **Resampling** to another rate: times ``k / rate`` from 0 to the last recorded time,
+   positions interpolated linearly, quaternions by spherical linear interpolation (slerp),
+   labels from the nearest recorded sample.
+
+Quaternions are scalar first (``qw, qx, qy, qz``) throughout.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from deduction.demonstration import Demonstration
+
+VERTICAL_TOLERANCE = 1e-3  # |1 - |R_zz||: how far a frame may tilt the vertical, unitless
+MIN_RESAMPLED = 2  # samples a resampled recording must keep
+
+
+def quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a ⊗ b``, scalar first; shapes (..., 4), broadcast."""
+    aw, ax, ay, az = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
+    bw, bx, by, bz = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
+    return np.stack(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ],
+        axis=-1,
+    )
+
+
+def rotation_matrices(quaternions: np.ndarray) -> np.ndarray:
+    """Rotation matrices of unit quaternions, shape (..., 3, 3) from (..., 4)."""
+    q = np.asarray(quaternions, dtype=np.float64)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=-2,
+    )
+
+
+def _pose(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
+    values = np.asarray(pose, dtype=np.float64)
+    if values.shape != (7,) or not np.isfinite(values).all():
+        raise ValueError(f"{what} must be 7 finite numbers x,y,z,qw,qx,qy,qz; got {pose!r}")
+    norm = float(np.linalg.norm(values[3:]))
+    if abs(norm - 1.0) > 1e-2:
+        raise ValueError(f"{what} has a quaternion of norm {norm:.6g}, not a unit quaternion")
+    return np.concatenate([values[:3], values[3:] / norm])
+
+
+def with_tool_offset(demo: Demonstration, offset: Sequence[float] | np.ndarray) -> Demonstration:
+    """Tool poses from sensor poses: ``T_sensor ⊗ offset`` per sample (module docstring, 1).
+
+    Parameters
+    ----------
+    demo : Demonstration
+        Sensor poses, metres.
+    offset : array_like, shape (7,)
+        The tool's pose in the sensor frame: metres, unit quaternion.
+    """
+    o = _pose(offset, "the tool offset")
+    poses = np.asarray(demo.poses)
+    out = np.empty_like(poses)
+    out[:, :3] = poses[:, :3] + rotation_matrices(poses[:, 3:]) @ o[:3]
+    out[:, 3:] = quaternion_product(poses[:, 3:], o[3:])
+    return Demonstration(out, demo.objects, demo.rate, demo.labels)
+
+
+def in_frame(demo: Demonstration, frame: Sequence[float] | np.ndarray) -> Demonstration:
+    """Tool and object poses in the robot frame, given the tracker frame's pose ``frame`` there.
+
+    Parameters
+    ----------
+    demo : Demonstration
+        Poses in the tracker frame, metres.
+    frame : array_like, shape (7,)
+        The tracker frame's pose in the robot frame: metres, a unit quaternion whose rotation
+        maps +z to +z or -z.
+
+    Raises
+    ------
+    ValueError
+        When the frame tilts the vertical (object yaws would be meaningless).
+    """
+    f = _pose(frame, "the frame")
+    rotation = rotation_matrices(f[3:])
+    if abs(1.0 - abs(rotation[2, 2])) > VERTICAL_TOLERANCE:
+        raise ValueError(
+            f"the frame turns +z to {np.round(rotation[:, 2], 4).tolist()}, off the vertical by "
+            f"{math.degrees(math.acos(min(1.0, abs(rotation[2, 2])))):.3g} deg; objects carry "
+            "only a yaw, so the frame's rotation must map +z to +z or -z"
+        )
+    poses = np.asarray(demo.poses)
+    out = np.empty_like(poses)
+    out[:, :3] = poses[:, :3] @ rotation.T + f[:3]
+    out[:, 3:] = quaternion_product(f[3:], poses[:, 3:])
+    objects = {}
+    for name, (x, y, z, yaw) in demo.objects.items():
+        position = rotation @ np.array([x, y, z]) + f[:3]
+        heading = rotation @ np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        objects[name] = (*(float(v) for v in position), math.atan2(heading[1], heading[0]))
+    return Demonstration(out, objects, demo.rate, demo.labels)
+
+
+def resampled(demo: Demonstration, rate: float) -> Demonstration:
+    """The recording at ``rate`` Hz: linear positions, slerp quaternions (module docstring, 3).
+
+    Parameters
+    ----------
+    demo : Demonstration
+        The recording, shape (L, 7) at ``demo.rate``.
+    rate : float
+        The new rate, Hz.
+
+    Returns
+    -------
+    Demonstration
+        ``floor(duration · rate) + 1`` samples at times ``k / rate`` s; objects unchanged.
+    """
+    from scipy.spatial.transform import Rotation, Slerp  # lazily: only resampling needs scipy
+
+    if not math.isfinite(rate) or rate <= 0:
+        raise ValueError(f"the resampling rate must be a positive number of Hz; got {rate}")
+    times = np.arange(demo.length) / demo.rate
+    count = math.floor(demo.duration * rate + 1e-9) + 1
+    if count < MIN_RESAMPLED:
+        raise ValueError(
+            f"a recording of {demo.duration:.3g} s keeps {count} sample at {rate} Hz; "
+            f"needs at least {MIN_RESAMPLED}"
+        )
+    new_times = np.minimum(np.arange(count) / rate, times[-1])
+    poses = np.asarray(demo.poses)
+    out = np.empty((count, 7))
+    for k in range(3):
+        out[:, k] = np.interp(new_times, times, poses[:, k])
+    scalar_last = np.roll(poses[:, 3:], -1, axis=1)
+    slerp = Slerp(times, Rotation.from_quat(scalar_last))
+    out[:, 3:] = np.roll(slerp(new_times).as_quat(), 1, axis=1)
+    labels = None
+    if demo.labels is not None:
+        nearest = np.clip(np.rint(new_times * demo.rate).astype(np.int64), 0, demo.length - 1)
+        labels = np.asarray(demo.labels)[nearest]
+    return Demonstration(out, demo.objects, rate, labels)
