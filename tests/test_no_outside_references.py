@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-# "shared/" covers "../shared/..." and "shared/seed/..."; the second is the old contract file.
+# The first covers a shared folder beside the repository and anything below it; the second is
+# the old name of the contract, now docs/method.md.
 PATTERNS = ("shared" + "/", "SPEC" + ".md", ".." + "/shared")
 BINARY_SNIFF = 8192  # bytes read to decide whether a file is text (no NUL byte)
 
@@ -60,7 +61,7 @@ def outside_references(files: list[Path]) -> list[str]:
 
 def test_the_search_finds_a_reference(tmp_path):
     planted = tmp_path / "note.md"
-    planted.write_text("fine\nsee ../" + "shared/" + "SPEC" + ".md\n")
+    planted.write_text("fine\nsee ../" + "shared" + "/" + "SPEC" + ".md\n")
     (tmp_path / "blob.bin").write_bytes(b"\0" + b"shared" + b"/")
     hits = outside_references([planted, tmp_path / "blob.bin"])
     assert len(hits) == 1 and ":2:" in hits[0]
