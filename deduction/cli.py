@@ -13,6 +13,7 @@ import math
 import os
 import re
 import sys
+import textwrap
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -48,6 +49,18 @@ examples:
   python -m deduction generate result.json --objects new.objects.csv \\
       --start 0.3,-0.25,0.05,1,0,0,0 --end 0.3,-0.25,0.05,1,0,0,0 --out trajectory.csv
 """
+DEDUCE_DESCRIPTION = (
+    "Deduce the intention from two or more demonstrations: .npz files (many demonstrations "
+    "each) or .csv files (one each, with <stem>.objects.csv beside), layouts in deduction/io.py. "
+    "Poses are x,y,z in metres and a unit quaternion qw,qx,qy,qz; the rate is the file's. The "
+    "tool offset is applied first (right-multiplied on the sensor pose), then the frame "
+    "(left-multiplied on tool and object poses), then the resampling."
+)
+GENERATE_DESCRIPTION = (
+    "Generate the tool trajectory doing the deduced intention in a new environment and write "
+    "it in the loaders' layout (.csv plus <stem>.objects.csv, or a one-demonstration .npz that "
+    "can carry metadata for python -m sim replay)."
+)
 
 
 class InputError(ValueError):
@@ -106,12 +119,16 @@ def _positive(what: str):
     return convert
 
 
+def _wrapped(text: str) -> str:
+    return textwrap.fill(text, width=79)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The parser of ``python -m deduction``."""
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--debug", action="store_true",
                         help="show the traceback on an error (also DEDUCTION_DEBUG=1)")
-    parser = _Parser(prog="python -m deduction", description=(
+    parser = _Parser(prog="python -m deduction", description=_wrapped(
         "Intention deduction by demonstration (docs/method.md): find the delicate motions and "
         "the objects they act on in recorded tool trajectories, and generate a trajectory for "
         "a new arrangement of the objects."), epilog=EXAMPLES,
@@ -121,15 +138,11 @@ def build_parser() -> argparse.ArgumentParser:
     deduce = commands.add_parser(
         "deduce", parents=[common], formatter_class=argparse.RawDescriptionHelpFormatter,
         help="deduce the intention from demonstrations", epilog=EXAMPLES,
-        description="Deduce the intention from two or more demonstrations: .npz files (many "
-        "demonstrations each) or .csv files (one each, with <stem>.objects.csv beside), layouts "
-        "in deduction/io.py. Poses are x,y,z in metres and a unit quaternion qw,qx,qy,qz; the "
-        "rate is the file's. The tool offset is applied first (right-multiplied on the sensor "
-        "pose), then the frame (left-multiplied on tool and object poses), then the resampling.")
+        description=_wrapped(DEDUCE_DESCRIPTION))
     deduce.add_argument("files", nargs="+", type=Path, metavar="FILE",
                         help="demonstration files (.npz or .csv)")
     deduce.add_argument("--resample", type=_positive("--resample"), metavar="HZ",
-                        help="resample every recording to HZ first (positions linearly, "
+                        help="resample every recording to HZ (positions linearly, "
                         "quaternions by slerp), e.g. a 100-120 Hz recording to 30 Hz")
     deduce.add_argument("--min-duration", type=_positive("--min-duration"), metavar="S",
                         default=DEFAULT_MIN_DURATION,
@@ -151,9 +164,7 @@ def build_parser() -> argparse.ArgumentParser:
     generate = commands.add_parser(
         "generate", parents=[common], formatter_class=argparse.RawDescriptionHelpFormatter,
         help="a trajectory for a new environment from a deduction", epilog=EXAMPLES,
-        description="Generate the tool trajectory doing the deduced intention in a new "
-        "environment and write it in the loaders' layout (.csv plus <stem>.objects.csv, or a "
-        "one-demonstration .npz that can carry metadata for python -m sim replay).")
+        description=_wrapped(GENERATE_DESCRIPTION))
     generate.add_argument("result", type=Path, metavar="RESULT.json",
                           help="written by deduce --json")
     generate.add_argument("--objects", type=Path, required=True, metavar="NEW.csv",
@@ -186,6 +197,11 @@ def _check_output(path: Path | None, suffixes: Sequence[str], option: str) -> No
         raise InputError(f"{option} {path}: must end in {' or '.join(suffixes)}")
     if path.is_dir():
         raise InputError(f"{option} {path}: is a directory")
+    existing = path.absolute().parent
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError(f"{option} {path}: cannot write in {existing}")
 
 
 def read_objects_csv(path: Path) -> dict[str, tuple[float, float, float, float]]:

@@ -156,6 +156,10 @@ def test_output_names_are_checked_before_any_work(pour_file, tmp_path, capsys):
     path, _ = pour_file
     status, _, err = _run(capsys, ["deduce", str(path), "--plot", str(tmp_path / "p.jpg")])
     assert status == 2 and "p.jpg" in _one_error_line(err) and "deducing" not in err
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    status, _, err = _run(capsys, ["deduce", str(path), "--json", str(blocker / "r.json")])
+    assert status == 2 and "cannot write in" in _one_error_line(err) and "deducing" not in err
 
 
 @pytest.mark.parametrize("start", ["1,2", "0,0,0,1,0,0,x", "0,0,0,2,0,0,0", "0,0,0,nan,0,0,0"])
