@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-# The first covers a shared folder beside the repository and anything below it; the second is
-# the old name of the contract, now docs/method.md.
-PATTERNS = ("shared" + "/", "SPEC" + ".md", ".." + "/shared")
+# A shared folder beside the repository and anything below it; the old contract (now
+# docs/method.md) and design notes, neither of which is in the repository.
+PATTERNS = ("shared" + "/", ".." + "/shared", "SPEC" + ".md", "DESIGN" + ".md")
 BINARY_SNIFF = 8192  # bytes read to decide whether a file is text (no NUL byte)
 
 
