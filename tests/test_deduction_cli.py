@@ -231,3 +231,15 @@ def test_module_entry_point_help_and_exit_status(tmp_path):
     failed = run("deduce", str(tmp_path / "none.csv"), str(tmp_path / "none.csv"))
     assert failed.returncode == 2 and failed.stderr.startswith("error: ")
     assert "none.csv" in failed.stderr and "Traceback" not in failed.stderr
+
+
+def test_the_command_line_loads_no_sim_mujoco_or_plotting_until_asked():
+    code = (
+        "import sys, deduction.cli, deduction.recordings, deduction.plotting; "
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'dm_control', 'sim', "
+        "'experiments', 'gymnasium', 'matplotlib') or m.startswith('scipy.spatial')]; "
+        "print(','.join(bad))"
+    )
+    loaded = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                            text=True, check=True).stdout.strip()
+    assert loaded == ""
