@@ -206,8 +206,11 @@ def _check_output(path: Path | None, suffixes: Sequence[str], option: str) -> No
 
 def read_objects_csv(path: Path) -> dict[str, tuple[float, float, float, float]]:
     """Object poses from a file with the header ``name,x,y,z,yaw`` (metres, radians)."""
-    with open(path, newline="") as handle:
-        rows = [row for row in csv.reader(handle) if row]
+    try:
+        with open(path, newline="") as handle:
+            rows = [row for row in csv.reader(handle) if row]
+    except (UnicodeDecodeError, csv.Error) as error:
+        raise InputError(f"{path}: not a readable CSV text file ({error})") from error
     if not rows or [c.strip() for c in rows[0][:5]] != list(CSV_OBJECT_COLUMNS):
         found = ",".join(rows[0]) if rows else "nothing"
         raise InputError(f"{path}: header must be {','.join(CSV_OBJECT_COLUMNS)}; found {found}")
@@ -234,7 +237,11 @@ def _load(paths: Sequence[Path], args: argparse.Namespace
 
     demos, sources = [], []
     for path in paths:
-        for index, demo in enumerate(load_demonstrations(path)):
+        try:
+            loaded = load_demonstrations(path)
+        except (UnicodeDecodeError, csv.Error) as error:
+            raise InputError(f"{path}: not a readable CSV text file ({error})") from error
+        for index, demo in enumerate(loaded):
             source = f"{path}" if path.suffix == ".csv" else f"{path} #{index}"
             try:
                 if args.tool_offset is not None:
@@ -286,8 +293,8 @@ def run_deduce(args: argparse.Namespace) -> int:
     _check_output(args.plot, PLOT_SUFFIXES, "--plot")
     demos, sources = _load(args.files, args)
     if len(demos) < 2:
-        raise InputError(f"{', '.join(map(str, args.files))}: holds {len(demos)} "
-                         "demonstration; the deduction needs at least 2")
+        raise InputError(f"{', '.join(map(str, args.files))}: {len(demos)} demonstration(s); "
+                         "the deduction needs at least 2")
     lengths = [d.length for d in demos]
     objects = len(object_names_with_background(demos[0].object_names, not args.no_background))
     try:

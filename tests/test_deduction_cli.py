@@ -146,10 +146,16 @@ def test_missing_and_misnamed_files_exit_2_naming_them(pour_file, tmp_path, caps
     path, _ = pour_file
     status, _, err = _run(capsys, ["deduce", str(path), str(tmp_path / "gone.npz")])
     assert status == 2 and "gone.npz: no such file" in _one_error_line(err)
+    status, _, err = _run(capsys, ["deduce", str(path).replace(".npz", ".csv")])
+    assert status == 2 and "pour.csv: no such file" in _one_error_line(err)
     wrong = tmp_path / "demos.txt"
     wrong.write_text("t,x\n")
     status, _, err = _run(capsys, ["deduce", str(path), str(wrong)])
     assert status == 2 and "demos.txt" in _one_error_line(err) and ".npz or .csv" in err
+    binary = tmp_path / "binary.csv"
+    binary.write_bytes(bytes(range(256)) * 4)
+    status, _, err = _run(capsys, ["deduce", str(path), str(binary)])
+    assert status == 2 and "binary.csv" in _one_error_line(err)
 
 
 def test_output_names_are_checked_before_any_work(pour_file, tmp_path, capsys):
