@@ -15,7 +15,7 @@ from typing import Protocol
 
 from experiments.tasks import Task, TaskResult, run_task
 
-DEFAULT_WORKERS = 2  # this machine has 2 cores but about one core of throughput (DESIGN.md)
+DEFAULT_WORKERS = 2  # this machine has 2 cores but about one core of throughput (measured)
 
 
 class Executor(Protocol):

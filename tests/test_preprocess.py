@@ -1,4 +1,4 @@
-"""Tests of deduction.preprocess: SPEC.md preprocessing and the checks across demonstrations."""
+"""deduction.preprocess: the preprocessing of docs/method.md, checks across demonstrations."""
 
 import numpy as np
 import pytest

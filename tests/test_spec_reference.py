@@ -1,4 +1,4 @@
-"""Tests of the slow SPEC reference itself: hand-computed tiny cases and brute force vs DP."""
+"""The slow reference (docs/method.md) itself: hand-computed tiny cases, brute force vs DP."""
 
 from __future__ import annotations
 

@@ -27,11 +27,11 @@ import math
 
 import numpy as np
 
-D1 = 0.35  # m, base to shoulder height, Table 4.3 (DESIGN.md)
+D1 = 0.35  # m, base to shoulder height, Table 4.3 (public RV-2A controller program)
 A1 = 0.10  # m, shoulder offset, Table 4.3
 A2 = 0.25  # m, upper arm, Table 4.3
 A3 = 0.13  # m, elbow offset, Table 4.3
-D4 = 0.25  # m, forearm, Table 4.3 as confirmed in DESIGN.md (the text reads 0.254)
+D4 = 0.25  # m, forearm, Table 4.3 as a public RV-2A controller program gives it (text: 0.254)
 D6 = 0.07  # m, wrist centre to flange face: an assumption, the table's 0.24 includes a tool
 
 DH_D = np.array([D1, 0.0, 0.0, D4, 0.0, D6])  # m
