@@ -5,12 +5,19 @@ Public API::
     from deduction import Demonstration, Segment, Deduction, deduce, generate, dtw_position_error
 """
 
-from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError, Segment
+from deduction.demonstration import (
+    BACKGROUND,
+    Demonstration,
+    DemonstrationError,
+    DemonstrationTypeError,
+    Segment,
+)
 from deduction.dtw import dtw_position_error
 from deduction.generate import generate
 from deduction.intention import Deduction, deduce
 from deduction.io import (
     DemonstrationFileError,
+    demonstration_format,
     load_demonstration_csv,
     load_demonstrations,
     load_metadata,
@@ -24,8 +31,10 @@ __all__ = [
     "Demonstration",
     "DemonstrationError",
     "DemonstrationFileError",
+    "DemonstrationTypeError",
     "Segment",
     "deduce",
+    "demonstration_format",
     "dtw_position_error",
     "generate",
     "load_demonstration_csv",

@@ -6,6 +6,7 @@ the held tool at a fixed rate, and the pose of every object on the table (shared
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -16,17 +17,77 @@ QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||, SPEC.md: farther is refused, clos
 UNIT_NORM_EXACT = 1e-12  # |1 - |q|| taken as unit already: a saved file reloads bit for bit
 DEFAULT_RATE = 30.0  # Hz, the FASTRAK sampling rate of the dissertation (section 4.1)
 BACKGROUND = "background"  # name of the background object (dissertation section 3.3)
+MIN_SAMPLES = 1  # a demonstration of 0 samples has no pose and a negative duration
 
 
 class DemonstrationError(ValueError):
     """A demonstration, or a set of them, that the deduction cannot use."""
 
 
+class DemonstrationTypeError(DemonstrationError, TypeError):
+    """A demonstration argument of the wrong type (complex or text poses, a text rate, ...).
+
+    Both a :class:`DemonstrationError` (so a ``ValueError``) and a ``TypeError``: callers
+    catching either see it.
+    """
+
+
+def _is_real_scalar(value: object) -> bool:
+    """Whether ``value`` is one real number (Python or numpy; not a bool, not complex)."""
+    if isinstance(value, bool | np.bool_):
+        return False
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "fiu"
+    return isinstance(value, numbers.Real)
+
+
+def as_real_array(value: object, what: str) -> np.ndarray:
+    """``value`` as a new float64 array, refusing anything but real numbers.
+
+    Parameters
+    ----------
+    value : array_like
+        Nested sequences or an array of real numbers (ints or floats, Python or numpy).
+    what : str
+        What ``value`` is, for the message (``"poses"``, ``"object 'B'"``).
+
+    Raises
+    ------
+    DemonstrationTypeError
+        Complex numbers, text, booleans, ``None`` or other objects: casting them would be
+        silently wrong (a complex pose loses its imaginary part, ``"1.5"`` becomes 1.5).
+    DemonstrationError
+        A ragged nesting that has no array shape.
+    """
+    try:
+        array = np.asarray(value)
+    except (ValueError, TypeError) as error:
+        raise DemonstrationError(f"{what} must be an array of real numbers; {error}") from error
+    kind = array.dtype.kind
+    if kind == "O" and all(_is_real_scalar(v) for v in array.flat):
+        kind = "f"
+    if kind not in "fiu":
+        found = array.dtype if kind != "O" else _first_not_real(array)
+        raise DemonstrationTypeError(f"{what} must be real numbers; got {found}")
+    return np.array(array, dtype=np.float64, copy=True)
+
+
+def _first_not_real(array: np.ndarray) -> str:
+    for value in array.flat:
+        if not _is_real_scalar(value):
+            return f"a {type(value).__name__} {value!r}"
+    return str(array.dtype)
+
+
 def _as_poses(poses: object) -> np.ndarray:
-    array = np.array(poses, dtype=np.float64, copy=True)
+    array = as_real_array(poses, "poses")
     if array.ndim != 2 or array.shape[1] != 7:
         raise DemonstrationError(
             f"poses must have shape (L, 7) (x, y, z, qw, qx, qy, qz); got {array.shape}"
+        )
+    if array.shape[0] < MIN_SAMPLES:
+        raise DemonstrationError(
+            f"poses must have at least {MIN_SAMPLES} sample; got shape {array.shape}"
         )
     bad_rows = np.flatnonzero(~np.isfinite(array).all(axis=1))
     if bad_rows.size:
@@ -49,14 +110,16 @@ def _as_poses(poses: object) -> np.ndarray:
 
 def _as_objects(objects: Mapping[str, object]) -> Mapping[str, tuple[float, float, float, float]]:
     if not isinstance(objects, Mapping):
-        raise DemonstrationError(
+        raise DemonstrationTypeError(
             f"objects must map names to (x, y, z, yaw); got {type(objects).__name__}"
         )
     checked: dict[str, tuple[float, float, float, float]] = {}
     for name, pose in objects.items():
-        if not isinstance(name, str) or not name:
+        if not isinstance(name, str):
+            raise DemonstrationTypeError(f"object names must be strings; got {name!r}")
+        if not name:
             raise DemonstrationError(f"object names must be non-empty strings; got {name!r}")
-        values = np.asarray(pose, dtype=np.float64)
+        values = as_real_array(pose, f"object {name!r}")
         if values.shape != (4,):
             raise DemonstrationError(
                 f"object {name!r} must have a pose (x, y, z, yaw); got shape {values.shape}"
@@ -89,7 +152,10 @@ class Demonstration:
     Raises
     ------
     DemonstrationError
-        A ``ValueError`` naming the sample or object that is wrong.
+        A ``ValueError`` naming the sample or object that is wrong; no samples at all.
+    DemonstrationTypeError
+        Also a ``TypeError``: poses, object poses or the rate that are not real numbers
+        (complex, text, booleans), object names that are not strings, objects not a mapping.
     """
 
     poses: np.ndarray
@@ -103,6 +169,10 @@ class Demonstration:
         poses = _as_poses(self.poses)
         object.__setattr__(self, "poses", poses)
         object.__setattr__(self, "objects", _as_objects(self.objects))
+        if not _is_real_scalar(self.rate):
+            raise DemonstrationTypeError(
+                f"rate must be a real number of Hz; got {type(self.rate).__name__} {self.rate!r}"
+            )
         rate = float(self.rate)
         if not np.isfinite(rate) or rate <= 0:
             raise DemonstrationError(f"rate must be a positive number of Hz; got {self.rate!r}")

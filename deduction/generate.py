@@ -3,26 +3,49 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from deduction.demonstration import BACKGROUND, DemonstrationError
+from deduction.demonstration import (
+    BACKGROUND,
+    QUATERNION_NORM_TOLERANCE,
+    DemonstrationError,
+    as_real_array,
+)
+from deduction.intention import Deduction  # it imports nothing from here
 from deduction.moves import hermite_curve
 from deduction.transform import transform_by_object
 
-if TYPE_CHECKING:  # deduction.intention imports nothing from here; the hint only
-    from deduction.intention import Deduction
-
 
 def _pose7(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
-    values = np.asarray(pose, dtype=np.float64)
+    """A tool pose checked as SPEC.md: real (TypeError), shape (7,), finite, unit quaternion."""
+    if pose is None:
+        raise TypeError(f"{what} must be a tool pose (x, y, z, qw, qx, qy, qz); got None")
+    values = as_real_array(pose, what)
     if values.shape != (7,) or not np.isfinite(values).all():
-        raise ValueError(f"{what} must be a finite pose (x, y, z, qw, qx, qy, qz); got {pose!r}")
+        raise DemonstrationError(
+            f"{what} must be a finite pose (x, y, z, qw, qx, qy, qz); got {values.tolist()}"
+        )
     norm = np.linalg.norm(values[3:])
-    if abs(norm - 1.0) > 1e-2:
-        raise ValueError(f"{what} has a quaternion of norm {norm:.6g}, not a unit quaternion")
+    if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
+        raise DemonstrationError(
+            f"{what} has a quaternion of norm {norm:.6g}, not a unit quaternion"
+        )
     return np.concatenate([values[:3], values[3:] / norm])
+
+
+def _check_arguments(result: object, objects: object) -> None:
+    """Refuse a ``result`` that is not a Deduction and ``objects`` that are not a mapping."""
+    if not isinstance(result, Deduction):
+        raise TypeError(
+            f"result must be the Deduction returned by deduction.deduce; got "
+            f"{type(result).__name__}"
+        )
+    if not isinstance(objects, Mapping):
+        raise TypeError(
+            f"objects must map object names to poses (x, y, z, yaw); got "
+            f"{type(objects).__name__}"
+        )
 
 
 def _object_poses(
@@ -38,7 +61,7 @@ def _object_poses(
                 f"the new environment has no object {name!r}, which the intention acts on; "
                 f"it has {sorted(objects)} (the deduction knew {list(names)})"
             )
-        pose = np.asarray(objects[name], dtype=np.float64)
+        pose = as_real_array(objects[name], f"object {name!r}")
         if pose.shape != (4,) or not np.isfinite(pose).all():
             raise DemonstrationError(f"object {name!r} must have a finite pose (x, y, z, yaw)")
         poses[name] = pose
@@ -67,7 +90,15 @@ def generate(
     ndarray, shape (L_V*, 7)
         Poses at the demonstrations' rate: each delicate motion of ``V*`` moved with its object,
         joined by Hermite curves; quaternions renormalised.
+
+    Raises
+    ------
+    TypeError
+        ``result`` not a Deduction, ``objects`` not a mapping, a pose not real numbers.
+    DemonstrationError
+        A ``ValueError`` naming the pose (``start``, ``end``) or object that is wrong.
     """
+    _check_arguments(result, objects)
     start_pose, end_pose = _pose7(start, "start"), _pose7(end, "end")
     validating = result.validating
     poses = np.asarray(validating.poses)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import numbers
+from collections.abc import Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.demonstration import Demonstration, Segment
+from deduction.demonstration import Demonstration, DemonstrationTypeError, Segment
 from deduction.events import merge_events
 from deduction.preprocess import prepare
 from deduction.validation import validate
@@ -59,6 +60,37 @@ class Deduction:
         return self.validating.rate
 
 
+def _check_demonstration_types(demonstrations: object) -> None:
+    """Refuse anything but a sequence of ``Demonstration`` (naming the first that is not)."""
+    if isinstance(demonstrations, str | bytes) or not isinstance(demonstrations, Sequence):
+        hint = " (make it a list first)" if isinstance(demonstrations, Iterator) else ""
+        raise DemonstrationTypeError(
+            "demonstrations must be a sequence (list or tuple) of deduction.Demonstration; "
+            f"got {type(demonstrations).__name__}{hint}"
+        )
+    for index, demo in enumerate(demonstrations):
+        if not isinstance(demo, Demonstration):
+            raise DemonstrationTypeError(
+                f"demonstration {index} is a {type(demo).__name__}, not a "
+                "deduction.Demonstration"
+            )
+
+
+def _check_argument_types(min_duration: object, background: object, workers: object) -> None:
+    """Refuse option values of the wrong type: a text ``"0.3"`` is not a duration."""
+    if isinstance(min_duration, bool | np.bool_) or not isinstance(min_duration, numbers.Real):
+        raise TypeError(
+            f"min_duration must be a real number of seconds; got "
+            f"{type(min_duration).__name__} {min_duration!r}"
+        )
+    if not isinstance(background, bool | np.bool_):
+        raise TypeError(f"background must be True or False; got {background!r}")
+    if workers is not None and (
+        isinstance(workers, bool | np.bool_) or not isinstance(workers, numbers.Integral)
+    ):
+        raise TypeError(f"workers must be an int; got {type(workers).__name__} {workers!r}")
+
+
 def deduce(
     demonstrations: Sequence[Demonstration],
     min_duration: float = DEFAULT_MIN_DURATION,
@@ -88,8 +120,15 @@ def deduce(
     Raises
     ------
     ValueError
-        Naming the demonstration, sample or object that is wrong.
+        Naming the demonstration, sample or object that is wrong (a
+        :class:`~deduction.DemonstrationError` for the demonstrations).
+    TypeError
+        ``demonstrations`` not a sequence of ``Demonstration`` (a
+        :class:`~deduction.DemonstrationTypeError`, also a ``DemonstrationError``), or an
+        option of the wrong type.
     """
+    _check_demonstration_types(demonstrations)
+    _check_argument_types(min_duration, background, workers)
     prepared = prepare(demonstrations, min_duration, background)
     if workers is None:
         workers = DEFAULT_WORKERS
