@@ -413,16 +413,18 @@ def _texts(array: np.ndarray, key: str, path: Path) -> list[str]:
 
 
 def _object_names(array: np.ndarray, path: Path) -> tuple[str, ...]:
-    names = _texts(array, "object_names", path)
-    for index, name in enumerate(names):
+    """The object names, each non-empty and once."""
+    first: dict[str, int] = {}
+    for index, name in enumerate(_texts(array, "object_names", path)):
         if not name:
             raise DemonstrationFileError(f"{path}: object {index} has an empty name")
-        if name in names[:index]:
+        if name in first:
             raise DemonstrationFileError(
                 f"{path}: object name {name!r} appears twice in 'object_names' (objects "
-                f"{names.index(name)} and {index})"
+                f"{first[name]} and {index})"
             )
-    return tuple(names)
+        first[name] = index
+    return tuple(first)
 
 
 def _lengths(array: np.ndarray, samples: int, path: Path) -> np.ndarray:
@@ -721,6 +723,11 @@ def load_demonstration_csv(
         Naming the file (pose file or side file) and the line, column, sample or object.
     """
     path = Path(path)
+    if demonstration_format(path) != "csv":
+        raise DemonstrationFileError(
+            f"{path}: an .npz archive, not a CSV demonstration (read it with "
+            "load_demonstrations)"
+        )
     header, rows = _read_csv(path, CSV_POSE_COLUMNS)
     has_labels = len(header) > len(CSV_POSE_COLUMNS) and header[len(CSV_POSE_COLUMNS)] == "label"
     if len(rows) < MIN_FILE_SAMPLES:

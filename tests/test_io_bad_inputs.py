@@ -294,3 +294,20 @@ def test_expansion_limit_counts_the_file_size(tmp_path, monkeypatch):
     assert len(load_demonstrations(path)) == 2
     with zipfile.ZipFile(path) as archive:
         assert sum(i.file_size for i in archive.infolist()) > path.stat().st_size
+
+
+def test_csv_reader_refuses_an_archive_naming_the_right_reader(tmp_path):
+    demo = probe_inputs.demonstration()
+    path = save_demonstrations(tmp_path / "a.npz", [demo, demo])
+    renamed = tmp_path / "a.csv"
+    renamed.write_bytes(path.read_bytes())
+    with pytest.raises(DemonstrationFileError, match=r"a\.csv: an \.npz archive.*load_demonstr"):
+        load_demonstration_csv(renamed)
+    assert len(load_demonstrations(renamed)) == 2  # told by content
+
+
+def test_many_object_names_are_checked_in_linear_time(tmp_path):
+    names = np.array([f"o{k}" for k in range(20000)] + ["o7"])
+    path = probe_inputs.npz(tmp_path, object_names=names, objects=np.zeros((2, len(names), 4)))
+    with pytest.raises(DemonstrationFileError, match=r"'o7' appears twice .*objects 7 and 20000"):
+        load_demonstrations(path)
