@@ -108,6 +108,27 @@ def _as_poses(poses: object) -> np.ndarray:
     return array
 
 
+def _as_labels(labels: object, length: int) -> np.ndarray:
+    """Labels as a new read-only str array, shape (length,); numbers are not labels."""
+    try:
+        array = np.asarray(labels)
+    except (ValueError, TypeError) as error:
+        raise DemonstrationError(f"labels must be an array of str; {error}") from error
+    text = array.dtype.kind in "US" or (
+        array.dtype.kind == "O" and all(isinstance(v, str) for v in array.flat)
+    )
+    if not text:
+        found = array.dtype if array.dtype.kind != "O" else "objects that are not all str"
+        raise DemonstrationTypeError(f"labels must be text (str); got {found}")
+    if array.shape != (length,):
+        raise DemonstrationError(
+            f"labels must have one entry per sample, shape ({length},); got {array.shape}"
+        )
+    result = np.array(array, dtype=np.str_, copy=True)
+    result.flags.writeable = False
+    return result
+
+
 def _as_objects(objects: Mapping[str, object]) -> Mapping[str, tuple[float, float, float, float]]:
     if not isinstance(objects, Mapping):
         raise DemonstrationTypeError(
@@ -155,7 +176,8 @@ class Demonstration:
         A ``ValueError`` naming the sample or object that is wrong; no samples at all.
     DemonstrationTypeError
         Also a ``TypeError``: poses, object poses or the rate that are not real numbers
-        (complex, text, booleans), object names that are not strings, objects not a mapping.
+        (complex, text, booleans), object names or labels that are not strings, objects not a
+        mapping.
     """
 
     poses: np.ndarray
@@ -178,15 +200,7 @@ class Demonstration:
             raise DemonstrationError(f"rate must be a positive number of Hz; got {self.rate!r}")
         object.__setattr__(self, "rate", rate)
         if self.labels is not None:
-            labels = np.asarray(self.labels, dtype=np.str_)
-            if labels.shape != (len(poses),):
-                raise DemonstrationError(
-                    f"labels must have one entry per sample, shape ({len(poses)},); "
-                    f"got {labels.shape}"
-                )
-            labels = labels.copy()
-            labels.flags.writeable = False
-            object.__setattr__(self, "labels", labels)
+            object.__setattr__(self, "labels", _as_labels(self.labels, len(poses)))
 
     @property
     def length(self) -> int:

@@ -45,6 +45,7 @@ import io
 import json
 import math
 import os
+import re
 import stat
 import tempfile
 import zipfile
@@ -150,6 +151,18 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
     return path
 
 
+def _metadata_json(metadata: object, path: Path) -> str:
+    """``metadata`` as a JSON object string; TypeError naming the file when it is not one."""
+    if not isinstance(metadata, dict):
+        raise TypeError(f"{path}: metadata must be a dict; got {type(metadata).__name__}")
+    try:
+        return json.dumps(metadata, sort_keys=True)
+    except (TypeError, ValueError) as error:
+        raise TypeError(
+            f"{path}: metadata must be JSON-serialisable ({_one_line(error)})"
+        ) from error
+
+
 def save_demonstrations(
     path: str | os.PathLike[str],
     demonstrations: Sequence[Demonstration],
@@ -159,6 +172,13 @@ def save_demonstrations(
 
     All demonstrations must share the rate and the object names. Labels are written when every
     demonstration has them. Returns the path written.
+
+    Raises
+    ------
+    DemonstrationFileError
+        Not an ``.npz`` name, no demonstrations, mixed rates or object names.
+    TypeError
+        ``metadata`` not a JSON-serialisable dict.
     """
     path = Path(path)
     if path.suffix != ".npz":
@@ -189,7 +209,7 @@ def save_demonstrations(
     if all(d.labels is not None for d in demonstrations):
         arrays["labels"] = np.concatenate([d.labels for d in demonstrations])  # type: ignore[misc]
     if metadata is not None:
-        arrays["metadata"] = np.array(json.dumps(metadata, sort_keys=True))
+        arrays["metadata"] = np.array(_metadata_json(metadata, path))
 
     def write(tmp: Path) -> None:
         with open(tmp, "wb") as handle:
@@ -752,4 +772,10 @@ def load_demonstration_csv(
             np.array(labels) if has_labels else None,
         )
     except DemonstrationError as error:
-        raise DemonstrationFileError(f"{path}: {error}") from error
+        raise DemonstrationFileError(f"{path}: {_csv_line(error, lines)}{error}") from error
+
+
+def _csv_line(error: DemonstrationError, lines: Sequence[int]) -> str:
+    """``"line 5: "`` for an error about ``sample 3`` of a CSV file (else ``""``)."""
+    match = re.match(r"sample (\d+) ", str(error))
+    return f"line {lines[int(match[1])]}: " if match and int(match[1]) < len(lines) else ""

@@ -434,8 +434,9 @@ def csv_probes() -> list[Probe]:
         probe("times decreasing", load_csv(edit_line(4, 0, "-1")), "probe.csv", "line"),
         probe("all times equal", load_csv([lines[0]] + [",".join(["0"] + ln.split(",")[1:])
               for ln in lines[1:]]), "probe.csv", "rate"),  # fmt: skip
-        probe("quaternion norm 2", load_csv(edit_line(5, 4, "2.0")), "probe.csv", "sample 3"),
-        probe("NaN pose", load_csv(edit_line(5, 1, "nan")), "probe.csv", "sample 3"),
+        probe("quaternion norm 2", load_csv(edit_line(5, 4, "2.0")), "probe.csv", "line 5",
+              "sample 3"),
+        probe("NaN pose", load_csv(edit_line(5, 1, "nan")), "probe.csv", "line 5", "sample 3"),
         probe("blank lines, then a bad row", load_csv(lines[:2] + ["", ""] + [lines[2] + "x"]
               + lines[3:]), "probe.csv", "line 5"),  # fmt: skip
     ]
@@ -470,6 +471,10 @@ def demonstration_probes() -> list[Probe]:
         probe("rate None", demo(r=None), either, "rate"),
         probe("negative rate", demo(r=-30.0), VALUE, "rate"),
         probe("infinite rate", demo(r=np.inf), VALUE, "rate"),
+        probe("labels of ints", lambda f: Demonstration(good, objects, RATE, labels=range(6)),
+              either, "labels"),
+        probe("labels holding None", lambda f: Demonstration(good, objects, RATE,
+              labels=["pour:B"] * 5 + [None]), either, "labels"),  # fmt: skip
     ]
 
 
@@ -570,6 +575,11 @@ def save_probes() -> list[Probe]:
               lambda f: save_demonstrations(f / "s.txt", [demonstration()]), VALUE, ("s.txt",)),
         Probe("save", "no demonstrations", lambda f: save_demonstrations(f / "s.npz", []),
               VALUE, ("s.npz",)),
+        Probe("save", "metadata not JSON-serialisable", lambda f: save_demonstrations(
+            f / "s.npz", [demonstration()], metadata={"a": np.zeros(2)}), TYPE,
+            ("s.npz", "metadata")),  # fmt: skip
+        Probe("save", "metadata a list", lambda f: save_demonstrations(
+            f / "s.npz", [demonstration()], metadata=["task"]), TYPE, ("s.npz", "metadata")),
     ]
 
 
