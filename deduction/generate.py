@@ -18,7 +18,7 @@ from deduction.transform import transform_by_object
 
 
 def _pose7(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
-    """A tool pose checked as docs/method.md asks: real (TypeError), shape (7,), finite, unit quaternion."""
+    """A tool pose checked as docs/method.md asks: real, shape (7,), finite, unit quaternion."""
     if pose is None:
         raise TypeError(f"{what} must be a tool pose (x, y, z, qw, qx, qy, qz); got None")
     values = as_real_array(pose, what)
