@@ -286,11 +286,11 @@ def test_stored_archives_with_integer_poses_and_bytes_names_load(tmp_path):
 def test_expansion_limit_counts_the_file_size(tmp_path, monkeypatch):
     """An archive may expand MAX_EXPANSION times its size beyond the floor, no more."""
     path = probe_inputs.npz(tmp_path, "z.npz", poses=np.zeros((22, 7)) + [0, 0, 0, 1, 0, 0, 0])
-    monkeypatch.setattr("deduction.io.EXPANSION_FLOOR", 0)
-    monkeypatch.setattr("deduction.io.MAX_EXPANSION", 1)
+    monkeypatch.setattr("deduction.files.npz_members.EXPANSION_FLOOR", 0)
+    monkeypatch.setattr("deduction.files.npz_members.MAX_EXPANSION", 1)
     with pytest.raises(DemonstrationFileError, match="zip bomb"):
         load_demonstrations(path)
-    monkeypatch.setattr("deduction.io.MAX_EXPANSION", 1000)
+    monkeypatch.setattr("deduction.files.npz_members.MAX_EXPANSION", 1000)
     assert len(load_demonstrations(path)) == 2
     with zipfile.ZipFile(path) as archive:
         assert sum(i.file_size for i in archive.infolist()) > path.stat().st_size
