@@ -24,7 +24,7 @@ from deduction.commands.arguments import (
     parse_pose,
 )
 from deduction.commands.deduce import run_deduce
-from deduction.commands.generate import read_objects_csv, run_generate
+from deduction.commands.generate import run_generate
 from deduction.demonstration import DemonstrationError
 from deduction.serialization import DeductionFileError
 
@@ -41,7 +41,6 @@ __all__ = [
     "build_parser",
     "main",
     "parse_pose",
-    "read_objects_csv",
     "run_deduce",
     "run_generate",
 ]

@@ -53,6 +53,7 @@ from deduction.files.csv_layout import (
     CSV_OBJECT_COLUMNS,
     CSV_POSE_COLUMNS,
     load_demonstration_csv,
+    load_objects_csv,
     objects_path_for,
     save_demonstration_csv,
 )
@@ -92,6 +93,7 @@ __all__ = [
     "atomic_write",
     "demonstration_format",
     "load_demonstration_csv",
+    "load_objects_csv",
     "load_demonstrations",
     "load_metadata",
     "objects_path_for",

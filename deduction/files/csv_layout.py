@@ -142,8 +142,12 @@ def _check_width(row: Sequence[str], header: Sequence[str], path: Path, line: in
         )
 
 
-def _read_objects(side: Path) -> dict[str, tuple[float, ...]]:
-    """The object poses of a side file, each name once."""
+def load_objects_csv(side: str | os.PathLike[str]) -> dict[str, tuple[float, ...]]:
+    """The object poses ``(x, y, z, yaw)`` (m, rad) of a ``name,x,y,z,yaw`` file, each name once.
+
+    The side file of a demonstration, or a new table for ``python -m deduction generate``.
+    """
+    side = Path(side)
     _, rows = _read_csv(side, CSV_OBJECT_COLUMNS)
     objects: dict[str, tuple[float, ...]] = {}
     first_line: dict[str, int] = {}
@@ -201,7 +205,7 @@ def load_demonstration_csv(
     lines = [line for line, _ in rows]
     check_times(values[:, 0], lines, path)
     side = objects_path_for(path) if objects_path is None else Path(objects_path)
-    objects = _read_objects(side)
+    objects = load_objects_csv(side)
     try:
         return Demonstration(
             values[:, 1:],
