@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Sequence
-from pathlib import Path
 
 from experiments import catalog, registry
 from experiments.executors import DEFAULT_WORKERS, make_executor
 from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experiment
+from sim import cli_errors, extras
 
 QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
 
@@ -19,16 +18,16 @@ def _executor_options(parser: argparse.ArgumentParser) -> None:
                         help="local process pool (default) or a Ray cluster")
     parser.add_argument("--address", default=None,
                         help="Ray cluster address (with --executor ray); default: local Ray")
-    parser.add_argument("--workers", type=int, default=DEFAULT_WORKERS,
+    parser.add_argument("--workers", type=cli_errors.positive_int, default=DEFAULT_WORKERS,
                         help=f"local worker processes (default {DEFAULT_WORKERS}; 1 = inline)")
-    parser.add_argument("--out", type=Path, default=DEFAULT_RESULTS,
+    parser.add_argument("--out", type=cli_errors.output_folder, default=DEFAULT_RESULTS,
                         help="results root (default: the repository's results/)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m experiments``."""
-    parser = argparse.ArgumentParser(
+    parser = cli_errors.ArgumentParser(
         prog="python -m experiments",
         description="Reproduce the tables and figures of the dissertation's chapter 4.")
     commands = parser.add_subparsers(dest="command", required=True)
@@ -47,8 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("names", nargs="*", help="experiments (default: all with results)")
     _executor_options(check)
     quick = commands.add_parser("quickstart", help="demonstrate, deduce, generate, execute")
-    quick.add_argument("--seed", type=int, default=0)
-    quick.add_argument("--out", type=Path, default=DEFAULT_RESULTS / "quickstart")
+    quick.add_argument("--seed", type=cli_errors.seed, default=0)
+    quick.add_argument("--out", type=cli_errors.output_folder,
+                       default=DEFAULT_RESULTS / "quickstart")
     quick.add_argument("--no-video", action="store_true", help="skip the video")
     return parser
 
@@ -64,15 +64,37 @@ def _print_record(record: RunRecord) -> None:
             print(f"  {key}: {value}")
 
 
+def _check_arguments(args: argparse.Namespace) -> None:
+    """Refuse what the parser's types cannot see, before any work (cli_errors.UsageError)."""
+    for name in [args.name] if args.command == "run" else getattr(args, "names", None) or []:
+        catalog.get(name)  # a RegistryError naming the known experiments
+    if getattr(args, "executor", None) == "ray":
+        if not extras.available("distributed"):
+            cli_errors.fail(f"--executor ray: {extras.message('distributed')}")
+    elif getattr(args, "address", None) is not None:
+        cli_errors.fail(f"--address {args.address} is for --executor ray; the executor is "
+                        f"{args.executor}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status."""
+    """Entry point; returns the exit status (2 with one ``error:`` line on bad input)."""
+    return cli_errors.run(_main, argv, input_errors=(registry.RegistryError,))
+
+
+def _main(argv: Sequence[str]) -> int:
     args = build_parser().parse_args(argv)
     if args.command == "list":
+        known = {tag for name in catalog.names() for tag in catalog.get(name).tags}
+        for tag in args.tag:
+            if tag not in known:
+                cli_errors.fail(f"--tag {tag}: no experiment has it; tags: "
+                                f"{', '.join(sorted(known))}")
         for name in catalog.names(args.tag):
             experiment = catalog.get(name)
             tags = ",".join(sorted(experiment.tags))
             print(f"{name:16s} {experiment.summary}  [{tags}]")
         return 0
+    _check_arguments(args)
     if args.command == "quickstart":
         from experiments.quickstart import quickstart
 
@@ -99,8 +121,5 @@ def main(argv: Sequence[str] | None = None) -> int:
             for mismatch in report.mismatches:
                 print(f"  {mismatch}")
         return 1 if any(r.status == "fail" for r in reports) else 0
-    except registry.RegistryError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 2
     finally:
         executor.close()

@@ -14,6 +14,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from typing import Protocol
 
 from experiments.tasks import Task, TaskResult, run_task
+from sim import extras
 
 DEFAULT_WORKERS = 2  # this machine has 2 cores but about one core of throughput (DESIGN.md)
 
@@ -92,12 +93,9 @@ class RayExecutor:
     name = "ray"
 
     def __init__(self, address: str | None = None, num_cpus: int | None = None) -> None:
-        try:
-            import ray
-        except ImportError as error:
-            raise RuntimeError(
-                "the Ray executor needs ray: pip install -e '.[distributed]'"
-            ) from error
+        extras.require("distributed", "--executor ray")
+        import ray
+
         self._ray = ray
         self._started_here = not ray.is_initialized()
         if self._started_here:

@@ -6,6 +6,9 @@
 4. The simulated RV-2A executes it in MuJoCo (its moves lifted over vessels in their way);
    the granules in the vessels decide success.
 5. Figures, the demonstrations, the outcome (JSON) and a video where GL works are written.
+
+Without the ``video`` extra (or offscreen GL) it warns once and does everything but the video;
+it lists only the files it wrote.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import numpy as np
 
 from experiments.analysis import acting_events, expected_derived_order
 from experiments.tasks import derived_seed
+from sim import extras
 
 _TRAINING = 4  # demonstrations: enough for a clean 2-cup deduction in a few seconds
 _CUPS, _ORDER = 2, "same"
@@ -51,6 +55,9 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     from experiments.results import atomic_write_text
 
     out.mkdir(parents=True, exist_ok=True)
+    if video and not extras.available("video"):
+        extras.warn_missing("video", f"the quickstart writes no {out / 'quickstart.mp4'}")
+        video = False
     print(f"1. Demonstrating: a virtual person pours from vessel A into B, then C, "
           f"{_TRAINING} times,")
     print("   each time with the vessels placed anew (FASTRAK-like tracker, 30 Hz).")
@@ -88,11 +95,14 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     video_path = out / "quickstart.mp4" if video else None
     delicate = [(start, end) for start, end, _ in split.segments]
     print("   (the moves between the delicate motions lifted over vessels in their way)")
-    record = _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate)
+    record = execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
+                               np.random.default_rng(derived_seed(seed, "quickstart granules")),
+                               video=video_path, delicate=delicate)
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
         print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")
-    if video_path is not None and not video_path.exists():
+    if video_path is not None and record.get("execution", {}).get("video") is None:
+        print("   (no video: see the warning above)")
         video_path = None
     received = record.get("received", {})
     print(f"   granules received: {json.dumps(received)}; spilled {record.get('spilled', '?')}")
@@ -121,21 +131,3 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     print(f"5. Wrote {', '.join(files)} to {out}")
     return QuickstartResult(split.correct, bool(record["success"]), split.errors[0], out,
                             tuple(files))
-
-
-def _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate):
-    """Execute with a video; without one (saying why) when offscreen GL is unavailable."""
-    rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
-    if video_path is not None:
-        try:
-            from sim.world.render import RenderError
-        except ImportError:
-            RenderError = RuntimeError  # noqa: N806
-        try:
-            return execute_generated("pouring", dict(human.objects), trajectory, human.rate,
-                                     targets, rng, video=video_path, delicate=delicate)
-        except RenderError as error:
-            print(f"   (no video: offscreen rendering failed: {error})")
-            rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
-    return execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
-                             rng, delicate=delicate)

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from deduction import Demonstration, load_demonstrations, load_metadata, save_demonstrations
+from sim import cli_errors
 from sim.demonstrators.coffee import TASK_SCOOPS, coffee
 from sim.demonstrators.jam import jam
 from sim.demonstrators.labels import actions
@@ -34,6 +35,7 @@ from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import ORDERS, VESSELS, pouring
 from sim.demonstrators.redundant import INTENDED, REDUNDANT_MIXES, redundant
 
+IMAGE_SUFFIXES = (".png", ".pdf", ".svg")  # what `plot --out` writes (matplotlib by suffix)
 GENERATOR = "sim.demonstrators/1"  # written into every file's metadata
 # Table 4.6: mean path length (m) and demonstration time (s) of each pouring setting.
 TABLE_4_6 = {(2, "same"): (1.017, 3.450), (2, "arbitrary"): (0.973, 3.452),
@@ -68,7 +70,11 @@ def generate(arguments: argparse.Namespace) -> tuple[list[Demonstration], dict[s
 
 
 def _stats(path: Path) -> str:
-    demos = load_demonstrations(path)
+    loaded = load_demonstrations(path)
+    demos = [d for d in loaded if d.length >= 2]  # a 0- or 1-sample one has no path or duration
+    if not demos:
+        cli_errors.fail(f"{path}: no demonstration of 2 or more samples to average")
+    left_out = [i for i, d in enumerate(loaded) if d.length < 2]
     lengths = [path_length(d.poses[:, :3]) for d in demos]
     durations = [d.duration for d in demos]
     meta = load_metadata(path)
@@ -76,7 +82,9 @@ def _stats(path: Path) -> str:
             f"{meta.get('targets', '')} {meta.get('order', '')}\n"
             f"  path length {np.mean(lengths):.3f} m (sd {np.std(lengths):.3f}), "
             f"duration {np.mean(durations):.3f} s (sd {np.std(durations):.3f}), "
-            f"{np.mean([d.length for d in demos]):.1f} samples on average")
+            f"{np.mean([d.length for d in demos]):.1f} samples on average"
+            + (f"\n  left out: demonstrations {', '.join(map(str, left_out))} "
+               "(fewer than 2 samples)" if left_out else ""))
 
 
 def calibration(count: int, seed: int) -> str:
@@ -94,15 +102,18 @@ def calibration(count: int, seed: int) -> str:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m sim.demonstrators",
+    parser = cli_errors.ArgumentParser(prog="python -m sim.demonstrators",
                                      description="Virtual human demonstrators (issue 3).")
     commands = parser.add_subparsers(dest="command", required=True)
 
     def setting(name: str, help_text: str, count: int) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help_text)
-        sub.add_argument("--count", type=int, default=count, help=f"default {count}")
-        sub.add_argument("--seed", type=int, default=0, help="default 0")
-        sub.add_argument("--out", type=Path, required=True, help="the .npz file to write")
+        sub.add_argument("--count", type=cli_errors.positive_int, default=count,
+                         help=f"default {count}")
+        sub.add_argument("--seed", type=cli_errors.seed, default=0, help="default 0")
+        sub.add_argument("--out", type=cli_errors.output_file(".npz"), required=True,
+                         help="the .npz file to write (many demonstrations and their metadata; "
+                         "a .csv holds one and none)")
         return sub
 
     pour = setting("pouring", "pour into 2, 3 or 4 vessels (section 4.2)", 18)
@@ -115,20 +126,27 @@ def _parser() -> argparse.ArgumentParser:
     mix.add_argument("--mix", choices=sorted(REDUNDANT_MIXES), required=True)
     mix.add_argument("--order", choices=ORDERS, default="same", help="default same")
     plot = commands.add_parser("plot", help="plot one demonstration of a file")
-    plot.add_argument("file", type=Path)
-    plot.add_argument("--index", type=int, default=0, help="which demonstration, default 0")
-    plot.add_argument("--out", type=Path, required=True, help="image file to write")
+    plot.add_argument("file", type=cli_errors.input_file)
+    plot.add_argument("--index", type=cli_errors.index, default=0,
+                      help="which demonstration, default 0")
+    plot.add_argument("--out", type=cli_errors.output_file(*IMAGE_SUFFIXES), required=True,
+                      help="image file to write (" + ", ".join(IMAGE_SUFFIXES) + ")")
     stats = commands.add_parser("stats", help="mean path length and duration of a file")
-    stats.add_argument("file", type=Path)
+    stats.add_argument("file", type=cli_errors.input_file)
     check = commands.add_parser("calibration", help="pouring path lengths and durations "
                                 "against Table 4.6")
-    check.add_argument("--count", type=int, default=100, help="per setting, default 100")
-    check.add_argument("--seed", type=int, default=0, help="default 0")
+    check.add_argument("--count", type=cli_errors.positive_int, default=100,
+                       help="per setting, default 100")
+    check.add_argument("--seed", type=cli_errors.seed, default=0, help="default 0")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status (2 with one ``error:`` line on bad input)."""
+    return cli_errors.run(_main, argv)
+
+
+def _main(argv: Sequence[str]) -> int:
     arguments = _parser().parse_args(argv)
     if arguments.command == "stats":
         print(_stats(arguments.file))
@@ -141,16 +159,12 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         demos = load_demonstrations(arguments.file)
         if not 0 <= arguments.index < len(demos):
-            print(f"{arguments.file}: no demonstration {arguments.index}; it has "
-                  f"{len(demos)} (0 to {len(demos) - 1})", file=sys.stderr)
-            return 2
+            cli_errors.fail(f"--index {arguments.index}: {arguments.file} has no demonstration "
+                            f"{arguments.index}; it has {len(demos)} (0 to {len(demos) - 1})")
         plot_demonstration(demos[arguments.index], arguments.out,
                            title=f"{arguments.file.name} #{arguments.index}")
         print(f"wrote {arguments.out}")
         return 0
-    if arguments.count < 1:
-        print(f"--count must be at least 1; got {arguments.count}", file=sys.stderr)
-        return 2
     demos, meta = generate(arguments)
     save_demonstrations(arguments.out, demos, metadata=meta)
     print(f"wrote {len(demos)} demonstrations to {arguments.out}")

@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
 from deduction import Demonstration, deduce
-from sim import demonstrators
+from sim import cli_errors, demonstrators
 from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
 from sim.envs.policies import DeducedTrajectoryPolicy
 from sim.robot.joint_trajectory import TrajectoryUnreachableError
@@ -106,20 +106,29 @@ def run(task: str, demos: int, episodes: int, seed: int, *, cups: int = 2, order
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Command line entry: ``python -m sim.envs.example --help``."""
-    parser = argparse.ArgumentParser(prog="python -m sim.envs.example", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    """Command line entry: ``python -m sim.envs.example --help``; 2 on bad arguments."""
+    return cli_errors.run(_main, argv)
+
+
+def _main(argv: Sequence[str]) -> int:
+    parser = cli_errors.ArgumentParser(prog="python -m sim.envs.example", description=__doc__,
+                                       formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--task", choices=sorted(ENV_IDS), default="pouring")
-    parser.add_argument("--demos", type=int, default=4, help="demonstrations to deduce from")
-    parser.add_argument("--episodes", type=int, default=5, help="episodes N to play")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--cups", type=int, default=2, help="pouring: target vessels (1-4)")
+    parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
+                        help="demonstrations to deduce from (at least 2)")
+    parser.add_argument("--episodes", type=cli_errors.positive_int, default=5,
+                        help="episodes N to play")
+    parser.add_argument("--seed", type=cli_errors.seed, default=0)
+    parser.add_argument("--cups", type=int, choices=range(1, len(props.TASK_OBJECTS["pouring"])
+                                                          + 1), default=2,
+                        help="pouring: target vessels (1-4)")
     parser.add_argument("--order", choices=("same", "arbitrary"), default="same",
                         help="pouring: pour in the order B, C, D, E or any order")
     parser.add_argument("--coffee-task", type=int, choices=(1, 2), default=1)
     args = parser.parse_args(argv)
-    if args.demos < 2 or args.episodes < 1:
-        parser.error("--demos must be at least 2 and --episodes at least 1")
+    if args.demos < 2:
+        parser.error(f"argument --demos: {args.demos} is less than 2 (the deduction needs a "
+                     "validating demonstration and at least one other)")
     run(args.task, args.demos, args.episodes, args.seed, cups=args.cups, order=args.order,
         coffee_task=args.coffee_task)
     return 0

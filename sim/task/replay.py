@@ -21,7 +21,7 @@ from sim.robot.joint_trajectory import JointTrajectory
 from sim.robot.resampling import COMMAND_RATE, resample_poses
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 from sim.robot.trajectory import tool_to_joint_trajectory
-from sim.task import scoring
+from sim.task import recording, scoring
 from sim.world import clearance, layout, props
 from sim.world import scene as scenes
 
@@ -96,7 +96,8 @@ def execute_and_score(
     seed : int, optional
         Instead of ``rng``: ``numpy.random.default_rng(seed)``.
     video : path, optional
-        Write an mp4 of the run (camera "front", 320x240).
+        Write an mp4 of the run (camera "front", 320x240); without the ``video`` extra or
+        offscreen GL the run goes on without it, with a warning (``sim.task.recording``).
     robot : bool
         Execute on the RV-2A (IK, servos). False moves the flange kinematically along the
         trajectory (a mocap body), for scoring without the arm; the tool then passes through
@@ -127,11 +128,7 @@ def execute_and_score(
         poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)
-    recorder = None
-    if video is not None:
-        from sim.world.render import FrameRecorder
-
-        recorder = FrameRecorder(model)
+    recorder = recording.start_recording(model, video)  # None (warned) when none can be made
 
     def observe(_: int, __: mujoco.MjModel, state: mujoco.MjData) -> None:
         monitor.observe(state)
@@ -172,11 +169,8 @@ def execute_and_score(
         execution = {}
     if lifted is not None:
         execution["move_lifts_m"] = [round(lift, 4) for lift in lifted.lifts]
-    if recorder is not None:
-        from sim.world.render import write_video
-
-        write_video(recorder.frames, video)
-        recorder.close()
+    if recording.finish_recording(recorder, video) is not None:
+        execution["video"] = str(video)
     outcome = monitor.outcome(data)
     return scoring.TaskOutcome(outcome.task, outcome.success, outcome.scores, execution)
 
@@ -249,33 +243,59 @@ def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Seq
     return moved
 
 
+def demonstration_format(path: str | Path) -> str:
+    """"npz" or "csv": how ``deduction.load_demonstrations`` reads ``path`` (by its suffix).
+
+    Stands in for ``deduction.io.demonstration_format`` until that exists; swap it then.
+    """
+    return "csv" if Path(path).suffix.lower() == ".csv" else "npz"
+
+
 def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path | None = None,
-           seed: int = 0, robot: bool = True, progress: bool = False) -> dict[str, Any]:
+           seed: int = 0, robot: bool = True, progress: bool = False, task: str | None = None,
+           targets: Sequence[str] | None = None) -> dict[str, Any]:
     """Execute demonstration ``demo`` of a dataset file on the robot and score it.
 
-    Returns the JSON-able outcome (``success``, the task's scores, the execution facts, the
-    file, demonstration index and the environment used).
+    ``task`` and ``targets`` stand in for the file's metadata (a CSV file has none) or
+    override it. Returns the JSON-able outcome (``success``, the task's scores, the execution
+    facts with ``video`` when one was written, the file, demonstration index, the
+    environment used).
     """
-    metadata = load_metadata(path) or {}
+    metadata = load_metadata(path) if demonstration_format(path) == "npz" else {}
+    metadata = dict(metadata or {})
+    if task is not None:
+        metadata["task"] = task
     task = metadata.get("task")
     if task not in grasps.TASKS:
         raise ValueError(f"{path}: metadata 'task' must be one of {', '.join(grasps.TASKS)}; "
-                         f"got {task!r}")
+                         f"got {task!r} (give it with --task)")
+    if targets is not None:
+        allowed = props.TASK_OBJECTS["pouring"] if task == "pouring" else props.COFFEE_JARS
+        unknown = [name for name in targets if name not in allowed]
+        if task == "jam" or unknown:
+            raise ValueError(f"--targets {','.join(targets)}: {task} targets are "
+                             f"{', '.join(allowed) if task != 'jam' else 'not given'}")
+        metadata["targets" if task == "pouring" else "scoops"] = list(targets)
     demonstrations = load_demonstrations(path)
     if not 0 <= demo < len(demonstrations):
         raise ValueError(f"{path} holds demonstrations 0..{len(demonstrations) - 1}; "
                          f"got --demo {demo}")
     chosen = demonstrations[demo]
     labels = None if chosen.labels is None else [str(s) for s in chosen.labels]
-    targets = intended_targets(task, metadata, labels)
-    if task == "pouring" and not targets:
+    wanted = intended_targets(task, metadata, None if targets is not None else labels)
+    if task == "pouring" and not wanted:
         raise ValueError(f"{path}: demonstration {demo} names no pouring targets (metadata "
-                         "'targets' or 'pour:<vessel>' labels)")
+                         "'targets' or 'pour:<vessel>' labels); give them with --targets")
+    expected = set(props.TASK_OBJECTS[task])
+    if set(chosen.objects) != expected:
+        raise ValueError(f"{path}: demonstration {demo} has objects "
+                         f"{', '.join(sorted(chosen.objects))}; a {task} scene needs "
+                         f"{', '.join(sorted(expected))}")
     objects = dict(chosen.objects)
     if move:
-        objects = move_targets(task, objects, targets, np.random.default_rng(seed))
+        objects = move_targets(task, objects, wanted, np.random.default_rng(seed))
     outcome = execute_and_score(task, objects, np.asarray(chosen.poses), chosen.rate,
-                                targets=targets, rng=np.random.default_rng(seed), video=video,
+                                targets=wanted, rng=np.random.default_rng(seed), video=video,
                                 robot=robot, progress=progress)
     return {**outcome.as_dict(), "file": str(path), "demo": demo, "moved_targets": move,
             "objects": {k: list(v) for k, v in objects.items()}}
