@@ -63,8 +63,12 @@ def _main(argv: Sequence[str]) -> int:
         import os
 
         os.environ.setdefault("MUJOCO_GL", "egl")
+    from deduction import load_demonstrations
+    from sim.datafiles import file_metadata
     from sim.task.replay import replay
 
+    for read in (file_metadata, load_demonstrations):  # a broken file: one line naming it
+        cli_errors.read_input(read, arguments.file)
     result = replay(arguments.file, arguments.demo, move=arguments.move_targets,
                     video=arguments.video, seed=arguments.seed, robot=not arguments.no_robot,
                     progress=arguments.progress, task=arguments.task, targets=arguments.targets)

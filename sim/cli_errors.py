@@ -26,7 +26,9 @@ import sys
 import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import NoReturn, TypeVar
+
+T = TypeVar("T")
 
 DEBUG_FLAG = "--debug"
 DEBUG_VARIABLE = "TOOL_HANDLING_DEBUG"
@@ -110,6 +112,18 @@ def _one_line(text: str) -> str:
     return " ".join(text.split())
 
 
+def read_input(read: Callable[[Path], T], path: Path) -> T:
+    """``read(path)``; whatever goes wrong is the file's fault: a :class:`UsageError` that
+    names the file (a loader's own message is kept when it already names it)."""
+    try:
+        return read(path)
+    except Exception as error:  # noqa: BLE001  (a raw EOFError, BadZipFile, MemoryError ...)
+        text = describe(error)
+        if isinstance(error, ValueError) and str(path) in text:
+            raise UsageError(text) from error
+        raise UsageError(f"{path}: cannot read it ({type(error).__name__}: {text})") from error
+
+
 def fail(message: str) -> NoReturn:
     """Raise a :class:`UsageError` (convenience for checks inside a command)."""
     raise UsageError(message)
@@ -166,11 +180,12 @@ def output_file(*suffixes: str) -> Callable[[str], Path]:
 
     def check(text: str) -> Path:
         path = Path(text)
-        if allowed and path.suffix.lower() not in allowed:
-            raise argparse.ArgumentTypeError(
-                f"{path}: writes {' or '.join(allowed)} files, not {path.suffix or 'no suffix'}")
         if path.is_dir():
             raise argparse.ArgumentTypeError(f"{path} is a directory; name a file in it")
+        if allowed and path.suffix.lower() not in allowed:
+            raise argparse.ArgumentTypeError(
+                f"{path}: writes {' or '.join(allowed)} files, not "
+                f"{path.suffix or 'a name without a suffix'}")
         _check_writable_folder(path.parent, path)
         return path
 

@@ -26,8 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from deduction import Demonstration, load_demonstrations, load_metadata, save_demonstrations
+from deduction import Demonstration, load_demonstrations, save_demonstrations
 from sim import cli_errors
+from sim.datafiles import file_metadata
 from sim.demonstrators.coffee import TASK_SCOOPS, coffee
 from sim.demonstrators.jam import jam
 from sim.demonstrators.labels import actions
@@ -70,14 +71,14 @@ def generate(arguments: argparse.Namespace) -> tuple[list[Demonstration], dict[s
 
 
 def _stats(path: Path) -> str:
-    loaded = load_demonstrations(path)
+    loaded = cli_errors.read_input(load_demonstrations, path)
     demos = [d for d in loaded if d.length >= 2]  # a 0- or 1-sample one has no path or duration
     if not demos:
         cli_errors.fail(f"{path}: no demonstration of 2 or more samples to average")
     left_out = [i for i, d in enumerate(loaded) if d.length < 2]
     lengths = [path_length(d.poses[:, :3]) for d in demos]
     durations = [d.duration for d in demos]
-    meta = load_metadata(path)
+    meta = cli_errors.read_input(file_metadata, path)
     return (f"{path}: {len(demos)} demonstrations of {meta.get('task', '?')} "
             f"{meta.get('targets', '')} {meta.get('order', '')}\n"
             f"  path length {np.mean(lengths):.3f} m (sd {np.std(lengths):.3f}), "
@@ -157,7 +158,7 @@ def _main(argv: Sequence[str]) -> int:
     if arguments.command == "plot":
         from sim.demonstrators.plotting import plot_demonstration
 
-        demos = load_demonstrations(arguments.file)
+        demos = cli_errors.read_input(load_demonstrations, arguments.file)
         if not 0 <= arguments.index < len(demos):
             cli_errors.fail(f"--index {arguments.index}: {arguments.file} has no demonstration "
                             f"{arguments.index}; it has {len(demos)} (0 to {len(demos) - 1})")

@@ -19,6 +19,7 @@ import numpy as np
 from gymnasium import spaces
 
 from sim import demonstrators
+from sim.envs import arguments
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
 from sim.envs.start import sample_start
 from sim.poses import matrix_to_pose
@@ -82,14 +83,13 @@ class ToolHandlingEnv(gymnasium.Env):
 
     def __init__(self, *, action_type: ActionType, joint_speed_limit: bool, success_reward: float,
                  render_mode: str | None, width: int, height: int, camera: str) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or one of "
-                             f"{self.metadata['render_modes']}; got {render_mode!r}")
-        if width < 1 or height < 1:
-            raise ValueError(f"width and height must be positive pixels; got {width}x{height}")
-        self.action_type, self.joint_speed_limit = action_type, joint_speed_limit
-        self.success_reward, self.render_mode = float(success_reward), render_mode
-        self.width, self.height, self.camera = width, height, camera
+        checked = arguments.check_common(
+            action_type=action_type, joint_speed_limit=joint_speed_limit,
+            success_reward=success_reward, render_mode=render_mode,
+            render_modes=self.metadata["render_modes"], width=width, height=height, camera=camera)
+        self.action_type, self.joint_speed_limit = action_type, checked["joint_speed_limit"]
+        self.success_reward, self.render_mode = checked["success_reward"], render_mode
+        self.width, self.height, self.camera = checked["width"], checked["height"], camera
         self.tool = grasps.held_tool(self.task)
         self.object_names: tuple[str, ...] = props.TASK_OBJECTS[self.task]
         self.action_space = action_space(action_type)
@@ -137,11 +137,14 @@ class ToolHandlingEnv(gymnasium.Env):
 
         ``options={"environment": table}`` starts on a given table instead (an environment of
         ``sim.demonstrators``, e.g. ``sample_environment(task, rng)`` or one rebuilt from a
-        demonstration's objects and tool rest place).
+        demonstration's objects and tool rest place); an object outside its placement region
+        (grown by ``sim.envs.arguments.PLACEMENT_MARGIN``) is refused, naming it.
         """
+        given = arguments.given_environment(options)
+        if given is not None:
+            arguments.check_table(self.task, given, self.object_names)
         super().reset(seed=seed)
         self._close_recorder()
-        given = (options or {}).get("environment")
         start = sample_start(self.task, self._build, self.np_random, given)
         self.environment, self.scene = start.environment, start.scene
         self.refused_tables = start.refused
@@ -158,14 +161,18 @@ class ToolHandlingEnv(gymnasium.Env):
         self._warnings = np.array([w.number for w in self.data.warning])
         self._command = start.q.copy()
         self._tool_command = commanded_tool_pose(start.q, self.tool)  # not the sagging achieved one
-        self._steps = 0
+        self._steps, self._terminated, self._warned_terminated = 0, False, False
         self._monitor = self._begin_episode(self.scene)
         self._assessment = self._assess(self._monitor.outcome(self.data))
         return self._observation(), self._info({}, clipped=False, reachable=True)
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool,
                                                 dict[str, Any]]:
-        """Command the next joint angles for one 7.1 ms period and score the physics."""
+        """Command the next joint angles for one 7.1 ms period and score the physics.
+
+        A step after the episode terminated (without ``reset``) still moves the arm, pays no
+        reward, keeps ``terminated=True`` and warns once per episode.
+        """
         if self.scene is None or self.data is None:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
         action = np.asarray(action, dtype=np.float64)
@@ -188,8 +195,15 @@ class ToolHandlingEnv(gymnasium.Env):
         terms = {name: value - before.potential[name]
                  for name, value in self._assessment.potential.items()}
         terms["success"] = self.success_reward if self._assessment.success else 0.0
+        if self._terminated:  # the episode is over: nothing more to earn (or lose)
+            if not self._warned_terminated:
+                self._warned_terminated = True
+                gymnasium.logger.warn(f"{type(self).__name__}.step() after the episode "
+                                      "terminated: no reward until reset()")
+            terms = dict.fromkeys(terms, 0.0)
+        self._terminated = self._terminated or self._assessment.success
         reward = float(sum(terms.values()))
-        return (self._observation(), reward, self._assessment.success, False,
+        return (self._observation(), reward, self._terminated, False,
                 self._info(terms, clipped=clipped, reachable=reachable))
 
     def _advance(self, target: np.ndarray) -> None:

@@ -90,10 +90,12 @@ class CoffeeEnv(ToolHandlingEnv):
                  action_type: ActionType = "joint_position", joint_speed_limit: bool = True,
                  success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
                  height: int = 240, camera: str = "front") -> None:
-        if coffee_task not in TASK_SCOOPS:
+        if (isinstance(coffee_task, bool | np.bool_)
+                or not isinstance(coffee_task, int | np.integer) or coffee_task not in TASK_SCOOPS):
             raise ValueError(f"coffee_task must be one of {sorted(TASK_SCOOPS)}; "
                              f"got {coffee_task!r}")
-        if not isinstance(granules_per_jar, int | np.integer) or granules_per_jar < 0:
+        if (isinstance(granules_per_jar, bool | np.bool_)
+                or not isinstance(granules_per_jar, int | np.integer) or granules_per_jar < 0):
             raise ValueError(f"granules_per_jar must be a non-negative int; "
                              f"got {granules_per_jar!r}")
         self.coffee_task, self.granules_per_jar = int(coffee_task), int(granules_per_jar)

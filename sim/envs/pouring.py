@@ -6,6 +6,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from sim.envs import arguments
 from sim.envs.actions import ActionType
 from sim.envs.base import Assessment, ToolHandlingEnv
 from sim.envs.docs import documented
@@ -91,11 +92,13 @@ class PouringEnv(ToolHandlingEnv):
                  action_type: ActionType = "joint_position", joint_speed_limit: bool = True,
                  success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
                  height: int = 240, camera: str = "front") -> None:
-        if not isinstance(cups, int | np.integer) or not 1 <= cups <= len(_VESSELS):
+        if (isinstance(cups, bool | np.bool_) or not isinstance(cups, int | np.integer)
+                or not 1 <= cups <= len(_VESSELS)):
             raise ValueError(f"cups must be an int from 1 to {len(_VESSELS)}; got {cups!r}")
         if order not in ("same", "arbitrary"):
             raise ValueError(f"order must be 'same' or 'arbitrary'; got {order!r}")
-        self.cups, self.order, self.granules = int(cups), order, bool(granules)
+        self.cups, self.order = int(cups), order
+        self.granules = arguments.flag("granules", granules)
         self.targets: tuple[str, ...] = _VESSELS[: self.cups]
         super().__init__(action_type=action_type, joint_speed_limit=joint_speed_limit,
                          success_reward=success_reward, render_mode=render_mode, width=width,

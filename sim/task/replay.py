@@ -14,7 +14,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from deduction import load_demonstrations, load_metadata
+from deduction import load_demonstrations
+from sim.datafiles import file_metadata
 from sim.robot import grasps
 from sim.robot.execution import execute, set_configuration
 from sim.robot.joint_trajectory import JointTrajectory
@@ -243,14 +244,6 @@ def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Seq
     return moved
 
 
-def demonstration_format(path: str | Path) -> str:
-    """"npz" or "csv": how ``deduction.load_demonstrations`` reads ``path`` (by its suffix).
-
-    Stands in for ``deduction.io.demonstration_format`` until that exists; swap it then.
-    """
-    return "csv" if Path(path).suffix.lower() == ".csv" else "npz"
-
-
 def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path | None = None,
            seed: int = 0, robot: bool = True, progress: bool = False, task: str | None = None,
            targets: Sequence[str] | None = None) -> dict[str, Any]:
@@ -261,8 +254,7 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
     facts with ``video`` when one was written, the file, demonstration index, the
     environment used).
     """
-    metadata = load_metadata(path) if demonstration_format(path) == "npz" else {}
-    metadata = dict(metadata or {})
+    metadata = file_metadata(path)  # a CSV has none: task and targets from the arguments
     if task is not None:
         metadata["task"] = task
     task = metadata.get("task")
