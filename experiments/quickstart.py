@@ -52,9 +52,10 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     from experiments.execution import execute_generated, intended_targets
     from experiments.plots import generated_vs_human_figure, intentions_figure
     from experiments.protocol import evaluate_split
-    from experiments.results import atomic_write_text
+    from experiments.results import atomic_write_text, remove_stale_temporaries
 
     out.mkdir(parents=True, exist_ok=True)
+    remove_stale_temporaries(out)  # of a quickstart killed mid-write
     if video and not extras.available("video"):
         extras.warn_missing("video", f"the quickstart writes no {out / 'quickstart.mp4'}")
         video = False

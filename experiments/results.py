@@ -25,6 +25,7 @@ import json
 import pickle
 import platform
 import subprocess
+import warnings
 from collections.abc import Mapping
 from importlib import metadata
 from pathlib import Path
@@ -60,6 +61,27 @@ def code_fingerprint(root: Path) -> str:
     return digest.hexdigest()[:16]
 
 
+class CacheWarning(UserWarning):
+    """A cached task result could not be used; the task runs again."""
+
+
+def remove_stale_temporaries(folder: Path) -> list[Path]:
+    """Delete the ``.<name>.*.tmp`` files that ``atomic_write`` leaves when a run is killed
+    mid-write, in ``folder`` and its ``_partial`` cache; returns those removed.
+
+    Only for a folder no other run is writing to (a run owns its results folder).
+    """
+    stale = [*folder.glob(".*.tmp"), *(folder / PARTIAL_DIR).glob("*/.*.tmp")]
+    removed = []
+    for path in stale:
+        try:
+            path.unlink()
+        except FileNotFoundError:
+            continue
+        removed.append(path)
+    return removed
+
+
 class PartialCache:
     """Finished task results under ``<folder>/_partial/<code>/<digest>.pkl``: what a rerun of
     the same code skips."""
@@ -71,14 +93,19 @@ class PartialCache:
         return self.folder / f"{task.digest}.pkl"
 
     def load(self, task: Task) -> TaskResult | None:
-        """The cached result of ``task``, or None (also when the file is unreadable)."""
+        """The cached result of ``task``, or None: then the task is recomputed. An unreadable
+        cache file (truncated, or pickled from a module or class that no longer exists) is
+        also None, with a warning naming the task."""
         path = self._path(task)
         if not path.is_file():
             return None
         try:
             with open(path, "rb") as handle:
                 result = pickle.load(handle)
-        except (OSError, pickle.UnpicklingError, EOFError, AttributeError):
+        except Exception as error:  # noqa: BLE001  (unpickling raises anything: recompute)
+            warnings.warn(f"task {task.key!r}: cached result {path} unreadable "
+                          f"({type(error).__name__}: {error}); recomputing it", CacheWarning,
+                          stacklevel=2)
             return None
         return result if isinstance(result, TaskResult) and result.digest == task.digest else None
 

@@ -23,6 +23,7 @@ from experiments.results import (
     git_commit,
     package_versions,
     read_config,
+    remove_stale_temporaries,
     write_outcome,
 )
 from experiments.tasks import Task, TaskResult
@@ -90,6 +91,7 @@ def run_experiment(
     folder = results_folder(root, name, quick)
     tasks = _checked_tasks(experiment, config)
     code, commit = code_fingerprint(PROJECT_ROOT), git_commit(PROJECT_ROOT)  # what runs
+    remove_stale_temporaries(folder)  # of a run killed mid-write
     cache = PartialCache(folder, code)
     values: dict[str, Any] = {}
     seconds: dict[str, float] = {}
