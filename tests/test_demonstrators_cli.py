@@ -55,8 +55,8 @@ def test_plot_and_stats(tmp_path, capsys):
 
 
 def test_bad_arguments_are_refused(tmp_path):
-    with pytest.raises(SystemExit):
-        main(["pouring", "--cups", "5", "--order", "same", "--out", str(tmp_path / "x.npz")])
+    assert main(["pouring", "--cups", "5", "--order", "same", "--out",
+                 str(tmp_path / "x.npz")]) == 2
     assert main(["jam", "--count", "0", "--out", str(tmp_path / "x.npz")]) == 2
 
 

@@ -28,6 +28,6 @@ def test_run_reports_one_result_per_episode(capsys) -> None:
     assert f"Success rate: {successes}/2" in capsys.readouterr().out
 
 
-def test_command_line_refuses_too_few_demonstrations() -> None:
-    with pytest.raises(SystemExit):
-        example.main(["--task", "jam", "--demos", "1"])
+def test_command_line_refuses_too_few_demonstrations(capsys) -> None:
+    assert example.main(["--task", "jam", "--demos", "1"]) == 2
+    assert capsys.readouterr().err.startswith("error: argument --demos: 1")

@@ -6,6 +6,7 @@ import pytest
 
 from experiments.outcome import Outcome, Table
 from experiments.results import (
+    CacheWarning,
     PartialCache,
     atomic_write,
     atomic_write_text,
@@ -60,7 +61,8 @@ def test_partial_cache_round_trip_and_refuses_other_digests(tmp_path: Path):
     assert cache.load(other) is None
     assert PartialCache(tmp_path, "code2").load(task) is None  # results of other code
     (tmp_path / "_partial" / "code1" / f"{task.digest}.pkl").write_bytes(b"garbage")
-    assert cache.load(task) is None
+    with pytest.warns(CacheWarning, match="task 'k'.*recomputing"):
+        assert cache.load(task) is None
 
 
 def test_code_fingerprint_follows_the_sources(tmp_path: Path):
