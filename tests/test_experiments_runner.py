@@ -75,3 +75,30 @@ def test_duplicate_task_keys_are_refused(tmp_path: Path, monkeypatch):
                         replace(toy, make_tasks=lambda c: list(TOY.make_tasks(c)) * 2))
     with pytest.raises(ValueError, match="two tasks keyed 'task-0'"):
         run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
+
+
+def test_resume_removes_the_temporary_files_a_killed_write_left(tmp_path: Path):
+    run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
+    folder = tmp_path / NAME
+    partial = next((folder / "_partial").iterdir())
+    stale = [folder / ".table.csv.abc123.tmp", partial / ".0f0f.pkl.xyz.tmp"]
+    for path in stale:
+        path.touch()  # 0 bytes, as a kill between mkstemp and the write leaves them
+    keep = folder / "notes.tmp"  # not atomic_write's pattern: not ours to remove
+    keep.touch()
+    record = run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
+    assert record.tasks_cached == 5
+    assert not any(path.exists() for path in stale)
+    assert keep.exists()
+
+
+def test_a_cached_task_pickled_by_a_module_that_is_gone_is_recomputed(tmp_path: Path):
+    from experiments.results import CacheWarning
+
+    run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
+    cached = sorted((tmp_path / NAME / "_partial").rglob("*.pkl"))
+    # A pickle of the class Thing of the module no_such_module_anymore.
+    cached[0].write_bytes(b"\x80\x04cno_such_module_anymore\nThing\n)\x81.")
+    with pytest.warns(CacheWarning, match=r"task 'task-\d'.*ModuleNotFoundError.*recomputing"):
+        record = run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
+    assert (record.tasks_run, record.tasks_cached) == (1, 4)
