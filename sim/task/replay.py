@@ -273,16 +273,16 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
         raise ValueError(f"{path} holds demonstrations 0..{len(demonstrations) - 1}; "
                          f"got --demo {demo}")
     chosen = demonstrations[demo]
-    labels = None if chosen.labels is None else [str(s) for s in chosen.labels]
-    wanted = intended_targets(task, metadata, None if targets is not None else labels)
-    if task == "pouring" and not wanted:
-        raise ValueError(f"{path}: demonstration {demo} names no pouring targets (metadata "
-                         "'targets' or 'pour:<vessel>' labels); give them with --targets")
     expected = set(props.TASK_OBJECTS[task])
     if set(chosen.objects) != expected:
         raise ValueError(f"{path}: demonstration {demo} has objects "
                          f"{', '.join(sorted(chosen.objects))}; a {task} scene needs "
                          f"{', '.join(sorted(expected))}")
+    labels = None if chosen.labels is None else [str(s) for s in chosen.labels]
+    wanted = intended_targets(task, metadata, None if targets is not None else labels)
+    if task == "pouring" and not wanted:
+        raise ValueError(f"{path}: demonstration {demo} names no pouring targets (metadata "
+                         "'targets' or 'pour:<vessel>' labels); give them with --targets")
     objects = dict(chosen.objects)
     if move:
         objects = move_targets(task, objects, wanted, np.random.default_rng(seed))
