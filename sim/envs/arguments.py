@@ -88,12 +88,15 @@ def given_environment(options: Any) -> Any:
     return options.get("environment")
 
 
-def check_table(task: str, environment: Any, object_names: tuple[str, ...]) -> None:
-    """Refuse a given table whose objects are not those of ``task``, not finite, or outside
-    their placement region grown by :data:`PLACEMENT_MARGIN` (naming the object)."""
-    objects = getattr(environment, "objects", None)
-    if not isinstance(objects, Mapping):
-        return  # sim.envs.start refuses a table of the wrong type, naming it
+def check_table(task: str, environment: Any, object_names: tuple[str, ...],
+                expected: type) -> None:
+    """Refuse a given table that is not an ``expected`` (TypeError), or whose objects are
+    not those of ``task``, not finite, or outside their placement region grown by
+    :data:`PLACEMENT_MARGIN` (ValueError naming the object)."""
+    if not isinstance(environment, expected):
+        raise TypeError(f"a {task} episode starts on a {expected.__name__}; got "
+                        f"{type(environment).__name__}")
+    objects = environment.objects
     if set(objects) != set(object_names):
         raise ValueError(f"the given {task} table has objects {sorted(objects)}; a {task} "
                          f"table has {list(object_names)}")

@@ -21,7 +21,7 @@ from gymnasium import spaces
 from sim import demonstrators
 from sim.envs import arguments
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
-from sim.envs.start import sample_start
+from sim.envs.start import ENVIRONMENT_TYPES, sample_start
 from sim.poses import matrix_to_pose
 from sim.robot import grasps
 from sim.robot.execution import (
@@ -142,7 +142,8 @@ class ToolHandlingEnv(gymnasium.Env):
         """
         given = arguments.given_environment(options)
         if given is not None:
-            arguments.check_table(self.task, given, self.object_names)
+            arguments.check_table(self.task, given, self.object_names,
+                                  ENVIRONMENT_TYPES[self.task])
         super().reset(seed=seed)
         self._close_recorder()
         start = sample_start(self.task, self._build, self.np_random, given)

@@ -33,7 +33,7 @@ TABLE_BODY = "table"  # assets/props/table.xml
 # of the pouring tables put the forearm through a vessel; now hardly any is refused.
 START_TRIES = 50
 ROBOT_ROOT = "base_link"  # the RV-2A's base body; the held tool hangs below its flange
-_ENVIRONMENT_TYPES = {"pouring": demonstrators.PouringEnvironment,
+ENVIRONMENT_TYPES = {"pouring": demonstrators.PouringEnvironment,
                       "coffee": demonstrators.CoffeeEnvironment,
                       "jam": demonstrators.JamEnvironment}
 
@@ -88,7 +88,7 @@ def sample_start(task: str, build: Callable[[dict], scenes.Scene], rng: np.rando
         last one was not.
     """
     tool = grasps.held_tool(task)
-    expected = _ENVIRONMENT_TYPES[task]
+    expected = ENVIRONMENT_TYPES[task]
     if environment is not None and not isinstance(environment, expected):
         raise TypeError(f"a {task} episode starts on a {expected.__name__}; got "
                         f"{type(environment).__name__}")
