@@ -52,8 +52,9 @@ def install_hint(extra: str) -> str:
 def message(extra: str) -> str:
     """One line: what is missing and how to install it."""
     _, purpose = EXTRAS[extra]
-    return (f"{purpose} need the '{extra}' extra ({', '.join(missing_modules(extra)) or 'ok'} "
-            f"not importable): {install_hint(extra)}")
+    missing = ", ".join(missing_modules(extra)) or "nothing"
+    return (f"the '{extra}' extra ({purpose}) is not installed ({missing} not importable): "
+            f"{install_hint(extra)}")
 
 
 def warn_missing(extra: str, skipped: str) -> None:
