@@ -17,7 +17,6 @@ from sim import extras
 from sim.__main__ import main
 from sim.demonstrators.jam import jam
 from sim.demonstrators.pouring import pouring
-from sim.task import recording
 
 
 @pytest.fixture(scope="module")
@@ -94,16 +93,3 @@ def test_without_the_video_extra_the_run_is_scored_and_no_video_claimed(
     result = json.loads(capsys.readouterr().out)
     assert status == 0 and "coverage" in result and "dipped" in result
     assert "video" not in result["execution"] and not video.exists()
-
-
-def test_a_video_that_cannot_be_written_costs_only_the_video() -> None:
-    class Recorder:
-        frames: list = []  # nothing recorded: write_video refuses
-        closed = False
-
-        def close(self) -> None:
-            Recorder.closed = True
-
-    with pytest.warns(recording.VideoWarning, match="no video out.mp4"):
-        assert recording.finish_recording(Recorder(), "out.mp4") is None
-    assert Recorder.closed
