@@ -113,8 +113,8 @@ def _parser() -> argparse.ArgumentParser:
                          help=f"default {count}")
         sub.add_argument("--seed", type=cli_errors.seed, default=0, help="default 0")
         sub.add_argument("--out", type=cli_errors.output_file(".npz"), required=True,
-                         help="the .npz file to write (many demonstrations and their metadata; "
-                         "a .csv holds one and none)")
+                         help="the .npz file to write (a .csv holds one demonstration and "
+                         "no metadata)")
         return sub
 
     pour = setting("pouring", "pour into 2, 3 or 4 vessels (section 4.2)", 18)
