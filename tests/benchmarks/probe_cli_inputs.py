@@ -246,9 +246,13 @@ IDS = {"pouring": "ToolHandling/Pouring-v0", "coffee": "ToolHandling/Coffee-v0",
 LIGHT = {"pouring": {"granules": False}, "coffee": {"granules_per_jar": 0}, "jam": {}}
 def report(name, kind, detail=""):
     print(json.dumps({"probe": name, "kind": kind, "detail": str(detail)[:160]}), flush=True)
+class Wrong(Exception):
+    pass
 def expect(name, call, errors, culprit):
     try:
         call()
+    except Wrong as error:
+        report(name, "silent", error)
     except errors as error:
         named = culprit in str(error) and "\n" not in str(error)
         report(name, "refused" if named else "unclear", f"{type(error).__name__}: {error}")
@@ -277,7 +281,7 @@ for task, env_id in IDS.items():
         given = table(task, **{far: (50.0, 0.0, 0.0, 0.0)})
         observation, _ = env.reset(seed=0, options={"environment": given})
         if not env.observation_space.contains(observation):
-            raise AssertionError("observation outside the observation space")
+            raise Wrong("accepted; the observation lies outside the observation space")
     expect(f"{task} table with {far} 50 m away", far_table, (TypeError, ValueError), far)
 # steps after termination (FruitJam; success forced from the first step)
 env = gymnasium.make(IDS["jam"])
