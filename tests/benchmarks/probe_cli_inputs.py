@@ -18,7 +18,8 @@ A probe counts as
 - ``traceback``: a raw traceback (an environment: an unexpected exception type);
 - ``unclear``: refused without a traceback but the message does not name the culprit;
 - ``silent``: accepted (exit 0, or no exception) with wrong or missing results;
-- ``timeout``: still running after ``--timeout`` seconds without refusing.
+- ``timeout``: still running after ``--timeout`` seconds without refusing (the quickstart
+  probe, a whole run, gets at least 300 s).
 """
 
 from __future__ import annotations
@@ -324,7 +325,7 @@ def run(python: str, timeout: float, only: set[str], skip_slow: bool) -> list[Ou
             try:
                 done = subprocess.run([python, "-c", BLOCKER, probe.entry, *argv], env={
                     **env, "PROBE_HIDE": ",".join(probe.hide)}, capture_output=True, text=True,
-                    timeout=timeout, cwd=folder)
+                    timeout=max(timeout, 300.0) if probe.slow else timeout, cwd=folder)
                 status, out, err = done.returncode, done.stdout, done.stderr
             except subprocess.TimeoutExpired:
                 status, out, err = None, "", ""
