@@ -9,6 +9,7 @@
   ``TOOL_HANDLING_DEBUG=1`` is set; then the error propagates with its traceback.
 - A failure that is not the user's input (a bug, a crashed worker) ends with exit status 1,
   also in one line, which says how to get the traceback.
+- Warnings (a missing optional extra) print as one ``warning: ...`` line each.
 
 Use::
 
@@ -24,6 +25,7 @@ import argparse
 import os
 import sys
 import tempfile
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn, TypeVar
@@ -79,6 +81,9 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None = None, *,
     arguments = list(sys.argv[1:] if argv is None else argv)
     debug = debug_requested(arguments)
     arguments = [a for a in arguments if a != DEBUG_FLAG]
+    formatwarning = warnings.formatwarning
+    if not debug:  # warnings as one "warning: ..." line too, without the source line
+        warnings.formatwarning = _one_line_warning
     try:
         return main(arguments)
     except SystemExit as stop:  # argparse's --help and errors, the command's own exits
@@ -99,6 +104,12 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None = None, *,
         print(f"error: {type(error).__name__}: {describe(error)} (rerun with {DEBUG_FLAG} or "
               f"{DEBUG_VARIABLE}=1 for the traceback)", file=sys.stderr)
         return FAILURE
+    finally:
+        warnings.formatwarning = formatwarning
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"warning: {_one_line(str(message))}\n"
 
 
 def describe(error: BaseException) -> str:

@@ -153,3 +153,19 @@ def test_a_real_command_line_in_a_subprocess_prints_one_line_or_a_traceback_on_r
     loud = subprocess.run(command, capture_output=True, text=True, timeout=120,
                           env={**env, cli_errors.DEBUG_VARIABLE: "1"})
     assert loud.returncode != 0 and "Traceback" in loud.stderr
+
+
+def test_warnings_print_as_one_line_and_the_format_is_restored(monkeypatch):
+    import warnings
+
+    monkeypatch.delenv(cli_errors.DEBUG_VARIABLE, raising=False)
+    before, seen = warnings.formatwarning, []
+
+    def main(argv):
+        seen.append(warnings.formatwarning("no video x.mp4:\n the 'video' extra", UserWarning,
+                                           "sim/task/recording.py", 27, "warn(...)"))
+        return 0
+
+    assert cli_errors.run(main, []) == 0
+    assert seen == ["warning: no video x.mp4: the 'video' extra\n"]
+    assert warnings.formatwarning is before

@@ -5,6 +5,7 @@ status 2 and one ``error:`` line naming the argument or file; a CSV file replays
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -93,3 +94,21 @@ def test_without_the_video_extra_the_run_is_scored_and_no_video_claimed(
     result = json.loads(capsys.readouterr().out)
     assert status == 0 and "coverage" in result and "dipped" in result
     assert "video" not in result["execution"] and not video.exists()
+
+
+def test_in_a_subprocess_without_the_video_extra_one_warning_line(root: Path, tmp_path) -> None:
+    import subprocess
+
+    from hidden_imports import BLOCKER, hidden_env
+
+    code = "import sys; from sim.__main__ import main; sys.exit(main(sys.argv[1:]))"
+    video = tmp_path / "run.mp4"
+    done = subprocess.run([sys.executable, "-c", BLOCKER + "\n" + code, "replay",
+                           str(root / "jam.npz"), "--demo", "0", "--no-robot", "--video",
+                           str(video)], env=hidden_env("imageio", "imageio_ffmpeg"),
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr.strip().splitlines() == [
+        f"warning: no video {video}: the 'video' extra (mp4 videos of executions) is not "
+        "installed (imageio, imageio_ffmpeg not importable): pip install -e '.[video]'"]
+    assert json.loads(done.stdout)["task"] == "jam" and not video.exists()
