@@ -87,7 +87,10 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None = None, *,
     try:
         return main(arguments)
     except SystemExit as stop:  # argparse's --help and errors, the command's own exits
-        return stop.code if isinstance(stop.code, int) else (0 if stop.code is None else USAGE)
+        if stop.code is None or isinstance(stop.code, int):
+            return stop.code or 0
+        print(f"error: {_one_line(str(stop.code))}", file=sys.stderr)  # sys.exit("message")
+        return USAGE
     except KeyboardInterrupt:
         if debug:
             raise

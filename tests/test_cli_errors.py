@@ -169,3 +169,10 @@ def test_warnings_print_as_one_line_and_the_format_is_restored(monkeypatch):
     assert cli_errors.run(main, []) == 0
     assert seen == ["warning: no video x.mp4: the 'video' extra\n"]
     assert warnings.formatwarning is before
+
+
+def test_system_exit_keeps_its_status_and_a_message_becomes_an_error_line(capsys):
+    assert cli_errors.run(_raising(SystemExit(3)), []) == 3
+    assert cli_errors.run(_raising(SystemExit(None)), []) == 0
+    assert cli_errors.run(_raising(SystemExit("no such thing")), []) == 2
+    assert capsys.readouterr().err == "error: no such thing\n"
