@@ -15,6 +15,8 @@ A probe counts as
 - ``refused``: non-zero exit (a raised exception of the expected type for an environment),
   no traceback, and the message names the culprit; ``one-line`` says how many of those
   followed the convention exactly (one ``error: ...`` line, exit status 2);
+- ``handled``: a probe of something that must still work (a CSV replay with ``--task``, a
+  missing video extra, a 0-sample demonstration left out of ``stats``) did;
 - ``traceback``: a raw traceback (an environment: an unexpected exception type);
 - ``unclear``: refused without a traceback but the message does not name the culprit;
 - ``silent``: accepted (exit 0, or no exception) with wrong or missing results;
@@ -209,7 +211,7 @@ def _check_accepted(probe: Probe, name: str, status: int, out: str, err: str,
         if status == 2 and probe.culprit in err:
             return Outcome(name, "refused", len(err.strip().splitlines()) == 1, err.strip())
         ok = status == 0 and "left out: demonstrations 0" in out
-        return Outcome(name, "refused" if ok else "silent", ok,
+        return Outcome(name, "handled" if ok else "silent", ok,
                        "left out and said so" if ok else "averaged in a 0-sample demonstration")
     if probe.accept == "replay-csv":
         try:
@@ -217,7 +219,7 @@ def _check_accepted(probe: Probe, name: str, status: int, out: str, err: str,
             ok = status == 0 and result["task"] == "pouring" and result["targets"] == ["B", "C"]
         except (json.JSONDecodeError, KeyError, TypeError):
             ok = False
-        return Outcome(name, "refused" if ok else ("unclear" if status else "silent"), ok,
+        return Outcome(name, "handled" if ok else ("unclear" if status else "silent"), ok,
                        "replayed" if ok else (err.strip().splitlines() or [""])[-1][:160])
     if probe.accept == "replay-no-video":
         try:
@@ -226,7 +228,7 @@ def _check_accepted(probe: Probe, name: str, status: int, out: str, err: str,
         except (json.JSONDecodeError, KeyError, TypeError):
             ok = False
         ok = ok and not (folder / "run.mp4").exists() and "'video' extra" in err
-        return Outcome(name, "refused" if ok else ("unclear" if status else "silent"), ok,
+        return Outcome(name, "handled" if ok else ("unclear" if status else "silent"), ok,
                        "scored, warned, no video" if ok else f"exit {status}")
     # quickstart-no-video: it must run and score, warn, and not claim the video
     claims_video = "quickstart.mp4" in out.split("5. Wrote")[-1]
@@ -234,7 +236,7 @@ def _check_accepted(probe: Probe, name: str, status: int, out: str, err: str,
     ok = status in (0, 3) and not claims_video and not not_run and "'video' extra" in err
     detail = ("scored, warned, no video claimed" if ok else
               f"exit {status}; robot not run: {not_run}; claims quickstart.mp4: {claims_video}")
-    return Outcome(name, "refused" if ok else "silent", ok, detail)
+    return Outcome(name, "handled" if ok else "silent", ok, detail)
 
 
 ENV_PROBES = r"""
@@ -357,9 +359,11 @@ def tally(outcomes: list[Outcome]) -> str:
     """The tally line of issue 15, with the one-line convention count."""
     counts = Counter(o.kind for o in outcomes)
     cli = [o for o in outcomes if not o.probe.startswith("env ")]
+    refusals = [o for o in cli if o.kind == "refused"]
     return (f"tried {len(outcomes)}: refused cleanly {counts['refused']} "
-            f"({sum(o.one_line for o in cli if o.kind == 'refused')} of {len(cli)} command-line "
-            f"probes as one 'error:' line, exit 2), tracebacks {counts['traceback']}, "
+            f"({sum(o.one_line for o in refusals)} of them on the command line as one 'error:' "
+            f"line, exit 2), handled correctly {counts['handled']} (of the probes of what must "
+            f"still work), tracebacks {counts['traceback']}, "
             f"silently accepted {counts['silent']}, unclear messages {counts['unclear']}, "
             f"ran past the time limit {counts['timeout']}")
 
