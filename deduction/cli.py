@@ -1,7 +1,7 @@
 """``python -m deduction``: deduce an intention from recordings, generate for a new table.
 
 Exit status 0 on success; 2 with one line ``error: ...`` on bad input (the file and what is
-wrong). ``--debug`` or ``DEDUCTION_DEBUG=1`` shows the traceback instead.
+wrong). ``--debug`` or ``TOOL_HANDLING_DEBUG=1`` shows the traceback instead.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ __all__ = [
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = build_parser().parse_args(argv)
-    debug = args.debug or os.environ.get("DEDUCTION_DEBUG", "") not in ("", "0")
+    debug = args.debug or os.environ.get("TOOL_HANDLING_DEBUG", "") not in ("", "0")
     try:
         return run_deduce(args) if args.command == "deduce" else run_generate(args)
     except (InputError, DemonstrationError, DeductionFileError, OSError) as error:

@@ -221,7 +221,7 @@ def test_deduction_errors_name_the_file_of_the_demonstration(tmp_path, capsys):
 def test_debug_shows_the_traceback(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="gone.npz"):
         main(["deduce", str(tmp_path / "gone.npz"), str(tmp_path / "gone.npz"), "--debug"])
-    monkeypatch.setenv("DEDUCTION_DEBUG", "1")
+    monkeypatch.setenv("TOOL_HANDLING_DEBUG", "1")
     with pytest.raises(ValueError, match="gone.npz"):
         main(["deduce", str(tmp_path / "gone.npz")])
 

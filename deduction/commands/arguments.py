@@ -113,7 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The parser of ``python -m deduction``."""
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--debug", action="store_true",
-                        help="show the traceback on an error (also DEDUCTION_DEBUG=1)")
+                        help="show the traceback on an error (also TOOL_HANDLING_DEBUG=1)")
     parser = _Parser(prog="python -m deduction", description=_wrapped(
         "Intention deduction by demonstration (docs/method.md): find the delicate motions and "
         "the objects they act on in recorded tool trajectories, and generate a trajectory for "
