@@ -22,6 +22,7 @@ from sim.robot.resampling import COMMAND_RATE, resample_poses
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 from sim.robot.trajectory import tool_to_joint_trajectory
 from sim.task import scoring
+from sim.task.captions import label_events
 from sim.world import clearance, layout, props
 from sim.world import scene as scenes
 
@@ -72,6 +73,9 @@ def execute_and_score(
     rng: np.random.Generator | None = None,
     seed: int | None = None,
     video: str | Path | None = None,
+    video_size: tuple[int, int] | None = None,
+    events: Sequence[tuple[int, int, str]] | None = None,
+    watch: float | None = None,
     robot: bool = True,
     slow_to_limits: bool = True,
     delicate: Sequence[tuple[int, int]] | None = None,
@@ -96,7 +100,16 @@ def execute_and_score(
     seed : int, optional
         Instead of ``rng``: ``numpy.random.default_rng(seed)``.
     video : path, optional
-        Write an mp4 of the run (camera "front", 320x240).
+        Write an mp4 of the run (``sim.world.render.video_recorder``: the overview camera,
+        the figures' colours, a caption line with the current event and the time).
+    video_size : (width, height), optional
+        Frame size of the video, px; at least and by default 640x480.
+    events : sequence of (start, end, text), optional
+        Inclusive sample ranges of ``tool_trajectory`` and their captions
+        (``sim.task.captions``); without them the caption shows only the time.
+    watch : float, optional
+        Show the run in MuJoCo's interactive viewer at ``watch`` times real time
+        (``sim.world.viewer``; refused where no display exists).
     robot : bool
         Execute on the RV-2A (IK, servos). False moves the flange kinematically along the
         trajectory (a mocap body), for scoring without the arm; the tool then passes through
@@ -127,16 +140,33 @@ def execute_and_score(
         poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)
-    recorder = None
+    recorder = viewer = None
     if video is not None:
-        from sim.world.render import FrameRecorder
+        from sim.world.render import VIDEO_SIZE, video_recorder
 
-        recorder = FrameRecorder(model)
+        recorder = video_recorder(scene, video_size or VIDEO_SIZE)
+    if watch is not None:
+        from sim.world.render import object_colours
+        from sim.world.viewer import LiveViewer
+
+        viewer = LiveViewer(model, data, colours=object_colours(scene), captions=[],
+                            speed=watch)
 
     def observe(_: int, __: mujoco.MjModel, state: mujoco.MjData) -> None:
         monitor.observe(state)
         if recorder is not None:
             recorder.observe(state)
+        if viewer is not None and viewer.is_running:
+            viewer.sync(state)
+
+    def caption(time_scale: float) -> None:
+        from sim.task.captions import execution_captions
+
+        captions = execution_captions(events or [], rate, time_scale=time_scale,
+                                      offset=SETTLE_BEFORE)
+        for shown in (recorder, viewer):
+            if shown is not None:
+                shown.captions = captions
 
     execution: dict[str, Any]
     if robot:
@@ -147,6 +177,7 @@ def execute_and_score(
             if time_scale > 1.0:
                 commanded = tool_to_joint_trajectory(poses, rate / time_scale,
                                                      scene.tool.tool_in_flange, HOME)
+        caption(time_scale)
         joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
         set_configuration(model, data, joints.q[0])
         _start_granules(scene, data, rng)
@@ -163,6 +194,7 @@ def execute_and_score(
         flanges = grasps.flange_pose_from_tool(
             _pad_poses(resampled, SETTLE_BEFORE, SETTLE_AFTER), scene.tool)
         substeps = int(round(1.0 / (COMMAND_RATE * model.opt.timestep)))
+        caption(1.0)
         scenes.set_mocap_flange(scene, data, flanges[0])
         _start_granules(scene, data, rng)
         for step in range(1, len(flanges)):
@@ -170,6 +202,8 @@ def execute_and_score(
             mujoco.mj_step(model, data, nstep=substeps)
             observe(step, model, data)
         execution = {}
+    if viewer is not None:
+        viewer.close()
     if lifted is not None:
         execution["move_lifts_m"] = [round(lift, 4) for lift in lifted.lifts]
     if recorder is not None:
@@ -250,17 +284,23 @@ def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Seq
 
 
 def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path | None = None,
-           seed: int = 0, robot: bool = True, progress: bool = False) -> dict[str, Any]:
+           seed: int = 0, robot: bool = True, progress: bool = False,
+           video_size: tuple[int, int] | None = None, watch: float | None = None,
+           task: str | None = None) -> dict[str, Any]:
     """Execute demonstration ``demo`` of a dataset file on the robot and score it.
+
+    ``video`` writes an mp4 (``video_size`` px) and ``watch`` shows the run in the interactive
+    viewer at that many times real time, both captioned with the demonstration's labelled
+    actions; ``task`` names the task of a file without metadata (a CSV).
 
     Returns the JSON-able outcome (``success``, the task's scores, the execution facts, the
     file, demonstration index and the environment used).
     """
     metadata = load_metadata(path) or {}
-    task = metadata.get("task")
+    task = task or metadata.get("task")
     if task not in grasps.TASKS:
-        raise ValueError(f"{path}: metadata 'task' must be one of {', '.join(grasps.TASKS)}; "
-                         f"got {task!r}")
+        raise ValueError(f"{path}: metadata 'task' (or --task) must be one of "
+                         f"{', '.join(grasps.TASKS)}; got {task!r}")
     demonstrations = load_demonstrations(path)
     if not 0 <= demo < len(demonstrations):
         raise ValueError(f"{path} holds demonstrations 0..{len(demonstrations) - 1}; "
@@ -276,6 +316,8 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
         objects = move_targets(task, objects, targets, np.random.default_rng(seed))
     outcome = execute_and_score(task, objects, np.asarray(chosen.poses), chosen.rate,
                                 targets=targets, rng=np.random.default_rng(seed), video=video,
+                                video_size=video_size, watch=watch,
+                                events=label_events(labels) if labels else None,
                                 robot=robot, progress=progress)
     return {**outcome.as_dict(), "file": str(path), "demo": demo, "moved_targets": move,
             "objects": {k: list(v) for k, v in objects.items()}}

@@ -37,12 +37,13 @@ OVERVIEW = "overview"  # the free camera below, the videos' default
 VIDEO_FPS = 141.0 / 5  # Hz: a frame every 5th 141 Hz command, 28.2 frames per second
 VIDEO_SIZE = (640, 480)  # px, width x height of videos unless asked for more
 # The overview camera: looking at the middle of the props' region (sim/world/layout.py,
-# x 0.2-0.5 m) from the front left of the robot, far enough that the arm at its tallest
-# (the home keyframe, ~0.75 m) and the table's near half stay in a 45 degree view.
-OVERVIEW_LOOKAT = (0.30, 0.0, 0.22)  # m, world
-OVERVIEW_DISTANCE = 1.55  # m
-OVERVIEW_AZIMUTH = 150.0  # deg, about world z from +x
-OVERVIEW_ELEVATION = -24.0  # deg
+# x 0.2-0.5 m) from the robot's front right, so that the arm is seen from the side and the
+# props stand in front of it; distance and height chosen on frames of pours (the arm at its
+# tallest and the near vessels stay in the 45 degree view).
+OVERVIEW_LOOKAT = (0.30, 0.0, 0.20)  # m, world
+OVERVIEW_DISTANCE = 1.35  # m
+OVERVIEW_AZIMUTH = 125.0  # deg, about world z from +x
+OVERVIEW_ELEVATION = -25.0  # deg
 # The figures' colours (experiments/plots.py OBJECT_COLOURS, matplotlib's gold and tab:
 # palette; tests/test_render.py checks they agree): B yellow, C green, D blue, E purple; jam:
 # jar green, toast blue. Coffee's jars C, D, E keep their letters' colours.
