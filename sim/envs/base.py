@@ -76,7 +76,8 @@ def commanded_tool_pose(q: np.ndarray, tool: grasps.HeldTool) -> np.ndarray:
 class ToolHandlingEnv(gymnasium.Env):
     """Base of the ToolHandling environments; the task classes document the interface."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"],
+                                          "render_fps": RENDER_FPS}
     task: ClassVar[str]
     progress_names: ClassVar[tuple[str, ...]]
 
@@ -87,6 +88,10 @@ class ToolHandlingEnv(gymnasium.Env):
                              f"{self.metadata['render_modes']}; got {render_mode!r}")
         if width < 1 or height < 1:
             raise ValueError(f"width and height must be positive pixels; got {width}x{height}")
+        if render_mode == "human":
+            from sim.world.viewer import require_display
+
+            require_display()  # one line where no window can open, before any work
         self.action_type, self.joint_speed_limit = action_type, joint_speed_limit
         self.success_reward, self.render_mode = float(success_reward), render_mode
         self.width, self.height, self.camera = width, height, camera
@@ -161,6 +166,8 @@ class ToolHandlingEnv(gymnasium.Env):
         self._steps = 0
         self._monitor = self._begin_episode(self.scene)
         self._assessment = self._assess(self._monitor.outcome(self.data))
+        if self.render_mode == "human":
+            self.render()
         return self._observation(), self._info({}, clipped=False, reachable=True)
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool,
@@ -189,6 +196,8 @@ class ToolHandlingEnv(gymnasium.Env):
                  for name, value in self._assessment.potential.items()}
         terms["success"] = self.success_reward if self._assessment.success else 0.0
         reward = float(sum(terms.values()))
+        if self.render_mode == "human":
+            self.render()
         return (self._observation(), reward, self._assessment.success, False,
                 self._info(terms, clipped=clipped, reachable=reachable))
 
@@ -249,13 +258,17 @@ class ToolHandlingEnv(gymnasium.Env):
         }
 
     def render(self) -> np.ndarray | None:
-        """An RGB frame (height, width, 3) uint8 from ``camera``; None without a render mode."""
+        """An RGB frame (height, width, 3) uint8 from ``camera`` (``"rgb_array"``); the state
+        shown in MuJoCo's interactive viewer at real time (``"human"``, then None; reset and
+        step call it); None without a render mode."""
         if self.render_mode is None:
             gymnasium.logger.warn("render() called without a render_mode; pass "
                                   "render_mode='rgb_array' to gymnasium.make")
             return None
         if self.scene is None or self.data is None:
             raise gymnasium.error.ResetNeeded("call reset() before render()")
+        if self.render_mode == "human":
+            return self._show()
         if self._recorder is None:
             from sim.world.render import FrameRecorder
 
@@ -265,8 +278,20 @@ class ToolHandlingEnv(gymnasium.Env):
         mujoco.mj_camlight(self.scene.model, self.data)  # a step updates only the kinematics
         return self._recorder.render(self.data)
 
+    def _show(self) -> None:
+        """Sync the interactive viewer of this episode's model (opened at its first frame)."""
+        if self._recorder is None:
+            from sim.world.render import object_colours
+            from sim.world.viewer import LiveViewer
+
+            self._recorder = LiveViewer(self.scene.model, self.data,
+                                        colours=object_colours(self.scene))
+        if self._recorder.is_running:  # the user may close the window; the episode goes on
+            self._recorder.sync(self.data)
+        return None
+
     def _close_recorder(self) -> None:
-        if self._recorder is not None:
+        if self._recorder is not None:  # a FrameRecorder or, in "human" mode, a LiveViewer
             self._recorder.close()
             self._recorder = None
 

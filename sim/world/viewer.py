@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from collections.abc import Mapping, Sequence
 
@@ -30,6 +31,10 @@ from sim.world.render import (
 )
 
 _LAG_LIMIT = 0.25  # s: when the physics falls this far behind real time the clock restarts
+# A closed window's thread tears down its GL context and GLFW window; opening the next one
+# (a new episode's model) before it finished crashed X under Xvfb (measured here), so close()
+# waits for it, up to this long.
+_CLOSE_TIMEOUT = 10.0  # s
 
 
 class DisplayUnavailable(RenderError):
@@ -68,12 +73,14 @@ class LiveViewer:
         require_display()
         import mujoco.viewer
 
+        before = set(threading.enumerate())
         try:
             self._handle = mujoco.viewer.launch_passive(display_model(model, 1, 1, colours),
                                                         data, show_left_ui=False,
                                                         show_right_ui=False)
         except Exception as error:  # GLFW cannot open a window: one line, no traceback
             raise DisplayUnavailable(f"cannot open the interactive viewer: {error}") from error
+        self._threads = [t for t in threading.enumerate() if t not in before]
         camera = self._handle.cam
         camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         camera.lookat[:] = OVERVIEW_LOOKAT
@@ -109,8 +116,10 @@ class LiveViewer:
             self._start = (now, data.time)
 
     def close(self) -> None:
-        """Close the window (safe to call twice)."""
+        """Close the window and wait until its thread has let go of it (safe to call twice)."""
         self._handle.close()
+        for thread in self._threads:
+            thread.join(_CLOSE_TIMEOUT)
 
     def __enter__(self) -> LiveViewer:
         return self
