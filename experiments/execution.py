@@ -28,19 +28,25 @@ def execute_generated(
     rng: np.random.Generator,
     video: Path | None = None,
     delicate: Sequence[tuple[int, int]] | None = None,
+    events: Sequence[tuple[int, int, str]] | None = None,
 ) -> dict[str, Any]:
     """Run ``trajectory`` on the robot with ``sim.task.replay.execute_and_score`` and score it.
 
     Returns the outcome as a flat JSON-able dict with ``success`` and ``reason`` (empty on
     success); a trajectory the robot cannot follow at all (out of reach, no IK solution) is a
     failure whose reason is the error's message, not an exception. ``delicate`` (the
-    deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``).
+    deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``);
+    ``events`` caption the video (``sim.task.captions``). A video that cannot be rendered
+    raises ``sim.world.render.RenderError`` (the run is not a failure of the trajectory).
     """
     from sim.task.replay import execute_and_score
+    from sim.world.render import RenderError
 
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
-                                    video=video, delicate=delicate)
+                                    video=video, delicate=delicate, events=events)
+    except RenderError:
+        raise
     except (ValueError, RuntimeError) as error:
         return {"task": task, "success": False, "reason": f"not executable: {error}"}
     record = outcome.as_dict()

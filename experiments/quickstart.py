@@ -88,7 +88,10 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     video_path = out / "quickstart.mp4" if video else None
     delicate = [(start, end) for start, end, _ in split.segments]
     print("   (the moves between the delicate motions lifted over vessels in their way)")
-    record = _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate)
+    from sim.task.captions import segment_events
+
+    record = _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate,
+                      segment_events("pouring", split.segments))
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
         print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")
@@ -123,8 +126,10 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
                             tuple(files))
 
 
-def _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate):
-    """Execute with a video; without one (saying why) when offscreen GL is unavailable."""
+def _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate,
+             events=None):
+    """Execute with a video (captioned with ``events``); without one (saying why) when
+    offscreen GL is unavailable."""
     rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
     if video_path is not None:
         try:
@@ -133,7 +138,8 @@ def _execute(execute_generated, human, trajectory, targets, seed, video_path, de
             RenderError = RuntimeError  # noqa: N806
         try:
             return execute_generated("pouring", dict(human.objects), trajectory, human.rate,
-                                     targets, rng, video=video_path, delicate=delicate)
+                                     targets, rng, video=video_path, delicate=delicate,
+                                     events=events)
         except RenderError as error:
             print(f"   (no video: offscreen rendering failed: {error})")
             rng = np.random.default_rng(derived_seed(seed, "quickstart granules"))
