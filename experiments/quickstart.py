@@ -91,7 +91,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     from sim.task.captions import segment_events
 
     record = _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate,
-                      segment_events("pouring", split.segments))
+                      segment_events("pouring", split.events))
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
         print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")

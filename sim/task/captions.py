@@ -46,12 +46,13 @@ def label_events(labels: np.ndarray | Sequence[str]) -> list[Event]:
 
 
 def segment_events(task: str, segments: Sequence[tuple[int, int, str]]) -> list[Event]:
-    """Events of a generated trajectory from its delicate segments ``(start, end, obj)``."""
+    """Events of a generated trajectory from the deduction's events ``(start, end, obj)``
+    (pass the merged events, not the raw segments, or one pour shows as two). Objects that
+    name no action of the task (the background of pouring and jam) get no caption."""
     if task not in _SEGMENT_TEXT:
         raise ValueError(f"unknown task {task!r}; the tasks are {', '.join(_SEGMENT_TEXT)}")
     texts = _SEGMENT_TEXT[task]
-    return [(int(start), int(end), texts.get(obj, f"work on {obj}"))
-            for start, end, obj in segments]
+    return [(int(start), int(end), texts[obj]) for start, end, obj in segments if obj in texts]
 
 
 def execution_captions(events: Sequence[Event], rate: float, *, time_scale: float = 1.0,
