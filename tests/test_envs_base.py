@@ -123,7 +123,7 @@ def test_bad_actions_and_calls_before_reset_are_refused() -> None:
     with pytest.raises(ValueError, match="finite"):
         env.step(np.full(6, np.nan))
     with pytest.raises(ValueError, match="render_mode"):
-        FruitJamEnv(render_mode="human")
+        FruitJamEnv(render_mode="ascii")
 
 
 def test_rgb_array_frames_show_the_scene_also_with_granules() -> None:

@@ -90,3 +90,53 @@ def test_missing_gl_gives_a_clear_error() -> None:
                             env=environment, timeout=60)
     assert result.returncode != 0
     assert "RenderError" in result.stderr and "MUJOCO_GL=egl" in result.stderr
+
+
+# --- what a person watches: colours, camera, caption (render time only) -----------------
+POURING = {"B": (0.30, 0.10, 0, 0), "C": (0.30, -0.10, 0, 0), "D": (0.38, 0.0, 0, 0),
+           "E": (0.25, -0.28, 0, 0)}
+
+
+def test_object_colours_are_the_figures_colours() -> None:
+    from matplotlib.colors import to_rgb
+
+    from experiments.plots import OBJECT_COLOURS
+
+    for name, colour in render.OBJECT_COLOURS.items():
+        assert np.allclose(render.rgba(colour)[:3], to_rgb(OBJECT_COLOURS[name]), atol=1 / 255)
+
+
+def test_video_frames_colour_the_vessels_without_touching_the_model() -> None:
+    built = scene.build_scene("pouring", POURING, granules=False)
+    model = built.model
+    before = model.geom_rgba.copy(), model.vis.global_.offwidth
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_forward(model, data)
+    recorder = render.video_recorder(built, (800, 600),
+                                     [render.Caption(0.0, 1.0, "pour into C")])
+    frame = recorder.render(data).astype(int)
+    recorder.close()
+    assert frame.shape == (600, 800, 3)
+    assert np.array_equal(model.geom_rgba, before[0]) and model.vis.global_.offwidth == before[1]
+    # Gold B: red and green high, blue low; purple E: blue above green. Both visible.
+    gold = (frame[..., 0] > 150) & (frame[..., 1] > 120) & (frame[..., 2] < 80)
+    purple = (frame[..., 2] > frame[..., 1] + 40) & (frame[..., 0] > frame[..., 1] + 20)
+    assert gold.sum() > 200 and purple.sum() > 200
+    bar = frame[-int(render.CAPTION_HEIGHT * 600):]
+    assert (bar.max(axis=2) > 200).mean() > 0.005  # white text on the dark bar
+    assert np.median(bar) < 60
+    with pytest.raises(ValueError, match="at least 640x480"):
+        render.video_recorder(built, (320, 240))
+
+
+def test_the_caption_follows_the_clock() -> None:
+    captions = [render.Caption(0.0, 1.0, "pour into B"), render.Caption(1.5, 2.0, "pour into C")]
+    assert render.caption_at(captions, 0.5) == "pour into B"
+    assert render.caption_at(captions, 1.2) == ""
+    assert render.caption_at(captions, 2.0) == "pour into C"
+    blank = np.zeros((480, 640, 3), np.uint8)
+    one, other = render.draw_caption(blank, "pour into B", 1.0), render.draw_caption(
+        blank, "pour into C", 1.0)
+    assert one.shape == blank.shape and np.any(one != other)
+    assert not np.any(one[: 480 - int(render.CAPTION_HEIGHT * 480) - 1])  # only the bar

@@ -136,6 +136,12 @@ def training_deduction(task: str, demos: int, seed: int, **variant_args: Any) ->
     return deduce(shown)
 
 
+def hold_still(observation: Mapping[str, np.ndarray]) -> np.ndarray:
+    """A ``module:function`` policy (``sim.envs.rollout:hold_still``): command the joint
+    angles the arm has now, (6,) rad; the smallest example of the callable interface."""
+    return np.asarray(observation["joint_pos"], dtype=np.float64).copy()
+
+
 def load_callable(spec: str) -> Callable[..., Any]:
     """``"package.module:function"`` -> the object (one line naming what is missing)."""
     module_name, colon, attribute = spec.partition(":")
