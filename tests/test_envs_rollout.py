@@ -6,8 +6,7 @@ import gymnasium
 import numpy as np
 import pytest
 
-from sim.envs import COFFEE_ID, FRUIT_JAM_ID
-from sim.envs import rollout
+from sim.envs import COFFEE_ID, FRUIT_JAM_ID, rollout
 
 
 def test_the_person_demonstrates_on_the_table_reset_drew() -> None:

@@ -8,10 +8,10 @@ person (``sim.envs.rollout.PersonPolicy``) demonstrates on that very table, and 
 tool trajectory is executed through ``env.step`` as joint-position actions, so the dataset
 holds the observations, actions, rewards, terminations and truncations exactly as the
 environment gave them (:class:`EpisodeRecorder`, then ``minari.create_dataset_from_buffers``:
-Minari's own ``DataCollector`` needs jax, which nothing else here does). An episode ends on success (terminated), at
-``max_episode_steps`` (truncated), or when the trajectory is played out and held still
-(Minari marks that last step truncated). A table whose trajectory the arm cannot follow is
-skipped and the next seed taken; every episode's seed is in its Minari metadata (``seed``).
+Minari's own ``DataCollector`` needs jax, which nothing else here does). An episode ends on
+success (terminated), at ``max_episode_steps`` (truncated), or when the trajectory is played
+out and held still (then its last step is marked truncated, as Minari does). A table whose
+trajectory the arm cannot follow is skipped and the next seed taken; every episode's seed is in its Minari metadata (``seed``).
 ``--policy deduced`` records the deduced policy instead (``deduction.deduce`` on ``--demos``
 of the person's demonstrations on tables of their own, ``sim.envs.rollout``).
 
@@ -178,7 +178,8 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # code_permalink: none outside the project
         dataset = minari.create_dataset_from_buffers(
-            dataset_id=name, buffer=collector.buffers(), env=env.spec, eval_env=env.spec, algorithm_name=f"{policy} policy",
+            dataset_id=name, buffer=collector.buffers(), env=env.spec, eval_env=env.spec,
+            algorithm_name=f"{policy} policy",
             author=AUTHOR, author_email="(none)", code_permalink="sim/envs/dataset.py",
             description=(f"{task} {variant_args}: {episodes} episodes of the {policy} policy, "
                          f"reset seeds from {seed} (each episode's seed in its metadata); "
