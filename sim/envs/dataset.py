@@ -11,7 +11,8 @@ environment gave them (:class:`EpisodeRecorder`, then ``minari.create_dataset_fr
 Minari's own ``DataCollector`` needs jax, which nothing else here does). An episode ends on
 success (terminated), at ``max_episode_steps`` (truncated), or when the trajectory is played
 out and held still (then its last step is marked truncated, as Minari does). A table whose
-trajectory the arm cannot follow is skipped and the next seed taken; every episode's seed is in its Minari metadata (``seed``).
+trajectory the arm cannot follow is skipped and the next seed taken; every episode's seed is
+in its Minari metadata (``seed``).
 ``--policy deduced`` records the deduced policy instead (``deduction.deduce`` on ``--demos``
 of the person's demonstrations on tables of their own, ``sim.envs.rollout``).
 
