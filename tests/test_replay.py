@@ -140,3 +140,23 @@ def test_speed_limit_scale_brings_commands_within_table_4_2() -> None:
     assert replay.speed_limit_scale(trajectory) == pytest.approx(2.2)
     qd[3, 5] = 10.0 * MAX_JOINT_SPEED[5]
     assert replay.speed_limit_scale(JointTrajectory(times, np.zeros((10, 6)), qd)) == 4.0
+
+
+def test_replay_video_is_640x480_captioned_and_refuses_smaller(
+        jam_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import imageio.v2 as imageio
+
+    from sim.world.render import CAPTION_HEIGHT
+
+    out = tmp_path / "jam.mp4"
+    status, _, err = _run(capsys, "replay", str(jam_file), "--demo", "0", "--video", str(out))
+    assert status == 0, err
+    with imageio.get_reader(out) as reader:
+        frames = [frame for frame in reader]
+    assert frames[0].shape == (480, 640, 3)
+    bars = [frame[-int(CAPTION_HEIGHT * 480):].astype(int) for frame in frames]
+    # the time changes in every caption; the action text changes between the labelled runs
+    assert np.abs(bars[0] - bars[len(bars) // 2]).mean() > 0.5
+    status, _, err = _run(capsys, "replay", str(jam_file), "--demo", "0", "--video",
+                          str(out), "--video-size", "320x240")
+    assert status == 2 and "at least 640x480" in err
