@@ -5,7 +5,7 @@
 executes demonstration K of a dataset file on the RV-2A in the task's scene (the task comes
 from the file's metadata) and prints one JSON object with ``success`` and the task's scores.
 
-    python -m sim view FILE --demo K [--speed 1.0] [--task TASK]
+    python -m sim view FILE --demo K [--speed 1.0] [--task TASK --targets B,C]
 
 does the same in MuJoCo's interactive viewer, at ``--speed`` times real time (needs a display).
 """
@@ -39,6 +39,8 @@ def _parser() -> argparse.ArgumentParser:
     view.add_argument("--demo", type=int, default=0, help="demonstration index, from 0")
     view.add_argument("--task", choices=("pouring", "coffee", "jam"), default=None,
                       help="the task, for a file without metadata (a .csv)")
+    view.add_argument("--targets", default=None,
+                      help="intended vessels, e.g. B,C, for a file without metadata")
     view.add_argument("--speed", type=float, default=1.0,
                       help="simulated seconds per real second (0: as fast as it runs)")
     view.add_argument("--move-targets", action="store_true",
@@ -63,7 +65,8 @@ def _view(arguments: argparse.Namespace) -> int:
     if arguments.speed < 0:
         raise ValueError(f"--speed must be non-negative; got {arguments.speed}")
     result = replay(arguments.file, arguments.demo, move=arguments.move_targets,
-                    seed=arguments.seed, watch=arguments.speed, task=arguments.task)
+                    seed=arguments.seed, watch=arguments.speed, task=arguments.task,
+                    targets=arguments.targets.split(",") if arguments.targets else None)
     print(json.dumps(result))
     return 0
 

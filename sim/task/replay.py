@@ -286,17 +286,18 @@ def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Seq
 def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path | None = None,
            seed: int = 0, robot: bool = True, progress: bool = False,
            video_size: tuple[int, int] | None = None, watch: float | None = None,
-           task: str | None = None) -> dict[str, Any]:
+           task: str | None = None, targets: Sequence[str] | None = None) -> dict[str, Any]:
     """Execute demonstration ``demo`` of a dataset file on the robot and score it.
 
     ``video`` writes an mp4 (``video_size`` px) and ``watch`` shows the run in the interactive
     viewer at that many times real time, both captioned with the demonstration's labelled
-    actions; ``task`` names the task of a file without metadata (a CSV).
+    actions; ``task`` and ``targets`` (the intended vessels or jar kinds) stand in for the
+    metadata of a file without it (a CSV).
 
     Returns the JSON-able outcome (``success``, the task's scores, the execution facts, the
     file, demonstration index and the environment used).
     """
-    metadata = load_metadata(path) or {}
+    metadata = (load_metadata(path) or {}) if Path(path).suffix == ".npz" else {}
     task = task or metadata.get("task")
     if task not in grasps.TASKS:
         raise ValueError(f"{path}: metadata 'task' (or --task) must be one of "
@@ -307,7 +308,7 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
                          f"got --demo {demo}")
     chosen = demonstrations[demo]
     labels = None if chosen.labels is None else [str(s) for s in chosen.labels]
-    targets = intended_targets(task, metadata, labels)
+    targets = list(targets) if targets else intended_targets(task, metadata, labels)
     if task == "pouring" and not targets:
         raise ValueError(f"{path}: demonstration {demo} names no pouring targets (metadata "
                          "'targets' or 'pour:<vessel>' labels)")
