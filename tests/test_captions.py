@@ -14,6 +14,7 @@ def test_labels_become_events_with_their_sample_ranges() -> None:
     assert captions.label_events(labels) == [
         (1, 2, "pour into B"), (4, 4, "pour into C"), (5, 5, "scoop from the jar"),
         (6, 6, "spread jam on the toast")]
+    assert captions.label_events(["pour:B"], "coffee") == [(0, 0, "empty the spoon into B")]
     with pytest.raises(ValueError, match="unknown action"):
         captions.label_text("throw", "B")
 

@@ -140,3 +140,10 @@ def test_the_caption_follows_the_clock() -> None:
         blank, "pour into C", 1.0)
     assert one.shape == blank.shape and np.any(one != other)
     assert not np.any(one[: 480 - int(render.CAPTION_HEIGHT * 480) - 1])  # only the bar
+
+
+def test_the_overview_looks_halfway_to_the_props() -> None:
+    built = scene.build_scene("jam", JAM, granules=False, robot=False)
+    x, y, z = render.scene_lookat(built)
+    assert (x, y) == pytest.approx(((0.30 + 0.465) / 2, (0.0 + 0.045) / 2))
+    assert z == render.OVERVIEW_LOOKAT[2]

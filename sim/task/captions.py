@@ -26,22 +26,25 @@ _ACTION_TEXT = {"pour": "pour into {}", "scoop": "scoop from {}", "stir": "stir 
 # deduction: the object only). Coffee's B is where the spoon is emptied and then stirs.
 _SEGMENT_TEXT = {
     "pouring": {name: f"pour into {name}" for name in ("B", "C", "D", "E")},
-    "coffee": {"B": "empty the spoon into B, stir", BACKGROUND: "scoop from a jar"},
+    "coffee": {"B": "empty the spoon into B, stir in B", BACKGROUND: "scoop from a jar"},
     "jam": {"jar": "scoop jam from the jar", "toast": "spread jam on the toast"},
 }
 
 
-def label_text(action: str, target: str) -> str:
-    """``("pour", "C")`` -> ``"pour into C"``; ``("scoop", "jar")`` -> ``"scoop from the jar"``."""
+def label_text(action: str, target: str, task: str | None = None) -> str:
+    """``("pour", "C")`` -> ``"pour into C"``; ``("scoop", "jar")`` -> ``"scoop from the jar"``;
+    in coffee (``task="coffee"``) ``pour`` is emptying the spoon into the cup."""
     if action not in _ACTION_TEXT:
         raise ValueError(f"unknown action {action!r}; the actions are {', '.join(_ACTION_TEXT)}")
     name = target if len(target) == 1 else f"the {target}"
+    if task == "coffee" and action == "pour":
+        return f"empty the spoon into {name}"
     return _ACTION_TEXT[action].format(name)
 
 
-def label_events(labels: np.ndarray | Sequence[str]) -> list[Event]:
+def label_events(labels: np.ndarray | Sequence[str], task: str | None = None) -> list[Event]:
     """The labelled actions of a demonstration, (start, end, text) per run of a label."""
-    return [(run.start, run.end, label_text(run.action, run.target))
+    return [(run.start, run.end, label_text(run.action, run.target, task))
             for run in label_runs(np.asarray(labels, dtype=np.str_))]
 
 

@@ -318,7 +318,7 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
     outcome = execute_and_score(task, objects, np.asarray(chosen.poses), chosen.rate,
                                 targets=targets, rng=np.random.default_rng(seed), video=video,
                                 video_size=video_size, watch=watch,
-                                events=label_events(labels) if labels else None,
+                                events=label_events(labels, task) if labels else None,
                                 robot=robot, progress=progress)
     return {**outcome.as_dict(), "file": str(path), "demo": demo, "moved_targets": move,
             "objects": {k: list(v) for k, v in objects.items()}}

@@ -40,7 +40,7 @@ VIDEO_SIZE = (640, 480)  # px, width x height of videos unless asked for more
 # x 0.2-0.5 m) from the robot's front right, so that the arm is seen from the side and the
 # props stand in front of it; distance and height chosen on frames of pours (the arm at its
 # tallest and the near vessels stay in the 45 degree view).
-OVERVIEW_LOOKAT = (0.30, 0.0, 0.20)  # m, world
+OVERVIEW_LOOKAT = (0.30, 0.0, 0.20)  # m, world; videos move it halfway to their props' centre
 OVERVIEW_DISTANCE = 1.35  # m
 OVERVIEW_AZIMUTH = 125.0  # deg, about world z from +x
 OVERVIEW_ELEVATION = -25.0  # deg
@@ -139,11 +139,21 @@ def display_model(model: mujoco.MjModel, width: int, height: int,
     return shown
 
 
-def overview_camera() -> mujoco.MjvCamera:
-    """The :data:`OVERVIEW` free camera."""
+def scene_lookat(scene: Scene) -> tuple[float, float, float]:
+    """Where the overview camera of ``scene`` looks: halfway from :data:`OVERVIEW_LOOKAT` to
+    the centre of the scene's props (coffee's jars stand further out than the vessels)."""
+    if not scene.objects:
+        return OVERVIEW_LOOKAT
+    centre = np.mean([pose[:2] for pose in scene.objects.values()], axis=0)
+    x, y = (np.asarray(OVERVIEW_LOOKAT[:2]) + centre) / 2.0
+    return float(x), float(y), OVERVIEW_LOOKAT[2]
+
+
+def overview_camera(lookat: Sequence[float] = OVERVIEW_LOOKAT) -> mujoco.MjvCamera:
+    """The :data:`OVERVIEW` free camera, looking at ``lookat`` (m, world)."""
     camera = mujoco.MjvCamera()
     camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-    camera.lookat[:] = OVERVIEW_LOOKAT
+    camera.lookat[:] = lookat
     camera.distance, camera.azimuth = OVERVIEW_DISTANCE, OVERVIEW_AZIMUTH
     camera.elevation = OVERVIEW_ELEVATION
     return camera
@@ -204,12 +214,15 @@ class FrameRecorder:
         Draw the floor and walls (:func:`add_surroundings`).
     captions : sequence of Caption, optional
         With it, every frame carries a caption bar: the event at ``data.time`` and the time.
+    lookat : (x, y, z), optional
+        Where the :data:`OVERVIEW` camera looks, m (default :data:`OVERVIEW_LOOKAT`).
     """
 
     def __init__(self, model: mujoco.MjModel, width: int = 320, height: int = 240,
                  camera: str = DEFAULT_CAMERA, every: int = 5,
                  colours: Mapping[int, np.ndarray] | None = None, surroundings: bool = False,
-                 captions: Sequence[Caption] | None = None) -> None:
+                 captions: Sequence[Caption] | None = None,
+                 lookat: Sequence[float] = OVERVIEW_LOOKAT) -> None:
         if camera != OVERVIEW and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA,
                                                     camera) < 0:
             names = [OVERVIEW] + [model.camera(i).name for i in range(model.ncam)]
@@ -230,13 +243,14 @@ class FrameRecorder:
                 "before mujoco is imported."
             ) from error
         self.camera, self.every, self.surroundings = camera, every, surroundings
+        self.lookat = tuple(float(v) for v in lookat)
         self.captions: tuple[Caption, ...] | None = None if captions is None else tuple(captions)
         self.frames: list[np.ndarray] = []
         self._calls = 0
 
     def render(self, data: mujoco.MjData) -> np.ndarray:
         """One frame of the current state, shape (height, width, 3) uint8."""
-        camera = overview_camera() if self.camera == OVERVIEW else self.camera
+        camera = overview_camera(self.lookat) if self.camera == OVERVIEW else self.camera
         self._renderer.update_scene(data, camera=camera)
         if self.surroundings:
             add_surroundings(self._renderer.scene)
@@ -265,7 +279,7 @@ def video_recorder(scene: Scene, size: tuple[int, int] = VIDEO_SIZE,
         raise ValueError(f"video size must be at least {VIDEO_SIZE[0]}x{VIDEO_SIZE[1]}; got "
                          f"{width}x{height}")
     return FrameRecorder(scene.model, width, height, OVERVIEW, colours=object_colours(scene),
-                         surroundings=True, captions=captions)
+                         surroundings=True, captions=captions, lookat=scene_lookat(scene))
 
 
 def write_video(frames: list[np.ndarray], path: str | Path, fps: float = VIDEO_FPS) -> Path:
