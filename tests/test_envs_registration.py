@@ -51,10 +51,16 @@ def test_check_env_passes_with_tool_delta_actions() -> None:
 
 
 def check(env: gymnasium.Env) -> None:
-    """check_env on the unwrapped env; only the declined recommendations may be warned."""
+    """check_env on the unwrapped env; only the declined recommendations may be warned.
+
+    check_env makes the env in every render mode; "human" opens a window, which needs a
+    display: tests/test_viewer.py checks it under Xvfb, here only "rgb_array" is made."""
+    env = env.unwrapped
+    assert "human" in env.metadata["render_modes"]
+    env.metadata = {**env.metadata, "render_modes": ["rgb_array"]}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        check_env(env.unwrapped)
+        check_env(env)
     unexpected = [str(w.message) for w in caught
                   if not any(text in str(w.message) for text in ACCEPTED_WARNINGS)]
     assert not unexpected
