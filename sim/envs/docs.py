@@ -45,9 +45,9 @@ _OBSERVATION_ROWS = """| `joint_pos` | (6,) | joint angles J1..J6, rad |
 _COMMON_ARGUMENTS = """| `action_type` | `ActionType` | `'joint_position'` | see the action space |
     | `joint_speed_limit` | `bool` | `True` | limit each command to the Table 4.2 joint speeds |
     | `success_reward` | `float` | `1.0` | reward added on the step that succeeds |
-    | `render_mode` | `str \\| None` | `None` | `None`, `"rgb_array"` or `"human"` (MuJoCo's viewer, needs a display) |
-    | `width` | `int` | `320` | frame width, pixels (at most 640) |
-    | `height` | `int` | `240` | frame height, pixels (at most 480) |
+    | `render_mode` | `str \\| None` | `None` | `None`, `"rgb_array"`, `"human"` (the viewer) |
+    | `width` | `int` | `320` | frame width, pixels |
+    | `height` | `int` | `240` | frame height, pixels |
     | `camera` | `str` | `'front'` | camera of the lab: `"front"` or `"top"` |"""
 
 _EPISODE_END = """The episode terminates on the step the task succeeds (``info["success"]``). It is
