@@ -38,7 +38,8 @@ def test_an_evaluation_reports_success_interval_and_return(tmp_path: Path, capsy
     printed = capsys.readouterr().out
     assert status == 0
     report = json.loads(out.read_text())
-    assert report["episodes"] == 2 and report["table"] == evaluate.EVALUATION_TABLES[FRUIT_JAM_ID].name
+    assert report["episodes"] == 2
+    assert report["table"] == evaluate.EVALUATION_TABLES[FRUIT_JAM_ID].name
     assert [r["seed"] for r in report["results"]] == [evaluate.FIRST_SEED,
                                                       evaluate.FIRST_SEED + 1]
     assert report["interval"] == pytest.approx(list(_wilson(report["successes"], 2)))
