@@ -96,9 +96,12 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     video_path = out / "quickstart.mp4" if video else None
     delicate = [(start, end) for start, end, _ in split.segments]
     print("   (the moves between the delicate motions lifted over vessels in their way)")
+    from sim.task.captions import segment_events
+
     record = execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
                                np.random.default_rng(derived_seed(seed, "quickstart granules")),
-                               video=video_path, delicate=delicate)
+                               video=video_path, delicate=delicate,
+                               events=segment_events("pouring", split.events))
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
         print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")

@@ -18,11 +18,11 @@ def test_no_video_asked_no_recorder() -> None:
 def test_without_the_video_extra_no_recorder_and_one_warning(monkeypatch) -> None:
     monkeypatch.setattr(extras, "_warned", set())
     hide(monkeypatch, "imageio")
-    model = scenes.build_scene("jam", {"jar": (0.5, 0.0, 0.0, 0.0),
-                                       "toast": (0.33, 0.0, 0.0, 0.0)}).model
+    scene = scenes.build_scene("jam", {"jar": (0.5, 0.0, 0.0, 0.0),
+                                       "toast": (0.33, 0.0, 0.0, 0.0)})
     with pytest.warns(extras.MissingExtraWarning, match="no video run.mp4.*'video' extra"):
-        assert recording.start_recording(model, "run.mp4") is None
-    assert recording.start_recording(model, "again.mp4") is None  # warned once only
+        assert recording.start_recording(scene, "run.mp4") is None
+    assert recording.start_recording(scene, "again.mp4") is None  # warned once only
 
 
 def test_a_video_that_cannot_be_written_costs_only_the_video() -> None:

@@ -16,7 +16,9 @@ from sim.envs.actions import ACTION_TYPES
 from sim.world import layout
 
 CAMERAS = ("front", "top")  # assets/scenes/lab.xml
-MAX_WIDTH, MAX_HEIGHT = 640, 480  # pixels, the lab's offscreen buffer (lab.xml <global>)
+# pixels: sim.world.render grows the offscreen buffer of its render-time model copy to any
+# frame size; past 4096 (a 4K frame) a size is taken for a typo rather than a wish.
+MAX_WIDTH, MAX_HEIGHT = 4096, 4096
 RESET_OPTIONS = ("environment",)  # the keys reset(options=...) knows
 # A given table may stand this far outside the region its objects are sampled from (as far
 # as sim.task.replay.move_targets moves targets for a new environment); farther is a typo,
@@ -50,8 +52,7 @@ def pixels(name: str, value: Any, most: int) -> int:
     if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an int (pixels); got {type(value).__name__} {value!r}")
     if not 1 <= int(value) <= most:
-        raise ValueError(f"{name} must be from 1 to {most} pixels (the lab's offscreen "
-                         f"buffer); got {value}")
+        raise ValueError(f"{name} must be from 1 to {most} pixels; got {value}")
     return int(value)
 
 

@@ -10,27 +10,28 @@ from __future__ import annotations
 import warnings
 from pathlib import Path
 
-import mujoco
-
 from sim import extras
+from sim.world.scene import Scene
 
 
 class VideoWarning(UserWarning):
     """A requested video could not be recorded or written; the run went on without it."""
 
 
-def start_recording(model: mujoco.MjModel, video: str | Path | None):
-    """A ``sim.world.render.FrameRecorder`` of ``model`` for ``video``, or None when no video
-    was asked for or none can be made (then with a warning that names ``video``)."""
+def start_recording(scene: Scene, video: str | Path | None,
+                    size: tuple[int, int] | None = None):
+    """The video recorder (``sim.world.render.video_recorder``, ``size`` px, default 640x480)
+    of ``scene`` for ``video``, or None when no video was asked for or none can be made (then
+    with a warning that names ``video``)."""
     if video is None:
         return None
     if not extras.available("video"):
         extras.warn_missing("video", f"no video {video}")
         return None
-    from sim.world.render import FrameRecorder, RenderError
+    from sim.world.render import VIDEO_SIZE, RenderError, video_recorder
 
     try:
-        return FrameRecorder(model)
+        return video_recorder(scene, size or VIDEO_SIZE)
     except RenderError as error:
         warnings.warn(f"no video {video}: {error}", VideoWarning, stacklevel=2)
         return None

@@ -22,6 +22,7 @@ from sim.robot.resampling import COMMAND_RATE, resample_poses
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 from sim.robot.trajectory import tool_to_joint_trajectory
 from sim.task import recording, scoring
+from sim.task.captions import label_events
 from sim.world import clearance, layout, props
 from sim.world import scene as scenes
 
@@ -72,6 +73,9 @@ def execute_and_score(
     rng: np.random.Generator | None = None,
     seed: int | None = None,
     video: str | Path | None = None,
+    video_size: tuple[int, int] | None = None,
+    events: Sequence[tuple[int, int, str]] | None = None,
+    watch: float | None = None,
     robot: bool = True,
     slow_to_limits: bool = True,
     delicate: Sequence[tuple[int, int]] | None = None,
@@ -96,8 +100,18 @@ def execute_and_score(
     seed : int, optional
         Instead of ``rng``: ``numpy.random.default_rng(seed)``.
     video : path, optional
-        Write an mp4 of the run (camera "front", 320x240); without the ``video`` extra or
-        offscreen GL the run goes on without it, with a warning (``sim.task.recording``).
+        Write an mp4 of the run (``sim.world.render.video_recorder``: the overview camera,
+        the figures' colours, a caption line with the current event and the time); without
+        the ``video`` extra or offscreen GL the run goes on without it, with a warning
+        (``sim.task.recording``).
+    video_size : (width, height), optional
+        Frame size of the video, px; at least and by default 640x480.
+    events : sequence of (start, end, text), optional
+        Inclusive sample ranges of ``tool_trajectory`` and their captions
+        (``sim.task.captions``); without them the caption shows only the time.
+    watch : float, optional
+        Show the run in MuJoCo's interactive viewer at ``watch`` times real time
+        (``sim.world.viewer``; refused where no display exists).
     robot : bool
         Execute on the RV-2A (IK, servos). False moves the flange kinematically along the
         trajectory (a mocap body), for scoring without the arm; the tool then passes through
@@ -128,12 +142,31 @@ def execute_and_score(
         poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)
-    recorder = recording.start_recording(model, video)  # None (warned) when none can be made
+    recorder = recording.start_recording(scene, video, video_size)  # None (warned) if none
+    viewer = None
+    if watch is not None:
+        from sim.world.render import object_colours
+        from sim.world.viewer import LiveViewer
+
+        viewer = LiveViewer(model, data, colours=object_colours(scene), captions=[],
+                            speed=watch)
 
     def observe(_: int, __: mujoco.MjModel, state: mujoco.MjData) -> None:
         monitor.observe(state)
         if recorder is not None:
             recorder.observe(state)
+        if viewer is not None and viewer.is_running:
+            viewer.sync(state)
+
+    def caption(time_scale: float) -> None:
+        from sim.task.captions import execution_captions
+
+        captions = execution_captions(events or [], rate, time_scale=time_scale,
+                                      offset=SETTLE_BEFORE)
+        for shown in (recorder, viewer):
+            if shown is not None:
+                shown.captions = captions
+
 
     execution: dict[str, Any]
     if robot:
@@ -144,6 +177,7 @@ def execute_and_score(
             if time_scale > 1.0:
                 commanded = tool_to_joint_trajectory(poses, rate / time_scale,
                                                      scene.tool.tool_in_flange, HOME)
+        caption(time_scale)
         joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
         set_configuration(model, data, joints.q[0])
         _start_granules(scene, data, rng)
@@ -160,6 +194,7 @@ def execute_and_score(
         flanges = grasps.flange_pose_from_tool(
             _pad_poses(resampled, SETTLE_BEFORE, SETTLE_AFTER), scene.tool)
         substeps = int(round(1.0 / (COMMAND_RATE * model.opt.timestep)))
+        caption(1.0)
         scenes.set_mocap_flange(scene, data, flanges[0])
         _start_granules(scene, data, rng)
         for step in range(1, len(flanges)):
@@ -167,6 +202,8 @@ def execute_and_score(
             mujoco.mj_step(model, data, nstep=substeps)
             observe(step, model, data)
         execution = {}
+    if viewer is not None:
+        viewer.close()
     if lifted is not None:
         execution["move_lifts_m"] = [round(lift, 4) for lift in lifted.lifts]
     if recording.finish_recording(recorder, video) is not None:
@@ -244,11 +281,14 @@ def move_targets(task: str, objects: Mapping[str, Sequence[float]], targets: Seq
 
 
 def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path | None = None,
-           seed: int = 0, robot: bool = True, progress: bool = False, task: str | None = None,
-           targets: Sequence[str] | None = None) -> dict[str, Any]:
+           seed: int = 0, robot: bool = True, progress: bool = False,
+           video_size: tuple[int, int] | None = None, watch: float | None = None,
+           task: str | None = None, targets: Sequence[str] | None = None) -> dict[str, Any]:
     """Execute demonstration ``demo`` of a dataset file on the robot and score it.
 
-    ``task`` and ``targets`` stand in for the file's metadata (a CSV file has none) or
+    ``video`` writes an mp4 (``video_size`` px) and ``watch`` shows the run in the interactive
+    viewer at that many times real time, both captioned with the demonstration's labelled
+    actions. ``task`` and ``targets`` stand in for the file's metadata (a CSV file has none) or
     override it. Returns the JSON-able outcome (``success``, the task's scores, the execution
     facts with ``video`` when one was written, the file, demonstration index, the
     environment used).
@@ -287,6 +327,8 @@ def replay(path: str | Path, demo: int, *, move: bool = False, video: str | Path
         objects = move_targets(task, objects, wanted, np.random.default_rng(seed))
     outcome = execute_and_score(task, objects, np.asarray(chosen.poses), chosen.rate,
                                 targets=wanted, rng=np.random.default_rng(seed), video=video,
+                                video_size=video_size, watch=watch,
+                                events=label_events(labels, task) if labels else None,
                                 robot=robot, progress=progress)
     return {**outcome.as_dict(), "file": str(path), "demo": demo, "moved_targets": move,
             "objects": {k: list(v) for k, v in objects.items()}}
