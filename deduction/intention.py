@@ -10,6 +10,7 @@ import numpy as np
 
 from deduction.demonstration import Demonstration, Segment
 from deduction.events import merge_events
+from deduction.precedence import Match, Precedence, learn_precedence
 from deduction.preprocess import prepare
 from deduction.validation import validate
 
@@ -41,6 +42,11 @@ class Deduction:
         Object names in index order.
     min_samples : int
         ``m``.
+    matches : tuple of tuple of Match
+        Per segment of ``segments``, per training demonstration (input order, ``V*`` left
+        out): where the similar function matched that delicate motion best in it, and how
+        well (:class:`deduction.precedence.Match`); :attr:`precedence` orders ``events`` by
+        them. Empty for a Deduction built without them.
     """
 
     validating_index: int
@@ -52,11 +58,18 @@ class Deduction:
     validating: Demonstration
     object_names: tuple[str, ...]
     min_samples: int
+    matches: tuple[tuple[Match, ...], ...] = ()
 
     @property
     def rate(self) -> float:
         """Sampling rate of the demonstrations, Hz."""
         return self.validating.rate
+
+    @property
+    def precedence(self) -> Precedence:
+        """The partial order over ``events`` that every demonstration kept
+        (:func:`deduction.precedence.learn_precedence`; ``print`` it)."""
+        return learn_precedence(self.events, self.segments, self.matches, self.min_samples)
 
 
 def deduce(
@@ -107,6 +120,12 @@ def deduce(
     motion_indices = tuple(
         tuple(Segment(n, l, names[s]) for n, l, s in r.segments) for r in results
     )
+    training = [r for r in range(len(demonstrations)) if r != best]
+    matches = tuple(
+        tuple(Match(r, start, end, error)
+              for r, (start, end, error) in zip(training, per_segment, strict=True))
+        for per_segment in results[best].matches
+    )
     validating = Demonstration(
         prepared.poses[best],
         dict(zip(names, prepared.objects[best], strict=True)),
@@ -123,4 +142,5 @@ def deduce(
         validating=validating,
         object_names=names,
         min_samples=prepared.min_samples,
+        matches=matches,
     )

@@ -30,6 +30,10 @@ class ValidationResult:
 
     total_error: float  # E*(V), in scaled units
     segments: tuple[tuple[int, int, int], ...]  # (n, l, s), inclusive samples, object index
+    # per segment, per training demonstration (input order without V): where the similar
+    # function matched it best, (first, last) sample of that demonstration (path index / 2),
+    # and that demonstration's own E_sim of the segment (deduction.precedence reads them)
+    matches: tuple[tuple[tuple[float, float, float], ...], ...] = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,11 +41,14 @@ class SimilarTables:
     """The similar function of every (training demonstration, object, candidate).
 
     ``paths`` (R', S, L_P max, 7) the resampled moved training trajectories; ``delicate``
-    (S, L, L) ``E_D``; ``first, second, before_last, last`` (R', S, L, L) path indices.
+    (S, L, L) ``E_D``; ``similar`` (R', S, L, L) each training demonstration's own ``E_sim``
+    (``delicate`` is its maximum); ``first, second, before_last, last`` (R', S, L, L) path
+    indices.
     """
 
     paths: np.ndarray
     delicate: np.ndarray
+    similar: np.ndarray
     first: np.ndarray
     second: np.ndarray
     before_last: np.ndarray
@@ -70,7 +77,7 @@ def similar_for(prepared: Prepared, index: int, max_samples: int, bound: float) 
             errors[i, s], first[i, s], second[i, s], before_last[i, s], last[i, s] = (
                 similar_tables(path, validating, prepared.min_samples, max_samples, bound)
             )
-    return SimilarTables(paths, errors.max(axis=0), first, second, before_last, last)
+    return SimilarTables(paths, errors.max(axis=0), errors, first, second, before_last, last)
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,4 +161,17 @@ def validate(prepared: Prepared, index: int) -> ValidationResult:
             f"demonstration {index}: no motion index has a finite error (no delicate candidate "
             "can be followed by every training demonstration)"
         )
-    return result
+    return ValidationResult(result.total_error, result.segments, matches_of(full, result.segments))
+
+
+def matches_of(
+    tables: SimilarTables, segments: tuple[tuple[int, int, int], ...]
+) -> tuple[tuple[tuple[float, float, float], ...], ...]:
+    """Per segment ``(n, l, s)``, per training demonstration: the first and last sample of its
+    best match (the optimal path's ends ``ρ_1, ρ_λ`` over 2, as ``P`` is resampled at half
+    samples) and its own ``E_sim``."""
+    return tuple(
+        tuple((float(tables.first[i, s, n, l]) / 2.0, float(tables.last[i, s, n, l]) / 2.0,
+               float(tables.similar[i, s, n, l])) for i in range(tables.first.shape[0]))
+        for n, l, s in segments
+    )
