@@ -3,11 +3,12 @@
 Public API::
 
     from deduction import Demonstration, Segment, Deduction, deduce, generate, dtw_position_error
+    from deduction import plan_order, ordered_trajectory  # another order of V*'s events
 """
 
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError, Segment
 from deduction.dtw import dtw_position_error
-from deduction.generate import generate
+from deduction.generate import OrderedTrajectory, generate, ordered_trajectory
 from deduction.intention import Deduction, deduce
 from deduction.io import (
     DemonstrationFileError,
@@ -17,6 +18,8 @@ from deduction.io import (
     save_demonstration_csv,
     save_demonstrations,
 )
+from deduction.plan import OrderPlan, plan_order
+from deduction.precedence import Match, Precedence
 
 __all__ = [
     "BACKGROUND",
@@ -24,6 +27,10 @@ __all__ = [
     "Demonstration",
     "DemonstrationError",
     "DemonstrationFileError",
+    "Match",
+    "OrderPlan",
+    "OrderedTrajectory",
+    "Precedence",
     "Segment",
     "deduce",
     "dtw_position_error",
@@ -31,6 +38,8 @@ __all__ = [
     "load_demonstration_csv",
     "load_demonstrations",
     "load_metadata",
+    "ordered_trajectory",
+    "plan_order",
     "save_demonstration_csv",
     "save_demonstrations",
 ]

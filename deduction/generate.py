@@ -1,18 +1,76 @@
-"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, SPEC.md)."""
+"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, SPEC.md), in ``V*``'s order
+of events or, beyond the dissertation, in another order the demonstrations allow.
+
+In another order, the delicate motions stay exactly as they move with their objects and the
+rate stays; only the moves between them are re-planned. A move that joins what ``V*`` joined
+(the start to ``V*``'s first event, an event to ``V*``'s next one, ``V*``'s last event to the
+end) keeps ``V*``'s time; any other move takes the time its straight length needs at the mean
+tool speed of ``V*``'s own moves (:func:`move_speed`), at least :data:`MIN_MOVE_SAMPLES`, so
+the trajectory's length changes with the order.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from deduction.demonstration import BACKGROUND, DemonstrationError
+from deduction.demonstration import BACKGROUND, DemonstrationError, Segment
 from deduction.moves import hermite_curve
+from deduction.precedence import event_indices
 from deduction.transform import transform_by_object
 
 if TYPE_CHECKING:  # deduction.intention imports nothing from here; the hint only
     from deduction.intention import Deduction
+
+MIN_MOVE_SAMPLES = 2  # a re-planned move spans at least this many samples (one in between)
+MOTIONS = ("own", "by-position")
+
+
+@dataclass(frozen=True, eq=False)
+class OrderedTrajectory:
+    """A generated trajectory with where its delicate motions lie.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (L', 7)
+        At the demonstrations' rate.
+    segments : tuple of Segment
+        The delicate motions at their samples in ``poses``, on the objects they act on.
+    order : tuple of int
+        ``V*``'s events in the order done (indices into ``Deduction.events``).
+    """
+
+    poses: np.ndarray
+    segments: tuple[Segment, ...]
+    order: tuple[int, ...]
+
+    @property
+    def path_length(self) -> float:
+        """Length of the tool's path, metres (sum of the position steps)."""
+        return path_length(self.poses)
+
+
+def path_length(poses: np.ndarray) -> float:
+    """Length of the path of the positions ``poses[:, :3]`` (metres for metres)."""
+    return float(np.linalg.norm(np.diff(np.asarray(poses)[:, :3], axis=0), axis=1).sum())
+
+
+def move_speed(result: Deduction) -> float:
+    """Mean tool speed of ``V*``'s own moves (m/s): their path length over their time, the
+    moves being every stretch outside the delicate motions from the first to the last sample."""
+    poses = np.asarray(result.validating.poses)
+    anchors = [0] + [t for seg in result.segments for t in (seg.start, seg.end)] + [len(poses) - 1]
+    length = samples = 0.0
+    for t0, t1 in zip(anchors[::2], anchors[1::2], strict=True):
+        if t1 > t0:
+            length += path_length(poses[t0 : t1 + 1])
+            samples += t1 - t0
+    if samples == 0 or length == 0.0:
+        raise ValueError("V* has no moves between its delicate motions: no speed to re-plan at")
+    return length / samples * result.rate
 
 
 def _pose7(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
@@ -50,6 +108,8 @@ def generate(
     objects: Mapping[str, Sequence[float]],
     start: Sequence[float] | np.ndarray,
     end: Sequence[float] | np.ndarray,
+    order: Sequence[int | str] | None = None,
+    strict: bool = True,
 ) -> np.ndarray:
     """A tool-pose trajectory doing the deduced intention in a new environment.
 
@@ -61,13 +121,26 @@ def generate(
         Object poses of the new environment (metres, radians); the background may be omitted.
     start, end : array_like, shape (7,)
         Tool pose at the first and the last sample, where it is at rest.
+    order : sequence of int or str, optional
+        ``V*``'s events (indices into ``result.events``, or object names one event acts on) in
+        the order to do them; None is ``V*``'s order exactly. See :func:`ordered_trajectory`.
+    strict : bool
+        Refuse an order that breaks ``result.precedence``; False overrides it on purpose.
 
     Returns
     -------
-    ndarray, shape (L_V*, 7)
+    ndarray, shape (L_V*, 7), or (L', 7) in another order
         Poses at the demonstrations' rate: each delicate motion of ``V*`` moved with its object,
         joined by Hermite curves; quaternions renormalised.
+
+    Raises
+    ------
+    ValueError
+        An order that names an unknown event, drops or repeats one, or (``strict``) breaks
+        the precedence, naming the event or the pair.
     """
+    if order is not None:
+        return ordered_trajectory(result, objects, start, end, order, strict).poses
     start_pose, end_pose = _pose7(start, "start"), _pose7(end, "end")
     validating = result.validating
     poses = np.asarray(validating.poses)
@@ -105,3 +178,127 @@ def _join(out, t0, t1, p0, v0, p1, v1) -> None:
         out[t0 : t1 + 1] = hermite_curve(p0, v0, p1, v1, t0, t1)
     else:
         out[t0] = p0
+
+
+def ordered_trajectory(
+    result: Deduction,
+    objects: Mapping[str, Sequence[float]],
+    start: Sequence[float] | np.ndarray,
+    end: Sequence[float] | np.ndarray,
+    order: Sequence[int | str] | None = None,
+    strict: bool = True,
+    motions: str = "own",
+) -> OrderedTrajectory:
+    """:func:`generate` in ``order``, with where its delicate motions lie (module docstring).
+
+    ``motions="own"``: each event does ``V*``'s own delicate motions on its object.
+    ``"by-position"``: the k-th action done (an event, or events ``Precedence.together``
+    keeps together) does ``V*``'s k-th action's motions, moved from that action's object to
+    this one's: what carries the state of the task (pour k of n tilts further, as the people
+    did) stays in its place in the sequence, for actions of one kind on like objects (the
+    vessels of pouring). ``V*``'s order gives the same trajectory either way.
+    """
+    if motions not in MOTIONS:
+        raise ValueError(f"motions must be one of {MOTIONS}; got {motions!r}")
+    start_pose, end_pose = _pose7(start, "start"), _pose7(end, "end")
+    events = result.events
+    order = tuple(range(len(events))) if order is None else event_indices(events, order)
+    precedence = result.precedence
+    if strict:
+        why = precedence.violation(order)
+        if why is not None:
+            raise ValueError(f"order {list(order)} breaks the learned precedence: {why} "
+                             "(strict=False overrides it)")
+    members = [[seg for seg in result.segments if e.start <= seg.start and seg.end <= e.end]
+               for e in events]
+    slots = _slots(order, precedence.together, motions)
+    identity = [((k,), (k,)) for k in range(len(events))]
+    validating, poses = result.validating, np.asarray(result.validating.poses)
+    targets = _object_poses(objects, result.object_names, {e.obj for e in events})
+    speed = move_speed(result) if slots != identity else 1.0
+    placed: list[tuple[int, np.ndarray, Segment]] = []  # (new start, piece, its segment)
+    cursor, previous = 0, None  # previous slot; None: the start pose
+    anchor_pose = start_pose
+    for slot in slots:
+        motion, owner = slot
+        source = np.asarray(validating.objects[events[motion[0]].obj])
+        obj = events[owner[0]].obj
+        segments = [seg for e in motion for seg in members[e]]
+        pieces = [transform_by_object(poses[seg.start : seg.end + 1], source, targets[obj])
+                  for seg in segments]
+        if _as_validating(previous, slot, len(events)):
+            gap = segments[0].start - (0 if previous is None else events[previous[0][-1]].end)
+        else:
+            gap = _move_samples(anchor_pose, pieces[0][0], speed, result.rate)
+        offset = cursor + gap - segments[0].start
+        for seg, piece in zip(segments, pieces, strict=True):
+            placed.append((seg.start + offset, piece, Segment(seg.start + offset,
+                                                              seg.end + offset, obj)))
+        cursor, anchor_pose, previous = events[motion[-1]].end + offset, pieces[-1][-1], slot
+    if _as_validating(previous, None, len(events)):
+        gap = len(poses) - 1 - events[previous[0][-1]].end
+    else:
+        gap = _move_samples(anchor_pose, end_pose, speed, result.rate)
+    out = _assemble(cursor + gap + 1, placed, start_pose, end_pose)
+    return OrderedTrajectory(out, tuple(p[2] for p in placed), order)
+
+
+Slot = tuple[tuple[int, ...], tuple[int, ...]]  # (events whose motions, events whose object)
+
+
+def _slots(order: tuple[int, ...], together: Sequence[tuple[int, int]], motions: str
+           ) -> list[Slot]:
+    """The places of the trajectory: ``"own"`` one per event, ``"by-position"`` one per
+    action (events kept together), the k-th doing ``V*``'s k-th action's motions."""
+    if motions == "own":
+        return [((e,), (e,)) for e in order]
+    follower = dict(together)
+
+    def actions(sequence: Sequence[int]) -> list[tuple[int, ...]]:
+        groups: list[list[int]] = []
+        for e in sequence:
+            if groups and follower.get(groups[-1][-1]) == e:
+                groups[-1].append(e)
+            else:
+                groups.append([e])
+        return [tuple(g) for g in groups]
+
+    done, own = actions(order), actions(sorted(order))
+    if sorted(done) != sorted(own):
+        raise ValueError(f"order {list(order)} splits an action of V* (events kept together: "
+                         f"{list(together)}); by-position motions need whole actions")
+    return list(zip(own, done, strict=True))
+
+
+def _as_validating(previous: Slot | None, following: Slot | None, count: int) -> bool:
+    """Whether the move from ``previous`` to ``following`` slot (None: the start or the end)
+    is one ``V*`` made: the same motions on their own objects, consecutive in ``V*``."""
+    if previous is not None and previous[0] != previous[1]:
+        return False
+    if following is not None and following[0] != following[1]:
+        return False
+    before = -1 if previous is None else previous[0][-1]
+    after = count if following is None else following[0][0]
+    return after == before + 1
+
+
+def _move_samples(p0: np.ndarray, p1: np.ndarray, speed: float, rate: float) -> int:
+    """Samples a re-planned move from ``p0`` to ``p1`` spans: its straight length at ``speed``."""
+    distance = float(np.linalg.norm(np.asarray(p1)[:3] - np.asarray(p0)[:3]))
+    return max(MIN_MOVE_SAMPLES, int(np.ceil(distance / speed * rate)))
+
+
+def _assemble(length: int, placed: Sequence[tuple[int, np.ndarray, Segment]],
+              start_pose: np.ndarray, end_pose: np.ndarray) -> np.ndarray:
+    """Pieces at their samples, joined by Hermite moves; quaternions renormalised."""
+    out = np.empty((length, 7))
+    previous_end, previous_pose, previous_velocity = 0, start_pose, np.zeros(7)
+    for first, piece, _ in placed:
+        _join(out, previous_end, first, previous_pose, previous_velocity,
+              piece[0], _velocity(piece, 0))  # fmt: skip
+        out[first : first + len(piece)] = piece
+        previous_end, previous_pose = first + len(piece) - 1, piece[-1]
+        previous_velocity = _velocity(piece, -1)
+    _join(out, previous_end, length - 1, previous_pose, previous_velocity, end_pose, np.zeros(7))
+    out[:, 3:] /= np.linalg.norm(out[:, 3:], axis=1, keepdims=True)
+    return out
