@@ -193,7 +193,7 @@ def learn_precedence(
     owner = [_event_of(events, segment) for segment in segments]
     demonstrations = tuple(m.demonstration for m in matches[0]) if matches else ()
     per_sample = np.array([[m.error / (seg.end - seg.start + 1) for m in per]
-                           for per, seg in zip(matches, segments, strict=True)]).reshape(
+                           for per, seg in zip(matches, segments, strict=bool(matches))]).reshape(
         len(matches), len(demonstrations))
     weak_match = per_sample > WEAK_FACTOR * max(float(np.median(per_sample)), 1e-12) \
         if per_sample.size else np.zeros(per_sample.shape, dtype=bool)

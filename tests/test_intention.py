@@ -53,3 +53,21 @@ def test_threads_give_the_same_result():
     assert one.scores == two.scores and one.motion_indices == two.motion_indices
     with pytest.raises(ValueError, match="workers"):
         deduce(demos, workers=0)
+
+
+def test_matches_are_the_similar_functions_best_paths_in_each_training_demonstration():
+    demos = pouring_demonstrations(3, np.random.default_rng(5), targets=2, duration=2.5)
+    result = deduce(demos)
+    prepared = ref.prepare(demos, 0.3, True)
+    v = result.validating_index
+    training = [r for r in range(len(demos)) if r != v]
+    assert len(result.matches) == len(result.segments)
+    for segment, per in zip(result.segments, result.matches, strict=True):
+        assert [m.demonstration for m in per] == training
+        s = prepared.object_names.index(segment.obj)
+        candidate = prepared.scaled[v][segment.start : segment.end + 1]
+        for m in per:
+            expected = ref.match(ref.resample(ref.training_in(prepared, m.demonstration, v, s)),
+                                 candidate)
+            assert m.error == pytest.approx(expected.error, rel=1e-9, abs=1e-12)
+            assert (m.start, m.end) == (expected.path[0] / 2, expected.path[-1] / 2)
