@@ -4,7 +4,8 @@
 2. The deduction finds the intention: which delicate motions act on which vessel.
 3. A trajectory is generated for a new environment (vessels placed elsewhere).
 4. The simulated RV-2A executes it in MuJoCo (its moves lifted over vessels in their way);
-   the granules in the vessels decide success.
+   the granules in the vessels decide success. The learned precedence of the events is
+   printed, and the planned shortest allowed order runs too when it differs from V*'s.
 5. Figures, the demonstrations, the outcome (JSON) and a video where GL works are written.
 """
 
@@ -83,6 +84,8 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     print(f"   {len(trajectory)} samples ({(len(trajectory) - 1) / human.rate:.2f} s); DTW "
           f"position error against a person doing it there: {split.errors[0]:.3f} m")
 
+    plan = _print_precedence(training, human)
+
     print("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
     targets = intended_targets("pouring", human)
     video_path = out / "quickstart.mp4" if video else None
@@ -98,6 +101,14 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     print(f"   granules received: {json.dumps(received)}; spilled {record.get('spilled', '?')}")
     print(f"   TASK {'SUCCEEDED' if record['success'] else 'FAILED'}"
           + ("" if record["success"] else f": {record['reason']}"))
+    if plan is not None:
+        print(f"   the planned order {list(plan.order)} ...")
+        planned = execute_generated("pouring", dict(human.objects), plan.trajectory.poses,
+                                    human.rate, targets,
+                                    np.random.default_rng(derived_seed(seed, "quickstart plan")),
+                                    delicate=[(s.start, s.end) for s in plan.trajectory.segments])
+        print(f"   granules received: {json.dumps(planned.get('received', {}))}; TASK "
+              f"{'SUCCEEDED' if planned['success'] else 'FAILED: ' + planned['reason']}")
 
     files = ["demonstrations.npz", "intentions.png", "generated-vs-human.png", "outcome.json"]
     save_demonstrations(out / "demonstrations.npz", setting,
@@ -121,6 +132,19 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     print(f"5. Wrote {', '.join(files)} to {out}")
     return QuickstartResult(split.correct, bool(record["success"]), split.errors[0], out,
                             tuple(files))
+
+
+def _print_precedence(training, human):
+    """Print the learned precedence and the planned order; the plan when it differs from V*'s."""
+    from deduction import deduce, plan_order
+
+    result = deduce(list(training))  # as evaluate_split did: the same (deterministic) result
+    print("   learned precedence of V*'s events (deduction.precedence):")
+    print("\n".join("     " + line for line in str(result.precedence).splitlines()))
+    plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1])
+    print(f"   shortest allowed order {list(plan.order)}: tool path {plan.path_length:.3f} m "
+          f"(V*'s order {plan.validating_path_length:.3f} m)")
+    return plan if plan.order != tuple(range(len(result.events))) else None
 
 
 def _execute(execute_generated, human, trajectory, targets, seed, video_path, delicate):

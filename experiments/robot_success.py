@@ -14,7 +14,15 @@ and its successes are reported beside.
 
 As a control (``baseline``), the robot also executes the person's own trajectory in the same
 environment: when that fails too, the failure lies in the simulated execution or scoring,
-not in the deduced intention.
+not in the deduced intention; the amounts each target received are reported relative to the
+person's (the strict scoring of ``sim.task.scoring`` is absolute).
+
+Beyond the dissertation (issue 12), each environment also runs a random allowed order of
+``V*``'s events other than ``V*``'s (where the learned precedence allows one) and the planned
+shortest order (``deduction.plan_order``), with ``motions`` (``"by-position"``: the k-th
+action does ``V*``'s k-th action's motions, as the people tilt further at each pour). Every
+order is verified from the physics (``experiments.orders``), and every success rate has its
+Wilson 95 % interval.
 """
 
 from __future__ import annotations
@@ -30,8 +38,17 @@ from experiments import demos
 from experiments.analysis import derived_order, expected_derived_order
 from experiments.demos import COFFEE_FIXED_JARS, setting_demos, setting_seed, task_of
 from experiments.execution import execute_generated, intended_targets
+from experiments.orders import (
+    amounts,
+    arrival_order,
+    expected_targets,
+    random_other_order,
+    rate_cell,
+    relative_amounts,
+    wilson,
+)
 from experiments.outcome import Outcome, Table
-from experiments.protocol import generate_for, timed_deduce
+from experiments.protocol import timed_deduce
 from experiments.registry import UNCHECKED, Experiment, register
 from experiments.tasks import Task, derived_seed
 
@@ -54,6 +71,8 @@ class RobotConfig:
     settings: tuple[str, ...] = _ALL_SETTINGS
     baseline: bool = True
     spec_moves: bool = True
+    orders: bool = True
+    motions: str = "by-position"
 
 
 def make_tasks(config: RobotConfig) -> list[Task]:
@@ -64,76 +83,206 @@ def make_tasks(config: RobotConfig) -> list[Task]:
                   "environments": config.environments,
                   "demo_seed": setting_seed(config.seed, setting),
                   "environment_seed": derived_seed(config.seed, "new environments", setting),
-                  "baseline": config.baseline, "spec_moves": config.spec_moves},
+                  "baseline": config.baseline, "spec_moves": config.spec_moves,
+                  "orders": config.orders, "motions": config.motions},
                  config.seed)
             for setting in config.settings]
 
 
+def _run_order(task: str, result: Any, human: Any, targets: list[str] | None,
+               order: tuple[int, ...] | None, motions: str, rng: np.random.Generator,
+               delicate_lifted: bool = True) -> dict[str, Any]:
+    """Generate in ``order`` (None: V*'s), execute, and verify the order from the physics."""
+    from deduction import ordered_trajectory
+
+    done = ordered_trajectory(result, dict(human.objects), human.poses[0], human.poses[-1],
+                              order, True, motions)
+    delicate = [(s.start, s.end) for s in done.segments] if delicate_lifted else None
+    record = execute_generated(task, dict(human.objects), done.poses, human.rate, targets,
+                               rng, delicate=delicate)
+    if task == "pouring":
+        expected = expected_targets(done.segments, targets or ())
+    elif task == "coffee":
+        expected = list(targets or ())
+    else:
+        expected = ["jar", "toast"]
+    observed = arrival_order(task, record, targets)
+    scale = float(record.get("execution", {}).get("time_scale", 1.0))
+    record.update(order=list(done.order), expected_order=expected, observed_order=observed,
+                  order_verified=observed == expected, path_length_m=done.path_length,
+                  duration_s=(len(done.poses) - 1) / human.rate * scale)
+    return record
+
+
 def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[str, Any]:
-    """Deduce once, then generate and execute in every new environment of one setting."""
+    """Deduce once, then generate and execute in every new environment of one setting: V*'s
+    order, a random allowed other order and the planned order, and the person's trajectory."""
+    from deduction import plan_order
+
     setting, task = params["setting"], task_of(params["setting"])
     background = COFFEE_FIXED_JARS if task == "coffee" else ()
     training = setting_demos(setting, params["training"], params["demo_seed"])
     result, seconds = timed_deduce(training)
     labels = training[result.validating_index].labels
     order = derived_order(result.events, labels)
-    delicate = [(segment.start, segment.end) for segment in result.segments]
+    precedence = result.precedence
+    motions = params.get("motions", "own")
     runs = []
     humans = setting_demos(setting, params["environments"], params["environment_seed"])
     for human in tqdm(humans, desc=setting, leave=False, disable=len(humans) < 3):
-        trajectory = generate_for(result, human)
-        objects, targets = dict(human.objects), intended_targets(task, human)
-        record = execute_generated(task, objects, trajectory, human.rate, targets, rng,
-                                   delicate=delicate)
+        targets = intended_targets(task, human)
+        record = _run_order(task, result, human, targets, None, motions, rng)
         record["human_order"] = list(expected_derived_order(human.labels, background))
+        if params.get("orders", False):
+            other = random_other_order(result, rng)
+            record["random"] = (None if other is None else
+                                _run_order(task, result, human, targets, other, motions, rng))
+            plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1],
+                              motions)
+            record["planned_differs"] = plan.order != tuple(range(len(result.events)))
+            record["planned"] = (_run_order(task, result, human, targets, plan.order, motions,
+                                            rng) if record["planned_differs"] else
+                                 {k: v for k, v in record.items() if k != "random"})
         if params.get("spec_moves", False):
-            literal = execute_generated(task, objects, trajectory, human.rate, targets, rng)
+            literal = _run_order(task, result, human, targets, None, motions, rng,
+                                 delicate_lifted=False)
             record["spec_moves_success"] = bool(literal["success"])
             record["spec_moves_reason"] = literal["reason"]
         if params["baseline"]:
-            control = execute_generated(task, objects, np.array(human.poses), human.rate,
-                                        targets, rng)
+            control = execute_generated(task, dict(human.objects), np.array(human.poses),
+                                        human.rate, targets, rng)
+            control["observed_order"] = arrival_order(task, control, targets)
+            control["duration_s"] = ((len(human.poses) - 1) / human.rate
+                                     * float(control.get("execution", {}).get("time_scale", 1)))
             record["human_trajectory_success"] = bool(control["success"])
             record["human_trajectory_reason"] = control["reason"]
+            record["person"] = control
         runs.append(record)
     return {"setting": setting, "task": task, "order": list(order),
             "correct": order == expected_derived_order(labels, background),
-            "deduce_seconds": seconds, "runs": runs}
+            "deduce_seconds": seconds, "precedence": str(precedence),
+            "relations": [list(pair) for pair in precedence.relations],
+            "together": [list(pair) for pair in precedence.together],
+            "allowed_orders": sum(1 for _ in precedence.allowed_orders()), "runs": runs}
+
+
+def _mean(values: list[float]) -> float | None:
+    return float(np.mean(values)) if values else None
+
+
+def _variant(runs: list[dict[str, Any]], key: str | None) -> list[dict[str, Any]]:
+    """The records of one order of every run: V*'s (None), "random", "planned", "person"."""
+    if key is None:
+        return runs
+    return [r[key] for r in runs if r.get(key) is not None]
+
+
+def _amount_rows(setting: str, task: str, runs: list[dict[str, Any]]) -> list[str]:
+    """Markdown rows: mean amounts per vessel (or kind, or coverage) of each order."""
+    rows = []
+    for label, key in (("person", "person"), ("V*", None), ("random", "random"),
+                       ("planned", "planned")):
+        records = _variant(runs, key)
+        if not records:
+            continue
+        per = [amounts(task, r) for r in records if "reason" in r]
+        names = sorted({n for a in per for n in a})
+        cells = ", ".join(f"{n} {np.mean([a.get(n, 0.0) for a in per]):.3g}" for n in names)
+        relative = [relative_amounts(task, r, run["person"], r.get("expected_order") or
+                                     intended(r)) for r, run in zip(records, runs, strict=False)
+                    if "person" in run]
+        relative = [x for x in relative if x is not None]
+        ratio = f"; least target share of the person's {np.mean(relative):.2f}" if (
+            relative and key != "person") else ""
+        rows.append(f"| {setting} | {label} | {len(per)} | {cells}{ratio} |")
+    return rows
+
+
+def intended(record: dict[str, Any]) -> list[str]:
+    """The targets a record was scored against (pouring ``targets``, coffee ``plan``)."""
+    return list(record.get("targets") or record.get("plan") or [])
 
 
 def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
-    """Success rate per setting, with the reasons of the failures."""
-    records = []
+    """Success rates per setting and order with Wilson intervals, order verification, path
+    lengths and times, amounts beside the person's, and the reasons of the failures."""
+    records, amount_rows = [], []
     for setting in config.settings:
         outcome = results[setting]
         runs = outcome["runs"]
         successes = sum(bool(r["success"]) for r in runs)
         rate = successes / len(runs) if runs else 0.0
+        low, high = wilson(successes, len(runs))
         reasons = [r["reason"] for r in runs if not r["success"]]
         controls = [r["human_trajectory_success"] for r in runs if "human_trajectory_success" in r]
         literal = [r["spec_moves_success"] for r in runs if "spec_moves_success" in r]
-        records.append({
+        record: dict[str, Any] = {
             "setting": setting, "derived_order": " ".join(outcome["order"]),
             "intention_found": outcome["correct"], "executions": len(runs),
-            "successes": successes, "success_rate": rate,
-            "meets_target": rate >= TARGET_RATE,
+            "successes": successes, "success_rate": rate, "success_ci_low": low,
+            "success_ci_high": high, "meets_target": rate >= TARGET_RATE,
+            "order_verified": _count(runs, "order_verified"),
+        }
+        if config.orders:
+            allowed = outcome.get("allowed_orders", 1)
+            random_runs, planned = _variant(runs, "random"), _variant(runs, "planned")
+            differs = [r for r in runs if r.get("planned_differs")]
+            record.update({
+                "precedence": " ".join(f"{a}<{b}" for a, b in outcome.get("relations", []))
+                or "none",
+                "allowed_orders": allowed,
+                "random_order": (rate_cell(sum(bool(r["success"]) for r in random_runs),
+                                           len(random_runs))
+                                 if random_runs else "n/a: only V*'s order allowed"),
+                "random_order_verified": (_count(random_runs, "order_verified")
+                                          if random_runs else None),
+                "planned_order": rate_cell(sum(bool(r["success"]) for r in planned),
+                                           len(planned)),
+                "planned_differs": len(differs),
+                "planned_order_verified": _count(planned, "order_verified"),
+                "path_m_vstar": _mean([r["path_length_m"] for r in runs if "path_length_m" in r]),
+                "path_m_planned": _mean([r["path_length_m"] for r in planned
+                                         if "path_length_m" in r]),
+                "time_s_vstar": _mean([r["duration_s"] for r in runs if "duration_s" in r]),
+                "time_s_planned": _mean([r["duration_s"] for r in planned if "duration_s" in r]),
+            })
+            amount_rows += _amount_rows(setting, outcome.get("task", "pouring"), runs)
+        record.update({
             "spec_moves_successes": sum(literal) if literal else None,
             "human_trajectory_successes": sum(controls) if controls else None,
+            "human_trajectory": rate_cell(sum(controls), len(controls)) if controls else "n/a",
             "first_failure": reasons[0] if reasons else "",
         })
+        records.append(record)
     below = [r for r in records if not r["meets_target"]]
-    notes = [f"Target: at least {TARGET_RATE:.0%} success in every setting. Each execution "
-             "is the trajectory generated for a new environment (a fresh demonstration's "
-             "objects and tool rest poses), run by the simulated RV-2A and scored from the "
-             "physics against that setting's ground-truth intention. The generated "
-             "trajectory's move motions are lifted over the props in their way "
-             "(sim.world.clearance; delicate motions unchanged). spec_moves_successes: the same "
-             "trajectories exactly as deduction.generate returns them (Hermite moves of "
-             "eq. 3.3, which know nothing of the other objects: the held vessel or spoon runs "
-             "through props standing between two delicate motions). "
-             "human_trajectory_successes: the robot executing the person's own trajectory in "
-             "the same environments (control): where it fails as well, the failure lies in the "
-             "simulated execution or scoring, not in the deduction."]
+    notes = [f"Target: at least {TARGET_RATE:.0%} success in every setting, scored strictly "
+             "(sim.task.scoring: pouring >= 80 % of the granules in the targets, each target "
+             ">= 5 %, the others <= 2 %, <= 5 % spilled; coffee every scoop arrives in B in "
+             "order, >= 3 of its 5 grains, and a stir inside B; jam a dip, then >= 20 % of the "
+             "toast covered). Each execution is the trajectory generated for a new environment "
+             "(a fresh demonstration's objects and tool rest poses), run by the simulated "
+             "RV-2A and scored from the physics against that setting's ground-truth "
+             "intention. The generated trajectory's move motions are lifted over the props in "
+             "their way (sim.world.clearance; delicate motions unchanged). "
+             "spec_moves_successes: the same trajectories exactly as deduction.generate "
+             "returns them. human_trajectory_successes: the robot executing the person's own "
+             "trajectory in the same environments (control). Rates in parentheses: Wilson 95 % "
+             "intervals (success_ci_low/high for V*'s order)."]
+    if config.orders:
+        notes.append(
+            "\nOrders (issue 12): precedence = the learned constraints (event indices of V*; "
+            "transitive reduction), allowed_orders = how many orders of V*'s events it "
+            "allows. random_order: a random allowed order other than V*'s per environment "
+            "(n/a where only V*'s is allowed); planned_order: the allowed order with the "
+            f"shortest tool path (deduction.plan_order; equal to V*'s in all but "
+            "planned_differs environments, where it ran as its own trajectory). Reordered "
+            f"trajectories use motions={config.motions!r}. *_verified: runs whose order the "
+            "physics confirms (the first granule's arrival in each target, coffee's "
+            "spoonfuls' arrivals in B, jam's dip before the spread). path_m / time_s: mean "
+            "tool path length and execution time (after the slow-down to the joint speeds) "
+            "of V*'s and of the planned order.")
+        notes.append("\n| setting | trajectory | runs | mean amounts |\n|---|---|---|---|")
+        notes.append("\n".join(amount_rows))
     for record in below:
         runs = results[record["setting"]]["runs"]
         failures = [r["reason"] for r in runs if not r["success"]]
@@ -153,12 +302,16 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
     return Outcome(Table.from_records(records), {}, "\n".join(notes), summary)
 
 
+def _count(records: list[dict[str, Any]], key: str) -> int:
+    return sum(bool(r.get(key)) for r in records)
+
+
 register(Experiment(
     name=NAME,
     summary="generated trajectories executed by the simulated RV-2A: success per setting",
     full=RobotConfig(),
-    quick=RobotConfig(training=3, jam_training=3, environments=1, settings=("pour-2-same",),
-                      baseline=False, spec_moves=False),
+    quick=RobotConfig(training=3, jam_training=3, environments=1,
+                      settings=("pour-2-arbitrary",), baseline=True, spec_moves=False),
     make_tasks=make_tasks,
     reduce=reduce,
     tags=frozenset({"robot", "deduction", "table"}),

@@ -13,8 +13,8 @@ from sim.envs import ENVIRONMENTS
 
 # Light variants for check_env (it resets ~8 times and renders): pouring keeps its 150
 # granules (its scoring needs them), coffee gets 5 per jar, jam has none.
-LIGHT = {"ToolHandling/Pouring-v0": {}, "ToolHandling/Coffee-v0": {"granules_per_jar": 5},
-         "ToolHandling/FruitJam-v0": {}}
+LIGHT = {"ToolHandling/Pouring-v1": {}, "ToolHandling/Coffee-v1": {"granules_per_jar": 5},
+         "ToolHandling/FruitJam-v1": {}}
 # What check_env recommends and we decline, with the reason: joint angles in radians are the
 # RV-2A's own command (not a [-1, 1] box), and joint velocities have no physical bound.
 ACCEPTED_WARNINGS = ("we recommend using a symmetric and normalized space",
@@ -30,7 +30,7 @@ def test_every_id_is_registered_with_a_step_limit() -> None:
 
 
 def test_make_with_the_module_prefix_builds_the_task_class() -> None:
-    env = gymnasium.make("sim:ToolHandling/Coffee-v0", coffee_task=2, granules_per_jar=0)
+    env = gymnasium.make("sim:ToolHandling/Coffee-v1", coffee_task=2, granules_per_jar=0)
     assert type(env.unwrapped).__name__ == "CoffeeEnv"
     assert env.unwrapped.kinds == ("C", "D")
     env.close()
@@ -38,7 +38,7 @@ def test_make_with_the_module_prefix_builds_the_task_class() -> None:
 
 def test_a_typed_variant_argument_is_checked() -> None:
     with pytest.raises(ValueError, match="cups must be an int from 1 to 4"):
-        gymnasium.make("ToolHandling/Pouring-v0", cups=5)
+        gymnasium.make("ToolHandling/Pouring-v1", cups=5)
 
 
 @pytest.mark.parametrize("env_id", sorted(LIGHT))
@@ -47,7 +47,7 @@ def test_check_env_passes(env_id: str) -> None:
 
 
 def test_check_env_passes_with_tool_delta_actions() -> None:
-    check(gymnasium.make("ToolHandling/FruitJam-v0", action_type="tool_delta"))
+    check(gymnasium.make("ToolHandling/FruitJam-v1", action_type="tool_delta"))
 
 
 def check(env: gymnasium.Env) -> None:

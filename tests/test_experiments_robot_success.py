@@ -1,3 +1,5 @@
+import pytest
+
 from experiments.robot_success import TARGET_RATE, RobotConfig, make_tasks, reduce
 
 
@@ -20,7 +22,8 @@ def test_tasks_carry_the_jam_training_size():
 
 
 def test_reduce_rates_against_the_target_and_says_why():
-    config = RobotConfig(environments=10, settings=("pour-2-same", "coffee-1", "pour-3-same"))
+    config = RobotConfig(environments=10, settings=("pour-2-same", "coffee-1", "pour-3-same"),
+                         orders=False)
     results = {
         "pour-2-same": {"order": ["B", "C"], "correct": True,
                         "runs": [_run(True, literal=False)] * 9
@@ -42,3 +45,54 @@ def test_reduce_rates_against_the_target_and_says_why():
     assert outcome.table.column("spec_moves_successes") == [0, None, None]
     assert "generated trajectory itself fails physically" in outcome.notes
     assert "also fails the person's own trajectory (0/10" in outcome.notes
+
+
+def _pour(success, order, observed, received, path=1.0, seconds=10.0):
+    return {"task": "pouring", "success": success, "reason": "" if success else "B got 2",
+            "targets": ["B", "C"], "received": received, "spilled": 1,
+            "order": order, "expected_order": ["B", "C"] if order[0] == 0 else ["C", "B"],
+            "observed_order": observed, "order_verified": observed == (
+                ["B", "C"] if order[0] == 0 else ["C", "B"]),
+            "path_length_m": path, "duration_s": seconds}
+
+
+def test_reduce_reports_every_order_with_wilson_intervals_and_amounts():
+    config = RobotConfig(environments=4, settings=("pour-2-arbitrary", "coffee-1"))
+    person = {"task": "pouring", "success": True, "reason": "",
+              "received": {"B": 60, "C": 80, "D": 0, "E": 0}, "spilled": 0}
+    vstar = _pour(True, [0, 1], ["B", "C"], {"B": 30, "C": 110, "D": 0, "E": 0})
+    other = _pour(False, [1, 0], ["C", "B"], {"B": 140, "C": 2, "D": 0, "E": 0}, 1.2, 12.0)
+    planned = _pour(True, [1, 0], ["C", "B"], {"B": 70, "C": 70, "D": 0, "E": 0}, 0.8, 9.0)
+    runs = [{**vstar, "random": other, "planned": planned, "planned_differs": True,
+             "person": person, "human_trajectory_success": True}] * 3 + [
+            {**vstar, "random": other, "planned": vstar, "planned_differs": False,
+             "person": person, "human_trajectory_success": True}]
+    coffee = {"task": "coffee", "success": True, "reason": "", "plan": ["C", "D", "E"],
+              "carried_into_B": {"C": 4, "D": 5, "E": 5}, "arrivals": ["C", "D", "E"],
+              "order": [0, 1], "expected_order": ["C", "D", "E"],
+              "observed_order": ["C", "D", "E"], "order_verified": True,
+              "path_length_m": 2.0, "duration_s": 30.0}
+    results = {
+        "pour-2-arbitrary": {"order": ["B", "C"], "correct": True, "task": "pouring",
+                             "relations": [], "allowed_orders": 2, "runs": runs},
+        "coffee-1": {"order": ["background", "B"], "correct": True, "task": "coffee",
+                     "relations": [[0, 1]], "allowed_orders": 1,
+                     "runs": [{**coffee, "random": None, "planned": coffee,
+                               "planned_differs": False}] * 4},
+    }
+    table = reduce(config, results).table
+    assert table.column("random_order") == ["0/4 (0.00-0.49)", "n/a: only V*'s order allowed"]
+    assert table.column("random_order_verified") == [4, None]
+    assert table.column("planned_order") == ["4/4 (0.51-1.00)", "4/4 (0.51-1.00)"]
+    assert table.column("planned_differs") == [3, 0]
+    assert table.column("planned_order_verified") == [4, 4]
+    assert table.column("precedence") == ["none", "0<1"]
+    assert table.column("path_m_planned")[0] == pytest.approx((3 * 0.8 + 1.0) / 4)
+    assert table.column("time_s_vstar")[0] == pytest.approx(10.0)
+    assert table.column("success_ci_low")[0] == pytest.approx(0.5101, abs=1e-3)
+    assert table.column("human_trajectory") == ["4/4 (0.51-1.00)", "n/a"]
+    notes = reduce(config, results).notes
+    # amounts beside the person's: V* gave B half of the person's 60
+    assert "| pour-2-arbitrary | V* | 4 | in_B 30, in_C 110" in notes
+    assert "least target share of the person's 0.50" in notes
+    assert "| pour-2-arbitrary | person | 4 | in_B 60, in_C 80" in notes

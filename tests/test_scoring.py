@@ -81,19 +81,44 @@ def two_pours() -> np.ndarray:
     return _pour_trajectory((0.40, -0.22), [("B", 100.0), ("C", 135.0)])
 
 
-def test_pouring_into_the_intended_vessels_succeeds(two_pours: np.ndarray) -> None:
+def test_pouring_into_the_intended_vessels_is_scored_strictly(two_pours: np.ndarray) -> None:
     outcome = execute_and_score("pouring", POURING, two_pours, RATE, targets=["B", "C"],
                                 robot=False)
-    received = outcome.scores["received"]
-    assert outcome.success, outcome.scores
+    received, spilled = outcome.scores["received"], outcome.scores["spilled"]
     assert received["B"] >= 8 and received["C"] >= 8
     assert received["D"] + received["E"] <= 3
     total = received["B"] + received["C"] + received["D"] + received["E"]
-    assert total + outcome.scores["remaining_in_A"] + outcome.scores["spilled"] == 150
+    assert total + outcome.scores["remaining_in_A"] + spilled == 150
+    # this crude kinematic pour (lip 2.5 cm short of the centre, no slow tip) sprays a share
+    # over the rims: every target got its share, yet a person would not call it done
+    assert spilled > scoring.POUR_MAX_SPILLED * 150
+    assert not outcome.success
+    without_spill = scoring.pouring_success(received, ["B", "C"], 150, 0)
+    assert without_spill == (total >= scoring.POUR_MIN_IN_TARGETS * 150)
     # The same end state fails when a vessel that got nothing was intended, or when a
     # vessel that got a share was not.
-    assert not scoring.pouring_success(received, ["B", "C", "D"], 150)
-    assert not scoring.pouring_success(received, ["B"], 150)
+    assert not scoring.pouring_success(received, ["B", "C", "D"], 150, 0)
+    assert not scoring.pouring_success(received, ["B"], 150, 0)
+    # the first granules reached B, then C, then no other vessel
+    arrivals = outcome.scores["first_arrival_s"]
+    assert 0.0 < arrivals["B"] < arrivals["C"]
+    assert arrivals["D"] is None and arrivals["E"] is None
+
+
+# The strict pouring rule, each with a case that passes and one that fails (150 granules).
+@pytest.mark.parametrize(("received", "spilled", "passes", "rule"), [
+    ({"B": 60, "C": 62, "D": 0, "E": 0}, 3, True, "122 of 150 in the targets (81 %)"),
+    ({"B": 58, "C": 60, "D": 0, "E": 0}, 3, False, "118 in the targets (79 %): < 80 %"),
+    ({"B": 70, "C": 60, "D": 0, "E": 0}, 7, True, "7 spilled (4.7 %)"),
+    ({"B": 70, "C": 60, "D": 0, "E": 0}, 8, False, "8 spilled (5.3 %): > 5 %"),
+    ({"B": 8, "C": 117, "D": 0, "E": 0}, 0, True, "B 8 (5.3 %): the least share"),
+    ({"B": 7, "C": 118, "D": 0, "E": 0}, 0, False, "B 7 (4.7 %): < 5 %"),
+    ({"B": 60, "C": 62, "D": 3, "E": 3}, 0, True, "3 strays in D and E each (2 %)"),
+    ({"B": 60, "C": 62, "D": 4, "E": 0}, 0, False, "4 strays in D (2.7 %): > 2 %"),
+])
+def test_the_strict_pouring_rule(received: dict[str, int], spilled: int, passes: bool,
+                                 rule: str) -> None:
+    assert scoring.pouring_success(received, ["B", "C"], 150, spilled) is passes, rule
 
 
 def test_pouring_fails_when_the_targets_stand_elsewhere(two_pours: np.ndarray) -> None:
@@ -164,21 +189,6 @@ def _move_spoon(built: scene.Scene, data: mujoco.MjData, bowl: np.ndarray) -> No
     mujoco.mj_kinematics(built.model, data)
 
 
-def _drop_into_b(built: scene.Scene, data: mujoco.MjData, counts: dict[str, int]) -> None:
-    """Put ``counts`` granules of each kind on cup B's floor (as if carried there)."""
-    centre = np.array(built.objects["B"][:3])
-    sources = np.array(built.granule_sources)
-    slot = 0
-    for kind, count in counts.items():
-        for body in built.granule_bodies[sources == kind][:count]:
-            angle = 2 * np.pi * slot / 12
-            address = built.model.jnt_qposadr[built.model.body_jntadr[body]]
-            data.qpos[address:address + 3] = centre + [0.02 * np.cos(angle),
-                                                       0.02 * np.sin(angle), 0.01]
-            slot += 1
-    mujoco.mj_kinematics(built.model, data)
-
-
 def _circle(monitor: scoring.CoffeeMonitor, built: scene.Scene, data: mujoco.MjData,
             centre: np.ndarray, turns: float) -> None:
     for angle in np.linspace(0.0, 2 * np.pi * turns, int(60 * turns)):
@@ -186,18 +196,79 @@ def _circle(monitor: scoring.CoffeeMonitor, built: scene.Scene, data: mujoco.MjD
         monitor.observe(data)
 
 
-def test_coffee_counts_kinds_in_b_and_needs_a_stir_inside_b() -> None:
+def _scoop(monitor: scoring.CoffeeMonitor, built: scene.Scene, data: mujoco.MjData,
+           jar: str) -> None:
+    """Dip the bowl into ``jar``'s content and out: the monitor puts a spoonful in the bowl."""
+    taken = len(monitor.scoops)
+    place = np.array(COFFEE_JAR_PLACES[jar][:3])
+    for height in (0.12, 0.09, 0.06, 0.05, 0.06, 0.09, 0.12):
+        _move_spoon(built, data, place + [0, 0, height])
+        monitor.observe(data)
+        if len(monitor.scoops) > taken:
+            return
+    raise AssertionError(f"no spoonful from {jar}")
+
+
+def _empty_into_b(monitor: scoring.CoffeeMonitor, built: scene.Scene, data: mujoco.MjData,
+                  count: int) -> None:
+    """Put ``count`` grains of the last spoonful on B's floor (as if tipped there), the rest
+    beside B, and let the monitor see them arrive."""
+    centre = np.array(built.objects["B"][:3])
+    _, bodies = monitor._spoonfuls[-1]
+    for k, body in enumerate(bodies):
+        angle = 2 * np.pi * (k + 5 * len(monitor.scoops)) / 20
+        where = centre + ([0.02 * np.cos(angle), 0.02 * np.sin(angle), 0.01] if k < count
+                          else [0.15, 0.03 * k, 0.01])
+        address = built.model.jnt_qposadr[built.model.body_jntadr[body]]
+        data.qpos[address:address + 3] = where
+    mujoco.mj_kinematics(built.model, data)
+    _move_spoon(built, data, centre + [0.0, 0.0, 0.15])
+    for _ in range(scoring.ARRIVAL_EVERY):
+        data.time += 0.01
+        monitor.observe(data)
+
+
+def test_coffee_needs_every_scoop_in_order_and_a_stir_inside_b() -> None:
     built, data = _coffee_state()
     scene.place_granules(built, data)
-    monitor = scoring.CoffeeMonitor(built, ["C", "D"])
+    monitor = scoring.CoffeeMonitor(built, ["C", "C", "D"])  # task 2
+    for jar in ("C", "C", "D"):
+        _scoop(monitor, built, data, jar)
+        _empty_into_b(monitor, built, data, scoring.COFFEE_MIN_GRANULES)
     _circle(monitor, built, data, np.array([0.50, -0.05, 0.05]), 2.5)
-    _drop_into_b(built, data, {"C": 3, "D": 2})
     outcome = monitor.outcome(data)
-    assert outcome.scores["carried_into_B"] == {"C": 3, "D": 2, "E": 0}
+    assert outcome.scores["carried_into_B"]["C"] == 2 * scoring.COFFEE_MIN_GRANULES
+    assert outcome.scores["arrivals"] == ["C", "C", "D"]
+    assert outcome.scores["per_scoop_in_B"] == [scoring.COFFEE_MIN_GRANULES] * 3
     assert outcome.scores["stir_turns"] == pytest.approx(2.5, abs=0.05)
     assert outcome.success
-    # E was intended but never arrived.
-    assert not scoring.CoffeeMonitor(built, ["C", "D", "E"]).outcome(data).success
+
+
+def test_coffee_fails_when_a_scoop_does_not_arrive() -> None:
+    # task 2 wants C twice: one C arriving, however full, is not two
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["C", "C", "D"])
+    for jar, count in (("C", 5), ("C", scoring.COFFEE_MIN_GRANULES - 1), ("D", 5)):
+        _scoop(monitor, built, data, jar)
+        _empty_into_b(monitor, built, data, count)
+    _circle(monitor, built, data, np.array([0.50, -0.05, 0.05]), 2.0)
+    outcome = monitor.outcome(data)
+    assert outcome.scores["arrivals"] == ["C", "D"]
+    assert not outcome.success
+
+
+def test_coffee_fails_when_the_scoops_arrive_out_of_order() -> None:
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["C", "D", "E"])
+    for jar in ("D", "C", "E"):
+        _scoop(monitor, built, data, jar)
+        _empty_into_b(monitor, built, data, 5)
+    _circle(monitor, built, data, np.array([0.50, -0.05, 0.05]), 2.0)
+    outcome = monitor.outcome(data)
+    assert outcome.scores["arrivals"] == ["D", "C", "E"]
+    assert not outcome.success
 
 
 def test_a_small_stir_off_b_axis_counts_its_turns() -> None:
@@ -220,8 +291,10 @@ def test_coffee_stirring_above_the_rim_or_elsewhere_is_no_stir() -> None:
     monitor = scoring.CoffeeMonitor(built, ["C"])
     _circle(monitor, built, data, np.array([0.50, -0.05, 0.12]), 2.0)  # above B's rim
     _circle(monitor, built, data, np.array([0.40, 0.05, 0.05]), 2.0)  # beside B
-    _drop_into_b(built, data, {"C": 4})
+    _scoop(monitor, built, data, "C")
+    _empty_into_b(monitor, built, data, 5)
     outcome = monitor.outcome(data)
+    assert outcome.scores["arrivals"] == ["C"]
     assert outcome.scores["stir_turns"] < 0.1
     assert not outcome.success
 

@@ -1,4 +1,4 @@
-"""ToolHandling/Coffee-v0: scoop coffee, sugar and creamer into cup B and stir (section 4.3)."""
+"""ToolHandling/Coffee-v1: scoop coffee, sugar and creamer into cup B and stir (section 4.3)."""
 
 from __future__ import annotations
 
@@ -59,9 +59,10 @@ class CoffeeEnv(ToolHandlingEnv):
     With ``granules_per_jar=0`` only the stir can be scored; the task never succeeds.
 
     ## Success
-    At least ``COFFEE_MIN_GRANULES`` ({min_granules}) granules of every intended kind in B, at
-    most ``COFFEE_MAX_STRAY`` ({max_stray}) of any other, and the bowl circled B's axis once
-    inside B below its rim (``sim.task.scoring``).
+    Every scoop arrives, in order (task 2: two arrivals of C, then D): at least
+    ``COFFEE_MIN_GRANULES`` ({min_granules}) grains of each spoonful end in B; at most
+    ``COFFEE_MAX_STRAY`` ({max_stray}) of any other kind; and the bowl circled once inside B
+    below its rim (``sim.task.scoring``, the reasons there).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
@@ -109,7 +110,7 @@ class CoffeeEnv(ToolHandlingEnv):
                                   coffee_granules_per_jar=max(self.granules_per_jar, 1))
 
     def _begin_episode(self, scene: scenes.Scene) -> scoring.Monitor:
-        return scoring.CoffeeMonitor(scene, self.kinds)
+        return scoring.CoffeeMonitor(scene, self.scoops)
 
     def _assess(self, outcome: scoring.TaskOutcome) -> Assessment:
         scores: dict[str, Any] = dict(outcome.scores)

@@ -1,4 +1,4 @@
-"""ToolHandling/Pouring-v0: pour the granules of vessel A into target vessels (section 4.2)."""
+"""ToolHandling/Pouring-v1: pour the granules of vessel A into target vessels (section 4.2)."""
 
 from __future__ import annotations
 
@@ -20,6 +20,8 @@ _VESSELS = props.TASK_OBJECTS["pouring"]  # ("B", "C", "D", "E")
 
 @documented(objects="(4, 4)", names="vessels B, C, D, E",
             min_share=f"{scoring.POUR_MIN_SHARE:.0%}",
+            min_in_targets=f"{scoring.POUR_MIN_IN_TARGETS:.0%}",
+            max_spilled=f"{scoring.POUR_MAX_SPILLED:.0%}",
             max_stray=f"{scoring.POUR_MAX_STRAY_SHARE:.0%}",
             granules=str(scenes.POURING_GRANULES),
             radius=f"{props.GRANULE.radius * 1000:g} mm")
@@ -59,8 +61,10 @@ class PouringEnv(ToolHandlingEnv):
     never succeeds (``info["scores"]["scored"]`` is False).
 
     ## Success
-    Every target holds at least ``POUR_MIN_SHARE`` ({min_share}) of the granules, every other
-    vessel at most ``POUR_MAX_STRAY_SHARE`` ({max_stray}) (``sim.task.scoring``), and with
+    As a person judges a pour (``sim.task.scoring``, the reasons there): the targets together
+    hold at least ``POUR_MIN_IN_TARGETS`` ({min_in_targets}) of the granules, each at least
+    ``POUR_MIN_SHARE`` ({min_share}), every other vessel at most ``POUR_MAX_STRAY_SHARE``
+    ({max_stray}), at most ``POUR_MAX_SPILLED`` ({max_spilled}) lie spilled on the table, and with
     ``order="same"`` the targets reached their share in the order B, C, D, E
     (``info["scores"]["fill_order"]``).
 

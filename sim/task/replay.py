@@ -194,8 +194,8 @@ def _start_granules(scene: scenes.Scene, data: mujoco.MjData,
 
 def intended_targets(task: str, metadata: Mapping[str, Any], labels: Sequence[str] | None
                      ) -> list[str] | None:
-    """What one demonstration intends: the vessels poured into (pouring) or the jar kinds
-    scooped from (coffee); None for jam.
+    """What one demonstration intends: the vessels poured into (pouring) or the jars scooped
+    from, every scoop in order (coffee; task 2: C, C, D); None for jam.
 
     The demonstration's own labels (``"pour:B"``, ``"scoop:C"``) decide first, as a file may
     mix settings (redundant pours); without labels the metadata's ``targets`` (pouring) or
@@ -205,12 +205,18 @@ def intended_targets(task: str, metadata: Mapping[str, Any], labels: Sequence[st
         return None
     names = props.TASK_OBJECTS["pouring"] if task == "pouring" else props.COFFEE_JARS
     action = "pour" if task == "pouring" else "scoop"
-    found = [label.split(":", 1)[1] for label in (labels or ())
-             if label.startswith(action + ":")]
-    picked = [name for name in dict.fromkeys(found) if name in names]
+    runs = [label for k, label in enumerate(labels or ())
+            if k == 0 or label != labels[k - 1]]  # one entry per labelled action
+    found = [label.split(":", 1)[1] for label in runs if label.startswith(action + ":")]
+    if task == "coffee":  # every scoop, in order (task 2 scoops C twice)
+        picked = [name for name in found if name in names]
+    else:
+        picked = [name for name in dict.fromkeys(found) if name in names]
     if picked:
         return picked
     listed = metadata.get("targets" if task == "pouring" else "scoops") or ()
+    if task == "coffee":
+        return [str(name) for name in listed if str(name) in names] or None
     return [str(name) for name in dict.fromkeys(listed) if str(name) in names] or None
 
 

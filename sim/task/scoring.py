@@ -26,17 +26,29 @@ from sim.world import props
 from sim.world.granules import set_granule
 from sim.world.scene import Scene
 
-# Pouring: an intended vessel must receive at least this share of vessel A's granules. With
-# up to four targets an even split gives each 25 %; 5 % (8 of 150) is a pour that clearly
-# reached the vessel, not a few strays. Unintended vessels may hold at most 2 % (3 of 150):
-# granules bounce off rims and can hop into a neighbour without a pour.
+# Pouring, judged as a person judges it (RLBench's pour_from_cup_to_cup counts success only
+# when every particle is in the target; granules bounce off rims, so shares of A's granules):
+# - POUR_MIN_IN_TARGETS: the intended vessels together hold at least 80 %: a pour that leaves
+#   a fifth in A or on the table is not done.
+# - POUR_MAX_SPILLED: at most 5 % (7 of 150) on the table, in no vessel and not in A: a few
+#   bounced grains, not a pour beside the vessel.
+# - POUR_MIN_SHARE: every intended vessel holds at least 5 % (8 of 150), a pour that clearly
+#   reached it, not a few strays: the people share A unevenly among up to four vessels
+#   (tilting further each time, sim/demonstrators/pouring.py), and on the RV-2A their
+#   smallest share of four measured 9-12 %, so a higher floor would fail their own pours.
+# - POUR_MAX_STRAY_SHARE: every other vessel at most 2 % (3 of 150), next to none: granules
+#   bounce off rims and can hop into a neighbour without a pour.
+POUR_MIN_IN_TARGETS = 0.80
+POUR_MAX_SPILLED = 0.05
 POUR_MIN_SHARE = 0.05
 POUR_MAX_STRAY_SHARE = 0.02
-# Coffee: "some granules of each intended kind" means at least 2 (one could bounce in);
-# unintended kinds at most 1. Stirring: the bowl circles at least once (2 pi rad) in one stay
-# inside B below the rim, swept about the centre of its path there (samples farther than
-# 2 mm from it).
-COFFEE_MIN_GRANULES = 2
+ARRIVAL_EVERY = 5  # commands (35 ms at 141 Hz) between checks of the granules' first arrivals
+# Coffee: every scoop counts (task 2 empties C into B twice: two arrivals of C, not one). A
+# scoop arrives when at least 3 of its spoonful's 5 grains end in B (most of it; a person
+# would not count a spoonful of which most fell beside the cup); unintended kinds hold at most
+# 1 grain in B. Stirring: the bowl circles at least once (2 pi rad) in one stay inside B below
+# the rim, swept about the centre of its path there (samples farther than 2 mm from it).
+COFFEE_MIN_GRANULES = 3
 COFFEE_MAX_STRAY = 1
 STIR_MIN_ANGLE = 2.0 * np.pi  # rad
 _STIR_MIN_RADIUS = 0.002  # m, closer to a stir's centre its angle is the tracker's noise
@@ -50,9 +62,10 @@ _SPOONFUL_PLACES = np.array([[0.0, 0.0, 0.0], [0.0068, 0.0, 0.0], [-0.0068, 0.0,
 JAM_DEPTH = 0.03  # m, depth of the jam in the jar (assets/props/jam_jar.xml)
 JAM_LAYER = 0.002  # m, jam on the blade (assumption: a spread layer is ~2 mm)
 TOAST_CELLS = 20  # cells per toast edge: 5 mm cells
-# Success: a fifth of the toast's top covered. The demonstrators' zigzags (4-6 strokes of 5-7 cm
-# with the blade within 2-4 mm of the toast) covered 0.21-0.48 on the RV-2A and 0.54-0.68 with
-# the knife moved exactly; a knife that misses the toast covers 0.
+# Success: a fifth of the toast's top covered (a stated minimum; the experiments report the
+# coverage beside the person's own spread too). The demonstrators' zigzags (4-6 strokes of 5-7
+# cm with the blade within 2-4 mm of the toast) covered 0.21-0.48 on the RV-2A and 0.54-0.68
+# with the knife moved exactly; a knife that misses the toast covers 0.
 JAM_MIN_COVERAGE = 0.2
 _BLADE_PROBES = (-0.5, -0.25, 0.0, 0.25)  # blade points tested for the dip, x / blade length
 
@@ -107,17 +120,22 @@ def granules_in(scene: Scene, data: mujoco.MjData, body: int, radius: float,
     return _inside_round(_to_local(*_body_frame(data, body), points), radius, height)
 
 
-def pouring_success(received: Mapping[str, int], targets: Sequence[str], total: int) -> bool:
-    """Every target got at least POUR_MIN_SHARE of the ``total`` granules, every other
-    vessel at most POUR_MAX_STRAY_SHARE (``received``: granules per vessel)."""
+def pouring_success(received: Mapping[str, int], targets: Sequence[str], total: int,
+                    spilled: int) -> bool:
+    """The strict rule (module constants): the targets together hold POUR_MIN_IN_TARGETS of
+    the ``total`` granules, each at least POUR_MIN_SHARE, every other vessel at most
+    POUR_MAX_STRAY_SHARE, and at most POUR_MAX_SPILLED are ``spilled`` on the table
+    (``received``: granules per vessel)."""
+    in_targets = sum(received[t] for t in targets)
     delivered = all(received[t] >= POUR_MIN_SHARE * total for t in targets)
     clean = all(count <= POUR_MAX_STRAY_SHARE * total
                 for name, count in received.items() if name not in targets)
-    return bool(delivered and clean)
+    return bool(in_targets >= POUR_MIN_IN_TARGETS * total and delivered and clean
+                and spilled <= POUR_MAX_SPILLED * total)
 
 
 class PouringMonitor:
-    """Scores a pour: every intended vessel got its share, the others next to none."""
+    """Scores a pour by the strict rule, and when the first granule reached each vessel."""
 
     def __init__(self, scene: Scene, targets: Sequence[str]) -> None:
         unknown = [t for t in targets if t not in scene.objects]
@@ -125,26 +143,40 @@ class PouringMonitor:
             raise ValueError(f"pouring targets {list(targets)} must be some of "
                              f"{sorted(scene.objects)}")
         self.scene, self.targets = scene, tuple(dict.fromkeys(targets))
+        self.arrivals: dict[str, float | None] = {name: None for name in sorted(scene.objects)}
+        self._commands = 0
+
+    def _received(self, data: mujoco.MjData) -> dict[str, int]:
+        scene, v = self.scene, props.VESSEL
+        return {name: int(granules_in(scene, data, scene.object_body(name), v.outer_radius,
+                                      v.height).sum()) for name in sorted(scene.objects)}
 
     def observe(self, data: mujoco.MjData) -> None:
-        """Nothing to follow during a pour: only where the granules end counts."""
+        """Every ARRIVAL_EVERY commands: the simulated time (s) a vessel first holds a granule."""
+        self._commands += 1
+        if self._commands % ARRIVAL_EVERY or self.scene.granule_bodies.size == 0:
+            return
+        waiting = [name for name, at in self.arrivals.items() if at is None]
+        if waiting:
+            for name, count in self._received(data).items():
+                if count and self.arrivals[name] is None:
+                    self.arrivals[name] = float(data.time)
 
     def outcome(self, data: mujoco.MjData) -> TaskOutcome:
-        """Granules per vessel, still in A, spilled; success by the shares above."""
+        """Granules per vessel, still in A, spilled, first arrivals; success by the strict
+        rule (``pouring_success``)."""
         scene, v = self.scene, props.VESSEL
         total = scene.granule_bodies.size
-        received = {name: int(granules_in(scene, data, scene.object_body(name),
-                                          v.outer_radius, v.height).sum())
-                    for name in sorted(scene.objects)}
+        received = self._received(data)
         in_a = int(granules_in(scene, data, scene.tool_body, v.outer_radius, v.height).sum())
         spilled = total - in_a - sum(received.values())
         off_table = int((data.xpos[scene.granule_bodies][:, 2] < -0.01).sum())
         return TaskOutcome(
             task="pouring",
-            success=pouring_success(received, self.targets, total),
+            success=pouring_success(received, self.targets, total, spilled),
             scores={"targets": list(self.targets), "received": received,
                     "remaining_in_A": in_a, "spilled": spilled, "off_table": off_table,
-                    "granules": total},
+                    "granules": total, "first_arrival_s": dict(self.arrivals)},
         )
 
 
@@ -163,7 +195,11 @@ class CoffeeMonitor:
         unknown = [k for k in kinds if k not in props.COFFEE_JARS]
         if unknown or not kinds:
             raise ValueError(f"coffee kinds {list(kinds)} must be some of {props.COFFEE_JARS}")
-        self.scene, self.kinds = scene, tuple(dict.fromkeys(kinds))
+        # the scoops in order, repeats kept (task 2: C, C, D); ``kinds`` without repeats
+        self.plan, self.kinds = tuple(kinds), tuple(dict.fromkeys(kinds))
+        self._spoonfuls: list[tuple[str, np.ndarray]] = []  # (jar, granule bodies) per scoop
+        self._arrived: list[float | None] = []  # simulated time a grain of scoop k entered B
+        self._commands = 0
         self._bowl_in_b: list[np.ndarray] = []  # bowl centre in B's frame per command
         self._dipped: dict[str, bool] = {jar: False for jar in props.COFFEE_JARS}
         self.scoops: list[str] = []  # jars a spoonful was taken from, in order
@@ -182,9 +218,19 @@ class CoffeeMonitor:
                                  self._velocity, 0)
         world = bowl_pos + rotate(np.broadcast_to(bowl_quat, (count, 4)),
                                         _SPOONFUL_PLACES[:count])
+        bodies = []
         for position in world:
-            set_granule(scene.model, data, int(waiting.pop(0)), position, self._velocity[3:])
+            bodies.append(int(waiting.pop(0)))
+            set_granule(scene.model, data, bodies[-1], position, self._velocity[3:])
         self.scoops.append(jar)
+        self._spoonfuls.append((jar, np.array(bodies)))
+        self._arrived.append(None)
+
+    def _in_b(self, data: mujoco.MjData, bodies: np.ndarray) -> np.ndarray:
+        """Mask of the granule ``bodies`` inside cup B (cavity to its rim)."""
+        v = props.VESSEL
+        local = _to_local(*_body_frame(data, self.scene.object_body("B")), data.xpos[bodies])
+        return _inside_round(local, v.outer_radius, v.height)
 
     def observe(self, data: mujoco.MjData) -> None:
         """Take spoonfuls (see the class) and record the bowl centre relative to cup B."""
@@ -201,6 +247,11 @@ class CoffeeMonitor:
             elif below:
                 self._dipped[jar] = True
         self._bowl_in_b.append(_to_local(*_body_frame(data, scene.object_body("B")), bowl)[0])
+        self._commands += 1
+        if self._commands % ARRIVAL_EVERY == 0:
+            for k, (_, bodies) in enumerate(self._spoonfuls):
+                if self._arrived[k] is None and self._in_b(data, bodies).any():
+                    self._arrived[k] = float(data.time)
 
     def stir_angle(self) -> float:
         """Largest angle (rad) the bowl sweeps in one stay inside B, about the centre of its
@@ -224,21 +275,28 @@ class CoffeeMonitor:
         return best
 
     def outcome(self, data: mujoco.MjData) -> TaskOutcome:
-        """Granules of each kind in B and the stir; success when both hold."""
+        """Granules of each kind in B, the scoops that arrived in order, and the stir; success
+        when every planned scoop arrived, in the plan's order, no other kind came in and the
+        bowl stirred inside B."""
         scene, v = self.scene, props.VESSEL
         in_b = granules_in(scene, data, scene.object_body("B"), v.outer_radius, v.height)
         sources = np.array(scene.granule_sources)
         carried = {kind: int((in_b & (sources == kind)).sum()) for kind in props.COFFEE_JARS}
         angle = self.stir_angle()
-        scooped = all(carried[k] >= COFFEE_MIN_GRANULES for k in self.kinds)
+        per_scoop = [int(self._in_b(data, bodies).sum()) for _, bodies in self._spoonfuls]
+        arrived = sorted((at, k) for k, at in enumerate(self._arrived)
+                         if at is not None and per_scoop[k] >= COFFEE_MIN_GRANULES)
+        arrivals = [self._spoonfuls[k][0] for _, k in arrived]
         clean = all(carried[k] <= COFFEE_MAX_STRAY for k in props.COFFEE_JARS
                     if k not in self.kinds)
         stirred = angle >= STIR_MIN_ANGLE
         return TaskOutcome(
             task="coffee",
-            success=bool(scooped and clean and stirred),
-            scores={"kinds": list(self.kinds), "scooped_from": list(self.scoops),
-                    "carried_into_B": carried,
+            success=bool(arrivals == list(self.plan) and clean and stirred),
+            scores={"kinds": list(self.kinds), "plan": list(self.plan),
+                    "scooped_from": list(self.scoops), "carried_into_B": carried,
+                    "per_scoop_in_B": per_scoop, "arrivals": arrivals,
+                    "arrival_s": [at for at, _ in arrived],
                     "stir_turns": angle / (2.0 * np.pi), "stirred": bool(stirred)},
         )
 
