@@ -188,9 +188,9 @@ def _amount_rows(setting: str, task: str, runs: list[dict[str, Any]]) -> list[st
         per = [amounts(task, r) for r in records if "reason" in r]
         names = sorted({n for a in per for n in a})
         cells = ", ".join(f"{n} {np.mean([a.get(n, 0.0) for a in per]):.3g}" for n in names)
-        relative = [relative_amounts(task, r, run["person"], r.get("expected_order") or
-                                     intended(r)) for r, run in zip(records, runs, strict=False)
-                    if "person" in run]
+        pairs = [(run if key is None else run.get(key), run.get("person")) for run in runs]
+        relative = [relative_amounts(task, r, person, r.get("expected_order") or intended(r))
+                    for r, person in pairs if r is not None and person is not None]
         relative = [x for x in relative if x is not None]
         ratio = f"; least target share of the person's {np.mean(relative):.2f}" if (
             relative and key != "person") else ""

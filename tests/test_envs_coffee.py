@@ -41,8 +41,9 @@ def test_reset_fills_the_jars_and_b_is_empty() -> None:
 
 def test_assessment_of_task_1() -> None:
     env = CoffeeEnv(granules_per_jar=60)
-    assessment = env._assess(outcome({"C": 2, "D": 1}, stir_turns=0.5))
-    np.testing.assert_allclose(assessment.progress, [2 / 60, 1 / 60, 0.0, 0.5])
+    least = scoring.COFFEE_MIN_GRANULES
+    assessment = env._assess(outcome({"C": least, "D": 1}, stir_turns=0.5))
+    np.testing.assert_allclose(assessment.progress, [least / 60, 1 / 60, 0.0, 0.5])
     mean_scoop = (1.0 + 1 / scoring.COFFEE_MIN_GRANULES + 0.0) / 3
     assert assessment.potential == pytest.approx(
         {"scooped": 0.5 * mean_scoop, "stirred": 0.25, "stray": 0.0})
@@ -53,8 +54,12 @@ def test_assessment_of_task_1() -> None:
 
 def test_task_2_penalises_creamer_in_b() -> None:
     env = CoffeeEnv(coffee_task=2, granules_per_jar=60)
-    assessment = env._assess(outcome({"C": 2, "D": 2, "E": 3}, stir_turns=0.0))
+    least = scoring.COFFEE_MIN_GRANULES
+    assessment = env._assess(outcome({"C": 2 * least, "D": least, "E": 3}, stir_turns=0.0))
     assert assessment.potential == pytest.approx({"scooped": 0.5, "stirred": 0.0, "stray": -0.75})
+    # task 2 scoops C twice: one scoop's worth of C is half of C's part
+    half = env._assess(outcome({"C": least, "D": least, "E": 0}, stir_turns=0.0))
+    assert half.potential["scooped"] == pytest.approx(0.5 * (0.5 + 1.0) / 2)
     assert not assessment.success
 
 

@@ -29,10 +29,19 @@ def test_every_id_is_registered_with_a_step_limit() -> None:
         assert spec.max_episode_steps == steps > 1000
 
 
+def test_ids_are_version_1_since_the_strict_scoring() -> None:
+    # v0 scored a pour done with 5 % per target; v1 episodes score by the strict rule
+    assert all(env_id.endswith("-v1") for env_id in ENVIRONMENTS)
+    for env_id in ENVIRONMENTS:
+        with pytest.raises(gymnasium.error.Error):
+            gymnasium.spec(env_id.replace("-v1", "-v0"))
+
+
 def test_make_with_the_module_prefix_builds_the_task_class() -> None:
     env = gymnasium.make("sim:ToolHandling/Coffee-v1", coffee_task=2, granules_per_jar=0)
     assert type(env.unwrapped).__name__ == "CoffeeEnv"
     assert env.unwrapped.kinds == ("C", "D")
+    assert env.unwrapped.scoops == ("C", "C", "D")  # scored scoop by scoop
     env.close()
 
 

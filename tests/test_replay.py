@@ -99,7 +99,9 @@ def test_intended_targets_read_labels_first_then_metadata() -> None:
     assert replay.intended_targets("pouring", {"targets": ["B", "C", "D"]}, labels) == ["C", "B"]
     assert replay.intended_targets("pouring", {"targets": ["B", "D"]}, None) == ["B", "D"]
     coffee = ["scoop:C", "pour:B", "scoop:C", "pour:B", "scoop:D", "stir:B"]
-    assert replay.intended_targets("coffee", {"targets": ["B"]}, coffee) == ["C", "D"]
+    # coffee: every scoop in order (task 2 scoops C twice; the scoring counts both)
+    assert replay.intended_targets("coffee", {"targets": ["B"]}, coffee) == ["C", "C", "D"]
+    assert replay.intended_targets("coffee", {"scoops": ["C", "C", "D"]}, None) == ["C", "C", "D"]
     assert replay.intended_targets("coffee", {"scoops": ["C", "D", "E"]}, None) == ["C", "D", "E"]
     assert replay.intended_targets("jam", {"targets": ["jar", "toast"]}, ["scoop:jar"]) is None
 

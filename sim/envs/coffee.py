@@ -51,7 +51,7 @@ class CoffeeEnv(ToolHandlingEnv):
     terms are ``info["reward_terms"]``:
 
     - ``scooped``: change of 0.5 times the mean over the intended kinds of
-      min(granules in B / ``COFFEE_MIN_GRANULES``, 1);
+      min(granules in B / (``COFFEE_MIN_GRANULES`` times the kind's scoops), 1);
     - ``stirred``: change of 0.5 times min(stir angle / ``STIR_MIN_ANGLE``, 1);
     - ``stray``: minus 0.25 per granule of an unintended kind that enters B (task 2: E);
     - ``success``: ``success_reward`` when the task succeeds, else 0.
@@ -118,7 +118,8 @@ class CoffeeEnv(ToolHandlingEnv):
         per_jar = max(self.granules_per_jar, 1)
         stir = min(scores["stir_turns"] * 2.0 * np.pi / scoring.STIR_MIN_ANGLE, 1.0)
         progress = np.clip([carried[k] / per_jar for k in props.COFFEE_JARS] + [stir], 0.0, 1.0)
-        scooped = np.mean([min(carried[k] / scoring.COFFEE_MIN_GRANULES, 1.0) for k in self.kinds])
+        scooped = np.mean([min(carried[k] / (scoring.COFFEE_MIN_GRANULES * self.scoops.count(k)),
+                               1.0) for k in self.kinds])  # task 2: C twice
         strays = sum(carried[k] for k in props.COFFEE_JARS if k not in self.kinds)
         potential = {"scooped": 0.5 * float(scooped), "stirred": 0.5 * stir,
                      "stray": -_STRAY_PENALTY * strays}

@@ -196,7 +196,7 @@ class CoffeeMonitor:
         if unknown or not kinds:
             raise ValueError(f"coffee kinds {list(kinds)} must be some of {props.COFFEE_JARS}")
         # the scoops in order, repeats kept (task 2: C, C, D); ``kinds`` without repeats
-        self.plan, self.kinds = tuple(kinds), tuple(dict.fromkeys(kinds))
+        self.scene, self.plan, self.kinds = scene, tuple(kinds), tuple(dict.fromkeys(kinds))
         self._spoonfuls: list[tuple[str, np.ndarray]] = []  # (jar, granule bodies) per scoop
         self._arrived: list[float | None] = []  # simulated time a grain of scoop k entered B
         self._commands = 0
