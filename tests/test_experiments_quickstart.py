@@ -11,6 +11,9 @@ def test_quickstart_runs_end_to_end_and_writes_what_it_says(tmp_path: Path, caps
     for step in ("1. Demonstrating", "2. Deducing", "3. Generating", "4. Executing", "5. Wrote"):
         assert step in out
     assert ("TASK SUCCEEDED" in out) == result.success
+    # the learned precedence (same-order pouring: B before C) and the planned order
+    assert "learned precedence" in out and "must come before: " in out
+    assert "shortest allowed order [0, 1" in out
     for name in result.files:
         assert (tmp_path / name).is_file(), name
     assert "quickstart.mp4" not in result.files

@@ -11,7 +11,7 @@ import pytest
 from deduction import save_demonstrations
 from sim.__main__ import main
 from sim.demonstrators.jam import jam
-from sim.task import replay
+from sim.task import replay, scoring
 from sim.world import layout
 
 
@@ -49,12 +49,14 @@ def test_coffee_demonstration_succeeds_on_the_robot_and_fails_with_b_moved() -> 
     demo = coffee(2, count=1, rng=np.random.default_rng(0))[0]
     labels = [str(s) for s in demo.labels]
     kinds = replay.intended_targets("coffee", {}, labels)
-    assert kinds == ["C", "D"]
+    assert kinds == ["C", "C", "D"]  # every scoop: two arrivals of C are scored
     poses = np.asarray(demo.poses)
     done = replay.execute_and_score("coffee", dict(demo.objects), poses, demo.rate,
                                     targets=kinds)
     assert done.success, done.scores
     assert done.scores["scooped_from"] == ["C", "C", "D"]
+    assert done.scores["arrivals"] == ["C", "C", "D"]
+    assert all(n >= scoring.COFFEE_MIN_GRANULES for n in done.scores["per_scoop_in_B"])
     assert done.scores["carried_into_B"]["E"] == 0
     moved = replay.move_targets("coffee", dict(demo.objects), kinds, np.random.default_rng(0))
     failed = replay.execute_and_score("coffee", moved, poses, demo.rate, targets=kinds)
