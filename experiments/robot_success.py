@@ -73,6 +73,7 @@ class RobotConfig:
     spec_moves: bool = True
     orders: bool = True
     motions: str = "by-position"
+    own_motions: bool = True  # the random order also with each event's own motions (control)
 
 
 def make_tasks(config: RobotConfig) -> list[Task]:
@@ -84,7 +85,8 @@ def make_tasks(config: RobotConfig) -> list[Task]:
                   "demo_seed": setting_seed(config.seed, setting),
                   "environment_seed": derived_seed(config.seed, "new environments", setting),
                   "baseline": config.baseline, "spec_moves": config.spec_moves,
-                  "orders": config.orders, "motions": config.motions},
+                  "orders": config.orders, "motions": config.motions,
+                  "own_motions": config.own_motions},
                  config.seed)
             for setting in config.settings]
 
@@ -137,6 +139,9 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
             other = random_other_order(result, rng)
             record["random"] = (None if other is None else
                                 _run_order(task, result, human, targets, other, motions, rng))
+            if other is not None and params.get("own_motions") and motions != "own":
+                record["random_own"] = _run_order(task, result, human, targets, other, "own",
+                                                  rng)
             plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1],
                               motions)
             record["planned_differs"] = plan.order != tuple(range(len(result.events)))
@@ -181,7 +186,7 @@ def _amount_rows(setting: str, task: str, runs: list[dict[str, Any]]) -> list[st
     """Markdown rows: mean amounts per vessel (or kind, or coverage) of each order."""
     rows = []
     for label, key in (("person", "person"), ("V*", None), ("random", "random"),
-                       ("planned", "planned")):
+                       ("random, own motions", "random_own"), ("planned", "planned")):
         records = _variant(runs, key)
         if not records:
             continue
@@ -236,6 +241,11 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
                                  if random_runs else "n/a: only V*'s order allowed"),
                 "random_order_verified": (_count(random_runs, "order_verified")
                                           if random_runs else None),
+                "random_order_own_motions": (
+                    rate_cell(sum(bool(r["success"]) for r in own), len(own))
+                    if (own := _variant(runs, "random_own")) else "n/a"),
+                "random_own_largest_share": _mean([_largest_share(r) for r in own
+                                                   if _largest_share(r) is not None]),
                 "planned_order": rate_cell(sum(bool(r["success"]) for r in planned),
                                            len(planned)),
                 "planned_differs": len(differs),
@@ -276,7 +286,11 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
             "(n/a where only V*'s is allowed); planned_order: the allowed order with the "
             f"shortest tool path (deduction.plan_order; equal to V*'s in all but "
             "planned_differs environments, where it ran as its own trajectory). Reordered "
-            f"trajectories use motions={config.motions!r}. *_verified: runs whose order the "
+            f"trajectories use motions={config.motions!r}; random_order_own_motions runs the "
+            "same random orders with each event's own motions (motions='own'): the people "
+            "tilt further at each pour and empty A at the last, so there the deepest tilt can "
+            "come first and empty A into one vessel (random_own_largest_share: the mean "
+            "largest share one vessel got). *_verified: runs whose order the "
             "physics confirms (the first granule's arrival in each target, coffee's "
             "spoonfuls' arrivals in B, jam's dip before the spread). path_m / time_s: mean "
             "tool path length and execution time (after the slow-down to the joint speeds) "
@@ -300,6 +314,12 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
                      f"{record['executions']}): {cause}failures: " + " | ".join(failures[:5]))
     summary = {r["setting"]: f"{r['successes']}/{r['executions']}" for r in records}
     return Outcome(Table.from_records(records), {}, "\n".join(notes), summary)
+
+
+def _largest_share(record: dict[str, Any]) -> float | None:
+    """The largest share of A's granules one vessel received (pouring), else None."""
+    received, total = record.get("received"), record.get("granules")
+    return max(received.values()) / total if received and total else None
 
 
 def _count(records: list[dict[str, Any]], key: str) -> int:

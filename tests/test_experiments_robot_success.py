@@ -63,8 +63,10 @@ def test_reduce_reports_every_order_with_wilson_intervals_and_amounts():
     vstar = _pour(True, [0, 1], ["B", "C"], {"B": 30, "C": 110, "D": 0, "E": 0})
     other = _pour(False, [1, 0], ["C", "B"], {"B": 140, "C": 2, "D": 0, "E": 0}, 1.2, 12.0)
     planned = _pour(True, [1, 0], ["C", "B"], {"B": 70, "C": 70, "D": 0, "E": 0}, 0.8, 9.0)
-    runs = [{**vstar, "random": other, "planned": planned, "planned_differs": True,
-             "person": person, "human_trajectory_success": True}] * 3 + [
+    emptied = {**_pour(False, [1, 0], ["C"], {"B": 0, "C": 150, "D": 0, "E": 0}),
+               "granules": 150}
+    runs = [{**vstar, "random": other, "random_own": emptied, "planned": planned,
+             "planned_differs": True, "person": person, "human_trajectory_success": True}] * 3 + [
             {**vstar, "random": other, "planned": vstar, "planned_differs": False,
              "person": person, "human_trajectory_success": True}]
     coffee = {"task": "coffee", "success": True, "reason": "", "plan": ["C", "D", "E"],
@@ -83,6 +85,8 @@ def test_reduce_reports_every_order_with_wilson_intervals_and_amounts():
     table = reduce(config, results).table
     assert table.column("random_order") == ["0/4 (0.00-0.49)", "n/a: only V*'s order allowed"]
     assert table.column("random_order_verified") == [4, None]
+    assert table.column("random_order_own_motions") == ["0/3 (0.00-0.56)", "n/a"]
+    assert table.column("random_own_largest_share") == [1.0, None]
     assert table.column("planned_order") == ["4/4 (0.51-1.00)", "4/4 (0.51-1.00)"]
     assert table.column("planned_differs") == [3, 0]
     assert table.column("planned_order_verified") == [4, 4]
