@@ -33,7 +33,10 @@ import numpy as np
 from deduction.demonstration import Segment
 
 TIE_OVERLAP = 0.5  # share of the shorter match: two matches that much on one place are a tie
-WEAK_FACTOR = 5.0  # see the module docstring (measured: actions up to 4.7, rest pieces 2.4-13.8)
+# Measured on robot-success's training sets (per-sample E_sim over the median of all matches):
+# the actions' matches up to 4.7 but two (a jam spread 6.3, a coffee stir 25: left out, which
+# only keeps V*'s order), the rest pieces at the background 2.4-13.8.
+WEAK_FACTOR = 5.0
 
 
 @dataclass(frozen=True)
