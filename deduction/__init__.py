@@ -3,6 +3,7 @@
 Public API::
 
     from deduction import Demonstration, Segment, Deduction, deduce, generate, dtw_position_error
+    from deduction import plan_order, ordered_trajectory  # another order of V*'s events
 """
 
 from deduction.demonstration import (
@@ -24,6 +25,9 @@ from deduction.io import (
     save_demonstration_csv,
     save_demonstrations,
 )
+from deduction.plan import OrderPlan, plan_order
+from deduction.precedence import Match, Precedence
+from deduction.reorder import OrderedTrajectory, ordered_trajectory
 from deduction.serialization import DeductionFileError, load_deduction, save_deduction
 
 __all__ = [
@@ -34,6 +38,10 @@ __all__ = [
     "DemonstrationError",
     "DemonstrationFileError",
     "DemonstrationTypeError",
+    "Match",
+    "OrderPlan",
+    "OrderedTrajectory",
+    "Precedence",
     "Segment",
     "deduce",
     "demonstration_format",
@@ -43,6 +51,8 @@ __all__ = [
     "load_demonstration_csv",
     "load_demonstrations",
     "load_metadata",
+    "ordered_trajectory",
+    "plan_order",
     "save_deduction",
     "save_demonstration_csv",
     "save_demonstrations",

@@ -1,4 +1,6 @@
-"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, docs/method.md)."""
+"""Generation of a trajectory for a new environment (eqs. 3.1-3.3, docs/method.md), in ``V*``'s
+order of events or, beyond the dissertation, in another order the demonstrations allow
+(:mod:`deduction.reorder`)."""
 
 from __future__ import annotations
 
@@ -6,66 +8,10 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from deduction.demonstration import (
-    BACKGROUND,
-    QUATERNION_NORM_TOLERANCE,
-    DemonstrationError,
-    as_real_array,
-)
-from deduction.intention import Deduction  # it imports nothing from here
-from deduction.moves import hermite_curve
+from deduction.intention import Deduction
+from deduction.pieces import check_arguments, checked_pose, end_velocity, join, object_poses
+from deduction.reorder import ordered_trajectory
 from deduction.transform import transform_by_object
-
-
-def _pose7(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
-    """A tool pose checked as docs/method.md asks: real, shape (7,), finite, unit quaternion."""
-    if pose is None:
-        raise TypeError(f"{what} must be a tool pose (x, y, z, qw, qx, qy, qz); got None")
-    values = as_real_array(pose, what)
-    if values.shape != (7,) or not np.isfinite(values).all():
-        raise DemonstrationError(
-            f"{what} must be a finite pose (x, y, z, qw, qx, qy, qz); got {values.tolist()}"
-        )
-    norm = np.linalg.norm(values[3:])
-    if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
-        raise DemonstrationError(
-            f"{what} has a quaternion of norm {norm:.6g}, not a unit quaternion"
-        )
-    return np.concatenate([values[:3], values[3:] / norm])
-
-
-def _check_arguments(result: object, objects: object) -> None:
-    """Refuse a ``result`` that is not a Deduction and ``objects`` that are not a mapping."""
-    if not isinstance(result, Deduction):
-        raise TypeError(
-            f"result must be the Deduction returned by deduction.deduce; got "
-            f"{type(result).__name__}"
-        )
-    if not isinstance(objects, Mapping):
-        raise TypeError(
-            f"objects must map object names to poses (x, y, z, yaw); got "
-            f"{type(objects).__name__}"
-        )
-
-
-def _object_poses(
-    objects: Mapping[str, Sequence[float]], names: tuple[str, ...], needed: set[str]
-) -> dict[str, np.ndarray]:
-    poses = {}
-    for name in sorted(needed):
-        if name == BACKGROUND and name not in objects:
-            poses[name] = np.zeros(4)
-            continue
-        if name not in objects:
-            raise DemonstrationError(
-                f"the new environment has no object {name!r}, which the intention acts on; "
-                f"it has {sorted(objects)} (the deduction knew {list(names)})"
-            )
-        pose = as_real_array(objects[name], f"object {name!r}")
-        if pose.shape != (4,) or not np.isfinite(pose).all():
-            raise DemonstrationError(f"object {name!r} must have a finite pose (x, y, z, yaw)")
-        poses[name] = pose
-    return poses
 
 
 def generate(
@@ -73,6 +19,8 @@ def generate(
     objects: Mapping[str, Sequence[float]],
     start: Sequence[float] | np.ndarray,
     end: Sequence[float] | np.ndarray,
+    order: Sequence[int | str] | None = None,
+    strict: bool = True,
 ) -> np.ndarray:
     """A tool-pose trajectory doing the deduced intention in a new environment.
 
@@ -84,10 +32,15 @@ def generate(
         Object poses of the new environment (metres, radians); the background may be omitted.
     start, end : array_like, shape (7,)
         Tool pose at the first and the last sample, where it is at rest.
+    order : sequence of int or str, optional
+        ``V*``'s events (indices into ``result.events``, or object names one event acts on) in
+        the order to do them; None is ``V*``'s order exactly. See :func:`ordered_trajectory`.
+    strict : bool
+        Refuse an order that breaks ``result.precedence``; False overrides it on purpose.
 
     Returns
     -------
-    ndarray, shape (L_V*, 7)
+    ndarray, shape (L_V*, 7), or (L', 7) in another order
         Poses at the demonstrations' rate: each delicate motion of ``V*`` moved with its object,
         joined by Hermite curves; quaternions renormalised.
 
@@ -97,14 +50,19 @@ def generate(
         ``result`` not a Deduction, ``objects`` not a mapping, a pose not real numbers.
     DemonstrationError
         A ``ValueError`` naming the pose (``start``, ``end``) or object that is wrong.
+    ValueError
+        An order that names an unknown event, drops or repeats one, or (``strict``) breaks
+        the precedence, naming the event or the pair.
     """
-    _check_arguments(result, objects)
-    start_pose, end_pose = _pose7(start, "start"), _pose7(end, "end")
+    check_arguments(result, objects)
+    if order is not None:
+        return ordered_trajectory(result, objects, start, end, order, strict).poses
+    start_pose, end_pose = checked_pose(start, "start"), checked_pose(end, "end")
     validating = result.validating
     poses = np.asarray(validating.poses)
     length = len(poses)
     segments = result.segments
-    targets = _object_poses(objects, result.object_names, {seg.obj for seg in segments})
+    targets = object_poses(objects, result.object_names, {seg.obj for seg in segments})
     out = np.empty((length, 7))
     previous_end, previous_pose, previous_velocity = 0, start_pose, np.zeros(7)
     for segment in segments:
@@ -113,26 +71,11 @@ def generate(
             np.asarray(validating.objects[segment.obj]),
             targets[segment.obj],
         )
-        _join(out, previous_end, segment.start, previous_pose, previous_velocity,
-              piece[0], _velocity(piece, 0))  # fmt: skip
+        join(out, previous_end, segment.start, previous_pose, previous_velocity,
+              piece[0], end_velocity(piece, 0))  # fmt: skip
         out[segment.start : segment.end + 1] = piece
         previous_end, previous_pose = segment.end, piece[-1]
-        previous_velocity = _velocity(piece, -1)
-    _join(out, previous_end, length - 1, previous_pose, previous_velocity, end_pose, np.zeros(7))
+        previous_velocity = end_velocity(piece, -1)
+    join(out, previous_end, length - 1, previous_pose, previous_velocity, end_pose, np.zeros(7))
     out[:, 3:] /= np.linalg.norm(out[:, 3:], axis=1, keepdims=True)
     return out
-
-
-def _velocity(piece: np.ndarray, at: int) -> np.ndarray:
-    """Finite difference per sample at the piece's first (``at=0``) or last (``-1``) sample."""
-    if len(piece) < 2:
-        return np.zeros(piece.shape[1])
-    return piece[1] - piece[0] if at == 0 else piece[-1] - piece[-2]
-
-
-def _join(out, t0, t1, p0, v0, p1, v1) -> None:
-    """Fill samples ``t0 .. t1`` (where they are not a piece) with the Hermite curve."""
-    if t1 > t0:
-        out[t0 : t1 + 1] = hermite_curve(p0, v0, p1, v1, t0, t1)
-    else:
-        out[t0] = p0

@@ -1,11 +1,12 @@
 """A :class:`~deduction.intention.Deduction` to and from JSON, exactly.
 
 Floats are written as JSON numbers with Python's shortest round-trip ``repr``, so every float
-(poses, scores, object poses) reads back bit for bit. The document (schema version 1)::
+(poses, scores, object poses) reads back bit for bit. The document (schema version 2; a
+version-1 document, without ``matches``, still reads, with no matches)::
 
     {
       "format": "tool-handling-deduction",
-      "version": 1,
+      "version": 2,
       "validating_index": 2,                 # int, index of V* in the deduction's input
       "error": 0.1234,                       # E*(V*) / L_V*
       "scores": [0.2, 0.15, 0.1234],         # E*(V) / L_V per demonstration, input order
@@ -14,6 +15,9 @@ Floats are written as JSON numbers with Python's shortest round-trip ``repr``, s
       "segments": [[40, 61, "B"], ...],      # MI**: [start, end, object], inclusive samples
       "events": [[40, 75, "B"], ...],        # segments merged into events
       "motion_indices": [[[...], ...], ...], # the optimum of every demonstration as V
+      "matches": [[[1, 80.5, 101.0, 0.02], ...], ...],  # per segment, per training
+                                             # demonstration: [index, start, end, E_sim] of the
+                                             # similar function's best match (precedence)
       "validating": {                        # V* as the deduction used it
         "rate": 30.0,                        # Hz
         "objects": {"B": [x, y, z, yaw], ...},   # metres, radians, background included
@@ -40,9 +44,11 @@ from deduction.demonstration import Demonstration, DemonstrationError, Segment
 from deduction.events import merge_events
 from deduction.intention import Deduction
 from deduction.io import atomic_write
+from deduction.precedence import Match
 
 FORMAT = "tool-handling-deduction"
-VERSION = 1
+VERSION = 2
+READABLE_VERSIONS = (1, 2)
 
 
 class DeductionFileError(ValueError):
@@ -68,6 +74,8 @@ def deduction_to_dict(result: Deduction) -> dict[str, Any]:
         "segments": _segments(result.segments),
         "events": _segments(result.events),
         "motion_indices": [_segments(mi) for mi in result.motion_indices],
+        "matches": [[[int(m.demonstration), float(m.start), float(m.end), float(m.error)]
+                     for m in per_segment] for per_segment in result.matches],
         "validating": {
             "rate": float(validating.rate),
             "objects": {n: [float(v) for v in pose] for n, pose in validating.objects.items()},
@@ -176,8 +184,9 @@ def deduction_from_dict(data: Any, source: str = "deduction") -> Deduction:
     if fmt != FORMAT:
         raise DeductionFileError(f"{source}: format {fmt!r}, expected {FORMAT!r}")
     version = _field(data, "version", int, source)
-    if version != VERSION:
-        raise DeductionFileError(f"{source}: version {version} is not supported (only {VERSION})")
+    if version not in READABLE_VERSIONS:
+        raise DeductionFileError(f"{source}: version {version} is not supported (only "
+                                 f"{', '.join(map(str, READABLE_VERSIONS))})")
     names = tuple(_field(data, "object_names", list, source))
     distinct = len(set(names)) == len(names)
     if not names or not distinct or not all(isinstance(n, str) and n for n in names):
@@ -218,6 +227,7 @@ def deduction_from_dict(data: Any, source: str = "deduction") -> Deduction:
     if events != merge_events(segments, min_samples):
         raise DeductionFileError(f"{source}: events are not the segments merged with m = "
                                  f"{min_samples}")
+    matches = _read_matches(data, len(segments), len(scores), index, source)
     return Deduction(
         validating_index=index,
         segments=segments,
@@ -228,7 +238,36 @@ def deduction_from_dict(data: Any, source: str = "deduction") -> Deduction:
         validating=validating,
         object_names=names,
         min_samples=min_samples,
+        matches=matches,
     )
+
+
+def _read_matches(data: Mapping[str, Any], segments: int, demonstrations: int, validating: int,
+                  source: str) -> tuple[tuple[Match, ...], ...]:
+    """The ``matches`` field: per segment, one ``[index, start, end, E_sim]`` per training
+    demonstration; empty for a version-1 document, which has none."""
+    if data.get("version") == 1 and "matches" not in data:
+        return ()
+    rows = _field(data, "matches", list, source)
+    if rows and len(rows) != segments:
+        raise DeductionFileError(f"{source}: {len(rows)} matches for {segments} segments")
+    training = [r for r in range(demonstrations) if r != validating]
+    matches = []
+    for k, row in enumerate(rows):
+        where = f"{source}: matches[{k}]"
+        if not isinstance(row, list) or len(row) != len(training):
+            raise DeductionFileError(f"{where} must list one match per training demonstration "
+                                     f"({len(training)})")
+        per_segment = []
+        for match in row:
+            if not (isinstance(match, list) and len(match) == 4):
+                raise DeductionFileError(f"{where}: a match is [index, start, end, E_sim]")
+            per_segment.append(Match(match[0], *(_number(v, where) for v in match[1:])))
+        if [m.demonstration for m in per_segment] != training:
+            raise DeductionFileError(f"{where}: the matches must name the training "
+                                     f"demonstrations {training} in order")
+        matches.append(tuple(per_segment))
+    return tuple(matches)
 
 
 def deduction_from_json(text: str, source: str = "deduction") -> Deduction:
@@ -284,6 +323,11 @@ def same_deduction(a: Deduction, b: Deduction) -> bool:
         and a.motion_indices == b.motion_indices
         and a.object_names == b.object_names
         and a.min_samples == b.min_samples
+        and len(a.matches) == len(b.matches)
+        and all(len(x) == len(y) and all(
+            m.demonstration == n.demonstration and bits([m.start, m.end, m.error])
+            == bits([n.start, n.end, n.error]) for m, n in zip(x, y, strict=True))
+            for x, y in zip(a.matches, b.matches, strict=True))
         and bits(va.rate) == bits(vb.rate)
         and va.poses.shape == vb.poses.shape
         and bits(va.poses) == bits(vb.poses)

@@ -25,6 +25,9 @@ def test_quickstart_runs_end_to_end_and_writes_what_it_says(tmp_path: Path, caps
     assert ("TASK SUCCEEDED" in out) == result.success
     assert "not executable" not in out and "quickstart.mp4" not in out
     assert sorted(result.files) == sorted(p.name for p in tmp_path.iterdir())
+    # the learned precedence (same-order pouring: B before C) and the planned order
+    assert "learned precedence" in out and "must come before: " in out
+    assert "shortest allowed order [0, 1" in out
     assert "quickstart.mp4" not in result.files
     outcome = json.loads((tmp_path / "outcome.json").read_text())
     assert outcome["intention_found"] == result.intention_found

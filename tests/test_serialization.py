@@ -86,7 +86,7 @@ def test_schema_fields(labelled):
     assert document["format"] == FORMAT and document["version"] == VERSION
     assert set(document) == {"format", "version", "validating_index", "error", "scores",
                              "min_samples", "object_names", "segments", "events",
-                             "motion_indices", "validating"}
+                             "motion_indices", "matches", "validating"}
     assert set(document["validating"]) == {"rate", "objects", "poses", "labels"}
     json.dumps(document, allow_nan=False)
 
@@ -131,3 +131,19 @@ def test_unreadable_files_name_the_file(tmp_path, labelled):
     listed.write_text("[1, 2]")
     with pytest.raises(DeductionFileError, match="list.json: not a JSON object"):
         load_deduction(listed)
+
+
+def test_matches_round_trip_and_a_version_1_document_reads_without_them(labelled):
+    result = labelled[1]
+    assert result.matches  # the precedence needs them
+    back = deduction_from_json(deduction_to_json(result))
+    assert back.matches == result.matches and back.precedence == result.precedence
+    old = deduction_to_dict(result)
+    old["version"] = 1
+    del old["matches"]
+    assert deduction_from_dict(old).matches == ()
+    broken = deduction_to_dict(result)
+    broken["matches"][0] = broken["matches"][0][:-1]
+    with pytest.raises(DeductionFileError, match=r"matches\[0\]"):
+        deduction_from_dict(broken)
+

@@ -1,4 +1,4 @@
-"""ToolHandling/Coffee-v0: scoop coffee, sugar and creamer into cup B and stir (section 4.3)."""
+"""ToolHandling/Coffee-v1: scoop coffee, sugar and creamer into cup B and stir (section 4.3)."""
 
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ class CoffeeEnv(ToolHandlingEnv):
     terms are ``info["reward_terms"]``:
 
     - ``scooped``: change of 0.5 times the mean over the intended kinds of
-      min(granules in B / ``COFFEE_MIN_GRANULES``, 1);
+      min(granules in B / (``COFFEE_MIN_GRANULES`` times the kind's scoops), 1);
     - ``stirred``: change of 0.5 times min(stir angle / ``STIR_MIN_ANGLE``, 1);
     - ``stray``: minus 0.25 per granule of an unintended kind that enters B (task 2: E);
     - ``success``: ``success_reward`` when the task succeeds, else 0.
@@ -59,9 +59,10 @@ class CoffeeEnv(ToolHandlingEnv):
     With ``granules_per_jar=0`` only the stir can be scored; the task never succeeds.
 
     ## Success
-    At least ``COFFEE_MIN_GRANULES`` ({min_granules}) granules of every intended kind in B, at
-    most ``COFFEE_MAX_STRAY`` ({max_stray}) of any other, and the bowl circled B's axis once
-    inside B below its rim (``sim.task.scoring``).
+    Every scoop arrives, in order (task 2: two arrivals of C, then D): at least
+    ``COFFEE_MIN_GRANULES`` ({min_granules}) grains of each spoonful end in B; at most
+    ``COFFEE_MAX_STRAY`` ({max_stray}) of any other kind; and the bowl circled once inside B
+    below its rim (``sim.task.scoring``, the reasons there).
 
     ## Starting State
     ``reset(seed=...)`` samples a new table from the environment's generator; the robot holds
@@ -111,7 +112,7 @@ class CoffeeEnv(ToolHandlingEnv):
                                   coffee_granules_per_jar=max(self.granules_per_jar, 1))
 
     def _begin_episode(self, scene: scenes.Scene) -> scoring.Monitor:
-        return scoring.CoffeeMonitor(scene, self.kinds)
+        return scoring.CoffeeMonitor(scene, self.scoops)
 
     def _assess(self, outcome: scoring.TaskOutcome) -> Assessment:
         scores: dict[str, Any] = dict(outcome.scores)
@@ -119,7 +120,8 @@ class CoffeeEnv(ToolHandlingEnv):
         per_jar = max(self.granules_per_jar, 1)
         stir = min(scores["stir_turns"] * 2.0 * np.pi / scoring.STIR_MIN_ANGLE, 1.0)
         progress = np.clip([carried[k] / per_jar for k in props.COFFEE_JARS] + [stir], 0.0, 1.0)
-        scooped = np.mean([min(carried[k] / scoring.COFFEE_MIN_GRANULES, 1.0) for k in self.kinds])
+        scooped = np.mean([min(carried[k] / (scoring.COFFEE_MIN_GRANULES * self.scoops.count(k)),
+                               1.0) for k in self.kinds])  # task 2: C twice
         strays = sum(carried[k] for k in props.COFFEE_JARS if k not in self.kinds)
         potential = {"scooped": 0.5 * float(scooped), "stirred": 0.5 * stir,
                      "stray": -_STRAY_PENALTY * strays}
