@@ -32,6 +32,7 @@ from sim.demonstrators.jam import jam
 from sim.demonstrators.labels import actions
 from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import ORDERS, VESSELS, pouring
+from sim.demonstrators.profiles import PROFILES
 from sim.demonstrators.redundant import INTENDED, REDUNDANT_MIXES, redundant
 
 GENERATOR = "sim.demonstrators/1"  # written into every file's metadata
@@ -45,21 +46,22 @@ def generate(arguments: argparse.Namespace) -> tuple[list[Demonstration], dict[s
     """The demonstrations and metadata a ``pouring``/``coffee``/``jam``/``redundant`` call asks."""
     rng = np.random.default_rng(arguments.seed)
     common = {"seed": arguments.seed, "count": arguments.count, "generator": GENERATOR,
-              "rate": 30.0}
+              "rate": 30.0, "profile": arguments.profile}
+    people = {"progress": True, "profile": arguments.profile}
     if arguments.command == "pouring":
         targets = VESSELS[: arguments.cups]
-        demos = pouring(targets, arguments.order, arguments.count, rng, progress=True)
+        demos = pouring(targets, arguments.order, arguments.count, rng, **people)
         meta = {"task": "pouring", "targets": list(targets), "order": arguments.order,
                 "cups": arguments.cups}
     elif arguments.command == "coffee":
-        demos = coffee(arguments.task, arguments.count, rng, progress=True)
+        demos = coffee(arguments.task, arguments.count, rng, **people)
         meta = {"task": "coffee", "coffee_task": arguments.task, "targets": ["B"],
                 "scoops": list(TASK_SCOOPS[arguments.task]), "background": ["C", "D", "E"]}
     elif arguments.command == "jam":
-        demos = jam(arguments.count, rng, progress=True)
+        demos = jam(arguments.count, rng, **people)
         meta = {"task": "jam", "targets": ["jar", "toast"]}
     else:
-        demos = redundant(arguments.mix, arguments.count, rng, arguments.order, progress=True)
+        demos = redundant(arguments.mix, arguments.count, rng, arguments.order, **people)
         meta = {"task": "pouring", "targets": list(INTENDED), "order": arguments.order,
                 "cups": len(INTENDED), "redundant_mix": arguments.mix,
                 "demonstration_targets": [sorted({t for _, t in actions(d)}) for d in demos]}
@@ -103,6 +105,8 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--count", type=int, default=count, help=f"default {count}")
         sub.add_argument("--seed", type=int, default=0, help="default 0")
         sub.add_argument("--out", type=Path, required=True, help="the .npz file to write")
+        sub.add_argument("--profile", choices=PROFILES, default="tidy",
+                         help="how varied the people are: tidy (default) or lab")
         return sub
 
     pour = setting("pouring", "pour into 2, 3 or 4 vessels (section 4.2)", 18)

@@ -3,8 +3,10 @@
 Task 1 scoops from C, D and E into B, then stirs in B; task 2 scoops from C, C and D into B,
 then stirs. Each scoop dips the bowl below the jar's rim, drags it across and lifts it out
 level; the spoon is then tipped over B to empty it ("pour:B") and finally stirs in circles
-inside B, below its rim. The spoon's handle points the same way in the world throughout
-(back and to the right, towards a right hand), as the deduction needs (measured here).
+inside B, below its rim. The spoon's handle points about the same way in the world
+throughout (back and to the right, towards a right hand), as the deduction needs (measured
+here); a ``"lab"`` person (``sim.demonstrators.profiles``) holds it at their own yaw, scoops
+to their own depth, stirs more or fewer circles, at their own pace, and pauses more.
 
 Durations (chosen, the dissertation gives none for coffee): about 12 s for either task.
 """
@@ -18,6 +20,7 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import bounded_normal, move_duration
+from sim.demonstrators.profiles import Profile, integer, profile_of, uniform
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
 from sim.poses import tool_pose, tool_quaternion
@@ -39,7 +42,6 @@ _YAW_BOUND = float(np.radians(8.0))  # rad, largest deviation (the layout is rea
 _REST_PITCH = float(np.radians(-20.0))  # rad: resting bowl down on the table, handle propped
 _LIFT_HEIGHT = (0.07, 0.10)  # m, bowl height after the pick-up
 _ENTRY_PITCH = float(np.radians(-48.0))  # rad, handle raised while the bowl enters a jar
-_SCOOP_DEPTH = (0.018, 0.026)  # m, bowl centre below the jar's rim
 _DRAG = (0.008, 0.013)  # m, bowl dragged away from the handle along the jar's bottom
 _DRAG_PITCH = (float(np.radians(-42.0)), float(np.radians(-38.0)))  # rad, end of the drag
 _LEVEL_PITCH = (float(np.radians(-18.0)), float(np.radians(-12.0)))  # rad, bowl carried level
@@ -49,14 +51,12 @@ _EMPTY_HOLD = (0.10, 0.25)  # s
 _STIR_PITCH = (float(np.radians(-64.0)), float(np.radians(-60.0)))  # rad, spoon steep in B
 _STIR_DEPTH = (0.022, 0.030)  # m, bowl centre below B's rim
 _STIR_RADIUS = (0.005, 0.009)  # m, circle of the bowl centre (B's inner radius 0.031)
-_STIR_CIRCLES = (2, 4)  # inclusive
 _STIR_PERIOD = (0.35, 0.50)  # s per circle
 _STIR_POINTS = 8  # via points per circle
 _REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying reaches
 _DIP_TIME, _DRAG_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
 _TIP_TIME = 0.40  # s, mean time to tip the bowl over, and to turn it back
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
-_PAUSE = (0.3, (0.05, 0.20))  # probability and duration range (s) of a pause before a reach
 _PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at most
 # The way from the resting spoon to the first jar may pass over cup B: the person then lifts
 # the bowl over the cup (the spoon would otherwise knock it over).
@@ -97,21 +97,27 @@ def sample_coffee_environment(rng: np.random.Generator) -> CoffeeEnvironment:
                              dict(COFFEE_JAR_PLACES))
 
 
-def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
-    """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
-    script.carry(pose, _REACH_BASE, _REACH_PER_BIT, _PAUSE, via=via)
+def _reach(script: MotionScript, pose: np.ndarray, profile: Profile, *,
+           via: bool = False) -> None:
+    """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause
+    (``profile.tool_pause``: its probability and duration range, s)."""
+    probability, duration = profile.tool_pause
+    script.carry(pose, _REACH_BASE, _REACH_PER_BIT, (probability, (duration.low,
+                                                                   duration.high)), via=via)
 
 
 def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],
-           rng: np.random.Generator) -> None:
-    """Move over jar ``jar`` and scoop from it (labelled "scoop:<jar>")."""
-    yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
+           rng: np.random.Generator, profile: Profile, handle: float) -> None:
+    """Move over jar ``jar`` and scoop from it (labelled "scoop:<jar>"), the handle at yaw
+    ``handle`` (rad) but for the jitter."""
+    yaw = handle + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
     centre = np.array(place[:2])
     away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the bowl
     rim = JAR.height
-    _reach(script, tool_pose([*centre, rim + rng.uniform(*_ABOVE_RIM)], yaw, _ENTRY_PITCH))
+    _reach(script, tool_pose([*centre, rim + rng.uniform(*_ABOVE_RIM)], yaw, _ENTRY_PITCH),
+           profile)
     with script.action(f"scoop:{jar}"):
-        depth = rim - rng.uniform(*_SCOOP_DEPTH)
+        depth = rim - uniform(rng, profile.scoop_depth)
         script.reach(tool_pose([*centre, depth], yaw, _ENTRY_PITCH), _DIP_TIME)
         dragged = centre + away * rng.uniform(*_DRAG)
         script.reach(tool_pose([*dragged, depth - 0.002], yaw, rng.uniform(*_DRAG_PITCH)),
@@ -120,12 +126,13 @@ def _scoop(script: MotionScript, jar: str, place: tuple[float, ...],
                                rng.uniform(*_LEVEL_PITCH)), _OUT_TIME)
 
 
-def _empty_into_cup(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> None:
+def _empty_into_cup(script: MotionScript, cup: np.ndarray, rng: np.random.Generator,
+                    profile: Profile, handle: float) -> None:
     """Carry the full spoon over cup B and tip it out (labelled "pour:B")."""
-    yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
+    yaw = handle + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
     pitch = rng.uniform(*_LEVEL_PITCH)
     over = [*(cup[:2] + rng.normal(0.0, 0.003, 2)), VESSEL.height + rng.uniform(*_ABOVE_RIM)]
-    _reach(script, tool_pose(over, yaw, pitch))
+    _reach(script, tool_pose(over, yaw, pitch), profile)
     with script.action("pour:B"):
         roll = rng.uniform(*_EMPTY_ROLL)
         script.reach(tool_pose(over, yaw, pitch, roll), _TIP_TIME)
@@ -133,19 +140,20 @@ def _empty_into_cup(script: MotionScript, cup: np.ndarray, rng: np.random.Genera
         script.reach(tool_pose(over, yaw, pitch), _TIP_TIME)
 
 
-def _stir(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> None:
+def _stir(script: MotionScript, cup: np.ndarray, rng: np.random.Generator, profile: Profile,
+          handle: float) -> None:
     """Stir in circles inside cup B, below its rim (labelled "stir:B")."""
-    yaw = HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
+    yaw = handle + bounded_normal(rng, _YAW_JITTER, _YAW_BOUND)
     pitch = rng.uniform(*_STIR_PITCH)
     rim = VESSEL.height
-    _reach(script, tool_pose([*cup[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, pitch))
+    _reach(script, tool_pose([*cup[:2], rim + rng.uniform(*_ABOVE_RIM)], yaw, pitch), profile)
     with script.action("stir:B"):
         depth = rim - rng.uniform(*_STIR_DEPTH)
         radius = rng.uniform(*_STIR_RADIUS)
         start_angle = rng.uniform(0.0, 2.0 * np.pi)
         first = cup[:2] + radius * np.array([np.cos(start_angle), np.sin(start_angle)])
         script.reach(tool_pose([*first, depth], yaw, pitch), _DIP_TIME)
-        circles = int(rng.integers(_STIR_CIRCLES[0], _STIR_CIRCLES[1] + 1))
+        circles = integer(rng, profile.stir_circles)
         period = rng.uniform(*_STIR_PERIOD)
         steps = circles * _STIR_POINTS
         for step in range(1, steps + 1):
@@ -158,14 +166,21 @@ def _stir(script: MotionScript, cup: np.ndarray, rng: np.random.Generator) -> No
 
 
 def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
-                         rng: np.random.Generator) -> Demonstration:
-    """One coffee demonstration: scoop from each jar of ``scoops`` into B, then stir."""
+                         rng: np.random.Generator, profile: str | Profile = "tidy"
+                         ) -> Demonstration:
+    """One coffee demonstration: scoop from each jar of ``scoops`` into B, then stir, by a
+    person of ``profile`` ("tidy", "lab" or a ``Profile``)."""
+    profile = profile_of(profile)
     unknown = [jar for jar in scoops if jar not in env.jars]
     if unknown:
         raise ValueError(f"no jar {unknown[0]!r}; the jars are {', '.join(env.jars)}")
     x, y, yaw = env.spoon
     rest = env.rest_pose
-    script = MotionScript(rest, rng, reference=tool_quaternion(HANDLE_YAW, _ENTRY_PITCH))
+    handle = HANDLE_YAW + uniform(rng, profile.tool_yaw)
+    pauses = (profile.pause, (profile.pause_time.low, profile.pause_time.high))
+    script = MotionScript(rest, rng, pace=uniform(rng, profile.pace),
+                          reference=tool_quaternion(HANDLE_YAW, _ENTRY_PITCH),
+                          pace_sigma=profile.movement_pace_sigma, pauses=pauses)
     script.pause(rng.uniform(*_STILL))
     cup = np.array(env.objects["B"][:3])
     first_jar = np.array(env.jars[scoops[0]][:2])
@@ -179,26 +194,29 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
         script.reach(over_jar, move_duration(script.pose, over_jar, _REACH_BASE,
                                              _REACH_PER_BIT), via=True, paced=False)
     for jar in scoops:
-        _scoop(script, jar, env.jars[jar], rng)
-        _empty_into_cup(script, cup, rng)
-    _stir(script, cup, rng)
-    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT, lambda above: _reach(script, above, via=True),
-                    _OUT_TIME)
+        _scoop(script, jar, env.jars[jar], rng, profile, handle)
+        _empty_into_cup(script, cup, rng, profile, handle)
+    _stir(script, cup, rng, profile, handle)
+    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT,
+                    lambda above: _reach(script, above, profile, via=True), _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
-    poses, labels = record(script, rng)
+    poses, labels = record(script, rng, profile=profile)
     return Demonstration(poses, env.objects, FASTRAK.rate, labels)
 
 
 def coffee(task: int = 1, count: int = 22, rng: np.random.Generator | None = None,
-           progress: bool = False) -> list[Demonstration]:
+           progress: bool = False, profile: str | Profile = "tidy") -> list[Demonstration]:
     """``count`` demonstrations of coffee-making task 1 or 2, each with B and the spoon placed
     afresh (22 per task in section 4.3). ``rng`` is the only source of randomness;
-    ``progress`` shows a progress bar."""
+    ``progress`` shows a progress bar; ``profile`` ("tidy" or "lab") how varied the people
+    are (``sim.demonstrators.profiles``)."""
+    profile = profile_of(profile)
     if task not in TASK_SCOOPS:
         raise ValueError(f"coffee task must be 1 or 2; got {task!r}")
     if rng is None:
         raise ValueError("coffee needs an explicit numpy.random.Generator (rng=...)")
     if count < 1:
         raise ValueError(f"count must be at least 1; got {count}")
-    return [coffee_demonstration(sample_coffee_environment(rng), TASK_SCOOPS[task], rng)
+    return [coffee_demonstration(sample_coffee_environment(rng), TASK_SCOOPS[task], rng,
+                                 profile)
             for _ in tqdm(range(count), desc="coffee", disable=not progress, leave=False)]

@@ -3,7 +3,9 @@
 The person picks the knife up, dips its blade into the jar and scoops jam out, spreads it on
 the toast in a zigzag with the blade flat on the toast's top face, and puts the knife back.
 The dip is made with the handle pointing the same way in the world every time; the zigzag
-follows the toast's yaw (the deduction moves a training motion with an object's yaw).
+follows the toast's yaw (the deduction moves a training motion with an object's yaw). A
+``"lab"`` person (``sim.demonstrators.profiles``) holds the knife at their own yaw, spreads
+more or fewer strokes, at their own pace, and pauses more.
 
 Durations (chosen, the dissertation gives none): about 5 s per demonstration.
 """
@@ -17,6 +19,7 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import bounded_normal
+from sim.demonstrators.profiles import Profile, integer, profile_of, uniform
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
 from sim.poses import tool_axis, tool_pose, tool_quaternion
@@ -58,14 +61,12 @@ _LOWER_TIME = 0.15  # s, mean, from there down to the entry
 _SPREAD_PITCH = (float(np.radians(-5.5)), float(np.radians(-2.5)))  # rad, blade nearly flat
 _SPREAD_GAP = (0.002, 0.004)  # m, blade centre above the toast's top face
 _HOVER = (0.02, 0.035)  # m, blade centre above the toast before and after spreading
-_STROKES = (4, 6)  # inclusive, zigzag strokes
 _STROKE_HALF = (0.025, 0.035)  # m, half a stroke, across the blade
 _STROKE_SPAN = (0.010, 0.020)  # m, how far the zigzag advances along the blade, either way
 _STROKE_TIME = 0.28  # s, mean time per stroke
 _REACH_BASE, _REACH_PER_BIT = 0.10, 0.09  # s, s/bit: Fitts' law of the carrying reaches
 _DIP_TIME, _SCOOP_TIME, _OUT_TIME = 0.30, 0.30, 0.30  # s, means
 _STILL = (0.0, 0.10)  # s, still before the pick-up and after the put-down
-_PAUSE = (0.3, (0.05, 0.20))  # probability and duration range (s) of a pause before a reach
 _PUT_BACK = 0.01  # m, how far from the pick-up place the knife is put down, at most
 
 
@@ -108,9 +109,13 @@ def sample_jam_environment(rng: np.random.Generator) -> JamEnvironment:
     return JamEnvironment(objects, (float(blade[0]), float(blade[1]), float(yaw)))
 
 
-def _reach(script: MotionScript, pose: np.ndarray, *, via: bool = False) -> None:
-    """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause."""
-    script.carry(pose, _REACH_BASE, _REACH_PER_BIT, _PAUSE, via=via)
+def _reach(script: MotionScript, pose: np.ndarray, profile: Profile, *,
+           via: bool = False) -> None:
+    """A carrying reach to ``pose`` paced by Fitts' law, sometimes after a short pause
+    (``profile.tool_pause``: its probability and duration range, s)."""
+    probability, duration = profile.tool_pause
+    script.carry(pose, _REACH_BASE, _REACH_PER_BIT, (probability, (duration.low,
+                                                                   duration.high)), via=via)
 
 
 def _blade_at_tip(tip: np.ndarray, yaw: float, pitch: float) -> np.ndarray:
@@ -121,16 +126,18 @@ def _blade_at_tip(tip: np.ndarray, yaw: float, pitch: float) -> np.ndarray:
     return pose
 
 
-def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator) -> None:
-    """Dip the blade into the jar and scoop jam out (labelled "scoop:jar")."""
-    yaw = HANDLE_YAW + rng.normal(0.0, _YAW_JITTER)
+def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator, profile: Profile,
+           own: float) -> None:
+    """Dip the blade into the jar and scoop jam out (labelled "scoop:jar"); ``own`` (rad) is
+    the person's own turn of the handle."""
+    yaw = HANDLE_YAW + own + rng.normal(0.0, _YAW_JITTER)
     away = -np.array([np.cos(yaw), np.sin(yaw)])  # from the handle towards the blade tip
     rim = JAR.height
     centre = jar[:2] + away * _DIP_OFFSET + rng.normal(0.0, 0.002, 2)
     # From above, then down to the entry: steepening the blade on the way over lowers its
     # tip, which otherwise clipped the jar's rim on the near side.
     _reach(script, _blade_at_tip([*centre, rim + _APPROACH_ABOVE_RIM], yaw, _DIP_PITCH),
-           via=True)
+           profile, via=True)
     script.reach(_blade_at_tip([*centre, rim + rng.uniform(*_TIP_ABOVE_RIM)], yaw, _DIP_PITCH),
                  _LOWER_TIME)
     with script.action("scoop:jar"):
@@ -144,20 +151,21 @@ def _scoop(script: MotionScript, jar: np.ndarray, rng: np.random.Generator) -> N
                                    _OUT_PITCH), _OUT_TIME)
 
 
-def _spread(script: MotionScript, toast: tuple[float, ...], rng: np.random.Generator) -> None:
+def _spread(script: MotionScript, toast: tuple[float, ...], rng: np.random.Generator,
+            profile: Profile, own: float) -> None:
     """Spread on the toast in a zigzag, the blade flat on its top (labelled "spread:toast")."""
     x, y, _, toast_yaw = toast
-    yaw = toast_yaw + HANDLE_YAW + rng.normal(0.0, 0.5 * _YAW_JITTER)
+    yaw = toast_yaw + HANDLE_YAW + own + rng.normal(0.0, 0.5 * _YAW_JITTER)
     along = np.array([np.cos(yaw), np.sin(yaw)])  # the blade's axis, towards the handle
     across = np.array([-along[1], along[0]])
     centre = np.array([x, y]) + rng.normal(0.0, 0.004, 2)
     top = TOAST.thickness
-    strokes = int(rng.integers(_STROKES[0], _STROKES[1] + 1))
+    strokes = integer(rng, profile.strokes)
     half, span = rng.uniform(*_STROKE_HALF), rng.uniform(*_STROKE_SPAN)
     pitch = rng.uniform(*_SPREAD_PITCH)
     points = [centre + across * half * (1 if k % 2 else -1) + along * span * (2 * k / strokes - 1)
               for k in range(strokes + 1)]
-    _reach(script, tool_pose([*points[0], top + rng.uniform(*_HOVER)], yaw, pitch))
+    _reach(script, tool_pose([*points[0], top + rng.uniform(*_HOVER)], yaw, pitch), profile)
     with script.action("spread:toast"):
         gap = rng.uniform(*_SPREAD_GAP)
         script.reach(tool_pose([*points[0], top + gap], yaw, pitch), _DIP_TIME)
@@ -169,38 +177,48 @@ def _spread(script: MotionScript, toast: tuple[float, ...], rng: np.random.Gener
                      _DIP_TIME)
 
 
-def jam_demonstration(env: JamEnvironment, rng: np.random.Generator) -> Demonstration:
-    """One fruit-jam demonstration in ``env``, labelled, as the FASTRAK records it."""
+def jam_demonstration(env: JamEnvironment, rng: np.random.Generator,
+                      profile: str | Profile = "tidy") -> Demonstration:
+    """One fruit-jam demonstration in ``env``, labelled, as the FASTRAK records it, by a
+    person of ``profile`` ("tidy", "lab" or a ``Profile``)."""
+    profile = profile_of(profile)
     x, y, yaw = env.knife
     rest = env.rest_pose
-    script = MotionScript(rest, rng, reference=tool_quaternion(HANDLE_YAW, _OUT_PITCH))
+    own = uniform(rng, profile.tool_yaw)
+    pauses = (profile.pause, (profile.pause_time.low, profile.pause_time.high))
+    script = MotionScript(rest, rng, pace=uniform(rng, profile.pace),
+                          reference=tool_quaternion(HANDLE_YAW, _OUT_PITCH),
+                          pace_sigma=profile.movement_pace_sigma, pauses=pauses)
     script.pause(rng.uniform(*_STILL))
     script.reach(tool_pose([x, y, rng.uniform(*_LIFT_HEIGHT)], yaw, _OUT_PITCH), _OUT_TIME,
                  via=True)
-    _scoop(script, np.array(env.objects["jar"][:3]), rng)
+    _scoop(script, np.array(env.objects["jar"][:3]), rng, profile, own)
     # Level the blade while rising from the jar: a steep knife near the robot's base folds
     # its elbow to the J3 limit (IK maps of the knife grasp).
     risen = script.pose.copy()
     risen[2] += rng.uniform(*_LEVEL_RISE)
-    risen[3:] = tool_quaternion(HANDLE_YAW + bounded_normal(rng, _YAW_JITTER, 2 * _YAW_JITTER),
+    risen[3:] = tool_quaternion(HANDLE_YAW + own + bounded_normal(rng, _YAW_JITTER,
+                                                                  2 * _YAW_JITTER),
                                 rng.uniform(*_LEVEL_PITCH))
     script.reach(risen, _LEVEL_TIME, via=True)
-    _spread(script, env.objects["toast"], rng)
-    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT, lambda above: _reach(script, above, via=True),
-                    _OUT_TIME)
+    _spread(script, env.objects["toast"], rng, profile, own)
+    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT,
+                    lambda above: _reach(script, above, profile, via=True), _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
-    poses, labels = record(script, rng)
+    poses, labels = record(script, rng, profile=profile)
     return Demonstration(poses, env.objects, FASTRAK.rate, labels)
 
 
-def jam(count: int = 10, rng: np.random.Generator | None = None, progress: bool = False
-        ) -> list[Demonstration]:
+def jam(count: int = 10, rng: np.random.Generator | None = None, progress: bool = False,
+        profile: str | Profile = "tidy") -> list[Demonstration]:
     """``count`` fruit-jam demonstrations, each with knife, jar and toast placed afresh (ten
     in section 4.4). ``rng`` is the only source of randomness; ``progress`` shows a progress
-    bar."""
+    bar; ``profile`` ("tidy" or "lab") how varied the people are
+    (``sim.demonstrators.profiles``)."""
+    profile = profile_of(profile)
     if rng is None:
         raise ValueError("jam needs an explicit numpy.random.Generator (rng=...)")
     if count < 1:
         raise ValueError(f"count must be at least 1; got {count}")
-    return [jam_demonstration(sample_jam_environment(rng), rng)
+    return [jam_demonstration(sample_jam_environment(rng), rng, profile)
             for _ in tqdm(range(count), desc="jam", disable=not progress, leave=False)]

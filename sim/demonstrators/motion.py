@@ -117,9 +117,12 @@ def _via_velocities(times: np.ndarray, values: np.ndarray, stops: np.ndarray) ->
     return velocities
 
 
-def movement_pace(rng: np.random.Generator) -> float:
-    """A movement's pace factor on its mean duration: log-normal, mean 1, within PACE_RANGE."""
-    factor = rng.lognormal(-0.5 * _PACE_SIGMA**2, _PACE_SIGMA)
+def movement_pace(rng: np.random.Generator, sigma: float = _PACE_SIGMA) -> float:
+    """A movement's pace factor on its mean duration: log-normal of spread ``sigma``, mean 1,
+    within PACE_RANGE (1 without a draw when ``sigma`` is 0)."""
+    if sigma == 0.0:
+        return 1.0
+    factor = rng.lognormal(-0.5 * sigma**2, sigma)
     return float(np.clip(factor, *PACE_RANGE))
 
 

@@ -4,9 +4,11 @@ A person picks vessel A up from where it stands, carries it beside each target i
 tips it briskly until its lip is over the target's opening, then slowly on past the angle
 where the granules flow (a little further at each pour, so that every target gets a share
 and the last pour empties A), sets it upright again, and finally puts it back. The pouring side
-is the same in the world every time (a person at a table pours with the same hand to the
-same side; shared DESIGN.md, facts about the method): the lip points to world -x, where the
-RV-2A reaches vessel A best.
+is about the same in the world every time (a person at a table pours with the same hand to
+the same side): the lip points to world -x, where the RV-2A reaches vessel A best. How much
+all this varies is the ``profile`` (``sim.demonstrators.profiles``): ``"tidy"`` people vary
+little; ``"lab"`` people pour from where they stand, at their own pace, along their own
+routes, with pauses, shakes and corrected mistakes.
 """
 
 from __future__ import annotations
@@ -20,6 +22,16 @@ from tqdm import tqdm
 
 from deduction import Demonstration
 from sim.demonstrators.motion import reach_duration
+from sim.demonstrators.profiles import (
+    TIDY,
+    Profile,
+    Spread,
+    chance,
+    integer,
+    normal,
+    profile_of,
+    uniform,
+)
 from sim.demonstrators.script import MotionScript
 from sim.demonstrators.tracker import FASTRAK, record
 from sim.poses import rotate, tool_quaternion
@@ -31,21 +43,16 @@ ORDERS = ("same", "arbitrary")  # section 4.2
 POUR_YAW = float(np.pi)  # rad, yaw of vessel A: its lip (+x) towards world -x
 _LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A's frame
 
-# How the person pours (assumptions, chosen as a person pours and calibrated on Table 4.6).
-_YAW_JITTER = float(np.radians(4.0))  # rad, spread of the pouring side between pours
+# How the person pours (assumptions, chosen as a person pours and calibrated on Table 4.6;
+# what varies between people is in the profile, sim/demonstrators/profiles.py).
 # Tilts: of the granules of the scoring scene (150 of 4 mm, ~2 cm deep in A) a single pour
 # to 92, 96, 100, 105 and 114 degrees let 0, 5, 25, 65 and 100 % run out (sim.task.replay's
-# kinematic flange, the demonstration played 4x slower as the RV-2A replays it).
-_TILT = (float(np.radians(116.0)), float(np.radians(124.0)))  # rad, the last pour: empty A
+# kinematic flange, the demonstration played 4x slower as the RV-2A replays it): the last pour
+# (``Profile.last_tilt``, 116-124 deg tidy) empties A.
 _SHARE_TILT = (float(np.radians(97.0)), float(np.radians(105.0)))  # rad, band of partial pours
-_SHARE_JITTER = float(np.radians(1.0))  # rad, less than half a step of the shares
 _POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
 _BEFORE_FLOW = float(np.radians(4.0))  # rad: the brisk part stops short of where A's rest runs
-_LIP_OVER_CENTRE = (-0.012, 0.002)  # m, lip beyond the target's centre, along the pour
-_LIP_ABOVE_RIM = (0.020, 0.030)  # m, lip height above the target's rim
-_CARRY_ABOVE_RIM = (0.035, 0.050)  # m, bottom of A above the rims while it is upright
 _LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
-_HOLD = (0.25, 0.45)  # s, the slow end of the tipping, while the granules run out
 _FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
 _HOVER_OFFSET = 0.10  # m, typical hover of A's axis behind a target (from the two above)
 _TILT_TIME = 0.34  # s, mean time to tip
@@ -62,6 +69,8 @@ _HAND_CLEARANCE = VESSEL.outer_radius + 0.06  # m, vessel centre to that corrido
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
 _HESITATION = (0.02, 0.10)  # s, pause before each carry when keeping the same order
 _DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
+_WRONG_PAUSE = Spread(0.1, 0.4)  # s, the halt after starting toward a wrong vessel (lab)
+_REGRASP_PAUSE = Spread(0.2, 0.6)  # s, A set down for a new grip (lab)
 
 
 @dataclass(frozen=True)
@@ -141,92 +150,172 @@ def _lip_at(lip: np.ndarray, yaw: float, tilt: float) -> np.ndarray:
     return np.concatenate([lip - rotate(quaternion, _LIP), quaternion])
 
 
-def _lip_point(env: PouringEnvironment, name: str, yaw: float,
-               rng: np.random.Generator) -> np.ndarray:
+def _lip_point(env: PouringEnvironment, name: str, yaw: float, rng: np.random.Generator,
+               profile: Profile) -> np.ndarray:
     """Where the lip is while pouring into ``name``: over its opening, above its rim (m)."""
     x, y = env.objects[name][:2]
-    lip = np.array([x, y, VESSEL.height + rng.uniform(*_LIP_ABOVE_RIM)])
-    return lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * rng.uniform(*_LIP_OVER_CENTRE)
+    lip = np.array([x, y, VESSEL.height + uniform(rng, profile.lip_above_rim)])
+    return lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * uniform(rng,
+                                                                     profile.lip_over_centre)
 
 
-def pour_tilt(index: int, count: int, rng: np.random.Generator) -> float:
+def pour_tilt(index: int, count: int, rng: np.random.Generator,
+              profile: Profile = TIDY) -> float:
     """Largest tilt (rad) of pour ``index`` (0-based) of ``count`` from one vessel A.
 
     A person sharing one vessel's content among several cups tips it a little further at each
-    pour and empties it at the last (``_TILT``); the earlier pours stop within the band where
-    the granules run out (``_SHARE_TILT``), the further the more has been poured already.
+    pour and empties it at the last (``profile.last_tilt``); the earlier pours stop within the
+    band where the granules run out (``_SHARE_TILT``), the further the more has been poured
+    already (jittered by ``profile.share_jitter``, less than half a step of the shares tidy).
     """
     if index == count - 1:
-        return float(rng.uniform(*_TILT))
+        return uniform(rng, profile.last_tilt)
     low, high = _SHARE_TILT
-    return float(low + (high - low) * (index + 1) / count + rng.uniform(-1.0, 1.0) * _SHARE_JITTER)
+    return float(low + (high - low) * (index + 1) / count
+                 + rng.uniform(-1.0, 1.0) * profile.share_jitter)
+
+
+def _carry(script: MotionScript, goal: np.ndarray, rng: np.random.Generator, profile: Profile,
+           hesitant: bool) -> None:
+    """Carry A upright from where the script is to ``goal`` (pose, shape (7,)).
+
+    Long carries pass through ``profile.via_points`` via points on an arc that rises by
+    ``profile.arc_rise`` over the higher end (A's bottom stays over the rims) and bows
+    sideways by ``profile.route_bend``: over or around the vessels in between. ``hesitant``
+    adds the pause and the sideways detour of a person keeping an imposed order.
+    """
+    start = script.pose
+    distance = float(np.linalg.norm(goal[:3] - start[:3]))
+    if hesitant:
+        script.pause(rng.uniform(*_HESITATION))
+    if distance <= 0.05:
+        script.reach(goal, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
+        return
+    vias = integer(rng, profile.via_points)
+    bend = uniform(rng, profile.route_bend)
+    across = np.cross(goal[:3] - start[:3], [0.0, 0.0, 1.0])
+    across /= max(float(np.linalg.norm(across)), 1e-9)
+    detour = 0.0
+    duration = reach_duration(distance, _REACH_BASE, _REACH_PER_BIT) / (vias + 1)
+    for step in range(1, vias + 1):
+        share = step / (vias + 1)
+        bow = float(np.sin(np.pi * share))
+        middle = (1.0 - share) * start[:3] + share * goal[:3]
+        middle[2] = max(start[2], goal[2]) + uniform(rng, profile.arc_rise) * (
+            bow if vias > 1 else 1.0)
+        if hesitant and step == 1:
+            detour = rng.uniform(*_DETOUR) * rng.choice([-1.0, 1.0])
+        if detour or bend:
+            middle = middle + across * (detour + bend) * bow
+        blend = (1.0 - share) * start[3:] + share * goal[3:]
+        script.reach(np.concatenate([middle, blend / np.linalg.norm(blend)]), duration, via=True)
+    script.reach(goal, duration)
 
 
 def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
-          flowing: float, rng: np.random.Generator, hesitant: bool) -> None:
+          flowing: float, rng: np.random.Generator, hesitant: bool, profile: Profile = TIDY,
+          stance: float = 0.0, wrong: str | None = None) -> None:
     """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")
-    tipping it to ``tilt`` (rad); what is left in A begins to run at ``flowing`` (rad)."""
-    yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
-    lip = _lip_point(env, name, yaw, rng)
+    tipping it to ``tilt`` (rad); what is left in A begins to run at ``flowing`` (rad).
+
+    ``stance`` (rad) turns the pour side with where the person stands; ``wrong`` names a
+    vessel the carry first starts toward, stops and turns away from (not a pour).
+    """
+    yaw = POUR_YAW + stance + normal(rng, profile.yaw_jitter)
+    lip = _lip_point(env, name, yaw, rng, profile)
     upright_quaternion = tool_quaternion(yaw)
-    carry_z = VESSEL.height + rng.uniform(*_CARRY_ABOVE_RIM)
+    carry_z = VESSEL.height + uniform(rng, profile.carry_above_rim)
     # Hovering where A's axis would be at 60 % of the tilt with the lip over the opening,
     # the lip stays over the opening from the flow angle on while A tips (checked in tests).
     arriving = _lip_at(lip, yaw, _FLOW_APPROACH * tilt)
-    hover = np.concatenate([arriving[:2] + rng.normal(0.0, 0.002, 2), [carry_z],
+    hover = np.concatenate([arriving[:2] + normal(rng, profile.hover_noise, 2), [carry_z],
                             upright_quaternion])
-    start = script.pose
-    distance = float(np.linalg.norm(hover[:3] - start[:3]))
-    if hesitant:
-        script.pause(rng.uniform(*_HESITATION))
-    if distance > 0.05:
-        middle = 0.5 * (start[:3] + hover[:3])
-        middle[2] = max(start[2], hover[2]) + rng.uniform(0.005, 0.02)
-        if hesitant:
-            across = np.cross(hover[:3] - start[:3], [0.0, 0.0, 1.0])
-            middle += across / max(np.linalg.norm(across), 1e-9) * rng.uniform(*_DETOUR) * (
-                rng.choice([-1.0, 1.0]))
-        blend = 0.5 * (start[3:] + hover[3:])
-        script.reach(np.concatenate([middle, blend / np.linalg.norm(blend)]),
-                     0.5 * reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
-        script.reach(hover, 0.5 * reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
-    else:
-        script.reach(hover, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT))
+    if wrong is not None:
+        start = script.pose
+        toward = np.concatenate([_approach_point(env, wrong), [carry_z], upright_quaternion])
+        share = uniform(rng, profile.wrong_share)
+        halted = np.concatenate([(1.0 - share) * start[:3] + share * toward[:3],
+                                 start[3:] if share < 0.5 else upright_quaternion])
+        halted[2] = max(start[2], carry_z)
+        _carry(script, halted, rng, profile, hesitant=False)
+        script.pause(uniform(rng, _WRONG_PAUSE))
+    _carry(script, hover, rng, profile, hesitant)
+    speed = uniform(rng, profile.tilt_speed)
     with script.action(f"pour:{name}"):
         # Tip briskly to about where the granules begin to flow, then on slowly while they
         # run out (a fast turn past the flow angle would fling them beyond the target).
         brisk = min(tilt - rng.uniform(*_POUR_SWEEP), flowing - _BEFORE_FLOW)
-        script.reach(_lip_at(lip, yaw, brisk), _TILT_TIME)
-        held = _lip_at(lip + rng.normal(0.0, 0.0015, 3), yaw, tilt)
-        script.reach(held, rng.uniform(*_HOLD), paced=False)
-        back = np.concatenate([hover[:3] + rng.normal(0.0, 0.003, 3), upright_quaternion])
+        script.reach(_lip_at(lip, yaw, brisk), _TILT_TIME * speed)
+        held_lip = lip + rng.normal(0.0, 0.0015, 3)
+        held = _lip_at(held_lip, yaw, tilt)
+        script.reach(held, uniform(rng, profile.hold), paced=False)
+        if chance(rng, profile.shake):  # small shakes to let the last grains out
+            for _ in range(integer(rng, profile.shakes)):
+                half = 0.5 * uniform(rng, profile.shake_time)
+                script.reach(_lip_at(held_lip, yaw, tilt - uniform(rng, profile.shake_angle)),
+                             half, via=True, paced=False)
+                script.reach(held, half, paced=False)
+        back = np.concatenate([hover[:3] + normal(rng, profile.back_noise, 3),
+                               upright_quaternion])
         back[2] = max(back[2], carry_z)
-        script.reach(back, _UNTILT_TIME)
+        script.reach(back, _UNTILT_TIME * speed)
+
+
+def _mistakes(order: Sequence[str], env: PouringEnvironment, rng: np.random.Generator,
+              profile: Profile) -> tuple[tuple[str, ...], dict[int, str]]:
+    """A lab person's corrected mistakes in pouring ``order``: the pours as done (a top-up
+    into a vessel already poured may follow) and, by pour index, a wrong vessel that pour's
+    carry first starts toward."""
+    sequence = tuple(order)
+    if len(order) > 1 and chance(rng, profile.top_up):
+        sequence += (order[int(rng.integers(0, len(order) - 1))],)
+    wrong: dict[int, str] = {}
+    if chance(rng, profile.wrong_start):
+        index = int(rng.integers(0, len(sequence)))
+        others = [v for v in env.objects if v != sequence[index]]
+        wrong[index] = others[int(rng.integers(0, len(others)))]
+    return sequence, wrong
 
 
 def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
-                          rng: np.random.Generator, hesitant: bool = False) -> Demonstration:
+                          rng: np.random.Generator, hesitant: bool = False,
+                          profile: str | Profile = "tidy") -> Demonstration:
     """One demonstration pouring into ``order`` in ``env``, labelled, as the FASTRAK records it.
 
     ``hesitant`` adds the pauses and detours of a person keeping an imposed order (section
     4.2.1: "human operator needs to pay more attentions to unnatural operating orders").
+    ``profile`` ("tidy", "lab" or a ``sim.demonstrators.profiles.Profile``) says how varied
+    the person is; a lab person may also start toward a wrong vessel (corrected, not a pour),
+    set A down and grasp it anew, or top up a vessel already poured (a labelled pour).
     """
+    profile = profile_of(profile)
     unknown = [name for name in order if name not in env.objects]
     if unknown:
         raise ValueError(f"no vessel {unknown[0]!r} to pour into; the vessels are "
                          f"{', '.join(env.objects)}")
-    rest_yaw = POUR_YAW + rng.normal(0.0, _YAW_JITTER)
+    stance = uniform(rng, profile.stance_yaw)
+    rest_yaw = POUR_YAW + normal(rng, profile.yaw_jitter)  # A stands as it stands; the
+    # person turns it to their pour side on the way (the grasp at the rest is reach-checked)
     rest = np.array([*env.vessel_a, 0.0, *tool_quaternion(rest_yaw)])
-    script = MotionScript(rest, rng, reference=tool_quaternion(POUR_YAW))
+    pauses = (profile.pause, (profile.pause_time.low, profile.pause_time.high))
+    script = MotionScript(rest, rng, pace=uniform(rng, profile.pace),
+                          reference=tool_quaternion(POUR_YAW),
+                          pace_sigma=profile.movement_pace_sigma, pauses=pauses)
     script.pause(rng.uniform(*_STILL))
+    sequence, wrong = _mistakes(order, env, rng, profile)
     first = _approach_point(env, order[0])
     toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
     lift = np.concatenate([rest[:2] + 0.015 * toward, [rng.uniform(*_LIFT_HEIGHT)], rest[3:]])
     script.reach(lift, _PICK_TIME, via=True)
+    if chance(rng, profile.regrasp):  # set A down again and take a better grip
+        script.reach(rest, _PLACE_TIME)
+        script.pause(uniform(rng, _REGRASP_PAUSE))
+        script.reach(lift, _PICK_TIME, via=True)
     flowing = _SHARE_TILT[0]  # what A holds begins to run here; later where the last pour ended
-    for index, name in enumerate(order):
-        tilt = pour_tilt(index, len(order), rng)
-        _pour(script, env, name, tilt, flowing, rng, hesitant)
+    for index, name in enumerate(sequence):
+        tilt = pour_tilt(index, len(sequence), rng, profile)
+        _pour(script, env, name, tilt, flowing, rng, hesitant, profile, stance,
+              wrong.get(index))
         flowing = tilt
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
@@ -235,13 +324,13 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     script.reach(above, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
     script.reach(place, _PLACE_TIME)
     script.pause(rng.uniform(*_STILL))
-    poses, labels = record(script, rng)
+    poses, labels = record(script, rng, profile=profile)
     return Demonstration(poses, env.objects, FASTRAK.rate, labels)
 
 
 def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int = 18,
-            rng: np.random.Generator | None = None, progress: bool = False
-            ) -> list[Demonstration]:
+            rng: np.random.Generator | None = None, progress: bool = False,
+            profile: str | Profile = "tidy") -> list[Demonstration]:
     """``count`` pouring demonstrations of one setting, each in a fresh random environment.
 
     Parameters
@@ -257,7 +346,10 @@ def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int
         The only source of randomness (required).
     progress : bool
         Show a progress bar.
+    profile : {"tidy", "lab"} or Profile
+        How varied the people are (``sim.demonstrators.profiles``).
     """
+    profile = profile_of(profile)
     if rng is None:
         raise ValueError("pouring needs an explicit numpy.random.Generator (rng=...)")
     if count < 1:
@@ -268,5 +360,6 @@ def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int
     for _ in tqdm(range(count), desc="pouring", disable=not progress, leave=False):
         env = sample_pouring_environment(rng)
         sequence = choose_order(env, targets, order, rng)
-        demonstrations.append(pouring_demonstration(env, sequence, rng, order == "same"))
+        demonstrations.append(pouring_demonstration(env, sequence, rng, order == "same",
+                                                    profile))
     return demonstrations

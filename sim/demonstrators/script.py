@@ -29,16 +29,24 @@ class MotionScript:
         The person's overall pace this demonstration: a factor on every duration.
     reference : numpy.ndarray, shape (4,), optional
         Orientation the trajectory interpolates around (see Trajectory).
+    pace_sigma : float
+        Log-normal spread of each movement's own pace (``motion.movement_pace``).
+    pauses : tuple of (float, (float, float))
+        Probability of a pause before a movement that starts from rest, and its duration
+        range (s): a person's stops anywhere, inside actions too (none by default).
     """
 
     def __init__(self, start: np.ndarray, rng: np.random.Generator, pace: float = 1.0,
-                 reference: np.ndarray | None = None) -> None:
+                 reference: np.ndarray | None = None, pace_sigma: float = 0.25,
+                 pauses: tuple[float, tuple[float, float]] = (0.0, (0.0, 0.0))) -> None:
         start = np.asarray(start, dtype=np.float64)
         if start.shape != (7,):
             raise ValueError(f"the start pose must have shape (7,); got {start.shape}")
         self._rng = rng
         self._pace = float(pace)
         self._reference = reference
+        self._pace_sigma = float(pace_sigma)
+        self._pauses = pauses
         self._knots = [Knot(0.0, start, True)]
         self._actions: list[tuple[float, float, str]] = []
         self._open: tuple[float, str] | None = None
@@ -65,7 +73,10 @@ class MotionScript:
         if duration <= 0:
             raise ValueError(f"reach at {self.time:.3f} s: duration must be positive, got "
                              f"{duration}")
-        factor = self._pace * (movement_pace(self._rng) if paced else 1.0)
+        probability, (shortest, longest) = self._pauses
+        if probability > 0.0 and self._knots[-1].stop and self._rng.random() < probability:
+            self.pause(self._rng.uniform(shortest, longest))
+        factor = self._pace * (movement_pace(self._rng, self._pace_sigma) if paced else 1.0)
         self._knots.append(Knot(self.time + duration * factor, pose, not via))
 
     def pause(self, duration: float) -> None:

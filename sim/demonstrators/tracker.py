@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim.demonstrators.profiles import Profile, integer, uniform
 from sim.demonstrators.script import MotionScript
 from sim.poses import continuous, exp_map, quaternion_multiply
 
@@ -78,13 +79,41 @@ def _tracker_error(count: int, tracker: Tracker, rng: np.random.Generator) -> np
     return error + rng.normal(size=(count, 6)) * jitter
 
 
+def artefacts(poses: np.ndarray, profile: Profile, rng: np.random.Generator) -> np.ndarray:
+    """A FASTRAK's artefacts near metal: rare spikes and held samples, (L, 7) -> (L, 7).
+
+    A spike moves one sample's position by ``profile.spike_size`` (m) in a random direction;
+    a hold repeats the sample before it for ``profile.hold_samples`` samples (the tracker
+    sends its last value while the field is disturbed). Their counts are Poisson with the
+    profile's rates per sample; the first and last samples are never touched (the start and
+    end poses of a demonstration are where its tool rests). No draw when both rates are 0.
+    """
+    if profile.spike_rate <= 0.0 and profile.hold_rate <= 0.0:
+        return poses
+    poses = np.array(poses, dtype=np.float64)
+    count = len(poses)
+    if count < 3:
+        return poses
+    for _ in range(int(rng.poisson(profile.hold_rate * count))):
+        first = int(rng.integers(1, count - 1))
+        last = min(first + integer(rng, profile.hold_samples), count - 1)
+        poses[first:last] = poses[first - 1]
+    for _ in range(int(rng.poisson(profile.spike_rate * count))):
+        index = int(rng.integers(1, count - 1))
+        direction = rng.normal(size=3)
+        poses[index, :3] += direction / max(float(np.linalg.norm(direction)), 1e-12) * uniform(
+            rng, profile.spike_size)
+    return poses
+
+
 def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FASTRAK,
-           tremor: Tremor = TREMOR) -> tuple[np.ndarray, np.ndarray]:
+           tremor: Tremor = TREMOR, profile: Profile | None = None
+           ) -> tuple[np.ndarray, np.ndarray]:
     """Sample a scripted motion as the tracker records it.
 
     Sample ``k`` is taken at ``k / rate`` and shows the hand ``latency`` earlier; its label is
     the action the hand was doing then. Tremor and tracker errors are added; quaternions are
-    kept continuous in sign.
+    kept continuous in sign; ``profile``'s tracker artefacts (:func:`artefacts`) last.
 
     Returns
     -------
@@ -101,5 +130,7 @@ def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FA
     positions = poses[:, :3] + offsets[:, :3]
     quaternions = quaternion_multiply(exp_map(offsets[:, 3:]), poses[:, 3:])
     quaternions /= np.linalg.norm(quaternions, axis=1, keepdims=True)
-    return np.concatenate([positions, continuous(quaternions)], axis=1), script.labels_at(
-        motion_times)
+    recorded = np.concatenate([positions, continuous(quaternions)], axis=1)
+    if profile is not None:
+        recorded = artefacts(recorded, profile, rng)
+    return recorded, script.labels_at(motion_times)

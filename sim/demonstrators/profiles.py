@@ -1,0 +1,247 @@
+"""How varied the virtual people are: the ``tidy`` and the ``lab`` profile.
+
+``tidy`` is the demonstrators' original people (kept draw for draw, so its files stay
+byte-identical); ``lab`` is people as a lab records them: each demonstration at its own
+overall pace, carried along varied routes, poured from a side that varies around where the
+person stands, with pauses, small shakes, corrected mistakes and tracker artefacts.
+
+Every spread is a :class:`Spread` (a uniform range, unit in the constant's comment), a normal
+``sigma`` or a probability. :meth:`Profile.scaled` multiplies every spread of a profile around
+its mean by ``k`` (the robustness sweep): ``k = 0`` gives people who are identical but for the
+tracker's noise and the hand's tremor, ``k = 1`` the profile itself. The draw helpers
+(:func:`uniform`, :func:`normal`, :func:`chance`, :func:`integer`) take nothing from the
+generator when a spread is empty, which is what keeps ``tidy`` on its original stream.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+PROFILES = ("tidy", "lab")
+
+
+@dataclass(frozen=True)
+class Spread:
+    """A uniform range ``[low, high]`` (the unit is the one of the constant holding it)."""
+
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        if not self.low <= self.high:
+            raise ValueError(f"a spread needs low <= high; got [{self.low}, {self.high}]")
+
+    @property
+    def mean(self) -> float:
+        """The middle of the range."""
+        return 0.5 * (self.low + self.high)
+
+    def scaled(self, k: float) -> Spread:
+        """The range shrunk (k < 1) or widened (k > 1) around its mean."""
+        half = 0.5 * (self.high - self.low) * k
+        return Spread(self.mean - half, self.mean + half)
+
+
+def fixed(value: float) -> Spread:
+    """A spread that is one value (drawn without touching the generator)."""
+    return Spread(value, value)
+
+
+def _deg(low: float, high: float) -> Spread:
+    return Spread(float(np.radians(low)), float(np.radians(high)))
+
+
+# --- lab: pouring (section 4.2) -------------------------------------------------------------
+# Overall pace of a demonstration, factor on every duration. The dissertation's similar
+# function matches a motion done "from 1/2 to 2 times" as fast (chapter 3); people in a lab
+# differ by well under that: 0.7-1.4x lets two demonstrations' motions differ by up to 2x.
+# The centre (0.9) is calibrated on Table 4.6's times (pauses and mistakes take time too).
+LAB_PACE = Spread(0.65, 1.05)
+LAB_MOVEMENT_PACE_SIGMA = 0.25  # log-normal spread of each movement's pace on top (as tidy)
+# Standing direction: a person's pour side is where they stand, not the approach direction;
+# it shifts from one demonstration to the next by +-12 degrees (a step to either side; the
+# method moves motions with a vessel's position and yaw only, round vessels have yaw 0, and
+# the RV-2A's grasp of A from the side stays reachable within it: feasibility tests).
+LAB_STANCE_YAW = _deg(-12.0, 12.0)  # rad, per demonstration
+LAB_YAW_JITTER = float(np.radians(6.0))  # rad, sigma of the pour side between pours (tidy 4)
+LAB_LIP_OVER_CENTRE = Spread(-0.025, 0.015)  # m, lip beyond the target's centre (tidy -12..2 mm)
+LAB_LIP_ABOVE_RIM = Spread(0.015, 0.045)  # m, lip height over the target's rim (tidy 20-30 mm)
+# Carry height: people lift a full vessel well clear of the others, some higher than needed.
+LAB_CARRY_ABOVE_RIM = Spread(0.035, 0.11)  # m, bottom of A over the rims (tidy 35-50 mm)
+LAB_VIA_POINTS = Spread(1, 3)  # via points of a carry, inclusive integers (tidy 1)
+LAB_ROUTE_BEND = Spread(-0.06, 0.06)  # m, sideways bow of a carry's arc (tidy 0: straight)
+LAB_ARC_RISE = Spread(0.0, 0.04)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
+LAB_HOVER_NOISE = 0.005  # m, sigma of the hover before tipping (tidy 2 mm)
+LAB_BACK_NOISE = 0.006  # m, sigma of where A is set upright after a pour (tidy 3 mm)
+LAB_TILT_SPEED = Spread(1.0, 1.5)  # factor on the time to tip and to set upright (tidy 1)
+LAB_LAST_TILT = _deg(112.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124)
+LAB_SHARE_JITTER = float(np.radians(2.0))  # rad, jitter of the partial pours' tilt (tidy 1)
+LAB_HOLD = Spread(0.2, 0.6)  # s, the slow end of the tipping (tidy 0.25-0.45)
+LAB_SHAKE = 0.2  # probability that a pour ends in small shakes (people shake the last grains)
+LAB_SHAKE_ANGLE = _deg(3.0, 8.0)  # rad, how far each shake turns A back
+LAB_SHAKES = Spread(1, 3)  # shakes, inclusive integers
+LAB_SHAKE_TIME = Spread(0.12, 0.2)  # s per shake (back and forth): ~3-4 Hz wrist shakes
+# Pauses: a person stops now and then, before any movement, in the middle of a pour too.
+LAB_PAUSE = 0.06  # probability of a pause before a movement that starts from rest
+LAB_PAUSE_TIME = Spread(0.1, 0.4)  # s
+# Mistakes (rates per demonstration; a lab records a few in every dozen demonstrations).
+LAB_WRONG_START = 0.10  # a carry starts toward a wrong vessel and is corrected
+LAB_WRONG_SHARE = Spread(0.25, 0.55)  # how far toward the wrong vessel before turning
+LAB_REGRASP = 0.06  # A is set down again just after the pick-up and grasped anew
+LAB_TOP_UP = 0.06  # a last, topping-up pour into a vessel already poured
+# --- lab: coffee (4.3) and jam (4.4) --------------------------------------------------------
+# The spoon's and knife's yaw: a person's own grip, held through the demonstration. The
+# layouts are reach-checked for the tidy bound (8 deg): lab people stay within 10 deg.
+LAB_TOOL_YAW = _deg(-7.0, 7.0)  # rad, per demonstration
+LAB_SCOOP_DEPTH = Spread(0.014, 0.028)  # m, spoon bowl below a jar's rim (tidy 18-26 mm)
+LAB_STIR_CIRCLES = Spread(2, 6)  # inclusive integers (tidy 2-4)
+LAB_STROKES = Spread(3, 8)  # zigzag strokes of spreading jam, inclusive (tidy 4-6)
+LAB_TOOL_PAUSE = (0.35, Spread(0.05, 0.5))  # probability and duration (s) before a reach
+# --- lab: FASTRAK artefacts -----------------------------------------------------------------
+# An electromagnetic tracker near metal (the table frame, the robot) shows rare spikes (a
+# sample off by centimetres) and held samples (the last value repeated while the field is
+# disturbed). Rates per sample at 30 Hz: one spike per ~60 s and one hold per ~30 s; small
+# enough (3-10 mm) that the RV-2A replaying a person's recording is not slowed much more.
+LAB_SPIKE_RATE = 1.0 / 1800.0  # per sample
+LAB_SPIKE_SIZE = Spread(0.003, 0.010)  # m
+LAB_HOLD_RATE = 1.0 / 900.0  # per sample
+LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
+
+
+@dataclass(frozen=True)
+class Profile:
+    """The variability of one kind of virtual people.
+
+    Spreads (:class:`Spread`) are uniform ranges; ``*_sigma``/``*_noise``/``*_jitter`` are
+    normal standard deviations; probabilities are per movement, pour or demonstration as
+    their constants say (module constants ``LAB_*``). Units: m, rad, s, factors.
+    """
+
+    name: str
+    pace: Spread = fixed(1.0)
+    movement_pace_sigma: float = 0.25
+    stance_yaw: Spread = fixed(0.0)
+    yaw_jitter: float = float(np.radians(4.0))
+    lip_over_centre: Spread = Spread(-0.012, 0.002)
+    lip_above_rim: Spread = Spread(0.020, 0.030)
+    carry_above_rim: Spread = Spread(0.035, 0.050)
+    via_points: Spread = fixed(1)
+    route_bend: Spread = fixed(0.0)
+    arc_rise: Spread = Spread(0.005, 0.02)
+    hover_noise: float = 0.002
+    back_noise: float = 0.003
+    tilt_speed: Spread = fixed(1.0)
+    last_tilt: Spread = _deg(116.0, 124.0)
+    share_jitter: float = float(np.radians(1.0))
+    hold: Spread = Spread(0.25, 0.45)
+    shake: float = 0.0
+    shake_angle: Spread = fixed(0.0)
+    shakes: Spread = fixed(1)
+    shake_time: Spread = fixed(0.15)
+    pause: float = 0.0
+    pause_time: Spread = fixed(0.0)
+    wrong_start: float = 0.0
+    wrong_share: Spread = fixed(0.4)
+    regrasp: float = 0.0
+    top_up: float = 0.0
+    redundant_anywhere: bool = False
+    tool_yaw: Spread = fixed(0.0)
+    scoop_depth: Spread = Spread(0.018, 0.026)
+    stir_circles: Spread = Spread(2, 4)
+    strokes: Spread = Spread(4, 6)
+    tool_pause: tuple[float, Spread] = (0.3, Spread(0.05, 0.20))
+    spike_rate: float = 0.0
+    spike_size: Spread = fixed(0.0)
+    hold_rate: float = 0.0
+    hold_samples: Spread = fixed(1)
+    k: float = 1.0
+
+    def scaled(self, k: float) -> Profile:
+        """This profile with every person's spread multiplied by ``k`` around its mean.
+
+        Ranges shrink or widen around their middle, sigmas and the probabilities of pauses,
+        shakes and mistakes are multiplied by ``k`` (capped at 1). The tracker's artefacts
+        and the order of redundant pours are not a person's spread and stay as they are.
+        """
+        if not np.isfinite(k) or k < 0:
+            raise ValueError(f"the variability scale k must be finite and >= 0; got {k}")
+        changes: dict[str, object] = {"k": self.k * k}
+        for field in dataclasses.fields(self):
+            name, value = field.name, getattr(self, field.name)
+            if name in _NOT_A_PERSON or name in ("name", "k"):
+                continue
+            if isinstance(value, Spread):
+                changes[name] = value.scaled(k)
+            elif name in _PROBABILITIES:
+                changes[name] = min(1.0, value * k)
+            elif name == "tool_pause":
+                changes[name] = (min(1.0, value[0] * k), value[1].scaled(k))
+            elif isinstance(value, float):
+                changes[name] = value * k
+        return dataclasses.replace(self, **changes)
+
+
+_PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
+_NOT_A_PERSON = ("redundant_anywhere", "spike_rate", "spike_size", "hold_rate", "hold_samples")
+
+TIDY = Profile("tidy")
+LAB = Profile(
+    "lab", pace=LAB_PACE, movement_pace_sigma=LAB_MOVEMENT_PACE_SIGMA,
+    stance_yaw=LAB_STANCE_YAW, yaw_jitter=LAB_YAW_JITTER, lip_over_centre=LAB_LIP_OVER_CENTRE,
+    lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM,
+    via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
+    hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
+    last_tilt=LAB_LAST_TILT, share_jitter=LAB_SHARE_JITTER, hold=LAB_HOLD, shake=LAB_SHAKE,
+    shake_angle=LAB_SHAKE_ANGLE, shakes=LAB_SHAKES, shake_time=LAB_SHAKE_TIME,
+    pause=LAB_PAUSE, pause_time=LAB_PAUSE_TIME, wrong_start=LAB_WRONG_START,
+    wrong_share=LAB_WRONG_SHARE, regrasp=LAB_REGRASP, top_up=LAB_TOP_UP,
+    redundant_anywhere=True, tool_yaw=LAB_TOOL_YAW, scoop_depth=LAB_SCOOP_DEPTH,
+    stir_circles=LAB_STIR_CIRCLES, strokes=LAB_STROKES, tool_pause=LAB_TOOL_PAUSE,
+    spike_rate=LAB_SPIKE_RATE, spike_size=LAB_SPIKE_SIZE, hold_rate=LAB_HOLD_RATE,
+    hold_samples=LAB_HOLD_SAMPLES,
+)
+
+
+def profile_of(profile: str | Profile) -> Profile:
+    """The profile named ``profile`` ("tidy" or "lab"), or ``profile`` itself."""
+    if isinstance(profile, Profile):
+        return profile
+    known = {"tidy": TIDY, "lab": LAB}
+    if profile not in known:
+        raise ValueError(f"unknown profile {profile!r}; the profiles are {', '.join(PROFILES)}")
+    return known[profile]
+
+
+def uniform(rng: np.random.Generator, spread: Spread) -> float:
+    """A value of ``spread``; its one value, without a draw, when it is a single value."""
+    if spread.low == spread.high:
+        return float(spread.low)
+    return float(rng.uniform(spread.low, spread.high))
+
+
+def integer(rng: np.random.Generator, spread: Spread) -> int:
+    """An integer of the inclusive range ``spread`` (rounded ends), without a draw if single."""
+    low, high = round(spread.low), round(spread.high)
+    if low >= high:
+        return int(low)
+    return int(rng.integers(low, high + 1))
+
+
+def normal(rng: np.random.Generator, sigma: float, size: int | None = None
+           ) -> float | np.ndarray:
+    """A normal deviate (or ``size`` of them) of spread ``sigma``; zero without a draw if 0."""
+    if sigma == 0.0:
+        return 0.0 if size is None else np.zeros(size)
+    if size is None:
+        return float(rng.normal(0.0, sigma))
+    return rng.normal(0.0, sigma, size)
+
+
+def chance(rng: np.random.Generator, probability: float) -> bool:
+    """True with ``probability``; False without a draw when it is 0."""
+    if probability <= 0.0:
+        return False
+    return bool(rng.random() < probability)
