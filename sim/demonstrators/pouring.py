@@ -52,7 +52,6 @@ _LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A
 _SHARE_TILT = (float(np.radians(97.0)), float(np.radians(105.0)))  # rad, band of partial pours
 _POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
 _BEFORE_FLOW = float(np.radians(4.0))  # rad: the brisk part stops short of where A's rest runs
-_LIFT_HEIGHT = (0.085, 0.10)  # m, via point over the resting place
 _FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
 _HOVER_OFFSET = 0.10  # m, typical hover of A's axis behind a target (from the two above)
 _TILT_TIME = 0.34  # s, mean time to tip
@@ -155,8 +154,10 @@ def _lip_point(env: PouringEnvironment, name: str, yaw: float, rng: np.random.Ge
     """Where the lip is while pouring into ``name``: over its opening, above its rim (m)."""
     x, y = env.objects[name][:2]
     lip = np.array([x, y, VESSEL.height + uniform(rng, profile.lip_above_rim)])
-    return lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * uniform(rng,
-                                                                     profile.lip_over_centre)
+    lip = lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * uniform(rng,
+                                                                    profile.lip_over_centre)
+    sideways = uniform(rng, profile.lip_sideways)
+    return lip + np.array([-np.sin(yaw), np.cos(yaw), 0.0]) * sideways if sideways else lip
 
 
 def pour_tilt(index: int, count: int, rng: np.random.Generator,
@@ -305,7 +306,7 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     sequence, wrong = _mistakes(order, env, rng, profile)
     first = _approach_point(env, order[0])
     toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
-    lift = np.concatenate([rest[:2] + 0.015 * toward, [rng.uniform(*_LIFT_HEIGHT)], rest[3:]])
+    lift = np.concatenate([rest[:2] + 0.015 * toward, [uniform(rng, profile.lift_height)], rest[3:]])
     script.reach(lift, _PICK_TIME, via=True)
     if chance(rng, profile.regrasp):  # set A down again and take a better grip
         script.reach(rest, _PLACE_TIME)
@@ -319,7 +320,7 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
         flowing = tilt
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
-    above = np.concatenate([place[:2], [rng.uniform(*_LIFT_HEIGHT)], place[3:]])
+    above = np.concatenate([place[:2], [uniform(rng, profile.lift_height)], place[3:]])
     distance = float(np.linalg.norm(above[:3] - script.pose[:3]))
     script.reach(above, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
     script.reach(place, _PLACE_TIME)

@@ -59,22 +59,25 @@ def _deg(low: float, high: float) -> Spread:
 # function matches a motion done "from 1/2 to 2 times" as fast (chapter 3); people in a lab
 # differ by well under that: 0.7-1.4x lets two demonstrations' motions differ by up to 2x.
 # The centre (0.9) is calibrated on Table 4.6's times (pauses and mistakes take time too).
-LAB_PACE = Spread(0.65, 1.05)
+LAB_PACE = Spread(0.6, 1.0)
 LAB_MOVEMENT_PACE_SIGMA = 0.25  # log-normal spread of each movement's pace on top (as tidy)
 # Standing direction: a person's pour side is where they stand, not the approach direction;
 # it shifts from one demonstration to the next by +-12 degrees (a step to either side; the
 # method moves motions with a vessel's position and yaw only, round vessels have yaw 0, and
 # the RV-2A's grasp of A from the side stays reachable within it: feasibility tests).
-LAB_STANCE_YAW = _deg(-12.0, 12.0)  # rad, per demonstration
-LAB_YAW_JITTER = float(np.radians(6.0))  # rad, sigma of the pour side between pours (tidy 4)
-LAB_LIP_OVER_CENTRE = Spread(-0.025, 0.015)  # m, lip beyond the target's centre (tidy -12..2 mm)
-LAB_LIP_ABOVE_RIM = Spread(0.015, 0.045)  # m, lip height over the target's rim (tidy 20-30 mm)
+LAB_STANCE_YAW = _deg(-15.0, 15.0)  # rad, per demonstration
+LAB_YAW_JITTER = float(np.radians(10.0))  # rad, sigma of the pour side between pours (tidy 4)
+LAB_LIP_OVER_CENTRE = Spread(-0.025, 0.02)  # m, lip beyond the target's centre (tidy -12..2 mm)
+LAB_LIP_SIDEWAYS = Spread(-0.012, 0.012)  # m, lip beside the centre, across the pour (tidy 0);
+# with the above the lip stays within 28 mm of the centre, inside B's 31 mm opening
+LAB_LIP_ABOVE_RIM = Spread(0.015, 0.07)  # m, lip height over the target's rim (tidy 20-30 mm)
 # Carry height: people lift a full vessel well clear of the others, some higher than needed.
-LAB_CARRY_ABOVE_RIM = Spread(0.035, 0.11)  # m, bottom of A over the rims (tidy 35-50 mm)
+LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.12)  # m, bottom of A over the rims (tidy 35-50 mm)
+LAB_LIFT_HEIGHT = Spread(0.07, 0.12)  # m, A over its place after the pick-up (tidy 85-100 mm)
 LAB_VIA_POINTS = Spread(1, 3)  # via points of a carry, inclusive integers (tidy 1)
-LAB_ROUTE_BEND = Spread(-0.06, 0.06)  # m, sideways bow of a carry's arc (tidy 0: straight)
-LAB_ARC_RISE = Spread(0.0, 0.04)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
-LAB_HOVER_NOISE = 0.005  # m, sigma of the hover before tipping (tidy 2 mm)
+LAB_ROUTE_BEND = Spread(-0.045, 0.045)  # m, sideways bow of a carry's arc (tidy 0: straight)
+LAB_ARC_RISE = Spread(0.0, 0.03)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
+LAB_HOVER_NOISE = 0.012  # m, sigma of the hover before tipping (tidy 2 mm)
 LAB_BACK_NOISE = 0.006  # m, sigma of where A is set upright after a pour (tidy 3 mm)
 LAB_TILT_SPEED = Spread(1.0, 1.5)  # factor on the time to tip and to set upright (tidy 1)
 LAB_LAST_TILT = _deg(112.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124)
@@ -88,9 +91,9 @@ LAB_SHAKE_TIME = Spread(0.12, 0.2)  # s per shake (back and forth): ~3-4 Hz wris
 LAB_PAUSE = 0.06  # probability of a pause before a movement that starts from rest
 LAB_PAUSE_TIME = Spread(0.1, 0.4)  # s
 # Mistakes (rates per demonstration; a lab records a few in every dozen demonstrations).
-LAB_WRONG_START = 0.10  # a carry starts toward a wrong vessel and is corrected
+LAB_WRONG_START = 0.08  # a carry starts toward a wrong vessel and is corrected
 LAB_WRONG_SHARE = Spread(0.25, 0.55)  # how far toward the wrong vessel before turning
-LAB_REGRASP = 0.06  # A is set down again just after the pick-up and grasped anew
+LAB_REGRASP = 0.04  # A is set down again just after the pick-up and grasped anew
 LAB_TOP_UP = 0.06  # a last, topping-up pour into a vessel already poured
 # --- lab: coffee (4.3) and jam (4.4) --------------------------------------------------------
 # The spoon's and knife's yaw: a person's own grip, held through the demonstration. The
@@ -126,8 +129,10 @@ class Profile:
     stance_yaw: Spread = fixed(0.0)
     yaw_jitter: float = float(np.radians(4.0))
     lip_over_centre: Spread = Spread(-0.012, 0.002)
+    lip_sideways: Spread = fixed(0.0)
     lip_above_rim: Spread = Spread(0.020, 0.030)
     carry_above_rim: Spread = Spread(0.035, 0.050)
+    lift_height: Spread = Spread(0.085, 0.10)
     via_points: Spread = fixed(1)
     route_bend: Spread = fixed(0.0)
     arc_rise: Spread = Spread(0.005, 0.02)
@@ -190,8 +195,8 @@ _NOT_A_PERSON = ("redundant_anywhere", "spike_rate", "spike_size", "hold_rate", 
 TIDY = Profile("tidy")
 LAB = Profile(
     "lab", pace=LAB_PACE, movement_pace_sigma=LAB_MOVEMENT_PACE_SIGMA,
-    stance_yaw=LAB_STANCE_YAW, yaw_jitter=LAB_YAW_JITTER, lip_over_centre=LAB_LIP_OVER_CENTRE,
-    lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM,
+    stance_yaw=LAB_STANCE_YAW, yaw_jitter=LAB_YAW_JITTER, lip_over_centre=LAB_LIP_OVER_CENTRE, lip_sideways=LAB_LIP_SIDEWAYS,
+    lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM, lift_height=LAB_LIFT_HEIGHT,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
     hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
     last_tilt=LAB_LAST_TILT, share_jitter=LAB_SHARE_JITTER, hold=LAB_HOLD, shake=LAB_SHAKE,

@@ -1,0 +1,86 @@
+"""Calibrate the lab profile on Table 4.4 (DTW error) and Table 4.6 (path length, time).
+
+Runs the Table 4.4 protocol (18 demonstrations per setting, 8 for training, test data the
+others whose operating order matches) for a few repetitions, and Table 4.6's means, for a
+profile; prints each figure beside the dissertation's. Short by design (the machine is
+shared)::
+
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --profile lab --repetitions 2
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --floor   # person against person
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, TABLE_4_6, targets_for
+from experiments.protocol import evaluate_split, random_split
+from sim.demonstrators import pouring, sample_pouring_environment
+from sim.demonstrators.motion import path_length
+from sim.demonstrators.pouring import choose_order, pouring_demonstration
+
+
+def table_4_4(profile: str, repetitions: int, seed: int, settings) -> None:
+    for cups, order in settings:
+        demos = pouring(targets_for(cups), order, 18, np.random.default_rng([seed, cups,
+                                                                             len(order)]),
+                        profile=profile)
+        lengths = [path_length(d.poses[:, :3]) for d in demos]
+        durations = [d.duration for d in demos]
+        rng = np.random.default_rng([seed, 99, cups, len(order)])
+        errors, found, comparisons = [], 0, 0
+        began = time.perf_counter()
+        for _ in range(repetitions):
+            train, rest = random_split(18, 8, rng)
+            split = evaluate_split(demos, train, rest, match_order=True)
+            found += split.correct
+            comparisons += len(split.errors)
+            if split.errors:
+                errors.append(split.mean_error)
+        paper_error = TABLE_4_4_ERROR_M[(cups, order)]
+        paper_path, paper_time = TABLE_4_6[(cups, order)]
+        error = float(np.mean(errors)) if errors else float("nan")
+        print(f"{cups} {order:9s} error {error:.3f} m ({error / paper_error - 1:+.0%}, "
+              f"{comparisons} comparisons, found {found}/{repetitions})  path "
+              f"{np.mean(lengths):.3f} ({np.mean(lengths) / paper_path - 1:+.0%})  time "
+              f"{np.mean(durations):.2f} ({np.mean(durations) / paper_time - 1:+.0%})  "
+              f"[{time.perf_counter() - began:.0f} s]", flush=True)
+
+
+def floor(profile: str, pairs: int, seed: int) -> None:
+    """DTW position error between two demonstrations of one environment (and one order)."""
+    from deduction import dtw_position_error
+
+    for cups in (2, 4):
+        rng = np.random.default_rng([seed, cups])
+        errors = []
+        for _ in range(pairs):
+            env = sample_pouring_environment(rng)
+            sequence = choose_order(env, targets_for(cups), "same", rng)
+            first, second = (pouring_demonstration(env, sequence, rng, True, profile)
+                             for _ in range(2))
+            errors.append(dtw_position_error(first.poses[:, :3], second.poses[:, :3]))
+        print(f"{profile} floor, {cups} cups same order: {np.mean(errors):.3f} m "
+              f"(sd {np.std(errors):.3f}, {pairs} pairs)", flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--profile", default="lab", choices=("lab", "tidy"))
+    parser.add_argument("--repetitions", type=int, default=2)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--cups", type=int, nargs="*", default=None)
+    parser.add_argument("--floor", action="store_true")
+    arguments = parser.parse_args()
+    if arguments.floor:
+        floor(arguments.profile, 10, arguments.seed)
+        return
+    settings = [s for s in POURING_SETTINGS if arguments.cups is None or s[0] in arguments.cups]
+    table_4_4(arguments.profile, arguments.repetitions, arguments.seed, settings)
+
+
+if __name__ == "__main__":
+    main()
