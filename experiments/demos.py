@@ -2,7 +2,8 @@
 
 Every task of a setting regenerates the same demonstrations from the setting's seed (cheap,
 and cached per process), so tasks stay independent and picklable: they carry a seed, not
-arrays.
+arrays. The people are of ``DEFAULT_PROFILE`` (``sim.demonstrators.profiles``) unless a
+caller asks for another.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from experiments.tasks import derived_seed
 
 #: The coffee jars C, D, E stand at fixed places: the deduction sees them as the background.
 COFFEE_FIXED_JARS = ("C", "D", "E")
+#: The virtual people of the experiments: "tidy" (the original, little varied) or "lab".
+DEFAULT_PROFILE = "tidy"
 
 
 def pouring_seed(seed: int, cups: int, order: str) -> int:
@@ -37,35 +40,40 @@ def _demonstrator(task: str):
 
 
 @lru_cache(maxsize=16)
-def pouring(cups: int, order: str, count: int, seed: int) -> tuple[Demonstration, ...]:
-    """``count`` demonstrations pouring into ``cups`` vessels, ``order`` "same" or "arbitrary"."""
+def pouring(cups: int, order: str, count: int, seed: int, profile: str = DEFAULT_PROFILE
+            ) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations pouring into ``cups`` vessels, ``order`` "same" or "arbitrary",
+    by people of ``profile``."""
     rng = np.random.default_rng(seed)
     demos = _demonstrator("pouring")(targets=targets_for(cups), order=order, count=count,
-                                     rng=rng)
+                                     rng=rng, profile=profile)
     return _checked(demos, count, f"pouring {cups} cups, {order} order")
 
 
 @lru_cache(maxsize=8)
-def coffee(task: int, count: int, seed: int) -> tuple[Demonstration, ...]:
-    """``count`` demonstrations of coffee-making task 1 or 2."""
+def coffee(task: int, count: int, seed: int, profile: str = DEFAULT_PROFILE
+           ) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of coffee-making task 1 or 2 by people of ``profile``."""
     rng = np.random.default_rng(seed)
-    return _checked(_demonstrator("coffee")(task=task, count=count, rng=rng), count,
-                    f"coffee task {task}")
+    return _checked(_demonstrator("coffee")(task=task, count=count, rng=rng, profile=profile),
+                    count, f"coffee task {task}")
 
 
 @lru_cache(maxsize=8)
-def jam(count: int, seed: int) -> tuple[Demonstration, ...]:
-    """``count`` demonstrations of the fruit-jam task."""
+def jam(count: int, seed: int, profile: str = DEFAULT_PROFILE) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of the fruit-jam task by people of ``profile``."""
     rng = np.random.default_rng(seed)
-    return _checked(_demonstrator("jam")(count=count, rng=rng), count, "fruit jam")
+    return _checked(_demonstrator("jam")(count=count, rng=rng, profile=profile), count,
+                    "fruit jam")
 
 
 def redundant(three: int, four: int, total: int, order: str,
-              rng: np.random.Generator) -> tuple[Demonstration, ...]:
+              rng: np.random.Generator, profile: str = DEFAULT_PROFILE
+              ) -> tuple[Demonstration, ...]:
     """``total`` two-vessel demonstrations of which ``three`` also pour into D and ``four``
-    into D and E (Table 4.5), in a random order."""
+    into D and E (Table 4.5), in a random order, by people of ``profile``."""
     demos = _demonstrator("redundant")(mix=f"{three}+{four}", count=total, rng=rng,
-                                       order=order)
+                                       order=order, profile=profile)
     return _checked(demos, total, f"redundant {three}+{four}")
 
 
@@ -98,15 +106,17 @@ def task_of(setting: str) -> str:
     return SETTINGS[setting][0]
 
 
-def setting_demos(setting: str, count: int, seed: int) -> tuple[Demonstration, ...]:
-    """``count`` demonstrations of a named setting ("pour-2-same", "coffee-1", "jam", ...)."""
+def setting_demos(setting: str, count: int, seed: int, profile: str = DEFAULT_PROFILE
+                  ) -> tuple[Demonstration, ...]:
+    """``count`` demonstrations of a named setting ("pour-2-same", "coffee-1", "jam", ...) by
+    people of ``profile``."""
     task = task_of(setting)
     arguments = SETTINGS[setting][1]
     if task == "pouring":
-        return pouring(int(arguments["cups"]), str(arguments["order"]), count, seed)
+        return pouring(int(arguments["cups"]), str(arguments["order"]), count, seed, profile)
     if task == "coffee":
-        return coffee(int(arguments["task"]), count, seed)
-    return jam(count, seed)
+        return coffee(int(arguments["task"]), count, seed, profile)
+    return jam(count, seed, profile)
 
 
 def setting_seed(seed: int, setting: str) -> int:

@@ -28,3 +28,16 @@ def test_coffee_and_jam_demonstrations_have_their_objects():
     assert coffee.object_names == ("B",) and coffee.labels is not None
     jam = demos.setting_demos("jam", 1, 3)[0]
     assert set(jam.object_names) == {"jar", "toast"}
+
+
+def test_the_profile_reaches_the_demonstrators():
+    tidy = demos.setting_demos("pour-2-same", 1, 5, "tidy")[0]
+    lab = demos.setting_demos("pour-2-same", 1, 5, "lab")[0]
+    default = demos.setting_demos("pour-2-same", 1, 5)[0]
+    assert not np.array_equal(tidy.poses[:40], lab.poses[:40])
+    chosen = lab if demos.DEFAULT_PROFILE == "lab" else tidy
+    np.testing.assert_array_equal(default.poses, chosen.poses)
+    for setting in ("coffee-2", "jam"):
+        assert demos.setting_demos(setting, 1, 5, "lab")[0].labels is not None
+    with pytest.raises(ValueError, match="unknown profile"):
+        demos.setting_demos("jam", 1, 5, "messy")
