@@ -170,7 +170,7 @@ def test_lab_redundant_pours_stand_anywhere():
     for seed in range(4):
         for demo in redundant("2+2", 8, np.random.default_rng(seed), profile="lab"):
             sequence = [t for _, t in actions(demo)]
-            if len(sequence) > 2:
+            if "D" in sequence:
                 seen.add(sequence.index("D"))
                 assert sequence.index("B") < sequence.index("C")
     assert seen >= {0, 1, 2}

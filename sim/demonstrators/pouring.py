@@ -149,14 +149,38 @@ def _lip_at(lip: np.ndarray, yaw: float, tilt: float) -> np.ndarray:
     return np.concatenate([lip - rotate(quaternion, _LIP), quaternion])
 
 
+@dataclass(frozen=True)
+class Habit:
+    """How one person pours, the same through a demonstration (lab people; zero for tidy).
+
+    ``stance`` (rad) turns the pour side with where the person stands; ``carry`` (m) raises
+    every carry; ``lip_height``, ``lip_along`` and ``lip_side`` (m) move where the lip is
+    held over every target: up, along the pour, across it.
+    """
+
+    stance: float = 0.0
+    carry: float = 0.0
+    lip_height: float = 0.0
+    lip_along: float = 0.0
+    lip_side: float = 0.0
+
+    @classmethod
+    def draw(cls, rng: np.random.Generator, profile: Profile) -> Habit:
+        """A person's habits from ``profile`` (no draw for a spread of one value)."""
+        return cls(uniform(rng, profile.stance_yaw), uniform(rng, profile.carry_habit),
+                   uniform(rng, profile.lip_height_habit), uniform(rng, profile.lip_along_habit),
+                   uniform(rng, profile.lip_side_habit))
+
+
 def _lip_point(env: PouringEnvironment, name: str, yaw: float, rng: np.random.Generator,
-               profile: Profile) -> np.ndarray:
+               profile: Profile, habit: Habit = Habit()) -> np.ndarray:
     """Where the lip is while pouring into ``name``: over its opening, above its rim (m)."""
     x, y = env.objects[name][:2]
-    lip = np.array([x, y, VESSEL.height + uniform(rng, profile.lip_above_rim)])
-    lip = lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * uniform(rng,
-                                                                    profile.lip_over_centre)
-    sideways = uniform(rng, profile.lip_sideways)
+    lip = np.array([x, y, VESSEL.height + uniform(rng, profile.lip_above_rim)
+                    + habit.lip_height])
+    lip = lip + np.array([np.cos(yaw), np.sin(yaw), 0.0]) * (
+        uniform(rng, profile.lip_over_centre) + habit.lip_along)
+    sideways = uniform(rng, profile.lip_sideways) + habit.lip_side
     return lip + np.array([-np.sin(yaw), np.cos(yaw), 0.0]) * sideways if sideways else lip
 
 
@@ -215,17 +239,17 @@ def _carry(script: MotionScript, goal: np.ndarray, rng: np.random.Generator, pro
 
 def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
           flowing: float, rng: np.random.Generator, hesitant: bool, profile: Profile = TIDY,
-          stance: float = 0.0, wrong: str | None = None) -> None:
+          habit: Habit = Habit(), wrong: str | None = None) -> None:
     """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")
     tipping it to ``tilt`` (rad); what is left in A begins to run at ``flowing`` (rad).
 
-    ``stance`` (rad) turns the pour side with where the person stands; ``wrong`` names a
+    ``habit`` is how this person pours (:class:`Habit`); ``wrong`` names a
     vessel the carry first starts toward, stops and turns away from (not a pour).
     """
-    yaw = POUR_YAW + stance + normal(rng, profile.yaw_jitter)
-    lip = _lip_point(env, name, yaw, rng, profile)
+    yaw = POUR_YAW + habit.stance + normal(rng, profile.yaw_jitter)
+    lip = _lip_point(env, name, yaw, rng, profile, habit)
     upright_quaternion = tool_quaternion(yaw)
-    carry_z = VESSEL.height + uniform(rng, profile.carry_above_rim)
+    carry_z = VESSEL.height + uniform(rng, profile.carry_above_rim) + habit.carry
     # Hovering where A's axis would be at 60 % of the tilt with the lip over the opening,
     # the lip stays over the opening from the flow angle on while A tips (checked in tests).
     arriving = _lip_at(lip, yaw, _FLOW_APPROACH * tilt)
@@ -294,7 +318,7 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     if unknown:
         raise ValueError(f"no vessel {unknown[0]!r} to pour into; the vessels are "
                          f"{', '.join(env.objects)}")
-    stance = uniform(rng, profile.stance_yaw)
+    habit = Habit.draw(rng, profile)
     rest_yaw = POUR_YAW + normal(rng, profile.yaw_jitter)  # A stands as it stands; the
     # person turns it to their pour side on the way (the grasp at the rest is reach-checked)
     rest = np.array([*env.vessel_a, 0.0, *tool_quaternion(rest_yaw)])
@@ -306,7 +330,8 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     sequence, wrong = _mistakes(order, env, rng, profile)
     first = _approach_point(env, order[0])
     toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
-    lift = np.concatenate([rest[:2] + 0.015 * toward, [uniform(rng, profile.lift_height)], rest[3:]])
+    lift = np.concatenate([rest[:2] + 0.015 * toward, [uniform(rng, profile.lift_height)],
+                           rest[3:]])
     script.reach(lift, _PICK_TIME, via=True)
     if chance(rng, profile.regrasp):  # set A down again and take a better grip
         script.reach(rest, _PLACE_TIME)
@@ -315,7 +340,7 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     flowing = _SHARE_TILT[0]  # what A holds begins to run here; later where the last pour ended
     for index, name in enumerate(sequence):
         tilt = pour_tilt(index, len(sequence), rng, profile)
-        _pour(script, env, name, tilt, flowing, rng, hesitant, profile, stance,
+        _pour(script, env, name, tilt, flowing, rng, hesitant, profile, habit,
               wrong.get(index))
         flowing = tilt
     place = rest.copy()

@@ -67,12 +67,19 @@ LAB_MOVEMENT_PACE_SIGMA = 0.25  # log-normal spread of each movement's pace on t
 # the RV-2A's grasp of A from the side stays reachable within it: feasibility tests).
 LAB_STANCE_YAW = _deg(-15.0, 15.0)  # rad, per demonstration
 LAB_YAW_JITTER = float(np.radians(10.0))  # rad, sigma of the pour side between pours (tidy 4)
-LAB_LIP_OVER_CENTRE = Spread(-0.025, 0.02)  # m, lip beyond the target's centre (tidy -12..2 mm)
-LAB_LIP_SIDEWAYS = Spread(-0.012, 0.012)  # m, lip beside the centre, across the pour (tidy 0);
-# with the above the lip stays within 28 mm of the centre, inside B's 31 mm opening
-LAB_LIP_ABOVE_RIM = Spread(0.015, 0.07)  # m, lip height over the target's rim (tidy 20-30 mm)
-# Carry height: people lift a full vessel well clear of the others, some higher than needed.
-LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.12)  # m, bottom of A over the rims (tidy 35-50 mm)
+# Where the lip is held over a target: a person's habit (the same at every pour of a
+# demonstration) plus a per-pour spread. Along the pour -24..14 mm, across it +-12 mm in all:
+# the lip stays within 27 mm of the centre, inside the target's 31 mm opening.
+LAB_LIP_OVER_CENTRE = Spread(-0.025, 0.02)  # m, per pour, beyond the target's centre (as tidy)
+LAB_LIP_ALONG_HABIT = Spread(-0.012, 0.012)  # m, per person, added along the pour
+LAB_LIP_SIDEWAYS = Spread(-0.012, 0.012)  # m, per pour, across the pour (tidy 0)
+LAB_LIP_SIDE_HABIT = Spread(-0.008, 0.008)  # m, per person, across the pour
+LAB_LIP_ABOVE_RIM = Spread(0.015, 0.07)  # m, per pour, lip height over the rim (tidy 20-30 mm)
+LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.03)  # m, per person, added: some hold the lip higher
+# Carry height: people lift a full vessel clear of the others, some (a habit) higher than
+# needed; a per-person height costs no path between pours, a per-pour one does.
+LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.12)  # m, per pour, bottom of A over the rims (tidy 35-50)
+LAB_CARRY_HABIT = Spread(0.0, 0.05)  # m, per person, added to every carry
 LAB_LIFT_HEIGHT = Spread(0.07, 0.12)  # m, A over its place after the pick-up (tidy 85-100 mm)
 LAB_VIA_POINTS = Spread(1, 3)  # via points of a carry, inclusive integers (tidy 1)
 LAB_ROUTE_BEND = Spread(-0.045, 0.045)  # m, sideways bow of a carry's arc (tidy 0: straight)
@@ -112,6 +119,14 @@ LAB_SPIKE_RATE = 1.0 / 1800.0  # per sample
 LAB_SPIKE_SIZE = Spread(0.003, 0.010)  # m
 LAB_HOLD_RATE = 1.0 / 900.0  # per sample
 LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
+# Field distortion: near the metal of a lab (table frame, robot) a FASTRAK's position error is
+# not Table 4.1's 0.8 mm but grows to centimetres, and it is a smooth function of where the
+# sensor is (the same in every demonstration: the metal does not move). Modelled as a fixed
+# sum of plane waves over the table, LAB_DISTORTION m RMS per axis, wavelength
+# LAB_DISTORTION_WAVELENGTH (assumption: a few cm of error at ~0.5 m from the source near a
+# metal table, smooth over tens of cm). Smooth, it adds almost no path length.
+LAB_DISTORTION = 0.015  # m RMS per axis
+LAB_DISTORTION_WAVELENGTH = 0.6  # m
 
 
 @dataclass(frozen=True)
@@ -130,6 +145,10 @@ class Profile:
     yaw_jitter: float = float(np.radians(4.0))
     lip_over_centre: Spread = Spread(-0.012, 0.002)
     lip_sideways: Spread = fixed(0.0)
+    lip_along_habit: Spread = fixed(0.0)
+    lip_side_habit: Spread = fixed(0.0)
+    lip_height_habit: Spread = fixed(0.0)
+    carry_habit: Spread = fixed(0.0)
     lip_above_rim: Spread = Spread(0.020, 0.030)
     carry_above_rim: Spread = Spread(0.035, 0.050)
     lift_height: Spread = Spread(0.085, 0.10)
@@ -162,6 +181,8 @@ class Profile:
     spike_size: Spread = fixed(0.0)
     hold_rate: float = 0.0
     hold_samples: Spread = fixed(1)
+    distortion: float = 0.0
+    distortion_wavelength: float = LAB_DISTORTION_WAVELENGTH
     k: float = 1.0
 
     def scaled(self, k: float) -> Profile:
@@ -190,13 +211,18 @@ class Profile:
 
 
 _PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
-_NOT_A_PERSON = ("redundant_anywhere", "spike_rate", "spike_size", "hold_rate", "hold_samples")
+_NOT_A_PERSON = ("redundant_anywhere", "spike_rate", "spike_size", "hold_rate", "hold_samples",
+                 "distortion", "distortion_wavelength")
 
 TIDY = Profile("tidy")
 LAB = Profile(
     "lab", pace=LAB_PACE, movement_pace_sigma=LAB_MOVEMENT_PACE_SIGMA,
-    stance_yaw=LAB_STANCE_YAW, yaw_jitter=LAB_YAW_JITTER, lip_over_centre=LAB_LIP_OVER_CENTRE, lip_sideways=LAB_LIP_SIDEWAYS,
-    lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM, lift_height=LAB_LIFT_HEIGHT,
+    stance_yaw=LAB_STANCE_YAW, yaw_jitter=LAB_YAW_JITTER, lip_over_centre=LAB_LIP_OVER_CENTRE,
+    lip_sideways=LAB_LIP_SIDEWAYS,
+    lip_along_habit=LAB_LIP_ALONG_HABIT, lip_side_habit=LAB_LIP_SIDE_HABIT,
+    lip_height_habit=LAB_LIP_HEIGHT_HABIT, carry_habit=LAB_CARRY_HABIT,
+    lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM,
+    lift_height=LAB_LIFT_HEIGHT,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
     hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
     last_tilt=LAB_LAST_TILT, share_jitter=LAB_SHARE_JITTER, hold=LAB_HOLD, shake=LAB_SHAKE,
@@ -206,7 +232,7 @@ LAB = Profile(
     redundant_anywhere=True, tool_yaw=LAB_TOOL_YAW, scoop_depth=LAB_SCOOP_DEPTH,
     stir_circles=LAB_STIR_CIRCLES, strokes=LAB_STROKES, tool_pause=LAB_TOOL_PAUSE,
     spike_rate=LAB_SPIKE_RATE, spike_size=LAB_SPIKE_SIZE, hold_rate=LAB_HOLD_RATE,
-    hold_samples=LAB_HOLD_SAMPLES,
+    hold_samples=LAB_HOLD_SAMPLES, distortion=LAB_DISTORTION,
 )
 
 

@@ -79,6 +79,35 @@ def _tracker_error(count: int, tracker: Tracker, rng: np.random.Generator) -> np
     return error + rng.normal(size=(count, 6)) * jitter
 
 
+# The fixed distortion field's plane waves: (unit wave direction, phase in rad) per axis; the
+# values are arbitrary but fixed (one lab, one field), three waves per axis.
+_WAVES = tuple(
+    tuple((np.array(direction, dtype=np.float64) / np.linalg.norm(direction), phase)
+          for direction, phase in axis)
+    for axis in (
+        (((1.0, 0.3, 0.2), 0.4), ((-0.4, 1.0, 0.1), 2.1), ((0.6, -0.7, 0.5), 4.0)),
+        (((0.2, 1.0, -0.3), 1.3), ((1.0, -0.5, 0.2), 5.2), ((-0.7, -0.6, 0.4), 3.1)),
+        (((0.8, 0.8, 0.3), 0.9), ((-1.0, 0.2, 0.4), 2.7), ((0.3, -1.0, -0.2), 5.9)),
+    ))
+
+
+def distortion(positions: np.ndarray, rms: float, wavelength: float) -> np.ndarray:
+    """The fixed field distortion of a tracker near metal at ``positions``, (L, 3) -> (L, 3) m.
+
+    Per axis a sum of three plane waves of ``wavelength`` (m) with fixed directions and
+    phases, scaled to ``rms`` (m) per axis over space.
+    """
+    positions = np.asarray(positions, dtype=np.float64)
+    error = np.zeros_like(positions)
+    if rms <= 0.0:
+        return error
+    number = 2.0 * np.pi / wavelength
+    for axis, waves in enumerate(_WAVES):
+        for direction, phase in waves:
+            error[:, axis] += np.sin(number * positions @ direction + phase)
+    return error * rms * np.sqrt(2.0 / len(_WAVES[0]))
+
+
 def artefacts(poses: np.ndarray, profile: Profile, rng: np.random.Generator) -> np.ndarray:
     """A FASTRAK's artefacts near metal: rare spikes and held samples, (L, 7) -> (L, 7).
 
@@ -130,6 +159,9 @@ def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FA
     positions = poses[:, :3] + offsets[:, :3]
     quaternions = quaternion_multiply(exp_map(offsets[:, 3:]), poses[:, 3:])
     quaternions /= np.linalg.norm(quaternions, axis=1, keepdims=True)
+    if profile is not None and profile.distortion > 0.0:
+        positions = positions + distortion(poses[:, :3], profile.distortion,
+                                           profile.distortion_wavelength)
     recorded = np.concatenate([positions, continuous(quaternions)], axis=1)
     if profile is not None:
         recorded = artefacts(recorded, profile, rng)

@@ -7,6 +7,7 @@ shared)::
 
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --profile lab --repetitions 2
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --floor   # person against person
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --paths 60  # Table 4.6 only
 """
 
 from __future__ import annotations
@@ -50,6 +51,19 @@ def table_4_4(profile: str, repetitions: int, seed: int, settings) -> None:
               f"[{time.perf_counter() - began:.0f} s]", flush=True)
 
 
+def table_4_6(profile: str, count: int, seed: int) -> None:
+    """Table 4.6's means over ``count`` demonstrations per setting (no deduction: cheap)."""
+    for cups, order in POURING_SETTINGS:
+        demos = pouring(targets_for(cups), order, count, np.random.default_rng([seed, cups]),
+                        profile=profile)
+        length = float(np.mean([path_length(d.poses[:, :3]) for d in demos]))
+        duration = float(np.mean([d.duration for d in demos]))
+        paper_path, paper_time = TABLE_4_6[(cups, order)]
+        print(f"{cups} {order:9s} path {length:.3f} m ({length / paper_path - 1:+.1%})  time "
+              f"{duration:.2f} s ({duration / paper_time - 1:+.1%})  [{count} demonstrations]",
+              flush=True)
+
+
 def floor(profile: str, pairs: int, seed: int) -> None:
     """DTW position error between two demonstrations of one environment (and one order)."""
     from deduction import dtw_position_error
@@ -74,7 +88,12 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cups", type=int, nargs="*", default=None)
     parser.add_argument("--floor", action="store_true")
+    parser.add_argument("--paths", type=int, default=0,
+                        help="only Table 4.6's means over this many demonstrations per setting")
     arguments = parser.parse_args()
+    if arguments.paths:
+        table_4_6(arguments.profile, arguments.paths, arguments.seed)
+        return
     if arguments.floor:
         floor(arguments.profile, 10, arguments.seed)
         return
