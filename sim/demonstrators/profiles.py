@@ -57,51 +57,53 @@ def _deg(low: float, high: float) -> Spread:
 # --- lab: pouring (section 4.2) -------------------------------------------------------------
 # Overall pace of a demonstration, factor on every duration. The dissertation's similar
 # function matches a motion done "from 1/2 to 2 times" as fast (chapter 3); people in a lab
-# differ by well under that: 0.7-1.4x lets two demonstrations' motions differ by up to 2x.
-# The centre (0.9) is calibrated on Table 4.6's times (pauses and mistakes take time too).
-LAB_PACE = Spread(0.6, 1.0)
+# differ by well under that: 0.6-1.0x lets two demonstrations' motions differ by up to 1.7x
+# (2x with the per-movement pace on top). The centre (0.8: lab people move faster than tidy
+# ones between their pauses, holds and mistakes) is calibrated on Table 4.6's times.
+LAB_PACE = Spread(0.6, 1.0)  # factor on durations, per demonstration
 LAB_MOVEMENT_PACE_SIGMA = 0.25  # log-normal spread of each movement's pace on top (as tidy)
 # Standing direction: a person's pour side is where they stand, not the approach direction;
-# it shifts from one demonstration to the next by +-12 degrees (a step to either side; the
+# it shifts from one demonstration to the next by +-15 degrees (a step to either side; the
 # method moves motions with a vessel's position and yaw only, round vessels have yaw 0, and
-# the RV-2A's grasp of A from the side stays reachable within it: feasibility tests).
+# the RV-2A's grasp of A from the side stays reachable within it: at +-20 degrees 1 of 24
+# demonstrations reached J5's limit).
 LAB_STANCE_YAW = _deg(-15.0, 15.0)  # rad, per demonstration
 LAB_YAW_JITTER = float(np.radians(10.0))  # rad, sigma of the pour side between pours (tidy 4)
 # Where the lip is held over a target: a person's habit (the same at every pour of a
 # demonstration) plus a per-pour spread. Along the pour -24..14 mm, across it +-12 mm in all:
 # the lip stays within 27 mm of the centre, inside the target's 31 mm opening.
-LAB_LIP_OVER_CENTRE = Spread(-0.025, 0.02)  # m, per pour, beyond the target's centre (as tidy)
+LAB_LIP_OVER_CENTRE = Spread(-0.012, 0.002)  # m, per pour, beyond the target's centre (as tidy)
 LAB_LIP_ALONG_HABIT = Spread(-0.012, 0.012)  # m, per person, added along the pour
-LAB_LIP_SIDEWAYS = Spread(-0.012, 0.012)  # m, per pour, across the pour (tidy 0)
+LAB_LIP_SIDEWAYS = Spread(-0.004, 0.004)  # m, per pour, across the pour (tidy 0)
 LAB_LIP_SIDE_HABIT = Spread(-0.008, 0.008)  # m, per person, across the pour
-LAB_LIP_ABOVE_RIM = Spread(0.015, 0.07)  # m, per pour, lip height over the rim (tidy 20-30 mm)
+LAB_LIP_ABOVE_RIM = Spread(0.015, 0.030)  # m, per pour, lip height over the rim (tidy 20-30 mm)
 LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.03)  # m, per person, added: some hold the lip higher
 # Carry height: people lift a full vessel clear of the others, some (a habit) higher than
 # needed; a per-person height costs no path between pours, a per-pour one does.
-LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.12)  # m, per pour, bottom of A over the rims (tidy 35-50)
+LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.035)  # m, per pour, bottom of A over the rims (tidy 35-50)
 LAB_CARRY_HABIT = Spread(0.0, 0.05)  # m, per person, added to every carry
-LAB_LIFT_HEIGHT = Spread(0.07, 0.12)  # m, A over its place after the pick-up (tidy 85-100 mm)
-LAB_VIA_POINTS = Spread(1, 3)  # via points of a carry, inclusive integers (tidy 1)
-LAB_ROUTE_BEND = Spread(-0.045, 0.045)  # m, sideways bow of a carry's arc (tidy 0: straight)
-LAB_ARC_RISE = Spread(0.0, 0.03)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
-LAB_HOVER_NOISE = 0.012  # m, sigma of the hover before tipping (tidy 2 mm)
-LAB_BACK_NOISE = 0.006  # m, sigma of where A is set upright after a pour (tidy 3 mm)
+LAB_LIFT_HEIGHT = Spread(0.07, 0.11)  # m, A over its place after the pick-up (tidy 85-100 mm)
+LAB_VIA_POINTS = Spread(1, 2)  # via points of a carry, inclusive integers (tidy 1)
+LAB_ROUTE_BEND = Spread(-0.03, 0.03)  # m, sideways bow of a carry's arc (tidy 0: straight)
+LAB_ARC_RISE = Spread(0.0, 0.02)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
+LAB_HOVER_NOISE = 0.010  # m, sigma of the hover before tipping (tidy 2 mm)
+LAB_BACK_NOISE = 0.004  # m, sigma of where A is set upright after a pour (tidy 3 mm)
 LAB_TILT_SPEED = Spread(1.0, 1.5)  # factor on the time to tip and to set upright (tidy 1)
 LAB_LAST_TILT = _deg(112.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124)
 LAB_SHARE_JITTER = float(np.radians(2.0))  # rad, jitter of the partial pours' tilt (tidy 1)
 LAB_HOLD = Spread(0.2, 0.6)  # s, the slow end of the tipping (tidy 0.25-0.45)
-LAB_SHAKE = 0.2  # probability that a pour ends in small shakes (people shake the last grains)
-LAB_SHAKE_ANGLE = _deg(3.0, 8.0)  # rad, how far each shake turns A back
+LAB_SHAKE = 0.15  # probability that a pour ends in small shakes (people shake the last grains)
+LAB_SHAKE_ANGLE = _deg(2.0, 5.0)  # rad, how far each shake turns A back
 LAB_SHAKES = Spread(1, 3)  # shakes, inclusive integers
 LAB_SHAKE_TIME = Spread(0.12, 0.2)  # s per shake (back and forth): ~3-4 Hz wrist shakes
 # Pauses: a person stops now and then, before any movement, in the middle of a pour too.
 LAB_PAUSE = 0.06  # probability of a pause before a movement that starts from rest
 LAB_PAUSE_TIME = Spread(0.1, 0.4)  # s
 # Mistakes (rates per demonstration; a lab records a few in every dozen demonstrations).
-LAB_WRONG_START = 0.08  # a carry starts toward a wrong vessel and is corrected
+LAB_WRONG_START = 0.05  # a carry starts toward a wrong vessel and is corrected
 LAB_WRONG_SHARE = Spread(0.25, 0.55)  # how far toward the wrong vessel before turning
-LAB_REGRASP = 0.04  # A is set down again just after the pick-up and grasped anew
-LAB_TOP_UP = 0.06  # a last, topping-up pour into a vessel already poured
+LAB_REGRASP = 0.03  # A is set down again just after the pick-up and grasped anew
+LAB_TOP_UP = 0.05  # a last, topping-up pour into a vessel already poured
 # --- lab: coffee (4.3) and jam (4.4) --------------------------------------------------------
 # The spoon's and knife's yaw: a person's own grip, held through the demonstration. The
 # layouts are reach-checked for the tidy bound (8 deg): lab people stay within 10 deg.
