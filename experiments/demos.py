@@ -19,7 +19,7 @@ from experiments.tasks import derived_seed
 #: The coffee jars C, D, E stand at fixed places: the deduction sees them as the background.
 COFFEE_FIXED_JARS = ("C", "D", "E")
 #: The virtual people of the experiments: "tidy" (the original, little varied) or "lab".
-DEFAULT_PROFILE = "tidy"
+DEFAULT_PROFILE = "lab"
 
 
 def pouring_seed(seed: int, cups: int, order: str) -> int:

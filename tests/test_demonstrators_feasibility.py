@@ -11,11 +11,14 @@ from sim.poses import tool_pose
 REPLAY_SLOW_DOWN = 4.0  # the replay slows a demonstration by at most this (sim/task/replay.py)
 
 
+@pytest.mark.parametrize("profile", ["tidy", "lab"])
 @pytest.mark.parametrize("task", ["pouring", "coffee", "jam"])
-def test_demonstrations_need_at_most_the_replays_slow_down(task):
+def test_demonstrations_need_at_most_the_replays_slow_down(task, profile):
     rng = np.random.default_rng(31)
-    demos = {"pouring": lambda: pouring(("B", "C", "D", "E"), "arbitrary", 3, rng),
-             "coffee": lambda: coffee(1, 2, rng), "jam": lambda: jam(3, rng)}[task]()
+    demos = {"pouring": lambda: pouring(("B", "C", "D", "E"), "arbitrary", 3, rng,
+                                        profile=profile),
+             "coffee": lambda: coffee(1, 2, rng, profile=profile),
+             "jam": lambda: jam(3, rng, profile=profile)}[task]()
     for index, demo in enumerate(demos):
         demand = robot_demand(demo, task)
         assert demand.reachable, f"{task} #{index}: {demand.summary}"
