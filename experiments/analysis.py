@@ -123,3 +123,26 @@ def expected_derived_order(labels: Sequence[str] | np.ndarray,
     """
     renamed = [BACKGROUND if obj in background_objects else obj for obj in object_order(labels)]
     return merged_order(renamed)
+
+
+def strictly_found(events: Sequence[Segment], labels: Sequence[str] | np.ndarray,
+                   expected: Sequence[str], background_objects: Sequence[str] = ()) -> bool:
+    """The intention found strictly: ``derived_order`` is ``expected`` and, in addition, no
+    derived event of the validating demonstration names an object it does not act on (a
+    wrong vessel, jar or toast). Background pieces (where the tool rests) are allowed.
+
+    Parameters
+    ----------
+    events : sequence of Segment
+        The deduction's merged events of V*.
+    labels : array of str, shape (L,)
+        V*'s ground-truth labels.
+    expected : sequence of str
+        The derived order a correct deduction gives (``expected_derived_order``).
+    background_objects : sequence of str
+        Objects the deduction sees as the background (coffee jars).
+    """
+    if derived_order(events, labels) != tuple(expected):
+        return False
+    acted = set(expected_derived_order(labels, background_objects))
+    return all(event.obj == BACKGROUND or event.obj in acted for event in events)

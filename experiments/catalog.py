@@ -15,13 +15,14 @@ from experiments import (
     pouring,  # noqa: F401  table-4.4, fig-4.8, fig-4.9
     redundant,  # noqa: F401  table-4.5
     robot_success,  # noqa: F401  robot-success
+    robustness,  # noqa: F401  robustness (beyond the dissertation)
     table_4_6,  # noqa: F401  table-4.6
 )
 from experiments.registry import Experiment, RegistryError, registered
 
 #: The order ``list`` and ``all`` use (the dissertation's order), whatever the import order.
 ORDER = ("table-4.4", "fig-4.8", "fig-4.9", "table-4.5", "table-4.6", "table-4.7", "fig-4.18",
-    "robot-success")
+    "robot-success", "robustness")
 
 
 def names(tags: Iterable[str] = ()) -> tuple[str, ...]:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction import Demonstration
-from experiments.analysis import derived_order, expected_derived_order
+from experiments.analysis import derived_order, expected_derived_order, strictly_found
 
 SegmentTuple = tuple[int, int, str]
 
@@ -71,6 +71,9 @@ class SplitResult:
     kept_train, kept_test : tuple of StoredDemonstration
         With ``keep_demos``: the training demonstrations and the first test demonstration,
         for the figures; empty otherwise.
+    strict : bool
+        ``correct`` and no event of V* on an object V* does not act on
+        (``analysis.strictly_found``).
     """
 
     train: tuple[int, ...]
@@ -88,6 +91,7 @@ class SplitResult:
     train_samples: int = 0
     kept_train: tuple[StoredDemonstration, ...] = ()
     kept_test: tuple[StoredDemonstration, ...] = ()
+    strict: bool = False
 
     @property
     def mean_error(self) -> float:
@@ -173,7 +177,9 @@ def evaluate_split(
     validating = int(train[result.validating_index])
     labels = demos[validating].labels
     order = derived_order(result.events, labels)
-    correct = order == expected_derived_order(labels, background_objects)
+    expected = expected_derived_order(labels, background_objects)
+    correct = order == expected
+    strict = strictly_found(result.events, labels, expected, background_objects)
     test = [i for i in candidates
             if not match_order or expected_derived_order(demos[i].labels,
                                                          background_objects) == order]
@@ -194,6 +200,7 @@ def evaluate_split(
         train_samples=sum(d.length for d in training),
         kept_train=tuple(StoredDemonstration.of(d) for d in training) if keep_demos else (),
         kept_test=(StoredDemonstration.of(demos[test[0]]),) if keep_demos and test else (),
+        strict=bool(strict),
     )
 
 

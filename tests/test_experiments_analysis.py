@@ -77,3 +77,17 @@ def test_expected_order_renames_the_fixed_jars_to_background():
     assert expected_derived_order(labels, ("C", "D", "E")) == \
         ("background", "B", "background", "B")
     assert merged_order(["B", "B", "C", "B"]) == ("B", "C", "B")
+
+
+def test_strictly_found_refuses_an_event_on_an_object_not_acted_on():
+    from deduction import BACKGROUND, Segment
+    from experiments.analysis import strictly_found
+
+    labels = np.array([""] * 3 + ["pour:B"] * 5 + [""] * 3 + ["pour:C"] * 5 + [""] * 3)
+    right = [Segment(3, 7, "B"), Segment(11, 15, "C")]
+    assert strictly_found(right, labels, ("B", "C"))
+    resting = [Segment(0, 2, BACKGROUND), *right]
+    assert strictly_found(resting, labels, ("B", "C"))
+    stray = [Segment(0, 2, "D"), *right]  # D is not acted on: found as today, not strictly
+    assert not strictly_found(stray, labels, ("B", "C"))
+    assert not strictly_found(right, labels, ("C", "B"))
