@@ -73,15 +73,15 @@ LAB_YAW_JITTER = float(np.radians(10.0))  # rad, sigma of the pour side between 
 # demonstration) plus a per-pour spread. Along the pour -24..14 mm, across it +-12 mm in all:
 # the lip stays within 27 mm of the centre, inside the target's 31 mm opening.
 LAB_LIP_OVER_CENTRE = Spread(-0.012, 0.002)  # m, per pour, beyond the target's centre (as tidy)
-LAB_LIP_ALONG_HABIT = Spread(-0.012, 0.012)  # m, per person, added along the pour
+LAB_LIP_ALONG_HABIT = Spread(-0.015, 0.015)  # m, per person, added along the pour
 LAB_LIP_SIDEWAYS = Spread(-0.004, 0.004)  # m, per pour, across the pour (tidy 0)
 LAB_LIP_SIDE_HABIT = Spread(-0.008, 0.008)  # m, per person, across the pour
 LAB_LIP_ABOVE_RIM = Spread(0.015, 0.030)  # m, per pour, lip height over the rim (tidy 20-30 mm)
-LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.03)  # m, per person, added: some hold the lip higher
+LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.04)  # m, per person, added: some hold the lip higher
 # Carry height: people lift a full vessel clear of the others, some (a habit) higher than
 # needed; a per-person height costs no path between pours, a per-pour one does.
 LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.035)  # m, per pour, bottom of A over the rims (tidy 35-50)
-LAB_CARRY_HABIT = Spread(0.0, 0.05)  # m, per person, added to every carry
+LAB_CARRY_HABIT = Spread(0.0, 0.09)  # m, per person, added to every carry
 LAB_LIFT_HEIGHT = Spread(0.07, 0.11)  # m, A over its place after the pick-up (tidy 85-100 mm)
 LAB_VIA_POINTS = Spread(1, 2)  # via points of a carry, inclusive integers (tidy 1)
 LAB_ROUTE_BEND = Spread(-0.03, 0.03)  # m, sideways bow of a carry's arc (tidy 0: straight)
@@ -127,7 +127,7 @@ LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
 # sum of plane waves over the table, LAB_DISTORTION m RMS per axis, wavelength
 # LAB_DISTORTION_WAVELENGTH (assumption: a few cm of error at ~0.5 m from the source near a
 # metal table, smooth over tens of cm). Smooth, it adds almost no path length.
-LAB_DISTORTION = 0.015  # m RMS per axis
+LAB_DISTORTION = 0.02  # m RMS per axis
 LAB_DISTORTION_WAVELENGTH = 0.6  # m
 
 
