@@ -68,6 +68,7 @@ _HAND_CLEARANCE = VESSEL.outer_radius + 0.06  # m, vessel centre to that corrido
 _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest route
 _HESITATION = (0.02, 0.10)  # s, pause before each carry when keeping the same order
 _DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
+_REST_YAW_JITTER = float(np.radians(4.0))  # rad, largest spread of A's yaw where it stands
 _WRONG_PAUSE = Spread(0.1, 0.4)  # s, the halt after starting toward a wrong vessel (lab)
 _REGRASP_PAUSE = Spread(0.2, 0.6)  # s, A set down for a new grip (lab)
 
@@ -319,8 +320,9 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
         raise ValueError(f"no vessel {unknown[0]!r} to pour into; the vessels are "
                          f"{', '.join(env.objects)}")
     habit = Habit.draw(rng, profile)
-    rest_yaw = POUR_YAW + normal(rng, profile.yaw_jitter)  # A stands as it stands; the
-    # person turns it to their pour side on the way (the grasp at the rest is reach-checked)
+    # A stands as it stands (within the tidy jitter, where the layout is reach-checked for
+    # the grasp); the person turns it to their pour side on the way.
+    rest_yaw = POUR_YAW + normal(rng, min(profile.yaw_jitter, _REST_YAW_JITTER))
     rest = np.array([*env.vessel_a, 0.0, *tool_quaternion(rest_yaw)])
     pauses = (profile.pause, (profile.pause_time.low, profile.pause_time.high))
     script = MotionScript(rest, rng, pace=uniform(rng, profile.pace),
