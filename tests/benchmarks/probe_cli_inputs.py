@@ -37,6 +37,8 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
+
 BLOCKER = """
 import importlib.abc, os, runpy, sys
 _hidden = tuple(n for n in os.environ.get("PROBE_HIDE", "").split(",") if n)
@@ -244,8 +246,7 @@ import dataclasses, json, math, warnings
 import gymnasium, numpy as np
 import sim
 from sim import demonstrators
-IDS = {"pouring": "ToolHandling/Pouring-v0", "coffee": "ToolHandling/Coffee-v0",
-       "jam": "ToolHandling/FruitJam-v0"}
+IDS = {"pouring": POURING_ID, "coffee": COFFEE_ID, "jam": FRUIT_JAM_ID}
 LIGHT = {"pouring": {"granules": False}, "coffee": {"granules_per_jar": 0}, "jam": {}}
 def report(name, kind, detail=""):
     print(json.dumps({"probe": name, "kind": kind, "detail": str(detail)[:160]}), flush=True)
