@@ -75,18 +75,23 @@ def moment_tables(validating: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         for k in range(7):
             total += validating[t, k] * validating[t, k]
         squares[t + 1] = squares[t] + total
-    for t0 in range(length):
-        for t1 in range(t0 + 2, length):
-            h = t1 - t0
+    weights = np.empty((length, 4))
+    for h in range(2, length):  # one h at a time: its weights serve every t0
+        for j in range(1, h):
+            w = hermite_weights(j / h, float(h))
+            weights[j, 0], weights[j, 1], weights[j, 2], weights[j, 3] = w
+        for t0 in range(length - h):
+            t1 = t0 + h
             c[t0, t1] = squares[t1] - squares[t0 + 1]
+            out = b[t0, t1]
             for j in range(1, h):
-                w = hermite_weights(j / h, float(h))
+                w0, w1, w2, w3 = weights[j, 0], weights[j, 1], weights[j, 2], weights[j, 3]
                 for k in range(7):
                     value = validating[t0 + j, k]
-                    b[t0, t1, k, 0] += value * w[0]
-                    b[t0, t1, k, 1] += value * w[1]
-                    b[t0, t1, k, 2] += value * w[2]
-                    b[t0, t1, k, 3] += value * w[3]
+                    out[k, 0] += value * w0
+                    out[k, 1] += value * w1
+                    out[k, 2] += value * w2
+                    out[k, 3] += value * w3
     return b, c
 
 

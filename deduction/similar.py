@@ -17,31 +17,126 @@ WINDOW = 4  # SPEC.md: each step of D advances P by 1 to 4 half-samples
 
 
 @njit(cache=True, nogil=True)
-def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
-    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P)."""
-    rows, cols = validating.shape[0], path.shape[0]
-    out = np.empty((rows, cols))
-    for t in range(rows):
-        for r in range(cols):
+def _column_range(values: np.ndarray, lo: int, hi: int, bound: float) -> tuple[int, int]:
+    """Shrink ``[lo, hi]`` past its end cells above ``bound`` (``lo > hi`` when none is left)."""
+    while lo <= hi and values[lo] > bound:
+        lo += 1
+    while hi >= lo and values[hi] > bound:
+        hi -= 1
+    return lo, hi
+
+
+@njit(cache=True, nogil=True)
+def similar_pass(
+    path: np.ndarray,
+    validating: np.ndarray,
+    min_samples: int,
+    bound: float,
+    limit: np.ndarray,
+    delicate: np.ndarray,
+    first: np.ndarray,
+    second: np.ndarray,
+    before_last: np.ndarray,
+    last: np.ndarray,
+) -> None:
+    """One training trajectory's similar function for every candidate, in place.
+
+    One forward pass per start sample ``n`` serves every end sample. Columns only grow (every
+    step adds a square), so a cell above ``bound`` never leads to a value at or below it: each
+    column keeps only the range between its first and last cell at or below ``bound``, and cells
+    at or below it get their exact value and path (the cells left out are all above ``bound``).
+    ``E_sim`` never decreases with ``l`` either, so the pass for ``n`` stops at the first
+    candidate above ``bound`` and shrinks ``limit[n]`` there: the next training trajectory of
+    the same object stops no later (``E_D`` is a maximum over them).
+
+    Parameters
+    ----------
+    path : ndarray, shape (L_P, 7)
+        The transformed, resampled training trajectory ``P`` (scaled coordinates).
+    validating : ndarray, shape (L_V, 7)
+        ``V`` (scaled coordinates).
+    min_samples : int
+        ``m``; shorter candidates are not written.
+    bound : float
+        Candidates with ``E_sim > bound`` are cut (``inf`` keeps all).
+    limit : ndarray of int64, shape (L_V,)
+        In: candidates ``(n, l)`` with ``l < limit[n]`` are computed. Out: lowered to the first
+        end sample whose candidate is above ``bound`` or longer than ``P`` can follow.
+    delicate : ndarray, shape (L_V, L_V)
+        ``delicate[n, l] = max(delicate[n, l], E_sim)`` for every computed candidate.
+    first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
+        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index), written
+        for computed candidates only. A one-sample candidate has all four equal.
+    """
+    length_v = validating.shape[0]
+    length_p = path.shape[0]
+    h_prev = np.empty(length_p)
+    h_next = np.empty(length_p)
+    o1_prev = np.empty(length_p, np.int32)
+    o1_next = np.empty(length_p, np.int32)
+    o2_prev = np.empty(length_p, np.int32)
+    o2_next = np.empty(length_p, np.int32)
+    pred = np.empty(length_p, np.int32)
+    for n in range(length_v):
+        stop = limit[n]
+        if stop <= n:
+            continue
+        for r in range(length_p):
             total = 0.0
             for k in range(7):
-                d = path[r, k] - validating[t, k]
+                d = path[r, k] - validating[n, k]
                 total += d * d
-            out[t, r] = total
-    return out
+            h_prev[r] = total
+            o1_prev[r] = r
+            o2_prev[r] = r
+            pred[r] = r
+        lo, hi = _column_range(h_prev, 0, length_p - 1, bound)
+        t = n
+        while True:
+            step = t - n  # ς - 1: cells with ρ < step cannot be reached
+            if lo > hi:
+                break
+            if step + 1 >= min_samples:
+                arg = lo
+                for r in range(lo + 1, hi + 1):
+                    if h_prev[r] < h_prev[arg]:
+                        arg = r
+                if h_prev[arg] > bound:
+                    break
+                if h_prev[arg] > delicate[n, t]:
+                    delicate[n, t] = h_prev[arg]
+                last[n, t] = arg
+                before_last[n, t] = pred[arg]
+                first[n, t] = o1_prev[arg]
+                second[n, t] = o2_prev[arg]
+            t += 1
+            if t >= stop or t - n >= length_p:
+                break
+            step = t - n
+            new_lo = max(lo + 1, step)
+            new_hi = min(hi + WINDOW, length_p - 1)
+            for r in range(new_lo, new_hi + 1):
+                a = max(r - WINDOW, lo)
+                b = min(r - 1, hi)
+                arg = a
+                for i in range(a + 1, b + 1):
+                    if h_prev[i] < h_prev[arg]:
+                        arg = i
+                total = 0.0
+                for k in range(7):
+                    d = path[r, k] - validating[t, k]
+                    total += d * d
+                h_next[r] = total + h_prev[arg]
+                pred[r] = arg
+                o1_next[r] = o1_prev[arg]
+                o2_next[r] = r if step == 1 else o2_prev[arg]
+            h_prev, h_next = h_next, h_prev
+            o1_prev, o1_next = o1_next, o1_prev
+            o2_prev, o2_next = o2_next, o2_prev
+            lo, hi = _column_range(h_prev, new_lo, new_hi, bound)
+        limit[n] = t
 
 
-@njit(cache=True, nogil=True)
-def _first_argmin(values: np.ndarray, lo: int, hi: int) -> int:
-    """Index of the least of ``values[lo:hi]``, the smallest index on ties."""
-    arg = lo
-    for i in range(lo + 1, hi):
-        if values[i] < values[arg]:
-            arg = i
-    return arg
-
-
-@njit(cache=True, nogil=True)
 def similar_tables(
     path: np.ndarray,
     validating: np.ndarray,
@@ -49,12 +144,9 @@ def similar_tables(
     max_samples: int,
     bound: float,
 ):
-    """E_sim and the optimal path's end indices for every candidate ``V[n..l]``.
+    """E_sim and the optimal path's end indices for every candidate ``V[n..l]`` (one training).
 
-    ``E_sim`` of ``V[n..l]`` is the least value of the recursion's last column, and columns only
-    grow (every step adds a square), so ``E_sim`` never decreases with ``l``: a pass stops at
-    the first candidate above ``bound``, and so do all longer ones. Those are left at infinity;
-    a caller passes a bound only when no candidate above it can be part of the optimum.
+    A convenience over :func:`similar_pass` for one training trajectory.
 
     Parameters
     ----------
@@ -77,58 +169,24 @@ def similar_tables(
         is longer than ``P`` can follow.
     first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
         ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index); -1 where
-        ``error`` is infinite. A one-sample candidate has all four equal (zero velocities).
+        ``error`` is infinite.
     """
-    length_v = validating.shape[0]
-    length_p = path.shape[0]
-    cost = squared_distances(path, validating)
-    error = np.full((length_v, length_v), np.inf)
-    first = np.full((length_v, length_v), -1, np.int32)
-    second = np.full((length_v, length_v), -1, np.int32)
-    before_last = np.full((length_v, length_v), -1, np.int32)
-    last = np.full((length_v, length_v), -1, np.int32)
-    h_prev = np.empty(length_p)
-    h_next = np.empty(length_p)
-    o1_prev = np.empty(length_p, np.int32)
-    o1_next = np.empty(length_p, np.int32)
-    o2_prev = np.empty(length_p, np.int32)
-    o2_next = np.empty(length_p, np.int32)
-    pred = np.empty(length_p, np.int32)
-    for n in range(length_v):
-        for r in range(length_p):
-            h_prev[r] = cost[n, r]
-            o1_prev[r] = r
-            o2_prev[r] = -1
-        if min_samples <= 1:  # one-sample candidates: zero start and end velocity
-            arg = _first_argmin(h_prev, 0, length_p)
-            if h_prev[arg] <= bound:
-                error[n, n] = h_prev[arg]
-                first[n, n] = second[n, n] = before_last[n, n] = last[n, n] = arg
-        for t in range(n + 1, min(length_v, n + max_samples)):
-            step = t - n  # ς - 1: cells with ρ < step cannot be reached
-            if step >= length_p:
-                break
-            for r in range(step):
-                h_next[r] = np.inf
-            for r in range(step, length_p):
-                lo = r - WINDOW
-                if lo < step - 1:
-                    lo = step - 1
-                arg = _first_argmin(h_prev, lo, r)
-                h_next[r] = cost[t, r] + h_prev[arg]
-                pred[r] = arg
-                o1_next[r] = o1_prev[arg]
-                o2_next[r] = r if step == 1 else o2_prev[arg]
-            h_prev, h_next = h_next, h_prev
-            o1_prev, o1_next = o1_next, o1_prev
-            o2_prev, o2_next = o2_next, o2_prev
-            if step + 1 >= min_samples:
-                arg = _first_argmin(h_prev, step, length_p)
-                if h_prev[arg] > bound:
-                    break
-                error[n, t] = h_prev[arg]
-                last[n, t] = arg
-                before_last[n, t] = pred[arg]
-                first[n, t] = o1_prev[arg]
-                second[n, t] = o2_prev[arg]
-    return error, first, second, before_last, last
+    length = validating.shape[0]
+    limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
+    error = np.zeros((length, length))
+    indices = [np.full((length, length), -1, np.int32) for _ in range(4)]
+    similar_pass(path, validating, min_samples, bound, limit, error, *indices)
+    invalid_candidates(error, limit, min_samples)
+    for index in indices:
+        index[~np.isfinite(error)] = -1
+    return (error, *indices)
+
+
+@njit(cache=True, nogil=True)
+def invalid_candidates(delicate: np.ndarray, limit: np.ndarray, min_samples: int) -> None:
+    """Set ``delicate[n, l] = inf`` where ``l - n + 1 < m`` or ``l >= limit[n]``, in place."""
+    length = delicate.shape[0]
+    for n in range(length):
+        for l in range(length):
+            if l - n + 1 < min_samples or l >= limit[n]:
+                delicate[n, l] = np.inf

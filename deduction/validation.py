@@ -1,7 +1,8 @@
 """The optimum for one validating demonstration: tables, then the dynamic program.
 
-The search runs twice. First over short candidates only (at most ``2m`` samples): its optimum
-is a valid motion index, so its error bounds ``E*(V)`` from above. Then over all candidates with
+The search runs twice. First over short candidates only (at most ``2m`` samples) that start at
+multiples of ``COARSE_STRIDE`` (all starts if that leaves no motion index): its optimum is a
+valid motion index, so its error bounds ``E*(V)`` from above. Then over all candidates with
 that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the optimum (every
 term of ``E`` is non-negative), so the similar function's passes stop there and the program
 ignores everything that cannot come in under it. The second result is the exact optimum.
@@ -17,10 +18,11 @@ from deduction.keys import end_keys, key_poses, start_keys
 from deduction.moves import gram_tables, moment_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_moves
-from deduction.similar import similar_tables
+from deduction.similar import invalid_candidates, similar_pass
 from deduction.transform import training_in_environment
 
 FIRST_PASS_LENGTH = 2  # first pass: candidates of at most this many times m samples
+COARSE_STRIDE = 6  # first pass: candidates starting at multiples of this many samples only
 BOUND_MARGIN = 1e-7  # relative slack on the first pass's bound: rounding never prunes E*
 
 
@@ -48,18 +50,29 @@ class SimilarTables:
     last: np.ndarray
 
 
-def similar_for(prepared: Prepared, index: int, max_samples: int, bound: float) -> SimilarTables:
-    """Tables of the validating demonstration ``index`` against every other one."""
+def similar_for(
+    prepared: Prepared, index: int, max_samples: int, bound: float, stride: int = 1
+) -> SimilarTables:
+    """Tables of the validating demonstration ``index`` against every other one.
+
+    Per object, the training demonstrations share one limit per start sample: a candidate one of
+    them cannot follow within ``bound`` is cut for the others (``E_D`` is their maximum). Memory:
+    ``delicate`` 8 bytes and the four path indices 16 bytes per training demonstration for each
+    of the ``S·L²`` candidates. ``stride > 1`` computes only candidates starting at multiples of
+    it (a coarse pass: its optimum is still a motion index, so its error bounds ``E*(V)``).
+    """
     validating = prepared.scaled_poses[index]
     training = [r for r in range(len(prepared.scaled_poses)) if r != index]
     n_objects, length = len(prepared.names), len(validating)
     longest = max(2 * len(prepared.scaled_poses[r]) - 1 for r in training)
     paths = np.zeros((len(training), n_objects, longest, 7))
+    delicate = np.zeros((n_objects, length, length))
     shape = (len(training), n_objects, length, length)
-    errors = np.empty(shape)
     first, second, before_last, last = (np.empty(shape, np.int32) for _ in range(4))
-    for i, r in enumerate(training):
-        for s in range(n_objects):
+    for s in range(n_objects):
+        limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
+        limit[np.arange(length) % stride != 0] = 0
+        for i, r in enumerate(training):
             path = training_in_environment(
                 prepared.scaled_poses[r],
                 prepared.scaled_objects[r, s],
@@ -67,10 +80,10 @@ def similar_for(prepared: Prepared, index: int, max_samples: int, bound: float) 
                 validating[0, 3:],
             )
             paths[i, s, : len(path)] = path
-            errors[i, s], first[i, s], second[i, s], before_last[i, s], last[i, s] = (
-                similar_tables(path, validating, prepared.min_samples, max_samples, bound)
-            )
-    return SimilarTables(paths, errors.max(axis=0), first, second, before_last, last)
+            similar_pass(path, validating, prepared.min_samples, bound, limit, delicate[s],
+                         first[i, s], second[i, s], before_last[i, s], last[i, s])  # fmt: skip
+        invalid_candidates(delicate[s], limit, prepared.min_samples)
+    return SimilarTables(paths, delicate, first, second, before_last, last)
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,9 +157,13 @@ def validate(prepared: Prepared, index: int) -> ValidationResult:
     validating = prepared.scaled_poses[index]
     m = prepared.min_samples
     moves = MoveTables.of(validating)
-    short = similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf)
-    first = solve(validating, short, m, np.inf, moves)
-    bound = np.inf if first is None else first.total_error * (1 + BOUND_MARGIN) + 1e-12
+    bound = np.inf
+    for stride in (COARSE_STRIDE, 1):  # the coarse pass, or all short candidates if it fails
+        short = similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf, stride)
+        first = solve(validating, short, m, np.inf, moves)
+        if first is not None:
+            bound = first.total_error * (1 + BOUND_MARGIN) + 1e-12
+            break
     full = similar_for(prepared, index, len(validating), bound)
     result = solve(validating, full, m, bound, moves)
     if result is None:
