@@ -3,18 +3,18 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from deduction.demonstration import Demonstration, Segment
 from deduction.events import merge_events
+from deduction.parallel import ValidationExecutor, default_workers, run_validations
 from deduction.preprocess import prepare
-from deduction.validation import validate
+from deduction.progress import Progress, Tracker, estimated_seconds
+from deduction.validation import steps_per_validation
 
 DEFAULT_MIN_DURATION = 0.3  # s, the shortest cognisable event (dissertation 3.1.2, [59])
-DEFAULT_WORKERS = 1  # threads: 2 gave no speed-up on these 2-core, ~1-core-throughput machines
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,6 +65,8 @@ def deduce(
     background: bool = True,
     *,
     workers: int | None = None,
+    executor: ValidationExecutor | None = None,
+    progress: Progress | bool | None = None,
 ) -> Deduction:
     """Deduce the intention from demonstrations (SPEC.md, Algorithm 1 of the dissertation).
 
@@ -77,8 +79,18 @@ def deduce(
     background : bool
         Append a ``"background"`` object at the origin unless one is present.
     workers : int, optional
-        Threads validating demonstrations in parallel (the numba kernels release the GIL);
-        default 1, as 2 measured no faster here. The result does not depend on it.
+        Threads validating demonstrations in parallel (the numba kernels release the GIL).
+        Default: 1 inside a process-pool worker or a Ray task, and for deductions estimated
+        under half a second; otherwise one per core, at most 2. The result does not depend on it.
+    executor : optional
+        Anything with ``concurrent.futures.Executor.submit`` (a process pool, or
+        :class:`deduction.distributed.RayExecutor` for a Ray cluster): each validating
+        demonstration becomes one task, and ``workers`` is ignored. The result is identical to
+        the local one.
+    progress : callable, bool or None
+        A callable receives ``(steps done, steps in all)`` as the search proceeds (from worker
+        threads, in order); True shows a tqdm bar on stderr; None (default) shows one only on an
+        interactive stderr when the estimate exceeds a few seconds; False says nothing.
 
     Returns
     -------
@@ -89,18 +101,40 @@ def deduce(
     ------
     ValueError
         Naming the demonstration, sample or object that is wrong.
+
+    Notes
+    -----
+    Expected time (:func:`deduction.progress.estimated_seconds`, checked before the search) is
+    about ``1.1e-8 s · S · Σ_V (R - 1) · L_V^2.5`` on one core of the 2-core machine it was
+    measured on, synthetic pouring, S = 5 objects with the background, 30 Hz (medians of
+    ``tests/benchmarks/bench_deduction.py``):
+
+    ======  ==========  ============  ============
+    R       L (samples)  one worker    two workers
+    ======  ==========  ============  ============
+    8       180 (6 s)   ~1.5 s        ~1 s
+    8       600 (20 s)  ~30 s         ~20 s
+    16      600 (20 s)  ~2 min        ~1.2 min
+    2       2000        ~20 s         (two tasks)
+    ======  ==========  ============  ============
+
+    Demonstrations that differ more from one another (real recordings) prune less and can take
+    several times longer. Peak memory is about ``24 bytes · R · S · L²`` for the similar
+    tables plus ``232 bytes · L²`` for the move tables of each validation running at once.
     """
     prepared = prepare(demonstrations, min_duration, background)
+    lengths = [len(p) for p in prepared.poses]
+    estimate = estimated_seconds(lengths, len(prepared.names))
     if workers is None:
-        workers = DEFAULT_WORKERS
+        workers = default_workers(len(lengths), estimate)
     if workers < 1:
         raise ValueError(f"workers must be at least 1; got {workers}")
-    indices = range(len(demonstrations))
-    if workers == 1:
-        results = [validate(prepared, index) for index in indices]
-    else:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(lambda index: validate(prepared, index), indices))
+    total = len(lengths) * steps_per_validation(len(prepared.names))
+    tracker = Tracker(total, progress, estimate / (1 if executor else workers))
+    try:
+        results = run_validations(prepared, workers, executor, tracker)
+    finally:
+        tracker.finish()
     scores = tuple(r.total_error / len(p) for r, p in zip(results, prepared.poses, strict=True))
     best = int(np.argmin(scores))
     names = prepared.names

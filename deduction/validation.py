@@ -1,8 +1,9 @@
 """The optimum for one validating demonstration: tables, then the dynamic program.
 
 The search runs twice. First over short candidates only (at most ``2m`` samples) that start at
-multiples of ``COARSE_STRIDE`` (all starts if that leaves no motion index): its optimum is a
-valid motion index, so its error bounds ``E*(V)`` from above. Then over all candidates with
+multiples of ``COARSE_STRIDE``: its optimum is a valid motion index, so its error bounds
+``E*(V)`` from above (when it has none, neither has the full search: a candidate of ``m``
+samples at sample 0 is among them). Then over all candidates with
 that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the optimum (every
 term of ``E`` is non-negative), so the similar function's passes stop there and the program
 ignores everything that cannot come in under it. The second result is the exact optimum.
@@ -10,6 +11,7 @@ ignores everything that cannot come in under it. The second result is the exact 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +26,10 @@ from deduction.transform import training_in_environment
 FIRST_PASS_LENGTH = 2  # first pass: candidates of at most this many times m samples
 COARSE_STRIDE = 6  # first pass: candidates starting at multiples of this many samples only
 BOUND_MARGIN = 1e-7  # relative slack on the first pass's bound: rounding never prunes E*
+
+
+def _no_step() -> None:
+    pass
 
 
 @dataclass(frozen=True)
@@ -51,7 +57,12 @@ class SimilarTables:
 
 
 def similar_for(
-    prepared: Prepared, index: int, max_samples: int, bound: float, stride: int = 1
+    prepared: Prepared,
+    index: int,
+    max_samples: int,
+    bound: float,
+    stride: int = 1,
+    step: Callable[[], None] | None = None,
 ) -> SimilarTables:
     """Tables of the validating demonstration ``index`` against every other one.
 
@@ -60,6 +71,7 @@ def similar_for(
     ``delicate`` 8 bytes and the four path indices 16 bytes per training demonstration for each
     of the ``S·L²`` candidates. ``stride > 1`` computes only candidates starting at multiples of
     it (a coarse pass: its optimum is still a motion index, so its error bounds ``E*(V)``).
+    ``step`` is called after each object.
     """
     validating = prepared.scaled_poses[index]
     training = [r for r in range(len(prepared.scaled_poses)) if r != index]
@@ -83,6 +95,8 @@ def similar_for(
             similar_pass(path, validating, prepared.min_samples, bound, limit, delicate[s],
                          first[i, s], second[i, s], before_last[i, s], last[i, s])  # fmt: skip
         invalid_candidates(delicate[s], limit, prepared.min_samples)
+        if step is not None:
+            step()
     return SimilarTables(paths, delicate, first, second, before_last, last)
 
 
@@ -145,8 +159,17 @@ def solve(
     return ValidationResult(float(totals.min()), tuple(reversed(segments)))
 
 
-def validate(prepared: Prepared, index: int) -> ValidationResult:
+def steps_per_validation(n_objects: int) -> int:
+    """How often :func:`validate` calls its ``step``: per object and pass, and per search."""
+    return 2 * n_objects + 2
+
+
+def validate(
+    prepared: Prepared, index: int, step: Callable[[], None] | None = None
+) -> ValidationResult:
     """``E*(V)`` and its minimiser for the demonstration ``index`` as ``V``.
+
+    ``step`` (optional) is called :func:`steps_per_validation` times as the work proceeds.
 
     Raises
     ------
@@ -157,15 +180,14 @@ def validate(prepared: Prepared, index: int) -> ValidationResult:
     validating = prepared.scaled_poses[index]
     m = prepared.min_samples
     moves = MoveTables.of(validating)
-    bound = np.inf
-    for stride in (COARSE_STRIDE, 1):  # the coarse pass, or all short candidates if it fails
-        short = similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf, stride)
-        first = solve(validating, short, m, np.inf, moves)
-        if first is not None:
-            bound = first.total_error * (1 + BOUND_MARGIN) + 1e-12
-            break
-    full = similar_for(prepared, index, len(validating), bound)
+    tick = step if step is not None else _no_step
+    short = similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf, COARSE_STRIDE, tick)
+    first = solve(validating, short, m, np.inf, moves)
+    tick()
+    bound = np.inf if first is None else first.total_error * (1 + BOUND_MARGIN) + 1e-12
+    full = similar_for(prepared, index, len(validating), bound, 1, tick)
     result = solve(validating, full, m, bound, moves)
+    tick()
     if result is None:
         raise ValueError(
             f"demonstration {index}: no motion index has a finite error (no delicate candidate "

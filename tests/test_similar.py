@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import spec_reference as ref
 
-from deduction.similar import similar_tables
+from deduction.similar import invalid_candidates, similar_pass, similar_tables
 
 
 def _trajectory(rng, length):
@@ -65,3 +65,47 @@ def test_candidate_longer_than_the_training_cannot_be_followed():
     path = np.zeros((4, 7))
     error = similar_tables(path, validating, 2, 100, np.inf)[0]
     assert np.isfinite(error[0, 3]) and error[0, 4] == np.inf
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_shared_limit_and_pruned_cells_give_the_maximum_below_the_bound(seed):
+    # E_D = max over training paths; cells and candidates above the bound are cut, and a path's
+    # cut shortens the passes of the next ones: below the bound the values must be exact.
+    rng = np.random.default_rng(100 + seed)
+    phases = rng.uniform(0, 6, 7)
+
+    def smooth(length, speed):  # the same smooth curve at another speed: many near-ties
+        t = np.arange(length)[:, None] * speed
+        return np.sin(0.25 * t + phases) + rng.normal(scale=0.05, size=(length, 7))
+
+    validating = smooth(24, 1.0)
+    paths = [smooth(int(rng.integers(30, 50)), float(rng.uniform(0.3, 0.5))) for _ in range(3)]
+    m = 2
+    tables = [similar_tables(p, validating, m, 10**6, np.inf) for p in paths]
+    worst = np.max([t[0] for t in tables], axis=0)
+    bound = float(np.quantile(worst[np.isfinite(worst)], 0.3))
+    length = len(validating)
+    limit = np.full(length, length, np.int64)
+    delicate = np.zeros((length, length))
+    indices = np.full((3, 4, length, length), -1, np.int32)
+    for i, p in enumerate(paths):
+        similar_pass(p, validating, m, bound, limit, delicate, *indices[i])
+    invalid_candidates(delicate, limit, m)
+    expected = np.where(worst <= bound, worst, np.inf)
+    np.testing.assert_array_equal(delicate, expected)
+    kept = np.isfinite(expected)
+    assert kept.sum() > 5 and (~kept & np.isfinite(worst)).sum() > 5
+    for i in range(3):
+        for j in range(4):
+            np.testing.assert_array_equal(indices[i, j][kept], tables[i][1 + j][kept])
+
+
+def test_a_bounded_column_reaches_four_half_samples_past_its_last_cell_below_the_bound():
+    # P: 0 at rho 0..3, 0.5 at 4..6, 1 at 7; V: 0 then 1. With the bound 0.5 the first column
+    # keeps rho 0..3; the only candidate within it jumps from rho 3 to 7 (the widest step).
+    path = np.zeros((8, 7))
+    path[4:7], path[7] = 0.5, 1.0
+    validating = np.array([np.zeros(7), np.ones(7)])
+    error, first, second, before_last, last = similar_tables(path, validating, 2, 10, 0.5)
+    assert error[0, 1] == 0.0
+    assert (first[0, 1], second[0, 1], before_last[0, 1], last[0, 1]) == (3, 7, 3, 7)

@@ -6,7 +6,14 @@ import spec_reference as ref
 from demo_factory import pouring_demonstrations, random_demonstrations
 
 from deduction.preprocess import prepare
-from deduction.validation import FIRST_PASS_LENGTH, similar_for, solve, validate
+from deduction.validation import (
+    COARSE_STRIDE,
+    FIRST_PASS_LENGTH,
+    similar_for,
+    solve,
+    steps_per_validation,
+    validate,
+)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -35,3 +42,23 @@ def test_bound_keeps_the_optimum_and_refuses_below_it():
     assert bounded.segments == unbounded.segments
     below = exact * (1 - 1e-6)
     assert solve(validating, similar_for(prepared, 0, len(validating), below), m, below) is None
+
+
+def test_coarse_pass_bounds_the_optimum_from_above_with_starts_on_its_stride():
+    demos = pouring_demonstrations(np.random.default_rng(5), 3, ("B", "C"))
+    prepared = prepare(demos, 0.2, True)
+    validating, m = prepared.scaled_poses[1], prepared.min_samples
+    coarse = similar_for(prepared, 1, FIRST_PASS_LENGTH * m, np.inf, COARSE_STRIDE)
+    starts = np.nonzero(np.isfinite(coarse.delicate).any(axis=(0, 2)))[0]
+    assert len(starts) > 1 and (starts % COARSE_STRIDE == 0).all()
+    first = solve(validating, coarse, m, np.inf)
+    assert all(n % COARSE_STRIDE == 0 for n, _, _ in first.segments)
+    assert first.total_error >= validate(prepared, 1).total_error * (1 - 1e-12)
+
+
+def test_validate_reports_every_step():
+    demos = random_demonstrations(np.random.default_rng(2), 3, (8, 10), names=("B",))
+    prepared = prepare(demos, 0.2, True)
+    calls = []
+    validate(prepared, 0, lambda: calls.append(1))
+    assert len(calls) == steps_per_validation(len(prepared.names))
