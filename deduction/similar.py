@@ -17,6 +17,21 @@ WINDOW = 4  # SPEC.md: each step of D advances P by 1 to 4 half-samples
 
 
 @njit(cache=True, nogil=True)
+def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
+    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P): each is read by many passes."""
+    rows, cols = validating.shape[0], path.shape[0]
+    out = np.empty((rows, cols))
+    for t in range(rows):
+        for r in range(cols):
+            total = 0.0
+            for k in range(7):
+                d = path[r, k] - validating[t, k]
+                total += d * d
+            out[t, r] = total
+    return out
+
+
+@njit(cache=True, nogil=True)
 def _column_range(values: np.ndarray, lo: int, hi: int, bound: float) -> tuple[int, int]:
     """Shrink ``[lo, hi]`` past its end cells above ``bound`` (``lo > hi`` when none is left)."""
     while lo <= hi and values[lo] > bound:
@@ -77,16 +92,13 @@ def similar_pass(
     o2_prev = np.empty(length_p, np.int32)
     o2_next = np.empty(length_p, np.int32)
     pred = np.empty(length_p, np.int32)
+    cost = squared_distances(path, validating)
     for n in range(length_v):
         stop = limit[n]
         if stop <= n:
             continue
         for r in range(length_p):
-            total = 0.0
-            for k in range(7):
-                d = path[r, k] - validating[n, k]
-                total += d * d
-            h_prev[r] = total
+            h_prev[r] = cost[n, r]
             o1_prev[r] = r
             o2_prev[r] = r
             pred[r] = r
@@ -122,11 +134,7 @@ def similar_pass(
                 for i in range(a + 1, b + 1):
                     if h_prev[i] < h_prev[arg]:
                         arg = i
-                total = 0.0
-                for k in range(7):
-                    d = path[r, k] - validating[t, k]
-                    total += d * d
-                h_next[r] = total + h_prev[arg]
+                h_next[r] = cost[t, r] + h_prev[arg]
                 pred[r] = arg
                 o1_next[r] = o1_prev[arg]
                 o2_next[r] = r if step == 1 else o2_prev[arg]

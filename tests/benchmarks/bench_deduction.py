@@ -1,13 +1,18 @@
 """Benchmark of the exact deduction: wall time and peak memory against size.
 
-Run ``python tests/benchmarks/bench_deduction.py`` (``--quick`` for a short check). Every size
-runs in a fresh subprocess, so its peak resident memory is its own; numba's compilation is done
-(and cached) before the timed calls. Printed: the median wall time over ``--repeats`` runs, the
-peak RSS, and E*/L of the chosen demonstration; then the plain dynamic program of the SPEC
-reference (tests/spec_reference.py) against the fast path on one size where it finishes.
+Run ``python tests/benchmarks/bench_deduction.py`` (``--quick`` for a short check, ``--ray`` to
+add R = 16, L ~ 600 on a local Ray instance). Every size runs in a fresh subprocess, so its peak
+resident memory is its own; numba's compilation is done (and cached) before the timed calls.
+Inputs come from fixed seeds: synthetic 4-cup pouring (``synthetic_pouring``), and, when the
+simulator is importable, the virtual people of ``sim.demonstrators`` (called through its CLI).
+Printed: medians over ``--repeats`` runs, peak RSS, E*/L of the chosen demonstration; fitted
+exponents of time in L and in R; two threads against one; the SPEC reference's plain dynamic
+program against the fast path on one size where it finishes.
 
-Targets (issue 2): the 4-cup size (R = 8 demonstrations of about 6 s at 30 Hz, S = 5 objects)
-in at most 60 s and 4 GB; time about quadratic in R (dissertation Fig. 4.9).
+Targets (issue 13), on this 2-core machine with about one core of throughput:
+- R = 8, L ~ 600 (20 s at 30 Hz), S = 5: at most 60 s and 4 GB;
+- the 4-cup size (R = 8, L ~ 180): at most 3 s;
+- time in L (120 .. 600) growing as L^2.5 or less; in R (2 .. 16) no worse than R(R-1).
 """
 
 from __future__ import annotations
@@ -18,17 +23,23 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
 sys.path[:0] = [str(HERE), str(HERE.parent)]
 
-TARGET_SECONDS = 60.0  # issue 2: full deduce at the 4-cup size
-TARGET_MEMORY_GB = 4.0  # issue 2
+TARGET_LONG_SECONDS = 60.0  # issue 13: R = 8, L ~ 600
+TARGET_SHORT_SECONDS = 3.0  # issue 13: R = 8, L ~ 180
+TARGET_MEMORY_GB = 4.0
+TARGET_LENGTH_EXPONENT = 2.5
 SAMPLES_PER_SECOND = 30.0  # Hz, FASTRAK
+SEEDS = (1, 2, 3, 4, 5)  # the 4-cup spread
+SIM_TIMEOUT = 900  # s, for generating one set with the simulator's CLI
 
 
 def demonstrations(count: int, seconds: float, seed: int, cups: int = 4):
@@ -38,19 +49,45 @@ def demonstrations(count: int, seconds: float, seed: int, cups: int = 4):
     return pouring_demonstrations(count, np.random.default_rng(seed), cups, seconds)
 
 
-def measure(count: int, seconds: float, seed: int, repeats: int, cups: int) -> dict:
-    """Time ``deduce`` in this process (called in a child); returns the figures."""
-    from deduction import deduce
+def measure(source: dict, repeats: int, workers: int, use_ray: bool = False) -> dict:
+    """Time ``deduce`` in this process (called in a child); returns the figures.
 
-    demos = demonstrations(count, seconds, seed, cups)
-    deduce(demos[:2])  # compile (or load the numba cache) outside the timing
+    ``source`` is ``{"count", "seconds", "seed"}`` (synthetic) or ``{"file"}`` (an .npz set);
+    ``workers`` 0 is deduce's default.
+    """
+    from deduction import deduce, load_demonstrations
+
+    if "file" in source:
+        demos = load_demonstrations(source["file"])
+    else:
+        demos = demonstrations(source["count"], source["seconds"], source["seed"])
+    options: dict = {"progress": False}
+    if workers:
+        options["workers"] = workers
+    executor = None
+    if use_ray:
+        from deduction.distributed import RayExecutor
+
+        executor = RayExecutor()
+        options["executor"] = executor
+        deduce(demos[:3], **options)  # workers import and compile outside the timing
+    deduce(demos[:2], workers=1, progress=False)  # compile (or load the cache) outside the timing
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
-        result = deduce(demos)
+        result = deduce(demos, **options)
         times.append(time.perf_counter() - start)
+    if executor is not None:
+        executor.close()
+    if not workers:
+        from deduction.parallel import default_workers
+        from deduction.progress import estimated_seconds
+
+        lengths = [d.length for d in demos]
+        workers = default_workers(len(demos), estimated_seconds(lengths, len(result.object_names)))
     return {
-        "R": count,
+        "workers": "ray" if use_ray else workers,
+        "R": len(demos),
         "L": round(float(np.mean([d.length for d in demos])), 1),
         "S": len(result.object_names),
         "median_s": statistics.median(times),
@@ -59,17 +96,47 @@ def measure(count: int, seconds: float, seed: int, repeats: int, cups: int) -> d
     }
 
 
-def in_child(count: int, seconds: float, seed: int, repeats: int, cups: int = 4) -> dict:
+def in_child(source: dict, repeats: int, workers: int = 1, use_ray: bool = False) -> dict:
     """Run :func:`measure` in a fresh interpreter so that peak memory is per size."""
     code = (
         f"import json, sys; sys.path[:0] = {[str(HERE), str(HERE.parent)]!r}; "
         f"import bench_deduction as b; "
-        f"print(json.dumps(b.measure({count}, {seconds}, {seed}, {repeats}, {cups})))"
+        f"print(json.dumps(b.measure({source!r}, {repeats}, {workers}, {use_ray})))"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], check=True, capture_output=True, text=True
     ).stdout
     return json.loads(out.strip().splitlines()[-1])
+
+
+def synthetic(count: int, seconds: float, seed: int = SEEDS[0]) -> dict:
+    """A synthetic source of ``count`` demonstrations of about ``seconds`` s."""
+    return {"count": count, "seconds": seconds, "seed": seed}
+
+
+def simulated_sets(folder: Path, seeds: tuple[int, ...]) -> list[tuple[str, Path]]:
+    """4-cup sets of the simulator's virtual people, both orders; none if sim is unavailable."""
+    sets = []
+    for order in ("same", "arbitrary"):
+        for seed in seeds:
+            out = folder / f"pour4-{order}-{seed}.npz"
+            command = [sys.executable, "-m", "sim.demonstrators", "pouring", "--cups", "4",
+                       "--order", order, "--count", "8", "--seed", str(seed), "--out", str(out)]  # fmt: skip
+            try:
+                subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True,
+                               timeout=SIM_TIMEOUT)  # fmt: skip
+            except (subprocess.SubprocessError, OSError) as error:
+                detail = getattr(error, "stderr", "") or str(error)
+                print(f"  sim.demonstrators unavailable ({detail.strip().splitlines()[-1:]}); "
+                      "skipping the virtual people's sets")  # fmt: skip
+                return []
+            sets.append((f"{order} order, seed {seed}", out))
+    return sets
+
+
+def fitted_exponent(x: list[float], y: list[float]) -> float:
+    """Slope of log y against log x (least squares)."""
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
 def plain_program_ratio(seed: int) -> dict:
@@ -79,9 +146,9 @@ def plain_program_ratio(seed: int) -> dict:
     from deduction import deduce
 
     demos = demonstrations(3, 1.1, seed, cups=1)
-    deduce(demos)
+    deduce(demos, workers=1)
     start = time.perf_counter()
-    fast = deduce(demos)
+    fast = deduce(demos, workers=1)
     fast_s = time.perf_counter() - start
     start = time.perf_counter()
     plain = spec_reference.deduce(demos)
@@ -99,34 +166,71 @@ def _row(figures: dict) -> str:
     )
 
 
+def _verdict(met: bool) -> str:
+    return "met" if met else "NOT met"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small sizes only")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--ray", action="store_true", help="also R = 16, L ~ 600 on local Ray")
+    parser.add_argument("--no-sim", action="store_true", help="skip the simulator's sets")
     args = parser.parse_args()
     repeats = 1 if args.quick else args.repeats
-    print("full 4-cup size (R = 8, ~6 s at 30 Hz, S = 5):")
-    full = in_child(8, 6.0, args.seed, repeats)
-    print("  " + _row(full))
-    verdict = full["median_s"] <= TARGET_SECONDS and full["peak_gb"] <= TARGET_MEMORY_GB
-    print(f"  target {TARGET_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
-          f"{'met' if verdict else 'NOT met'}")  # fmt: skip
-    print("demonstrations R (L ~ 180):")
-    counts = (2, 4) if args.quick else (2, 4, 6, 8)
-    by_count = [in_child(r, 6.0, args.seed, repeats) for r in counts]
+    seeds = SEEDS[:2] if args.quick else SEEDS
+
+    print("4-cup size (R = 8, ~6 s at 30 Hz, S = 5), one worker, synthetic, seeds", seeds)
+    spread = [in_child(synthetic(8, 6.0, seed), repeats) for seed in seeds]
+    for seed, figures in zip(seeds, spread, strict=True):
+        print(f"  seed {seed}: " + _row(figures))
+    times = [f["median_s"] for f in spread]
+    print(f"  over seeds: median {statistics.median(times):.2f} s, min {min(times):.2f}, max "
+          f"{max(times):.2f}; target {TARGET_SHORT_SECONDS:.0f} s: "
+          f"{_verdict(max(times) <= TARGET_SHORT_SECONDS)} (worst seed)")  # fmt: skip
+    if not args.no_sim:
+        print("4-cup sets of the simulator's virtual people (R = 8), one worker:")
+        with tempfile.TemporaryDirectory() as folder:
+            for label, path in simulated_sets(Path(folder), (0, 1) if args.quick else (0, 1, 2)):
+                print(f"  {label}: " + _row(in_child({"file": str(path)}, repeats)))
+
+    print("length L (R = 8), one worker:")
+    durations = (4.0, 8.0) if args.quick else (4.0, 8.0, 12.0, 16.0, 20.0)
+    by_length = [in_child(synthetic(8, seconds), repeats) for seconds in durations]
+    for figures in by_length:
+        print("  " + _row(figures))
+    exponent = fitted_exponent([f["L"] for f in by_length], [f["median_s"] for f in by_length])
+    print(f"  fitted time ~ L^{exponent:.2f} (target {TARGET_LENGTH_EXPONENT} or less: "
+          f"{_verdict(exponent <= TARGET_LENGTH_EXPONENT)})")  # fmt: skip
+
+    print("demonstrations R (L ~ 180), one worker:")
+    counts = (2, 4, 8) if args.quick else (2, 4, 8, 16)
+    by_count = [spread[0] if r == 8 else in_child(synthetic(r, 6.0), repeats) for r in counts]
     for figures in by_count:
         print("  " + _row(figures))
-    base = by_count[0]["median_s"]
-    print("  time / time(R=2): " + ", ".join(
-        f"R={f['R']}: {f['median_s'] / base:.1f} (R²/4 = {f['R'] ** 2 / 4:.0f})" for f in by_count
-    ))  # fmt: skip
-    print("length L (R = 8):")
-    durations = (2.0, 4.0) if args.quick else (2.0, 4.0, 6.0, 8.0, 10.0)
-    for seconds in durations:
-        print("  " + _row(in_child(8, seconds, args.seed, repeats)))
+    exponent = fitted_exponent(counts, [f["median_s"] for f in by_count])
+    pairs = fitted_exponent(counts, [r * (r - 1) for r in counts])
+    print(f"  fitted time ~ R^{exponent:.2f}; R(R-1) over these R ~ R^{pairs:.2f}: "
+          f"{_verdict(exponent <= pairs)}")  # fmt: skip
+
+    print("deduce's default workers (2 threads here when the estimate pays) against one:")
+    for label, one in (("4-cup", spread[0]), ("long", by_length[-1])):
+        source = synthetic(8, 6.0 if label == "4-cup" else durations[-1])
+        default = in_child(source, repeats, workers=0)
+        print(f"  {label}: " + _row(default) + f"  ({default['workers']} workers)")
+        print(f"    time(1 worker) / time(default) = {one['median_s'] / default['median_s']:.2f}")
+        if label == "long":
+            met = (default["median_s"] <= TARGET_LONG_SECONDS
+                   and default["peak_gb"] <= TARGET_MEMORY_GB)  # fmt: skip
+            print(f"    target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
+                  f"{_verdict(met)}")  # fmt: skip
+
+    if args.ray:
+        print("R = 16, L ~ 600 on a local Ray instance (one task per validating demonstration):")
+        print("  " + _row(in_child(synthetic(16, 20.0), 1, use_ray=True)))
+
     print("plain dynamic program of the SPEC reference against the fast path:")
-    ratio = plain_program_ratio(args.seed)
+    ratio = plain_program_ratio(SEEDS[0])
     print(f"  R={ratio['R']} L={ratio['L']:.0f} S=2: plain {ratio['plain_s']:.1f} s, fast "
           f"{ratio['fast_s']:.3f} s, ratio {ratio['ratio']:.0f}x, same optimum: "
           f"{ratio['same_optimum']}")  # fmt: skip
