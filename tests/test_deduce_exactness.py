@@ -73,6 +73,13 @@ def _at_30_hz(rng: np.random.Generator) -> list[Demonstration]:
     return factory.random_demonstrations(rng, 3, (10, 13), ("B",), rate=30.0)
 
 
+def _pouring_30_hz(rng: np.random.Generator) -> list[Demonstration]:
+    """Long enough (40-50 samples, m = 6) for the coarse pass's stride and bounded columns."""
+    return factory.pouring_demonstrations(
+        rng, 3, ("B", "C"), (10, 14), (5, 8), shuffle_order=True, rate=30.0
+    )
+
+
 # name -> (builder, min_duration s, background); at 10 Hz m = 1 (0.05 s), 2 (0.2 s), 3 (0.25 s).
 CASES: dict[str, tuple[Builder, float, bool]] = {
     **{f"random-2x1-{k}": (_random(2, (10, 14), ("B",)), 0.2, True) for k in range(4)},
@@ -96,6 +103,8 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     "random-five": (_random(5, (8, 10), ("B",)), 0.2, True),
     "random-m1": (_random(3, (7, 9), ("B",)), 0.05, True),  # one-sample delicate motions
     "random-30hz": (_at_30_hz, 0.1, True),
+    "random-forty": (_random(3, (36, 42), ("B",)), 0.3, True),
+    "pouring-30hz-long": (_pouring_30_hz, 0.2, True),
     "duplicated": (_duplicated(_random(2, (12, 12), ("B", "C"))), 0.2, True),
 }
 

@@ -6,7 +6,8 @@ cases); run it by hand when the fast path changes::
     .venv/bin/python tests/benchmarks/sweep_exactness.py --seeds 0 150
 
 For every seed it builds a random, pouring or sign-flipped input (2-4 demonstrations of 8-18
-samples at 10 Hz, m = 2 or 3, background on or off), and checks every score, every
+samples at 10 Hz, m = 2 or 3, background on or off); every tenth seed instead a long one (2-3
+pouring demonstrations of 40-50 samples at 30 Hz, m = 6 or 9), and checks every score, every
 demonstration's motion index, the events and ``generate``. Prints each mismatch and a summary.
 """
 
@@ -32,6 +33,7 @@ RELATIVE = 1e-9  # SPEC.md: the same E* to a relative 1e-9
 ZERO = 1e-24  # scaled units squared: float residue of an exact optimum of 0
 MIN_DURATIONS = (0.2, 0.25, 0.3)  # s; m = 2, 3, 3 at 10 Hz
 
+LONG_EVERY = 10  # every tenth seed builds a long input (the reference takes ~20 s on it)
 Builder = Callable[[np.random.Generator], list[Demonstration]]
 BUILDERS: tuple[tuple[str, Builder], ...] = (
     (
@@ -54,6 +56,12 @@ BUILDERS: tuple[tuple[str, Builder], ...] = (
         ],
     ),
 )
+LONG: tuple[str, Builder] = (
+    "long",  # 30 Hz, 40-50 samples, m = 6, 8 or 9: the coarse pass's stride, bounded columns
+    lambda rng: factory.pouring_demonstrations(
+        rng, int(rng.integers(2, 4)), ("B", "C"), (10, 14), (5, 8), True, rate=30.0
+    ),
+)
 
 
 def _close(actual: float, expected: float) -> bool:
@@ -62,7 +70,7 @@ def _close(actual: float, expected: float) -> bool:
 
 def mismatches(seed: int) -> list[str]:
     """Everything in which ``deduce``/``generate`` differ from the reference on input ``seed``."""
-    name, build = BUILDERS[seed % len(BUILDERS)]
+    name, build = BUILDERS[seed % len(BUILDERS)] if seed % LONG_EVERY else LONG
     rng = np.random.default_rng(10_000 + seed)
     demos = build(rng)
     min_duration, background = MIN_DURATIONS[seed % 3], seed % 5 != 0
