@@ -42,9 +42,44 @@ def _column_range(values: np.ndarray, lo: int, hi: int, bound: float) -> tuple[i
 
 
 @njit(cache=True, nogil=True)
-def similar_pass(
-    path: np.ndarray,
-    validating: np.ndarray,
+def _first_column(cost, h, o1, o2, pred, i, n, length_p, bound):
+    """Column 1 of training path ``i`` for start ``n``; returns its range at or below ``bound``."""
+    for r in range(length_p):
+        h[i, r] = cost[i, n, r]
+        o1[i, r] = r
+        o2[i, r] = r
+        pred[i, r] = r
+    return _column_range(h[i], 0, length_p - 1, bound)
+
+
+@njit(cache=True, nogil=True)
+def _next_column(cost, h_prev, h_next, o1_prev, o1_next, o2_prev, o2_next, pred, i, t, step, lo,
+                 hi, length_p):  # fmt: skip
+    """Column ``step + 1`` (sample ``t``) of path ``i`` from the range ``[lo, hi]`` before it.
+
+    Returns the range of cells computed; cells outside it are above any bound.
+    """
+    new_lo = max(lo + 1, step)
+    new_hi = min(hi + WINDOW, length_p - 1)
+    hp, hn, row = h_prev[i], h_next[i], cost[i, t]
+    for r in range(new_lo, new_hi + 1):
+        a = max(r - WINDOW, lo)
+        b = min(r - 1, hi)
+        arg = a
+        for j in range(a + 1, b + 1):
+            if hp[j] < hp[arg]:
+                arg = j
+        hn[r] = row[r] + hp[arg]
+        pred[i, r] = arg
+        o1_next[i, r] = o1_prev[i, arg]
+        o2_next[i, r] = r if step == 1 else o2_prev[i, arg]
+    return new_lo, new_hi
+
+
+@njit(cache=True, nogil=True)
+def similar_lockstep(
+    cost: np.ndarray,
+    lengths: np.ndarray,
     min_samples: int,
     bound: float,
     limit: np.ndarray,
@@ -54,94 +89,89 @@ def similar_pass(
     before_last: np.ndarray,
     last: np.ndarray,
 ) -> None:
-    """One training trajectory's similar function for every candidate, in place.
+    """The similar function of every training path and candidate for one object, in place.
 
-    One forward pass per start sample ``n`` serves every end sample. Columns only grow (every
-    step adds a square), so a cell above ``bound`` never leads to a value at or below it: each
-    column keeps only the range between its first and last cell at or below ``bound``, and cells
-    at or below it get their exact value and path (the cells left out are all above ``bound``).
-    ``E_sim`` never decreases with ``l`` either, so the pass for ``n`` stops at the first
-    candidate above ``bound`` and shrinks ``limit[n]`` there: the next training trajectory of
-    the same object stops no later (``E_D`` is a maximum over them).
+    One forward pass per start sample ``n`` serves every end sample, and the passes of all
+    training paths advance together, one column at a time: ``E_D`` is their maximum, so the
+    first path whose candidate exceeds ``bound`` stops them all. Columns only grow (every step
+    adds a square), so a cell above ``bound`` never leads to a value at or below it: each column
+    keeps only the range between its first and last cell at or below ``bound``; cells at or
+    below it get their exact value and path (those left out are all above ``bound``). ``E_sim``
+    never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``.
 
     Parameters
     ----------
-    path : ndarray, shape (L_P, 7)
-        The transformed, resampled training trajectory ``P`` (scaled coordinates).
-    validating : ndarray, shape (L_V, 7)
-        ``V`` (scaled coordinates).
+    cost : ndarray, shape (R', L_V, L_P max)
+        ``|P_i[ρ] - V[t]|²`` (:func:`squared_distances`), scaled coordinates.
+    lengths : ndarray of int64, shape (R',)
+        ``L_P`` of every training path.
     min_samples : int
         ``m``; shorter candidates are not written.
     bound : float
-        Candidates with ``E_sim > bound`` are cut (``inf`` keeps all).
+        Candidates with ``E_D > bound`` are cut (``inf`` keeps all).
     limit : ndarray of int64, shape (L_V,)
         In: candidates ``(n, l)`` with ``l < limit[n]`` are computed. Out: lowered to the first
-        end sample whose candidate is above ``bound`` or longer than ``P`` can follow.
+        end sample whose candidate is above ``bound`` or longer than a path can follow.
     delicate : ndarray, shape (L_V, L_V)
-        ``delicate[n, l] = max(delicate[n, l], E_sim)`` for every computed candidate.
-    first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
-        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index), written
-        for computed candidates only. A one-sample candidate has all four equal.
+        ``E_D`` of every computed candidate (others untouched).
+    first, second, before_last, last : ndarray of int32, shape (R', L_V, L_V)
+        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of each path's optimum (ties to the smallest index), for
+        computed candidates only. A one-sample candidate has all four equal.
     """
-    length_v = validating.shape[0]
-    length_p = path.shape[0]
-    h_prev = np.empty(length_p)
-    h_next = np.empty(length_p)
-    o1_prev = np.empty(length_p, np.int32)
-    o1_next = np.empty(length_p, np.int32)
-    o2_prev = np.empty(length_p, np.int32)
-    o2_next = np.empty(length_p, np.int32)
-    pred = np.empty(length_p, np.int32)
-    cost = squared_distances(path, validating)
+    n_paths, length_v, width = cost.shape
+    shortest = lengths.min()
+    h_prev = np.empty((n_paths, width))
+    h_next = np.empty((n_paths, width))
+    o1_prev = np.empty((n_paths, width), np.int32)
+    o1_next = np.empty((n_paths, width), np.int32)
+    o2_prev = np.empty((n_paths, width), np.int32)
+    o2_next = np.empty((n_paths, width), np.int32)
+    pred = np.empty((n_paths, width), np.int32)
+    lo = np.empty(n_paths, np.int64)
+    hi = np.empty(n_paths, np.int64)
+    best = np.empty(n_paths, np.int64)
     for n in range(length_v):
         stop = limit[n]
         if stop <= n:
             continue
-        for r in range(length_p):
-            h_prev[r] = cost[n, r]
-            o1_prev[r] = r
-            o2_prev[r] = r
-            pred[r] = r
-        lo, hi = _column_range(h_prev, 0, length_p - 1, bound)
+        alive = True
+        for i in range(n_paths):
+            lo[i], hi[i] = _first_column(cost, h_prev, o1_prev, o2_prev, pred, i, n, lengths[i],
+                                         bound)  # fmt: skip
+            alive = alive and lo[i] <= hi[i]
         t = n
-        while True:
+        while alive:
             step = t - n  # ς - 1: cells with ρ < step cannot be reached
-            if lo > hi:
-                break
             if step + 1 >= min_samples:
-                arg = lo
-                for r in range(lo + 1, hi + 1):
-                    if h_prev[r] < h_prev[arg]:
-                        arg = r
-                if h_prev[arg] > bound:
+                worst = 0.0
+                for i in range(n_paths):
+                    arg = lo[i]
+                    for r in range(lo[i] + 1, hi[i] + 1):
+                        if h_prev[i, r] < h_prev[i, arg]:
+                            arg = r
+                    best[i] = arg
+                    worst = max(worst, h_prev[i, arg])
+                if worst > bound:
                     break
-                if h_prev[arg] > delicate[n, t]:
-                    delicate[n, t] = h_prev[arg]
-                last[n, t] = arg
-                before_last[n, t] = pred[arg]
-                first[n, t] = o1_prev[arg]
-                second[n, t] = o2_prev[arg]
+                delicate[n, t] = worst
+                for i in range(n_paths):
+                    arg = best[i]
+                    last[i, n, t] = arg
+                    before_last[i, n, t] = pred[i, arg]
+                    first[i, n, t] = o1_prev[i, arg]
+                    second[i, n, t] = o2_prev[i, arg]
             t += 1
-            if t >= stop or t - n >= length_p:
+            if t >= stop or t - n >= shortest:
                 break
-            step = t - n
-            new_lo = max(lo + 1, step)
-            new_hi = min(hi + WINDOW, length_p - 1)
-            for r in range(new_lo, new_hi + 1):
-                a = max(r - WINDOW, lo)
-                b = min(r - 1, hi)
-                arg = a
-                for i in range(a + 1, b + 1):
-                    if h_prev[i] < h_prev[arg]:
-                        arg = i
-                h_next[r] = cost[t, r] + h_prev[arg]
-                pred[r] = arg
-                o1_next[r] = o1_prev[arg]
-                o2_next[r] = r if step == 1 else o2_prev[arg]
+            for i in range(n_paths):
+                new_lo, new_hi = _next_column(cost, h_prev, h_next, o1_prev, o1_next, o2_prev,
+                                              o2_next, pred, i, t, t - n, lo[i], hi[i],
+                                              lengths[i])  # fmt: skip
+                lo[i], hi[i] = _column_range(h_next[i], new_lo, new_hi, bound)
+                alive = alive and lo[i] <= hi[i]
             h_prev, h_next = h_next, h_prev
             o1_prev, o1_next = o1_next, o1_prev
             o2_prev, o2_next = o2_next, o2_prev
-            lo, hi = _column_range(h_prev, new_lo, new_hi, bound)
         limit[n] = t
 
 
@@ -154,7 +184,7 @@ def similar_tables(
 ):
     """E_sim and the optimal path's end indices for every candidate ``V[n..l]`` (one training).
 
-    A convenience over :func:`similar_pass` for one training trajectory.
+    A convenience over :func:`similar_lockstep` for one training trajectory.
 
     Parameters
     ----------
@@ -182,12 +212,14 @@ def similar_tables(
     length = validating.shape[0]
     limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
     error = np.zeros((length, length))
-    indices = [np.full((length, length), -1, np.int32) for _ in range(4)]
-    similar_pass(path, validating, min_samples, bound, limit, error, *indices)
+    indices = [np.full((1, length, length), -1, np.int32) for _ in range(4)]
+    cost = squared_distances(path, validating)[None]
+    lengths = np.array([len(path)], np.int64)
+    similar_lockstep(cost, lengths, min_samples, bound, limit, error, *indices)
     invalid_candidates(error, limit, min_samples)
     for index in indices:
-        index[~np.isfinite(error)] = -1
-    return (error, *indices)
+        index[0][~np.isfinite(error)] = -1
+    return (error, *(index[0] for index in indices))
 
 
 @njit(cache=True, nogil=True)

@@ -20,7 +20,7 @@ from deduction.keys import end_keys, key_poses, start_keys
 from deduction.moves import gram_tables, moment_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_moves
-from deduction.similar import invalid_candidates, similar_pass
+from deduction.similar import invalid_candidates, similar_lockstep, squared_distances
 from deduction.transform import training_in_environment
 
 FIRST_PASS_LENGTH = 2  # first pass: candidates of at most this many times m samples
@@ -66,10 +66,10 @@ def similar_for(
 ) -> SimilarTables:
     """Tables of the validating demonstration ``index`` against every other one.
 
-    Per object, the training demonstrations share one limit per start sample: a candidate one of
-    them cannot follow within ``bound`` is cut for the others (``E_D`` is their maximum). Memory:
+    Per object, the passes of all training demonstrations advance together: a candidate one of
+    them cannot follow within ``bound`` ends them all (``E_D`` is their maximum). Memory:
     ``delicate`` 8 bytes and the four path indices 16 bytes per training demonstration for each
-    of the ``S·L²`` candidates. ``stride > 1`` computes only candidates starting at multiples of
+    of the ``S·L²`` candidates, plus one object's squared distances, ``8·R'·L·2L`` bytes. ``stride > 1`` computes only candidates starting at multiples of
     it (a coarse pass: its optimum is still a motion index, so its error bounds ``E*(V)``).
     ``step`` is called after each object.
     """
@@ -81,6 +81,8 @@ def similar_for(
     delicate = np.zeros((n_objects, length, length))
     shape = (len(training), n_objects, length, length)
     first, second, before_last, last = (np.empty(shape, np.int32) for _ in range(4))
+    lengths = np.array([2 * len(prepared.scaled_poses[r]) - 1 for r in training], np.int64)
+    cost = np.zeros((len(training), length, longest))
     for s in range(n_objects):
         limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
         limit[np.arange(length) % stride != 0] = 0
@@ -92,8 +94,9 @@ def similar_for(
                 validating[0, 3:],
             )
             paths[i, s, : len(path)] = path
-            similar_pass(path, validating, prepared.min_samples, bound, limit, delicate[s],
-                         first[i, s], second[i, s], before_last[i, s], last[i, s])  # fmt: skip
+            cost[i, :, : len(path)] = squared_distances(path, validating)
+        similar_lockstep(cost, lengths, prepared.min_samples, bound, limit, delicate[s],
+                         first[:, s], second[:, s], before_last[:, s], last[:, s])  # fmt: skip
         invalid_candidates(delicate[s], limit, prepared.min_samples)
         if step is not None:
             step()

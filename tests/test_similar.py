@@ -4,7 +4,12 @@ import numpy as np
 import pytest
 import spec_reference as ref
 
-from deduction.similar import invalid_candidates, similar_pass, similar_tables
+from deduction.similar import (
+    invalid_candidates,
+    similar_lockstep,
+    similar_tables,
+    squared_distances,
+)
 
 
 def _trajectory(rng, length):
@@ -70,7 +75,7 @@ def test_candidate_longer_than_the_training_cannot_be_followed():
 @pytest.mark.parametrize("seed", range(5))
 def test_shared_limit_and_pruned_cells_give_the_maximum_below_the_bound(seed):
     # E_D = max over training paths; cells and candidates above the bound are cut, and a path's
-    # cut shortens the passes of the next ones: below the bound the values must be exact.
+    # cut ends the passes of the others: below the bound the values must be exact.
     rng = np.random.default_rng(100 + seed)
     phases = rng.uniform(0, 6, 7)
 
@@ -87,9 +92,12 @@ def test_shared_limit_and_pruned_cells_give_the_maximum_below_the_bound(seed):
     length = len(validating)
     limit = np.full(length, length, np.int64)
     delicate = np.zeros((length, length))
-    indices = np.full((3, 4, length, length), -1, np.int32)
+    indices = np.full((4, 3, length, length), -1, np.int32)
+    lengths = np.array([len(p) for p in paths], np.int64)
+    cost = np.full((3, length, lengths.max()), np.nan)  # padding must never be read
     for i, p in enumerate(paths):
-        similar_pass(p, validating, m, bound, limit, delicate, *indices[i])
+        cost[i, :, : len(p)] = squared_distances(p, validating)
+    similar_lockstep(cost, lengths, m, bound, limit, delicate, *indices)
     invalid_candidates(delicate, limit, m)
     expected = np.where(worst <= bound, worst, np.inf)
     np.testing.assert_array_equal(delicate, expected)
@@ -97,7 +105,7 @@ def test_shared_limit_and_pruned_cells_give_the_maximum_below_the_bound(seed):
     assert kept.sum() > 5 and (~kept & np.isfinite(worst)).sum() > 5
     for i in range(3):
         for j in range(4):
-            np.testing.assert_array_equal(indices[i, j][kept], tables[i][1 + j][kept])
+            np.testing.assert_array_equal(indices[j, i][kept], tables[i][1 + j][kept])
 
 
 def test_a_bounded_column_reaches_four_half_samples_past_its_last_cell_below_the_bound():
