@@ -1,7 +1,7 @@
 """The optimum for one validating demonstration: tables, then the dynamic program.
 
-The search runs twice. First over short candidates only (at most ``2m`` samples) that start at
-multiples of ``COARSE_STRIDE``: its optimum is a valid motion index, so its error bounds
+The search runs twice. First over short candidates only (at most ``1.5 m`` samples) that start
+at multiples of ``m``: its optimum is a valid motion index, so its error bounds
 ``E*(V)`` from above (when it has none, neither has the full search: a candidate of ``m``
 samples at sample 0 is among them). Then over all candidates with
 that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the optimum (every
@@ -11,6 +11,7 @@ ignores everything that cannot come in under it. The second result is the exact 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -23,8 +24,8 @@ from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_m
 from deduction.similar import invalid_candidates, similar_lockstep, squared_distances
 from deduction.transform import training_in_environment
 
-FIRST_PASS_LENGTH = 2  # first pass: candidates of at most this many times m samples
-COARSE_STRIDE = 6  # first pass: candidates starting at multiples of this many samples only
+COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples
+COARSE_STRIDE = 1  # first pass: candidates starting at multiples of this times m only
 BOUND_MARGIN = 1e-7  # relative slack on the first pass's bound: rounding never prunes E*
 
 
@@ -56,6 +57,43 @@ class SimilarTables:
     last: np.ndarray
 
 
+@dataclass(frozen=True, eq=False)
+class TrainingPaths:
+    """The training demonstrations as the validating one's similar function sees them.
+
+    Computed once per validating demonstration and read by both passes. ``paths`` (R', S,
+    L_P max, 7): every training demonstration moved by every object into ``V``'s environment
+    and resampled (SPEC.md); ``lengths`` (R',) their ``L_P = 2 L_T - 1``; ``cost`` (S, R', L,
+    L_P max): ``|P[ρ] - V[t]|²``. Memory ``8 · R' · S · L · 2L`` bytes for ``cost`` (0.2 GB at
+    R = 8, S = 5, L = 600).
+    """
+
+    paths: np.ndarray
+    lengths: np.ndarray
+    cost: np.ndarray
+
+    @classmethod
+    def of(cls, prepared: Prepared, index: int) -> TrainingPaths:
+        """The paths and squared distances for the validating demonstration ``index``."""
+        validating = prepared.scaled_poses[index]
+        training = [r for r in range(len(prepared.scaled_poses)) if r != index]
+        lengths = np.array([2 * len(prepared.scaled_poses[r]) - 1 for r in training], np.int64)
+        n_objects, longest = len(prepared.names), int(lengths.max())
+        paths = np.zeros((len(training), n_objects, longest, 7))
+        cost = np.zeros((n_objects, len(training), len(validating), longest))
+        for s in range(n_objects):
+            for i, r in enumerate(training):
+                path = training_in_environment(
+                    prepared.scaled_poses[r],
+                    prepared.scaled_objects[r, s],
+                    prepared.scaled_objects[index, s],
+                    validating[0, 3:],
+                )
+                paths[i, s, : len(path)] = path
+                cost[s, i, :, : len(path)] = squared_distances(path, validating)
+        return cls(paths, lengths, cost)
+
+
 def similar_for(
     prepared: Prepared,
     index: int,
@@ -63,44 +101,32 @@ def similar_for(
     bound: float,
     stride: int = 1,
     step: Callable[[], None] | None = None,
+    training: TrainingPaths | None = None,
 ) -> SimilarTables:
     """Tables of the validating demonstration ``index`` against every other one.
 
     Per object, the passes of all training demonstrations advance together: a candidate one of
-    them cannot follow within ``bound`` ends them all (``E_D`` is their maximum). Memory:
-    ``delicate`` 8 bytes and the four path indices 16 bytes per training demonstration for each
-    of the ``S·L²`` candidates, plus one object's squared distances, ``8·R'·L·2L`` bytes. ``stride > 1`` computes only candidates starting at multiples of
-    it (a coarse pass: its optimum is still a motion index, so its error bounds ``E*(V)``).
-    ``step`` is called after each object.
+    them cannot follow within ``bound`` ends them all (``E_D`` is their maximum). ``stride > 1``
+    computes only candidates starting at multiples of it (a coarse pass: its optimum is still a
+    motion index, so its error bounds ``E*(V)``). ``step`` is called after each object;
+    ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and the four path
+    indices 16 bytes per training demonstration for each of the ``S·L²`` candidates.
     """
-    validating = prepared.scaled_poses[index]
-    training = [r for r in range(len(prepared.scaled_poses)) if r != index]
-    n_objects, length = len(prepared.names), len(validating)
-    longest = max(2 * len(prepared.scaled_poses[r]) - 1 for r in training)
-    paths = np.zeros((len(training), n_objects, longest, 7))
+    if training is None:
+        training = TrainingPaths.of(prepared, index)
+    n_objects, n_training, length = training.cost.shape[:3]
     delicate = np.zeros((n_objects, length, length))
-    shape = (len(training), n_objects, length, length)
+    shape = (n_training, n_objects, length, length)
     first, second, before_last, last = (np.empty(shape, np.int32) for _ in range(4))
-    lengths = np.array([2 * len(prepared.scaled_poses[r]) - 1 for r in training], np.int64)
-    cost = np.zeros((len(training), length, longest))
     for s in range(n_objects):
         limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
         limit[np.arange(length) % stride != 0] = 0
-        for i, r in enumerate(training):
-            path = training_in_environment(
-                prepared.scaled_poses[r],
-                prepared.scaled_objects[r, s],
-                prepared.scaled_objects[index, s],
-                validating[0, 3:],
-            )
-            paths[i, s, : len(path)] = path
-            cost[i, :, : len(path)] = squared_distances(path, validating)
-        similar_lockstep(cost, lengths, prepared.min_samples, bound, limit, delicate[s],
-                         first[:, s], second[:, s], before_last[:, s], last[:, s])  # fmt: skip
+        similar_lockstep(training.cost[s], training.lengths, prepared.min_samples, bound, limit,
+                         delicate[s], first[:, s], second[:, s], before_last[:, s], last[:, s])  # fmt: skip
         invalid_candidates(delicate[s], limit, prepared.min_samples)
         if step is not None:
             step()
-    return SimilarTables(paths, delicate, first, second, before_last, last)
+    return SimilarTables(training.paths, delicate, first, second, before_last, last)
 
 
 @dataclass(frozen=True, eq=False)
@@ -162,6 +188,11 @@ def solve(
     return ValidationResult(float(totals.min()), tuple(reversed(segments)))
 
 
+def coarse_pass(min_samples: int) -> tuple[int, int]:
+    """Longest candidate and stride of start samples of the first pass, in samples."""
+    return math.ceil(COARSE_LENGTH * min_samples), COARSE_STRIDE * min_samples
+
+
 def steps_per_validation(n_objects: int) -> int:
     """How often :func:`validate` calls its ``step``: per object and pass, and per search."""
     return 2 * n_objects + 2
@@ -183,12 +214,15 @@ def validate(
     validating = prepared.scaled_poses[index]
     m = prepared.min_samples
     moves = MoveTables.of(validating)
+    training = TrainingPaths.of(prepared, index)
     tick = step if step is not None else _no_step
-    short = similar_for(prepared, index, FIRST_PASS_LENGTH * m, np.inf, COARSE_STRIDE, tick)
+    coarse_length, stride = coarse_pass(m)
+    short = similar_for(prepared, index, coarse_length, np.inf, stride, tick, training)
     first = solve(validating, short, m, np.inf, moves)
     tick()
+    del short
     bound = np.inf if first is None else first.total_error * (1 + BOUND_MARGIN) + 1e-12
-    full = similar_for(prepared, index, len(validating), bound, 1, tick)
+    full = similar_for(prepared, index, len(validating), bound, 1, tick, training)
     result = solve(validating, full, m, bound, moves)
     tick()
     if result is None:

@@ -7,8 +7,7 @@ from demo_factory import pouring_demonstrations, random_demonstrations
 
 from deduction.preprocess import prepare
 from deduction.validation import (
-    COARSE_STRIDE,
-    FIRST_PASS_LENGTH,
+    coarse_pass,
     similar_for,
     solve,
     steps_per_validation,
@@ -34,7 +33,7 @@ def test_bound_keeps_the_optimum_and_refuses_below_it():
     m = prepared.min_samples
     unbounded = solve(validating, similar_for(prepared, 0, len(validating), np.inf), m, np.inf)
     exact = unbounded.total_error
-    short = solve(validating, similar_for(prepared, 0, FIRST_PASS_LENGTH * m, np.inf), m, np.inf)
+    short = solve(validating, similar_for(prepared, 0, 2 * m, np.inf), m, np.inf)
     assert short.total_error >= exact * (1 - 1e-12)
     bound = exact * (1 + 1e-7)
     bounded = solve(validating, similar_for(prepared, 0, len(validating), bound), m, bound)
@@ -48,11 +47,13 @@ def test_coarse_pass_bounds_the_optimum_from_above_with_starts_on_its_stride():
     demos = pouring_demonstrations(np.random.default_rng(5), 3, ("B", "C"))
     prepared = prepare(demos, 0.2, True)
     validating, m = prepared.scaled_poses[1], prepared.min_samples
-    coarse = similar_for(prepared, 1, FIRST_PASS_LENGTH * m, np.inf, COARSE_STRIDE)
+    longest, stride = coarse_pass(m)
+    assert stride > 1
+    coarse = similar_for(prepared, 1, longest, np.inf, stride)
     starts = np.nonzero(np.isfinite(coarse.delicate).any(axis=(0, 2)))[0]
-    assert len(starts) > 1 and (starts % COARSE_STRIDE == 0).all()
+    assert len(starts) > 1 and (starts % stride == 0).all()
     first = solve(validating, coarse, m, np.inf)
-    assert all(n % COARSE_STRIDE == 0 for n, _, _ in first.segments)
+    assert all(n % stride == 0 and l - n < longest for n, l, _ in first.segments)
     assert first.total_error >= validate(prepared, 1).total_error * (1 - 1e-12)
 
 
