@@ -5,7 +5,9 @@ add R = 16, L ~ 600 on a local Ray instance). Every size runs in a fresh subproc
 resident memory is its own; numba's compilation is done (and cached) before the timed calls.
 Inputs come from fixed seeds: synthetic 4-cup pouring (``synthetic_pouring``), and, when the
 simulator is importable, the virtual people of ``sim.demonstrators`` (called through its CLI).
-Printed: medians over ``--repeats`` runs, peak RSS, E*/L of the chosen demonstration; fitted
+Printed: medians over ``--repeats`` runs (fewer for sizes whose runs exceed 90 s) of wall and
+CPU time (all threads; on a shared machine CPU time of one worker is the steadier figure), peak
+RSS, E*/L of the chosen demonstration; fitted
 exponents of time in L and in R; two threads against one; the SPEC reference's plain dynamic
 program against the fast path on one size where it finishes.
 
@@ -40,6 +42,7 @@ TARGET_LENGTH_EXPONENT = 2.5
 SAMPLES_PER_SECOND = 30.0  # Hz, FASTRAK
 SEEDS = (1, 2, 3, 4, 5)  # the 4-cup spread
 SIM_TIMEOUT = 900  # s, for generating one set with the simulator's CLI
+REPEAT_BUDGET_SECONDS = 90.0  # no further repeat of a size once its runs took this long
 
 
 def demonstrations(count: int, seconds: float, seed: int, cups: int = 4):
@@ -72,11 +75,14 @@ def measure(source: dict, repeats: int, workers: int, use_ray: bool = False) -> 
         options["executor"] = executor
         deduce(demos[:3], **options)  # workers import and compile outside the timing
     deduce(demos[:2], workers=1, progress=False)  # compile (or load the cache) outside the timing
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), _cpu_seconds()
         result = deduce(demos, **options)
         times.append(time.perf_counter() - start)
+        cpu.append(_cpu_seconds() - start_cpu)
+        if sum(times) > REPEAT_BUDGET_SECONDS:  # a long size: fewer runs (printed)
+            break
     if executor is not None:
         executor.close()
     if not workers:
@@ -91,9 +97,16 @@ def measure(source: dict, repeats: int, workers: int, use_ray: bool = False) -> 
         "L": round(float(np.mean([d.length for d in demos])), 1),
         "S": len(result.object_names),
         "median_s": statistics.median(times),
+        "cpu_s": statistics.median(cpu),
+        "runs": len(times),
         "peak_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20,
         "error": result.error,
     }
+
+
+def _cpu_seconds() -> float:
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
 
 
 def in_child(source: dict, repeats: int, workers: int = 1, use_ray: bool = False) -> dict:
@@ -161,8 +174,8 @@ def plain_program_ratio(seed: int) -> dict:
 def _row(figures: dict) -> str:
     return (
         f"R={figures['R']:>2}  L={figures['L']:>6.1f}  S={figures['S']}  "
-        f"median {figures['median_s']:7.2f} s  peak {figures['peak_gb']:5.2f} GB  "
-        f"E*/L {figures['error']:.5f}"
+        f"median {figures['median_s']:7.2f} s (cpu {figures['cpu_s']:7.2f} s, "
+        f"{figures['runs']} runs)  peak {figures['peak_gb']:5.2f} GB  E*/L {figures['error']:.5f}"
     )
 
 
@@ -199,9 +212,11 @@ def main() -> None:
     by_length = [in_child(synthetic(8, seconds), repeats) for seconds in durations]
     for figures in by_length:
         print("  " + _row(figures))
-    exponent = fitted_exponent([f["L"] for f in by_length], [f["median_s"] for f in by_length])
-    print(f"  fitted time ~ L^{exponent:.2f} (target {TARGET_LENGTH_EXPONENT} or less: "
-          f"{_verdict(exponent <= TARGET_LENGTH_EXPONENT)})")  # fmt: skip
+    lengths = [f["L"] for f in by_length]
+    exponent = fitted_exponent(lengths, [f["median_s"] for f in by_length])
+    cpu_exponent = fitted_exponent(lengths, [f["cpu_s"] for f in by_length])
+    print(f"  fitted wall time ~ L^{exponent:.2f}, cpu time ~ L^{cpu_exponent:.2f} (target "
+          f"{TARGET_LENGTH_EXPONENT} or less: {_verdict(exponent <= TARGET_LENGTH_EXPONENT)})")  # fmt: skip
 
     print("demonstrations R (L ~ 180), one worker:")
     counts = (2, 4, 8) if args.quick else (2, 4, 8, 16)
@@ -209,9 +224,10 @@ def main() -> None:
     for figures in by_count:
         print("  " + _row(figures))
     exponent = fitted_exponent(counts, [f["median_s"] for f in by_count])
+    cpu_exponent = fitted_exponent(counts, [f["cpu_s"] for f in by_count])
     pairs = fitted_exponent(counts, [r * (r - 1) for r in counts])
-    print(f"  fitted time ~ R^{exponent:.2f}; R(R-1) over these R ~ R^{pairs:.2f}: "
-          f"{_verdict(exponent <= pairs)}")  # fmt: skip
+    print(f"  fitted wall time ~ R^{exponent:.2f}, cpu time ~ R^{cpu_exponent:.2f}; R(R-1) over "
+          f"these R ~ R^{pairs:.2f}: {_verdict(exponent <= pairs)}")  # fmt: skip
 
     print("deduce's default workers (2 threads here when the estimate pays) against one:")
     for label, one in (("4-cup", spread[0]), ("long", by_length[-1])):
