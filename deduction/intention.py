@@ -104,23 +104,21 @@ def deduce(
 
     Notes
     -----
-    Expected time (:func:`deduction.progress.estimated_seconds`, checked before the search) is
-    about ``1.1e-8 s · S · Σ_V (R - 1) · L_V^2.5`` on one core of the 2-core machine it was
-    measured on, synthetic pouring, S = 5 objects with the background, 30 Hz (medians of
-    ``tests/benchmarks/bench_deduction.py``):
+    Before searching, the time is estimated from R, L and S
+    (:func:`deduction.progress.estimated_seconds`): about
+    ``1.4e-8 s · S · Σ_V (R - 1) · L_V^2.5 + 1.4e-9 s · Σ_V L_V³`` of one core. Measured CPU
+    seconds of one worker (``tests/benchmarks/bench_deduction.py``, synthetic 4-cup pouring,
+    S = 5 with the background, 30 Hz, 2-core machine; two workers take about 1/1.75 of the
+    wall time on large sizes):
 
-    ======  ==========  ============  ============
-    R       L (samples)  one worker    two workers
-    ======  ==========  ============  ============
-    8       180 (6 s)   ~1.5 s        ~1 s
-    8       600 (20 s)  ~30 s         ~20 s
-    16      600 (20 s)  ~2 min        ~1.2 min
-    2       2000        ~20 s         (two tasks)
-    ======  ==========  ============  ============
+    - R = 8, L ~ 180 (6 s): 1.2-1.6 s; the simulator's virtual people: 2.6-3.2 s
+    - R = 8, L ~ 350 / 460 / 580: 7 / 16 / 36 s
+    - R = 16, L ~ 180: 7 s; R = 16, L ~ 600: about 2.5 min (estimated)
+    - R = 2, L ~ 1900 (a minute at 30 Hz): 65 s, 2.3 GB (the move tables grow as L³)
 
     Demonstrations that differ more from one another (real recordings) prune less and can take
-    several times longer. Peak memory is about ``24 bytes · R · S · L²`` for the similar
-    tables plus ``232 bytes · L²`` for the move tables of each validation running at once.
+    several times longer. Peak memory is about ``24 bytes · R · S · L²`` (similar tables and
+    squared distances) plus ``232 bytes · L²`` (move tables) per validation running at once.
     """
     prepared = prepare(demonstrations, min_duration, background)
     lengths = [len(p) for p in prepared.poses]

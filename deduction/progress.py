@@ -1,10 +1,12 @@
 """What a deduction will cost before it starts, and word of its progress while it runs.
 
 The cost model was fitted on ``tests/benchmarks/bench_deduction.py`` (synthetic 4-cup pouring,
-one core of this 2-core machine): each validating demonstration ``V`` costs about
-``SECONDS_PER_UNIT · S · (R - 1) · L_V^LENGTH_EXPONENT`` seconds. The similar function's passes
-and the dynamic program both scale with the number of training demonstrations and of objects;
-the pruning makes the growth in ``L`` well below the unpruned ``L³``. Real recordings whose
+CPU seconds of one worker on this 2-core machine): each validating demonstration ``V`` costs
+about ``SECONDS_PER_UNIT · S · (R - 1) · L_V^LENGTH_EXPONENT + MOVE_SECONDS · L_V³`` seconds.
+The similar function's passes and the dynamic program scale with the number of training
+demonstrations and of objects, and the pruning keeps their growth in ``L`` below the unpruned
+``L³``; the move tables of ``V`` cost ``L³`` alone (they dominate for few, long
+demonstrations: R = 2, L ~ 1900 took 65 CPU s, 2.3 GB). Real recordings whose
 demonstrations differ more than the synthetic ones prune less: read the estimate as an order of
 magnitude.
 """
@@ -15,8 +17,9 @@ import sys
 import threading
 from collections.abc import Callable, Sequence
 
-SECONDS_PER_UNIT = 1.1e-8  # s per (object, training demonstration, L_V^2.5), one core, fitted
-LENGTH_EXPONENT = 2.5  # fitted over L = 120 .. 600 (bench_deduction.py)
+SECONDS_PER_UNIT = 1.4e-8  # s per (object, training demonstration, L_V^2.5), one core, fitted
+LENGTH_EXPONENT = 2.5  # fitted over L = 120 .. 600 (bench_deduction.py: L^2.53 in CPU time)
+MOVE_SECONDS = 1.4e-9  # s per L_V^3: the move tables (0.3 s at L = 600)
 BAR_AFTER_SECONDS = 5.0  # progress=None shows a bar on an interactive stderr past this estimate
 
 Progress = Callable[[int, int], None]  # (steps done, steps in all)
@@ -37,6 +40,7 @@ def estimated_seconds(lengths: Sequence[int], n_objects: int, workers: int = 1) 
     count = len(lengths)
     total = sum(
         SECONDS_PER_UNIT * n_objects * (count - 1) * float(length) ** LENGTH_EXPONENT
+        + MOVE_SECONDS * float(length) ** 3
         for length in lengths
     )
     return total / max(1, min(workers, count))

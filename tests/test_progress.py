@@ -9,15 +9,20 @@ import pytest
 from demo_factory import random_demonstrations
 
 from deduction import deduce
-from deduction.progress import LENGTH_EXPONENT, Tracker, estimated_seconds
+from deduction.progress import LENGTH_EXPONENT, MOVE_SECONDS, Tracker, estimated_seconds
 from deduction.validation import steps_per_validation
 
 
 def test_estimate_grows_with_length_count_and_objects_and_divides_by_workers():
     base = estimated_seconds([600] * 8, 5)
-    assert estimated_seconds([1200] * 8, 5) == pytest.approx(base * 2**LENGTH_EXPONENT)
-    assert estimated_seconds([600] * 16, 5) == pytest.approx(base * 16 * 15 / (8 * 7))
-    assert estimated_seconds([600] * 8, 10) == pytest.approx(2 * base)
+    moves = 8 * MOVE_SECONDS * 600.0**3
+    assert estimated_seconds([1200] * 8, 5) == pytest.approx(
+        (base - moves) * 2**LENGTH_EXPONENT + 8 * moves
+    )
+    assert estimated_seconds([600] * 16, 5) == pytest.approx(
+        (base - moves) * 16 * 15 / (8 * 7) + 2 * moves
+    )
+    assert estimated_seconds([600] * 8, 10) == pytest.approx(2 * base - moves)
     assert estimated_seconds([600] * 8, 5, workers=2) == pytest.approx(base / 2)
     assert 5 < base < 600  # 20 s at 30 Hz, R = 8: tens of seconds on one core
 
