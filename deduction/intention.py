@@ -80,8 +80,9 @@ def deduce(
         Append a ``"background"`` object at the origin unless one is present.
     workers : int, optional
         Threads validating demonstrations in parallel (the numba kernels release the GIL).
-        Default: 1 inside a process-pool worker or a Ray task, and for deductions estimated
-        under half a second; otherwise one per core, at most 2. The result does not depend on it.
+        Default: 1 inside a process-pool worker or a Ray task, for deductions estimated under
+        half a second, and when no core is idle (1-minute load average); otherwise one per idle
+        core, at most 2. The result does not depend on it.
     executor : optional
         Anything with ``concurrent.futures.Executor.submit`` (a process pool, or
         :class:`deduction.distributed.RayExecutor` for a Ray cluster): each validating

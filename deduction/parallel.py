@@ -59,15 +59,27 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+def idle_cores() -> float:
+    """Cores not busy over the last minute (cores minus the 1-minute load average)."""
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # not available: assume an idle machine
+        load = 0.0
+    return available_cores() - load
+
+
 def default_workers(count: int, estimate: float) -> int:
     """Threads for ``count`` validations expected to take ``estimate`` seconds on one core.
 
-    One inside a worker process (the pool already fills the cores) and for short deductions;
-    otherwise up to ``MAX_DEFAULT_WORKERS``, as many as there are cores.
+    One inside a worker process (the pool already fills the cores), for short deductions, and
+    when no core is idle (a second thread then only competes: on the shared 2-core machine two
+    threads gave 1.7-1.9x when it was quiet and 0.7-0.9x under a load of 5-15); otherwise one
+    per idle core, at most ``MAX_DEFAULT_WORKERS``.
     """
     if in_worker_process() or estimate < MIN_PARALLEL_SECONDS:
         return 1
-    return max(1, min(count, available_cores(), MAX_DEFAULT_WORKERS))
+    idle = int(idle_cores() + 0.5)
+    return max(1, min(count, idle, available_cores(), MAX_DEFAULT_WORKERS))
 
 
 def run_validations(

@@ -71,6 +71,17 @@ def test_default_is_one_thread_in_a_pool_worker_and_for_short_deductions():
         assert pool.submit(default_workers, 8, 100.0).result() == 1
 
 
+def test_default_is_two_threads_only_with_idle_cores(monkeypatch):
+    import deduction.parallel as parallel
+
+    monkeypatch.setattr(parallel, "available_cores", lambda: 2)
+    monkeypatch.setattr(parallel.os, "getloadavg", lambda: (0.1, 0.1, 0.1))
+    assert parallel.default_workers(8, 100.0) == 2
+    assert parallel.default_workers(8, 0.1) == 1  # too short to pay
+    monkeypatch.setattr(parallel.os, "getloadavg", lambda: (4.0, 4.0, 4.0))
+    assert parallel.default_workers(8, 100.0) == 1
+
+
 def test_bad_worker_count_is_refused():
     demos = random_demonstrations(np.random.default_rng(1), 2, (8, 9), names=("B",))
     with pytest.raises(ValueError, match="at least 1"):
