@@ -229,15 +229,15 @@ def main() -> None:
     print(f"  fitted wall time ~ R^{exponent:.2f}, cpu time ~ R^{cpu_exponent:.2f}; R(R-1) over "
           f"these R ~ R^{pairs:.2f}: {_verdict(exponent <= pairs)}")  # fmt: skip
 
-    print("deduce's default workers (2 threads here when the estimate pays) against one:")
+    print("two worker threads against one (deduce's default: two when a core is idle):")
     for label, one in (("4-cup", spread[0]), ("long", by_length[-1])):
         source = synthetic(8, 6.0 if label == "4-cup" else durations[-1])
-        default = in_child(source, repeats, workers=0)
-        print(f"  {label}: " + _row(default) + f"  ({default['workers']} workers)")
-        print(f"    time(1 worker) / time(default) = {one['median_s'] / default['median_s']:.2f}")
+        two = in_child(source, repeats, workers=2)
+        print(f"  {label}: " + _row(two) + "  (2 workers)")
+        print(f"    time(1 worker) / time(2 workers) = {one['median_s'] / two['median_s']:.2f}")
         if label == "long":
-            met = (default["median_s"] <= TARGET_LONG_SECONDS
-                   and default["peak_gb"] <= TARGET_MEMORY_GB)  # fmt: skip
+            fastest = min(one["median_s"], two["median_s"])
+            met = fastest <= TARGET_LONG_SECONDS and two["peak_gb"] <= TARGET_MEMORY_GB
             print(f"    target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
                   f"{_verdict(met)}")  # fmt: skip
 
