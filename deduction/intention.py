@@ -4,19 +4,20 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Iterator, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from deduction.demonstration import Demonstration, DemonstrationTypeError, Segment
 from deduction.events import merge_events
+from deduction.matches import matches_of
+from deduction.parallel import ValidationExecutor, default_workers, run_validations
 from deduction.precedence import Match, Precedence, learn_precedence
 from deduction.preprocess import prepare
-from deduction.validation import validate
+from deduction.progress import Progress, Tracker, estimated_seconds
+from deduction.validation import steps_per_validation
 
 DEFAULT_MIN_DURATION = 0.3  # s, the shortest cognisable event (dissertation 3.1.2, [59])
-DEFAULT_WORKERS = 1  # threads: 2 gave no speed-up on these 2-core, ~1-core-throughput machines
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,6 +111,8 @@ def deduce(
     background: bool = True,
     *,
     workers: int | None = None,
+    executor: ValidationExecutor | None = None,
+    progress: Progress | bool | None = None,
 ) -> Deduction:
     """Deduce the intention from demonstrations (docs/method.md, Algorithm 1 of the dissertation).
 
@@ -122,8 +125,19 @@ def deduce(
     background : bool
         Append a ``"background"`` object at the origin unless one is present.
     workers : int, optional
-        Threads validating demonstrations in parallel (the numba kernels release the GIL);
-        default 1, as 2 measured no faster here. The result does not depend on it.
+        Threads validating demonstrations in parallel (the numba kernels release the GIL).
+        Default: 1 inside a process-pool worker or a Ray task, for deductions estimated under
+        half a second, and when no core is idle (1-minute load average); otherwise one per idle
+        core, at most 2. The result does not depend on it.
+    executor : optional
+        Anything with ``concurrent.futures.Executor.submit`` (a process pool, or
+        :class:`deduction.distributed.RayExecutor` for a Ray cluster): each validating
+        demonstration becomes one task, and ``workers`` is ignored. The result is identical to
+        the local one.
+    progress : callable, bool or None
+        A callable receives ``(steps done, steps in all)`` as the search proceeds (from worker
+        threads, in order); True shows a tqdm bar on stderr; None (default) shows one only on an
+        interactive stderr when the estimate exceeds a few seconds; False says nothing.
 
     Returns
     -------
@@ -139,20 +153,40 @@ def deduce(
         ``demonstrations`` not a sequence of ``Demonstration`` (a
         :class:`~deduction.DemonstrationTypeError`, also a ``DemonstrationError``), or an
         option of the wrong type.
+
+    Notes
+    -----
+    Before searching, the time is estimated from R, L and S
+    (:func:`deduction.progress.estimated_seconds`): about
+    ``1.4e-8 s · S · Σ_V (R - 1) · L_V^2.5 + 1.4e-9 s · Σ_V L_V³`` of one core. Measured CPU
+    seconds of one worker (``tests/benchmarks/bench_deduction.py``, synthetic 4-cup pouring,
+    S = 5 with the background, 30 Hz, 2-core machine; two workers take about 1/1.75 of the
+    wall time on large sizes):
+
+    - R = 8, L ~ 180 (6 s): 1.2-1.6 s; the simulator's virtual people: 2.6-3.2 s
+    - R = 8, L ~ 350 / 460 / 580: 7 / 16 / 36 s
+    - R = 16, L ~ 180: 7 s; R = 16, L ~ 600: about 2.5 min (estimated)
+    - R = 2, L ~ 1900 (a minute at 30 Hz): 65 s, 2.3 GB (the move tables grow as L³)
+
+    Demonstrations that differ more from one another (real recordings) prune less and can take
+    several times longer. Peak memory is about ``24 bytes · R · S · L²`` (similar tables and
+    squared distances) plus ``232 bytes · L²`` (move tables) per validation running at once.
     """
     _check_demonstration_types(demonstrations)
     _check_argument_types(min_duration, background, workers)
     prepared = prepare(demonstrations, min_duration, background)
+    lengths = [len(p) for p in prepared.poses]
+    estimate = estimated_seconds(lengths, len(prepared.names))
     if workers is None:
-        workers = DEFAULT_WORKERS
+        workers = default_workers(len(lengths), estimate)
     if workers < 1:
         raise ValueError(f"workers must be at least 1; got {workers}")
-    indices = range(len(demonstrations))
-    if workers == 1:
-        results = [validate(prepared, index) for index in indices]
-    else:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(lambda index: validate(prepared, index), indices))
+    total = len(lengths) * steps_per_validation(len(prepared.names))
+    tracker = Tracker(total, progress, estimate / (1 if executor else workers))
+    try:
+        results = run_validations(prepared, workers, executor, tracker)
+    finally:
+        tracker.finish()
     scores = tuple(r.total_error / len(p) for r, p in zip(results, prepared.poses, strict=True))
     best = int(np.argmin(scores))
     names = prepared.names
@@ -163,7 +197,7 @@ def deduce(
     matches = tuple(
         tuple(Match(r, start, end, error)
               for r, (start, end, error) in zip(training, per_segment, strict=True))
-        for per_segment in results[best].matches
+        for per_segment in matches_of(prepared, best, results[best].segments)
     )
     validating = Demonstration(
         prepared.poses[best],

@@ -6,7 +6,13 @@ import spec_reference as ref
 from demo_factory import pouring_demonstrations, random_demonstrations
 
 from deduction.preprocess import prepare
-from deduction.validation import FIRST_PASS_LENGTH, similar_for, solve, validate
+from deduction.validation import (
+    coarse_pass,
+    similar_for,
+    solve,
+    steps_per_validation,
+    validate,
+)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -27,7 +33,7 @@ def test_bound_keeps_the_optimum_and_refuses_below_it():
     m = prepared.min_samples
     unbounded = solve(validating, similar_for(prepared, 0, len(validating), np.inf), m, np.inf)
     exact = unbounded.total_error
-    short = solve(validating, similar_for(prepared, 0, FIRST_PASS_LENGTH * m, np.inf), m, np.inf)
+    short = solve(validating, similar_for(prepared, 0, 2 * m, np.inf), m, np.inf)
     assert short.total_error >= exact * (1 - 1e-12)
     bound = exact * (1 + 1e-7)
     bounded = solve(validating, similar_for(prepared, 0, len(validating), bound), m, bound)
@@ -35,3 +41,25 @@ def test_bound_keeps_the_optimum_and_refuses_below_it():
     assert bounded.segments == unbounded.segments
     below = exact * (1 - 1e-6)
     assert solve(validating, similar_for(prepared, 0, len(validating), below), m, below) is None
+
+
+def test_coarse_pass_bounds_the_optimum_from_above_with_starts_on_its_stride():
+    demos = pouring_demonstrations(np.random.default_rng(5), 3, ("B", "C"))
+    prepared = prepare(demos, 0.2, True)
+    validating, m = prepared.scaled_poses[1], prepared.min_samples
+    longest, stride = coarse_pass(m)
+    assert stride > 1
+    coarse = similar_for(prepared, 1, longest, np.inf, stride)
+    starts = np.nonzero(np.isfinite(coarse.delicate).any(axis=(0, 2)))[0]
+    assert len(starts) > 1 and (starts % stride == 0).all()
+    first = solve(validating, coarse, m, np.inf)
+    assert all(n % stride == 0 and l - n < longest for n, l, _ in first.segments)
+    assert first.total_error >= validate(prepared, 1).total_error * (1 - 1e-12)
+
+
+def test_validate_reports_every_step():
+    demos = random_demonstrations(np.random.default_rng(2), 3, (8, 10), names=("B",))
+    prepared = prepare(demos, 0.2, True)
+    calls = []
+    validate(prepared, 0, lambda: calls.append(1))
+    assert len(calls) == steps_per_validation(len(prepared.names))

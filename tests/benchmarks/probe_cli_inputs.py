@@ -37,8 +37,6 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
-
 BLOCKER = """
 import importlib.abc, os, runpy, sys
 _hidden = tuple(n for n in os.environ.get("PROBE_HIDE", "").split(",") if n)

@@ -1,0 +1,45 @@
+"""Where each delicate motion of ``V*`` matched best in each training demonstration.
+
+The search keeps, per candidate, only ``E_D`` (the maximum over the training demonstrations)
+and the ends of each training demonstration's optimal path. The precedence of events
+(:mod:`deduction.precedence`) also needs each training demonstration's own ``E_sim`` of the
+chosen delicate motions, so they are computed once more, for ``V*``'s segments only: one
+similar-function pass per (segment, training demonstration) from the segment's start sample,
+the same kernel the search runs, so the matches are the ones the search saw.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from deduction.preprocess import Prepared
+from deduction.similar import similar_lockstep
+from deduction.validation import TrainingPaths
+
+
+def matches_of(
+    prepared: Prepared, index: int, segments: tuple[tuple[int, int, int], ...]
+) -> tuple[tuple[tuple[float, float, float], ...], ...]:
+    """Per segment ``(n, l, s)`` of the validating demonstration ``index``, per training
+    demonstration (input order without ``index``): the first and last sample of its best match
+    (the optimal path's ends ``ρ_1, ρ_λ`` over 2, as ``P`` is resampled at half samples) and its
+    own ``E_sim`` (scaled units)."""
+    if not segments:
+        return ()
+    training = TrainingPaths.of(prepared, index)
+    n_objects, n_training, length = training.cost.shape[:3]
+    found = []
+    for n, l, s in segments:
+        limit = np.zeros(length, np.int64)
+        limit[n] = l + 1  # the one candidate V[n..l]: candidates from n up to l
+        per_training = []
+        for i in range(n_training):
+            error = np.zeros((length, length))
+            ends = [np.full((1, length, length), -1, np.int32) for _ in range(4)]
+            similar_lockstep(training.cost[s][i : i + 1], training.lengths[i : i + 1],
+                             prepared.min_samples, np.inf, limit, error, *ends)  # fmt: skip
+            first, _, _, last = ends
+            per_training.append((float(first[0, n, l]) / 2.0, float(last[0, n, l]) / 2.0,
+                                 float(error[n, l])))
+        found.append(tuple(per_training))
+    return tuple(found)
