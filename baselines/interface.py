@@ -1,0 +1,92 @@
+"""The one interface every method of the comparison satisfies, ``deduction`` included.
+
+A method is fitted on training demonstrations once and then generates a tool trajectory for
+a new environment, from a given start pose to a given end pose. Methods that know which of
+their samples act on an object also return those ranges (``delicate``, which the robot's
+move lift keeps untouched) and the objects they act on (``events``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from deduction import Demonstration
+
+Objects = Mapping[str, Sequence[float]]
+SegmentTuple = tuple[int, int, str]
+
+
+@dataclass(frozen=True, eq=False)
+class Generation:
+    """A generated trajectory and what the method knows of it.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (L, 7)
+        Tool poses ``x, y, z`` (m), ``qw, qx, qy, qz`` (unit), at ``rate``.
+    rate : float
+        Sampling rate, Hz.
+    delicate : tuple of (start, end) or None
+        Inclusive sample ranges that act on an object (None: the method has no such notion).
+    events : tuple of (start, end, object) or None
+        The objects the method believes it acts on, in order (None: it names none).
+    """
+
+    poses: np.ndarray
+    rate: float
+    delicate: tuple[tuple[int, int], ...] | None = None
+    events: tuple[SegmentTuple, ...] | None = None
+
+    def __post_init__(self) -> None:
+        poses = np.asarray(self.poses, dtype=np.float64)
+        if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
+            raise ValueError(f"a generation needs poses of shape (L >= 2, 7); got {poses.shape}")
+        if not np.isfinite(poses).all():
+            raise ValueError("a generation has non-finite poses")
+        poses = poses.copy()
+        poses[:, 3:] /= np.linalg.norm(poses[:, 3:], axis=1, keepdims=True)
+        object.__setattr__(self, "poses", poses)
+
+
+@runtime_checkable
+class Method(Protocol):
+    """Fitted on training demonstrations, generates for a new environment."""
+
+    name: str
+
+    def fit(self, demos: Sequence[Demonstration]) -> Any:
+        """A fitted model (any picklable value) from labelled or unlabelled demonstrations."""
+        ...
+
+    def generate(self, model: Any, objects: Objects, start: np.ndarray,
+                 end: np.ndarray) -> Generation:
+        """The trajectory for environment ``objects`` from pose ``start`` to pose ``end``
+        (both shape (7,))."""
+        ...
+
+
+@dataclass(frozen=True)
+class DeductionMethod:
+    """The dissertation's method behind the shared interface (a thin adapter)."""
+
+    name: str = "deduction"
+    min_duration: float = 0.3  # s, deduction.deduce's default (SPEC.md)
+
+    def fit(self, demos: Sequence[Demonstration]) -> Any:
+        from deduction import deduce
+
+        return deduce(list(demos), min_duration=self.min_duration)
+
+    def generate(self, model: Any, objects: Objects, start: np.ndarray,
+                 end: np.ndarray) -> Generation:
+        from deduction import generate
+
+        poses = generate(model, dict(objects), start=start, end=end)
+        return Generation(
+            poses, model.validating.rate,
+            delicate=tuple((int(s.start), int(s.end)) for s in model.segments),
+            events=tuple((int(e.start), int(e.end), str(e.obj)) for e in model.events))
