@@ -45,19 +45,29 @@ def labelled_segments(demo: Demonstration) -> tuple[SegmentTuple, ...]:
     return tuple(runs)
 
 
-def interpolate(start: np.ndarray, end: np.ndarray, samples: int) -> np.ndarray:
-    """``samples`` poses from ``start`` to ``end`` (both included when samples >= 2): linear
-    in position, slerp in orientation, shape (samples, 7)."""
-    fraction = np.linspace(0.0, 1.0, samples)
-    rotations = Rotation.from_quat(np.array([start[3:], end[3:]]), scalar_first=True)
-    turned = Slerp([0.0, 1.0], rotations)(fraction).as_quat(scalar_first=True)
-    return np.column_stack([start[:3] + fraction[:, None] * (end[:3] - start[:3]), turned])
+def bridge(move: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """The recorded ``move`` (n, 7) bent to run from pose ``start`` to pose ``end``: each
+    sample shifted and turned by the blend of the corrections its two ends need (linear in
+    position, slerp in rotation, weight growing linearly along the move). Unchanged when the
+    ends already agree, so a demonstration replays exactly in its own environment."""
+    weight = np.linspace(0.0, 1.0, len(move))
+    rotations = Rotation.from_quat(move[:, 3:], scalar_first=True)
+    first = Rotation.from_quat(start[3:], scalar_first=True) * rotations[0].inv()
+    last = Rotation.from_quat(end[3:], scalar_first=True) * rotations[-1].inv()
+    turns = Slerp([0.0, 1.0], Rotation.concatenate([first, last]))(weight)
+    shift = ((1.0 - weight)[:, None] * (start[:3] - move[0, :3])
+             + weight[:, None] * (end[:3] - move[-1, :3]))
+    out = np.column_stack([move[:, :3] + shift, (turns * rotations).as_quat(scalar_first=True)])
+    out[0], out[-1] = start, end
+    return out
 
 
 @dataclass(frozen=True)
 class MimicGenMethod:
     """The nearest demonstration, each labelled segment moved with its object; the segments
-    joined by interpolation over the demonstration's own move durations."""
+    joined by the demonstration's own moves, bent to meet them (MimicGen interpolates
+    instead; bending keeps the person's path shape and timing, and replays a demonstration
+    exactly in its own environment)."""
 
     name: str = "nearest-segments"
 
@@ -76,7 +86,8 @@ class MimicGenMethod:
 def replay_segments(demo: Demonstration, segments: Sequence[SegmentTuple], objects: Objects,
                     start: np.ndarray, end: np.ndarray) -> Generation:
     """``demo`` with every segment moved by its object into ``objects`` (the background
-    stays), joined by interpolation; from pose ``start`` to pose ``end``."""
+    stays), joined by the recorded moves bent to meet them (:func:`bridge`); from pose
+    ``start`` to pose ``end``."""
     out = np.empty((demo.length, 7))
     previous_end, previous_pose = 0, np.asarray(start, dtype=np.float64)
     for first, last, obj in segments:
@@ -87,12 +98,12 @@ def replay_segments(demo: Demonstration, segments: Sequence[SegmentTuple], objec
                                  f"{sorted(objects)}")
             piece = transform_by_object(piece, np.asarray(demo.objects[obj]),
                                         np.asarray(objects[obj], dtype=np.float64))
-        out[previous_end : first + 1] = interpolate(previous_pose, piece[0],
-                                                    first - previous_end + 1)
+        out[previous_end : first + 1] = bridge(demo.poses[previous_end : first + 1],
+                                               previous_pose, piece[0])
         out[first : last + 1] = piece
         previous_end, previous_pose = last, piece[-1]
-    out[previous_end:] = interpolate(previous_pose, np.asarray(end, dtype=np.float64),
-                                     demo.length - previous_end)
+    out[previous_end:] = bridge(demo.poses[previous_end:], previous_pose,
+                                np.asarray(end, dtype=np.float64))
     return Generation(out, demo.rate, delicate=tuple((s, e) for s, e, _ in segments),
                       events=tuple(segments))
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from experiments import (
+    baselines,  # noqa: F401  baselines
     coffee,  # noqa: F401  table-4.7
     jam,  # noqa: F401  fig-4.18
     pouring,  # noqa: F401  table-4.4, fig-4.8, fig-4.9
@@ -21,7 +22,7 @@ from experiments.registry import Experiment, RegistryError, registered
 
 #: The order ``list`` and ``all`` use (the dissertation's order), whatever the import order.
 ORDER = ("table-4.4", "fig-4.8", "fig-4.9", "table-4.5", "table-4.6", "table-4.7", "fig-4.18",
-    "robot-success")
+    "robot-success", "baselines")
 
 
 def names(tags: Iterable[str] = ()) -> tuple[str, ...]:

@@ -47,9 +47,10 @@ def atomic_write_text(path: Path, text: str) -> Path:
 
 def code_fingerprint(root: Path) -> str:
     """SHA-256 of the code and assets that shape results (``experiments``, ``deduction``,
-    ``sim`` sources and the MJCF files): cached task results of other code are not reused."""
+    ``baselines``, ``sim`` sources and the MJCF files): cached task results of other code are
+    not reused."""
     digest = hashlib.sha256()
-    files = [p for package in ("experiments", "deduction", "sim") for p in
+    files = [p for package in ("experiments", "deduction", "baselines", "sim") for p in
              sorted((root / package).rglob("*.py"))] + sorted((root / "assets").rglob("*.xml"))
     for path in files:
         digest.update(str(path.relative_to(root)).encode())

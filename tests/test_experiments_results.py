@@ -64,13 +64,16 @@ def test_partial_cache_round_trip_and_refuses_other_digests(tmp_path: Path):
 
 
 def test_code_fingerprint_follows_the_sources(tmp_path: Path):
-    for package in ("experiments", "deduction", "sim"):
+    for package in ("experiments", "deduction", "baselines", "sim"):
         (tmp_path / package).mkdir()
         (tmp_path / package / "a.py").write_text("x = 1\n")
     before = code_fingerprint(tmp_path)
     assert code_fingerprint(tmp_path) == before
     (tmp_path / "deduction" / "a.py").write_text("x = 2\n")
-    assert code_fingerprint(tmp_path) != before
+    changed = code_fingerprint(tmp_path)
+    assert changed != before
+    (tmp_path / "baselines" / "a.py").write_text("x = 2\n")  # the compared methods count too
+    assert code_fingerprint(tmp_path) != changed
 
 
 def test_config_json_is_written_last_and_lists_the_files(tmp_path: Path):

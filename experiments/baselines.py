@@ -1,0 +1,285 @@
+"""Baselines side by side: what a researcher would pick instead of the deduction, on the same
+tasks, splits and physical scoring.
+
+Every method of ``baselines`` (and the deduction through the same interface) is fitted on the
+training split of Table 4.4 (pouring), Table 4.7 (coffee) or Fig. 4.18 (jam), with the same
+seeds, environments and start and end poses, and on the redundant mixes of Table 4.5 (tested
+in two-vessel environments). For each test demonstration's environment it generates a
+trajectory; we report its DTW position error against that person (against all test people,
+and against those whose order equals the order the trajectory itself performs, judged from
+where it tilts), the physical outcome on the simulated RV-2A for the first ``executions``
+environments (moves lifted over the props, ``sim.world.clearance``, for every method that
+knows its delicate segments, and without the lift), whether the method's events name the
+right objects in the right order, and the fit and generate times.
+"""
+
+from __future__ import annotations
+
+import inspect
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from deduction import Demonstration
+from experiments import demos
+from experiments.analysis import expected_derived_order, merged_order, tilt_angle
+from experiments.baselines_report import reduce
+from experiments.coffee import split_key as coffee_key
+from experiments.demos import COFFEE_FIXED_JARS, pouring_seed, setting_seed
+from experiments.execution import execute_generated, intended_targets
+from experiments.paper import POURING_SETTINGS, setting_name
+from experiments.pouring import split_key as pouring_key
+from experiments.protocol import random_split
+from experiments.redundant import mix_key
+from experiments.registry import UNCHECKED, Experiment, register
+from experiments.tasks import Task, derived_seed, key_words
+
+NAME = "baselines"
+POUR_TILT_DEG = 60.0  # a pour: tilt over 60 deg (the people's pours peak at 115-125 deg)
+METHODS = ("deduction", "tp-gmm", "segment-dmp", "segment-dmp-oracle", "nearest-segments",
+           "nearest-raw")
+
+
+@dataclass(frozen=True)
+class BaselinesConfig:
+    """The comparison's sizes. ``profile`` is the demonstrators' people (None: the default
+    that ``experiments.demos`` uses; "lab" once the demonstrators have it)."""
+
+    seed: int = 0
+    profile: str | None = None
+    pouring: tuple[tuple[int, str], ...] = POURING_SETTINGS
+    pouring_count: int = 18
+    coffee_tasks: tuple[int, ...] = (1, 2)
+    coffee_count: int = 22
+    training: int = 8
+    repetitions: int = 5
+    jam_training: int = 10
+    jam_new: int = 5
+    mixes: tuple[tuple[int, int], ...] = ((1, 0), (1, 1), (2, 1), (2, 2))
+    mix_repetitions: int = 5
+    max_tests: int | None = None
+    executions: int = 3
+    tpgmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16, 20)
+    hmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16)
+
+
+def _setting_demos(setting: str, count: int, seed: int, profile: str | None
+                   ) -> tuple[Demonstration, ...]:
+    """A setting's demonstrations; with a ``profile`` the demonstrators are asked for it."""
+    if profile is None:
+        return demos.setting_demos(setting, count, seed)
+    task = demos.task_of(setting)
+    function = getattr(demos, task)
+    if "profile" not in inspect.signature(function).parameters:
+        raise ValueError(f"profile={profile!r}: experiments.demos.{task} has no profile "
+                         "option yet")
+    arguments = demos.SETTINGS[setting][1]
+    return function(*arguments.values(), count, seed, profile=profile)
+
+
+def _split_rng(experiment: str, key: str, seed: int) -> np.random.Generator:
+    """The generator that task ``key`` of ``experiment`` gets (so the splits are theirs)."""
+    return np.random.default_rng(np.random.SeedSequence(entropy=seed,
+                                                        spawn_key=key_words(experiment, key)))
+
+
+def make_tasks(config: BaselinesConfig) -> list[Task]:
+    """One task per split: every method fitted and evaluated on it."""
+    common = {"seed": config.seed, "training": config.training, "max_tests": config.max_tests,
+              "executions": config.executions, "profile": config.profile,
+              "tpgmm_states": list(config.tpgmm_states),
+              "hmm_states": list(config.hmm_states)}
+    tasks = []
+    for cups, order in config.pouring:
+        for rep in range(config.repetitions):
+            tasks.append(Task(NAME, f"{setting_name(cups, order)}/rep-{rep}",
+                              "experiments.baselines:baseline_split",
+                              {**common, "kind": "pouring", "cups": cups, "order": order,
+                               "count": config.pouring_count, "repetition": rep},
+                              config.seed))
+    for task in config.coffee_tasks:
+        for rep in range(config.repetitions):
+            tasks.append(Task(NAME, f"coffee-{task}/rep-{rep}",
+                              "experiments.baselines:baseline_split",
+                              {**common, "kind": "coffee", "task": task,
+                               "count": config.coffee_count, "repetition": rep}, config.seed))
+    if config.jam_training:
+        tasks.append(Task(NAME, "jam", "experiments.baselines:baseline_split",
+                          {**common, "kind": "jam", "training": config.jam_training,
+                           "new": config.jam_new}, config.seed))
+    for three, four in config.mixes:
+        for rep in range(config.mix_repetitions):
+            tasks.append(Task(NAME, f"redundant-{three}+{four}/rep-{rep}",
+                              "experiments.baselines:baseline_split",
+                              {**common, "kind": "redundant", "three": three, "four": four,
+                               "count": config.pouring_count, "repetition": rep},
+                              config.seed))
+    return tasks
+
+
+def _split(params: Mapping[str, Any], seed: int) -> dict[str, Any]:
+    """Training and test demonstrations of one split, exactly as the chapter-4 experiments
+    draw them."""
+    kind, profile, size = params["kind"], params["profile"], params["training"]
+    if kind == "pouring":
+        setting = f"pour-{params['cups']}-{params['order']}"
+        every = _setting_demos(setting, params["count"], pouring_seed(
+            seed, params["cups"], params["order"]), profile)
+        key = pouring_key(params["cups"], params["order"], size, params["repetition"])
+        train, rest = random_split(params["count"], size, _split_rng("table-4.4", key, seed))
+        return {"task": "pouring", "setting": setting, "train": [every[i] for i in train],
+                "test": [every[i] for i in rest], "background": ()}
+    if kind == "coffee":
+        setting = f"coffee-{params['task']}"
+        every = _setting_demos(setting, params["count"], setting_seed(seed, setting), profile)
+        key = coffee_key(params["task"], size, params["repetition"])
+        train, rest = random_split(params["count"], size, _split_rng("table-4.7", key, seed))
+        return {"task": "coffee", "setting": setting, "train": [every[i] for i in train],
+                "test": [every[i] for i in rest], "background": COFFEE_FIXED_JARS}
+    if kind == "jam":
+        return {"task": "jam", "setting": "jam",
+                "train": list(_setting_demos("jam", size, setting_seed(seed, "jam"), profile)),
+                "test": list(_setting_demos("jam", params["new"], derived_seed(
+                    seed, "jam new environments"), profile)), "background": ()}
+    mix = (params["three"], params["four"])
+    rng = _split_rng("table-4.5", mix_key(mix, params["repetition"]), seed)
+    train = demos.redundant(mix[0], mix[1], size, "same", rng)
+    test = _setting_demos("pour-2-same", params["count"], pouring_seed(seed, 2, "same"),
+                          profile)
+    return {"task": "pouring", "setting": f"redundant-{mix[0]}+{mix[1]}", "train": list(train),
+            "test": list(test), "background": (), "intended": ("B", "C")}
+
+
+def performed_order(poses: np.ndarray, objects: Mapping[str, Any]) -> tuple[str, ...]:
+    """The vessels a pouring trajectory pours into, in order, judged from the trajectory:
+    each run of samples tilted over ``POUR_TILT_DEG`` names the object nearest (xy) to the
+    tool there, consecutive repeats merged."""
+    tilted = tilt_angle(poses) > POUR_TILT_DEG
+    names = list(objects)
+    places = np.array([objects[n][:2] for n in names])
+    order = []
+    for index in np.flatnonzero(tilted):
+        nearest = names[int(np.argmin(np.linalg.norm(places - poses[index, :2], axis=1)))]
+        order.append(nearest)
+    return merged_order(order)
+
+
+def make_methods(params: Mapping[str, Any]) -> dict[str, Any]:
+    """The methods compared, by name."""
+    from baselines import (
+        DeductionMethod,
+        MimicGenMethod,
+        OracleSegmentDMPMethod,
+        RawNearestMethod,
+        SegmentDMPMethod,
+        TPGMMMethod,
+    )
+
+    return {"deduction": DeductionMethod(),
+            "tp-gmm": TPGMMMethod(candidates=tuple(params["tpgmm_states"])),
+            "segment-dmp": SegmentDMPMethod(states=tuple(params["hmm_states"])),
+            "segment-dmp-oracle": OracleSegmentDMPMethod(),
+            "nearest-segments": MimicGenMethod(), "nearest-raw": RawNearestMethod()}
+
+
+def largest_same_order(train: list[Demonstration]) -> list[Demonstration]:
+    """The largest group of training demonstrations sharing one ground-truth order (ties:
+    the order met first)."""
+    groups: dict[tuple[str, ...], list[Demonstration]] = {}
+    for demo in train:
+        groups.setdefault(expected_derived_order(demo.labels), []).append(demo)
+    return max(groups.values(), key=len)
+
+
+def _events_correct(events, split: Mapping[str, Any]) -> bool | None:
+    """Whether a generation's events name the task's objects in a right order."""
+    if events is None:
+        return None
+    named = merged_order([obj for _, _, obj in events])
+    if "intended" in split:
+        return named == split["intended"]
+    if split["setting"].endswith("arbitrary"):
+        targets = sorted(set(expected_derived_order(split["train"][0].labels)))
+        return sorted(named) == targets and len(named) == len(targets)
+    return named == expected_derived_order(split["train"][0].labels, split["background"])
+
+
+def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
+             params: Mapping[str, Any], rng: np.random.Generator) -> dict[str, Any]:
+    """Fit ``method`` on ``train``, generate for every test environment, compare, execute."""
+    from deduction import dtw_position_error
+
+    began = time.perf_counter()
+    model = method.fit(train)
+    fit_seconds = time.perf_counter() - began
+    tests = split["test"][: params["max_tests"]] if params["max_tests"] is not None \
+        else split["test"]
+    errors, same_order, events_ok, generate_seconds, runs = [], [], [], [], []
+    for number, human in enumerate(tests):
+        began = time.perf_counter()
+        generation = method.generate(model, dict(human.objects), np.array(human.poses[0]),
+                                     np.array(human.poses[-1]))
+        generate_seconds.append(time.perf_counter() - began)
+        error = float(dtw_position_error(generation.poses[:, :3], human.poses[:, :3]))
+        errors.append(error)
+        if split["task"] == "pouring":
+            performed = performed_order(generation.poses, human.objects)
+            same_order.append(performed == expected_derived_order(human.labels))
+        else:
+            same_order.append(True)  # one order per task: every test person
+        events_ok.append(_events_correct(generation.events, split))
+        if number < params["executions"]:
+            runs.append(_execute(split["task"], human, generation, rng))
+    return {"errors": errors, "same_order": same_order, "events_correct": events_ok,
+            "fit_seconds": fit_seconds, "generate_seconds": float(np.mean(generate_seconds)),
+            "runs": runs}
+
+
+def _execute(task: str, human: Demonstration, generation, rng: np.random.Generator
+             ) -> dict[str, Any]:
+    """The generation on the robot as generated, and lifted when it has delicate segments."""
+    objects, targets = dict(human.objects), intended_targets(task, human)
+    plain = execute_generated(task, objects, generation.poses, generation.rate, targets, rng)
+    run = {"success": bool(plain["success"]), "reason": plain["reason"]}
+    if generation.delicate:
+        lifted = execute_generated(task, objects, generation.poses, generation.rate, targets,
+                                   rng, delicate=list(generation.delicate))
+        run.update(lifted_success=bool(lifted["success"]), lifted_reason=lifted["reason"])
+    return run
+
+
+def baseline_split(params: dict[str, Any], rng: np.random.Generator) -> dict[str, Any]:
+    """Every method on one split (TP-GMM also on the largest same-order subset of
+    arbitrary-order training data)."""
+    from experiments.protocol import _warm_up
+
+    _warm_up()  # numba compiled before the deduction's fit is timed
+    split = _split(params, int(params["seed"]))
+    results = {}
+    for name, method in make_methods(params).items():
+        results[name] = evaluate(method, split["train"], split, params, rng)
+    if split["setting"].endswith("arbitrary"):
+        subset = largest_same_order(split["train"])
+        results["tp-gmm (largest same-order subset)"] = (
+            evaluate(make_methods(params)["tp-gmm"], subset, split, params, rng)
+            if len(subset) >= 2 else None)
+    return {"setting": split["setting"], "methods": results,
+            "training": len(split["train"])}
+
+
+register(Experiment(
+    name=NAME,
+    summary="baselines (TP-GMM, segment+DMP, nearest demonstration) beside the deduction",
+    full=BaselinesConfig(),
+    quick=BaselinesConfig(pouring=((2, "same"), (2, "arbitrary")), pouring_count=6,
+                          coffee_tasks=(), training=4, repetitions=1, jam_training=0,
+                          mixes=(), max_tests=2, executions=1, tpgmm_states=(4, 6, 8),
+                          hmm_states=(4, 6, 8)),
+    make_tasks=make_tasks,
+    reduce=reduce,
+    tags=frozenset({"baselines", "robot", "table", "timing"}),
+    tolerances={"fit_s": UNCHECKED, "generate_s": UNCHECKED},
+))
