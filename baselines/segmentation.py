@@ -9,6 +9,7 @@ demonstrations.
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 
 import numpy as np
@@ -21,6 +22,9 @@ Run = tuple[int, int, str]
 VELOCITY_TIME = 0.3  # s: velocity (m/s) times this is a length comparable to the positions
 MIN_COVARIANCE = 1e-5  # m^2 (3 mm): floor of the HMM's diagonal covariances
 HMM_ITERATIONS = 100
+# hmmlearn logs a warning for every EM step that lowers the likelihood by rounding (seen
+# here on every fit); the fitted model is kept either way, so only errors are shown.
+logging.getLogger("hmmlearn.base").setLevel(logging.ERROR)
 
 
 def features(demo: Demonstration, names: Sequence[str]) -> np.ndarray:

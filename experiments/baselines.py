@@ -27,18 +27,17 @@ from deduction import Demonstration
 from experiments import demos
 from experiments.analysis import expected_derived_order, merged_order, tilt_angle
 from experiments.baselines_report import reduce
-from experiments.coffee import split_key as coffee_key
 from experiments.demos import COFFEE_FIXED_JARS, pouring_seed, setting_seed
 from experiments.execution import execute_generated, intended_targets
 from experiments.paper import POURING_SETTINGS, setting_name
-from experiments.pouring import split_key as pouring_key
 from experiments.protocol import random_split
-from experiments.redundant import mix_key
 from experiments.registry import UNCHECKED, Experiment, register
 from experiments.tasks import Task, derived_seed, key_words
 
 NAME = "baselines"
 POUR_TILT_DEG = 60.0  # a pour: tilt over 60 deg (the people's pours peak at 115-125 deg)
+POUR_REACH = 0.09  # m: the vessel poured into lies 7-10 cm along the tilted tool's +z axis
+# from the tool frame (measured on the virtual people's pours)
 METHODS = ("deduction", "tp-gmm", "segment-dmp", "segment-dmp-oracle", "nearest-segments",
            "nearest-raw")
 
@@ -78,6 +77,24 @@ def _setting_demos(setting: str, count: int, seed: int, profile: str | None
                          "option yet")
     arguments = demos.SETTINGS[setting][1]
     return function(*arguments.values(), count, seed, profile=profile)
+
+
+# The task keys of the experiments whose splits these are (experiments.pouring.split_key,
+# experiments.coffee.split_key, experiments.redundant.mix_key; only the catalog imports
+# experiment modules, and tests/test_experiments_baselines.py checks the keys agree).
+def pouring_key(cups: int, order: str, size: int, repetition: int) -> str:
+    """A table-4.4 / fig-4.8 split's task key."""
+    return f"{setting_name(cups, order)}/train-{size}/rep-{repetition}"
+
+
+def coffee_key(task: int, size: int, repetition: int) -> str:
+    """A table-4.7 split's task key."""
+    return f"coffee-{task}/train-{size}/rep-{repetition}"
+
+
+def mix_key(mix: tuple[int, int], test: int) -> str:
+    """A table-4.5 test's task key."""
+    return f"three-{mix[0]}-four-{mix[1]}/test-{test}"
 
 
 def _split_rng(experiment: str, key: str, seed: int) -> np.random.Generator:
@@ -155,16 +172,19 @@ def _split(params: Mapping[str, Any], seed: int) -> dict[str, Any]:
 
 def performed_order(poses: np.ndarray, objects: Mapping[str, Any]) -> tuple[str, ...]:
     """The vessels a pouring trajectory pours into, in order, judged from the trajectory:
-    each run of samples tilted over ``POUR_TILT_DEG`` names the object nearest (xy) to the
-    tool there, consecutive repeats merged."""
-    tilted = tilt_angle(poses) > POUR_TILT_DEG
+    every sample tilted over ``POUR_TILT_DEG`` names the object nearest (xy) to the point
+    ``POUR_REACH`` along the tool's +z axis, consecutive repeats merged."""
+    from scipy.spatial.transform import Rotation
+
+    tilted = np.flatnonzero(tilt_angle(poses) > POUR_TILT_DEG)
+    if not tilted.size:
+        return ()
+    axis = Rotation.from_quat(poses[tilted, 3:], scalar_first=True).apply([0.0, 0.0, 1.0])
+    spout = poses[tilted, :2] + POUR_REACH * axis[:, :2]
     names = list(objects)
     places = np.array([objects[n][:2] for n in names])
-    order = []
-    for index in np.flatnonzero(tilted):
-        nearest = names[int(np.argmin(np.linalg.norm(places - poses[index, :2], axis=1)))]
-        order.append(nearest)
-    return merged_order(order)
+    nearest = np.argmin(np.linalg.norm(places[None] - spout[:, None], axis=2), axis=1)
+    return merged_order([names[i] for i in nearest])
 
 
 def make_methods(params: Mapping[str, Any]) -> dict[str, Any]:

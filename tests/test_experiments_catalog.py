@@ -56,7 +56,7 @@ def _cycle(graph: dict[str, set[str]], ignore: set[str]) -> list[str] | None:
     return None
 
 
-@pytest.mark.parametrize("package", ["experiments", "sim", "deduction"])
+@pytest.mark.parametrize("package", ["experiments", "sim", "deduction", "baselines"])
 def test_no_module_imports_its_way_back(package: str) -> None:
     packages = {name for name in _graph(package) if (ROOT / name.replace(".", "/")).is_dir()}
     assert _cycle(_graph(package), ignore=packages) is None
@@ -64,7 +64,8 @@ def test_no_module_imports_its_way_back(package: str) -> None:
 
 def test_only_the_catalog_imports_the_experiment_modules() -> None:
     experiment_modules = {"experiments." + n for n in
-                          ("coffee", "jam", "pouring", "redundant", "robot_success", "table_4_6")}
+                          ("baselines", "coffee", "jam", "pouring", "redundant", "robot_success",
+                           "table_4_6")}
     importers = {name for name, imported in _graph("experiments").items()
                  if imported & experiment_modules}
     assert importers == {"experiments.catalog"}
