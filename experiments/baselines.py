@@ -229,33 +229,45 @@ def _events_correct(events, split: Mapping[str, Any]) -> bool | None:
 
 def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
              params: Mapping[str, Any], rng: np.random.Generator) -> dict[str, Any]:
-    """Fit ``method`` on ``train``, generate for every test environment, compare, execute."""
+    """Fit ``method`` on ``train``, generate for every test environment, compare, execute.
+
+    A method that cannot fit or generate (too few samples, a singular model) is a result,
+    not a crash: its evaluation keeps the message under ``"failed"`` and no comparisons.
+    """
     from deduction import dtw_position_error
 
-    began = time.perf_counter()
-    model = method.fit(train)
-    fit_seconds = time.perf_counter() - began
+    evaluation: dict[str, Any] = {"errors": [], "same_order": [], "events_correct": [],
+                                  "fit_seconds": float("nan"), "generate_seconds": float("nan"),
+                                  "runs": [], "failed": ""}
     tests = split["test"][: params["max_tests"]] if params["max_tests"] is not None \
         else split["test"]
-    errors, same_order, events_ok, generate_seconds, runs = [], [], [], [], []
-    for number, human in enumerate(tests):
+    try:
         began = time.perf_counter()
-        generation = method.generate(model, dict(human.objects), np.array(human.poses[0]),
-                                     np.array(human.poses[-1]))
-        generate_seconds.append(time.perf_counter() - began)
-        error = float(dtw_position_error(generation.poses[:, :3], human.poses[:, :3]))
-        errors.append(error)
+        model = method.fit(train)
+        evaluation["fit_seconds"] = time.perf_counter() - began
+        generations, seconds = [], []
+        for human in tests:
+            began = time.perf_counter()
+            generations.append(method.generate(model, dict(human.objects),
+                                               np.array(human.poses[0]),
+                                               np.array(human.poses[-1])))
+            seconds.append(time.perf_counter() - began)
+    except (ValueError, np.linalg.LinAlgError) as error:
+        evaluation["failed"] = f"{method.name}: {error}"
+        return evaluation
+    evaluation["generate_seconds"] = float(np.mean(seconds)) if seconds else float("nan")
+    for number, (human, generation) in enumerate(zip(tests, generations, strict=True)):
+        evaluation["errors"].append(float(dtw_position_error(generation.poses[:, :3],
+                                                             human.poses[:, :3])))
         if split["task"] == "pouring":
             performed = performed_order(generation.poses, human.objects)
-            same_order.append(performed == expected_derived_order(human.labels))
+            evaluation["same_order"].append(performed == expected_derived_order(human.labels))
         else:
-            same_order.append(True)  # one order per task: every test person
-        events_ok.append(_events_correct(generation.events, split))
+            evaluation["same_order"].append(True)  # one order per task: every test person
+        evaluation["events_correct"].append(_events_correct(generation.events, split))
         if number < params["executions"]:
-            runs.append(_execute(split["task"], human, generation, rng))
-    return {"errors": errors, "same_order": same_order, "events_correct": events_ok,
-            "fit_seconds": fit_seconds, "generate_seconds": float(np.mean(generate_seconds)),
-            "runs": runs}
+            evaluation["runs"].append(_execute(split["task"], human, generation, rng))
+    return evaluation
 
 
 def _execute(task: str, human: Demonstration, generation, rng: np.random.Generator

@@ -65,10 +65,12 @@ def method_record(setting: str, method: str, evaluations: Sequence[Mapping[str, 
     events = [ok for ev in evaluations for ok in ev["events_correct"] if ok is not None]
     runs = [r for ev in evaluations for r in ev["runs"]]
     lifted = [r["lifted_success"] for r in runs if "lifted_success" in r]
-    failures = [r["reason"] for r in runs if not r["success"]]
+    failures = ([ev["failed"] for ev in evaluations if ev.get("failed")]
+                + [r["reason"] for r in runs if not r["success"]])
+    fitted = [ev for ev in evaluations if not ev.get("failed")]
     return {
         "setting": setting, "condition": condition_of(setting), "method": method,
-        "splits": len(evaluations),
+        "splits": len(evaluations), "failed_splits": len(evaluations) - len(fitted),
         "error_all_m": mean_all, "error_all_lo": lo_all, "error_all_hi": hi_all,
         "comparisons_all": len(errors),
         "error_own_order_m": mean_own, "error_own_order_lo": lo_own,
@@ -79,8 +81,9 @@ def method_record(setting: str, method: str, evaluations: Sequence[Mapping[str, 
             "lifted_rate_hi": None}),
         "events_correct": sum(events) if events else None,
         "events_checked": len(events) if events else None,
-        "fit_s": float(np.mean([ev["fit_seconds"] for ev in evaluations])),
-        "generate_s": float(np.mean([ev["generate_seconds"] for ev in evaluations])),
+        "fit_s": float(np.mean([ev["fit_seconds"] for ev in fitted])) if fitted else None,
+        "generate_s": (float(np.mean([ev["generate_seconds"] for ev in fitted]))
+                       if fitted else None),
         "first_failure": failures[0] if failures else "",
     }
 
@@ -167,6 +170,8 @@ def reduce(config: Any, results: Mapping[str, Any]) -> Outcome:
         "methods that know their delicate segments (deduction, segment families, nearest "
         "with segments). Rates carry Wilson 95 % intervals. events_correct: generations "
         "whose events name the right objects in a right order (methods that name events). "
+        "failed_splits: splits where the method could not fit or generate (first_failure "
+        "says why). "
         "fit_s, generate_s: wall time here (not compared). Demonstrators' profile: "
         f"{config.profile or 'default'}.")
     summary = {f"{r['setting']} {r['method']}": (

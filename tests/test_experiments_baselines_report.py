@@ -31,12 +31,15 @@ def test_records_pool_the_splits_of_a_setting_and_keep_own_order_errors_apart():
             "m": _evaluation([0.1, 0.3], [True, False], [run])}},
         "s/rep-1": {"setting": "pour-2-arbitrary", "methods": {
             "m": _evaluation([0.2], [True], []), "tp-gmm (largest same-order subset)": None}},
+        "s/rep-2": {"setting": "pour-2-arbitrary", "methods": {
+            "m": {**_evaluation([], [], []), "failed": "m: too few samples"}}},
     }
     (row,) = records(results)
     assert row["comparisons_all"] == 3 and row["error_all_m"] == pytest.approx(0.2)
     assert row["comparisons_own_order"] == 2 and row["error_own_order_m"] == pytest.approx(0.15)
     assert (row["successes"], row["executions"]) == (0, 1)
     assert (row["lifted_successes"], row["lifted_executions"]) == (1, 1)
-    assert row["first_failure"] == "B got 0/10" and row["splits"] == 2
+    assert row["first_failure"] == "m: too few samples"
+    assert (row["splits"], row["failed_splits"]) == (3, 1)
     assert condition_of("redundant-2+1").startswith("redundant 2+1")
     assert condition_of("pour-3-same") == "same order"
