@@ -34,12 +34,17 @@ class Generation:
         Inclusive sample ranges that act on an object (None: the method has no such notion).
     events : tuple of (start, end, object) or None
         The objects the method believes it acts on, in order (None: it names none).
+    source : int or None
+        Index of the training demonstration whose timeline the trajectory follows (the
+        deduction's V*, the nearest demonstration), so an evaluation can read that
+        demonstration's ground-truth labels beside the events; None when there is none.
     """
 
     poses: np.ndarray
     rate: float
     delicate: tuple[tuple[int, int], ...] | None = None
     events: tuple[SegmentTuple, ...] | None = None
+    source: int | None = None
 
     def __post_init__(self) -> None:
         poses = np.asarray(self.poses, dtype=np.float64)
@@ -89,4 +94,5 @@ class DeductionMethod:
         return Generation(
             poses, model.validating.rate,
             delicate=tuple((int(s.start), int(s.end)) for s in model.segments),
-            events=tuple((int(e.start), int(e.end), str(e.obj)) for e in model.events))
+            events=tuple((int(e.start), int(e.end), str(e.obj)) for e in model.events),
+            source=int(model.validating_index))

@@ -79,12 +79,15 @@ class MimicGenMethod:
 
     def generate(self, model: tuple[Demonstration, ...], objects: Objects, start: np.ndarray,
                  end: np.ndarray) -> Generation:
-        demo = model[nearest_index(model, objects)]
-        return replay_segments(demo, labelled_segments(demo), objects, start, end)
+        index = nearest_index(model, objects)
+        demo = model[index]
+        return replay_segments(demo, labelled_segments(demo), objects, start, end,
+                               source=index)
 
 
 def replay_segments(demo: Demonstration, segments: Sequence[SegmentTuple], objects: Objects,
-                    start: np.ndarray, end: np.ndarray) -> Generation:
+                    start: np.ndarray, end: np.ndarray, source: int | None = None
+                    ) -> Generation:
     """``demo`` with every segment moved by its object into ``objects`` (the background
     stays), joined by the recorded moves bent to meet them (:func:`bridge`); from pose
     ``start`` to pose ``end``."""
@@ -105,7 +108,7 @@ def replay_segments(demo: Demonstration, segments: Sequence[SegmentTuple], objec
     out[previous_end:] = bridge(demo.poses[previous_end:], previous_pose,
                                 np.asarray(end, dtype=np.float64))
     return Generation(out, demo.rate, delicate=tuple((s, e) for s, e, _ in segments),
-                      events=tuple(segments))
+                      events=tuple(segments), source=source)
 
 
 @dataclass(frozen=True)
@@ -119,5 +122,5 @@ class RawNearestMethod:
 
     def generate(self, model: tuple[Demonstration, ...], objects: Objects, start: np.ndarray,
                  end: np.ndarray) -> Generation:
-        demo = model[nearest_index(model, objects)]
-        return Generation(np.array(demo.poses), demo.rate)
+        index = nearest_index(model, objects)
+        return Generation(np.array(model[index].poses), model[index].rate, source=index)

@@ -142,7 +142,8 @@ def reproduce(model: SegmentModel, objects: Objects, start: np.ndarray, end: np.
         if key in model.delicate:
             delicate.append((first, last))
             events.append((first, last, frame))
-    return Generation(out, demo.rate, delicate=tuple(delicate), events=tuple(events))
+    return Generation(out, demo.rate, delicate=tuple(delicate), events=tuple(events),
+                      source=index)
 
 
 @dataclass(frozen=True)

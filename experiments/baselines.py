@@ -25,7 +25,12 @@ import numpy as np
 
 from deduction import Demonstration
 from experiments import demos
-from experiments.analysis import expected_derived_order, merged_order, tilt_angle
+from experiments.analysis import (
+    derived_order,
+    expected_derived_order,
+    merged_order,
+    tilt_angle,
+)
 from experiments.baselines_report import reduce
 from experiments.demos import COFFEE_FIXED_JARS, pouring_seed, setting_seed
 from experiments.execution import execute_generated, intended_targets
@@ -38,6 +43,7 @@ NAME = "baselines"
 POUR_TILT_DEG = 60.0  # a pour: tilt over 60 deg (the people's pours peak at 115-125 deg)
 POUR_REACH = 0.09  # m: the vessel poured into lies 7-10 cm along the tilted tool's +z axis
 # from the tool frame (measured on the virtual people's pours)
+MIN_POUR_S = 0.2  # s: shorter tilts are passing swings, not pours
 METHODS = ("deduction", "tp-gmm", "segment-dmp", "segment-dmp-oracle", "nearest-segments",
            "nearest-raw")
 
@@ -170,21 +176,28 @@ def _split(params: Mapping[str, Any], seed: int) -> dict[str, Any]:
             "test": list(test), "background": (), "intended": ("B", "C")}
 
 
-def performed_order(poses: np.ndarray, objects: Mapping[str, Any]) -> tuple[str, ...]:
+def performed_order(poses: np.ndarray, objects: Mapping[str, Any], rate: float
+                    ) -> tuple[str, ...]:
     """The vessels a pouring trajectory pours into, in order, judged from the trajectory:
-    every sample tilted over ``POUR_TILT_DEG`` names the object nearest (xy) to the point
-    ``POUR_REACH`` along the tool's +z axis, consecutive repeats merged."""
+    each run of at least ``MIN_POUR_S`` tilted over ``POUR_TILT_DEG`` names the object
+    nearest (xy) to the point ``POUR_REACH`` along the tool's +z axis at most of its samples;
+    consecutive repeats merged."""
     from scipy.spatial.transform import Rotation
 
-    tilted = np.flatnonzero(tilt_angle(poses) > POUR_TILT_DEG)
-    if not tilted.size:
+    tilted = tilt_angle(poses) > POUR_TILT_DEG
+    if not tilted.any():
         return ()
-    axis = Rotation.from_quat(poses[tilted, 3:], scalar_first=True).apply([0.0, 0.0, 1.0])
-    spout = poses[tilted, :2] + POUR_REACH * axis[:, :2]
+    axis = Rotation.from_quat(poses[:, 3:], scalar_first=True).apply([0.0, 0.0, 1.0])
+    spout = poses[:, :2] + POUR_REACH * axis[:, :2]
     names = list(objects)
     places = np.array([objects[n][:2] for n in names])
     nearest = np.argmin(np.linalg.norm(places[None] - spout[:, None], axis=2), axis=1)
-    return merged_order([names[i] for i in nearest])
+    edges = np.flatnonzero(np.diff(np.r_[0, tilted.astype(int), 0]))
+    order = []
+    for first, stop in zip(edges[::2], edges[1::2], strict=True):
+        if stop - first >= MIN_POUR_S * rate:
+            order.append(names[int(np.bincount(nearest[first:stop]).argmax())])
+    return merged_order(order)
 
 
 def make_methods(params: Mapping[str, Any]) -> dict[str, Any]:
@@ -214,17 +227,23 @@ def largest_same_order(train: list[Demonstration]) -> list[Demonstration]:
     return max(groups.values(), key=len)
 
 
-def _events_correct(events, split: Mapping[str, Any]) -> bool | None:
-    """Whether a generation's events name the task's objects in a right order."""
-    if events is None:
+def _events_correct(generation: Any, split: Mapping[str, Any]) -> bool | None:
+    """Whether a generation's events name the task's objects in a right order: the events
+    covering a ground-truth action of the demonstration whose timeline the trajectory
+    follows (``analysis.derived_order``, as "intention found" everywhere), against the
+    task's order (any order of the targets for arbitrary-order pouring; B, C for a mix)."""
+    from deduction import Segment
+
+    if generation.events is None or generation.source is None:
         return None
-    named = merged_order([obj for _, _, obj in events])
+    source = split["train"][generation.source]
+    named = derived_order([Segment(*event) for event in generation.events], source.labels)
     if "intended" in split:
         return named == split["intended"]
+    expected = expected_derived_order(source.labels, split["background"])
     if split["setting"].endswith("arbitrary"):
-        targets = sorted(set(expected_derived_order(split["train"][0].labels)))
-        return sorted(named) == targets and len(named) == len(targets)
-    return named == expected_derived_order(split["train"][0].labels, split["background"])
+        return sorted(named) == sorted(expected) and len(set(named)) == len(named)
+    return named == expected
 
 
 def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
@@ -260,11 +279,11 @@ def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
         evaluation["errors"].append(float(dtw_position_error(generation.poses[:, :3],
                                                              human.poses[:, :3])))
         if split["task"] == "pouring":
-            performed = performed_order(generation.poses, human.objects)
+            performed = performed_order(generation.poses, human.objects, generation.rate)
             evaluation["same_order"].append(performed == expected_derived_order(human.labels))
         else:
             evaluation["same_order"].append(True)  # one order per task: every test person
-        evaluation["events_correct"].append(_events_correct(generation.events, split))
+        evaluation["events_correct"].append(_events_correct(generation, split))
         if number < params["executions"]:
             evaluation["runs"].append(_execute(split["task"], human, generation, rng))
     return evaluation

@@ -32,8 +32,10 @@ def test_performed_order_reads_the_pours_of_a_virtual_person():
     people = demonstrate(targets=("B", "C", "D"), order="arbitrary", count=3,
                          rng=np.random.default_rng(5))
     for person in people:
-        assert baselines.performed_order(np.asarray(person.poses), person.objects) == \
-            expected_derived_order(person.labels)
+        assert baselines.performed_order(np.asarray(person.poses), person.objects,
+                                         person.rate) == expected_derived_order(person.labels)
+    still = np.tile([0.3, 0.0, 0.2, 1.0, 0.0, 0.0, 0.0], (30, 1))
+    assert baselines.performed_order(still, people[0].objects, 30.0) == ()
 
 
 def test_largest_same_order_and_the_profile_field():
@@ -65,3 +67,19 @@ def test_a_split_runs_every_method_and_reduces_to_a_row_each():
     outcome = baselines.reduce(catalog.get("baselines").quick, {"a": result})
     assert outcome.table.column("method")[: len(baselines.METHODS)] == list(baselines.METHODS)
     assert set(outcome.figures) == {"bars-pouring"}
+
+
+def test_the_redundant_split_draws_table_4_5s_demonstrations_and_tests_in_two_vessels():
+    experiment = catalog.get("table-4.5")
+    config = experiment.quick
+    task = experiment.make_tasks(config)[0]
+    from experiments.demos import redundant as draw
+
+    expected = draw(config.mixes[0][0], config.mixes[0][1], config.total, config.order,
+                    task.rng())
+    params = {"kind": "redundant", "three": config.mixes[0][0], "four": config.mixes[0][1],
+              "training": config.total, "count": 3, "repetition": 0, "profile": None}
+    split = baselines._split(params, config.seed)
+    assert [d.poses.tobytes() for d in split["train"]] == [d.poses.tobytes() for d in expected]
+    assert split["intended"] == ("B", "C")
+    assert all(expected_derived_order(d.labels) == ("B", "C") for d in split["test"])
