@@ -35,6 +35,7 @@ def test_the_deduction_adapter_returns_the_deductions_trajectory_and_events():
     np.testing.assert_allclose(generation.poses, expected)
     assert generation.delicate == tuple((s.start, s.end) for s in model.segments)
     assert [e[2] for e in generation.events] == [e.obj for e in model.events]
+    assert generation.source == model.validating_index
 
 
 def test_a_generation_refuses_bad_poses_and_normalises_quaternions():

@@ -37,6 +37,7 @@ def test_segments_move_with_their_objects_in_a_new_environment():
                                        np.asarray(demo.objects[obj]), np.asarray(new[obj]))
         np.testing.assert_allclose(generation.poses[first : last + 1], expected, atol=1e-9)
     assert generation.delicate == tuple((s, e) for s, e, _ in generation.events)
+    assert generation.source == index
 
 
 def test_a_bridge_meets_new_ends_and_keeps_the_recorded_shape_between():
