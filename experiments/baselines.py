@@ -255,15 +255,16 @@ def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
     """
     from deduction import dtw_position_error
 
+    # wall times under "seconds" (the suite's determinism check skips that key)
     evaluation: dict[str, Any] = {"errors": [], "same_order": [], "events_correct": [],
-                                  "fit_seconds": float("nan"), "generate_seconds": float("nan"),
+                                  "seconds": {"fit": float("nan"), "generate": float("nan")},
                                   "runs": [], "failed": ""}
     tests = split["test"][: params["max_tests"]] if params["max_tests"] is not None \
         else split["test"]
     try:
         began = time.perf_counter()
         model = method.fit(train)
-        evaluation["fit_seconds"] = time.perf_counter() - began
+        evaluation["seconds"]["fit"] = time.perf_counter() - began
         generations, seconds = [], []
         for human in tests:
             began = time.perf_counter()
@@ -274,7 +275,7 @@ def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
     except (ValueError, np.linalg.LinAlgError) as error:
         evaluation["failed"] = f"{method.name}: {error}"
         return evaluation
-    evaluation["generate_seconds"] = float(np.mean(seconds)) if seconds else float("nan")
+    evaluation["seconds"]["generate"] = float(np.mean(seconds)) if seconds else float("nan")
     for number, (human, generation) in enumerate(zip(tests, generations, strict=True)):
         evaluation["errors"].append(float(dtw_position_error(generation.poses[:, :3],
                                                              human.poses[:, :3])))

@@ -81,11 +81,14 @@ def method_record(setting: str, method: str, evaluations: Sequence[Mapping[str, 
             "lifted_rate_hi": None}),
         "events_correct": sum(events) if events else None,
         "events_checked": len(events) if events else None,
-        "fit_s": float(np.mean([ev["fit_seconds"] for ev in fitted])) if fitted else None,
-        "generate_s": (float(np.mean([ev["generate_seconds"] for ev in fitted]))
-                       if fitted else None),
+        "fit_s": _mean_time(fitted, "fit"), "generate_s": _mean_time(fitted, "generate"),
         "first_failure": failures[0] if failures else "",
     }
+
+
+def _mean_time(evaluations: Sequence[Mapping[str, Any]], what: str) -> float | None:
+    times = [ev["seconds"][what] for ev in evaluations if np.isfinite(ev["seconds"][what])]
+    return float(np.mean(times)) if times else None
 
 
 def records(results: Mapping[str, Any]) -> list[dict[str, Any]]:
@@ -109,6 +112,16 @@ def _family(setting: str) -> str:
     return setting
 
 
+def _shown_rate(row: Mapping[str, Any] | None) -> tuple[float, list[float]]:
+    """The success rate a bar shows (lifted where the method has delicate segments) and its
+    Wilson interval as error-bar lengths; nan without executions."""
+    if row is None or not row["executions"]:
+        return np.nan, [0.0, 0.0]
+    prefix = "lifted_" if row["lifted_executions"] else ""
+    rate = row[f"{prefix}successes"] / row[f"{prefix}executions"]
+    return rate, [rate - row[f"{prefix}rate_lo"], row[f"{prefix}rate_hi"] - rate]
+
+
 def bar_figure(rows: Sequence[Mapping[str, Any]], family: str):
     """Grouped bars for one task family: DTW error (all test people) and robot success
     (lifted where the method has delicate segments) per setting and method."""
@@ -122,7 +135,7 @@ def bar_figure(rows: Sequence[Mapping[str, Any]], family: str):
     figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(max(6, 1.6 * len(settings) + 3), 7))
     width = 0.8 / len(methods)
     for m, method in enumerate(methods):
-        errors, rates, spans = [], [], []
+        errors, spans, rates, rate_spans = [], [], [], []
         for setting in settings:
             row = next((r for r in rows if r["setting"] == setting and r["method"] == method),
                        None)
@@ -130,19 +143,16 @@ def bar_figure(rows: Sequence[Mapping[str, Any]], family: str):
             errors.append(np.nan if value is None else value)
             spans.append([0.0, 0.0] if value is None else
                          [value - row["error_all_lo"], row["error_all_hi"] - value])
-            if row is None or not row["executions"]:
-                rates.append(np.nan)
-            elif row["lifted_executions"]:
-                rates.append(row["lifted_successes"] / row["lifted_executions"])
-            else:
-                rates.append(row["successes"] / row["executions"])
+            rate, span = _shown_rate(row)
+            rates.append(rate)
+            rate_spans.append(span)
         x = np.arange(len(settings)) + (m - (len(methods) - 1) / 2) * width
         top.bar(x, errors, width, yerr=np.array(spans).T, label=method, capsize=2)
-        bottom.bar(x, rates, width, label=method)
+        bottom.bar(x, rates, width, yerr=np.array(rate_spans).T, label=method, capsize=2)
     for axes in (top, bottom):
         axes.set_xticks(np.arange(len(settings)), settings)
     top.set_ylabel("DTW position error (m)")
-    bottom.set_ylabel("success on the RV-2A")
+    bottom.set_ylabel("success on the RV-2A (Wilson 95 %)")
     bottom.set_ylim(0, 1.05)
     top.legend(fontsize=7, ncol=3)
     top.set_title(f"baselines, {family}: error (95 % bootstrap) and robot success")

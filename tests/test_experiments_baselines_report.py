@@ -21,7 +21,7 @@ def test_bootstrap_interval_brackets_the_mean_and_is_reproducible():
 
 def _evaluation(errors, same, runs):
     return {"errors": errors, "same_order": same, "events_correct": [True] * len(errors),
-            "fit_seconds": 1.0, "generate_seconds": 0.1, "runs": runs}
+            "seconds": {"fit": 1.0, "generate": 0.1}, "runs": runs}
 
 
 def test_records_pool_the_splits_of_a_setting_and_keep_own_order_errors_apart():
