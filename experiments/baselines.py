@@ -332,6 +332,6 @@ register(Experiment(
                           hmm_states=(4, 6, 8)),
     make_tasks=make_tasks,
     reduce=reduce,
-    tags=frozenset({"baselines", "robot", "table", "timing"}),
+    tags=frozenset({"baselines", "robot", "table"}),
     tolerances={"fit_s": UNCHECKED, "generate_s": UNCHECKED},
 ))
