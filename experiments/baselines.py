@@ -15,7 +15,6 @@ right objects in the right order, and the fit and generate times.
 
 from __future__ import annotations
 
-import inspect
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -24,7 +23,6 @@ from typing import Any
 import numpy as np
 
 from deduction import Demonstration
-from experiments import demos
 from experiments.analysis import (
     derived_order,
     expected_derived_order,
@@ -32,12 +30,11 @@ from experiments.analysis import (
     tilt_angle,
 )
 from experiments.baselines_report import reduce
-from experiments.demos import COFFEE_FIXED_JARS, pouring_seed, setting_seed
+from experiments.baselines_splits import split_of
 from experiments.execution import execute_generated, intended_targets
 from experiments.paper import POURING_SETTINGS, setting_name
-from experiments.protocol import random_split
 from experiments.registry import UNCHECKED, Experiment, register
-from experiments.tasks import Task, derived_seed, key_words
+from experiments.tasks import Task
 
 NAME = "baselines"
 POUR_TILT_DEG = 60.0  # a pour: tilt over 60 deg (the people's pours peak at 115-125 deg)
@@ -69,44 +66,6 @@ class BaselinesConfig:
     executions: int = 3
     tpgmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16, 20)
     hmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16)
-
-
-def _setting_demos(setting: str, count: int, seed: int, profile: str | None
-                   ) -> tuple[Demonstration, ...]:
-    """A setting's demonstrations; with a ``profile`` the demonstrators are asked for it."""
-    if profile is None:
-        return demos.setting_demos(setting, count, seed)
-    task = demos.task_of(setting)
-    function = getattr(demos, task)
-    if "profile" not in inspect.signature(function).parameters:
-        raise ValueError(f"profile={profile!r}: experiments.demos.{task} has no profile "
-                         "option yet")
-    arguments = demos.SETTINGS[setting][1]
-    return function(*arguments.values(), count, seed, profile=profile)
-
-
-# The task keys of the experiments whose splits these are (experiments.pouring.split_key,
-# experiments.coffee.split_key, experiments.redundant.mix_key; only the catalog imports
-# experiment modules, and tests/test_experiments_baselines.py checks the keys agree).
-def pouring_key(cups: int, order: str, size: int, repetition: int) -> str:
-    """A table-4.4 / fig-4.8 split's task key."""
-    return f"{setting_name(cups, order)}/train-{size}/rep-{repetition}"
-
-
-def coffee_key(task: int, size: int, repetition: int) -> str:
-    """A table-4.7 split's task key."""
-    return f"coffee-{task}/train-{size}/rep-{repetition}"
-
-
-def mix_key(mix: tuple[int, int], test: int) -> str:
-    """A table-4.5 test's task key."""
-    return f"three-{mix[0]}-four-{mix[1]}/test-{test}"
-
-
-def _split_rng(experiment: str, key: str, seed: int) -> np.random.Generator:
-    """The generator that task ``key`` of ``experiment`` gets (so the splits are theirs)."""
-    return np.random.default_rng(np.random.SeedSequence(entropy=seed,
-                                                        spawn_key=key_words(experiment, key)))
 
 
 def make_tasks(config: BaselinesConfig) -> list[Task]:
@@ -141,39 +100,6 @@ def make_tasks(config: BaselinesConfig) -> list[Task]:
                                "count": config.pouring_count, "repetition": rep},
                               config.seed))
     return tasks
-
-
-def _split(params: Mapping[str, Any], seed: int) -> dict[str, Any]:
-    """Training and test demonstrations of one split, exactly as the chapter-4 experiments
-    draw them."""
-    kind, profile, size = params["kind"], params["profile"], params["training"]
-    if kind == "pouring":
-        setting = f"pour-{params['cups']}-{params['order']}"
-        every = _setting_demos(setting, params["count"], pouring_seed(
-            seed, params["cups"], params["order"]), profile)
-        key = pouring_key(params["cups"], params["order"], size, params["repetition"])
-        train, rest = random_split(params["count"], size, _split_rng("table-4.4", key, seed))
-        return {"task": "pouring", "setting": setting, "train": [every[i] for i in train],
-                "test": [every[i] for i in rest], "background": ()}
-    if kind == "coffee":
-        setting = f"coffee-{params['task']}"
-        every = _setting_demos(setting, params["count"], setting_seed(seed, setting), profile)
-        key = coffee_key(params["task"], size, params["repetition"])
-        train, rest = random_split(params["count"], size, _split_rng("table-4.7", key, seed))
-        return {"task": "coffee", "setting": setting, "train": [every[i] for i in train],
-                "test": [every[i] for i in rest], "background": COFFEE_FIXED_JARS}
-    if kind == "jam":
-        return {"task": "jam", "setting": "jam",
-                "train": list(_setting_demos("jam", size, setting_seed(seed, "jam"), profile)),
-                "test": list(_setting_demos("jam", params["new"], derived_seed(
-                    seed, "jam new environments"), profile)), "background": ()}
-    mix = (params["three"], params["four"])
-    rng = _split_rng("table-4.5", mix_key(mix, params["repetition"]), seed)
-    train = demos.redundant(mix[0], mix[1], size, "same", rng)
-    test = _setting_demos("pour-2-same", params["count"], pouring_seed(seed, 2, "same"),
-                          profile)
-    return {"task": "pouring", "setting": f"redundant-{mix[0]}+{mix[1]}", "train": list(train),
-            "test": list(test), "background": (), "intended": ("B", "C")}
 
 
 def performed_order(poses: np.ndarray, objects: Mapping[str, Any], rate: float
@@ -309,7 +235,7 @@ def baseline_split(params: dict[str, Any], rng: np.random.Generator) -> dict[str
     from experiments.protocol import _warm_up
 
     _warm_up()  # numba compiled before the deduction's fit is timed
-    split = _split(params, int(params["seed"]))
+    split = split_of(params, int(params["seed"]))
     results = {}
     for name, method in make_methods(params).items():
         results[name] = evaluate(method, split["train"], split, params, rng)
