@@ -45,3 +45,16 @@ def test_a_generation_refuses_bad_poses_and_normalises_quaternions():
         Generation(np.full((3, 7), np.nan), 30.0)
     generation = Generation(np.tile([0.0, 0, 0, 2, 0, 0, 0], (3, 1)), 30.0)
     np.testing.assert_allclose(generation.poses[:, 3], 1.0)
+
+
+def test_baselines_never_import_the_simulator():
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "baselines"
+    for path in sorted(root.glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([node.module or ""] if isinstance(node, ast.ImportFrom) else
+                     [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            for name in names:
+                assert name.split(".")[0] not in ("sim", "mujoco", "experiments"), (path, name)
