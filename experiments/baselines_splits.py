@@ -5,6 +5,7 @@ generators), with the demonstrators' ``profile`` as one switch.
 
 from __future__ import annotations
 
+import functools
 import inspect
 from collections.abc import Mapping
 from typing import Any
@@ -19,18 +20,30 @@ from experiments.protocol import random_split
 from experiments.tasks import derived_seed, key_words
 
 
+def _with_profile(function: Any, profile: str | None) -> Any:
+    """``function`` of ``experiments.demos``, asked for the demonstrators' ``profile``.
+
+    Raises
+    ------
+    ValueError
+        A profile is asked for and ``function`` has no ``profile`` option (yet).
+    """
+    if profile is None:
+        return function
+    if "profile" not in inspect.signature(function).parameters:
+        raise ValueError(f"profile={profile!r}: experiments.demos.{function.__name__} has no "
+                         "profile option yet")
+    return functools.partial(function, profile=profile)
+
+
 def setting_demos(setting: str, count: int, seed: int, profile: str | None
-                   ) -> tuple[Demonstration, ...]:
+                  ) -> tuple[Demonstration, ...]:
     """A setting's demonstrations; with a ``profile`` the demonstrators are asked for it."""
     if profile is None:
         return demos.setting_demos(setting, count, seed)
     task = demos.task_of(setting)
-    function = getattr(demos, task)
-    if "profile" not in inspect.signature(function).parameters:
-        raise ValueError(f"profile={profile!r}: experiments.demos.{task} has no profile "
-                         "option yet")
     arguments = demos.SETTINGS[setting][1]
-    return function(*arguments.values(), count, seed, profile=profile)
+    return _with_profile(getattr(demos, task), profile)(*arguments.values(), count, seed)
 
 
 # The task keys of the experiments whose splits these are (experiments.pouring.split_key,
@@ -83,7 +96,7 @@ def split_of(params: Mapping[str, Any], seed: int) -> dict[str, Any]:
                     seed, "jam new environments"), profile)), "background": ()}
     mix = (params["three"], params["four"])
     rng = split_rng("table-4.5", mix_key(mix, params["repetition"]), seed)
-    train = demos.redundant(mix[0], mix[1], size, "same", rng)
+    train = _with_profile(demos.redundant, profile)(mix[0], mix[1], size, "same", rng)
     test = setting_demos("pour-2-same", params["count"], pouring_seed(seed, 2, "same"),
                           profile)
     return {"task": "pouring", "setting": f"redundant-{mix[0]}+{mix[1]}", "train": list(train),

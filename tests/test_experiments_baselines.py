@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from experiments import baselines, baselines_splits, catalog
+from experiments import baselines, catalog
 from experiments.analysis import expected_derived_order
 from experiments.demos import pouring_seed, setting_demos
 
@@ -18,18 +18,12 @@ def test_performed_order_reads_the_pours_of_a_virtual_person():
     assert baselines.performed_order(still, people[0].objects, 30.0) == ()
 
 
-def test_largest_same_order_and_the_profile_field():
+def test_largest_same_order_keeps_one_order():
     people = setting_demos("pour-2-arbitrary", 6, pouring_seed(0, 2, "arbitrary"))
     subset = baselines.largest_same_order(list(people))
     orders = [expected_derived_order(p.labels) for p in people]
     assert len(subset) == max(orders.count(o) for o in set(orders))
     assert len({expected_derived_order(p.labels) for p in subset}) == 1
-    assert catalog.get("baselines").full.profile is None  # experiments.demos' people
-    with pytest.raises(ValueError, match="profile='lab'"):
-        if "profile" in __import__("inspect").signature(
-                __import__("experiments.demos").demos.pouring).parameters:
-            raise ValueError("profile='lab' exists now: switch the config")
-        baselines_splits.setting_demos("pour-2-same", 3, 0, "lab")
 
 
 @pytest.mark.slow

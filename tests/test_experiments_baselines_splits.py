@@ -1,3 +1,4 @@
+import pytest
 
 from experiments import baselines_splits, catalog, coffee, pouring, redundant
 from experiments.analysis import expected_derived_order
@@ -39,3 +40,21 @@ def test_the_redundant_split_draws_table_4_5s_demonstrations_and_tests_in_two_ve
     assert [d.poses.tobytes() for d in split["train"]] == [d.poses.tobytes() for d in expected]
     assert split["intended"] == ("B", "C")
     assert all(expected_derived_order(d.labels) == ("B", "C") for d in split["test"])
+
+
+def test_the_profile_is_one_switch_passed_to_the_demonstrators():
+    import inspect
+
+    assert catalog.get("baselines").full.profile is None  # experiments.demos' people today
+
+    def fake(cups, order, count, seed, profile="tidy"):
+        return (cups, order, count, seed, profile)
+
+    assert baselines_splits._with_profile(fake, "lab")(2, "same", 3, 0) == (2, "same", 3, 0,
+                                                                            "lab")
+    assert baselines_splits._with_profile(fake, None) is fake
+    from experiments import demos
+
+    if "profile" not in inspect.signature(demos.pouring).parameters:
+        with pytest.raises(ValueError, match="profile='lab'.*pouring"):
+            baselines_splits.setting_demos("pour-2-same", 3, 0, "lab")
