@@ -28,7 +28,7 @@ def test_label_segmentation_keys_repeats_and_moves():
     assert label_object("pour:B#2", demo) == "B"
     assert label_object("scoop:C#1", demo) == "background"
     with pytest.raises(ValueError, match="labelled"):
-        label_segmentation(demo.with_objects(demo.objects).__class__(demo.poses, demo.objects))
+        label_segmentation(Demonstration(demo.poses, demo.objects))
 
 
 def test_hmm_segments_partition_every_demonstration_and_follow_the_pours():
