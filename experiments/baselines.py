@@ -260,4 +260,5 @@ register(Experiment(
     reduce=reduce,
     tags=frozenset({"baselines", "robot", "table"}),
     tolerances={"fit_s": UNCHECKED, "generate_s": UNCHECKED},
+    extras=("baselines",),
 ))

@@ -78,7 +78,8 @@ def _check_arguments(args: argparse.Namespace) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (2 with one ``error:`` line on bad input)."""
-    return cli_errors.run(_main, argv, input_errors=(registry.RegistryError,))
+    return cli_errors.run(_main, argv,
+                          input_errors=(registry.RegistryError, extras.MissingExtraError))
 
 
 def _main(argv: Sequence[str]) -> int:

@@ -57,6 +57,10 @@ class Experiment:
         Run the tasks one at a time: experiments that measure computation time.
     tolerances : mapping of column name to Tolerance
         What ``check`` allows per table column; columns not listed use ``EXACT``.
+    extras : tuple of str
+        Optional extras of pyproject.toml the experiment cannot run without
+        (``sim.extras``): ``run`` refuses it in one line without them, ``all`` skips it with
+        a warning.
     """
 
     name: str
@@ -68,6 +72,7 @@ class Experiment:
     tags: frozenset[str] = frozenset()
     serial: bool = False
     tolerances: Mapping[str, Tolerance] = field(default_factory=dict)
+    extras: tuple[str, ...] = ()
 
     def config(self, quick: bool) -> Any:
         """The quick or the full config."""

@@ -27,6 +27,7 @@ from experiments.results import (
     write_outcome,
 )
 from experiments.tasks import Task, TaskResult
+from sim import extras
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_RESULTS = PROJECT_ROOT / "results"
@@ -87,6 +88,8 @@ def run_experiment(
     interruption) only runs the tasks that have no cached result.
     """
     experiment = catalog.get(name)
+    for extra in experiment.extras:
+        extras.require(extra, f"experiment {name}")
     config = experiment.config(quick)
     folder = results_folder(root, name, quick)
     tasks = _checked_tasks(experiment, config)
@@ -161,6 +164,11 @@ def run_all(
     for name in names or catalog.names():
         experiment = catalog.get(name)
         folder = results_folder(root, name, quick)
+        missing = [extra for extra in experiment.extras if not extras.available(extra)]
+        if missing:
+            extras.warn_missing(missing[0], f"experiment {name} is skipped")
+            records.append(RunRecord(name, folder, None, 0, 0, 0.0, skipped=True))
+            continue
         previous = read_config(folder)
         if (not force and previous is not None
                 and previous.get("config_digest") == config_digest(experiment, quick)

@@ -15,6 +15,9 @@ import warnings
 EXTRAS: dict[str, tuple[tuple[str, ...], str]] = {
     "video": (("imageio", "imageio_ffmpeg"), "mp4 videos of executions"),
     "distributed": (("ray",), "the Ray executor"),
+    "datasets": (("minari", "h5py"), "Minari datasets of the environments"),
+    "baselines": (("gmr", "movement_primitives", "pytransform3d", "hmmlearn"),
+                  "the baseline methods and the baselines experiment"),
 }
 _warned: set[str] = set()
 

@@ -93,3 +93,14 @@ def test_the_recorder_marks_a_policy_ended_episode_truncated(tmp_path: Path) -> 
     assert len(buffers) == 1 and buffers[0].seed == 0
     assert buffers[0].truncations == [False, False, True]
     assert len(buffers[0].observations["joint_pos"]) == 4
+
+
+def test_without_the_datasets_extra_one_line_naming_it(capsys, monkeypatch) -> None:
+    from hidden_imports import hide
+
+    from sim.envs import dataset
+
+    hide(monkeypatch, "minari")
+    assert dataset.main(["jam", "--episodes", "1"]) == 2
+    line = capsys.readouterr().err.strip()
+    assert line.startswith("error: python -m sim.envs.dataset") and "'datasets' extra" in line

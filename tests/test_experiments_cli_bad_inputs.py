@@ -111,3 +111,20 @@ def test_without_ray_in_a_fresh_interpreter_list_works_and_ray_is_refused() -> N
                              timeout=120)
     assert refused.returncode == 2 and "Traceback" not in refused.stderr
     assert refused.stderr.strip().startswith("error: --executor ray")
+
+
+def test_without_the_baselines_extra_run_refuses_it_and_all_skips_it(tmp_path: Path, capsys,
+                                                                     monkeypatch) -> None:
+    from experiments import runner
+    from sim import extras
+
+    hide(monkeypatch, "gmr", "movement_primitives", "hmmlearn")
+    monkeypatch.setattr(extras, "_warned", set())
+    assert cli.main(["list"]) == 0 and "baselines" in capsys.readouterr().out
+    assert cli.main(["run", "baselines", "--quick", "--out", str(tmp_path)]) == 2
+    line = capsys.readouterr().err.strip()
+    assert line.startswith("error: experiment baselines") and "'baselines' extra" in line
+    assert not (tmp_path / "_quick" / "baselines").exists()  # refused before any work
+    with pytest.warns(extras.MissingExtraWarning, match="experiment baselines is skipped"):
+        records = runner.run_all(["baselines", NAME], quick=True, root=tmp_path, progress=False)
+    assert [r.skipped for r in records] == [True, False]

@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import importlib.metadata
 import os
-import sys
 import warnings
 from collections.abc import Sequence
 from typing import Any
@@ -37,6 +36,7 @@ import numpy as np
 from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
+from sim import cli_errors, extras
 from sim.envs.rollout import ENV_IDS, Episode, make_policy, run_episode, variant
 
 _TRIES_PER_EPISODE = 3  # seeds tried per recorded episode before giving up
@@ -142,12 +142,10 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
     -------
     (minari.MinariDataset, list of sim.envs.rollout.Episode)
     """
-    try:
-        import minari
-        from minari.storage import get_dataset_path
-    except ImportError as error:
-        raise RuntimeError("Minari datasets need the 'datasets' extra: "
-                           "pip install -e '.[datasets]'") from error
+    extras.require("datasets", "Minari datasets")
+    import minari
+    from minari.storage import get_dataset_path
+
     if episodes < 1:
         raise ValueError(f"--episodes must be at least 1; got {episodes}")
     minari.dataset.minari_dataset.parse_dataset_id(name)  # ValueError on a malformed id
@@ -191,41 +189,42 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m sim.envs.dataset",
+    parser = cli_errors.ArgumentParser(prog="python -m sim.envs.dataset",
                                      description=__doc__.split("\n\n")[0],
                                      epilog=__doc__.split("\n\n", 1)[1],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("task", choices=sorted(ENV_IDS))
-    parser.add_argument("--episodes", type=int, default=18)
-    parser.add_argument("--seed", type=int, default=0, help="reset seed of the first episode")
+    parser.add_argument("--episodes", type=cli_errors.positive_int, default=18)
+    parser.add_argument("--seed", type=cli_errors.seed, default=0,
+                        help="reset seed of the first episode")
     parser.add_argument("--name", default=None,
                         help="Minari dataset id (default tool-handling/<variant>/<policy>-v0)")
     parser.add_argument("--policy", choices=("people", "deduced"), default="people")
     parser.add_argument("--cups", type=int, default=2, help="pouring: target vessels (1-4)")
     parser.add_argument("--order", choices=("same", "arbitrary"), default="same")
     parser.add_argument("--coffee-task", type=int, choices=(1, 2), default=1)
-    parser.add_argument("--demos", type=int, default=4, help="deduced: demonstrations")
-    parser.add_argument("--demo-seed", type=int, default=0, help="deduced: their seed")
-    parser.add_argument("--debug", action="store_true", help="tracebacks on errors")
+    parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
+                        help="deduced: demonstrations")
+    parser.add_argument("--demo-seed", type=cli_errors.seed, default=0, help="deduced: their seed")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Command line entry; exit status 2 with one ``error:`` line on bad input."""
+    """Command line entry; exit status 2 with one ``error:`` line on bad input
+    (``sim.cli_errors``)."""
+    return cli_errors.run(_main, argv, input_errors=(extras.MissingExtraError,))
+
+
+def _main(argv: Sequence[str]) -> int:
     args = _parser().parse_args(argv)
+    extras.require("datasets", "python -m sim.envs.dataset")
     variant_args = variant(args.task, cups=args.cups, order=args.order,
                            coffee_task=args.coffee_task)
     name = args.name or default_name(args.task, args.policy, variant_args)
-    try:
-        dataset, episodes = record(args.task, name, args.episodes, args.seed,
-                                   policy=args.policy, cups=args.cups, order=args.order,
-                                   coffee_task=args.coffee_task, demos=args.demos,
-                                   demo_seed=args.demo_seed)
-    except (ValueError, RuntimeError, OSError) as error:
-        if args.debug or os.environ.get("TOOL_HANDLING_DEBUG") == "1":
-            raise
-        print(f"error: {str(error).splitlines()[0]}", file=sys.stderr)
-        return 2
+    dataset, episodes = record(args.task, name, args.episodes, args.seed,
+                               policy=args.policy, cups=args.cups, order=args.order,
+                               coffee_task=args.coffee_task, demos=args.demos,
+                               demo_seed=args.demo_seed)
     successes = sum(e.success for e in episodes)
     print(f"{name}: {dataset.total_episodes} episodes, {dataset.total_steps} steps, "
           f"{successes}/{len(episodes)} succeeded; in {dataset.storage.data_path}")

@@ -26,8 +26,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -40,6 +38,7 @@ from scipy.stats import binomtest
 from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
+from sim import cli_errors
 from sim.envs import ENVIRONMENTS
 from sim.envs.rollout import ENV_IDS, POLICIES, Episode, make_policy, run_episode, variant
 
@@ -127,41 +126,41 @@ def evaluate(task: str, policy: str = "deduced", *, episodes: int | None = None,
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m sim.envs.evaluate",
+    parser = cli_errors.ArgumentParser(prog="python -m sim.envs.evaluate",
                                      description=__doc__.split("\n\n")[0],
                                      epilog=__doc__.split("\n\n", 1)[1],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("task", choices=sorted(ENV_IDS))
     parser.add_argument("--policy", default="deduced",
                         help=f"{', '.join(POLICIES)} or module:function (default deduced)")
-    parser.add_argument("--episodes", type=int, default=None,
+    parser.add_argument("--episodes", type=cli_errors.positive_int, default=None,
                         help=f"first N seeds of the table (default all {TABLE_SIZE})")
     parser.add_argument("--cups", type=int, default=2, help="pouring: target vessels (1-4)")
     parser.add_argument("--order", choices=("same", "arbitrary"), default="same")
     parser.add_argument("--coffee-task", type=int, choices=(1, 2), default=1)
-    parser.add_argument("--demos", type=int, default=4, help="deduced: demonstrations")
-    parser.add_argument("--demo-seed", type=int, default=0, help="deduced: their seed")
-    parser.add_argument("--max-steps", type=int, default=None,
+    parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
+                        help="deduced: demonstrations")
+    parser.add_argument("--demo-seed", type=cli_errors.seed, default=0, help="deduced: their seed")
+    parser.add_argument("--max-steps", type=cli_errors.positive_int, default=None,
                         help="end episodes after this many steps (e.g. for random)")
-    parser.add_argument("--json", default=None, help="write the report (every episode) here")
-    parser.add_argument("--debug", action="store_true", help="tracebacks on errors")
+    parser.add_argument("--json", type=cli_errors.output_file(".json"), default=None,
+                        help="write the report (every episode) here")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Command line entry; exit status 2 with one ``error:`` line on bad input."""
+    """Command line entry; exit status 2 with one ``error:`` line on bad input
+    (``sim.cli_errors``)."""
+    return cli_errors.run(_main, argv)
+
+
+def _main(argv: Sequence[str]) -> int:
     args = _parser().parse_args(argv)
-    try:
-        report = evaluate(args.task, args.policy, episodes=args.episodes, cups=args.cups,
-                          order=args.order, coffee_task=args.coffee_task, demos=args.demos,
-                          demo_seed=args.demo_seed, max_steps=args.max_steps)
-        if args.json:
-            Path(args.json).write_text(json.dumps(asdict(report), indent=2) + "\n")
-    except (ValueError, RuntimeError, OSError) as error:
-        if args.debug or os.environ.get("TOOL_HANDLING_DEBUG") == "1":
-            raise
-        print(f"error: {str(error).splitlines()[0]}", file=sys.stderr)
-        return 2
+    report = evaluate(args.task, args.policy, episodes=args.episodes, cups=args.cups,
+                      order=args.order, coffee_task=args.coffee_task, demos=args.demos,
+                      demo_seed=args.demo_seed, max_steps=args.max_steps)
+    if args.json:
+        Path(args.json).write_text(json.dumps(asdict(report), indent=2) + "\n")
     for result in report.results:
         print(f"  seed {result.seed}: {'success' if result.success else 'failure'}, "
               f"{result.steps} steps, return {result.episode_return:.3f}, {result.ended}")
