@@ -46,3 +46,28 @@ def targets_for(cups: int) -> tuple[str, ...]:
 def setting_name(cups: int, order: str) -> str:
     """The short name of a pouring setting, e.g. ``"pour-2-same"``."""
     return f"pour-{cups}-{order}"
+
+
+#: The commit that fixed the ``lab`` people's constants (``sim/demonstrators/profiles.py``),
+#: calibrated on the two targets below before any prediction was run (issue 10).
+LAB_CONSTANTS_COMMIT = "d048a49"
+
+#: The only numbers the ``lab`` people were tuned to: everything else is a prediction.
+CALIBRATION_TARGETS: dict[str, str] = {
+    "table-4.4": "the DTW error of each of the six pouring settings, within +-20 % of the "
+                 "dissertation's",
+    "table-4.6": "the path lengths and times of the six pouring settings, within 15 %",
+}
+
+
+def role_note(name: str, profile: str) -> str:
+    """Markdown: which of an experiment's numbers are calibration targets, which predictions."""
+    people = f"People of the `{profile}` profile"
+    if profile != "lab":
+        return f"{people}: not calibrated on anything; every number is as the people give it."
+    commit = f"(constants of commit {LAB_CONSTANTS_COMMIT}, calibrated before any prediction ran)"
+    if name in CALIBRATION_TARGETS:
+        return (f"{people} {commit}. Calibration target: {CALIBRATION_TARGETS[name]}; the "
+                "other columns are predictions.")
+    return (f"{people} {commit}. Every number here is a prediction: the people were calibrated "
+            f"only on {' and '.join(sorted(CALIBRATION_TARGETS))}, never on this experiment.")

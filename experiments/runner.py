@@ -6,15 +6,17 @@ import hashlib
 import json
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
 from experiments import catalog
+from experiments.demos import DEFAULT_PROFILE
 from experiments.executors import Executor, LocalExecutor
 from experiments.outcome import Outcome
+from experiments.paper import role_note
 from experiments.registry import Experiment
 from experiments.results import (
     PartialCache,
@@ -132,7 +134,9 @@ def run_experiment(
         "tasks": {t.key: {"digest": t.digest, "seconds": round(seconds[t.key], 4)}
                   for t in tasks},
     }
-    write_outcome(folder, f"{name}: {experiment.summary}", outcome, provenance)
+    notes = "\n\n".join(part for part in (outcome.notes, role_note(name, DEFAULT_PROFILE)) if part)
+    write_outcome(folder, f"{name}: {experiment.summary}", replace(outcome, notes=notes),
+                  provenance)
     return RunRecord(name, folder, outcome, len(pending), len(tasks) - len(pending),
                      time.perf_counter() - began)
 

@@ -23,3 +23,14 @@ def test_targets_and_names():
     assert setting_name(2, "same") == "pour-2-same"
     with pytest.raises(ValueError, match="2, 3 or 4 cups"):
         targets_for(5)
+
+
+def test_role_note_names_the_calibration_targets_and_calls_the_rest_predictions() -> None:
+    from experiments.paper import CALIBRATION_TARGETS, LAB_CONSTANTS_COMMIT, role_note
+
+    target = role_note("table-4.4", "lab")
+    assert "Calibration target" in target and LAB_CONSTANTS_COMMIT in target
+    prediction = role_note("table-4.5", "lab")
+    assert "prediction" in prediction and "Calibration target" not in prediction
+    assert all(name in prediction for name in CALIBRATION_TARGETS)
+    assert "not calibrated" in role_note("table-4.4", "tidy")
