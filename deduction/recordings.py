@@ -13,7 +13,8 @@ Three steps, in this order (all optional):
    positions interpolated linearly, quaternions by spherical linear interpolation (slerp),
    labels from the nearest recorded sample.
 
-Quaternions are scalar first (``qw, qx, qy, qz``) throughout.
+Quaternions are scalar first (``qw, qx, qy, qz``) throughout; the rotation algebra is
+:class:`scipy.spatial.transform.Rotation` and its :class:`~scipy.spatial.transform.Slerp`.
 """
 
 from __future__ import annotations
@@ -29,34 +30,13 @@ VERTICAL_TOLERANCE = 1e-3  # |1 - |R_zz||: how far a frame may tilt the vertical
 MIN_RESAMPLED = 2  # samples a resampled recording must keep
 
 
-def quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product ``a ⊗ b``, scalar first; shapes (..., 4), broadcast."""
-    aw, ax, ay, az = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
-    bw, bx, by, bz = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
-    return np.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
+def _rotations(quaternions: np.ndarray):
+    """scipy rotations of w-first quaternions, shape (..., 4) flattened to (N,); scipy is
+    imported only when a recording is transformed (the command line starts without it)."""
+    from scipy.spatial.transform import Rotation
 
-
-def rotation_matrices(quaternions: np.ndarray) -> np.ndarray:
-    """Rotation matrices of unit quaternions, shape (..., 3, 3) from (..., 4)."""
-    q = np.asarray(quaternions, dtype=np.float64)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=-2,
-    )
+    return Rotation.from_quat(np.asarray(quaternions, dtype=np.float64).reshape(-1, 4),
+                              scalar_first=True)
 
 
 def _pose(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
@@ -82,8 +62,9 @@ def with_tool_offset(demo: Demonstration, offset: Sequence[float] | np.ndarray) 
     o = _pose(offset, "the tool offset")
     poses = np.asarray(demo.poses)
     out = np.empty_like(poses)
-    out[:, :3] = poses[:, :3] + rotation_matrices(poses[:, 3:]) @ o[:3]
-    out[:, 3:] = quaternion_product(poses[:, 3:], o[3:])
+    sensor = _rotations(poses[:, 3:])
+    out[:, :3] = poses[:, :3] + sensor.apply(o[:3])
+    out[:, 3:] = (sensor * _rotations(o[3:])).as_quat(scalar_first=True)
     return Demonstration(out, demo.objects, demo.rate, demo.labels)
 
 
@@ -104,7 +85,8 @@ def in_frame(demo: Demonstration, frame: Sequence[float] | np.ndarray) -> Demons
         When the frame tilts the vertical (object yaws would be meaningless).
     """
     f = _pose(frame, "the frame")
-    rotation = rotation_matrices(f[3:])
+    turn = _rotations(f[3:])
+    rotation = turn.as_matrix()[0]
     if abs(1.0 - abs(rotation[2, 2])) > VERTICAL_TOLERANCE:
         raise ValueError(
             f"the frame turns +z to {np.round(rotation[:, 2], 4).tolist()}, off the vertical by "
@@ -114,7 +96,7 @@ def in_frame(demo: Demonstration, frame: Sequence[float] | np.ndarray) -> Demons
     poses = np.asarray(demo.poses)
     out = np.empty_like(poses)
     out[:, :3] = poses[:, :3] @ rotation.T + f[:3]
-    out[:, 3:] = quaternion_product(f[3:], poses[:, 3:])
+    out[:, 3:] = (turn * _rotations(poses[:, 3:])).as_quat(scalar_first=True)
     objects = {}
     for name, (x, y, z, yaw) in demo.objects.items():
         position = rotation @ np.array([x, y, z]) + f[:3]
@@ -138,8 +120,6 @@ def resampled(demo: Demonstration, rate: float) -> Demonstration:
     Demonstration
         ``floor(duration · rate) + 1`` samples at times ``k / rate`` s; objects unchanged.
     """
-    from scipy.spatial.transform import Rotation, Slerp  # lazily: only resampling needs scipy
-
     if not math.isfinite(rate) or rate <= 0:
         raise ValueError(f"the resampling rate must be a positive number of Hz; got {rate}")
     times = np.arange(demo.length) / demo.rate
@@ -154,9 +134,10 @@ def resampled(demo: Demonstration, rate: float) -> Demonstration:
     out = np.empty((count, 7))
     for k in range(3):
         out[:, k] = np.interp(new_times, times, poses[:, k])
-    scalar_last = np.roll(poses[:, 3:], -1, axis=1)
-    slerp = Slerp(times, Rotation.from_quat(scalar_last))
-    out[:, 3:] = np.roll(slerp(new_times).as_quat(), 1, axis=1)
+    from scipy.spatial.transform import Slerp
+
+    slerp = Slerp(times, _rotations(poses[:, 3:]))
+    out[:, 3:] = slerp(new_times).as_quat(scalar_first=True)
     labels = None
     if demo.labels is not None:
         nearest = np.clip(np.rint(new_times * demo.rate).astype(np.int64), 0, demo.length - 1)

@@ -2,6 +2,10 @@
 
 ``p' = Rz(Δ)(p - o_T) + o_V`` and ``q' = qz(Δ) ⊗ q`` with ``Δ = yaw_V - yaw_T`` and
 ``qz(Δ) = (cos Δ/2, 0, 0, sin Δ/2)``; quaternions scalar first.
+
+The deduction keeps this small rotation arithmetic (a yaw turn) in numpy here and in its numba
+kernels rather than in ``sim.poses``: it imports neither ``sim`` nor MuJoCo, and the kernels
+take plain arrays.
 """
 
 from __future__ import annotations

@@ -7,27 +7,11 @@ import pytest
 from demo_factory import pouring_demonstrations, random_demonstration
 
 from deduction import Demonstration
-from deduction.recordings import (
-    in_frame,
-    quaternion_product,
-    resampled,
-    rotation_matrices,
-    with_tool_offset,
-)
+from deduction.recordings import in_frame, resampled, with_tool_offset
 
 
 def _yaw(angle):
     return np.array([math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)])
-
-
-def test_rotation_matrices_agree_with_the_product():
-    rng = np.random.default_rng(0)
-    a, b = rng.normal(size=(2, 5, 4))
-    a /= np.linalg.norm(a, axis=1, keepdims=True)
-    b /= np.linalg.norm(b, axis=1, keepdims=True)
-    np.testing.assert_allclose(rotation_matrices(quaternion_product(a, b)),
-                               rotation_matrices(a) @ rotation_matrices(b), atol=1e-12)
-    np.testing.assert_allclose(rotation_matrices(-a), rotation_matrices(a), atol=1e-12)
 
 
 def test_tool_offset_moves_the_point_in_the_sensor_frame():
@@ -43,7 +27,8 @@ def test_frame_moves_tool_and_objects_rigidly():
     demo = random_demonstration(np.random.default_rng(1), 12, ("B", "C"))
     frame = (0.5, -0.2, 0.1, *_yaw(0.7))
     moved = in_frame(demo, frame)
-    rotation = rotation_matrices(_yaw(0.7))
+    rotation = np.array([[math.cos(0.7), -math.sin(0.7), 0.0], [math.sin(0.7), math.cos(0.7), 0.0],
+                         [0.0, 0.0, 1.0]])  # a turn of 0.7 rad about +z
     for name, pose in demo.objects.items():
         expected = rotation @ np.array(pose[:3]) + [0.5, -0.2, 0.1]
         np.testing.assert_allclose(moved.objects[name][:3], expected, atol=1e-12)
