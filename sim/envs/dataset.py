@@ -37,7 +37,14 @@ from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
 from sim import cli_errors, extras
-from sim.envs.rollout import ENV_IDS, Episode, make_policy, run_episode, variant
+from sim.envs.rollout import (
+    ENV_IDS,
+    Episode,
+    add_variant_arguments,
+    make_policy,
+    run_episode,
+    variant,
+)
 
 _TRIES_PER_EPISODE = 3  # seeds tried per recorded episode before giving up
 AUTHOR = "tool-handling-intention"  # the project (pyproject.toml name)
@@ -200,12 +207,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--name", default=None,
                         help="Minari dataset id (default tool-handling/<variant>/<policy>-v0)")
     parser.add_argument("--policy", choices=("people", "deduced"), default="people")
-    parser.add_argument("--cups", type=int, default=2, help="pouring: target vessels (1-4)")
-    parser.add_argument("--order", choices=("same", "arbitrary"), default="same")
-    parser.add_argument("--coffee-task", type=int, choices=(1, 2), default=1)
-    parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
-                        help="deduced: demonstrations")
-    parser.add_argument("--demo-seed", type=cli_errors.seed, default=0, help="deduced: their seed")
+    add_variant_arguments(parser)
     return parser
 
 

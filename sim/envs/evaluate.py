@@ -40,7 +40,15 @@ from tqdm import tqdm
 import sim  # noqa: F401  (registers the environments)
 from sim import cli_errors
 from sim.envs import ENVIRONMENTS
-from sim.envs.rollout import ENV_IDS, POLICIES, Episode, make_policy, run_episode, variant
+from sim.envs.rollout import (
+    ENV_IDS,
+    POLICIES,
+    Episode,
+    add_variant_arguments,
+    make_policy,
+    run_episode,
+    variant,
+)
 
 FIRST_SEED = 1_000_000  # far from the datasets' seeds (0 up)
 TABLE_SIZE = 100  # episodes per evaluation: a 95 % interval of about +-10 points at p = 0.5
@@ -135,12 +143,7 @@ def _parser() -> argparse.ArgumentParser:
                         help=f"{', '.join(POLICIES)} or module:function (default deduced)")
     parser.add_argument("--episodes", type=cli_errors.positive_int, default=None,
                         help=f"first N seeds of the table (default all {TABLE_SIZE})")
-    parser.add_argument("--cups", type=int, default=2, help="pouring: target vessels (1-4)")
-    parser.add_argument("--order", choices=("same", "arbitrary"), default="same")
-    parser.add_argument("--coffee-task", type=int, choices=(1, 2), default=1)
-    parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
-                        help="deduced: demonstrations")
-    parser.add_argument("--demo-seed", type=cli_errors.seed, default=0, help="deduced: their seed")
+    add_variant_arguments(parser)
     parser.add_argument("--max-steps", type=cli_errors.positive_int, default=None,
                         help="end episodes after this many steps (e.g. for random)")
     parser.add_argument("--json", type=cli_errors.output_file(".json"), default=None,

@@ -20,6 +20,7 @@ An episode ends when the environment terminates (success) or truncates
 
 from __future__ import annotations
 
+import argparse
 import importlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ import gymnasium
 import numpy as np
 
 from deduction import Deduction, Demonstration, deduce
-from sim import demonstrators
+from sim import cli_errors, demonstrators
 from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
 from sim.envs.policies import DeducedTrajectoryPolicy, ToolTrajectoryPolicy
 from sim.robot.joint_trajectory import TrajectoryUnreachableError
@@ -208,3 +209,15 @@ def run_episode(env: gymnasium.Env, policy: Any, seed: int, max_steps: int | Non
         elif getattr(policy, "finished", False):
             ended = "finished"
     return Episode(seed, bool(info["success"]), steps, total, ended)
+
+
+def add_variant_arguments(parser: argparse.ArgumentParser) -> None:
+    """The task variant's and the deduced policy's options, as the environment commands
+    (``sim.envs.dataset``, ``sim.envs.evaluate``) share them."""
+    parser.add_argument("--cups", type=int, default=2, help="pouring: target vessels (1-4)")
+    parser.add_argument("--order", choices=("same", "arbitrary"), default="same")
+    parser.add_argument("--coffee-task", type=int, choices=(1, 2), default=1)
+    parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
+                        help="deduced: demonstrations")
+    parser.add_argument("--demo-seed", type=cli_errors.seed, default=0, help="deduced: their seed")
+
