@@ -79,7 +79,7 @@ class DeductionMethod:
     """The dissertation's method behind the shared interface (a thin adapter)."""
 
     name: str = "deduction"
-    min_duration: float = 0.3  # s, deduction.deduce's default (SPEC.md)
+    min_duration: float = 0.3  # s, deduction.deduce's default (docs/method.md)
 
     def fit(self, demos: Sequence[Demonstration]) -> Any:
         from deduction import deduce
