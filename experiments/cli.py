@@ -11,6 +11,10 @@ from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experime
 from sim import cli_errors, extras
 
 QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
+# The quickstart shows the pipeline working with the first wave's tidy people. With lab people
+# (the experiments' default) its robot run fails: the tracker's 2 cm field distortion puts
+# vessel A's recorded rest pose, the trajectory's start, under the table top (README).
+QUICKSTART_PROFILE = "tidy"
 
 
 def _executor_options(parser: argparse.ArgumentParser) -> None:
@@ -50,6 +54,9 @@ def build_parser() -> argparse.ArgumentParser:
     quick.add_argument("--out", type=cli_errors.output_folder,
                        default=DEFAULT_RESULTS / "quickstart")
     quick.add_argument("--no-video", action="store_true", help="skip the video")
+    quick.add_argument("--profile", choices=("tidy", "lab"), default=QUICKSTART_PROFILE,
+                       help=f"the virtual people (default {QUICKSTART_PROFILE}; the experiments "
+                       "use lab)")
     return parser
 
 
@@ -99,7 +106,8 @@ def _main(argv: Sequence[str]) -> int:
     if args.command == "quickstart":
         from experiments.quickstart import quickstart
 
-        result = quickstart(args.out, seed=args.seed, video=not args.no_video)
+        result = quickstart(args.out, seed=args.seed, video=not args.no_video,
+                            profile=args.profile)
         return 0 if result.success else QUICKSTART_TASK_FAILED
     executor = make_executor(args.executor, workers=args.workers, address=args.address)
     progress = not args.no_progress

@@ -45,8 +45,9 @@ def _event_action(labels: np.ndarray, start: int, end: int) -> str:
     return max(set(window), key=window.count) if window else "move"
 
 
-def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult:
-    """Run the pipeline once and print what happens at every step."""
+def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tidy"
+               ) -> QuickstartResult:
+    """Run the pipeline once with people of ``profile`` and print what happens at every step."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # CPU offscreen rendering (measured here)
     from deduction import save_demonstrations
     from experiments import demos
@@ -60,11 +61,13 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     if video and not extras.available("video"):
         extras.warn_missing("video", f"the quickstart writes no {out / 'quickstart.mp4'}")
         video = False
-    print(f"1. Demonstrating: a virtual person pours from vessel A into B, then C, "
-          f"{_TRAINING} times,")
+    print(f"1. Demonstrating: a virtual person ({profile} profile) pours from vessel A into B, "
+          f"then C, {_TRAINING} times,")
     print("   each time with the vessels placed anew (FASTRAK-like tracker, 30 Hz).")
-    training = demos.pouring(_CUPS, _ORDER, _TRAINING, derived_seed(seed, "quickstart demos"))
-    human = demos.pouring(_CUPS, _ORDER, 1, derived_seed(seed, "quickstart new place"))[0]
+    training = demos.pouring(_CUPS, _ORDER, _TRAINING, derived_seed(seed, "quickstart demos"),
+                             profile=profile)
+    human = demos.pouring(_CUPS, _ORDER, 1, derived_seed(seed, "quickstart new place"),
+                          profile=profile)[0]
     setting = list(training) + [human]
     print(f"   lengths {[d.length for d in training]} samples "
           f"({', '.join(f'{d.duration:.1f}' for d in training)} s)")
@@ -127,6 +130,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True) -> QuickstartResult
     files = ["demonstrations.npz", "intentions.png", "generated-vs-human.png", "outcome.json"]
     save_demonstrations(out / "demonstrations.npz", setting,
                         metadata={"task": "pouring", "targets": list(targets or []),
+                                  "profile": profile,
                                   "order": _ORDER, "seed": seed,
                                   "note": f"first {_TRAINING} training, last the new place"})
     figure = intentions_figure(training, split.intentions,
