@@ -185,3 +185,10 @@ def with_flipped_signs(
     poses = demo.poses.copy()
     poses[:, 3:] *= signs[:, None]
     return Demonstration(poses, demo.objects, demo.rate, demo.labels)
+
+
+def new_table(rng: np.random.Generator, names: Sequence[str]
+              ) -> dict[str, tuple[float, float, float, float]]:
+    """Vessels placed anew for generation (x 0.28-0.48 m, y -0.25-0.25 m, yaw 0), for the
+    synthetic pouring demonstrations of ``tests/benchmarks/synthetic_pouring.py``."""
+    return {n: (rng.uniform(0.28, 0.48), rng.uniform(-0.25, 0.25), 0.0, 0.0) for n in names}

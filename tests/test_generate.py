@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import spec_reference as ref
 from benchmarks.synthetic_pouring import pouring_demonstrations
+from demo_factory import new_table
 
 from deduction import BACKGROUND, deduce, generate
 from deduction.transform import transform_by_object
@@ -15,14 +16,10 @@ def deduced():
     return demos, deduce(demos)
 
 
-def _new_environment(rng, names):
-    return {n: (rng.uniform(0.28, 0.48), rng.uniform(-0.25, 0.25), 0.0, 0.0) for n in names}
-
-
 def test_equals_the_reference_generation(deduced):
     demos, result = deduced
     rng = np.random.default_rng(1)
-    objects = _new_environment(rng, "BCDE")
+    objects = new_table(rng, "BCDE")
     start, end = demos[0].poses[0], demos[1].poses[-1]
     prepared = ref.prepare(demos, 0.3, True)
     expected = ref.generate(prepared, result.validating_index, result.segments, objects, start, end)
@@ -31,7 +28,7 @@ def test_equals_the_reference_generation(deduced):
 
 def test_pieces_move_with_their_objects_and_ends_rest(deduced):
     demos, result = deduced
-    objects = _new_environment(np.random.default_rng(2), "BCDE")
+    objects = new_table(np.random.default_rng(2), "BCDE")
     start, end = demos[2].poses[0], demos[2].poses[-1]
     trajectory = generate(result, objects, start, end)
     assert trajectory.shape == (result.validating.length, 7)
@@ -63,10 +60,10 @@ def test_same_environment_reproduces_the_validating_pieces(deduced):
 def test_missing_object_and_bad_pose_are_named(deduced):
     demos, result = deduced
     used = sorted({s.obj for s in result.segments} - {BACKGROUND})
-    objects = _new_environment(np.random.default_rng(3), "BCDE")
+    objects = new_table(np.random.default_rng(3), "BCDE")
     del objects[used[0]]
     with pytest.raises(ValueError, match=repr(used[0])):
         generate(result, objects, demos[0].poses[0], demos[0].poses[-1])
     with pytest.raises(ValueError, match="start"):
-        generate(result, _new_environment(np.random.default_rng(4), "BCDE"), [0, 0, 0],
+        generate(result, new_table(np.random.default_rng(4), "BCDE"), [0, 0, 0],
                  demos[0].poses[-1])  # fmt: skip

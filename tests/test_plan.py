@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from benchmarks.synthetic_pouring import pouring_demonstrations
+from demo_factory import new_table
 
 from deduction import deduce, generate, ordered_trajectory, plan_order
 from deduction.reorder import path_length
@@ -14,15 +15,11 @@ def four_cups():
     return demos, deduce(demos)
 
 
-def _new_environment(rng, names):
-    return {n: (rng.uniform(0.28, 0.48), rng.uniform(-0.25, 0.25), 0.0, 0.0) for n in names}
-
-
 def test_plan_order_is_never_longer_than_v_stars_order(four_cups):
     demos, result = four_cups
     rng = np.random.default_rng(7)
     for _ in range(5):
-        objects = _new_environment(rng, "BCDE")
+        objects = new_table(rng, "BCDE")
         start, end = demos[0].poses[0], demos[0].poses[-1]
         plan = plan_order(result, objects, start, end)
         assert plan.path_length <= plan.validating_path_length + 1e-12
@@ -39,7 +36,7 @@ def test_plan_orders_heuristic_beyond_the_exact_limit(four_cups, monkeypatch):
     import deduction.plan as plan_module
 
     demos, result = four_cups
-    objects = _new_environment(np.random.default_rng(8), "BCDE")
+    objects = new_table(np.random.default_rng(8), "BCDE")
     start, end = demos[0].poses[0], demos[0].poses[-1]
     if len(list(result.precedence.allowed_orders())) < 2:
         pytest.skip("a single allowed order")

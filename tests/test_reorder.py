@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import spec_reference as ref
 from benchmarks.synthetic_pouring import pouring_demonstrations
+from demo_factory import new_table
 
 from deduction import BACKGROUND, deduce, generate, ordered_trajectory
 from deduction.reorder import move_speed, path_length
@@ -14,10 +15,6 @@ from deduction.transform import transform_by_object
 def four_cups():
     demos = pouring_demonstrations(4, np.random.default_rng(3), targets=4, duration=5.0)
     return demos, deduce(demos)
-
-
-def _new_environment(rng, names):
-    return {n: (rng.uniform(0.28, 0.48), rng.uniform(-0.25, 0.25), 0.0, 0.0) for n in names}
 
 
 def _actions(result):
@@ -34,7 +31,7 @@ def _actions(result):
 
 def test_order_none_is_todays_generation_byte_for_byte(four_cups):
     demos, result = four_cups
-    objects = _new_environment(np.random.default_rng(4), "BCDE")
+    objects = new_table(np.random.default_rng(4), "BCDE")
     start, end = demos[1].poses[0], demos[1].poses[-1]
     today = generate(result, objects, start, end)
     prepared = ref.prepare(demos, 0.3, True)
@@ -50,7 +47,7 @@ def test_order_none_is_todays_generation_byte_for_byte(four_cups):
 
 def test_a_reversed_order_pours_in_that_order_each_motion_moved_with_its_object(four_cups):
     demos, result = four_cups
-    objects = _new_environment(np.random.default_rng(5), "BCDE")
+    objects = new_table(np.random.default_rng(5), "BCDE")
     start, end = demos[2].poses[0], demos[2].poses[-1]
     actions = [a for a in _actions(result) if result.events[a[0]].obj in "BCDE"]
     assert len({result.events[a[0]].obj for a in actions}) == 4
@@ -94,7 +91,7 @@ def test_a_replanned_move_takes_its_length_at_v_stars_mean_move_speed(four_cups)
 
 def test_strict_refuses_an_order_against_the_precedence(four_cups):
     demos, result = four_cups
-    objects = _new_environment(np.random.default_rng(6), "BCDE")
+    objects = new_table(np.random.default_rng(6), "BCDE")
     start, end = demos[0].poses[0], demos[0].poses[-1]
     precedence = result.precedence
     if not precedence.before:
