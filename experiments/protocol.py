@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction import Demonstration
+from deduction import Deduction, Demonstration
 from experiments.analysis import derived_order, expected_derived_order, strictly_found
 
 SegmentTuple = tuple[int, int, str]
@@ -74,6 +74,8 @@ class SplitResult:
     strict : bool
         ``correct`` and no event of V* on an object V* does not act on
         (``analysis.strictly_found``).
+    deduction : Deduction or None
+        With ``keep_deduction``: the deduction itself (for its precedence); None otherwise.
     """
 
     train: tuple[int, ...]
@@ -92,6 +94,7 @@ class SplitResult:
     kept_train: tuple[StoredDemonstration, ...] = ()
     kept_test: tuple[StoredDemonstration, ...] = ()
     strict: bool = False
+    deduction: Deduction | None = None
 
     @property
     def mean_error(self) -> float:
@@ -148,6 +151,7 @@ def evaluate_split(
     background_objects: Sequence[str] = (),
     max_tests: int | None = None,
     keep_demos: bool = False,
+    keep_deduction: bool = False,
 ) -> SplitResult:
     """Deduce on ``demos[train]`` and compare generations with the test demonstrations.
 
@@ -168,6 +172,8 @@ def evaluate_split(
         Compare with at most this many test demonstrations (quick sizes).
     keep_demos : bool
         Keep the training and the first test demonstration in the result (for figures).
+    keep_deduction : bool
+        Keep the :class:`~deduction.Deduction` in the result.
     """
     from deduction import dtw_position_error
     from deduction.events import merge_events
@@ -201,6 +207,7 @@ def evaluate_split(
         kept_train=tuple(StoredDemonstration.of(d) for d in training) if keep_demos else (),
         kept_test=(StoredDemonstration.of(demos[test[0]]),) if keep_demos and test else (),
         strict=bool(strict),
+        deduction=result if keep_deduction else None,
     )
 
 

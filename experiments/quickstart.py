@@ -73,7 +73,8 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
           f"({', '.join(f'{d.duration:.1f}' for d in training)} s)")
 
     print("2. Deducing the intention (exact search, docs/method.md) ...")
-    split = evaluate_split(setting, tuple(range(_TRAINING)), (_TRAINING,), match_order=False)
+    split = evaluate_split(setting, tuple(range(_TRAINING)), (_TRAINING,), match_order=False,
+                           keep_deduction=True)
     validating = setting[split.validating]
     print(f"   {split.deduce_seconds:.1f} s; the best validating demonstration is "
           f"{split.validating + 1} (E*/L = {split.score:.4f})")
@@ -95,7 +96,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
     print(f"   {len(trajectory)} samples ({(len(trajectory) - 1) / human.rate:.2f} s); DTW "
           f"position error against a person doing it there: {split.errors[0]:.3f} m")
 
-    plan = _print_precedence(training, human)
+    plan = _print_precedence(split.deduction, human)
 
     print("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
     targets = intended_targets("pouring", human)
@@ -152,11 +153,10 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
                             tuple(files))
 
 
-def _print_precedence(training, human):
+def _print_precedence(result, human):
     """Print the learned precedence and the planned order; the plan when it differs from V*'s."""
-    from deduction import deduce, plan_order
+    from deduction import plan_order
 
-    result = deduce(list(training))  # as evaluate_split did: the same (deterministic) result
     print("   learned precedence of V*'s events (deduction.precedence):")
     print("\n".join("     " + line for line in str(result.precedence).splitlines()))
     plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1])
