@@ -212,19 +212,22 @@ def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
             evaluation["same_order"].append(True)  # one order per task: every test person
         evaluation["events_correct"].append(_events_correct(generation, split))
         if number < params["executions"]:
-            evaluation["runs"].append(_execute(split["task"], human, generation, rng))
+            evaluation["runs"].append(_execute(split["task"], human, generation, rng,
+                                               params.get("profile")))
     return evaluation
 
 
-def _execute(task: str, human: Demonstration, generation, rng: np.random.Generator
-             ) -> dict[str, Any]:
-    """The generation on the robot as generated, and lifted when it has delicate segments."""
+def _execute(task: str, human: Demonstration, generation, rng: np.random.Generator,
+             profile: str | None = None) -> dict[str, Any]:
+    """The generation on the robot as generated, and lifted when it has delicate segments
+    (in the tracker frame of ``profile``'s people, ``execute_generated``)."""
     objects, targets = dict(human.objects), intended_targets(task, human)
-    plain = execute_generated(task, objects, generation.poses, generation.rate, targets, rng)
+    plain = execute_generated(task, objects, generation.poses, generation.rate, targets, rng,
+                              profile=profile)
     run = {"success": bool(plain["success"]), "reason": plain["reason"]}
     if generation.delicate:
         lifted = execute_generated(task, objects, generation.poses, generation.rate, targets,
-                                   rng, delicate=list(generation.delicate))
+                                   rng, delicate=list(generation.delicate), profile=profile)
         run.update(lifted_success=bool(lifted["success"]), lifted_reason=lifted["reason"])
     return run
 

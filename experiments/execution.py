@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from deduction import Demonstration
+
+if TYPE_CHECKING:
+    from sim.demonstrators.profiles import Profile
 
 
 def intended_targets(task: str, demo: Demonstration) -> list[str] | None:
@@ -29,6 +32,7 @@ def execute_generated(
     video: Path | None = None,
     delicate: Sequence[tuple[int, int]] | None = None,
     events: Sequence[tuple[int, int, str]] | None = None,
+    profile: str | Profile | None = None,
 ) -> dict[str, Any]:
     """Run ``trajectory`` on the robot with ``sim.task.replay.execute_and_score`` and score it.
 
@@ -38,9 +42,19 @@ def execute_generated(
     deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``);
     ``events`` caption the video (``sim.task.captions``). A video that cannot be made costs
     only the video (a warning, ``sim.task.recording``), never the run.
+
+    ``trajectory`` is in the tracker's frame, as the people of ``profile`` were recorded
+    (None: ``experiments.demos.DEFAULT_PROFILE``) and as everything learned from them is: the
+    lab's map of its tracker's field distortion turns it into world poses before the robot
+    is commanded (``sim.demonstrators.tracker.world_from_tracker``), the same for every
+    trajectory, a person's own, ours and the baselines'.
     """
+    from experiments.demos import DEFAULT_PROFILE
+    from sim.demonstrators.profiles import profile_of
+    from sim.demonstrators.tracker import world_from_tracker
     from sim.task.replay import execute_and_score
 
+    trajectory = world_from_tracker(trajectory, profile_of(profile or DEFAULT_PROFILE))
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
                                     video=video, delicate=delicate, events=events)

@@ -38,6 +38,7 @@ class PouringConfig:
     repetitions: int = 5
     settings: tuple[tuple[int, str], ...] = POURING_SETTINGS
     max_tests: int | None = None  # None: every matching test demonstration
+    more_repetitions: int = 0  # Table 4.4: further splits for settings short of comparisons
 
 
 def split_key(cups: int, order: str, train_size: int, repetition: int) -> str:
@@ -53,7 +54,7 @@ def make_split_tasks(name: str, config: PouringConfig) -> list[Task]:
               "demo_seed": pouring_seed(config.seed, cups, order),
               "max_tests": config.max_tests, "keep_demos": rep == 0}, config.seed)
         for cups, order in config.settings for size in config.train_sizes
-        for rep in range(config.repetitions)
+        for rep in range(config.repetitions + config.more_repetitions)
     ]
 
 
@@ -84,14 +85,59 @@ def _splits(config: PouringConfig, results: Mapping[str, Any], cups: int, order:
     return [results[split_key(cups, order, size, r)] for r in range(config.repetitions)]
 
 
-def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outcome:
-    """Table 4.4 beside the dissertation's, Fig. 4.6 and Fig. 4.7."""
+MIN_COMPARISONS = 10  # issue 10: a setting's calibration figure needs 10 comparisons
+CALIBRATION_BAND = 0.2  # issue 10: the lab error within +-20 % of the dissertation's
+
+
+def _extended(config: PouringConfig, results: Mapping[str, Any], cups: int, order: str,
+              size: int) -> dict[str, Any]:
+    """The setting over the fewest leading repetitions (of ``repetitions +
+    more_repetitions``) that give MIN_COMPARISONS comparisons, or over all of them."""
+    total = config.repetitions + config.more_repetitions
+    splits = [results[split_key(cups, order, size, r)] for r in range(total)]
+    for count in range(config.repetitions, total + 1):
+        if sum(len(s.errors) for s in splits[:count]) >= MIN_COMPARISONS:
+            break
+    stats = _setting_stats(splits[:count])
+    return {"extended_repetitions": stats["repetitions"],
+            "extended_comparisons": stats["comparisons"],
+            "extended_error_m": stats["error_m"],
+            "extended_intention_found": stats["intention_found"]}
+
+
+def _in_band(error: float | None, dissertation: float) -> bool | None:
+    return None if error is None else abs(error / dissertation - 1.0) <= CALIBRATION_BAND
+
+
+def table_4_4_records(config: PouringConfig, results: Mapping[str, Any]
+                      ) -> list[dict[str, Any]]:
+    """Table 4.4's rows beside the dissertation's; settings with fewer than MIN_COMPARISONS
+    comparisons are reported again over more repetitions (``more_repetitions``)."""
     size = config.train_sizes[0]
     records = []
     for cups, order in config.settings:
         stats = _setting_stats(_splits(config, results, cups, order, size))
-        records.append({"cups": cups, "order": order, "training": size, **stats,
-                        "dissertation_error_m": TABLE_4_4_ERROR_M[(cups, order)]})
+        dissertation = TABLE_4_4_ERROR_M[(cups, order)]
+        record = {"cups": cups, "order": order, "training": size, **stats,
+                  "dissertation_error_m": dissertation,
+                  "within_20_percent": _in_band(stats["error_m"], dissertation)}
+        if config.more_repetitions:
+            extended = (_extended(config, results, cups, order, size)
+                        if stats["comparisons"] < MIN_COMPARISONS else
+                        {"extended_repetitions": None, "extended_comparisons": None,
+                         "extended_error_m": None, "extended_intention_found": None})
+            calibrated = (extended["extended_error_m"] if extended["extended_repetitions"]
+                          else stats["error_m"])
+            record.update(extended, calibration_within_20_percent=_in_band(calibrated,
+                                                                           dissertation))
+        records.append(record)
+    return records
+
+
+def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outcome:
+    """Table 4.4 beside the dissertation's (:func:`table_4_4_records`), Figs. 4.6 and 4.7."""
+    size = config.train_sizes[0]
+    records = table_4_4_records(config, results)
     shown = (4, "same") if (4, "same") in config.settings else config.settings[-1]
     figures = _figures(config, results[split_key(*shown, size, 0)], shown)
     notes = (
@@ -101,8 +147,18 @@ def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outco
         "equals the generated trajectory's. intention_found: repetitions whose derived "
         "events (those covering an action of V*) name the right vessels in the right order. "
         "deduce_s: wall time of one deduction here (2 workers on ~1 core of throughput). "
-        "Dissertation: Table 4.4."
+        "Dissertation: Table 4.4. within_20_percent: error_m within +-20 % of the "
+        "dissertation's."
     )
+    if config.more_repetitions:
+        notes += (
+            f" extended_*: a setting with fewer than {MIN_COMPARISONS} comparisons in the "
+            f"protocol's {config.repetitions} repetitions, again over the fewest further "
+            f"repetitions (up to {config.repetitions + config.more_repetitions}, the same "
+            "protocol on further random splits) that give "
+            f"{MIN_COMPARISONS} comparisons (or over all of them when none do). "
+            "calibration_within_20_percent: the calibration verdict, from extended_error_m "
+            "where the protocol's repetitions had too few comparisons.")
     summary = {f"{r['cups']} cups {r['order']}": (
         f"error {_m(r['error_m'])} (dissertation {r['dissertation_error_m']} m), intention "
         f"found {r['intention_found']}/{r['repetitions']}") for r in records}
@@ -187,7 +243,7 @@ def _experiment(name: str, summary: str, full: PouringConfig, quick: PouringConf
 _QUICK_SETTINGS = ((2, "same"),)
 register(_experiment(
     "table-4.4", "DTW error of generated pouring trajectories, six settings (Figs. 4.6, 4.7)",
-    PouringConfig(),
+    PouringConfig(more_repetitions=15),
     PouringConfig(count=5, train_sizes=(3,), repetitions=1, settings=_QUICK_SETTINGS,
                   max_tests=2),
     reduce_table_4_4, {"table"},

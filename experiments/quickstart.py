@@ -108,7 +108,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
     record = execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
                                np.random.default_rng(derived_seed(seed, "quickstart granules")),
                                video=video_path, delicate=delicate,
-                               events=segment_events("pouring", split.events))
+                               events=segment_events("pouring", split.events), profile=profile)
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
         print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")
@@ -124,7 +124,8 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
         planned = execute_generated("pouring", dict(human.objects), plan.trajectory.poses,
                                     human.rate, targets,
                                     np.random.default_rng(derived_seed(seed, "quickstart plan")),
-                                    delicate=[(s.start, s.end) for s in plan.trajectory.segments])
+                                    delicate=[(s.start, s.end) for s in plan.trajectory.segments],
+                                    profile=profile)
         print(f"   granules received: {json.dumps(planned.get('received', {}))}; TASK "
               f"{'SUCCEEDED' if planned['success'] else 'FAILED: ' + planned['reason']}")
 

@@ -195,3 +195,19 @@ def test_nothing_stands_on_the_side_vessel_a_is_grasped_from():
         for x, y, _, _ in env.objects.values():
             beside = (a[1] < y < a[1] + 0.21) and abs(x - a[0]) < VESSEL.outer_radius + 0.06
             assert not beside  # the wrist comes down on world +y of A (lip towards -x)
+
+
+def test_emptying_a_draws_the_lip_back_past_level_for_lab_people_only():
+    from sim.demonstrators.pouring import _emptying
+    from sim.demonstrators.profiles import LAB, TIDY
+
+    lip, yaw = np.array([0.3, -0.1, 0.12]), np.pi + 0.2
+    lip_direction = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    for tilt in np.radians([60.0, 90.0, 120.0]):
+        np.testing.assert_array_equal(_emptying(lip, yaw, tilt, TIDY), lip)
+    np.testing.assert_array_equal(_emptying(lip, yaw, np.radians(80.0), LAB), lip)
+    drawn = _emptying(lip, yaw, np.radians(120.0), LAB) - lip
+    assert LAB.empty_shift > 0.0
+    np.testing.assert_allclose(drawn, -LAB.empty_shift * lip_direction, atol=1e-12)
+    half = _emptying(lip, yaw, np.radians(105.0), LAB) - lip
+    np.testing.assert_allclose(half, 0.5 * drawn, atol=1e-12)

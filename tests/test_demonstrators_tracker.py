@@ -73,3 +73,20 @@ def test_same_generator_state_same_record():
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
     np.testing.assert_allclose(np.linalg.norm(a[:, 3:], axis=1), 1.0, atol=1e-12)
+
+
+def test_the_lab_map_of_the_field_undoes_its_distortion():
+    from sim.demonstrators.profiles import LAB, TIDY
+    from sim.demonstrators.tracker import distortion, world_from_tracker
+
+    rng = np.random.default_rng(4)
+    world = np.column_stack([rng.uniform(0.1, 0.6, 200), rng.uniform(-0.4, 0.4, 200),
+                             rng.uniform(0.0, 0.3, 200), np.ones(200), np.zeros((200, 3))])
+    recorded = world.copy()
+    recorded[:, :3] += distortion(world[:, :3], LAB.distortion, LAB.distortion_wavelength)
+    assert np.abs(recorded[:, :3] - world[:, :3]).max() > 0.02  # centimetres of distortion
+    corrected = world_from_tracker(recorded, LAB)
+    assert np.abs(corrected[:, :3] - world[:, :3]).max() < 1e-5
+    np.testing.assert_array_equal(corrected[:, 3:], recorded[:, 3:])
+    np.testing.assert_array_equal(world_from_tracker(recorded, TIDY), recorded)  # no field
+    np.testing.assert_array_equal(world_from_tracker(recorded, None), recorded)

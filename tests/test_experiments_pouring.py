@@ -66,3 +66,25 @@ def test_times_fit_the_exponent_of_the_growth():
 
 def test_table_4_4_quotes_the_dissertation():
     assert TABLE_4_4_ERROR_M[(4, "arbitrary")] == 0.045 and len(TABLE_4_4_ERROR_M) == 6
+
+
+def test_settings_short_of_comparisons_are_reported_over_more_repetitions():
+    from experiments.pouring import table_4_4_records
+
+    settings = ((2, "same"), (4, "arbitrary"))
+    config = PouringConfig(repetitions=2, more_repetitions=3, settings=settings)
+    results = {}
+    for rep in range(5):  # 2 same: 12 comparisons in the protocol's two repetitions
+        results[split_key(2, "same", 8, rep)] = _split([0.03] * 6)
+    errors = {0: [], 1: [0.03] * 3, 2: [], 3: [0.06] * 7, 4: [0.9] * 9}  # 10 by rep 3
+    for rep, values in errors.items():
+        results[split_key(4, "arbitrary", 8, rep)] = _split(values)
+    same, arbitrary = table_4_4_records(config, results)
+    assert same["comparisons"] == 12 and same["extended_repetitions"] is None
+    assert same["within_20_percent"] is False  # 0.03 against 0.052
+    assert same["calibration_within_20_percent"] is False
+    assert arbitrary["comparisons"] == 3 and arbitrary["extended_repetitions"] == 4
+    assert arbitrary["extended_comparisons"] == 10  # the fifth split (errors 0.9) not used
+    assert arbitrary["extended_error_m"] == pytest.approx(np.mean([0.03, 0.06]))
+    assert arbitrary["within_20_percent"] is False  # 0.03 against 0.045
+    assert arbitrary["calibration_within_20_percent"] is True  # 0.045 over 10 comparisons

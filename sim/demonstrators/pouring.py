@@ -174,6 +174,17 @@ class Habit:
                    uniform(rng, profile.lip_side_habit))
 
 
+def _emptying(lip: np.ndarray, yaw: float, tilt: float, profile: Profile) -> np.ndarray:
+    """Where the lip is held at ``tilt`` (rad): past level (90 deg) the whole opening lets
+    granules out and throws them along the pour, so a person emptying A draws it back
+    towards themselves by ``profile.empty_shift`` per 30 deg past level (m; 0 for tidy)."""
+    past = tilt - 0.5 * np.pi
+    if profile.empty_shift == 0.0 or past <= 0.0:
+        return lip
+    back = profile.empty_shift * past / np.radians(30.0)
+    return lip - np.array([np.cos(yaw), np.sin(yaw), 0.0]) * back
+
+
 def _lip_point(env: PouringEnvironment, name: str, yaw: float, rng: np.random.Generator,
                profile: Profile, habit: Habit = Habit()) -> np.ndarray:
     """Where the lip is while pouring into ``name``: over its opening, above its rim (m)."""
@@ -274,12 +285,13 @@ def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
         brisk = min(tilt - rng.uniform(*_POUR_SWEEP), flowing - _BEFORE_FLOW)
         script.reach(_lip_at(lip, yaw, brisk), _TILT_TIME * speed)
         held_lip = lip + rng.normal(0.0, 0.0015, 3)
-        held = _lip_at(held_lip, yaw, tilt)
+        held = _lip_at(_emptying(held_lip, yaw, tilt, profile), yaw, tilt)
         script.reach(held, uniform(rng, profile.hold), paced=False)
         if chance(rng, profile.shake):  # small shakes to let the last grains out
             for _ in range(integer(rng, profile.shakes)):
                 half = 0.5 * uniform(rng, profile.shake_time)
-                script.reach(_lip_at(held_lip, yaw, tilt - uniform(rng, profile.shake_angle)),
+                shaken = tilt - uniform(rng, profile.shake_angle)
+                script.reach(_lip_at(_emptying(held_lip, yaw, shaken, profile), yaw, shaken),
                              half, via=True, paced=False)
                 script.reach(held, half, paced=False)
         back = np.concatenate([hover[:3] + normal(rng, profile.back_noise, 3),

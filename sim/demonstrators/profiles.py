@@ -68,29 +68,45 @@ LAB_MOVEMENT_PACE_SIGMA = 0.25  # log-normal spread of each movement's pace on t
 # the RV-2A's grasp of A from the side stays reachable within it: at +-20 degrees 1 of 24
 # demonstrations reached J5's limit).
 LAB_STANCE_YAW = _deg(-15.0, 15.0)  # rad, per demonstration
-LAB_YAW_JITTER = float(np.radians(10.0))  # rad, sigma of the pour side between pours (tidy 4)
+LAB_YAW_JITTER = float(np.radians(6.0))  # rad, sigma of the pour side between pours (tidy 4;
+# 10 in d048a49: A swung round between pours, Table 4.6's 2-cup paths 16-17 % long)
 # Where the lip is held over a target: a person's habit (the same at every pour of a
-# demonstration) plus a per-pour spread. Along the pour -24..14 mm, across it +-12 mm in all:
-# the lip stays within 27 mm of the centre, inside the target's 31 mm opening.
+# demonstration) plus a per-pour spread. Along the pour -24..6 mm, across it +-12 mm in all:
+# the lip stays within 27 mm of the centre, inside the target's 31 mm opening. A person
+# watches the stream land, and the stream flies on along the pour from the lip, so a habit
+# lies short of the centre rather than beyond it: with +-15 mm (lab constants of d048a49) the
+# robot replaying people's own pours spilled 8-15 of 150 granules beyond the far rim in a
+# quarter of the demonstrations, with -12..+4 mm in none of 10 (2 cups, arbitrary order).
 LAB_LIP_OVER_CENTRE = Spread(-0.012, 0.002)  # m, per pour, beyond the target's centre (as tidy)
-LAB_LIP_ALONG_HABIT = Spread(-0.015, 0.015)  # m, per person, added along the pour
+LAB_LIP_ALONG_HABIT = Spread(-0.012, 0.004)  # m, per person, added along the pour
 LAB_LIP_SIDEWAYS = Spread(-0.004, 0.004)  # m, per pour, across the pour (tidy 0)
 LAB_LIP_SIDE_HABIT = Spread(-0.008, 0.008)  # m, per person, across the pour
 LAB_LIP_ABOVE_RIM = Spread(0.015, 0.030)  # m, per pour, lip height over the rim (tidy 20-30 mm)
-LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.04)  # m, per person, added: some hold the lip higher
+LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.025)  # m, per person, added: some hold the lip higher
+# (up to 40 mm in d048a49: granules dropped 6-7 cm onto the rim bounced out)
 # Carry height: people lift a full vessel clear of the others, some (a habit) higher than
 # needed; a per-person height costs no path between pours, a per-pour one does.
 LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.035)  # m, per pour, bottom of A over the rims (tidy 35-50)
-LAB_CARRY_HABIT = Spread(0.0, 0.09)  # m, per person, added to every carry
-LAB_LIFT_HEIGHT = Spread(0.07, 0.11)  # m, A over its place after the pick-up (tidy 85-100 mm)
+LAB_CARRY_HABIT = Spread(0.0, 0.03)  # m, per person, added to every carry (0-90 mm in
+# d048a49 made Table 4.6's paths 17-21 % too long in three settings)
+LAB_LIFT_HEIGHT = Spread(0.05, 0.08)  # m, A over its place after the pick-up (tidy 85-100 mm;
+# 70-110 mm in d048a49: with the routes' bends Table 4.6's paths came out 15-21 % long)
 LAB_VIA_POINTS = Spread(1, 2)  # via points of a carry, inclusive integers (tidy 1)
-LAB_ROUTE_BEND = Spread(-0.03, 0.03)  # m, sideways bow of a carry's arc (tidy 0: straight)
+LAB_ROUTE_BEND = Spread(-0.02, 0.02)  # m, sideways bow of a carry's arc (tidy 0: straight; +-30 mm in d048a49)
 LAB_ARC_RISE = Spread(0.0, 0.02)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
-LAB_HOVER_NOISE = 0.010  # m, sigma of the hover before tipping (tidy 2 mm)
+LAB_HOVER_NOISE = 0.006  # m, sigma of the hover before tipping (tidy 2 mm; 10 mm in d048a49)
 LAB_BACK_NOISE = 0.004  # m, sigma of where A is set upright after a pour (tidy 3 mm)
 LAB_TILT_SPEED = Spread(1.0, 1.5)  # factor on the time to tip and to set upright (tidy 1)
-LAB_LAST_TILT = _deg(112.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124)
-LAB_SHARE_JITTER = float(np.radians(2.0))  # rad, jitter of the partial pours' tilt (tidy 1)
+LAB_LAST_TILT = _deg(118.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124;
+# from 112 deg, as in d048a49, a fifth of A could stay in it: a person tips until it is empty)
+# Emptying A, the whole opening lets granules out past level and throws them on along the
+# pour; a person draws A back towards themselves as they tip it further, 20 mm per 30 degrees
+# past level (measured here: with 0 mm the robot replaying a person's last pour threw 20-70
+# of 150 granules beyond the far rim; 20 mm lands them inside, 30 mm pulls A's body into the
+# target's rim). Tidy people keep the lip where it is (0).
+LAB_EMPTY_SHIFT = 0.02  # m per 30 degrees past level
+LAB_SHARE_JITTER = float(np.radians(1.0))  # rad, jitter of the partial pours' tilt (as tidy;
+# 2 degrees in d048a49 left a vessel with fewer than 5 % of A: people watch the stream)
 LAB_HOLD = Spread(0.2, 0.6)  # s, the slow end of the tipping (tidy 0.25-0.45)
 LAB_SHAKE = 0.15  # probability that a pour ends in small shakes (people shake the last grains)
 LAB_SHAKE_ANGLE = _deg(2.0, 5.0)  # rad, how far each shake turns A back
@@ -161,6 +177,7 @@ class Profile:
     back_noise: float = 0.003
     tilt_speed: Spread = fixed(1.0)
     last_tilt: Spread = _deg(116.0, 124.0)
+    empty_shift: float = 0.0
     share_jitter: float = float(np.radians(1.0))
     hold: Spread = Spread(0.25, 0.45)
     shake: float = 0.0
@@ -191,8 +208,9 @@ class Profile:
         """This profile with every person's spread multiplied by ``k`` around its mean.
 
         Ranges shrink or widen around their middle, sigmas and the probabilities of pauses,
-        shakes and mistakes are multiplied by ``k`` (capped at 1). The tracker's artefacts
-        and the order of redundant pours are not a person's spread and stay as they are.
+        shakes and mistakes are multiplied by ``k`` (capped at 1). The tracker's artefacts,
+        the order of redundant pours and how a person empties A (``empty_shift``, a
+        technique every lab person shares) are not a person's spread and stay as they are.
         """
         if not np.isfinite(k) or k < 0:
             raise ValueError(f"the variability scale k must be finite and >= 0; got {k}")
@@ -213,7 +231,8 @@ class Profile:
 
 
 _PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
-_NOT_A_PERSON = ("redundant_anywhere", "spike_rate", "spike_size", "hold_rate", "hold_samples",
+_NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "spike_rate", "spike_size", "hold_rate",
+                 "hold_samples",
                  "distortion", "distortion_wavelength")
 
 TIDY = Profile("tidy")
@@ -227,7 +246,8 @@ LAB = Profile(
     lift_height=LAB_LIFT_HEIGHT,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
     hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
-    last_tilt=LAB_LAST_TILT, share_jitter=LAB_SHARE_JITTER, hold=LAB_HOLD, shake=LAB_SHAKE,
+    last_tilt=LAB_LAST_TILT, empty_shift=LAB_EMPTY_SHIFT, share_jitter=LAB_SHARE_JITTER,
+    hold=LAB_HOLD, shake=LAB_SHAKE,
     shake_angle=LAB_SHAKE_ANGLE, shakes=LAB_SHAKES, shake_time=LAB_SHAKE_TIME,
     pause=LAB_PAUSE, pause_time=LAB_PAUSE_TIME, wrong_start=LAB_WRONG_START,
     wrong_share=LAB_WRONG_SHARE, regrasp=LAB_REGRASP, top_up=LAB_TOP_UP,

@@ -108,6 +108,31 @@ def distortion(positions: np.ndarray, rms: float, wavelength: float) -> np.ndarr
     return error * rms * np.sqrt(2.0 / len(_WAVES[0]))
 
 
+CALIBRATION_ITERATIONS = 12  # fixed-point steps of :func:`world_from_tracker` (~0.3^12 of 2 cm)
+
+
+def world_from_tracker(poses: np.ndarray, profile: Profile | None) -> np.ndarray:
+    """Recorded tool poses (L, 7) in the world, with the lab's map of the field distortion.
+
+    A lab whose tracker works near metal maps the field once (the metal does not move) and
+    corrects what it commands the robot with; this is that correction for ``profile``'s field
+    (:func:`distortion`): the world position ``q`` with ``q + distortion(q) = p`` for each
+    recorded position ``p``, by fixed-point iteration (the field's gradient is about 0.3, so
+    each step shrinks the error about threefold). Orientations and the tracker's other
+    errors are left as recorded; without a distortion (``tidy``, None) the poses come back
+    unchanged (a copy).
+    """
+    poses = np.array(poses, dtype=np.float64)
+    if profile is None or profile.distortion <= 0.0:
+        return poses
+    recorded = poses[:, :3].copy()
+    world = recorded.copy()
+    for _ in range(CALIBRATION_ITERATIONS):
+        world = recorded - distortion(world, profile.distortion, profile.distortion_wavelength)
+    poses[:, :3] = world
+    return poses
+
+
 def artefacts(poses: np.ndarray, profile: Profile, rng: np.random.Generator) -> np.ndarray:
     """A FASTRAK's artefacts near metal: rare spikes and held samples, (L, 7) -> (L, 7).
 
