@@ -4,7 +4,9 @@ Run ``python tests/benchmarks/bench_deduction.py`` (``--quick`` for a short chec
 add R = 16, L ~ 600 on a local Ray instance). Every size runs in a fresh subprocess, so its peak
 resident memory is its own; numba's compilation is done (and cached) before the timed calls.
 Inputs come from fixed seeds: synthetic 4-cup pouring (``synthetic_pouring``), and, when the
-simulator is importable, the virtual people of ``sim.demonstrators`` (called through its CLI).
+simulator is importable, the virtual people of ``sim.demonstrators`` (called through its CLI):
+4-cup sets of both orders, seeds 0-2, of the ``lab`` profile (the issue's target) and of the
+``tidy`` one (the CLI's default, labelled as such), each with its spread and 3 s verdict.
 Printed: medians over ``--repeats`` runs (fewer for sizes whose runs exceed 90 s) of wall and
 CPU time (all threads; on a shared machine CPU time of one worker is the steadier figure), peak
 RSS, E*/L of the chosen demonstration; fitted
@@ -13,7 +15,7 @@ program (tests/spec_reference.py) against the fast path on one size where it fin
 
 Targets (issue 13), on this 2-core machine with about one core of throughput:
 - R = 8, L ~ 600 (20 s at 30 Hz), S = 5: at most 60 s and 4 GB;
-- the 4-cup size (R = 8, L ~ 180): at most 3 s;
+- the 4-cup size (R = 8, L ~ 180): at most 3 s, synthetic and the lab people's sets (worst seed);
 - time in L (120 .. 600) growing as L^2.5 or less; in R (2 .. 16) no worse than R(R-1).
 """
 
@@ -41,6 +43,11 @@ TARGET_MEMORY_GB = 4.0
 TARGET_LENGTH_EXPONENT = 2.5
 SAMPLES_PER_SECOND = 30.0  # Hz, FASTRAK
 SEEDS = (1, 2, 3, 4, 5)  # the 4-cup spread
+SIM_SEEDS = (0, 1, 2)  # the virtual people's 4-cup spread
+# sim.demonstrators --profile: lab (the experiments' default, the issue's target) and tidy (the
+# CLI's default, kept for comparison with earlier figures)
+SIM_PROFILES = ("lab", "tidy")
+ORDERS = ("same", "arbitrary")  # sim.demonstrators --order
 SIM_TIMEOUT = 900  # s, for generating one set with the simulator's CLI
 REPEAT_BUDGET_SECONDS = 90.0  # no further repeat of a size once its runs took this long
 
@@ -127,24 +134,57 @@ def synthetic(count: int, seconds: float, seed: int = SEEDS[0]) -> dict:
     return {"count": count, "seconds": seconds, "seed": seed}
 
 
-def simulated_sets(folder: Path, seeds: tuple[int, ...]) -> list[tuple[str, Path]]:
-    """4-cup sets of the simulator's virtual people, both orders; none if sim is unavailable."""
+def simulated_sets(
+    folder: Path, seeds: tuple[int, ...], profile: str, order: str
+) -> list[tuple[int, Path]]:
+    """4-cup sets of the simulator's virtual people of one profile and order, by seed.
+
+    ``profile`` is ``sim.demonstrators``' ``--profile`` (``tidy``, its default, or ``lab``);
+    ``order`` its ``--order`` (``same`` or ``arbitrary``). None when sim is unavailable.
+    """
     sets = []
-    for order in ("same", "arbitrary"):
-        for seed in seeds:
-            out = folder / f"pour4-{order}-{seed}.npz"
-            command = [sys.executable, "-m", "sim.demonstrators", "pouring", "--cups", "4",
-                       "--order", order, "--count", "8", "--seed", str(seed), "--out", str(out)]
-            try:
-                subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True,
-                               timeout=SIM_TIMEOUT)  # fmt: skip
-            except (subprocess.SubprocessError, OSError) as error:
-                detail = getattr(error, "stderr", "") or str(error)
-                print(f"  sim.demonstrators unavailable ({detail.strip().splitlines()[-1:]}); "
-                      "skipping the virtual people's sets")  # fmt: skip
-                return []
-            sets.append((f"{order} order, seed {seed}", out))
+    for seed in seeds:
+        out = folder / f"pour4-{profile}-{order}-{seed}.npz"
+        command = [sys.executable, "-m", "sim.demonstrators", "pouring", "--cups", "4",
+                   "--order", order, "--count", "8", "--seed", str(seed), "--profile", profile,
+                   "--out", str(out)]  # fmt: skip
+        try:
+            subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True,
+                           timeout=SIM_TIMEOUT)  # fmt: skip
+        except (subprocess.SubprocessError, OSError) as error:
+            detail = getattr(error, "stderr", "") or str(error)
+            print(f"  sim.demonstrators unavailable ({detail.strip().splitlines()[-1:]}); "
+                  "skipping the virtual people's sets")  # fmt: skip
+            return []
+        sets.append((seed, out))
     return sets
+
+
+def spread_summary(figures: list[dict]) -> str:
+    """Median, min and max over seeds of wall and CPU time, and the 3 s verdict (worst seed)."""
+    wall = [f["median_s"] for f in figures]
+    cpu = [f["cpu_s"] for f in figures]
+    return (
+        f"over seeds: median {statistics.median(wall):.2f} s, min {min(wall):.2f}, max "
+        f"{max(wall):.2f} (cpu median {statistics.median(cpu):.2f}, min {min(cpu):.2f}, max "
+        f"{max(cpu):.2f}); target {TARGET_SHORT_SECONDS:.0f} s: "
+        f"{_verdict(max(wall) <= TARGET_SHORT_SECONDS)} (worst seed, wall), "
+        f"{_verdict(max(cpu) <= TARGET_SHORT_SECONDS)} (worst seed, cpu)"
+    )
+
+
+def simulated_spread(folder: Path, seeds: tuple[int, ...], profile: str, repeats: int) -> None:
+    """Print the rows and the spread over seeds of one profile's 4-cup sets, per order."""
+    for order in ORDERS:
+        sets = simulated_sets(folder, seeds, profile, order)
+        if not sets:
+            return
+        print(f"  {profile} people, {order} order:")
+        figures = []
+        for seed, path in sets:
+            figures.append(in_child({"file": str(path)}, repeats))
+            print(f"    seed {seed}: " + _row(figures[-1]))
+        print("    " + spread_summary(figures))
 
 
 def fitted_exponent(x: list[float], y: list[float]) -> float:
@@ -197,15 +237,14 @@ def main() -> None:
     spread = [in_child(synthetic(8, 6.0, seed), repeats) for seed in seeds]
     for seed, figures in zip(seeds, spread, strict=True):
         print(f"  seed {seed}: " + _row(figures))
-    times = [f["median_s"] for f in spread]
-    print(f"  over seeds: median {statistics.median(times):.2f} s, min {min(times):.2f}, max "
-          f"{max(times):.2f}; target {TARGET_SHORT_SECONDS:.0f} s: "
-          f"{_verdict(max(times) <= TARGET_SHORT_SECONDS)} (worst seed)")  # fmt: skip
+    print("  " + spread_summary(spread))
     if not args.no_sim:
-        print("4-cup sets of the simulator's virtual people (R = 8), one worker:")
+        sim_seeds = SIM_SEEDS[:2] if args.quick else SIM_SEEDS
+        print("4-cup sets of the simulator's virtual people (R = 8, S = 5), one worker, seeds",
+              sim_seeds)  # fmt: skip
         with tempfile.TemporaryDirectory() as folder:
-            for label, path in simulated_sets(Path(folder), (0, 1) if args.quick else (0, 1, 2)):
-                print(f"  {label}: " + _row(in_child({"file": str(path)}, repeats)))
+            for profile in SIM_PROFILES:
+                simulated_spread(Path(folder), sim_seeds, profile, repeats)
 
     print("length L (R = 8), one worker:")
     durations = (4.0, 8.0) if args.quick else (4.0, 8.0, 12.0, 16.0, 20.0)
