@@ -5,7 +5,8 @@ start sample ``n`` of ``V`` serves every end sample ``l``: column ``ς`` of the 
 candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass carries, for every
 cell, the first two indices of its optimal path, so the start pose and velocity of the generated
 delicate motion come without backtracking; the end pose and velocity come from the final argmin
-and its predecessor.
+(found while the column is computed) and its predecessor (the window argmin in the column
+before, recomputed for that one cell rather than stored for all).
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ import numpy as np
 from numba import njit
 
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
+# ρ_1 · ORIGIN_BASE + ρ_2 in one int64 per cell (one load and store instead of two); a path
+# index is below 2^31 (L_P = 2 L_T - 1 samples)
+ORIGIN_BASE = 1 << 31
 
 
 @njit(cache=True, nogil=True)
@@ -42,38 +46,68 @@ def _column_range(values: np.ndarray, lo: int, hi: int, bound: float) -> tuple[i
 
 
 @njit(cache=True, nogil=True)
-def _first_column(cost, h, o1, o2, pred, i, n, length_p, bound):
-    """Column 1 of training path ``i`` for start ``n``; returns its range at or below ``bound``."""
+def _first_column(cost, h, origin, i, n, length_p, bound):
+    """Column 1 of training path ``i`` for start ``n``.
+
+    Returns its range at or below ``bound`` and its argmin (the smallest index on ties).
+    """
+    hi_row, row, out = h[i], cost[i, n], origin[i]
+    best = 0
     for r in range(length_p):
-        h[i, r] = cost[i, n, r]
-        o1[i, r] = r
-        o2[i, r] = r
-        pred[i, r] = r
-    return _column_range(h[i], 0, length_p - 1, bound)
+        value = row[r]
+        hi_row[r] = value
+        out[r] = r * ORIGIN_BASE + r
+        if value < hi_row[best]:
+            best = r
+    lo, hi = _column_range(hi_row, 0, length_p - 1, bound)
+    return lo, hi, best
 
 
 @njit(cache=True, nogil=True)
-def _next_column(cost, h_prev, h_next, o1_prev, o1_next, o2_prev, o2_next, pred, i, t, step, lo,
-                 hi, length_p):  # fmt: skip
+def _window_argmin(values: np.ndarray, r: int, lo: int, hi: int) -> int:
+    """``argmin`` of ``values[max(r - WINDOW, lo) .. min(r - 1, hi)]``, the smallest on ties."""
+    a = max(r - WINDOW, lo)
+    b = min(r - 1, hi)
+    arg, least = a, values[a]
+    for j in range(a + 1, b + 1):
+        if values[j] < least:
+            arg, least = j, values[j]
+    return arg
+
+
+@njit(cache=True, nogil=True)
+def _next_column(cost, h_prev, h_next, origin_prev, origin_next, i, t, step, lo, hi, length_p):
     """Column ``step + 1`` (sample ``t``) of path ``i`` from the range ``[lo, hi]`` before it.
 
-    Returns the range of cells computed; cells outside it are above any bound.
+    Returns the range of cells computed (cells outside it are above any bound) and the
+    argmin of the column over that range (the smallest index on ties). ``origin`` packs the
+    first two indices of each cell's optimal path as ``ρ_1 · ORIGIN_BASE + ρ_2``.
     """
     new_lo = max(lo + 1, step)
     new_hi = min(hi + WINDOW, length_p - 1)
     hp, hn, row = h_prev[i], h_next[i], cost[i, t]
+    op, on = origin_prev[i], origin_next[i]
+    best, least = new_lo, np.inf
+    first_full = max(new_lo, lo + WINDOW)  # from here to hi + 1 the window is all in range
+    last_full = min(new_hi, hi + 1)
     for r in range(new_lo, new_hi + 1):
-        a = max(r - WINDOW, lo)
-        b = min(r - 1, hi)
-        arg = a
-        for j in range(a + 1, b + 1):
-            if hp[j] < hp[arg]:
-                arg = j
-        hn[r] = row[r] + hp[arg]
-        pred[i, r] = arg
-        o1_next[i, r] = o1_prev[i, arg]
-        o2_next[i, r] = r if step == 1 else o2_prev[i, arg]
-    return new_lo, new_hi
+        if first_full <= r <= last_full:  # the four predecessors, unrolled
+            arg, low = r - 4, hp[r - 4]
+            if hp[r - 3] < low:
+                arg, low = r - 3, hp[r - 3]
+            if hp[r - 2] < low:
+                arg, low = r - 2, hp[r - 2]
+            if hp[r - 1] < low:
+                arg, low = r - 1, hp[r - 1]
+        else:
+            arg = _window_argmin(hp, r, lo, hi)
+            low = hp[arg]
+        value = row[r] + low
+        hn[r] = value
+        on[r] = arg * ORIGIN_BASE + r if step == 1 else op[arg]
+        if value < least:
+            best, least = r, value
+    return new_lo, new_hi, best
 
 
 @njit(cache=True, nogil=True)
@@ -122,13 +156,12 @@ def similar_lockstep(
     shortest = lengths.min()
     h_prev = np.empty((n_paths, width))
     h_next = np.empty((n_paths, width))
-    o1_prev = np.empty((n_paths, width), np.int32)
-    o1_next = np.empty((n_paths, width), np.int32)
-    o2_prev = np.empty((n_paths, width), np.int32)
-    o2_next = np.empty((n_paths, width), np.int32)
-    pred = np.empty((n_paths, width), np.int32)
+    origin_prev = np.empty((n_paths, width), np.int64)
+    origin_next = np.empty((n_paths, width), np.int64)
     lo = np.empty(n_paths, np.int64)
     hi = np.empty(n_paths, np.int64)
+    lo_before = np.empty(n_paths, np.int64)  # the range of the column before, for ρ_{λ-1}
+    hi_before = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
     for n in range(length_v):
         stop = limit[n]
@@ -136,8 +169,8 @@ def similar_lockstep(
             continue
         alive = True
         for i in range(n_paths):
-            lo[i], hi[i] = _first_column(cost, h_prev, o1_prev, o2_prev, pred, i, n, lengths[i],
-                                         bound)  # fmt: skip
+            lo[i], hi[i], best[i] = _first_column(cost, h_prev, origin_prev, i, n, lengths[i],
+                                                  bound)  # fmt: skip
             alive = alive and lo[i] <= hi[i]
         t = n
         while alive:
@@ -145,33 +178,32 @@ def similar_lockstep(
             if step + 1 >= min_samples:
                 worst = 0.0
                 for i in range(n_paths):
-                    arg = lo[i]
-                    for r in range(lo[i] + 1, hi[i] + 1):
-                        if h_prev[i, r] < h_prev[i, arg]:
-                            arg = r
-                    best[i] = arg
-                    worst = max(worst, h_prev[i, arg])
+                    worst = max(worst, h_prev[i, best[i]])
                 if worst > bound:
                     break
                 delicate[n, t] = worst
                 for i in range(n_paths):
                     arg = best[i]
                     last[i, n, t] = arg
-                    before_last[i, n, t] = pred[i, arg]
-                    first[i, n, t] = o1_prev[i, arg]
-                    second[i, n, t] = o2_prev[i, arg]
+                    if step == 0:
+                        before_last[i, n, t] = arg
+                    else:  # h_next still holds the column before
+                        before_last[i, n, t] = _window_argmin(h_next[i], arg, lo_before[i],
+                                                              hi_before[i])  # fmt: skip
+                    first[i, n, t] = origin_prev[i, arg] // ORIGIN_BASE
+                    second[i, n, t] = origin_prev[i, arg] % ORIGIN_BASE
             t += 1
             if t >= stop or t - n >= shortest:
                 break
             for i in range(n_paths):
-                new_lo, new_hi = _next_column(cost, h_prev, h_next, o1_prev, o1_next, o2_prev,
-                                              o2_next, pred, i, t, t - n, lo[i], hi[i],
-                                              lengths[i])  # fmt: skip
+                new_lo, new_hi, best[i] = _next_column(cost, h_prev, h_next, origin_prev,
+                                                       origin_next, i, t, t - n, lo[i], hi[i],
+                                                       lengths[i])  # fmt: skip
+                lo_before[i], hi_before[i] = lo[i], hi[i]
                 lo[i], hi[i] = _column_range(h_next[i], new_lo, new_hi, bound)
                 alive = alive and lo[i] <= hi[i]
             h_prev, h_next = h_next, h_prev
-            o1_prev, o1_next = o1_next, o1_prev
-            o2_prev, o2_next = o2_next, o2_prev
+            origin_prev, origin_next = origin_next, origin_prev
         limit[n] = t
 
 
