@@ -9,7 +9,9 @@ Predecessors are visited by end sample ``l'`` and, within one, in increasing acc
 A lower bound of the move from ``l'`` that keeps the move's end pinned at the key's start pose
 and velocity but frees its start (the best Hermite start for those samples) stops the visit as
 soon as accumulated error plus bound reaches the best found; the per-demonstration maximum is
-cut short the same way. Both only skip candidates that cannot be better: the optimum is exact.
+cut short the same way, and so is the bound itself (computed demonstration by demonstration, it
+stops once the least accumulated error of that end sample plus its running maximum reaches the
+best found). All only skip candidates that cannot be better: the optimum is exact.
 """
 
 from __future__ import annotations
@@ -43,29 +45,34 @@ def _own_terms(b, gram, t0, t1, pose, velocity, at, out):
 
 
 @njit(cache=True, nogil=True)
-def _start_side(b, gram, t0, t1, p1, v1, side_out, g_out):
-    """Per demonstration: the key's own terms, and its cross coefficients with ``(p0, v0)``."""
-    _own_terms(b, gram, t0, t1, p1, v1, 2, side_out)
-    g = gram[t1 - t0]
-    for i in range(p1.shape[0]):
-        for k in range(7):
-            x2, x3 = p1[i, k], v1[i, k]
-            g_out[i, k, 0] = 2.0 * (g[0, 2] * x2 + g[0, 3] * x3)
-            g_out[i, k, 1] = 2.0 * (g[1, 2] * x2 + g[1, 3] * x3)
+def _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best):
+    """Max over demonstrations of the least move error with a free start pose and velocity.
 
-
-@njit(cache=True, nogil=True)
-def _free_start_bound(b, c, gram, t0, t1, side, g_side):
-    """Max over demonstrations of the least move error with a free start pose and velocity."""
+    The move ends at the key's pose and velocity ``p1, v1`` (R', 7). Fills, demonstration by
+    demonstration, ``side`` (R',) with the terms of ``(p1, v1)`` alone and ``g_side`` (R', 7, 2)
+    with their cross coefficients with ``(p0, v0)``, which the exact move errors of the
+    predecessors reuse. Returns as soon as ``so_far`` plus the running maximum reaches ``best``:
+    the predecessors' least accumulated error ``so_far`` cannot then win, the caller skips them
+    all, and the remaining demonstrations' terms are not needed. The full maximum (``best =
+    inf``) is the same whatever the order of the demonstrations.
+    """
     h = t1 - t0
-    if h < MIN_BOUND_SAMPLES:
-        return 0.0
     g = gram[h]
     det = g[0, 0] * g[1, 1] - g[0, 1] * g[0, 1]
-    if det <= 1e-12 * g[0, 0] * g[1, 1]:
-        return 0.0
+    usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g[0, 0] * g[1, 1]
     bound = 0.0
     for i in range(side.shape[0]):
+        own = 0.0  # the terms of (p1, v1) alone, and their cross coefficients with (p0, v0)
+        for k in range(7):
+            x, v = p1[i, k], v1[i, k]
+            bk = b[t0, t1, k]
+            own += -2.0 * (x * bk[2] + v * bk[3])
+            own += g[2, 2] * x * x + 2.0 * g[2, 3] * x * v + g[3, 3] * v * v
+            g_side[i, k, 0] = 2.0 * (g[0, 2] * x + g[0, 3] * v)
+            g_side[i, k, 1] = 2.0 * (g[1, 2] * x + g[1, 3] * v)
+        side[i] = own
+        if not usable:
+            continue
         fitted = 0.0
         for k in range(7):
             r0 = b[t0, t1, k, 0] - 0.5 * g_side[i, k, 0]
@@ -74,6 +81,8 @@ def _free_start_bound(b, c, gram, t0, t1, side, g_side):
         value = c[t0, t1] + side[i] - fitted
         if value > bound:
             bound = value
+            if so_far + bound >= best:
+                return bound
     return bound
 
 
@@ -175,8 +184,10 @@ def dynamic_program(
                 lo, hi = end_offsets[before], end_offsets[before + 1]
                 if hi == lo or accumulated[order[lo]] >= best:
                     continue
-                _start_side(b, gram, before, n, p1, v1, side, g_side)
-                move_bound = _free_start_bound(b, c, gram, before, n, side, g_side)
+                move_bound = _free_start_bound(b, c, gram, before, n, p1, v1, side, g_side,
+                                               accumulated[order[lo]], best)  # fmt: skip
+                if accumulated[order[lo]] + move_bound >= best:
+                    continue
                 base = c[before, n]
                 for position in range(lo, hi):
                     end = order[position]

@@ -81,6 +81,25 @@ def _pouring_30_hz(rng: np.random.Generator) -> list[Demonstration]:
     )
 
 
+def _pouring_30_hz_four(rng: np.random.Generator) -> list[Demonstration]:
+    """Four demonstrations at 30 Hz (m = 6): the move bound's early stop after the first."""
+    return factory.pouring_demonstrations(
+        rng, 4, ("B", "C"), (6, 8), (3, 4), shuffle_order=True, rate=30.0
+    )
+
+
+def _held(builder: Builder) -> Builder:
+    """Every sample held for two samples: equal costs, ties in every window and column argmin."""
+
+    def build(rng: np.random.Generator) -> list[Demonstration]:
+        return [
+            Demonstration(np.repeat(d.poses, 2, axis=0), objects=d.objects, rate=d.rate)
+            for d in builder(rng)
+        ]
+
+    return build
+
+
 # name -> (builder, min_duration s, background); at 10 Hz m = 1 (0.05 s), 2 (0.2 s), 3 (0.25 s).
 CASES: dict[str, tuple[Builder, float, bool]] = {
     **{f"random-2x1-{k}": (_random(2, (10, 14), ("B",)), 0.2, True) for k in range(4)},
@@ -106,6 +125,9 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     "random-30hz": (_at_30_hz, 0.1, True),
     "random-forty": (_random(3, (36, 42), ("B",)), 0.3, True),
     "pouring-30hz-long": (_pouring_30_hz, 0.2, True),
+    **{f"pouring-30hz-four-{k}": (_pouring_30_hz_four, 0.2, True) for k in range(2)},
+    **{f"held-random-{k}": (_held(_random(3, (6, 8), ("B",))), 0.3, True) for k in range(2)},
+    "held-pouring": (_held(_pouring(3, ("B", "C"), True)), 0.3, True),
     "duplicated": (_duplicated(_random(2, (12, 12), ("B", "C"))), 0.2, True),
 }
 

@@ -1,0 +1,101 @@
+"""Tests of deduction.search: the free-start move bound and its early stop."""
+
+import numpy as np
+import pytest
+
+from deduction.moves import gram_tables, moment_tables, move_error
+from deduction.search import MIN_BOUND_SAMPLES, _free_start_bound
+
+N_TRAINING = 3
+
+
+def _setup(seed: int, length: int = 30):
+    rng = np.random.default_rng(seed)
+    validating = np.cumsum(rng.normal(scale=0.2, size=(length, 7)), axis=0)
+    b, c = moment_tables(validating)
+    gram = gram_tables(length)
+    p1 = rng.normal(size=(N_TRAINING, 7))
+    v1 = rng.normal(scale=0.1, size=(N_TRAINING, 7))
+    return rng, validating, b, c, gram, p1, v1
+
+
+def _bound(b, c, gram, t0, t1, p1, v1, so_far=0.0, best=np.inf):
+    side = np.empty(N_TRAINING)
+    g_side = np.empty((N_TRAINING, 7, 2))
+    value = _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best)
+    return value, side, g_side
+
+
+def _least_free_start(b, c, gram, t0, t1, p1, v1) -> float:
+    """Least error over (p0, v0) by least squares on the 2x2 normal equations per component."""
+    g = gram[t1 - t0]
+    total = c[t0, t1]
+    for k in range(7):
+        x = np.array([p1[k], v1[k]])
+        bk = b[t0, t1, k]
+        rhs = bk[:2] - g[:2, 2:] @ x
+        y = np.linalg.solve(g[:2, :2], rhs)
+        total += -2.0 * x @ bk[2:] + x @ g[2:, 2:] @ x - rhs @ y
+    return total
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_bound_is_the_maximum_of_the_least_free_start_errors(seed):
+    _, _, b, c, gram, p1, v1 = _setup(seed)
+    t0, t1 = 3, 3 + MIN_BOUND_SAMPLES + 2 * seed
+    value, _, _ = _bound(b, c, gram, t0, t1, p1, v1)
+    wanted = max(_least_free_start(b, c, gram, t0, t1, p1[i], v1[i]) for i in range(N_TRAINING))
+    assert value == pytest.approx(wanted, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_bound_is_below_the_error_of_every_start(seed):
+    rng, _, b, c, gram, p1, v1 = _setup(seed)
+    t0, t1 = 2, 14
+    value, _, _ = _bound(b, c, gram, t0, t1, p1, v1)
+    for _ in range(20):
+        p0, v0 = rng.normal(size=7), rng.normal(scale=0.1, size=7)
+        worst = max(move_error(b, c, gram, t0, t1, p0, v0, p1[i], v1[i]) for i in range(3))
+        assert worst >= value - 1e-9
+
+
+def test_short_moves_have_no_bound_but_their_side_terms():
+    _, _, b, c, gram, p1, v1 = _setup(0)
+    t0 = 5
+    value, side, g_side = _bound(b, c, gram, t0, t0 + MIN_BOUND_SAMPLES - 1, p1, v1)
+    assert value == 0.0
+    full, full_side, full_g = _bound(b, c, gram, t0, t0 + MIN_BOUND_SAMPLES + 3, p1, v1)
+    assert full > 0.0 and np.all(np.isfinite(side)) and np.all(np.isfinite(g_side))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_side_terms_rebuild_the_exact_move_error(seed):
+    # what dynamic_program adds per predecessor: c + own terms of (p0, v0) + side + cross terms
+    rng, _, b, c, gram, p1, v1 = _setup(seed)
+    t0, t1 = 4, 19
+    _, side, g_side = _bound(b, c, gram, t0, t1, p1, v1)
+    g = gram[t1 - t0]
+    p0, v0 = rng.normal(size=7), rng.normal(scale=0.1, size=7)
+    for i in range(N_TRAINING):
+        own = sum(-2.0 * (p0[k] * b[t0, t1, k, 0] + v0[k] * b[t0, t1, k, 1])
+                  + g[0, 0] * p0[k] ** 2 + 2 * g[0, 1] * p0[k] * v0[k] + g[1, 1] * v0[k] ** 2
+                  for k in range(7))  # fmt: skip
+        cross = float(np.sum(p0 * g_side[i, :, 0] + v0 * g_side[i, :, 1]))
+        exact = move_error(b, c, gram, t0, t1, p0, v0, p1[i], v1[i])
+        assert c[t0, t1] + own + side[i] + cross == pytest.approx(exact, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_early_stop_only_once_the_best_is_reached(seed):
+    _, _, b, c, gram, p1, v1 = _setup(seed)
+    t0, t1 = 1, 20
+    full, _, _ = _bound(b, c, gram, t0, t1, p1, v1)
+    alone = [np.repeat(x[:1], N_TRAINING, axis=0) for x in (p1, v1)]
+    first_only = _bound(b, c, gram, t0, t1, *alone)[0]  # the first demonstration's own bound
+    so_far = 1.5
+    for best in (so_far + 0.5 * first_only, so_far + full, so_far + 2 * full + 1):
+        value, _, _ = _bound(b, c, gram, t0, t1, p1, v1, so_far, best)
+        if so_far + full >= best:  # the caller skips these predecessors: it must see so too
+            assert so_far + value >= best and value <= full
+        else:
+            assert value == full
