@@ -163,9 +163,10 @@ def deduce(
     S = 5 with the background, 30 Hz, 2-core machine; two workers take about 1/1.75 of the
     wall time on large sizes):
 
-    - R = 8, L ~ 180 (6 s): 1.2-1.6 s; the simulator's virtual people: 2.6-3.2 s
-    - R = 8, L ~ 350 / 460 / 580: 7 / 16 / 36 s
-    - R = 16, L ~ 180: 7 s; R = 16, L ~ 600: about 2.5 min (estimated)
+    - R = 8, L ~ 180 (6 s): 0.9-1.0 s; the simulator's virtual people (seeds 0-2): tidy
+      1.7-2.0 s, lab 4.2-8.1 s
+    - R = 8, L ~ 350 / 460 / 580: 4.4 / 9.6 / 15 s
+    - R = 16, L ~ 180: 4 s; R = 16, L ~ 600: about 2.5 min (estimated before these figures)
     - R = 2, L ~ 1900 (a minute at 30 Hz): 65 s, 2.3 GB (the move tables grow as L³)
 
     Demonstrations that differ more from one another (real recordings) prune less and can take
