@@ -92,9 +92,10 @@ LAB_CARRY_HABIT = Spread(0.0, 0.03)  # m, per person, added to every carry (0-90
 LAB_LIFT_HEIGHT = Spread(0.05, 0.08)  # m, A over its place after the pick-up (tidy 85-100 mm;
 # 70-110 mm in d048a49: with the routes' bends Table 4.6's paths came out 15-21 % long)
 LAB_VIA_POINTS = Spread(1, 2)  # via points of a carry, inclusive integers (tidy 1)
-LAB_ROUTE_BEND = Spread(-0.02, 0.02)  # m, sideways bow of a carry's arc (tidy 0: straight; +-30 mm in d048a49)
+LAB_ROUTE_BEND = Spread(-0.02, 0.02)  # m, sideways bow of a carry's arc (tidy 0: straight;
+# +-30 mm in d048a49)
 LAB_ARC_RISE = Spread(0.0, 0.02)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
-LAB_HOVER_NOISE = 0.006  # m, sigma of the hover before tipping (tidy 2 mm; 10 mm in d048a49)
+LAB_HOVER_NOISE = 0.006  # m, sigma of the hover before tipping (tidy 2 mm; 10 in d048a49)
 LAB_BACK_NOISE = 0.004  # m, sigma of where A is set upright after a pour (tidy 3 mm)
 LAB_TILT_SPEED = Spread(1.0, 1.5)  # factor on the time to tip and to set upright (tidy 1)
 LAB_LAST_TILT = _deg(118.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124;
@@ -142,8 +143,12 @@ LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
 # sensor is (the same in every demonstration: the metal does not move). Modelled as a fixed
 # sum of plane waves over the table, LAB_DISTORTION m RMS per axis, wavelength
 # LAB_DISTORTION_WAVELENGTH (assumption: a few cm of error at ~0.5 m from the source near a
-# metal table, smooth over tens of cm). Smooth, it adds almost no path length.
-LAB_DISTORTION = 0.02  # m RMS per axis
+# metal table, smooth over tens of cm). Smooth, it adds almost no path length. The RMS is the
+# calibration knob of Table 4.4 (it adds error without path or physics: the experiments
+# command the robot through the lab's map of the field, tracker.world_from_tracker): on 3-4
+# repetitions of the 2- and 3-cup settings 0.020 m gave 25-30 % too small errors, 0.025 m
+# 14-18 %, 0.030 m -8..+7 % with 4-cup arbitrary +32 % (one repetition with tests).
+LAB_DISTORTION = 0.0275  # m RMS per axis
 LAB_DISTORTION_WAVELENGTH = 0.6  # m
 
 
