@@ -171,7 +171,7 @@ def test_a_step_is_a_command_of_sim_execution() -> None:
 
 
 def test_the_dict_observation_flattens_for_vector_learners() -> None:
-    env = gymnasium.wrappers.FlattenObservation(gymnasium.make("ToolHandling/FruitJam-v1"))
+    env = gymnasium.wrappers.FlattenObservation(gymnasium.make("ToolHandling/FruitJam-v2"))
     observation, _ = env.reset(seed=0)
     assert observation.shape == (6 + 6 + 7 + 2 * 4 + 2,)
     assert observation in env.observation_space

@@ -1,4 +1,4 @@
-"""ToolHandling/Coffee-v1 (sim/envs/coffee.py): variants, granules in the jars, and the
+"""ToolHandling/Coffee-v2 (sim/envs/coffee.py): variants, granules in the jars, and the
 assessment of the physical scores (scoop shares, stir, strays)."""
 
 from __future__ import annotations

@@ -29,7 +29,7 @@ def test_every_environment_has_its_fixed_named_table() -> None:
     for env_id, table in evaluate.EVALUATION_TABLES.items():
         assert table.env_id == env_id and len(table.seeds) == evaluate.TABLE_SIZE == 100
         assert len(set(table.seeds)) == 100 and min(table.seeds) >= evaluate.FIRST_SEED
-        assert table.name == f"{env_id.split('/')[-1]}:eval-100"  # e.g. Pouring-v1:eval-100
+        assert table.name == f"{env_id.split('/')[-1]}:eval-100"  # e.g. Pouring-v2:eval-100
 
 
 def test_an_evaluation_reports_success_interval_and_return(tmp_path: Path, capsys) -> None:

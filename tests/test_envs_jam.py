@@ -1,4 +1,4 @@
-"""ToolHandling/FruitJam-v1 (sim/envs/jam.py): observation of jar and toast, and the
+"""ToolHandling/FruitJam-v2 (sim/envs/jam.py): observation of jar and toast, and the
 assessment of the physical scores (dip, coverage, success)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""ToolHandling/Pouring-v1 (sim/envs/pouring.py): variants, the assessment of the physical
+"""ToolHandling/Pouring-v2 (sim/envs/pouring.py): variants, the assessment of the physical
 scores (shares, fill order, success), and a real tip of vessel A."""
 
 from __future__ import annotations

@@ -5,16 +5,17 @@ from __future__ import annotations
 import warnings
 
 import gymnasium
+import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
 import sim  # noqa: F401  (the import under test registers the ids)
-from sim.envs import ENVIRONMENTS
+from sim.envs import COFFEE_ID, ENVIRONMENTS, FRUIT_JAM_ID, POURING_ID
 
 # Light variants for check_env (it resets ~8 times and renders): pouring keeps its 150
 # granules (its scoring needs them), coffee gets 5 per jar, jam has none.
-LIGHT = {"ToolHandling/Pouring-v1": {}, "ToolHandling/Coffee-v1": {"granules_per_jar": 5},
-         "ToolHandling/FruitJam-v1": {}}
+LIGHT = {"ToolHandling/Pouring-v2": {}, "ToolHandling/Coffee-v2": {"granules_per_jar": 5},
+         "ToolHandling/FruitJam-v2": {}}
 # What check_env recommends and we decline, with the reason: joint angles in radians are the
 # RV-2A's own command (not a [-1, 1] box), and joint velocities have no physical bound.
 ACCEPTED_WARNINGS = ("we recommend using a symmetric and normalized space",
@@ -29,16 +30,40 @@ def test_every_id_is_registered_with_a_step_limit() -> None:
         assert spec.max_episode_steps == steps > 1000
 
 
-def test_ids_are_version_1_since_the_strict_scoring() -> None:
-    # v0 scored a pour done with 5 % per target; v1 episodes score by the strict rule
-    assert all(env_id.endswith("-v1") for env_id in ENVIRONMENTS)
+def test_ids_are_version_2_since_the_lab_people_episode_lengths() -> None:
+    # v0 scored a pour done with 5 % per target; v1 episodes score by the strict rule; v2
+    # episodes run long enough for a lab person's task at the robot's slow-down
+    assert all(env_id.endswith("-v2") for env_id in ENVIRONMENTS)
     for env_id in ENVIRONMENTS:
-        with pytest.raises(gymnasium.error.Error):
-            gymnasium.spec(env_id.replace("-v1", "-v0"))
+        for old in ("-v0", "-v1"):
+            with pytest.raises(gymnasium.error.Error):
+                gymnasium.spec(env_id.replace("-v2", old))
+
+
+def test_an_episode_fits_the_longest_lab_person_at_the_largest_slow_down() -> None:
+    from sim import demonstrators
+    from sim.robot.resampling import COMMAND_RATE
+    from sim.task.replay import MAX_SLOWDOWN, SETTLE_AFTER, SETTLE_BEFORE
+    from sim.world import props
+
+    rng = np.random.default_rng(2026)
+    people = {
+        POURING_ID: demonstrators.pouring(props.TASK_OBJECTS["pouring"][:4], "same", 20, rng,
+                                          profile="lab")
+        + demonstrators.pouring(props.TASK_OBJECTS["pouring"][:4], "arbitrary", 20, rng,
+                                profile="lab"),
+        COFFEE_ID: demonstrators.coffee(2, 12, rng, profile="lab")
+        + demonstrators.coffee(1, 12, rng, profile="lab"),
+        FRUIT_JAM_ID: demonstrators.jam(20, rng, profile="lab"),
+    }
+    for env_id, demos in people.items():
+        longest = max((len(d.poses) - 1) / d.rate for d in demos)
+        needed = (longest * MAX_SLOWDOWN + SETTLE_BEFORE + SETTLE_AFTER) * COMMAND_RATE
+        assert needed <= ENVIRONMENTS[env_id][1], (env_id, longest)
 
 
 def test_make_with_the_module_prefix_builds_the_task_class() -> None:
-    env = gymnasium.make("sim:ToolHandling/Coffee-v1", coffee_task=2, granules_per_jar=0)
+    env = gymnasium.make("sim:ToolHandling/Coffee-v2", coffee_task=2, granules_per_jar=0)
     assert type(env.unwrapped).__name__ == "CoffeeEnv"
     assert env.unwrapped.kinds == ("C", "D")
     assert env.unwrapped.scoops == ("C", "C", "D")  # scored scoop by scoop
@@ -47,7 +72,7 @@ def test_make_with_the_module_prefix_builds_the_task_class() -> None:
 
 def test_a_typed_variant_argument_is_checked() -> None:
     with pytest.raises(ValueError, match="cups must be an int from 1 to 4"):
-        gymnasium.make("ToolHandling/Pouring-v1", cups=5)
+        gymnasium.make("ToolHandling/Pouring-v2", cups=5)
 
 
 @pytest.mark.parametrize("env_id", sorted(LIGHT))
@@ -56,7 +81,7 @@ def test_check_env_passes(env_id: str) -> None:
 
 
 def test_check_env_passes_with_tool_delta_actions() -> None:
-    check(gymnasium.make("ToolHandling/FruitJam-v1", action_type="tool_delta"))
+    check(gymnasium.make("ToolHandling/FruitJam-v2", action_type="tool_delta"))
 
 
 def check(env: gymnasium.Env) -> None:

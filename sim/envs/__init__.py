@@ -1,9 +1,9 @@
 """Gymnasium environments of the three tool-handling tasks, registered when ``sim`` is imported.
 
     import gymnasium, sim
-    env = gymnasium.make("ToolHandling/Pouring-v1", cups=3, order="arbitrary")
-    env = gymnasium.make("sim:ToolHandling/Coffee-v1", coffee_task=2)   # imports sim itself
-    env = gymnasium.make("ToolHandling/FruitJam-v1", render_mode="rgb_array")
+    env = gymnasium.make("ToolHandling/Pouring-v2", cups=3, order="arbitrary")
+    env = gymnasium.make("sim:ToolHandling/Coffee-v2", coffee_task=2)   # imports sim itself
+    env = gymnasium.make("ToolHandling/FruitJam-v2", render_mode="rgb_array")
 
 Every step is one 141 Hz RV-2A command; ``max_episode_steps`` below bounds an episode.
 The classes (``sim.envs.pouring.PouringEnv``, ``sim.envs.coffee.CoffeeEnv``,
@@ -20,15 +20,18 @@ import gymnasium
 # when it is first imported, so it is set before any environment module imports mujoco.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-# Commands of 7.1 ms per episode: the longest demonstration of each task (the virtual
-# four-vessel pour lasts up to ~6.5 s, coffee ~11 s, jam ~5.5 s) slowed down to the joint
-# speed limits as sim.task.replay does (at most MAX_SLOWDOWN = 4 times), plus time to settle.
-POURING_ID, COFFEE_ID, FRUIT_JAM_ID = ("ToolHandling/Pouring-v1", "ToolHandling/Coffee-v1",
-                                       "ToolHandling/FruitJam-v1")
+# Commands of 7.1 ms per episode: the longest demonstration of each task by the lab people
+# (measured over 300 demonstrations of 4-cup pouring, both orders: 10.4 s, its top-ups,
+# wrong starts and pauses making a long tail; 120 of coffee, both tasks: 14.8 s; 150 of jam:
+# 6.7 s), rounded up to 11 / 15.5 / 7 s, slowed down to the joint speed limits as
+# sim.task.replay does (at most MAX_SLOWDOWN = 4 times), plus 0.85 s to settle (v1 fitted the
+# tidy people's ~6.5 / ~11 / ~5.5 s with 4000 / 6400 / 3200 commands).
+POURING_ID, COFFEE_ID, FRUIT_JAM_ID = ("ToolHandling/Pouring-v2", "ToolHandling/Coffee-v2",
+                                       "ToolHandling/FruitJam-v2")
 ENVIRONMENTS: dict[str, tuple[str, int]] = {
-    POURING_ID: ("sim.envs.pouring:PouringEnv", 4000),  # 28.4 s
-    COFFEE_ID: ("sim.envs.coffee:CoffeeEnv", 6400),  # 45.4 s
-    FRUIT_JAM_ID: ("sim.envs.jam:FruitJamEnv", 3200),  # 22.7 s
+    POURING_ID: ("sim.envs.pouring:PouringEnv", 6400),  # 45.4 s
+    COFFEE_ID: ("sim.envs.coffee:CoffeeEnv", 8900),  # 63.1 s
+    FRUIT_JAM_ID: ("sim.envs.jam:FruitJamEnv", 4100),  # 29.1 s
 }
 
 for _id, (_entry_point, _steps) in ENVIRONMENTS.items():

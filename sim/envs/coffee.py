@@ -1,4 +1,4 @@
-"""ToolHandling/Coffee-v1: scoop coffee, sugar and creamer into cup B and stir (section 4.3)."""
+"""ToolHandling/Coffee-v2: scoop coffee, sugar and creamer into cup B and stir (section 4.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""ToolHandling/FruitJam-v1: scoop jam from the jar and spread it on the toast (section 4.4)."""
+"""ToolHandling/FruitJam-v2: scoop jam from the jar and spread it on the toast (section 4.4)."""
 
 from __future__ import annotations
 

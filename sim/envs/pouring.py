@@ -1,4 +1,4 @@
-"""ToolHandling/Pouring-v1: pour the granules of vessel A into target vessels (section 4.2)."""
+"""ToolHandling/Pouring-v2: pour the granules of vessel A into target vessels (section 4.2)."""
 
 from __future__ import annotations
 

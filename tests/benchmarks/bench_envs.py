@@ -28,11 +28,11 @@ from sim.world.granules import COFFEE_GRANULES_PER_JAR
 
 # (label, id, keyword arguments): the default task scenes and their granule-free variants.
 CASES = (
-    ("pouring, 150 granules", "ToolHandling/Pouring-v1", {}),
-    ("pouring, no granules", "ToolHandling/Pouring-v1", {"granules": False}),
-    (f"coffee, 3 x {COFFEE_GRANULES_PER_JAR} granules", "ToolHandling/Coffee-v1", {}),
-    ("coffee, no granules", "ToolHandling/Coffee-v1", {"granules_per_jar": 0}),
-    ("fruit jam (no granules)", "ToolHandling/FruitJam-v1", {}),
+    ("pouring, 150 granules", "ToolHandling/Pouring-v2", {}),
+    ("pouring, no granules", "ToolHandling/Pouring-v2", {"granules": False}),
+    (f"coffee, 3 x {COFFEE_GRANULES_PER_JAR} granules", "ToolHandling/Coffee-v2", {}),
+    ("coffee, no granules", "ToolHandling/Coffee-v2", {"granules_per_jar": 0}),
+    ("fruit jam (no granules)", "ToolHandling/FruitJam-v2", {}),
 )
 _JITTER = np.radians(0.2)  # rad, per-step joint jitter around the start
 _REPEATS = 3
