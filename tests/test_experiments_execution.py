@@ -33,3 +33,27 @@ def test_an_unreachable_trajectory_is_a_failure_with_its_reason():
     record = execute_generated("pouring", dict(demo.objects), far, demo.rate, ["B", "C"],
                                np.random.default_rng(0))
     assert record["success"] is False and record["reason"].startswith("not executable")
+
+
+def test_the_robot_is_commanded_through_the_lab_map_of_the_tracker_field(monkeypatch):
+    from sim.demonstrators.profiles import LAB
+    from sim.demonstrators.tracker import world_from_tracker
+    from sim.task import replay
+
+    commanded = []
+
+    def capture(task, objects, trajectory, rate, **options):
+        commanded.append(np.array(trajectory))
+        raise ValueError("captured")  # reported as a failure, not raised
+
+    monkeypatch.setattr(replay, "execute_and_score", capture)
+    demo = demos.pouring(2, "same", 1, 5, "lab")[0]
+    for profile in ("lab", "tidy", None):
+        record = execute_generated("pouring", dict(demo.objects), demo.poses, demo.rate,
+                                   ["B", "C"], np.random.default_rng(0), profile=profile)
+        assert record["reason"] == "not executable: captured"
+    lab, tidy, default = commanded
+    np.testing.assert_array_equal(lab, world_from_tracker(demo.poses, LAB))
+    assert np.abs(lab[:, :3] - demo.poses[:, :3]).max() > 0.01  # centimetres moved
+    np.testing.assert_array_equal(tidy, demo.poses)  # tidy people: no field to undo
+    np.testing.assert_array_equal(default, lab)  # the experiments' default people are lab
