@@ -39,6 +39,7 @@ class PouringConfig:
     settings: tuple[tuple[int, str], ...] = POURING_SETTINGS
     max_tests: int | None = None  # None: every matching test demonstration
     more_repetitions: int = 0  # Table 4.4: further splits for settings short of comparisons
+    floor_pairs: int = 0  # Table 4.4: pairs of people in one environment per setting (floor)
 
 
 def split_key(cups: int, order: str, train_size: int, repetition: int) -> str:
@@ -56,6 +57,25 @@ def make_split_tasks(name: str, config: PouringConfig) -> list[Task]:
         for cups, order in config.settings for size in config.train_sizes
         for rep in range(config.repetitions + config.more_repetitions)
     ]
+
+
+def floor_key(cups: int, order: str) -> str:
+    """The task key of one setting's person-against-person floor."""
+    return f"{setting_name(cups, order)}/floor"
+
+
+def make_table_4_4_tasks(name: str, config: PouringConfig) -> list[Task]:
+    """The splits, and with ``floor_pairs`` one floor task per setting
+    (``experiments.floor``, both profiles)."""
+    from experiments.floor import FLOOR_PROFILES
+
+    tasks = make_split_tasks(name, config)
+    if config.floor_pairs:
+        tasks += [Task(name, floor_key(cups, order), "experiments.floor:floor_task",
+                       {"cups": cups, "order": order, "pairs": config.floor_pairs,
+                        "profiles": list(FLOOR_PROFILES)}, config.seed)
+                  for cups, order in config.settings]
+    return tasks
 
 
 def pouring_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResult:
@@ -121,6 +141,9 @@ def table_4_4_records(config: PouringConfig, results: Mapping[str, Any]
         record = {"cups": cups, "order": order, "training": size, **stats,
                   "dissertation_error_m": dissertation,
                   "within_20_percent": _in_band(stats["error_m"], dissertation)}
+        if config.floor_pairs:
+            floor = results[floor_key(cups, order)]
+            record.update({f"floor_{profile}_m": value for profile, value in floor.items()})
         if config.more_repetitions:
             extended = (_extended(config, results, cups, order, size)
                         if stats["comparisons"] < MIN_COMPARISONS else
@@ -159,6 +182,12 @@ def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outco
             f"{MIN_COMPARISONS} comparisons (or over all of them when none do). "
             "calibration_within_20_percent: the calibration verdict, from extended_error_m "
             "where the protocol's repetitions had too few comparisons.")
+    if config.floor_pairs:
+        notes += (
+            f" floor_<profile>_m: the person-against-person floor, the mean DTW position error "
+            f"between two people of that profile pouring in one environment in one order, "
+            f"over {config.floor_pairs} environments per setting (experiments.floor): no "
+            "generated trajectory can be expected closer to a person than another person is.")
     summary = {f"{r['cups']} cups {r['order']}": (
         f"error {_m(r['error_m'])} (dissertation {r['dissertation_error_m']} m), intention "
         f"found {r['intention_found']}/{r['repetitions']}") for r in records}
@@ -234,19 +263,20 @@ def reduce_times_by_size(config: PouringConfig, results: Mapping[str, Any]) -> O
 
 
 def _experiment(name: str, summary: str, full: PouringConfig, quick: PouringConfig,
-                reduce, tags: set[str], **extra: Any) -> Experiment:
+                reduce, tags: set[str], make_tasks=make_split_tasks, **extra: Any
+                ) -> Experiment:
     return Experiment(name, summary, full, quick,
-                      lambda config, n=name: make_split_tasks(n, config), reduce,
+                      lambda config, n=name: make_tasks(n, config), reduce,
                       frozenset({"pouring", "deduction", *tags}), **extra)
 
 
 _QUICK_SETTINGS = ((2, "same"),)
 register(_experiment(
     "table-4.4", "DTW error of generated pouring trajectories, six settings (Figs. 4.6, 4.7)",
-    PouringConfig(more_repetitions=15),
+    PouringConfig(more_repetitions=15, floor_pairs=10),
     PouringConfig(count=5, train_sizes=(3,), repetitions=1, settings=_QUICK_SETTINGS,
-                  max_tests=2),
-    reduce_table_4_4, {"table"},
+                  max_tests=2, floor_pairs=1),
+    reduce_table_4_4, {"table"}, make_tasks=make_table_4_4_tasks,
     tolerances={"error_m": _ERROR_TOLERANCE, "deduce_s": UNCHECKED},
 ))
 register(_experiment(

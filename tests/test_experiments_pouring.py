@@ -88,3 +88,18 @@ def test_settings_short_of_comparisons_are_reported_over_more_repetitions():
     assert arbitrary["extended_error_m"] == pytest.approx(np.mean([0.03, 0.06]))
     assert arbitrary["within_20_percent"] is False  # 0.03 against 0.045
     assert arbitrary["calibration_within_20_percent"] is True  # 0.045 over 10 comparisons
+
+
+def test_table_4_4_has_a_floor_task_per_setting_and_reports_it():
+    from experiments.pouring import floor_key, make_table_4_4_tasks, table_4_4_records
+
+    config = PouringConfig(repetitions=1, settings=((2, "same"), (3, "arbitrary")),
+                           floor_pairs=4)
+    tasks = make_table_4_4_tasks("table-4.4", config)
+    floors = [t for t in tasks if t.key.endswith("/floor")]
+    assert [t.params["pairs"] for t in floors] == [4, 4] and len(tasks) == 4
+    results = {split_key(2, "same", 8, 0): _split([0.05]), split_key(3, "arbitrary", 8, 0):
+               _split([0.04]), floor_key(2, "same"): {"lab": 0.03, "tidy": 0.01},
+               floor_key(3, "arbitrary"): {"lab": 0.035, "tidy": 0.012}}
+    first, second = table_4_4_records(config, results)
+    assert first["floor_lab_m"] == 0.03 and second["floor_tidy_m"] == 0.012
