@@ -22,7 +22,7 @@ from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, setting_name
 from experiments.plots import curves_figure, generated_vs_human_figure, intentions_figure
 from experiments.protocol import SplitResult, evaluate_split, random_split
 from experiments.registry import UNCHECKED, Experiment, Tolerance, register
-from experiments.tasks import Task
+from experiments.tasks import Task, derived_seed
 
 _ERROR_TOLERANCE = Tolerance(rtol=1e-6, atol=1e-9)
 
@@ -47,12 +47,21 @@ def split_key(cups: int, order: str, train_size: int, repetition: int) -> str:
     return f"{setting_name(cups, order)}/train-{train_size}/rep-{repetition}"
 
 
+def demo_seed(config: PouringConfig, cups: int, order: str, repetition: int) -> int:
+    """The seed of a repetition's demonstrations: the setting's 18 (``pouring_seed``) for the
+    protocol's repetitions, a fresh set of people for each further one (``more_repetitions``:
+    the protocol's 18 hold too few test demonstrations of V*'s order to add comparisons)."""
+    if repetition < config.repetitions:
+        return pouring_seed(config.seed, cups, order)
+    return derived_seed(config.seed, "pouring, further people", cups, order, repetition)
+
+
 def make_split_tasks(name: str, config: PouringConfig) -> list[Task]:
     """One task per setting, training size and repetition."""
     return [
         Task(name, split_key(cups, order, size, rep), "experiments.pouring:pouring_split",
              {"cups": cups, "order": order, "count": config.count, "train_size": size,
-              "demo_seed": pouring_seed(config.seed, cups, order),
+              "demo_seed": demo_seed(config, cups, order, rep),
               "max_tests": config.max_tests, "keep_demos": rep == 0}, config.seed)
         for cups, order in config.settings for size in config.train_sizes
         for rep in range(config.repetitions + config.more_repetitions)
@@ -178,7 +187,8 @@ def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outco
             f" extended_*: a setting with fewer than {MIN_COMPARISONS} comparisons in the "
             f"protocol's {config.repetitions} repetitions, again over the fewest further "
             f"repetitions (up to {config.repetitions + config.more_repetitions}, the same "
-            "protocol on further random splits) that give "
+            "protocol, each on a fresh set of 18 people: the setting's own 18 hold too few "
+            "test demonstrations of V*'s order) that give "
             f"{MIN_COMPARISONS} comparisons (or over all of them when none do). "
             "calibration_within_20_percent: the calibration verdict, from extended_error_m "
             "where the protocol's repetitions had too few comparisons.")

@@ -103,3 +103,9 @@ def test_table_4_4_has_a_floor_task_per_setting_and_reports_it():
                floor_key(3, "arbitrary"): {"lab": 0.035, "tidy": 0.012}}
     first, second = table_4_4_records(config, results)
     assert first["floor_lab_m"] == 0.03 and second["floor_tidy_m"] == 0.012
+
+
+def test_further_repetitions_draw_fresh_people():
+    config = PouringConfig(repetitions=2, more_repetitions=2, settings=((4, "arbitrary"),))
+    seeds = [t.params["demo_seed"] for t in make_split_tasks("table-4.4", config)]
+    assert seeds[0] == seeds[1] and len(set(seeds)) == 3

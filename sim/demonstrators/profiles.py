@@ -147,8 +147,9 @@ LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
 # calibration knob of Table 4.4 (it adds error without path or physics: the experiments
 # command the robot through the lab's map of the field, tracker.world_from_tracker): on 3-4
 # repetitions of the 2- and 3-cup settings 0.020 m gave 25-30 % too small errors, 0.025 m
-# 14-18 %, 0.030 m -8..+7 % with 4-cup arbitrary +32 % (one repetition with tests).
-LAB_DISTORTION = 0.0275  # m RMS per axis
+# 14-18 %, 0.030 m -8..+7 % with 4-cup arbitrary +32 % (one repetition with tests); the
+# full Table 4.4 at 0.0275 m gave -20.04 % (2 cups same) to +11 % (4 cups arbitrary).
+LAB_DISTORTION = 0.029  # m RMS per axis
 LAB_DISTORTION_WAVELENGTH = 0.6  # m
 
 
