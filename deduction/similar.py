@@ -76,37 +76,70 @@ def _window_argmin(values: np.ndarray, r: int, lo: int, hi: int) -> int:
 
 
 @njit(cache=True, nogil=True)
-def _next_column(cost, h_prev, h_next, origin_prev, origin_next, i, t, step, lo, hi, length_p):
+def _full_windows(hp, hn, row, arg_of, first_full, last_full):
+    """Cells ``first_full .. last_full`` whose four predecessors are all in range.
+
+    Writes ``hn[r] = row[r] + min(hp[r-4 .. r-1])`` and the argmin's index to ``arg_of[r]``,
+    the smallest index on ties: a tournament of pairs, each won by its left cell unless the
+    right one is strictly smaller, gives the first minimum, as a left-to-right scan does. No
+    branch depends on the data, so the loop compiles to vector selects.
+    """
+    count = last_full - first_full + 1
+    if count <= 0:
+        return
+    # views indexed from 0: the index is then known non-negative (no wrap-around code) and
+    # the loads are contiguous
+    h0, h1 = hp[first_full - 4 : last_full - 3], hp[first_full - 3 : last_full - 2]
+    h2, h3 = hp[first_full - 2 : last_full - 1], hp[first_full - 1 : last_full]
+    out, own, args = hn[first_full : last_full + 1], row[first_full : last_full + 1], arg_of[first_full : last_full + 1]
+    for j in range(count):
+        a0, a1, a2, a3 = h0[j], h1[j], h2[j], h3[j]
+        left_right = a1 < a0
+        low_a = a1 if left_right else a0
+        arg_a = j + 1 if left_right else j
+        right_right = a3 < a2
+        low_b = a3 if right_right else a2
+        arg_b = j + 3 if right_right else j + 2
+        take_b = low_b < low_a
+        out[j] = own[j] + (low_b if take_b else low_a)
+        args[j] = (arg_b if take_b else arg_a) + first_full - 4
+
+
+@njit(cache=True, nogil=True)
+def _next_column(cost, h_prev, h_next, origin_prev, origin_next, arg_of, i, t, step, lo, hi,
+                 length_p):  # fmt: skip
     """Column ``step + 1`` (sample ``t``) of path ``i`` from the range ``[lo, hi]`` before it.
 
     Returns the range of cells computed (cells outside it are above any bound) and the
     argmin of the column over that range (the smallest index on ties). ``origin`` packs the
-    first two indices of each cell's optimal path as ``ρ_1 · ORIGIN_BASE + ρ_2``.
+    first two indices of each cell's optimal path as ``ρ_1 · ORIGIN_BASE + ρ_2``; ``arg_of``
+    (L_P max,) is scratch for each cell's window argmin.
     """
     new_lo = max(lo + 1, step)
     new_hi = min(hi + WINDOW, length_p - 1)
     hp, hn, row = h_prev[i], h_next[i], cost[i, t]
     op, on = origin_prev[i], origin_next[i]
-    best, least = new_lo, np.inf
     first_full = max(new_lo, lo + WINDOW)  # from here to hi + 1 the window is all in range
     last_full = min(new_hi, hi + 1)
-    for r in range(new_lo, new_hi + 1):
-        if first_full <= r <= last_full:  # the four predecessors, unrolled
-            arg, low = r - 4, hp[r - 4]
-            if hp[r - 3] < low:
-                arg, low = r - 3, hp[r - 3]
-            if hp[r - 2] < low:
-                arg, low = r - 2, hp[r - 2]
-            if hp[r - 1] < low:
-                arg, low = r - 1, hp[r - 1]
-        else:
-            arg = _window_argmin(hp, r, lo, hi)
-            low = hp[arg]
-        value = row[r] + low
-        hn[r] = value
-        on[r] = arg * ORIGIN_BASE + r if step == 1 else op[arg]
-        if value < least:
-            best, least = r, value
+    for r in range(new_lo, min(first_full, new_hi + 1)):
+        arg = _window_argmin(hp, r, lo, hi)
+        hn[r] = row[r] + hp[arg]
+        arg_of[r] = arg
+    _full_windows(hp, hn, row, arg_of, first_full, last_full)
+    for r in range(max(first_full, last_full + 1), new_hi + 1):
+        arg = _window_argmin(hp, r, lo, hi)
+        hn[r] = row[r] + hp[arg]
+        arg_of[r] = arg
+    if step == 1:
+        for r in range(new_lo, new_hi + 1):
+            on[r] = arg_of[r] * ORIGIN_BASE + r
+    else:
+        for r in range(new_lo, new_hi + 1):
+            on[r] = op[arg_of[r]]
+    best, least = new_lo, hn[new_lo]
+    for r in range(new_lo + 1, new_hi + 1):
+        if hn[r] < least:
+            best, least = r, hn[r]
     return new_lo, new_hi, best
 
 
@@ -163,6 +196,7 @@ def similar_lockstep(
     lo_before = np.empty(n_paths, np.int64)  # the range of the column before, for ρ_{λ-1}
     hi_before = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
+    arg_of = np.empty(width, np.int64)
     for n in range(length_v):
         stop = limit[n]
         if stop <= n:
@@ -197,8 +231,8 @@ def similar_lockstep(
                 break
             for i in range(n_paths):
                 new_lo, new_hi, best[i] = _next_column(cost, h_prev, h_next, origin_prev,
-                                                       origin_next, i, t, t - n, lo[i], hi[i],
-                                                       lengths[i])  # fmt: skip
+                                                       origin_next, arg_of, i, t, t - n, lo[i],
+                                                       hi[i], lengths[i])  # fmt: skip
                 lo_before[i], hi_before[i] = lo[i], hi[i]
                 lo[i], hi[i] = _column_range(h_next[i], new_lo, new_hi, bound)
                 alive = alive and lo[i] <= hi[i]
