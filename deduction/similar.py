@@ -75,6 +75,25 @@ def _window_argmin(values: np.ndarray, r: int, lo: int, hi: int) -> int:
     return arg
 
 
+@njit(cache=True, nogil=True, fastmath={"nnan"})
+def _least(values: np.ndarray) -> float:
+    """The least of ``values`` (no NaN: squares and their sums, or inf), a vector reduction."""
+    least = np.inf
+    for j in range(values.shape[0]):
+        least = values[j] if values[j] < least else least
+    return least
+
+
+@njit(cache=True, nogil=True)
+def _first_argmin(values: np.ndarray) -> int:
+    """The first index of the least of ``values`` (0 when all are inf), as a strict-< scan."""
+    least = _least(values)
+    for j in range(values.shape[0]):
+        if values[j] == least:
+            return j
+    return 0
+
+
 @njit(cache=True, nogil=True)
 def _full_windows(hp, hn, row, arg_of, first_full, last_full):
     """Cells ``first_full .. last_full`` whose four predecessors are all in range.
@@ -91,7 +110,8 @@ def _full_windows(hp, hn, row, arg_of, first_full, last_full):
     # the loads are contiguous
     h0, h1 = hp[first_full - 4 : last_full - 3], hp[first_full - 3 : last_full - 2]
     h2, h3 = hp[first_full - 2 : last_full - 1], hp[first_full - 1 : last_full]
-    out, own, args = hn[first_full : last_full + 1], row[first_full : last_full + 1], arg_of[first_full : last_full + 1]
+    out, own = hn[first_full : last_full + 1], row[first_full : last_full + 1]
+    args = arg_of[first_full : last_full + 1]
     for j in range(count):
         a0, a1, a2, a3 = h0[j], h1[j], h2[j], h3[j]
         left_right = a1 < a0
@@ -130,16 +150,15 @@ def _next_column(cost, h_prev, h_next, origin_prev, origin_next, arg_of, i, t, s
         arg = _window_argmin(hp, r, lo, hi)
         hn[r] = row[r] + hp[arg]
         arg_of[r] = arg
+    width = new_hi - new_lo + 1
+    args, origins = arg_of[new_lo : new_hi + 1], on[new_lo : new_hi + 1]
     if step == 1:
-        for r in range(new_lo, new_hi + 1):
-            on[r] = arg_of[r] * ORIGIN_BASE + r
+        for j in range(width):
+            origins[j] = args[j] * ORIGIN_BASE + (j + new_lo)
     else:
-        for r in range(new_lo, new_hi + 1):
-            on[r] = op[arg_of[r]]
-    best, least = new_lo, hn[new_lo]
-    for r in range(new_lo + 1, new_hi + 1):
-        if hn[r] < least:
-            best, least = r, hn[r]
+        for j in range(width):
+            origins[j] = op[args[j]]
+    best = new_lo + _first_argmin(hn[new_lo : new_hi + 1])
     return new_lo, new_hi, best
 
 
