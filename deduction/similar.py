@@ -2,11 +2,11 @@
 
 For a resampled training trajectory ``P`` and a validating trajectory ``V``, one forward pass per
 start sample ``n`` of ``V`` serves every end sample ``l``: column ``ς`` of the recursion for the
-candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass carries, for every
-cell, the first two indices of its optimal path, so the start pose and velocity of the generated
-delicate motion come without backtracking; the end pose and velocity come from the final argmin
-(found while the column is computed) and its predecessor (the window argmin in the column
-before, recomputed for that one cell rather than stored for all).
+candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass keeps, for every
+cell, the step back to its window argmin in the column before (1 to 4, one byte), so the
+optimal path of every candidate is found by walking back from its final argmin (found while the
+column is computed): its last two indices give the end pose and velocity of the generated
+delicate motion, its first two the start pose and velocity.
 """
 
 from __future__ import annotations
@@ -15,9 +15,6 @@ import numpy as np
 from numba import njit
 
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
-# ρ_1 · ORIGIN_BASE + ρ_2 in one int64 per cell (one load and store instead of two); a path
-# index is below 2^31 (L_P = 2 L_T - 1 samples)
-ORIGIN_BASE = 1 << 31
 
 
 @njit(cache=True, nogil=True)
@@ -46,17 +43,16 @@ def _column_range(values: np.ndarray, lo: int, hi: int, bound: float) -> tuple[i
 
 
 @njit(cache=True, nogil=True)
-def _first_column(cost, h, origin, i, n, length_p, bound):
+def _first_column(cost, h, i, n, length_p, bound):
     """Column 1 of training path ``i`` for start ``n``.
 
     Returns its range at or below ``bound`` and its argmin (the smallest index on ties).
     """
-    hi_row, row, out = h[i], cost[i, n], origin[i]
+    hi_row, row = h[i], cost[i, n]
     best = 0
     for r in range(length_p):
         value = row[r]
         hi_row[r] = value
-        out[r] = r * ORIGIN_BASE + r
         if value < hi_row[best]:
             best = r
     lo, hi = _column_range(hi_row, 0, length_p - 1, bound)
@@ -95,13 +91,14 @@ def _first_argmin(values: np.ndarray) -> int:
 
 
 @njit(cache=True, nogil=True)
-def _full_windows(hp, hn, row, arg_of, first_full, last_full):
+def _full_windows(hp, hn, row, back, first_full, last_full):
     """Cells ``first_full .. last_full`` whose four predecessors are all in range.
 
-    Writes ``hn[r] = row[r] + min(hp[r-4 .. r-1])`` and the argmin's index to ``arg_of[r]``,
-    the smallest index on ties: a tournament of pairs, each won by its left cell unless the
-    right one is strictly smaller, gives the first minimum, as a left-to-right scan does. No
-    branch depends on the data, so the loop compiles to vector selects.
+    Writes ``hn[r] = row[r] + min(hp[r-4 .. r-1])`` and the step back to the argmin,
+    ``back[r] = r - argmin`` (1 to 4), the smallest index on ties: a tournament of pairs, each
+    won by its left cell unless the right one is strictly smaller, gives the first minimum, as a
+    left-to-right scan does. No branch depends on the data, so the loop compiles to vector
+    selects.
     """
     count = last_full - first_full + 1
     if count <= 0:
@@ -111,53 +108,42 @@ def _full_windows(hp, hn, row, arg_of, first_full, last_full):
     h0, h1 = hp[first_full - 4 : last_full - 3], hp[first_full - 3 : last_full - 2]
     h2, h3 = hp[first_full - 2 : last_full - 1], hp[first_full - 1 : last_full]
     out, own = hn[first_full : last_full + 1], row[first_full : last_full + 1]
-    args = arg_of[first_full : last_full + 1]
+    steps = back[first_full : last_full + 1]
     for j in range(count):
         a0, a1, a2, a3 = h0[j], h1[j], h2[j], h3[j]
         left_right = a1 < a0
         low_a = a1 if left_right else a0
-        arg_a = j + 1 if left_right else j
+        step_a = 3 if left_right else 4
         right_right = a3 < a2
         low_b = a3 if right_right else a2
-        arg_b = j + 3 if right_right else j + 2
+        step_b = 1 if right_right else 2
         take_b = low_b < low_a
         out[j] = own[j] + (low_b if take_b else low_a)
-        args[j] = (arg_b if take_b else arg_a) + first_full - 4
+        steps[j] = step_b if take_b else step_a
 
 
 @njit(cache=True, nogil=True)
-def _next_column(cost, h_prev, h_next, origin_prev, origin_next, arg_of, i, t, step, lo, hi,
-                 length_p):  # fmt: skip
+def _next_column(cost, h_prev, h_next, back, i, t, step, lo, hi, length_p):
     """Column ``step + 1`` (sample ``t``) of path ``i`` from the range ``[lo, hi]`` before it.
 
     Returns the range of cells computed (cells outside it are above any bound) and the
-    argmin of the column over that range (the smallest index on ties). ``origin`` packs the
-    first two indices of each cell's optimal path as ``ρ_1 · ORIGIN_BASE + ρ_2``; ``arg_of``
-    (L_P max,) is scratch for each cell's window argmin.
+    argmin of the column over that range (the smallest index on ties). ``back[i, step, r]``
+    gets each cell's step back to its window argmin (:func:`_full_windows`).
     """
     new_lo = max(lo + 1, step)
     new_hi = min(hi + WINDOW, length_p - 1)
-    hp, hn, row = h_prev[i], h_next[i], cost[i, t]
-    op, on = origin_prev[i], origin_next[i]
+    hp, hn, row, steps = h_prev[i], h_next[i], cost[i, t], back[i, step]
     first_full = max(new_lo, lo + WINDOW)  # from here to hi + 1 the window is all in range
     last_full = min(new_hi, hi + 1)
     for r in range(new_lo, min(first_full, new_hi + 1)):
         arg = _window_argmin(hp, r, lo, hi)
         hn[r] = row[r] + hp[arg]
-        arg_of[r] = arg
-    _full_windows(hp, hn, row, arg_of, first_full, last_full)
+        steps[r] = r - arg
+    _full_windows(hp, hn, row, steps, first_full, last_full)
     for r in range(max(first_full, last_full + 1), new_hi + 1):
         arg = _window_argmin(hp, r, lo, hi)
         hn[r] = row[r] + hp[arg]
-        arg_of[r] = arg
-    width = new_hi - new_lo + 1
-    args, origins = arg_of[new_lo : new_hi + 1], on[new_lo : new_hi + 1]
-    if step == 1:
-        for j in range(width):
-            origins[j] = args[j] * ORIGIN_BASE + (j + new_lo)
-    else:
-        for j in range(width):
-            origins[j] = op[args[j]]
+        steps[r] = r - arg
     best = new_lo + _first_argmin(hn[new_lo : new_hi + 1])
     return new_lo, new_hi, best
 
@@ -208,22 +194,18 @@ def similar_lockstep(
     shortest = lengths.min()
     h_prev = np.empty((n_paths, width))
     h_next = np.empty((n_paths, width))
-    origin_prev = np.empty((n_paths, width), np.int64)
-    origin_next = np.empty((n_paths, width), np.int64)
+    # per path, column (step) and cell the step back to its window argmin, 1..4
+    back = np.empty((n_paths, max(shortest, 1), width), np.uint8)
     lo = np.empty(n_paths, np.int64)
     hi = np.empty(n_paths, np.int64)
-    lo_before = np.empty(n_paths, np.int64)  # the range of the column before, for ρ_{λ-1}
-    hi_before = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
-    arg_of = np.empty(width, np.int64)
     for n in range(length_v):
         stop = limit[n]
         if stop <= n:
             continue
         alive = True
         for i in range(n_paths):
-            lo[i], hi[i], best[i] = _first_column(cost, h_prev, origin_prev, i, n, lengths[i],
-                                                  bound)  # fmt: skip
+            lo[i], hi[i], best[i] = _first_column(cost, h_prev, i, n, lengths[i], bound)
             alive = alive and lo[i] <= hi[i]
         t = n
         while alive:
@@ -236,27 +218,25 @@ def similar_lockstep(
                     break
                 delicate[n, t] = worst
                 for i in range(n_paths):
-                    arg = best[i]
-                    last[i, n, t] = arg
+                    r = best[i]  # ρ_λ; walk back to ρ_2 (column 1), then one step to ρ_1
+                    last[i, n, t] = r
                     if step == 0:
-                        before_last[i, n, t] = arg
-                    else:  # h_next still holds the column before
-                        before_last[i, n, t] = _window_argmin(h_next[i], arg, lo_before[i],
-                                                              hi_before[i])  # fmt: skip
-                    first[i, n, t] = origin_prev[i, arg] // ORIGIN_BASE
-                    second[i, n, t] = origin_prev[i, arg] % ORIGIN_BASE
+                        before_last[i, n, t] = first[i, n, t] = second[i, n, t] = r
+                        continue
+                    before_last[i, n, t] = r - back[i, step, r]
+                    for column in range(step, 1, -1):
+                        r -= back[i, column, r]
+                    second[i, n, t] = r
+                    first[i, n, t] = r - back[i, 1, r]
             t += 1
             if t >= stop or t - n >= shortest:
                 break
             for i in range(n_paths):
-                new_lo, new_hi, best[i] = _next_column(cost, h_prev, h_next, origin_prev,
-                                                       origin_next, arg_of, i, t, t - n, lo[i],
-                                                       hi[i], lengths[i])  # fmt: skip
-                lo_before[i], hi_before[i] = lo[i], hi[i]
+                new_lo, new_hi, best[i] = _next_column(cost, h_prev, h_next, back, i, t, t - n,
+                                                       lo[i], hi[i], lengths[i])  # fmt: skip
                 lo[i], hi[i] = _column_range(h_next[i], new_lo, new_hi, bound)
                 alive = alive and lo[i] <= hi[i]
             h_prev, h_next = h_next, h_prev
-            origin_prev, origin_next = origin_next, origin_prev
         limit[n] = t
 
 
