@@ -117,3 +117,29 @@ def test_a_bounded_column_reaches_four_half_samples_past_its_last_cell_below_the
     error, first, second, before_last, last = similar_tables(path, validating, 2, 10, 0.5)
     assert error[0, 1] == 0.0
     assert (first[0, 1], second[0, 1], before_last[0, 1], last[0, 1]) == (3, 7, 3, 7)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_long_passes_with_exact_ties_follow_the_reference(seed):
+    # Poses on a coarse integer grid, each held for 1-3 samples: equal costs everywhere, so the
+    # four-wide window minima, the column argmins and the walk back along the path all meet
+    # exact ties, in columns wide enough for the vector loop of whole windows.
+    rng = np.random.default_rng(200 + seed)
+
+    def held_grid(length):
+        values = rng.integers(-1, 2, size=(length, 7)).astype(float)
+        return np.repeat(values, rng.integers(1, 4, size=length), axis=0)
+
+    validating, path = held_grid(8)[:16], held_grid(14)
+    m = int(rng.integers(1, 4))
+    error, first, second, before_last, last = similar_tables(path, validating, m, 10**6, np.inf)
+    for n in range(len(validating)):
+        for l in range(n + m - 1, len(validating)):
+            found = ref.match(path, validating[n : l + 1])
+            if not np.isfinite(found.error):
+                assert error[n, l] == np.inf
+                continue
+            assert error[n, l] == found.error  # small integers: exact in floating point
+            expected = (found.path[0], found.path[min(1, l - n)], found.path[max(-2, n - l - 1)],
+                        found.path[-1])  # fmt: skip
+            assert (first[n, l], second[n, l], before_last[n, l], last[n, l]) == expected
