@@ -114,3 +114,58 @@ def key_poses(
     if at_second:
         return np.ascontiguousarray(pose_a), np.ascontiguousarray(pose_b - pose_a)
     return np.ascontiguousarray(pose_b), np.ascontiguousarray(pose_b - pose_a)
+
+
+def shared_ends(
+    first: np.ndarray,
+    second: np.ndarray,
+    key_object: np.ndarray,
+    key_sample: np.ndarray,
+    key_end: np.ndarray,
+    pose: np.ndarray,
+    velocity: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Ids of the start keys' per-demonstration ends, shared within a start sample.
+
+    Two start keys of the same sample and object whose path indices ``(ρ_1, ρ_2)`` agree for
+    training demonstration ``i`` have the same start pose and velocity for ``i`` (they differ
+    in another demonstration), so what a move computes from them alone is the same for both.
+    Ids are numbered in order of first appearance, key major.
+
+    Parameters
+    ----------
+    first, second : ndarray of int32, shape (R', S, L, L)
+        ``ρ_1, ρ_2`` per training demonstration, object and candidate.
+    key_object, key_sample, key_end : ndarray of int64, shape (K,)
+        The object, start sample and the end sample of one candidate of every start key
+        (:func:`start_keys`).
+    pose, velocity : ndarray, shape (K, R', 7)
+        Start pose and velocity per key (:func:`key_poses`).
+
+    Returns
+    -------
+    ends : ndarray of int64, shape (K, R')
+        The id of every key's end for every demonstration.
+    shared_pose, shared_velocity : ndarray, shape (U, 7)
+        Pose and velocity of every id.
+    """
+    n_training = first.shape[0]
+    if key_sample.size == 0:
+        return np.zeros((0, n_training), np.int64), np.zeros((0, 7)), np.zeros((0, 7))
+    a = first[:, key_object, key_sample, key_end].T.astype(np.int64)  # (K, R')
+    b = second[:, key_object, key_sample, key_end].T.astype(np.int64)
+    width = int(max(a.max(), b.max())) + 1
+    training = np.arange(n_training, dtype=np.int64)[None, :]
+    group = (key_sample[:, None] * n_training + training) * (int(key_object.max()) + 1)
+    code = ((group + key_object[:, None]) * width + a) * width + b
+    _, where, inverse = np.unique(code.ravel(), return_index=True, return_inverse=True)
+    by_appearance = np.argsort(where, kind="stable")
+    rank = np.empty_like(by_appearance)
+    rank[by_appearance] = np.arange(by_appearance.size)
+    ends = rank[inverse.reshape(code.shape)].astype(np.int64)
+    rows = where[by_appearance]
+    return (
+        np.ascontiguousarray(ends),
+        np.ascontiguousarray(pose.reshape(-1, 7)[rows]),
+        np.ascontiguousarray(velocity.reshape(-1, 7)[rows]),
+    )

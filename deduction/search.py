@@ -12,6 +12,14 @@ soon as accumulated error plus bound reaches the best found; the per-demonstrati
 cut short the same way, and so is the bound itself (computed demonstration by demonstration, it
 stops once the least accumulated error of that end sample plus its running maximum reaches the
 best found). All only skip candidates that cannot be better: the optimum is exact.
+
+The keys of one start sample are visited together, end sample by end sample (each key still
+sees the end samples in increasing order and keeps its own best, so every choice is the one of
+a key-by-key visit): keys that agree on one training demonstration's path indices have the
+same start pose and velocity for it (:func:`deduction.keys.shared_ends`), and the bound's terms
+for that demonstration and move are computed once for all of them. The hot loop calls no
+function with array arguments and takes no array views: in numba each costs reference-count
+updates (atomic), which cost more than the arithmetic here.
 """
 
 from __future__ import annotations
@@ -27,24 +35,6 @@ MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so n
 
 
 @njit(cache=True, nogil=True)
-def _own_terms(b, gram, t0, t1, pose, velocity, at, out):
-    """Per demonstration, the terms of the move error in one end's pose and velocity alone.
-
-    ``at = 0`` for the move's start ``(p0, v0)``, ``2`` for its end ``(p1, v1)``; ``pose`` and
-    ``velocity`` (R', 7); written to ``out`` (R',).
-    """
-    g = gram[t1 - t0]
-    for i in range(pose.shape[0]):
-        total = 0.0
-        for k in range(7):
-            x, v = pose[i, k], velocity[i, k]
-            bk = b[t0, t1, k]
-            total += -2.0 * (x * bk[at] + v * bk[at + 1])
-            total += g[at, at] * x * x + 2.0 * g[at, at + 1] * x * v + g[at + 1, at + 1] * v * v
-        out[i] = total
-
-
-@njit(cache=True, nogil=True)
 def _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best):
     """Max over demonstrations of the least move error with a free start pose and velocity.
 
@@ -54,7 +44,8 @@ def _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best):
     predecessors reuse. Returns as soon as ``so_far`` plus the running maximum reaches ``best``:
     the predecessors' least accumulated error ``so_far`` cannot then win, the caller skips them
     all, and the remaining demonstrations' terms are not needed. The full maximum (``best =
-    inf``) is the same whatever the order of the demonstrations.
+    inf``) is the same whatever the order of the demonstrations. :func:`dynamic_program`
+    computes the same numbers inline (shared between keys), this is their reference form.
     """
     h = t1 - t0
     g = gram[h]
@@ -94,6 +85,9 @@ def dynamic_program(
     start_offsets,
     start_pose,
     start_velocity,
+    start_ends,
+    shared_pose,
+    shared_velocity,
     end_of,
     end_sample,
     end_offsets,
@@ -119,6 +113,11 @@ def dynamic_program(
         Keys by start sample and by end sample.
     start_pose, start_velocity : ndarray, shape (K, R', 7)
         Start pose and velocity of the generated delicate motion per key and training demo.
+    start_ends : ndarray of int64, shape (K, R')
+        Per start key and training demonstration, the id of its start pose and velocity
+        among those of its start sample (:func:`deduction.keys.shared_ends`).
+    shared_pose, shared_velocity : ndarray, shape (U, 7)
+        The pose and velocity of every id.
     end_sample : ndarray of int64, shape (K_e,)
         End sample of each end key.
     end_pose, end_velocity : ndarray, shape (K_e, R', 7)
@@ -152,69 +151,126 @@ def dynamic_program(
     end_terms_for = np.full(n_end, -1, np.int64)
     predecessor = np.full(start_pose.shape[0], NO_PREDECESSOR, np.int64)
     reach = np.empty(start_pose.shape[0])
-    side = np.empty(n_training)
-    g_side = np.empty((n_training, 7, 2))
+    n_shared = shared_pose.shape[0]
+    side = np.empty(n_shared)  # per id: the terms of (p1, v1) alone for the current move
+    g_side = np.empty((n_shared, 7, 2))  # their cross coefficients with (p0, v0)
+    least_error = np.empty(n_shared)  # the least move error over (p0, v0) (0: no bound)
+    done_for = np.full(n_shared, -1, np.int64)  # the move (n · L + l') they hold, -1: none
     rest = np.zeros(7)
     for n in range(length):
         if n >= 1:
             lo, hi = end_offsets[n - 1], end_offsets[n]
             if hi > lo:
                 order[lo:hi] = lo + np.argsort(accumulated[lo:hi], kind="mergesort")
-        for key in range(start_offsets[n], start_offsets[n + 1]):
-            if n == 0:
+        first_key, last_key = start_offsets[n], start_offsets[n + 1]
+        if n == 0:
+            for key in range(first_key, last_key):
                 reach[key] = 0.0
-                continue
-            p1 = start_pose[key]
-            v1 = start_velocity[key]
-            best = bound
-            chosen = NO_PREDECESSOR
-            lo, hi = end_offsets[n - 1], end_offsets[n]
-            if hi > lo and accumulated[order[lo]] < best:
-                best = accumulated[order[lo]]
-                chosen = order[lo]
-            worst = 0.0
-            for i in range(n_training):
-                value = move_error(b, c, gram, 0, n, validating[0], rest, p1[i], v1[i])
-                if value > worst:
-                    worst = value
-            if worst < best:
-                best = worst
-                chosen = FROM_START
+        else:
+            # every key's best so far: the bound, the adjacent end sample, the first move
+            for key in range(first_key, last_key):
+                p1 = start_pose[key]
+                v1 = start_velocity[key]
+                best = bound
+                chosen = NO_PREDECESSOR
+                lo, hi = end_offsets[n - 1], end_offsets[n]
+                if hi > lo and accumulated[order[lo]] < best:
+                    best = accumulated[order[lo]]
+                    chosen = order[lo]
+                worst = 0.0
+                for i in range(n_training):
+                    value = move_error(b, c, gram, 0, n, validating[0], rest, p1[i], v1[i])
+                    if value > worst:
+                        worst = value
+                if worst < best:
+                    best = worst
+                    chosen = FROM_START
+                reach[key] = best
+                predecessor[key] = chosen
             for before in range(min_samples - 1, n - 1):
                 lo, hi = end_offsets[before], end_offsets[before + 1]
-                if hi == lo or accumulated[order[lo]] >= best:
+                if hi == lo:
                     continue
-                move_bound = _free_start_bound(b, c, gram, before, n, p1, v1, side, g_side,
-                                               accumulated[order[lo]], best)  # fmt: skip
-                if accumulated[order[lo]] + move_bound >= best:
-                    continue
+                least = accumulated[order[lo]]
+                h = n - before
+                g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
+                g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
+                g22, g23, g33 = gram[h, 2, 2], gram[h, 2, 3], gram[h, 3, 3]
+                det = g00 * g11 - g01 * g01
+                usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g00 * g11
+                move = n * length + before
                 base = c[before, n]
-                for position in range(lo, hi):
-                    end = order[position]
-                    so_far = accumulated[end]
-                    if so_far + move_bound >= best:
-                        break
-                    if end_terms_for[end] != n:
-                        _own_terms(b, gram, before, n, end_pose[end], end_velocity[end], 0,
-                                   end_terms[end])
-                        end_terms_for[end] = n
-                    worst = 0.0
-                    beaten = False
+                for key in range(first_key, last_key):
+                    best = reach[key]
+                    if least >= best:
+                        continue
+                    # the free-start bound (_free_start_bound, same arithmetic), the terms of
+                    # each id computed once per move
+                    move_bound = 0.0
                     for i in range(n_training):
-                        value = base + end_terms[end, i] + side[i]
-                        for k in range(7):
-                            value += (end_pose[end, i, k] * g_side[i, k, 0]
-                                      + end_velocity[end, i, k] * g_side[i, k, 1])
-                        if value > worst:
-                            worst = value
-                            if so_far + worst >= best:
-                                beaten = True
+                        u = start_ends[key, i]
+                        if done_for[u] != move:
+                            own = 0.0
+                            fitted = 0.0
+                            for k in range(7):
+                                x, v = shared_pose[u, k], shared_velocity[u, k]
+                                own += -2.0 * (x * b[before, n, k, 2] + v * b[before, n, k, 3])
+                                own += g22 * x * x + 2.0 * g23 * x * v + g33 * v * v
+                                side_0 = 2.0 * (g02 * x + g03 * v)
+                                side_1 = 2.0 * (g12 * x + g13 * v)
+                                g_side[u, k, 0] = side_0
+                                g_side[u, k, 1] = side_1
+                                if usable:
+                                    r0 = b[before, n, k, 0] - 0.5 * side_0
+                                    r1 = b[before, n, k, 1] - 0.5 * side_1
+                                    fitted += (g11 * r0 * r0 - 2.0 * g01 * r0 * r1
+                                               + g00 * r1 * r1) / det  # fmt: skip
+                            side[u] = own
+                            least_error[u] = base + own - fitted if usable else 0.0
+                            done_for[u] = move
+                        if least_error[u] > move_bound:
+                            move_bound = least_error[u]
+                            if least + move_bound >= best:
                                 break
-                    if not beaten:
-                        best = so_far + worst
-                        chosen = end
-            reach[key] = best if chosen != NO_PREDECESSOR else np.inf
-            predecessor[key] = chosen
+                    if least + move_bound >= best:
+                        continue
+                    chosen = predecessor[key]
+                    for position in range(lo, hi):
+                        end = order[position]
+                        so_far = accumulated[end]
+                        if so_far + move_bound >= best:
+                            break
+                        if end_terms_for[end] != n:
+                            for i in range(n_training):  # the terms of (p0, v0) alone
+                                total = 0.0
+                                for k in range(7):
+                                    x, v = end_pose[end, i, k], end_velocity[end, i, k]
+                                    total += -2.0 * (x * b[before, n, k, 0]
+                                                     + v * b[before, n, k, 1])  # fmt: skip
+                                    total += g00 * x * x + 2.0 * g01 * x * v + g11 * v * v
+                                end_terms[end, i] = total
+                            end_terms_for[end] = n
+                        worst = 0.0
+                        beaten = False
+                        for i in range(n_training):
+                            u = start_ends[key, i]
+                            value = base + end_terms[end, i] + side[u]
+                            for k in range(7):
+                                value += (end_pose[end, i, k] * g_side[u, k, 0]
+                                          + end_velocity[end, i, k] * g_side[u, k, 1])
+                            if value > worst:
+                                worst = value
+                                if so_far + worst >= best:
+                                    beaten = True
+                                    break
+                        if not beaten:
+                            best = so_far + worst
+                            chosen = end
+                    reach[key] = best
+                    predecessor[key] = chosen
+            for key in range(first_key, last_key):
+                if predecessor[key] == NO_PREDECESSOR:
+                    reach[key] = np.inf
         for s in range(n_objects):
             for l in range(n + min_samples - 1, length):
                 error = delicate[s, n, l]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.keys import end_keys, key_poses, start_keys
+from deduction.keys import end_keys, key_poses, shared_ends, start_keys
 from deduction.moves import gram_tables, moment_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_moves
@@ -168,11 +168,16 @@ def solve(
     end_pose, end_velocity = key_poses(
         tables.paths, tables.before_last, tables.last, end_object, end_start, end_sample, False
     )
+    start_ends, shared_pose, shared_velocity = shared_ends(
+        tables.first, tables.second, start_object, start_sample, start_end, start_pose,
+        start_velocity,
+    )  # fmt: skip
     moves = MoveTables.of(validating) if moves is None else moves
     b, c, gram = moves.b, moves.c, moves.gram
     accumulated, best_start, predecessor = dynamic_program(
-        validating, delicate, start_of, start_offsets, start_pose, start_velocity,
-        end_of, end_sample, end_offsets, end_pose, end_velocity, b, c, gram, min_samples, bound,
+        validating, delicate, start_of, start_offsets, start_pose, start_velocity, start_ends,
+        shared_pose, shared_velocity, end_of, end_sample, end_offsets, end_pose, end_velocity,
+        b, c, gram, min_samples, bound,
     )  # fmt: skip
     totals = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
     if totals.size == 0 or not np.isfinite(totals.min()) or totals.min() > bound:

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from deduction.keys import end_keys, key_poses, start_keys
+from deduction.keys import end_keys, key_poses, shared_ends, start_keys
 
 
 def _tables(rng, trainings=2, objects=2, length=6):
@@ -55,3 +55,25 @@ def test_key_poses_read_the_path():
     np.testing.assert_array_equal(velocity[0, 1], paths[1, 0, 2] - paths[1, 0, 0])
     pose, velocity = key_poses(paths, a, b, np.array([0]), np.array([0]), np.array([2]), False)
     np.testing.assert_array_equal(pose[0, 0], paths[0, 0, 3])
+
+
+def test_shared_ends_share_exactly_the_equal_sample_object_and_indices():
+    rng = np.random.default_rng(3)
+    first, second, delicate = _tables(rng, trainings=3, objects=2, length=8)
+    key_of, sample, obj, end, offsets = start_keys(first, second, delicate)
+    paths = rng.normal(size=(3, 2, 4, 7))
+    pose, velocity = key_poses(paths, first, second, obj, sample, end, True)
+    ends, shared_pose, shared_velocity = shared_ends(first, second, obj, sample, end, pose,
+                                                     velocity)  # fmt: skip
+    assert ends.shape == (len(sample), 3)
+    seen = {}
+    for key in range(len(sample)):
+        for i in range(3):
+            u = int(ends[key, i])
+            np.testing.assert_array_equal(shared_pose[u], pose[key, i])
+            np.testing.assert_array_equal(shared_velocity[u], velocity[key, i])
+            s, n, l = obj[key], sample[key], end[key]
+            signature = (n, i, s, first[i, s, n, l], second[i, s, n, l])
+            assert seen.setdefault(signature, u) == u
+    assert len(set(seen.values())) == len(seen) == len(shared_pose)
+    assert len(shared_pose) < ends.size  # some ends are shared

@@ -1,10 +1,14 @@
-"""Tests of deduction.search: the free-start move bound and its early stop."""
+"""Tests of deduction.search: the free-start move bound, its early stop and its shared terms."""
 
+import demo_factory as factory
 import numpy as np
 import pytest
 
+from deduction.keys import end_keys, key_poses, shared_ends, start_keys
 from deduction.moves import gram_tables, moment_tables, move_error
-from deduction.search import MIN_BOUND_SAMPLES, _free_start_bound
+from deduction.preprocess import prepare
+from deduction.search import MIN_BOUND_SAMPLES, _free_start_bound, dynamic_program
+from deduction.validation import MoveTables, similar_for
 
 N_TRAINING = 3
 
@@ -99,3 +103,41 @@ def test_early_stop_only_once_the_best_is_reached(seed):
             assert so_far + value >= best and value <= full
         else:
             assert value == full
+
+
+def _program_inputs(seed: int):
+    """The dynamic program's inputs for demonstration 0 of a seeded 30 Hz pouring input."""
+    rng = np.random.default_rng(seed)
+    demos = factory.pouring_demonstrations(rng, 4, ("B", "C"), (6, 8), (3, 4), rate=30.0)
+    prepared = prepare(demos, 0.2, True)
+    validating = prepared.scaled_poses[0]
+    tables = similar_for(prepared, 0, len(validating), np.inf)
+    start_of, start_sample, start_object, start_end, start_offsets = start_keys(
+        tables.first, tables.second, tables.delicate
+    )
+    end_of, end_sample, end_object, end_start, end_offsets = end_keys(
+        tables.before_last, tables.last, tables.delicate
+    )
+    start = key_poses(tables.paths, tables.first, tables.second, start_object, start_sample,
+                      start_end, True)  # fmt: skip
+    end = key_poses(tables.paths, tables.before_last, tables.last, end_object, end_start,
+                    end_sample, False)  # fmt: skip
+    ends = shared_ends(tables.first, tables.second, start_object, start_sample, start_end, *start)
+    moves = MoveTables.of(validating)
+    return (validating, tables.delicate, start_of, start_offsets, *start), ends, (
+        end_of, end_sample, end_offsets, *end, moves.b, moves.c, moves.gram, prepared.min_samples,
+        np.inf,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_shared_bound_terms_change_no_choice(seed):
+    # the same program with every (key, demonstration) end its own id: nothing shared
+    head, ends, tail = _program_inputs(seed)
+    shared = dynamic_program(*head, *ends, *tail)
+    pose, velocity = head[-2], head[-1]
+    alone = (np.arange(pose.shape[0] * pose.shape[1]).reshape(pose.shape[:2]),
+             pose.reshape(-1, 7).copy(), velocity.reshape(-1, 7).copy())  # fmt: skip
+    assert len(ends[1]) < len(alone[1])
+    for a, b in zip(shared, dynamic_program(*head, *alone, *tail), strict=True):
+        np.testing.assert_array_equal(a, b)
