@@ -33,122 +33,6 @@ def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
-def _column_range(values: np.ndarray, lo: int, hi: int, bound: float) -> tuple[int, int]:
-    """Shrink ``[lo, hi]`` past its end cells above ``bound`` (``lo > hi`` when none is left)."""
-    while lo <= hi and values[lo] > bound:
-        lo += 1
-    while hi >= lo and values[hi] > bound:
-        hi -= 1
-    return lo, hi
-
-
-@njit(cache=True, nogil=True)
-def _first_column(cost, h, i, n, length_p, bound):
-    """Column 1 of training path ``i`` for start ``n``.
-
-    Returns its range at or below ``bound`` and its argmin (the smallest index on ties).
-    """
-    hi_row, row = h[i], cost[i, n]
-    best = 0
-    for r in range(length_p):
-        value = row[r]
-        hi_row[r] = value
-        if value < hi_row[best]:
-            best = r
-    lo, hi = _column_range(hi_row, 0, length_p - 1, bound)
-    return lo, hi, best
-
-
-@njit(cache=True, nogil=True)
-def _window_argmin(values: np.ndarray, r: int, lo: int, hi: int) -> int:
-    """``argmin`` of ``values[max(r - WINDOW, lo) .. min(r - 1, hi)]``, the smallest on ties."""
-    a = max(r - WINDOW, lo)
-    b = min(r - 1, hi)
-    arg, least = a, values[a]
-    for j in range(a + 1, b + 1):
-        if values[j] < least:
-            arg, least = j, values[j]
-    return arg
-
-
-@njit(cache=True, nogil=True, fastmath={"nnan"})
-def _least(values: np.ndarray) -> float:
-    """The least of ``values`` (no NaN: squares and their sums, or inf), a vector reduction."""
-    least = np.inf
-    for j in range(values.shape[0]):
-        least = values[j] if values[j] < least else least
-    return least
-
-
-@njit(cache=True, nogil=True)
-def _first_argmin(values: np.ndarray) -> int:
-    """The first index of the least of ``values`` (0 when all are inf), as a strict-< scan."""
-    least = _least(values)
-    for j in range(values.shape[0]):
-        if values[j] == least:
-            return j
-    return 0
-
-
-@njit(cache=True, nogil=True)
-def _full_windows(hp, hn, row, back, first_full, last_full):
-    """Cells ``first_full .. last_full`` whose four predecessors are all in range.
-
-    Writes ``hn[r] = row[r] + min(hp[r-4 .. r-1])`` and the step back to the argmin,
-    ``back[r] = r - argmin`` (1 to 4), the smallest index on ties: a tournament of pairs, each
-    won by its left cell unless the right one is strictly smaller, gives the first minimum, as a
-    left-to-right scan does. No branch depends on the data, so the loop compiles to vector
-    selects.
-    """
-    count = last_full - first_full + 1
-    if count <= 0:
-        return
-    # views indexed from 0: the index is then known non-negative (no wrap-around code) and
-    # the loads are contiguous
-    h0, h1 = hp[first_full - 4 : last_full - 3], hp[first_full - 3 : last_full - 2]
-    h2, h3 = hp[first_full - 2 : last_full - 1], hp[first_full - 1 : last_full]
-    out, own = hn[first_full : last_full + 1], row[first_full : last_full + 1]
-    steps = back[first_full : last_full + 1]
-    for j in range(count):
-        a0, a1, a2, a3 = h0[j], h1[j], h2[j], h3[j]
-        left_right = a1 < a0
-        low_a = a1 if left_right else a0
-        step_a = 3 if left_right else 4
-        right_right = a3 < a2
-        low_b = a3 if right_right else a2
-        step_b = 1 if right_right else 2
-        take_b = low_b < low_a
-        out[j] = own[j] + (low_b if take_b else low_a)
-        steps[j] = step_b if take_b else step_a
-
-
-@njit(cache=True, nogil=True)
-def _next_column(cost, h_prev, h_next, back, i, t, step, lo, hi, length_p):
-    """Column ``step + 1`` (sample ``t``) of path ``i`` from the range ``[lo, hi]`` before it.
-
-    Returns the range of cells computed (cells outside it are above any bound) and the
-    argmin of the column over that range (the smallest index on ties). ``back[i, step, r]``
-    gets each cell's step back to its window argmin (:func:`_full_windows`).
-    """
-    new_lo = max(lo + 1, step)
-    new_hi = min(hi + WINDOW, length_p - 1)
-    hp, hn, row, steps = h_prev[i], h_next[i], cost[i, t], back[i, step]
-    first_full = max(new_lo, lo + WINDOW)  # from here to hi + 1 the window is all in range
-    last_full = min(new_hi, hi + 1)
-    for r in range(new_lo, min(first_full, new_hi + 1)):
-        arg = _window_argmin(hp, r, lo, hi)
-        hn[r] = row[r] + hp[arg]
-        steps[r] = r - arg
-    _full_windows(hp, hn, row, steps, first_full, last_full)
-    for r in range(max(first_full, last_full + 1), new_hi + 1):
-        arg = _window_argmin(hp, r, lo, hi)
-        hn[r] = row[r] + hp[arg]
-        steps[r] = r - arg
-    best = new_lo + _first_argmin(hn[new_lo : new_hi + 1])
-    return new_lo, new_hi, best
-
-
-@njit(cache=True, nogil=True)
 def similar_lockstep(
     cost: np.ndarray,
     lengths: np.ndarray,
@@ -171,6 +55,13 @@ def similar_lockstep(
     below it get their exact value and path (those left out are all above ``bound``). ``E_sim``
     never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``.
 
+    Every cell keeps the step back to its window argmin (1 to 4, one byte), and a candidate's
+    path indices come from walking back from its final argmin. The loops over cells take no
+    array views and call no function with arrays (numba updates reference counts, atomically,
+    for both: on these passes that cost a fifth of the time); the cells whose four predecessors
+    are all in range are indexed by unsigned integers, so the compiler drops the wrap-around
+    code of negative indices and the loop becomes vector loads and selects.
+
     Parameters
     ----------
     cost : ndarray, shape (R', L_V, L_P max)
@@ -192,28 +83,42 @@ def similar_lockstep(
     """
     n_paths, length_v, width = cost.shape
     shortest = lengths.min()
-    h_prev = np.empty((n_paths, width))
-    h_next = np.empty((n_paths, width))
-    # per path, column (step) and cell the step back to its window argmin, 1..4
+    # columns by parity: h[p] holds the current column of every path, h[1 - p] the next
+    h = np.empty((2, n_paths, width))
+    # per path, column (step) and cell: the step back to its window argmin, 1..4
     back = np.empty((n_paths, max(shortest, 1), width), np.uint8)
     lo = np.empty(n_paths, np.int64)
     hi = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
+    four, three, two, one = np.uint64(4), np.uint64(3), np.uint64(2), np.uint64(1)
     for n in range(length_v):
         stop = limit[n]
         if stop <= n:
             continue
+        p = 0
         alive = True
-        for i in range(n_paths):
-            lo[i], hi[i], best[i] = _first_column(cost, h_prev, i, n, lengths[i], bound)
-            alive = alive and lo[i] <= hi[i]
+        for i in range(n_paths):  # column 1: the local costs, their argmin and range
+            arg = 0
+            for r in range(lengths[i]):
+                value = cost[i, n, r]
+                h[0, i, r] = value
+                if value < h[0, i, arg]:
+                    arg = r
+            best[i] = arg
+            low, high = 0, lengths[i] - 1
+            while low <= high and h[0, i, low] > bound:
+                low += 1
+            while high >= low and h[0, i, high] > bound:
+                high -= 1
+            lo[i], hi[i] = low, high
+            alive = alive and low <= high
         t = n
         while alive:
             step = t - n  # ς - 1: cells with ρ < step cannot be reached
             if step + 1 >= min_samples:
                 worst = 0.0
                 for i in range(n_paths):
-                    worst = max(worst, h_prev[i, best[i]])
+                    worst = max(worst, h[p, i, best[i]])
                 if worst > bound:
                     break
                 delicate[n, t] = worst
@@ -221,7 +126,9 @@ def similar_lockstep(
                     r = best[i]  # ρ_λ; walk back to ρ_2 (column 1), then one step to ρ_1
                     last[i, n, t] = r
                     if step == 0:
-                        before_last[i, n, t] = first[i, n, t] = second[i, n, t] = r
+                        before_last[i, n, t] = r
+                        second[i, n, t] = r
+                        first[i, n, t] = r
                         continue
                     before_last[i, n, t] = r - back[i, step, r]
                     for column in range(step, 1, -1):
@@ -231,12 +138,58 @@ def similar_lockstep(
             t += 1
             if t >= stop or t - n >= shortest:
                 break
-            for i in range(n_paths):
-                new_lo, new_hi, best[i] = _next_column(cost, h_prev, h_next, back, i, t, t - n,
-                                                       lo[i], hi[i], lengths[i])  # fmt: skip
-                lo[i], hi[i] = _column_range(h_next[i], new_lo, new_hi, bound)
-                alive = alive and lo[i] <= hi[i]
-            h_prev, h_next = h_next, h_prev
+            q, step = 1 - p, t - n
+            for i in range(n_paths):  # column step + 1 (sample t) from the range before it
+                before_lo, before_hi = lo[i], hi[i]
+                new_lo = max(before_lo + 1, step)
+                new_hi = min(before_hi + WINDOW, lengths[i] - 1)
+                first_full = max(new_lo, before_lo + WINDOW)  # the window all in range from
+                last_full = min(new_hi, before_hi + 1)  # here to there
+                for r in range(new_lo, min(first_full, new_hi + 1)):
+                    # a window cut by the range: scan it, the smallest index on ties
+                    a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
+                    arg, least = a, h[p, i, a]
+                    for j in range(a + 1, z + 1):
+                        if h[p, i, j] < least:
+                            arg, least = j, h[p, i, j]
+                    h[q, i, r] = cost[i, t, r] + least
+                    back[i, step, r] = r - arg
+                # whole windows: a tournament of pairs, each won by its left cell unless the
+                # right one is strictly smaller, gives the first minimum as a scan does
+                for r in range(first_full, last_full + 1):
+                    u = np.uint64(r)
+                    a0, a1 = h[p, i, u - four], h[p, i, u - three]
+                    a2, a3 = h[p, i, u - two], h[p, i, u - one]
+                    left_right = a1 < a0
+                    low_a = a1 if left_right else a0
+                    step_a = 3 if left_right else 4
+                    right_right = a3 < a2
+                    low_b = a3 if right_right else a2
+                    step_b = 1 if right_right else 2
+                    take_b = low_b < low_a
+                    h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                    back[i, step, u] = step_b if take_b else step_a
+                for r in range(max(first_full, last_full + 1), new_hi + 1):  # cut windows
+                    a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
+                    arg, least = a, h[p, i, a]
+                    for j in range(a + 1, z + 1):
+                        if h[p, i, j] < least:
+                            arg, least = j, h[p, i, j]
+                    h[q, i, r] = cost[i, t, r] + least
+                    back[i, step, r] = r - arg
+                arg, least = new_lo, h[q, i, new_lo]  # the column argmin, first on ties
+                for r in range(new_lo + 1, new_hi + 1):
+                    if h[q, i, r] < least:
+                        arg, least = r, h[q, i, r]
+                best[i] = arg
+                low, high = new_lo, new_hi  # the range at or below the bound
+                while low <= high and h[q, i, low] > bound:
+                    low += 1
+                while high >= low and h[q, i, high] > bound:
+                    high -= 1
+                lo[i], hi[i] = low, high
+                alive = alive and low <= high
+            p = q
         limit[n] = t
 
 
