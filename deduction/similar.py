@@ -97,14 +97,15 @@ def similar_lockstep(
             continue
         p = 0
         alive = True
-        for i in range(n_paths):  # column 1: the local costs, their argmin and range
-            arg = 0
+        for i in range(n_paths):  # column 1: the local costs, their range (and argmin)
             for r in range(lengths[i]):
-                value = cost[i, n, r]
-                h[0, i, r] = value
-                if value < h[0, i, arg]:
-                    arg = r
-            best[i] = arg
+                h[0, i, r] = cost[i, n, r]
+            if min_samples <= 1:  # one-sample candidates: column 1 has its own
+                arg = 0
+                for r in range(1, lengths[i]):
+                    if h[0, i, r] < h[0, i, arg]:
+                        arg = r
+                best[i] = arg
             low, high = 0, lengths[i] - 1
             while low <= high and h[0, i, low] > bound:
                 low += 1
@@ -177,11 +178,12 @@ def similar_lockstep(
                             arg, least = j, h[p, i, j]
                     h[q, i, r] = cost[i, t, r] + least
                     back[i, step, r] = r - arg
-                arg, least = new_lo, h[q, i, new_lo]  # the column argmin, first on ties
-                for r in range(new_lo + 1, new_hi + 1):
-                    if h[q, i, r] < least:
-                        arg, least = r, h[q, i, r]
-                best[i] = arg
+                if step + 1 >= min_samples:  # a candidate: the column argmin, first on ties
+                    arg, least = new_lo, h[q, i, new_lo]
+                    for r in range(new_lo + 1, new_hi + 1):
+                        if h[q, i, r] < least:
+                            arg, least = r, h[q, i, r]
+                    best[i] = arg
                 low, high = new_lo, new_hi  # the range at or below the bound
                 while low <= high and h[q, i, low] > bound:
                     low += 1
