@@ -133,3 +133,48 @@ def move_error(
             )
         )
     return total
+
+
+@njit(cache=True, nogil=True, inline="always")
+def move_error_rows(
+    b: np.ndarray,
+    c: np.ndarray,
+    gram: np.ndarray,
+    t0: int,
+    t1: int,
+    p0: np.ndarray,
+    v0: np.ndarray,
+    row0: int,
+    p1: np.ndarray,
+    v1: np.ndarray,
+    row1: int,
+) -> float:
+    """:func:`move_error` from ``(p0[row0], v0[row0])`` to ``(p1[row1], v1[row1])``, same numbers.
+
+    ``p0, v0, p1, v1`` (X, 7) with the ends' rows given, not row views: in numba a view updates
+    a reference count (atomically), which in the search's loops costs more than the error.
+    """
+    h = t1 - t0
+    if h < 2:
+        return 0.0
+    total = c[t0, t1]
+    for k in range(7):
+        x0, x1, x2, x3 = p0[row0, k], v0[row0, k], p1[row1, k], v1[row1, k]
+        total -= 2.0 * (x0 * b[t0, t1, k, 0] + x1 * b[t0, t1, k, 1] + x2 * b[t0, t1, k, 2]
+                        + x3 * b[t0, t1, k, 3])  # fmt: skip
+        total += (
+            gram[h, 0, 0] * x0 * x0
+            + gram[h, 1, 1] * x1 * x1
+            + gram[h, 2, 2] * x2 * x2
+            + gram[h, 3, 3] * x3 * x3
+            + 2.0
+            * (
+                gram[h, 0, 1] * x0 * x1
+                + gram[h, 0, 2] * x0 * x2
+                + gram[h, 0, 3] * x0 * x3
+                + gram[h, 1, 2] * x1 * x2
+                + gram[h, 1, 3] * x1 * x3
+                + gram[h, 2, 3] * x2 * x3
+            )
+        )
+    return total

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from deduction.moves import move_error
+from deduction.moves import move_error_rows
 
 NO_PREDECESSOR = -2  # the first delicate motion starts at sample 0: no move before it
 FROM_START = -1  # the first move, from (V[0], 0) at sample 0
@@ -156,7 +156,9 @@ def dynamic_program(
     g_side = np.empty((n_shared, 7, 2))  # their cross coefficients with (p0, v0)
     least_error = np.empty(n_shared)  # the least move error over (p0, v0) (0: no bound)
     done_for = np.full(n_shared, -1, np.int64)  # the move (n · L + l') they hold, -1: none
-    rest = np.zeros(7)
+    rest = np.zeros((1, 7))
+    start_poses = start_pose.reshape(-1, 7)  # row key · R' + i
+    start_velocities = start_velocity.reshape(-1, 7)
     for n in range(length):
         if n >= 1:
             lo, hi = end_offsets[n - 1], end_offsets[n]
@@ -169,8 +171,6 @@ def dynamic_program(
         else:
             # every key's best so far: the bound, the adjacent end sample, the first move
             for key in range(first_key, last_key):
-                p1 = start_pose[key]
-                v1 = start_velocity[key]
                 best = bound
                 chosen = NO_PREDECESSOR
                 lo, hi = end_offsets[n - 1], end_offsets[n]
@@ -179,7 +179,8 @@ def dynamic_program(
                     chosen = order[lo]
                 worst = 0.0
                 for i in range(n_training):
-                    value = move_error(b, c, gram, 0, n, validating[0], rest, p1[i], v1[i])
+                    value = move_error_rows(b, c, gram, 0, n, validating, rest, 0, start_poses,
+                                            start_velocities, key * n_training + i)  # fmt: skip
                     if value > worst:
                         worst = value
                 if worst < best:
@@ -288,13 +289,16 @@ def dynamic_program(
 def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
     """Error of the last move from every end key to ``(V[L-1], 0)``, shape (K_e,)."""
     length = validating.shape[0]
-    rest = np.zeros(7)
+    n_training = end_pose.shape[1]
+    rest_end = np.zeros((length, 7))  # velocity 0 at V[L-1] (row L - 1)
+    poses, velocities = end_pose.reshape(-1, 7), end_velocity.reshape(-1, 7)
     out = np.zeros(end_sample.shape[0])
     for key in range(end_sample.shape[0]):
         worst = 0.0
-        for i in range(end_pose.shape[1]):
-            value = move_error(b, c, gram, end_sample[key], length - 1, end_pose[key, i],
-                               end_velocity[key, i], validating[length - 1], rest)
+        for i in range(n_training):
+            value = move_error_rows(b, c, gram, end_sample[key], length - 1, poses, velocities,
+                                    key * n_training + i, validating, rest_end,
+                                    length - 1)  # fmt: skip
             if value > worst:
                 worst = value
         out[key] = worst

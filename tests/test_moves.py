@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from deduction.moves import gram_tables, hermite_curve, moment_tables, move_error
+from deduction.moves import gram_tables, hermite_curve, moment_tables, move_error, move_error_rows
 
 
 def test_hermite_meets_its_ends_and_slopes():
@@ -42,3 +42,19 @@ def test_a_move_along_the_curve_has_no_error():
     validating = hermite_curve(p0, v0, p1, v1, 0, 9)
     b, c = moment_tables(validating)
     assert abs(move_error(b, c, gram_tables(10), 0, 9, p0, v0, p1, v1)) < 1e-12
+
+
+def test_move_error_from_rows_is_the_same_number():
+    rng = np.random.default_rng(7)
+    validating = rng.normal(size=(12, 7))
+    b, c = moment_tables(validating)
+    gram = gram_tables(12)
+    starts, ends = rng.normal(size=(2, 3, 7)), rng.normal(size=(2, 4, 7))
+    for t0, t1 in [(0, 11), (2, 9), (5, 6), (3, 5)]:
+        for r0 in range(3):
+            for r1 in range(4):
+                exact = move_error(b, c, gram, t0, t1, starts[0, r0], starts[1, r0], ends[0, r1],
+                                   ends[1, r1])  # fmt: skip
+                rows = move_error_rows(b, c, gram, t0, t1, starts[0], starts[1], r0, ends[0],
+                                       ends[1], r1)  # fmt: skip
+                assert rows == exact
