@@ -128,6 +128,9 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     **{f"pouring-30hz-four-{k}": (_pouring_30_hz_four, 0.2, True) for k in range(2)},
     **{f"held-random-{k}": (_held(_random(3, (6, 8), ("B",))), 0.3, True) for k in range(2)},
     "held-pouring": (_held(_pouring(3, ("B", "C"), True)), 0.3, True),
+    # four held 30 Hz demonstrations: keys of one start sample that agree on a demonstration's
+    # path indices share the move bound's terms, and tie everywhere
+    "held-pouring-30hz-four": (_held(_pouring_30_hz_four), 0.2, True),
     "duplicated": (_duplicated(_random(2, (12, 12), ("B", "C"))), 0.2, True),
 }
 
