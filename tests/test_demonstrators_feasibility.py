@@ -20,7 +20,7 @@ def test_demonstrations_need_at_most_the_replays_slow_down(task, profile):
              "coffee": lambda: coffee(1, 2, rng, profile=profile),
              "jam": lambda: jam(3, rng, profile=profile)}[task]()
     for index, demo in enumerate(demos):
-        demand = robot_demand(demo, task)
+        demand = robot_demand(demo, task, profile)  # as the robot is commanded (tracker map)
         assert demand.reachable, f"{task} #{index}: {demand.summary}"
         assert demand.limit_margin > 2.0, f"{task} #{index}: {demand.limit_margin:.1f} deg"
         assert demand.slow_down < 1.1 * REPLAY_SLOW_DOWN, f"{task} #{index}"

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction import Demonstration
+from sim.demonstrators.profiles import Profile, profile_of
+from sim.demonstrators.tracker import world_from_tracker
 from sim.robot.grasps import held_tool
 from sim.robot.kinematics import reachable
 from sim.robot.rv2a import ARM_POINT_RADII, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, arm_points
@@ -102,14 +104,21 @@ class RobotDemand:
     summary: str
 
 
-def robot_demand(demonstration: Demonstration, task: str) -> RobotDemand:
-    """Reach, joint-limit margin and needed slow-down of ``demonstration`` of ``task``."""
+def robot_demand(demonstration: Demonstration, task: str,
+                 profile: str | Profile | None = None) -> RobotDemand:
+    """Reach, joint-limit margin and needed slow-down of ``demonstration`` of ``task``.
+
+    The poses are taken as the robot is commanded with them: recorded by people of
+    ``profile``, they are turned into world poses through the lab's map of the tracker's
+    field (``sim.demonstrators.tracker.world_from_tracker``; None or tidy: as recorded).
+    """
     tool = held_tool(task)
-    report = reachable(demonstration.poses, tool.tool_in_flange)
+    poses = world_from_tracker(demonstration.poses,
+                               None if profile is None else profile_of(profile))
+    report = reachable(poses, tool.tool_in_flange)
     if not report.all_reachable:
         return RobotDemand(False, 0.0, float("inf"), 0.0, float("-inf"), report.summary())
-    path = tool_to_joint_trajectory(demonstration.poses, demonstration.rate,
-                                    tool.tool_in_flange)
+    path = tool_to_joint_trajectory(poses, demonstration.rate, tool.tool_in_flange)
     margin = np.minimum(path.q - JOINT_LOWER, JOINT_UPPER - path.q).min()
     slow_down = (np.abs(path.qd).max(axis=0) / MAX_JOINT_SPEED).max()
     gaps = arm_clearance(path.q, _object_cylinders(demonstration, task))
