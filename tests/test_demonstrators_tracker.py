@@ -1,5 +1,7 @@
 """The FASTRAK model: rate, latency, Table 4.1 errors, tremor."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -90,3 +92,6 @@ def test_the_lab_map_of_the_field_undoes_its_distortion():
     np.testing.assert_array_equal(corrected[:, 3:], recorded[:, 3:])
     np.testing.assert_array_equal(world_from_tracker(recorded, TIDY), recorded)  # no field
     np.testing.assert_array_equal(world_from_tracker(recorded, None), recorded)
+    too_strong = dataclasses.replace(LAB, distortion=0.2)  # gradient > 1: no inverse
+    with pytest.raises(ValueError, match="cannot be inverted"):
+        world_from_tracker(recorded, too_strong)

@@ -108,7 +108,8 @@ def distortion(positions: np.ndarray, rms: float, wavelength: float) -> np.ndarr
     return error * rms * np.sqrt(2.0 / len(_WAVES[0]))
 
 
-CALIBRATION_ITERATIONS = 12  # fixed-point steps of :func:`world_from_tracker` (~0.3^12 of 2 cm)
+CALIBRATION_TOLERANCE = 1e-7  # m: world_from_tracker iterates until no position moves more
+CALIBRATION_MAX_ITERATIONS = 100  # a field whose gradient nears 1 cannot be inverted this way
 
 
 def world_from_tracker(poses: np.ndarray, profile: Profile | None) -> np.ndarray:
@@ -117,20 +118,27 @@ def world_from_tracker(poses: np.ndarray, profile: Profile | None) -> np.ndarray
     A lab whose tracker works near metal maps the field once (the metal does not move) and
     corrects what it commands the robot with; this is that correction for ``profile``'s field
     (:func:`distortion`): the world position ``q`` with ``q + distortion(q) = p`` for each
-    recorded position ``p``, by fixed-point iteration (the field's gradient is about 0.3, so
-    each step shrinks the error about threefold). Orientations and the tracker's other
-    errors are left as recorded; without a distortion (``tidy``, None) the poses come back
-    unchanged (a copy).
+    recorded position ``p``, by fixed-point iteration until no position moves more than
+    CALIBRATION_TOLERANCE (the lab field's gradient is at most about 0.6, so each step
+    shrinks the error at least by that). Orientations and the tracker's other errors are
+    left as recorded; without a distortion (``tidy``, None) the poses come back unchanged (a
+    copy). A field too strong to invert this way raises ValueError.
     """
     poses = np.array(poses, dtype=np.float64)
     if profile is None or profile.distortion <= 0.0:
         return poses
     recorded = poses[:, :3].copy()
     world = recorded.copy()
-    for _ in range(CALIBRATION_ITERATIONS):
-        world = recorded - distortion(world, profile.distortion, profile.distortion_wavelength)
-    poses[:, :3] = world
-    return poses
+    for _ in range(CALIBRATION_MAX_ITERATIONS):
+        step = recorded - distortion(world, profile.distortion, profile.distortion_wavelength)
+        moved = float(np.abs(step - world).max(initial=0.0))
+        world = step
+        if moved <= CALIBRATION_TOLERANCE:
+            poses[:, :3] = world
+            return poses
+    raise ValueError(f"the {profile.name} tracker field ({profile.distortion} m RMS, "
+                     f"wavelength {profile.distortion_wavelength} m) cannot be inverted by "
+                     f"fixed-point iteration: it is too strong for its wavelength")
 
 
 def artefacts(poses: np.ndarray, profile: Profile, rng: np.random.Generator) -> np.ndarray:
