@@ -95,46 +95,6 @@ def moment_tables(validating: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return b, c
 
 
-@njit(cache=True, nogil=True)
-def move_error(
-    b: np.ndarray,
-    c: np.ndarray,
-    gram: np.ndarray,
-    t0: int,
-    t1: int,
-    p0: np.ndarray,
-    v0: np.ndarray,
-    p1: np.ndarray,
-    v1: np.ndarray,
-) -> float:
-    """Squared error of one move against ``V`` from the tables, all 7 components."""
-    h = t1 - t0
-    if h < 2:
-        return 0.0
-    g = gram[h]
-    total = c[t0, t1]
-    for k in range(7):
-        x0, x1, x2, x3 = p0[k], v0[k], p1[k], v1[k]
-        bk = b[t0, t1, k]
-        total -= 2.0 * (x0 * bk[0] + x1 * bk[1] + x2 * bk[2] + x3 * bk[3])
-        total += (
-            g[0, 0] * x0 * x0
-            + g[1, 1] * x1 * x1
-            + g[2, 2] * x2 * x2
-            + g[3, 3] * x3 * x3
-            + 2.0
-            * (
-                g[0, 1] * x0 * x1
-                + g[0, 2] * x0 * x2
-                + g[0, 3] * x0 * x3
-                + g[1, 2] * x1 * x2
-                + g[1, 3] * x1 * x3
-                + g[2, 3] * x2 * x3
-            )
-        )
-    return total
-
-
 @njit(cache=True, nogil=True, inline="always")
 def move_error_rows(
     b: np.ndarray,
@@ -178,3 +138,21 @@ def move_error_rows(
             )
         )
     return total
+
+
+@njit(cache=True, nogil=True)
+def move_error(
+    b: np.ndarray,
+    c: np.ndarray,
+    gram: np.ndarray,
+    t0: int,
+    t1: int,
+    p0: np.ndarray,
+    v0: np.ndarray,
+    p1: np.ndarray,
+    v1: np.ndarray,
+) -> float:
+    """Squared error of one move against ``V`` from the tables, all 7 components
+    (:func:`move_error_rows` with each end one row, shapes (7,))."""
+    return move_error_rows(b, c, gram, t0, t1, p0.reshape(1, 7), v0.reshape(1, 7), 0,
+                           p1.reshape(1, 7), v1.reshape(1, 7), 0)

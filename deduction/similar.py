@@ -146,15 +146,17 @@ def similar_lockstep(
                 new_hi = min(before_hi + WINDOW, lengths[i] - 1)
                 first_full = max(new_lo, before_lo + WINDOW)  # the window all in range from
                 last_full = min(new_hi, before_hi + 1)  # here to there
-                for r in range(new_lo, min(first_full, new_hi + 1)):
-                    # a window cut by the range: scan it, the smallest index on ties
-                    a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
-                    arg, least = a, h[p, i, a]
-                    for j in range(a + 1, z + 1):
-                        if h[p, i, j] < least:
-                            arg, least = j, h[p, i, j]
-                    h[q, i, r] = cost[i, t, r] + least
-                    back[i, step, r] = r - arg
+                for part in range(2):  # windows cut by the range, before and after the whole
+                    cut_lo = new_lo if part == 0 else max(first_full, last_full + 1)
+                    cut_end = min(first_full, new_hi + 1) if part == 0 else new_hi + 1
+                    for r in range(cut_lo, cut_end):  # scan it, the smallest index on ties
+                        a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
+                        arg, least = a, h[p, i, a]
+                        for j in range(a + 1, z + 1):
+                            if h[p, i, j] < least:
+                                arg, least = j, h[p, i, j]
+                        h[q, i, r] = cost[i, t, r] + least
+                        back[i, step, r] = r - arg
                 # whole windows: a tournament of pairs, each won by its left cell unless the
                 # right one is strictly smaller, gives the first minimum as a scan does
                 for r in range(first_full, last_full + 1):
@@ -170,14 +172,6 @@ def similar_lockstep(
                     take_b = low_b < low_a
                     h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
                     back[i, step, u] = step_b if take_b else step_a
-                for r in range(max(first_full, last_full + 1), new_hi + 1):  # cut windows
-                    a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
-                    arg, least = a, h[p, i, a]
-                    for j in range(a + 1, z + 1):
-                        if h[p, i, j] < least:
-                            arg, least = j, h[p, i, j]
-                    h[q, i, r] = cost[i, t, r] + least
-                    back[i, step, r] = r - arg
                 if step + 1 >= min_samples:  # a candidate: the column argmin, first on ties
                     arg, least = new_lo, h[q, i, new_lo]
                     for r in range(new_lo + 1, new_hi + 1):
