@@ -8,9 +8,10 @@ in two-vessel environments). For each test demonstration's environment it genera
 trajectory; we report its DTW position error against that person (against all test people,
 and against those whose order equals the order the trajectory itself performs, judged from
 where it tilts), the physical outcome on the simulated RV-2A for the first ``executions``
-environments (moves lifted over the props, ``sim.world.clearance``, for every method that
-knows its delicate segments, and without the lift), whether the method's events name the
-right objects in the right order, and the fit and generate times.
+environments of the first ``executed_repetitions`` repetitions (moves lifted over the props,
+``sim.world.clearance``, for every method that knows its delicate segments, and without the
+lift), whether the method's events name the right objects in the right order, and the fit
+and generate times.
 """
 
 from __future__ import annotations
@@ -63,15 +64,23 @@ class BaselinesConfig:
     mixes: tuple[tuple[int, int], ...] = ((1, 0), (1, 1), (2, 1), (2, 2))
     mix_repetitions: int = 5
     max_tests: int | None = None
-    executions: int = 3
+    # Robot runs: the first `executions` test environments of repetitions below
+    # `executed_repetitions` of every setting and mix, and of jam (25 runs a method and
+    # lift). A pouring run is ~11 s of granule physics, 96 % of a split's time.
+    executions: int = 1
+    executed_repetitions: int = 2
     tpgmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16, 20)
     hmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16)
 
 
 def make_tasks(config: BaselinesConfig) -> list[Task]:
     """One task per split: every method fitted and evaluated on it."""
+
+    def executions(repetition: int) -> int:
+        return config.executions if repetition < config.executed_repetitions else 0
+
     common = {"seed": config.seed, "training": config.training, "max_tests": config.max_tests,
-              "executions": config.executions, "profile": config.profile,
+              "profile": config.profile,
               "tpgmm_states": list(config.tpgmm_states),
               "hmm_states": list(config.hmm_states)}
     tasks = []
@@ -80,25 +89,26 @@ def make_tasks(config: BaselinesConfig) -> list[Task]:
             tasks.append(Task(NAME, f"{setting_name(cups, order)}/rep-{rep}",
                               "experiments.baselines:baseline_split",
                               {**common, "kind": "pouring", "cups": cups, "order": order,
-                               "count": config.pouring_count, "repetition": rep},
-                              config.seed))
+                               "count": config.pouring_count, "repetition": rep,
+                               "executions": executions(rep)}, config.seed))
     for task in config.coffee_tasks:
         for rep in range(config.repetitions):
             tasks.append(Task(NAME, f"coffee-{task}/rep-{rep}",
                               "experiments.baselines:baseline_split",
                               {**common, "kind": "coffee", "task": task,
-                               "count": config.coffee_count, "repetition": rep}, config.seed))
+                               "count": config.coffee_count, "repetition": rep,
+                               "executions": executions(rep)}, config.seed))
     if config.jam_training:
         tasks.append(Task(NAME, "jam", "experiments.baselines:baseline_split",
                           {**common, "kind": "jam", "training": config.jam_training,
-                           "new": config.jam_new}, config.seed))
+                           "new": config.jam_new, "executions": executions(0)}, config.seed))
     for three, four in config.mixes:
         for rep in range(config.mix_repetitions):
             tasks.append(Task(NAME, f"redundant-{three}+{four}/rep-{rep}",
                               "experiments.baselines:baseline_split",
                               {**common, "kind": "redundant", "three": three, "four": four,
-                               "count": config.pouring_count, "repetition": rep},
-                              config.seed))
+                               "count": config.pouring_count, "repetition": rep,
+                               "executions": executions(rep)}, config.seed))
     return tasks
 
 

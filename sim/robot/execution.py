@@ -180,6 +180,14 @@ def _check_stable(data: mujoco.MjData, warnings_before: np.ndarray, step: int, t
         raise ExecutionError(f"MuJoCo warning {names} at command {step} (t = {t:.4f} s)")
 
 
+def _update_poses(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """The poses of ``data``'s state: kinematics, centres of mass (for tracking cameras),
+    cameras and lights, without the collision and constraint stages of ``mj_forward``."""
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_camlight(model, data)
+
+
 def execute(
     model: mujoco.MjModel,
     data: mujoco.MjData,
@@ -211,7 +219,8 @@ def execute(
         Name prefix the robot was attached with.
     callback : callable(step, model, data), optional
         Called after every command step (``step`` = 1..N-1) for scoring or recording, with
-        ``data`` consistent (``mj_forward``) at ``times[step]``.
+        the poses in ``data`` (``xpos``, ``xquat``, geoms, sites, cameras, lights) those of the
+        state at ``times[step]``; contacts and forces are those of the last substep.
     interpolate : bool
         Interpolate the servo references within a command period (first-order hold). Without
         it the references jump to each new command (zero-order hold), which lags more.
@@ -257,7 +266,11 @@ def execute(
                 data.ctrl[handles.position_actuators] = q_ref
                 data.ctrl[handles.velocity_actuators] = qd_ref
                 mujoco.mj_step(model, data)
-            mujoco.mj_forward(model, data)  # positions, contacts, sensors of the new state
+            # Poses of the new state (bodies, geoms, sites, cameras, lights) for the callback
+            # and the records below; no collision or constraint solve, which the next
+            # mj_step repeats anyway (leaves the state, hence the run, bit-identical to a
+            # full mj_forward at a fifth of the physics cost).
+            _update_poses(model, data)
             _check_stable(data, warnings_before, step, float(trajectory.times[step]))
             if callback is not None:
                 callback(step, model, data)
