@@ -34,6 +34,11 @@ DMP_WEIGHTS = 20  # basis functions per dimension (10, the library's default, lo
 # shape of 4 s coffee segments: measured here)
 DMP_SUBSTEPS = 10  # integration steps per sample: at the sample period itself the DMP of a
 # 0.4 s segment diverged (measured here)
+DMP_REGULARIZATION = 1e-8  # ridge term of the weights' fit: without it a segment of as many
+# samples as weights (20) is fitted exactly and its DMP ran off to tens of metres (9 of 296
+# lab training segments, max 58 m off its own demonstration); with it the worst is 6 cm, the
+# median 3.6 mm as before; 1e-4 blurs short segments, 1e-2 all (measured on the training
+# segments of three pouring splits and one coffee split)
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,7 +113,7 @@ def _dmp_piece(piece: np.ndarray, start: np.ndarray, rate: float) -> np.ndarray:
     times = np.arange(samples) / rate
     dmp = CartesianDMP(execution_time=float(times[-1]), dt=1.0 / (rate * DMP_SUBSTEPS),
                        n_weights_per_dim=DMP_WEIGHTS)
-    dmp.imitate(times, piece)
+    dmp.imitate(times, piece, regularization_coefficient=DMP_REGULARIZATION)
     dmp.configure(start_y=in_hemisphere(start, piece[0, 3:]), goal_y=piece[-1],
                   start_yd=_start_velocity(piece, rate))
     _, poses = dmp.open_loop()

@@ -68,6 +68,10 @@ def hmm_segmentation(demos: Sequence[Demonstration], names: Sequence[str],
                      ) -> tuple[list[list[Run]], dict[int, float]]:
     """One GaussianHMM over all demonstrations, its number of states chosen by BIC.
 
+    A number of states whose EM degenerates (a state left without samples: hmmlearn divides by
+    zero and its parameters turn NaN, in 9 of the 61 lab splits at some candidate) is skipped,
+    as a user would skip it, and the BIC chooses among the others.
+
     Returns
     -------
     runs : list (one per demonstration) of list of (start, end, key)
@@ -81,12 +85,17 @@ def hmm_segmentation(demos: Sequence[Demonstration], names: Sequence[str],
             continue
         model = GaussianHMM(states, covariance_type="diag", n_iter=HMM_ITERATIONS,
                             min_covar=MIN_COVARIANCE, random_state=seed)
-        model.fit(stacked, lengths)
+        with np.errstate(invalid="ignore", divide="ignore"):  # detected just below
+            model.fit(stacked, lengths)
+        if not all(np.isfinite(a).all() for a in (model.startprob_, model.transmat_,
+                                                  model.means_, model.covars_)):
+            continue
         scores[states] = float(model.bic(stacked, lengths))
         if best is None or scores[states] < scores[best[0]]:
             best = (states, model)
     if best is None:
-        raise ValueError(f"{len(stacked)} samples are too few for {list(candidates)} states")
+        raise ValueError(f"no HMM of {list(candidates)} states could be fitted on "
+                         f"{len(stacked)} samples (too few, or every EM degenerated)")
     model = best[1]
     return [runs_of(model.predict(x), min_samples) for x in data], scores
 

@@ -52,3 +52,19 @@ def test_a_dmp_piece_follows_its_demonstration_from_a_new_start():
     assert out.shape == piece.shape
     np.testing.assert_allclose(out[0], start, atol=1e-9)
     assert np.abs(out[:, :3] - piece[:, :3]).max() < 0.02
+
+
+def test_a_dmp_piece_of_as_many_samples_as_weights_stays_on_its_demonstration():
+    # 20 samples for 20 weights a dimension: fitted without a ridge term, this DMP ran off by
+    # metres on every one of these pieces
+    rng = np.random.default_rng(4)
+    s = np.linspace(0.0, 1.0, 20)
+    smooth = 10 * s**3 - 15 * s**4 + 6 * s**5
+    for _ in range(5):
+        piece = np.zeros((20, 7))
+        piece[:, 0] = 0.3 + 0.2 * smooth
+        piece[:, 2] = 0.1 + 0.1 * np.sin(np.pi * s)
+        piece[:, :3] += rng.normal(0.0, 0.002, size=(20, 3))
+        piece[:, 3] = 1.0
+        out = _dmp_piece(piece, piece[0], 30.0)
+        assert np.linalg.norm(out[:, :3] - piece[:, :3], axis=1).max() < 0.02

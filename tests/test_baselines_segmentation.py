@@ -41,3 +41,22 @@ def test_hmm_segments_partition_every_demonstration_and_follow_the_pours():
         covered = np.concatenate([np.arange(a, b + 1) for a, b, _ in demo_runs])
         np.testing.assert_array_equal(covered, np.arange(demo.length))
         assert len(demo_runs) >= 3  # at least: before, between and after the two pours
+
+
+def test_a_number_of_states_whose_em_degenerates_is_skipped(monkeypatch):
+    import baselines.segmentation as segmentation
+
+    class Degenerating(segmentation.GaussianHMM):
+        def fit(self, X, lengths=None):  # noqa: N803 - hmmlearn's names
+            super().fit(X, lengths)
+            if self.n_components == 5:  # as hmmlearn leaves a state without samples
+                self.means_ = np.full_like(self.means_, np.nan)
+            return self
+
+    monkeypatch.setattr(segmentation, "GaussianHMM", Degenerating)
+    demos = pouring_demonstrations(np.random.default_rng(0), 6, pour_samples=(8, 10),
+                                   move_samples=(5, 7))
+    runs, scores = hmm_segmentation(demos, ("B", "C", "background"), (3, 5), 3, seed=0)
+    assert set(scores) == {3} and len(runs) == 6
+    with pytest.raises(ValueError, match="every EM degenerated"):
+        hmm_segmentation(demos, ("B", "C", "background"), (5,), 3, seed=0)
