@@ -53,6 +53,72 @@ def _number_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
     return key_of, sample[:count].copy(), obj[:count].copy(), other[:count].copy(), offsets
 
 
+@njit(cache=True, nogil=True)
+def _same_end_indices(a: np.ndarray, b: np.ndarray, s: int, l: int, n0: int, n1: int) -> bool:
+    for i in range(a.shape[0]):
+        if a[i, s, n0, l] != a[i, s, n1, l] or b[i, s, n0, l] != b[i, s, n1, l]:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def _number_end_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
+    """Keys of candidates ``[s, n, l]`` by equal ``(a, b)`` for every ``i``, numbered end
+    sample ``l`` major, object, then start sample of first appearance: the numbering of
+    :func:`_number_keys` on the transposed tables, found in the tables' own memory order
+    (``l`` innermost; the transposed order costs a cache miss a candidate, 14 % of a
+    validation at L = 600). Each (object, end sample) group lists its keys in order of
+    appearance, which is the order of ``n`` in both traversals."""
+    n_objects, length = delicate.shape[0], delicate.shape[1]
+    key_of = np.full((n_objects, length, length), -1, np.int64)
+    capacity = n_objects * length * length
+    start = np.empty(capacity, np.int64)  # provisional keys: a candidate's start sample,
+    following = np.empty(capacity, np.int64)  # the next key of its group (-1: the last)
+    head = np.full((n_objects, length), -1, np.int64)
+    tail = np.full((n_objects, length), -1, np.int64)
+    count = 0
+    for s in range(n_objects):
+        for n in range(length):
+            for l in range(length):
+                if not np.isfinite(delicate[s, n, l]):
+                    continue
+                found = head[s, l]
+                while found >= 0 and not _same_end_indices(a, b, s, l, start[found], n):
+                    found = following[found]
+                if found < 0:
+                    found = count
+                    start[count], following[count] = n, -1
+                    if tail[s, l] < 0:
+                        head[s, l] = count
+                    else:
+                        following[tail[s, l]] = count
+                    tail[s, l] = count
+                    count += 1
+                key_of[s, n, l] = found
+    final = np.empty(count, np.int64)
+    sample = np.empty(count, np.int64)
+    obj = np.empty(count, np.int64)
+    other = np.empty(count, np.int64)
+    offsets = np.zeros(length + 1, np.int64)
+    number = 0
+    for l in range(length):
+        offsets[l] = number
+        for s in range(n_objects):
+            key = head[s, l]
+            while key >= 0:
+                final[key] = number
+                sample[number], obj[number], other[number] = l, s, start[key]
+                number += 1
+                key = following[key]
+    offsets[length] = number
+    for s in range(n_objects):
+        for n in range(length):
+            for l in range(length):
+                if key_of[s, n, l] >= 0:
+                    key_of[s, n, l] = final[key_of[s, n, l]]
+    return key_of, sample, obj, other, offsets
+
+
 def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
     """Number the start keys, start sample major, object minor.
 
@@ -82,12 +148,7 @@ def end_keys(before_last: np.ndarray, last: np.ndarray, delicate: np.ndarray):
     ``key_object``, ``key_start`` (the start sample of one candidate with the key) and
     ``offsets`` by end sample.
     """
-    key_of, sample, obj, start, offsets = _number_keys(
-        np.ascontiguousarray(before_last.transpose(0, 1, 3, 2)),
-        np.ascontiguousarray(last.transpose(0, 1, 3, 2)),
-        np.ascontiguousarray(delicate.transpose(0, 2, 1)),
-    )
-    return np.ascontiguousarray(key_of.transpose(0, 2, 1)), sample, obj, start, offsets
+    return _number_end_keys(before_last, last, delicate)
 
 
 def key_poses(

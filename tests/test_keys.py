@@ -77,3 +77,20 @@ def test_shared_ends_share_exactly_the_equal_sample_object_and_indices():
             assert seen.setdefault(signature, u) == u
     assert len(set(seen.values())) == len(seen) == len(shared_pose)
     assert len(shared_pose) < ends.size  # some ends are shared
+
+
+def test_end_keys_are_the_start_keys_of_the_transposed_tables():
+    # end keys read the tables in place; numbering them as start keys of the reversed
+    # candidates (the transposed copies) must give the very same keys
+    rng = np.random.default_rng(5)
+    for trainings, objects, length in ((1, 1, 5), (3, 2, 9), (4, 3, 14)):
+        before_last, last, delicate = _tables(rng, trainings, objects, length)
+        key_of, sample, obj, start, offsets = end_keys(before_last, last, delicate)
+        t_key_of, t_sample, t_obj, t_start, t_offsets = start_keys(
+            np.ascontiguousarray(before_last.transpose(0, 1, 3, 2)),
+            np.ascontiguousarray(last.transpose(0, 1, 3, 2)),
+            np.ascontiguousarray(delicate.transpose(0, 2, 1)))
+        np.testing.assert_array_equal(key_of, t_key_of.transpose(0, 2, 1))
+        for got, want in ((sample, t_sample), (obj, t_obj), (start, t_start),
+                          (offsets, t_offsets)):
+            np.testing.assert_array_equal(got, want)
