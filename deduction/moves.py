@@ -76,22 +76,29 @@ def moment_tables(validating: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             total += validating[t, k] * validating[t, k]
         squares[t + 1] = squares[t] + total
     weights = np.empty((length, 4))
+    columns = np.ascontiguousarray(validating.T)  # (7, L): V_k[t] contiguous in t
+    sums = np.empty((7, 4, length))  # b(t0, t0 + h) of one h, contiguous in t0
     for h in range(2, length):  # one h at a time: its weights serve every t0
         for j in range(1, h):
             w = hermite_weights(j / h, float(h))
             weights[j, 0], weights[j, 1], weights[j, 2], weights[j, 3] = w
-        for t0 in range(length - h):
+        count = length - h
+        sums[:, :, :count] = 0.0
+        # t0 innermost (vectorised); each sum still adds its terms in the order j = 1 .. h-1,
+        # so the tables are the same numbers as summing one (t0, t1) at a time
+        for k in range(7):
+            for a in range(4):
+                row = sums[k, a]
+                for j in range(1, h):
+                    weight = weights[j, a]
+                    for t0 in range(count):
+                        row[t0] += columns[k, t0 + j] * weight
+        for t0 in range(count):
             t1 = t0 + h
             c[t0, t1] = squares[t1] - squares[t0 + 1]
-            out = b[t0, t1]
-            for j in range(1, h):
-                w0, w1, w2, w3 = weights[j, 0], weights[j, 1], weights[j, 2], weights[j, 3]
-                for k in range(7):
-                    value = validating[t0 + j, k]
-                    out[k, 0] += value * w0
-                    out[k, 1] += value * w1
-                    out[k, 2] += value * w2
-                    out[k, 3] += value * w3
+            for k in range(7):
+                for a in range(4):
+                    b[t0, t1, k, a] = sums[k, a, t0]
     return b, c
 
 
