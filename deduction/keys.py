@@ -166,15 +166,24 @@ def key_poses(
     keys: pose ``P[ρ_λ]``, velocity ``P[ρ_λ] - P[ρ_{λ-1}]`` (pass ``index_a = before_last``,
     ``index_b = last``). Shapes (K, R', 7).
     """
-    n_training = paths.shape[0]
-    training = np.arange(n_training)[None, :]
-    a = index_a[:, objects, starts, ends].T  # (K, R')
-    b = index_b[:, objects, starts, ends].T
-    pose_a = paths[training, objects[:, None], a]
-    pose_b = paths[training, objects[:, None], b]
-    if at_second:
-        return np.ascontiguousarray(pose_a), np.ascontiguousarray(pose_b - pose_a)
-    return np.ascontiguousarray(pose_b), np.ascontiguousarray(pose_b - pose_a)
+    return _key_poses(paths, index_a, index_b, objects, starts, ends, at_second)
+
+
+@njit(cache=True, nogil=True)
+def _key_poses(paths, index_a, index_b, objects, starts, ends, at_second):
+    """:func:`key_poses` as one gather (numpy's fancy indexing took 7 % of a 4-cup search)."""
+    n_keys, n_training = objects.shape[0], paths.shape[0]
+    pose = np.empty((n_keys, n_training, 7))
+    velocity = np.empty((n_keys, n_training, 7))
+    for key in range(n_keys):
+        s, x, y = objects[key], starts[key], ends[key]
+        for i in range(n_training):
+            a, b = index_a[i, s, x, y], index_b[i, s, x, y]
+            for k in range(7):
+                pose_a, pose_b = paths[i, s, a, k], paths[i, s, b, k]
+                pose[key, i, k] = pose_a if at_second else pose_b
+                velocity[key, i, k] = pose_b - pose_a
+    return pose, velocity
 
 
 def shared_ends(

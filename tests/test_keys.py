@@ -94,3 +94,18 @@ def test_end_keys_are_the_start_keys_of_the_transposed_tables():
         for got, want in ((sample, t_sample), (obj, t_obj), (start, t_start),
                           (offsets, t_offsets)):
             np.testing.assert_array_equal(got, want)
+
+
+def test_key_poses_equal_numpy_gathers_of_every_key():
+    rng = np.random.default_rng(7)
+    first, second, delicate = _tables(rng, trainings=3, objects=2, length=9)
+    first, second = (rng.integers(0, 5, size=first.shape).astype(np.int32) for _ in range(2))
+    paths = rng.normal(size=(3, 2, 5, 7))
+    key_of, sample, obj, end, offsets = start_keys(first, second, delicate)
+    training = np.arange(3)[None, :]
+    for at_second in (True, False):
+        pose, velocity = key_poses(paths, first, second, obj, sample, end, at_second)
+        a = paths[training, obj[:, None], first[:, obj, sample, end].T]
+        b = paths[training, obj[:, None], second[:, obj, sample, end].T]
+        np.testing.assert_array_equal(pose, a if at_second else b)
+        np.testing.assert_array_equal(velocity, b - a)
