@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -73,8 +73,8 @@ class BaselinesConfig:
     hmm_states: tuple[int, ...] = (4, 6, 8, 10, 13, 16)
 
 
-def make_tasks(config: BaselinesConfig) -> list[Task]:
-    """One task per split: every method fitted and evaluated on it."""
+def make_tasks(config: BaselinesConfig, name: str = NAME) -> list[Task]:
+    """One task per split of experiment ``name``: every method fitted and evaluated on it."""
 
     def executions(repetition: int) -> int:
         return config.executions if repetition < config.executed_repetitions else 0
@@ -86,25 +86,25 @@ def make_tasks(config: BaselinesConfig) -> list[Task]:
     tasks = []
     for cups, order in config.pouring:
         for rep in range(config.repetitions):
-            tasks.append(Task(NAME, f"{setting_name(cups, order)}/rep-{rep}",
+            tasks.append(Task(name, f"{setting_name(cups, order)}/rep-{rep}",
                               "experiments.baselines:baseline_split",
                               {**common, "kind": "pouring", "cups": cups, "order": order,
                                "count": config.pouring_count, "repetition": rep,
                                "executions": executions(rep)}, config.seed))
     for task in config.coffee_tasks:
         for rep in range(config.repetitions):
-            tasks.append(Task(NAME, f"coffee-{task}/rep-{rep}",
+            tasks.append(Task(name, f"coffee-{task}/rep-{rep}",
                               "experiments.baselines:baseline_split",
                               {**common, "kind": "coffee", "task": task,
                                "count": config.coffee_count, "repetition": rep,
                                "executions": executions(rep)}, config.seed))
     if config.jam_training:
-        tasks.append(Task(NAME, "jam", "experiments.baselines:baseline_split",
+        tasks.append(Task(name, "jam", "experiments.baselines:baseline_split",
                           {**common, "kind": "jam", "training": config.jam_training,
                            "new": config.jam_new, "executions": executions(0)}, config.seed))
     for three, four in config.mixes:
         for rep in range(config.mix_repetitions):
-            tasks.append(Task(NAME, f"redundant-{three}+{four}/rep-{rep}",
+            tasks.append(Task(name, f"redundant-{three}+{four}/rep-{rep}",
                               "experiments.baselines:baseline_split",
                               {**common, "kind": "redundant", "three": three, "four": four,
                                "count": config.pouring_count, "repetition": rep,
@@ -261,15 +261,38 @@ def baseline_split(params: dict[str, Any], rng: np.random.Generator) -> dict[str
             "training": len(split["train"])}
 
 
+QUICK = BaselinesConfig(pouring=((2, "same"), (2, "arbitrary")), pouring_count=6,
+                        coffee_tasks=(), training=4, repetitions=1, jam_training=0, mixes=(),
+                        max_tests=2, executions=1, tpgmm_states=(4, 6, 8), hmm_states=(4, 6, 8))
+
 register(Experiment(
     name=NAME,
     summary="baselines (TP-GMM, segment+DMP, nearest demonstration) beside the deduction",
     full=BaselinesConfig(),
-    quick=BaselinesConfig(pouring=((2, "same"), (2, "arbitrary")), pouring_count=6,
-                          coffee_tasks=(), training=4, repetitions=1, jam_training=0,
-                          mixes=(), max_tests=2, executions=1, tpgmm_states=(4, 6, 8),
-                          hmm_states=(4, 6, 8)),
+    quick=QUICK,
     make_tasks=make_tasks,
+    reduce=reduce,
+    tags=frozenset({"baselines", "robot", "table"}),
+    tolerances={"fit_s": UNCHECKED, "generate_s": UNCHECKED},
+    extras=("baselines",),
+))
+
+# The same comparison on the tidy people, whose tracker has no field distortion: what each
+# method does when the recordings are where the tool was (issue 11 asks for both profiles).
+TIDY_NAME = f"{NAME}-tidy"
+
+
+def make_tidy_tasks(config: BaselinesConfig) -> list[Task]:
+    """The tasks of :data:`TIDY_NAME` (the same splits as ``baselines``)."""
+    return make_tasks(config, TIDY_NAME)
+
+
+register(Experiment(
+    name=TIDY_NAME,
+    summary="the same baselines on the tidy people (no tracker field distortion)",
+    full=BaselinesConfig(profile="tidy"),
+    quick=replace(QUICK, profile="tidy"),
+    make_tasks=make_tidy_tasks,
     reduce=reduce,
     tags=frozenset({"baselines", "robot", "table"}),
     tolerances={"fit_s": UNCHECKED, "generate_s": UNCHECKED},

@@ -134,7 +134,8 @@ def run_experiment(
         "tasks": {t.key: {"digest": t.digest, "seconds": round(seconds[t.key], 4)}
                   for t in tasks},
     }
-    notes = "\n\n".join(part for part in (outcome.notes, role_note(name, DEFAULT_PROFILE)) if part)
+    people = getattr(config, "profile", None) or DEFAULT_PROFILE  # the config's, if it names them
+    notes = "\n\n".join(part for part in (outcome.notes, role_note(name, people)) if part)
     write_outcome(folder, f"{name}: {experiment.summary}", replace(outcome, notes=notes),
                   provenance)
     return RunRecord(name, folder, outcome, len(pending), len(tasks) - len(pending),

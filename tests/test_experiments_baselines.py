@@ -41,3 +41,13 @@ def test_a_split_runs_every_method_and_reduces_to_a_row_each():
     outcome = baselines.reduce(catalog.get("baselines").quick, {"a": result})
     assert outcome.table.column("method")[: len(baselines.METHODS)] == list(baselines.METHODS)
     assert set(outcome.figures) == {"bars-pouring"}
+
+
+def test_the_tidy_comparison_asks_the_tidy_people_on_the_same_splits():
+    from experiments import catalog
+
+    lab, tidy = catalog.get("baselines"), catalog.get("baselines-tidy")
+    lab_tasks, tidy_tasks = lab.make_tasks(lab.full), tidy.make_tasks(tidy.full)
+    assert [t.key for t in lab_tasks] == [t.key for t in tidy_tasks]
+    assert {t.params["profile"] for t in lab_tasks} == {None}  # the experiments' default: lab
+    assert {t.params["profile"] for t in tidy_tasks} == {"tidy"}

@@ -102,3 +102,27 @@ def test_a_cached_task_pickled_by_a_module_that_is_gone_is_recomputed(tmp_path: 
     with pytest.warns(CacheWarning, match=r"task 'task-\d'.*ModuleNotFoundError.*recomputing"):
         record = run_experiment(NAME, executor=INLINE, root=tmp_path, progress=False)
     assert (record.tasks_run, record.tasks_cached) == (1, 4)
+
+
+def test_the_people_note_names_the_profile_the_config_asks_for(tmp_path: Path):
+    from dataclasses import dataclass
+
+    import experiments_toy
+
+    @dataclass(frozen=True)
+    class TidyToy(experiments_toy.ToyConfig):
+        profile: str = "tidy"
+
+    def tidy_tasks(config):
+        return [replace(task, experiment="toy-tidy") for task in experiments_toy.make_tasks(config)]
+
+    tidy = replace(TOY, name="toy-tidy", full=TidyToy(count=2), quick=TidyToy(count=1),
+                   make_tasks=tidy_tasks)
+    if "toy-tidy" not in registry.registered():
+        registry.register(tidy)
+    run_experiment("toy-tidy", quick=True, executor=INLINE, root=tmp_path, progress=False)
+    run_experiment(NAME, quick=True, executor=INLINE, root=tmp_path, progress=False)
+    tidy_notes = (tmp_path / "_quick" / "toy-tidy" / "table.md").read_text()
+    lab_notes = (tmp_path / "_quick" / NAME / "table.md").read_text()
+    assert "People of the `tidy` profile: not calibrated" in tidy_notes
+    assert "People of the `lab` profile" in lab_notes  # no profile in the config: the default
