@@ -286,14 +286,23 @@ def dynamic_program(
 
 
 @njit(cache=True, nogil=True)
-def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
-    """Error of the last move from every end key to ``(V[L-1], 0)``, shape (K_e,)."""
+def last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, accumulated, bound):
+    """``accumulated`` plus the error of the last move from every end key to ``(V[L-1], 0)``,
+    shape (K_e,), where that total can be at or below ``bound``; ``inf`` elsewhere.
+
+    A key already unreachable (``inf``) costs nothing, and the maximum over training
+    demonstrations stops once the total exceeds ``bound``: every total at or below it is the
+    exact sum, so the least total and its first key are those of the full sums.
+    """
     length = validating.shape[0]
     n_training = end_pose.shape[1]
     rest_end = np.zeros((length, 7))  # velocity 0 at V[L-1] (row L - 1)
     poses, velocities = end_pose.reshape(-1, 7), end_velocity.reshape(-1, 7)
-    out = np.zeros(end_sample.shape[0])
+    out = np.full(end_sample.shape[0], np.inf)
     for key in range(end_sample.shape[0]):
+        so_far = accumulated[key]
+        if not np.isfinite(so_far):
+            continue
         worst = 0.0
         for i in range(n_training):
             value = move_error_rows(b, c, gram, end_sample[key], length - 1, poses, velocities,
@@ -301,5 +310,14 @@ def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
                                     length - 1)  # fmt: skip
             if value > worst:
                 worst = value
-        out[key] = worst
+                if so_far + worst > bound:
+                    break
+        if so_far + worst <= bound:
+            out[key] = so_far + worst
     return out
+
+
+def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
+    """Error of the last move from every end key to ``(V[L-1], 0)``, shape (K_e,)."""
+    zeros = np.zeros(end_sample.shape[0])
+    return last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, zeros, np.inf)

@@ -18,17 +18,27 @@ WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
 
 
 @njit(cache=True, nogil=True)
-def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
-    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P): each is read by many passes."""
+def squared_distances_into(path: np.ndarray, validating: np.ndarray, out: np.ndarray) -> None:
+    """``out[t, ρ] = |P[ρ] - V[t]|²`` for every pair, in place; ``out`` (L_V, >= L_P), its
+    columns past ``L_P`` untouched (no copy of the table). ``ρ`` runs innermost (vectorised);
+    each square still adds its components in the order x, y, z, qw, qx, qy, qz."""
     rows, cols = validating.shape[0], path.shape[0]
-    out = np.empty((rows, cols))
+    columns = np.ascontiguousarray(path.T)  # (7, L_P)
     for t in range(rows):
         for r in range(cols):
-            total = 0.0
-            for k in range(7):
-                d = path[r, k] - validating[t, k]
-                total += d * d
-            out[t, r] = total
+            out[t, r] = 0.0
+        for k in range(7):
+            value = validating[t, k]
+            for r in range(cols):
+                d = columns[k, r] - value
+                out[t, r] += d * d
+
+
+@njit(cache=True, nogil=True)
+def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
+    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P): each is read by many passes."""
+    out = np.empty((validating.shape[0], path.shape[0]))
+    squared_distances_into(path, validating, out)
     return out
 
 

@@ -20,8 +20,8 @@ import numpy as np
 from deduction.keys import end_keys, key_poses, shared_ends, start_keys
 from deduction.moves import gram_tables, moment_tables
 from deduction.preprocess import Prepared
-from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_moves
-from deduction.similar import invalid_candidates, similar_lockstep, squared_distances
+from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_totals
+from deduction.similar import invalid_candidates, similar_lockstep, squared_distances_into
 from deduction.transform import training_in_environment
 
 COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples
@@ -90,7 +90,7 @@ class TrainingPaths:
                     validating[0, 3:],
                 )
                 paths[i, s, : len(path)] = path
-                cost[s, i, :, : len(path)] = squared_distances(path, validating)
+                squared_distances_into(path, validating, cost[s, i])
         return cls(paths, lengths, cost)
 
 
@@ -179,7 +179,8 @@ def solve(
         shared_pose, shared_velocity, end_of, end_sample, end_offsets, end_pose, end_velocity,
         b, c, gram, min_samples, bound,
     )  # fmt: skip
-    totals = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
+    totals = last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram,
+                         accumulated, bound)
     if totals.size == 0 or not np.isfinite(totals.min()) or totals.min() > bound:
         return None
     end = int(np.argmin(totals))

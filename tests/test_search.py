@@ -141,3 +141,25 @@ def test_shared_bound_terms_change_no_choice(seed):
     assert len(ends[1]) < len(alone[1])
     for a, b in zip(shared, dynamic_program(*head, *alone, *tail), strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def test_last_totals_are_the_full_sums_at_or_below_the_bound_and_inf_above():
+    from deduction.search import last_moves, last_totals
+
+    rng = np.random.default_rng(21)
+    validating = rng.normal(size=(30, 7))
+    b, c = moment_tables(validating)
+    gram = gram_tables(30)
+    end_sample = rng.integers(0, 28, size=40)
+    end_pose, end_velocity = rng.normal(size=(40, 3, 7)), rng.normal(size=(40, 3, 7))
+    accumulated = rng.random(40) * 50.0
+    accumulated[::7] = np.inf  # unreachable keys
+    full = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
+    for bound in (np.inf, float(np.median(full[np.isfinite(full)])), float(full.min()), 0.0):
+        totals = last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram,
+                             accumulated, bound)
+        kept = full <= bound
+        np.testing.assert_array_equal(totals[kept], full[kept])
+        assert np.isinf(totals[~kept]).all()
+        if kept.any():
+            assert int(np.argmin(totals)) == int(np.argmin(full))

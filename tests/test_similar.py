@@ -143,3 +143,16 @@ def test_long_passes_with_exact_ties_follow_the_reference(seed):
             expected = (found.path[0], found.path[min(1, l - n)], found.path[max(-2, n - l - 1)],
                         found.path[-1])  # fmt: skip
             assert (first[n, l], second[n, l], before_last[n, l], last[n, l]) == expected
+
+
+def test_squared_distances_into_writes_the_table_in_place_and_leaves_the_padding():
+    from deduction.similar import squared_distances_into
+
+    rng = np.random.default_rng(11)
+    path, validating = rng.normal(size=(9, 7)), rng.normal(size=(5, 7))
+    out = np.full((5, 12), -1.0)
+    squared_distances_into(path, validating, out)
+    expected = ((path[None, :, :] - validating[:, None, :]) ** 2).sum(axis=2)
+    np.testing.assert_allclose(out[:, :9], expected, rtol=1e-15, atol=0)
+    np.testing.assert_array_equal(out[:, :9], squared_distances(path, validating))
+    assert (out[:, 9:] == -1.0).all()
