@@ -316,8 +316,3 @@ def last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, accu
             out[key] = so_far + worst
     return out
 
-
-def last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram):
-    """Error of the last move from every end key to ``(V[L-1], 0)``, shape (K_e,)."""
-    zeros = np.zeros(end_sample.shape[0])
-    return last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, zeros, np.inf)

@@ -144,7 +144,7 @@ def test_shared_bound_terms_change_no_choice(seed):
 
 
 def test_last_totals_are_the_full_sums_at_or_below_the_bound_and_inf_above():
-    from deduction.search import last_moves, last_totals
+    from deduction.search import last_totals
 
     rng = np.random.default_rng(21)
     validating = rng.normal(size=(30, 7))
@@ -154,7 +154,11 @@ def test_last_totals_are_the_full_sums_at_or_below_the_bound_and_inf_above():
     end_pose, end_velocity = rng.normal(size=(40, 3, 7)), rng.normal(size=(40, 3, 7))
     accumulated = rng.random(40) * 50.0
     accumulated[::7] = np.inf  # unreachable keys
-    full = accumulated + last_moves(validating, end_sample, end_pose, end_velocity, b, c, gram)
+    rest = np.zeros(7)  # the last move ends at V[L-1] with velocity 0
+    last = np.array([max(move_error(b, c, gram, int(end_sample[key]), 29, end_pose[key, i],
+                                    end_velocity[key, i], validating[29], rest)
+                         for i in range(3)) for key in range(40)])
+    full = accumulated + last
     for bound in (np.inf, float(np.median(full[np.isfinite(full)])), float(full.min()), 0.0):
         totals = last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram,
                              accumulated, bound)
