@@ -29,41 +29,34 @@ import numpy as np
 
 def run(cups: int, order: str, environments: int, repetition: int, field: bool) -> tuple[int, int]:
     """Successes of the generated and of the people's own trajectories, one variant."""
-    import sim.demonstrators.profiles as profiles
     from deduction import deduce, generate
-    from experiments import demos
     from experiments.baselines_splits import split_of
     from experiments.execution import execute_generated, intended_targets
+    from sim.demonstrators.profiles import LAB
 
-    original = profiles.LAB
-    demos.pouring.cache_clear()  # the people are cached by their arguments, not the profile's
-    if not field:
-        profiles.LAB = dataclasses.replace(original, distortion=0.0)
-    try:
-        split = split_of({"kind": "pouring", "profile": "lab", "training": 8, "cups": cups,
-                          "order": order, "count": 18, "repetition": repetition}, 0)
-        model = deduce(split["train"])
-        label = "with the field" if field else "without the field"
-        print(f"{label}: events {[e.obj for e in model.events]}")
-        rng = np.random.default_rng(1)
-        generated = own = 0
-        for human in split["test"][:environments]:
-            poses = generate(model, dict(human.objects), start=np.array(human.poses[0]),
-                             end=np.array(human.poses[-1]))
-            targets = intended_targets("pouring", human)
-            ours = execute_generated("pouring", dict(human.objects), poses, human.rate, targets,
-                                     rng, delicate=[(s.start, s.end) for s in model.segments],
-                                     profile="lab")
-            theirs = execute_generated("pouring", dict(human.objects), np.asarray(human.poses),
-                                       human.rate, targets, rng, profile="lab")
-            generated += bool(ours["success"])
-            own += bool(theirs["success"])
-            print(f"  generated {'ok' if ours['success'] else ours['reason'][:80]:<80} | "
-                  f"person's own {'ok' if theirs['success'] else theirs['reason'][:60]}")
-        return generated, own
-    finally:
-        profiles.LAB = original
-        demos.pouring.cache_clear()
+    # the same people, drawn and recorded alike; only the field differs
+    people = LAB if field else dataclasses.replace(LAB, distortion=0.0)
+    split = split_of({"kind": "pouring", "profile": people, "training": 8, "cups": cups,
+                      "order": order, "count": 18, "repetition": repetition}, 0)
+    model = deduce(split["train"])
+    label = "with the field" if field else "without the field"
+    print(f"{label}: events {[e.obj for e in model.events]}")
+    rng = np.random.default_rng(1)
+    generated = own = 0
+    for human in split["test"][:environments]:
+        poses = generate(model, dict(human.objects), start=np.array(human.poses[0]),
+                         end=np.array(human.poses[-1]))
+        targets = intended_targets("pouring", human)
+        ours = execute_generated("pouring", dict(human.objects), poses, human.rate, targets,
+                                 rng, delicate=[(s.start, s.end) for s in model.segments],
+                                 profile=people)
+        theirs = execute_generated("pouring", dict(human.objects), np.asarray(human.poses),
+                                   human.rate, targets, rng, profile=people)
+        generated += bool(ours["success"])
+        own += bool(theirs["success"])
+        print(f"  generated {'ok' if ours['success'] else ours['reason'][:80]:<80} | "
+              f"person's own {'ok' if theirs['success'] else theirs['reason'][:60]}")
+    return generated, own
 
 
 def main() -> None:
