@@ -211,3 +211,22 @@ def test_emptying_a_draws_the_lip_back_past_level_for_lab_people_only():
     np.testing.assert_allclose(drawn, -LAB.empty_shift * lip_direction, atol=1e-12)
     half = _emptying(lip, yaw, np.radians(105.0), LAB) - lip
     np.testing.assert_allclose(half, 0.5 * drawn, atol=1e-12)
+
+
+def test_lab_people_share_a_evenly_by_the_outflow_curve_tidy_over_the_band():
+    from sim.demonstrators.pouring import _OUTFLOW, _SHARE_TILT, pour_tilt
+    from sim.demonstrators.profiles import LAB, TIDY
+
+    degrees, shares = np.array(_OUTFLOW).T
+    for count in (2, 3, 4):
+        lab = [pour_tilt(k, count, np.random.default_rng(k), LAB) for k in range(count - 1)]
+        tidy = [pour_tilt(k, count, np.random.default_rng(k), TIDY) for k in range(count - 1)]
+        for k, (ours, theirs) in enumerate(zip(lab, tidy, strict=True)):
+            even = np.radians(np.interp((k + 1) / count, shares, degrees))
+            band = _SHARE_TILT[0] + (_SHARE_TILT[1] - _SHARE_TILT[0]) * (k + 1) / count
+            assert abs(ours - even) <= LAB.share_jitter + 1e-12  # k/n of A has run out
+            assert abs(theirs - band) <= TIDY.share_jitter + 1e-12
+        assert np.all(np.diff(lab) > 0.0)  # further at each pour
+    # four cups: the third pour goes to where three quarters have run out, past 105 deg
+    third = pour_tilt(2, 4, np.random.default_rng(0), LAB.scaled(0.0))
+    assert np.degrees(third) == pytest.approx(105.0 + 9.0 * 10.0 / 35.0)

@@ -326,6 +326,24 @@ def test_a_dip_into_a_jar_puts_a_spoonful_of_its_kind_into_the_bowl() -> None:
     assert monitor.scoops == ["D"]
 
 
+def test_crossing_the_surface_again_in_one_stay_over_a_jar_is_one_scoop() -> None:
+    built, data = _coffee_state()
+    scene.place_granules(built, data)
+    monitor = scoring.CoffeeMonitor(built, ["C", "C"])
+    jar = np.array(COFFEE_JAR_PLACES["C"][:3])
+    # a deep drag that comes up through the content surface twice without leaving the jar
+    for height in (0.12, 0.05, 0.09, 0.05, 0.09, 0.12):
+        _move_spoon(built, data, jar + [0, 0, height])
+        monitor.observe(data)
+    assert monitor.scoops == ["C"]
+    _move_spoon(built, data, jar + [0.10, 0.0, 0.12])  # out of the jar, and back for more
+    monitor.observe(data)
+    for height in (0.12, 0.05, 0.12):
+        _move_spoon(built, data, jar + [0, 0, height])
+        monitor.observe(data)
+    assert monitor.scoops == ["C", "C"]
+
+
 def test_monitors_refuse_unknown_targets() -> None:
     built, _ = _coffee_state()
     with pytest.raises(ValueError, match="C, D, E|'C', 'D', 'E'"):

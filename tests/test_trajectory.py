@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from sim.poses import matrix_to_pose, poses_to_matrices
-from sim.robot.joint_trajectory import TrajectoryUnreachableError
+from sim.robot.joint_trajectory import JointTrajectory, TrajectoryUnreachableError
 from sim.robot.resampling import COMMAND_RATE, resample_poses
 from sim.robot.rv2a import HOME, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
 from sim.robot.speed import speed_violations
-from sim.robot.trajectory import fit_speed_limits, tool_to_joint_trajectory
+from sim.robot.trajectory import fit_speed_limits, stretch_to_speed_limits, tool_to_joint_trajectory
 
 _GRASP = np.array([0.0, 0.02, 0.09, np.cos(np.pi / 6), 0.0, np.sin(np.pi / 6), 0.0])  # assumed
 
@@ -126,3 +126,52 @@ def test_fit_speed_limits_refuses_a_branch_jump_that_no_slow_down_removes() -> N
     with pytest.raises(ValueError, match="jump between IK branches"):
         fit_speed_limits(tool_poses, rate, _GRASP, seed=joint_path[0], max_slow_down=1e3)
 
+
+
+def _trajectory_with_a_fast_passage() -> JointTrajectory:
+    """4 s at 141 Hz, slow everywhere but for a 0.05 s half turn of J4 in the middle (the
+    kind of passage near the wrist singularity that a uniform slow-down cannot cover)."""
+    period = 1.0 / COMMAND_RATE
+    times = np.arange(int(4.0 * COMMAND_RATE) + 1) * period
+    q = np.tile(np.deg2rad([0.0, 10.0, 100.0, 0.0, 30.0, 0.0]), (len(times), 1))
+    q[:, 0] += np.deg2rad(20.0) * np.sin(np.pi * times / 4.0)  # a slow J1 sweep
+    fast = np.clip((times - 2.0) / 0.05, 0.0, 1.0)
+    q[:, 3] += np.pi * (0.5 - 0.5 * np.cos(np.pi * fast))  # J4 half turn in 0.05 s
+    return JointTrajectory(times=times, q=q, qd=np.gradient(q, times, axis=0))
+
+
+def test_stretch_leaves_a_trajectory_within_the_limits_as_it_is() -> None:
+    trajectory = tool_to_joint_trajectory(
+        _tool_poses_along(_smooth_joint_path(30.0, 3.0)), 30.0, _GRASP)
+    assert stretch_to_speed_limits(trajectory) is trajectory
+
+
+def test_stretch_slows_only_the_fast_passage_and_keeps_the_path() -> None:
+    trajectory = _trajectory_with_a_fast_passage()
+    assert speed_violations(trajectory)  # J4 peaks near 3600 deg/s
+    stretched = stretch_to_speed_limits(trajectory)
+    assert not speed_violations(stretched)
+    assert np.all(np.abs(np.diff(stretched.q, axis=0)) <= MAX_JOINT_SPEED * stretched.period
+                  * (1.0 + 1e-9))
+    # the half turn takes at least pi / (240 deg/s), plus the braking ramps (time constant
+    # 0.02 s on a factor up to ~20); the rest keeps its pace: no uniform slow-down
+    added = stretched.duration - trajectory.duration
+    assert np.pi / MAX_JOINT_SPEED[3] - 0.05 < added < np.pi / MAX_JOINT_SPEED[3] + 1.0
+    np.testing.assert_allclose(stretched.period, trajectory.period)
+    # the same path: every stretched command lies on the original joint path, in order
+    np.testing.assert_allclose(stretched.q[0], trajectory.q[0])
+    np.testing.assert_allclose(stretched.q[-1], trajectory.q[-1])
+    assert np.all(np.diff(stretched.q[:, 3]) >= -1e-12)  # J4 still turns one way only
+    before = stretched.times < 1.5  # well before the passage and its braking ramp: unchanged
+    np.testing.assert_allclose(stretched.q[before], trajectory.q[: before.sum()], atol=1e-12)
+    after = stretched.times > stretched.duration - 1.5  # well after it: the same path, later
+    shifted = stretched.times[after] - added  # (to within the last command's rounding)
+    expected = np.stack([np.interp(shifted, trajectory.times, trajectory.q[:, j])
+                         for j in range(6)], axis=1)
+    slowest_step = np.abs(np.diff(trajectory.q[:, 0])).max()  # J1's largest step, rad
+    np.testing.assert_allclose(stretched.q[after], expected, atol=slowest_step)
+
+
+def test_stretch_refuses_limits_that_are_not_six_positive_speeds() -> None:
+    with pytest.raises(ValueError, match="6 positive joint speeds"):
+        stretch_to_speed_limits(_trajectory_with_a_fast_passage(), np.ones(5))

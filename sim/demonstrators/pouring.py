@@ -51,6 +51,12 @@ _LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])  # m, lip in vessel A
 # kinematic flange, the demonstration played 4x slower as the RV-2A replays it): the last pour
 # (``Profile.last_tilt``, 116-124 deg tidy) empties A.
 _SHARE_TILT = (float(np.radians(97.0)), float(np.radians(105.0)))  # rad, band of partial pours
+# The same measurements as a curve, (tilt in degrees, share of A run out): a person who shares
+# A evenly (``Profile.even_shares``, lab) tips pour k of n to where k/n of it has run out,
+# instead of spreading the pours evenly over _SHARE_TILT: with the even band the third of four
+# pours (to 103 deg, where about half has run out, after 101 deg) gave the robot replaying
+# people's own pours 1-3 of 150 granules, under the 5 % a target must get (3 of 10 runs).
+_OUTFLOW = ((92.0, 0.0), (96.0, 0.05), (100.0, 0.25), (105.0, 0.65), (114.0, 1.0))
 _POUR_SWEEP = (float(np.radians(15.0)), float(np.radians(20.0)))  # rad, tipped slowly at the end
 _BEFORE_FLOW = float(np.radians(4.0))  # rad: the brisk part stops short of where A's rest runs
 _FLOW_APPROACH = 0.6  # fraction of the tilt that places the hover (see _pour)
@@ -205,9 +211,15 @@ def pour_tilt(index: int, count: int, rng: np.random.Generator,
     pour and empties it at the last (``profile.last_tilt``); the earlier pours stop within the
     band where the granules run out (``_SHARE_TILT``), the further the more has been poured
     already (jittered by ``profile.share_jitter``, less than half a step of the shares tidy).
+    With ``profile.even_shares`` (lab) pour k of n stops where k/n of A has run out
+    (``_OUTFLOW``), so every target gets about an equal share.
     """
     if index == count - 1:
         return uniform(rng, profile.last_tilt)
+    if profile.even_shares:
+        degrees, shares = np.array(_OUTFLOW).T
+        tilt = float(np.radians(np.interp((index + 1) / count, shares, degrees)))
+        return tilt + float(rng.uniform(-1.0, 1.0)) * profile.share_jitter
     low, high = _SHARE_TILT
     return float(low + (high - low) * (index + 1) / count
                  + rng.uniform(-1.0, 1.0) * profile.share_jitter)

@@ -106,6 +106,9 @@ LAB_LAST_TILT = _deg(118.0, 128.0)  # rad, tilt of the pour that empties A (tidy
 # of 150 granules beyond the far rim; 20 mm lands them inside, 30 mm pulls A's body into the
 # target's rim). Tidy people keep the lip where it is (0).
 LAB_EMPTY_SHIFT = 0.02  # m per 30 degrees past level
+LAB_EVEN_SHARES = True  # pour k of n stops where k/n of A has run out (sim.demonstrators.
+# pouring._OUTFLOW; tidy people spread the partial pours evenly over 97-105 deg, which gave the
+# third of four pours 1-3 % on the robot: a person looking into the vessels shares evenly)
 LAB_SHARE_JITTER = float(np.radians(1.0))  # rad, jitter of the partial pours' tilt (as tidy;
 # 2 degrees in d048a49 left a vessel with fewer than 5 % of A: people watch the stream)
 LAB_HOLD = Spread(0.2, 0.6)  # s, the slow end of the tipping (tidy 0.25-0.45)
@@ -184,6 +187,7 @@ class Profile:
     tilt_speed: Spread = fixed(1.0)
     last_tilt: Spread = _deg(116.0, 124.0)
     empty_shift: float = 0.0
+    even_shares: bool = False
     share_jitter: float = float(np.radians(1.0))
     hold: Spread = Spread(0.25, 0.45)
     shake: float = 0.0
@@ -237,8 +241,8 @@ class Profile:
 
 
 _PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
-_NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "spike_rate", "spike_size", "hold_rate",
-                 "hold_samples",
+_NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "even_shares", "spike_rate", "spike_size",
+                 "hold_rate", "hold_samples",
                  "distortion", "distortion_wavelength")
 
 TIDY = Profile("tidy")
@@ -252,7 +256,8 @@ LAB = Profile(
     lift_height=LAB_LIFT_HEIGHT,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
     hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
-    last_tilt=LAB_LAST_TILT, empty_shift=LAB_EMPTY_SHIFT, share_jitter=LAB_SHARE_JITTER,
+    last_tilt=LAB_LAST_TILT, empty_shift=LAB_EMPTY_SHIFT, even_shares=LAB_EVEN_SHARES,
+    share_jitter=LAB_SHARE_JITTER,
     hold=LAB_HOLD, shake=LAB_SHAKE,
     shake_angle=LAB_SHAKE_ANGLE, shakes=LAB_SHAKES, shake_time=LAB_SHAKE_TIME,
     pause=LAB_PAUSE, pause_time=LAB_PAUSE_TIME, wrong_start=LAB_WRONG_START,

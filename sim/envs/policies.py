@@ -32,8 +32,7 @@ from deduction import BACKGROUND, Deduction, generate
 from sim.poses import same_hemisphere
 from sim.robot import grasps
 from sim.robot.resampling import COMMAND_RATE
-from sim.robot.trajectory import tool_to_joint_trajectory
-from sim.task.replay import SETTLE_AFTER, fixed_props, speed_limit_scale
+from sim.task.replay import SETTLE_AFTER, commanded_joints, fixed_props
 from sim.world import props
 from sim.world.clearance import lift_moves_in_scene
 from sim.world.scene import build_scene
@@ -55,8 +54,9 @@ class ToolTrajectoryPolicy:
     hold : float
         Seconds the last command is held before :attr:`finished` (granules land and rest).
     slow_to_limits : bool
-        Play the trajectory uniformly slower where its joint speeds would exceed Table 4.2
-        (``sim.task.replay.speed_limit_scale``); the factor used is :attr:`time_scale`.
+        Play the trajectory uniformly slower where its joint speeds would exceed Table 4.2,
+        and locally slower where that is not enough (``sim.task.replay.commanded_joints``);
+        the uniform factor used is :attr:`time_scale`.
     """
 
     def __init__(self, task: str, tool_poses: np.ndarray | None = None, rate: float = 30.0,
@@ -99,11 +99,8 @@ class ToolTrajectoryPolicy:
             When the arm cannot follow the planned trajectory (its report says where).
         """
         poses, seed = self.plan(observation), np.asarray(observation["joint_pos"])
-        joints = tool_to_joint_trajectory(poses, self.rate, self.tool.tool_in_flange, seed=seed)
-        self.time_scale = speed_limit_scale(joints) if self.slow_to_limits else 1.0
-        if self.time_scale > 1.0:
-            joints = tool_to_joint_trajectory(poses, self.rate, self.tool.tool_in_flange,
-                                              seed=seed, slow_down=self.time_scale)
+        joints, self.time_scale = commanded_joints(poses, self.rate, self.tool.tool_in_flange,
+                                                   seed, self.slow_to_limits)
         self._commands = np.array(joints.q)
         self._next = 1  # command 0 is where the robot already stands
         return self._commands

@@ -130,3 +130,76 @@ def fit_speed_limits(
     raise ValueError(
         f"slow-down did not converge after {_RETIME_ATTEMPTS} attempts ({slow_down:.3g})"
     )
+
+
+_STRETCH_ROUNDING = 1e-6  # relative: stretched passages end this far under their limits
+STRETCH_RAMP = 0.02  # s, time constant with which a local slow-down fades in and out
+# (assumption: about three servo periods of the RV-2A, so the arm brakes over a few commands
+# rather than in one; short, so the rest of the motion keeps its pace)
+
+
+def stretch_to_speed_limits(
+    trajectory: JointTrajectory,
+    limits: np.ndarray = MAX_JOINT_SPEED,
+    ramp: float = STRETCH_RAMP,
+) -> JointTrajectory:
+    """The same joint path, slowed down locally wherever a joint would exceed ``limits``.
+
+    A uniform slow-down has a ceiling (``sim.task.replay.MAX_SLOWDOWN``); near the wrist
+    singularity (J5 near 0) a small turn of the tool asks for a fast half turn of J4 and J6
+    that no such ceiling covers, and the arm, unable to follow, whips the tool. Here every
+    command interval takes at least as long as its fastest joint needs at its limit, and the
+    stretch factor fades in and out exponentially with time constant ``ramp`` (the smallest
+    such envelope over the factors needed: a forward and a backward pass), so the arm brakes
+    over a few commands. The path (the joint positions in order) is unchanged, resampled at
+    the original command period by linear interpolation; elsewhere the trajectory keeps its
+    timing.
+
+    Parameters
+    ----------
+    trajectory : JointTrajectory
+        Commands at a fixed period.
+    limits : ndarray, shape (6,)
+        Joint speeds not to exceed, rad/s (default Table 4.2).
+    ramp : float
+        Time constant of the slow-down's fading in and out, s.
+
+    Returns
+    -------
+    JointTrajectory
+        ``trajectory`` itself when every joint is within ``limits``; else the stretched one,
+        longer by the time the fast passages needed.
+    """
+    limits = np.asarray(limits, dtype=np.float64)
+    if limits.shape != (6,) or not np.all(limits > 0.0):
+        raise ValueError(f"limits must be 6 positive joint speeds (rad/s); got {limits}")
+    period = trajectory.period
+    steps = np.abs(np.diff(trajectory.q, axis=0))  # rad per command
+    needed = np.max(steps / (limits * period), axis=1)  # stretch factor per interval
+    if needed.max(initial=0.0) <= 1.0:
+        return trajectory
+    factor = _envelope(np.maximum(needed * (1.0 + _STRETCH_ROUNDING), 1.0),
+                       float(np.exp(-period / ramp)) if ramp > 0.0 else 0.0)
+    times = np.concatenate([[0.0], np.cumsum(factor * period)])
+    count = int(np.floor(times[-1] / period + 1e-9)) + 1
+    uniform_times = np.arange(count) * period
+    if uniform_times[-1] < times[-1] - 1e-12:
+        uniform_times = np.append(uniform_times, uniform_times[-1] + period)
+        times[-1] = uniform_times[-1]  # the last interval takes the rest of a period
+    q = np.stack([np.interp(uniform_times, times, trajectory.q[:, j]) for j in range(6)], axis=1)
+    return JointTrajectory(times=uniform_times, q=q, qd=np.gradient(q, uniform_times, axis=0))
+
+
+def _envelope(needed: np.ndarray, keep: float) -> np.ndarray:
+    """The smallest ``f >= needed`` (factors >= 1) whose excess over 1 shrinks by at most
+    ``keep`` per step either way (a forward and a backward pass); the fading tails are cut
+    where their excess drops under _STRETCH_ROUNDING, so far from a fast passage the
+    commands keep their times exactly."""
+    required = needed - 1.0
+    excess = required.copy()
+    for index in range(1, len(excess)):
+        excess[index] = max(excess[index], keep * excess[index - 1])
+    for index in range(len(excess) - 2, -1, -1):
+        excess[index] = max(excess[index], keep * excess[index + 1])
+    excess[(excess < _STRETCH_ROUNDING) & (required <= 0.0)] = 0.0
+    return 1.0 + excess

@@ -20,7 +20,7 @@ from sim.robot.execution import execute, set_configuration
 from sim.robot.joint_trajectory import JointTrajectory
 from sim.robot.resampling import COMMAND_RATE, resample_poses
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
-from sim.robot.trajectory import tool_to_joint_trajectory
+from sim.robot.trajectory import stretch_to_speed_limits, tool_to_joint_trajectory
 from sim.task import recording, scoring
 from sim.task.captions import label_events
 from sim.world import clearance, layout, props
@@ -56,6 +56,27 @@ def speed_limit_scale(trajectory: JointTrajectory) -> float:
     """Slow-down factor (1 to 4) that brings every commanded joint speed within Table 4.2."""
     ratio = float((np.abs(trajectory.qd) / MAX_JOINT_SPEED).max()) * _SPEED_MARGIN
     return float(np.clip(ratio, 1.0, MAX_SLOWDOWN))
+
+
+def commanded_joints(poses: np.ndarray, rate: float, tool_in_flange: object,
+                     seed: np.ndarray = HOME, slow_to_limits: bool = True
+                     ) -> tuple[JointTrajectory, float]:
+    """The RV-2A commands that move the held tool along ``poses`` (L, 7) at ``rate`` Hz.
+
+    With ``slow_to_limits``, the trajectory is first slowed down uniformly (at most
+    MAX_SLOWDOWN times, :func:`speed_limit_scale`), and what is still too fast for Table 4.2
+    (a pass near the wrist singularity) is then slowed down locally
+    (``sim.robot.trajectory.stretch_to_speed_limits``), both to 1/_SPEED_MARGIN of the limits.
+    Returns the commands and the uniform factor.
+    """
+    joints = tool_to_joint_trajectory(poses, rate, tool_in_flange, seed)
+    if not slow_to_limits:
+        return joints, 1.0
+    time_scale = speed_limit_scale(joints)
+    if time_scale > 1.0:
+        joints = tool_to_joint_trajectory(poses, rate, tool_in_flange, seed,
+                                          slow_down=time_scale)
+    return stretch_to_speed_limits(joints, MAX_JOINT_SPEED / _SPEED_MARGIN), time_scale
 
 
 def _pad_poses(poses: np.ndarray, before: float, after: float) -> np.ndarray:
@@ -170,13 +191,8 @@ def execute_and_score(
 
     execution: dict[str, Any]
     if robot:
-        commanded = tool_to_joint_trajectory(poses, rate, scene.tool.tool_in_flange, HOME)
-        time_scale = 1.0
-        if slow_to_limits:
-            time_scale = speed_limit_scale(commanded)
-            if time_scale > 1.0:
-                commanded = tool_to_joint_trajectory(poses, rate / time_scale,
-                                                     scene.tool.tool_in_flange, HOME)
+        commanded, time_scale = commanded_joints(poses, rate, scene.tool.tool_in_flange, HOME,
+                                                 slow_to_limits)
         caption(time_scale)
         joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
         set_configuration(model, data, joints.q[0])
@@ -184,6 +200,7 @@ def execute_and_score(
         result = execute(model, data, joints, callback=observe, progress=progress)
         execution = {
             "time_scale": time_scale,
+            "duration_s": round(commanded.duration, 3),
             "tracking_rms_deg": float(result.tracking_rms_deg.max()),
             "tracking_max_deg": float(result.tracking_max_deg.max()),
             "speed_violations": [str(v) for v in result.speed_violations],

@@ -202,6 +202,10 @@ class CoffeeMonitor:
         self._commands = 0
         self._bowl_in_b: list[np.ndarray] = []  # bowl centre in B's frame per command
         self._dipped: dict[str, bool] = {jar: False for jar in props.COFFEE_JARS}
+        # a spoonful was taken in this stay of the bowl over the jar: the bowl is full, and
+        # crossing the surface again before it leaves the jar (a deep drag, a shaky hand)
+        # takes no second one
+        self._filled: dict[str, bool] = {jar: False for jar in props.COFFEE_JARS}
         self.scoops: list[str] = []  # jars a spoonful was taken from, in order
         sources = np.array(scene.granule_sources)
         self._waiting = {jar: list(scene.granule_bodies[sources == jar])
@@ -240,10 +244,13 @@ class CoffeeMonitor:
             local = _to_local(*_body_frame(data, scene.object_body(jar)), bowl)[0]
             over = np.hypot(local[0], local[1]) < props.JAR.inner_radius
             below = over and local[2] < props.COFFEE_JAR_FILL
+            if not over:
+                self._filled[jar] = False  # the bowl left the jar: the next dip is a new scoop
             if self._dipped[jar] and not below:
                 self._dipped[jar] = False
-                if over:  # came up through the content surface, still inside the jar
+                if over and not self._filled[jar]:  # came up through the surface, in the jar
                     self._take_spoonful(data, jar)
+                    self._filled[jar] = True
             elif below:
                 self._dipped[jar] = True
         self._bowl_in_b.append(_to_local(*_body_frame(data, scene.object_body("B")), bowl)[0])

@@ -8,11 +8,17 @@ shared)::
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --profile lab --repetitions 2
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --floor   # person against person
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --paths 60  # Table 4.6 only
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --set distortion=0 \
+        --set route_bend=-0.04,0.04     # a candidate: the lab profile with fields replaced
+
+``--set NAME=VALUE`` replaces one field of the profile (``sim.demonstrators.profiles.
+Profile``): a number, or ``LOW,HIGH`` for a Spread.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import numpy as np
@@ -22,9 +28,27 @@ from experiments.protocol import evaluate_split, random_split
 from sim.demonstrators import pouring, sample_pouring_environment
 from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import choose_order, pouring_demonstration
+from sim.demonstrators.profiles import Profile, Spread, profile_of
 
 
-def table_4_4(profile: str, repetitions: int, seed: int, settings) -> None:
+def with_changes(profile: str, changes: list[str]) -> Profile:
+    """``profile`` with the fields ``NAME=VALUE`` (``LOW,HIGH`` for a Spread) replaced."""
+    base = profile_of(profile)
+    replaced: dict[str, object] = {}
+    for change in changes:
+        name, _, value = change.partition("=")
+        if not hasattr(base, name) or not value:
+            raise SystemExit(f"--set {change!r}: not NAME=VALUE with a field of Profile")
+        current = getattr(base, name)
+        if isinstance(current, Spread):
+            low, _, high = value.partition(",")
+            replaced[name] = Spread(float(low), float(high or low))
+        else:
+            replaced[name] = type(current)(float(value))
+    return dataclasses.replace(base, **replaced) if replaced else base
+
+
+def table_4_4(profile: Profile, repetitions: int, seed: int, settings) -> None:
     for cups, order in settings:
         demos = pouring(targets_for(cups), order, 18, np.random.default_rng([seed, cups,
                                                                              len(order)]),
@@ -51,7 +75,7 @@ def table_4_4(profile: str, repetitions: int, seed: int, settings) -> None:
               f"[{time.perf_counter() - began:.0f} s]", flush=True)
 
 
-def table_4_6(profile: str, count: int, seed: int) -> None:
+def table_4_6(profile: Profile, count: int, seed: int) -> None:
     """Table 4.6's means over ``count`` demonstrations per setting (no deduction: cheap)."""
     for cups, order in POURING_SETTINGS:
         demos = pouring(targets_for(cups), order, count, np.random.default_rng([seed, cups]),
@@ -64,7 +88,7 @@ def table_4_6(profile: str, count: int, seed: int) -> None:
               flush=True)
 
 
-def floor(profile: str, pairs: int, seed: int) -> None:
+def floor(profile: Profile, pairs: int, seed: int) -> None:
     """DTW position error between two demonstrations of one environment (and one order)."""
     from deduction import dtw_position_error
 
@@ -77,7 +101,7 @@ def floor(profile: str, pairs: int, seed: int) -> None:
             first, second = (pouring_demonstration(env, sequence, rng, True, profile)
                              for _ in range(2))
             errors.append(dtw_position_error(first.poses[:, :3], second.poses[:, :3]))
-        print(f"{profile} floor, {cups} cups same order: {np.mean(errors):.3f} m "
+        print(f"{profile.name} floor, {cups} cups same order: {np.mean(errors):.3f} m "
               f"(sd {np.std(errors):.3f}, {pairs} pairs)", flush=True)
 
 
@@ -88,17 +112,24 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cups", type=int, nargs="*", default=None)
     parser.add_argument("--floor", action="store_true")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="replace a field of the profile (LOW,HIGH for a range)")
+    parser.add_argument("--k", type=float, default=1.0,
+                        help="scale every spread of the profile (Profile.scaled), after --set")
     parser.add_argument("--paths", type=int, default=0,
                         help="only Table 4.6's means over this many demonstrations per setting")
     arguments = parser.parse_args()
+    profile = with_changes(arguments.profile, arguments.set)
+    if arguments.k != 1.0:
+        profile = profile.scaled(arguments.k)
     if arguments.paths:
-        table_4_6(arguments.profile, arguments.paths, arguments.seed)
+        table_4_6(profile, arguments.paths, arguments.seed)
         return
     if arguments.floor:
-        floor(arguments.profile, 10, arguments.seed)
+        floor(profile, 10, arguments.seed)
         return
     settings = [s for s in POURING_SETTINGS if arguments.cups is None or s[0] in arguments.cups]
-    table_4_4(arguments.profile, arguments.repetitions, arguments.seed, settings)
+    table_4_4(profile, arguments.repetitions, arguments.seed, settings)
 
 
 if __name__ == "__main__":
