@@ -230,3 +230,19 @@ def test_lab_people_share_a_evenly_by_the_outflow_curve_tidy_over_the_band():
     # four cups: the third pour goes to where three quarters have run out, past 105 deg
     third = pour_tilt(2, 4, np.random.default_rng(0), LAB.scaled(0.0))
     assert np.degrees(third) == pytest.approx(105.0 + 9.0 * 10.0 / 35.0)
+
+
+def test_lab_people_lift_a_clear_of_its_neighbours():
+    """Lab people lift A only 50-80 mm, under the rims: beside a neighbour they lift it over
+    the rims first (without that rule 9 of 180 such demonstrations ran A's bottom into one)."""
+    from sim.demonstrators.profiles import LAB
+    from sim.demonstrators.tracker import world_from_tracker
+
+    for cups, targets in TARGETS.items():
+        for order in ("same", "arbitrary"):
+            for demo in pouring(targets, order, 30, np.random.default_rng([7, cups, len(order)]),
+                                profile="lab"):
+                bottom = world_from_tracker(np.asarray(demo.poses), LAB)[:, :3]  # the world
+                for name, (x, y, _, _) in demo.objects.items():
+                    near = np.linalg.norm(bottom[:, :2] - [x, y], axis=1) < 2 * VESSEL.outer_radius
+                    assert (bottom[near, 2] > VESSEL.height).all(), (cups, order, name)

@@ -91,6 +91,9 @@ LAB_CARRY_HABIT = Spread(0.0, 0.03)  # m, per person, added to every carry (0-90
 # d048a49 made Table 4.6's paths 17-21 % too long in three settings)
 LAB_LIFT_HEIGHT = Spread(0.05, 0.08)  # m, A over its place after the pick-up (tidy 85-100 mm;
 # 70-110 mm in d048a49: with the routes' bends Table 4.6's paths came out 15-21 % long)
+LAB_LIFT_OVER_NEIGHBOURS = 0.01  # m, the least height of A's bottom over the rims when A is
+# lifted (and set down) beside a neighbouring vessel (tidy 0: no such rule; their lifts of
+# 85-100 mm mostly clear the 90 mm rims anyway)
 LAB_VIA_POINTS = Spread(1, 2)  # via points of a carry, inclusive integers (tidy 1)
 LAB_ROUTE_BEND = Spread(-0.02, 0.02)  # m, sideways bow of a carry's arc (tidy 0: straight;
 # +-30 mm in d048a49)
@@ -179,6 +182,7 @@ class Profile:
     lip_above_rim: Spread = Spread(0.020, 0.030)
     carry_above_rim: Spread = Spread(0.035, 0.050)
     lift_height: Spread = Spread(0.085, 0.10)
+    lift_over_neighbours: float = 0.0
     via_points: Spread = fixed(1)
     route_bend: Spread = fixed(0.0)
     arc_rise: Spread = Spread(0.005, 0.02)
@@ -241,8 +245,8 @@ class Profile:
 
 
 _PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
-_NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "even_shares", "spike_rate", "spike_size",
-                 "hold_rate", "hold_samples",
+_NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "even_shares", "lift_over_neighbours",
+                 "spike_rate", "spike_size", "hold_rate", "hold_samples",
                  "distortion", "distortion_wavelength")
 
 TIDY = Profile("tidy")
@@ -253,7 +257,7 @@ LAB = Profile(
     lip_along_habit=LAB_LIP_ALONG_HABIT, lip_side_habit=LAB_LIP_SIDE_HABIT,
     lip_height_habit=LAB_LIP_HEIGHT_HABIT, carry_habit=LAB_CARRY_HABIT,
     lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM,
-    lift_height=LAB_LIFT_HEIGHT,
+    lift_height=LAB_LIFT_HEIGHT, lift_over_neighbours=LAB_LIFT_OVER_NEIGHBOURS,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
     hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
     last_tilt=LAB_LAST_TILT, empty_shift=LAB_EMPTY_SHIFT, even_shares=LAB_EVEN_SHARES,
