@@ -76,8 +76,10 @@ _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest ro
 _HESITATION = (0.02, 0.10)  # s, pause before each carry when keeping the same order
 _DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
 _REST_YAW_JITTER = float(np.radians(4.0))  # rad, largest spread of A's yaw where it stands
-_NEIGHBOUR = 0.16  # m, vessel centres this close to A's place stand in the way of a low lift
+_NEIGHBOUR = 0.25  # m, vessel centres this close to A's place stand in the way of a low lift
 # (A's rim to theirs: 2 x 35 mm radii plus the ~90 mm a carry rises over while reaching the rims)
+_IN_THE_WAY = 2 * VESSEL.outer_radius + 0.02  # m, off the carry's line: A's and their radii,
+# plus the route's sideways bow (LAB_ROUTE_BEND, 20 mm)
 _WRONG_PAUSE = Spread(0.1, 0.4)  # s, the halt after starting toward a wrong vessel (lab)
 _REGRASP_PAUSE = Spread(0.2, 0.6)  # s, A set down for a new grip (lab)
 
@@ -182,19 +184,31 @@ class Habit:
                    uniform(rng, profile.lip_side_habit))
 
 
-def _lift_height(env: PouringEnvironment, drawn: float, profile: Profile) -> float:
-    """How high A is lifted over its place (m): as drawn, or, with a vessel standing within
-    _NEIGHBOUR of A's place, at least ``profile.lift_over_neighbours`` over the rims (a
-    person lifts A clear of a neighbour before carrying it off, and sets it down from there:
-    lab people lifted only 50-80 mm, under the 90 mm rims, and carried A's bottom into a
-    neighbour's rim on the way up in 1 of 10 of robot-success's 4-cup environments)."""
+def _lift_height(env: PouringEnvironment, drawn: float, profile: Profile,
+                 toward: Sequence[np.ndarray]) -> float:
+    """How high A is lifted over its place (m): as drawn, or, with a vessel in the way of
+    the carry to or from the points ``toward`` (x, y), at least
+    ``profile.lift_over_neighbours`` over the rims: a person lifts A clear of a neighbour
+    before carrying it over that way, and sets it down from there (lab people lift only 50-80
+    mm, under the 90 mm rims: without this, 9 of 180 lab demonstrations ran A's bottom into
+    a neighbour's rim). In the way: a vessel whose centre lies ahead of A's place, at most
+    _NEIGHBOUR along the line to a point and _IN_THE_WAY across it."""
     if profile.lift_over_neighbours <= 0.0:
         return drawn
     place = np.array(env.vessel_a)
-    nearest = min(float(np.linalg.norm(np.array(xy[:2]) - place)) for xy in env.objects.values())
-    if nearest >= _NEIGHBOUR:
-        return drawn
-    return max(drawn, VESSEL.height + profile.lift_over_neighbours)
+    for point in toward:
+        direction = np.asarray(point, dtype=np.float64) - place
+        length = float(np.linalg.norm(direction))
+        if length < 1e-9:
+            continue
+        unit = direction / length
+        for x, y, *_ in env.objects.values():
+            offset = np.array([x, y]) - place
+            along = float(offset @ unit)
+            across = abs(float(offset[0] * unit[1] - offset[1] * unit[0]))
+            if 0.0 < along <= _NEIGHBOUR and across <= _IN_THE_WAY:
+                return max(drawn, VESSEL.height + profile.lift_over_neighbours)
+    return drawn
 
 
 def _emptying(lip: np.ndarray, yaw: float, tilt: float, profile: Profile) -> np.ndarray:
@@ -374,8 +388,10 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     sequence, wrong = _mistakes(order, env, rng, profile)
     first = _approach_point(env, order[0])
     toward = (first - rest[:2]) / max(float(np.linalg.norm(first - rest[:2])), 1e-9)
+    heading = [first] + ([_approach_point(env, wrong[0])] if 0 in wrong else [])
     lift = np.concatenate([rest[:2] + 0.015 * toward,
-                           [_lift_height(env, uniform(rng, profile.lift_height), profile)],
+                           [_lift_height(env, uniform(rng, profile.lift_height), profile,
+                                         heading)],
                            rest[3:]])
     script.reach(lift, _PICK_TIME, via=True)
     if chance(rng, profile.regrasp):  # set A down again and take a better grip
@@ -391,7 +407,8 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)
     above = np.concatenate([place[:2],
-                            [_lift_height(env, uniform(rng, profile.lift_height), profile)],
+                            [_lift_height(env, uniform(rng, profile.lift_height), profile,
+                                          [script.pose[:2]])],
                             place[3:]])
     distance = float(np.linalg.norm(above[:3] - script.pose[:3]))
     script.reach(above, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
