@@ -76,8 +76,9 @@ _SHORTEST_ORDER = 0.85  # probability that an arbitrary order is the shortest ro
 _HESITATION = (0.02, 0.10)  # s, pause before each carry when keeping the same order
 _DETOUR = (0.015, 0.05)  # m, sideways detour of a carry when keeping the same order
 _REST_YAW_JITTER = float(np.radians(4.0))  # rad, largest spread of A's yaw where it stands
-_NEIGHBOUR = 0.25  # m, vessel centres this close to A's place stand in the way of a low lift
-# (A's rim to theirs: 2 x 35 mm radii plus the ~90 mm a carry rises over while reaching the rims)
+_NEIGHBOUR = 0.25  # m, along the carry's line: a vessel this far ahead of A's place is passed
+# while A still rises from a low lift (measured: 0 of 180 lab demonstrations under a rim; the
+# rim-to-rim 2 x 35 mm + 90 mm = 0.16 m, taken all round A, raised Table 4.4 errors ~15 %)
 _IN_THE_WAY = 2 * VESSEL.outer_radius + 0.02  # m, off the carry's line: A's and their radii,
 # plus the route's sideways bow (LAB_ROUTE_BEND, 20 mm)
 _WRONG_PAUSE = Spread(0.1, 0.4)  # s, the halt after starting toward a wrong vessel (lab)

@@ -186,7 +186,8 @@ class CoffeeMonitor:
     Scooping itself is a model (the jars' loose content is a contact-free volume): when the
     spoon's bowl centre, having dipped below a jar's content surface, comes back up through
     it, a spoonful of that jar's granules is put into the bowl, resting on its floor and
-    moving with it. From there on it is physics: the grains ride in the bowl, fall out when
+    moving with it; one spoonful per stay of the bowl over the jar (the bowl is full: a deep
+    drag or a shaky hand crossing the surface again takes no second one). From there on it is physics: the grains ride in the bowl, fall out when
     it tips, land in cup B or spill. The score counts the grains of each kind in B at the end
     and the stir (the bowl circling inside B below its rim).
     """
