@@ -187,9 +187,10 @@ class CoffeeMonitor:
     spoon's bowl centre, having dipped below a jar's content surface, comes back up through
     it, a spoonful of that jar's granules is put into the bowl, resting on its floor and
     moving with it; one spoonful per stay of the bowl over the jar (the bowl is full: a deep
-    drag or a shaky hand crossing the surface again takes no second one). From there on it is physics: the grains ride in the bowl, fall out when
-    it tips, land in cup B or spill. The score counts the grains of each kind in B at the end
-    and the stir (the bowl circling inside B below its rim).
+    drag or a shaky hand crossing the surface again takes no second one). From there on it is
+    physics: the grains ride in the bowl, fall out when it tips, land in cup B or spill. The
+    score counts the grains of each kind in B at the end and the stir (the bowl circling
+    inside B below its rim).
     """
 
     def __init__(self, scene: Scene, kinds: Sequence[str]) -> None:
