@@ -2,10 +2,10 @@
 
 For each task, many lab people demonstrate (4-cup pouring in both orders, coffee tasks 1 and
 2, jam); the longest recordings are mapped through the tracker's field map and turned into
-RV-2A commands as the environments and ``sim.task.replay`` do (``commanded_joints``: uniformly
-slower, at most MAX_SLOWDOWN times, then locally slower near the wrist singularity), and the
-commanded time plus the settling holds is printed beside ``max_episode_steps``. Every
-recording's bound (recorded time x MAX_SLOWDOWN + settling) is printed too: a recording fits
+RV-2A commands as robot-success does (``sim.task.replay.commanded_joints``: uniformly slower,
+at most MAX_SLOWDOWN times, then locally slower near the wrist singularity), and the
+commanded time plus the settling holds is printed beside ``max_episode_steps``. The bound of
+the longest recording (its time x MAX_SLOWDOWN + settling) is printed too: a recording fits
 for certain when that bound does and its local slow-down is small.
 
     .venv/bin/python tests/benchmarks/episode_fit.py [--longest 10]
@@ -21,10 +21,10 @@ from experiments import demos
 from sim.demonstrators.profiles import profile_of
 from sim.demonstrators.tracker import world_from_tracker
 from sim.envs import COFFEE_ID, ENVIRONMENTS, FRUIT_JAM_ID, POURING_ID
+from sim.robot import grasps
 from sim.robot.resampling import COMMAND_RATE
 from sim.robot.rv2a import HOME
 from sim.task import replay
-from sim.world import scene as scenes
 
 _SETTLE = replay.SETTLE_BEFORE + replay.SETTLE_AFTER  # s
 
@@ -42,11 +42,9 @@ def people() -> dict[str, tuple[str, list]]:
 
 def commanded_seconds(task: str, demonstration) -> tuple[float, float]:
     """The RV-2A's commanded time of a person's own trajectory (s) and its uniform factor."""
-    scene = scenes.build_scene(task, dict(demonstration.objects),
-                               fixed=replay.fixed_props(task), robot=True)
     poses = world_from_tracker(np.asarray(demonstration.poses), profile_of("lab"))
     joints, scale = replay.commanded_joints(poses, demonstration.rate,
-                                            scene.tool.tool_in_flange, HOME, True)
+                                            grasps.held_tool(task).tool_in_flange, HOME, True)
     return joints.duration, scale
 
 

@@ -3,9 +3,9 @@
 ``python -m experiments run robot-success`` keeps every setting's task record (the scores of
 every execution) in ``results/robot-success/_partial/<code fingerprint>/``; this reads the
 newest fingerprint's records and prints, per setting, the person's own (control) runs that
-failed with the scorer's reason, then counts the failures by kind: a target short of its
-share, too few in the targets, granules spilled, a wrong vessel, a joint over its speed limit
-(a whip of the wrist), coffee scoops off the plan, jam coverage, unreachable.
+failed with the scorer's reason, then counts the failures by kind (``_KINDS``): unreachable,
+a joint over its speed limit (a whip of the wrist), coffee scoops off the plan, jam coverage,
+a pouring target short of its share, granules spilled, a wrong vessel.
 
     .venv/bin/python tests/benchmarks/robot_success_failures.py [results/robot-success]
 """
@@ -15,38 +15,34 @@ from __future__ import annotations
 import argparse
 import pickle
 import re
-import sys
 from collections import Counter
 from pathlib import Path
 
 from sim.task.scoring import POUR_MIN_SHARE
 
-# kinds in the order a reason is tested against them: the first match names the failure
-_KINDS = (
-    ("not executable", re.compile(r"not executable")),
-    ("a joint over its speed limit", re.compile(r"over their speed limit")),
-    ("coffee scoops off the plan", re.compile(r"scooped_from")),
-    ("jam coverage under 20 %", re.compile(r"coverage")),
-    ("granules spilled or left in A", re.compile(r"spilled|in A")),
-    ("a granule in a wrong vessel", re.compile(r"strays")),
-)
-
-
 _SHARE = re.compile(r"got (\d+)/(\d+)")
 
 
+def _target_short(reason: str) -> bool:
+    """A pouring target got less than its minimum share (sim.task.scoring.POUR_MIN_SHARE)."""
+    return any(int(got) < POUR_MIN_SHARE * int(of) for got, of in _SHARE.findall(reason))
+
+
+# kinds in the order a reason is tested against them: the first match names the failure
+_KINDS = (
+    ("not executable", re.compile(r"not executable").search),
+    ("a joint over its speed limit", re.compile(r"over their speed limit").search),
+    ("coffee scoops off the plan", re.compile(r"scooped_from").search),
+    ("jam coverage under 20 %", re.compile(r"coverage").search),
+    ("a target under 5 % of the granules", _target_short),
+    ("granules spilled or left in A", re.compile(r"spilled|in A").search),
+    ("a granule in a wrong vessel", re.compile(r"strays").search),
+)
+
+
 def failure_kind(reason: str) -> str:
-    """The kind of a scorer's failure reason: the first of _KINDS it matches, a pouring target
-    under its minimum share before the amounts in and beside the targets."""
-    for kind, pattern in _KINDS[:4]:
-        if pattern.search(reason):
-            return kind
-    if any(int(got) < POUR_MIN_SHARE * int(of) for got, of in _SHARE.findall(reason)):
-        return "a target under 5 % of the granules"
-    for kind, pattern in _KINDS[4:]:
-        if pattern.search(reason):
-            return kind
-    return "other"
+    """The kind of a scorer's failure reason: the first of _KINDS it matches."""
+    return next((kind for kind, matches in _KINDS if matches(reason)), "other")
 
 
 def newest_records(folder: Path) -> list[dict]:
@@ -86,4 +82,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()
