@@ -12,10 +12,10 @@ from sim import cli_errors, extras
 
 QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
 # The quickstart shows the pipeline working with the first wave's tidy people. With lab people
-# (the experiments' default) its seed-0 robot run fails, a finding and not a bug: its V* is a
-# fast person (pouring into B 0.53 s after the start), so the generated trajectory, timed as
-# V*'s (eq. 3.3), is too fast for the arm even at its largest slow-down (4x): J1 and J3 exceed
-# their speed limits and the granules are flung over the table (README).
+# (the experiments' default) its seed-0 robot run fails, a finding and not a bug: the tracker's
+# field distortion (2.9 cm RMS, part of the lab calibration) moves V*'s recorded poses, and the
+# generated trajectory carries that distortion into the new places, so the pours miss (111
+# granules spilled). The same lab people without the field succeed (README, "On the robot").
 QUICKSTART_PROFILE = "tidy"
 
 

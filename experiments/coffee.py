@@ -20,7 +20,7 @@ from experiments.demos import COFFEE_FIXED_JARS, setting_seed
 from experiments.outcome import Outcome, Table
 from experiments.paper import ILLEGIBLE, TABLE_4_7_ERROR_M
 from experiments.plots import curves_figure, generated_vs_human_figure, intentions_figure
-from experiments.protocol import SplitResult, evaluate_split, random_split
+from experiments.protocol import STRICT_NOTE, SplitResult, evaluate_split, random_split
 from experiments.registry import UNCHECKED, Experiment, register
 from experiments.tasks import Task
 
@@ -76,6 +76,7 @@ def _stats(splits: list[SplitResult]) -> dict[str, Any]:
             "error_m": float(np.mean(means)) if means else None,
             "error_sd_m": float(np.std(means)) if means else None,
             "intention_found": sum(s.correct for s in splits),
+            "intention_found_strict": sum(s.strict for s in splits),
             "deduce_s": float(np.mean([s.deduce_seconds for s in splits]))}
 
 
@@ -110,10 +111,11 @@ def reduce(config: CoffeeConfig, results: Mapping[str, Any]) -> Outcome:
              "data, DTW position error in metres. The jars C, D, E stand at fixed places, so "
              "the deduction names them 'background'; intention_found counts repetitions whose "
              "derived events are background, B, background, B, ... as the task's scoops and "
-             "empties (then the stir in B). The dissertation's Table 4.7 values are garbled in "
-             "the source text: " + ILLEGIBLE + ".")
+             "empties (then the stir in B). " + STRICT_NOTE + " The dissertation's Table 4.7 "
+             "values are garbled in the source text: " + ILLEGIBLE + ".")
     summary = {f"task {r['task']}": f"error {r['error_m']} m, intention found "
-               f"{r['intention_found']}/{r['repetitions']}" for r in records}
+               f"{r['intention_found']}/{r['repetitions']} (strict {r['intention_found_strict']})"
+               for r in records}
     return Outcome(Table.from_records(records), figures, notes, summary)
 
 

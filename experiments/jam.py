@@ -19,7 +19,7 @@ from experiments import demos
 from experiments.demos import setting_seed
 from experiments.outcome import Outcome, Table
 from experiments.plots import generated_vs_human_figure, intentions_figure
-from experiments.protocol import SplitResult, evaluate_split
+from experiments.protocol import STRICT_NOTE, SplitResult, evaluate_split
 from experiments.registry import UNCHECKED, Experiment, register
 from experiments.tasks import Task, derived_seed
 
@@ -62,6 +62,7 @@ def reduce(config: JamConfig, results: Mapping[str, Any]) -> Outcome:
     record = {
         "training": config.training, "validating": split.validating + 1,
         "derived_order": " ".join(split.order), "intention_found": split.correct,
+        "intention_found_strict": split.strict,
         "new_environments": len(split.errors),
         "error_m": split.mean_error if split.errors else None,
         "error_sd_m": float(np.std(split.errors)) if split.errors else None,
@@ -80,9 +81,11 @@ def reduce(config: JamConfig, results: Mapping[str, Any]) -> Outcome:
     notes = ("The dissertation shows this task as figures only: the jar (green) and toast "
              "(blue) delicate motions of every demonstration, demonstration 1 optimal, and "
              "the robot's trajectory against a person's in new placements. intention_found: "
-             "the derived events covering actions of V* are the jar then the toast. error_m: "
+             "the derived events covering actions of V* are the jar then the toast. "
+             + STRICT_NOTE + " error_m: "
              "mean DTW position error (m) over the new environments.")
-    summary = {"derived": record["derived_order"], "error_m": record["error_m"]}
+    summary = {"derived": record["derived_order"], "strict": record["intention_found_strict"],
+               "error_m": record["error_m"]}
     return Outcome(Table.from_records([record]), figures, notes, summary)
 
 

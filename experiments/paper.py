@@ -65,7 +65,10 @@ def role_note(name: str, profile: str) -> str:
     people = f"People of the `{profile}` profile"
     if profile != "lab":
         return f"{people}: not calibrated on anything; every number is as the people give it."
-    commit = f"(constants of commit {LAB_CONSTANTS_COMMIT}, calibrated before any prediction ran)"
+    commit = (f"(constants of commit {LAB_CONSTANTS_COMMIT}: v2's were calibrated before any "
+              "prediction ran; v3's changes, even shares of A and A lifted over a vessel in "
+              "the way, came after v2's predictions had been seen and aimed at the robot "
+              "control target, the person's own trajectories succeeding on the robot)")
     if name in CALIBRATION_TARGETS:
         return (f"{people} {commit}. Calibration target: {CALIBRATION_TARGETS[name]}; the "
                 "other columns are predictions.")

@@ -20,7 +20,7 @@ from experiments.demos import pouring_seed
 from experiments.outcome import Outcome, Table
 from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, setting_name
 from experiments.plots import curves_figure, generated_vs_human_figure, intentions_figure
-from experiments.protocol import SplitResult, evaluate_split, random_split
+from experiments.protocol import STRICT_NOTE, SplitResult, evaluate_split, random_split
 from experiments.registry import UNCHECKED, Experiment, Tolerance, register
 from experiments.tasks import Task, derived_seed
 
@@ -105,6 +105,7 @@ def _setting_stats(splits: list[SplitResult]) -> dict[str, Any]:
         "error_m": float(np.mean(means)) if means else None,
         "error_sd_m": float(np.std(means)) if means else None,
         "intention_found": sum(s.correct for s in splits),
+        "intention_found_strict": sum(s.strict for s in splits),
         "deduce_s": float(np.mean([s.deduce_seconds for s in splits])),
     }
 
@@ -131,7 +132,8 @@ def _extended(config: PouringConfig, results: Mapping[str, Any], cups: int, orde
     return {"extended_repetitions": stats["repetitions"],
             "extended_comparisons": stats["comparisons"],
             "extended_error_m": stats["error_m"],
-            "extended_intention_found": stats["intention_found"]}
+            "extended_intention_found": stats["intention_found"],
+            "extended_intention_found_strict": stats["intention_found_strict"]}
 
 
 def _in_band(error: float | None, dissertation: float) -> bool | None:
@@ -157,7 +159,8 @@ def table_4_4_records(config: PouringConfig, results: Mapping[str, Any]
             extended = (_extended(config, results, cups, order, size)
                         if stats["comparisons"] < MIN_COMPARISONS else
                         {"extended_repetitions": None, "extended_comparisons": None,
-                         "extended_error_m": None, "extended_intention_found": None})
+                         "extended_error_m": None, "extended_intention_found": None,
+                         "extended_intention_found_strict": None})
             calibrated = (extended["extended_error_m"] if extended["extended_repetitions"]
                           else stats["error_m"])
             record.update(extended, calibration_within_20_percent=_in_band(calibrated,
@@ -178,6 +181,7 @@ def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outco
         "test data are the non-training demonstrations whose ground-truth operating order "
         "equals the generated trajectory's. intention_found: repetitions whose derived "
         "events (those covering an action of V*) name the right vessels in the right order. "
+        f"{STRICT_NOTE} "
         "deduce_s: wall time of one deduction here (2 workers on ~1 core of throughput). "
         "Dissertation: Table 4.4. within_20_percent: error_m within +-20 % of the "
         "dissertation's."
@@ -200,7 +204,8 @@ def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outco
             "generated trajectory can be expected closer to a person than another person is.")
     summary = {f"{r['cups']} cups {r['order']}": (
         f"error {_m(r['error_m'])} (dissertation {r['dissertation_error_m']} m), intention "
-        f"found {r['intention_found']}/{r['repetitions']}") for r in records}
+        f"found {r['intention_found']}/{r['repetitions']} (strict "
+        f"{r['intention_found_strict']})") for r in records}
     return Outcome(Table.from_records(records), figures, notes, summary)
 
 
@@ -238,8 +243,10 @@ def reduce_errors_by_size(config: PouringConfig, results: Mapping[str, Any]) -> 
                            "DTW position error (m)",
                            "Fig. 4.8: error against the number of training demonstrations")
     notes = ("Mean over repetitions (sd as error bars) of the DTW position error, protocol of "
-             "Table 4.4 with 2 to 8 training demonstrations. The dissertation gives this "
-             "figure as a plot only (no numbers to quote).")
+             "Table 4.4 with 2 to 8 training demonstrations. intention_found: repetitions "
+             "whose derived events name the right vessels in the right order. "
+             f"{STRICT_NOTE} The dissertation gives this figure as a plot only (no numbers "
+             "to quote).")
     return Outcome(Table.from_records(records), {"fig-4.8": figure}, notes)
 
 

@@ -106,6 +106,12 @@ def _tuples(segments: Sequence[object]) -> tuple[SegmentTuple, ...]:
     return tuple((int(s.start), int(s.end), str(s.obj)) for s in segments)  # type: ignore[attr-defined]
 
 
+STRICT_NOTE = (
+    "intention_found_strict: in addition, no derived event of V* names an object V* does not "
+    "act on (a wrong vessel, jar or toast); background pieces where the tool rests are "
+    "allowed (experiments.analysis.strictly_found).")
+
+
 _warmed_up = False
 
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from experiments.analysis import derived_order
+from experiments.analysis import derived_order, strictly_found
 from experiments.demos import redundant
 from experiments.outcome import Outcome, Table
 from experiments.paper import TABLE_4_5_SUCCESSES
@@ -59,6 +59,7 @@ def redundant_test(params: dict[str, Any], rng: np.random.Generator) -> dict[str
     validating = shuffled[result.validating_index]
     order = derived_order(result.events, validating.labels)
     return {"order": list(order), "success": order == _INTENDED,
+            "strict": strictly_found(result.events, validating.labels, _INTENDED),
             "validating_vessels": len({lab for lab in validating.labels if lab}),
             "seconds": seconds}
 
@@ -72,18 +73,21 @@ def reduce(config: RedundantConfig, results: Mapping[str, Any]) -> Outcome:
         records.append({
             "three_vessel_demos": mix[0], "four_vessel_demos": mix[1],
             "two_vessel_demos": config.total - mix[0] - mix[1],
-            "successes": sum(t["success"] for t in tests), "tests": config.tests,
+            "successes": sum(t["success"] for t in tests),
+            "successes_strict": sum(t["strict"] for t in tests), "tests": config.tests,
             "dissertation_successes": TABLE_4_5_SUCCESSES.get(mix),
             "validating_was_redundant": sum(t["validating_vessels"] > 2 for t in tests),
             "wrong_orders": " ".join(wrong),
             "deduce_s": float(np.mean([t["seconds"] for t in tests])),
         })
     notes = ("A test succeeds when the derived events covering actions of V* are exactly "
-             "B then C. validating_was_redundant: tests whose V* itself poured into more than "
+             "B then C. successes_strict: in addition, no derived event of V* names a vessel "
+             "V* does not pour into (experiments.analysis.strictly_found). "
+             "validating_was_redundant: tests whose V* itself poured into more than "
              "two vessels. wrong_orders: derived orders of the failed tests. Dissertation: "
              "Table 4.5 (successes out of 10, total 8 demonstrations).")
     summary = {f"{r['three_vessel_demos']}+{r['four_vessel_demos']} redundant":
-               f"{r['successes']}/{r['tests']} (dissertation "
+               f"{r['successes']}/{r['tests']} (strict {r['successes_strict']}, dissertation "
                f"{r['dissertation_successes']}/10)" for r in records}
     return Outcome(Table.from_records(records), {}, notes, summary)
 

@@ -12,5 +12,7 @@ def test_jam_deduction_finds_jar_then_toast_and_plots_both_figures():
     row = dict(zip(outcome.table.columns, outcome.table.rows[0], strict=True))
     assert row["derived_order"] == " ".join(split.order)
     assert row["intention_found"] == (split.order == ("jar", "toast"))
+    assert row["intention_found_strict"] == split.strict
+    assert split.strict <= split.correct
     assert set(outcome.figures) == {"fig-4.18", "fig-4.19"}
     assert len(outcome.figures["fig-4.18"].axes) == config.training

@@ -14,12 +14,12 @@ from experiments.pouring import (
 from experiments.protocol import SplitResult
 
 
-def _split(errors, correct=True, seconds=1.0, train=(0, 1)) -> SplitResult:
+def _split(errors, correct=True, seconds=1.0, train=(0, 1), strict=None) -> SplitResult:
     return SplitResult(train=train, test=tuple(range(2, 2 + len(errors))), validating=0,
                        segments=((3, 9, "B"),), events=((3, 9, "B"),), order=("B", "C"),
                        correct=correct, errors=tuple(errors), deduce_seconds=seconds,
                        score=0.1, example=None, intentions=(((3, 9, "B"),), ()),
-                       train_samples=7)
+                       train_samples=7, strict=correct if strict is None else strict)
 
 
 def test_tasks_cover_every_setting_size_and_repetition():
@@ -50,6 +50,7 @@ def test_error_table_is_the_mean_of_repetition_means():
     record = dict(zip(table.columns, size_2, strict=True))
     assert record["error_m"] == pytest.approx(np.mean([0.2, 0.4]))
     assert record["intention_found"] == 1 and record["comparisons"] == 3
+    assert record["intention_found_strict"] == 1
     record = dict(zip(table.columns, size_3, strict=True))
     assert record["error_m"] == pytest.approx(0.05) and record["repetitions_with_tests"] == 1
 
@@ -109,3 +110,17 @@ def test_further_repetitions_draw_fresh_people():
     config = PouringConfig(repetitions=2, more_repetitions=2, settings=((4, "arbitrary"),))
     seeds = [t.params["demo_seed"] for t in make_split_tasks("table-4.4", config)]
     assert seeds[0] == seeds[1] and len(set(seeds)) == 3
+
+
+def test_strict_counts_stand_beside_the_loose_ones(monkeypatch):
+    from experiments.pouring import reduce_table_4_4
+
+    monkeypatch.setattr("experiments.pouring._figures", lambda *a: {})
+    config = PouringConfig(repetitions=3, settings=((2, "same"),))
+    splits = [_split([0.05]), _split([0.05], strict=False), _split([0.05], correct=False)]
+    results = {split_key(2, "same", 8, r): split for r, split in enumerate(splits)}
+    outcome = reduce_table_4_4(config, results)
+    assert outcome.table.column("intention_found") == [2]
+    assert outcome.table.column("intention_found_strict") == [1]
+    assert "strict 1" in outcome.summary["2 cups same"]
+    assert "intention_found_strict" in outcome.notes

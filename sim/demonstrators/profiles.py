@@ -149,8 +149,11 @@ LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
 # sensor is (the same in every demonstration: the metal does not move). Modelled as a fixed
 # sum of plane waves over the table, LAB_DISTORTION m RMS per axis, wavelength
 # LAB_DISTORTION_WAVELENGTH (assumption: a few cm of error at ~0.5 m from the source near a
-# metal table, smooth over tens of cm). Smooth, it adds almost no path length. The RMS is the
-# calibration knob of Table 4.4 (it adds error without path or physics: the experiments
+# metal table, smooth over tens of cm). Smooth as it is, it stretches space (its gradient is
+# about 2 pi RMS / wavelength, ~0.3): it adds 10-12 % to Table 4.6's path lengths
+# (calibrate_lab.py --paths 80: lab +11..+23 % with it, +0..+11 % with distortion=0), so the
+# field that calibrates Table 4.4 is also why four path lengths miss their 15 %. The RMS is the
+# calibration knob of Table 4.4 (it adds error without physics: the experiments
 # command the robot through the lab's map of the field, tracker.world_from_tracker): on 3-4
 # repetitions of the 2- and 3-cup settings 0.020 m gave 25-30 % too small errors, 0.025 m
 # 14-18 %, 0.030 m -8..+7 % with 4-cup arbitrary +32 % (one repetition with tests); the
