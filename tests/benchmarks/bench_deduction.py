@@ -15,7 +15,8 @@ program (tests/spec_reference.py) against the fast path on one size where it fin
 
 Targets (issue 13), on this 2-core machine with about one core of throughput:
 - R = 8, L ~ 600 (20 s at 30 Hz), S = 5: at most 60 s and 4 GB;
-- the 4-cup size (R = 8, L ~ 180): at most 3 s, synthetic and the lab people's sets (worst seed);
+- the 4-cup size (R = 8, L ~ 180): at most 3 s, synthetic and the lab people's sets (worst seed;
+  the lab sets with one worker and with deduce's default workers, one after the other);
 - time in L (120 .. 600) growing as L^2.5 or less; in R (2 .. 16) no worse than R(R-1).
 """
 
@@ -173,18 +174,27 @@ def spread_summary(figures: list[dict]) -> str:
     )
 
 
-def simulated_spread(folder: Path, seeds: tuple[int, ...], profile: str, repeats: int) -> None:
-    """Print the rows and the spread over seeds of one profile's 4-cup sets, per order."""
+def simulated_spread(folder: Path, seeds: tuple[int, ...], profile: str, repeats: int,
+                     default_workers: bool = False) -> None:
+    """Print the rows and the spread over seeds of one profile's 4-cup sets, per order: one
+    worker, and with ``default_workers`` also deduce's default (two threads when a core is
+    idle), each set measured both ways one after the other."""
     for order in ORDERS:
         sets = simulated_sets(folder, seeds, profile, order)
         if not sets:
             return
         print(f"  {profile} people, {order} order:")
-        figures = []
+        figures, defaults = [], []
         for seed, path in sets:
             figures.append(in_child({"file": str(path)}, repeats))
             print(f"    seed {seed}: " + _row(figures[-1]))
-        print("    " + spread_summary(figures))
+            if default_workers:
+                defaults.append(in_child({"file": str(path)}, repeats, workers=0))
+                print(f"    seed {seed}: " + _row(defaults[-1])
+                      + f"  (deduce's default: {defaults[-1]['workers']} threads)")
+        print("    one worker " + spread_summary(figures))
+        if default_workers:
+            print("    deduce's default " + spread_summary(defaults))
 
 
 def fitted_exponent(x: list[float], y: list[float]) -> float:
@@ -244,7 +254,8 @@ def main() -> None:
               sim_seeds)  # fmt: skip
         with tempfile.TemporaryDirectory() as folder:
             for profile in SIM_PROFILES:
-                simulated_spread(Path(folder), sim_seeds, profile, repeats)
+                simulated_spread(Path(folder), sim_seeds, profile, repeats,
+                                 default_workers=profile == "lab")
 
     print("length L (R = 8), one worker:")
     durations = (4.0, 8.0) if args.quick else (4.0, 8.0, 12.0, 16.0, 20.0)
