@@ -191,7 +191,7 @@ def simulated_spread(folder: Path, seeds: tuple[int, ...], profile: str, repeats
             if default_workers:
                 defaults.append(in_child({"file": str(path)}, repeats, workers=0))
                 print(f"    seed {seed}: " + _row(defaults[-1])
-                      + f"  (deduce's default: {defaults[-1]['workers']} threads)")
+                      + f"  (deduce's default, threads: {defaults[-1]['workers']})")
         print("    one worker " + spread_summary(figures))
         if default_workers:
             print("    deduce's default " + spread_summary(defaults))
