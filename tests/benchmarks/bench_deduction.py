@@ -250,8 +250,8 @@ def main() -> None:
     print("  " + spread_summary(spread))
     if not args.no_sim:
         sim_seeds = SIM_SEEDS[:2] if args.quick else SIM_SEEDS
-        print("4-cup sets of the simulator's virtual people (R = 8, S = 5), one worker, seeds",
-              sim_seeds)  # fmt: skip
+        print("4-cup sets of the simulator's virtual people (R = 8, S = 5), one worker (lab: "
+              "also deduce's default), seeds", sim_seeds)  # fmt: skip
         with tempfile.TemporaryDirectory() as folder:
             for profile in SIM_PROFILES:
                 simulated_spread(Path(folder), sim_seeds, profile, repeats,
