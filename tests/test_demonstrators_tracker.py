@@ -92,6 +92,12 @@ def test_the_lab_map_of_the_field_undoes_its_distortion():
     np.testing.assert_array_equal(corrected[:, 3:], recorded[:, 3:])
     np.testing.assert_array_equal(world_from_tracker(recorded, TIDY), recorded)  # no field
     np.testing.assert_array_equal(world_from_tracker(recorded, None), recorded)
+    from sim.demonstrators.tracker import tracker_from_world
+
+    np.testing.assert_array_equal(tracker_from_world(world, LAB), recorded)  # the field itself
+    np.testing.assert_array_equal(tracker_from_world(world, None), world)
+    round_trip = world_from_tracker(tracker_from_world(world, LAB), LAB)
+    assert np.abs(round_trip[:, :3] - world[:, :3]).max() < 1e-6
     too_strong = dataclasses.replace(LAB, distortion=0.2)  # gradient > 1: no inverse
     with pytest.raises(ValueError, match="cannot be inverted"):
         world_from_tracker(recorded, too_strong)

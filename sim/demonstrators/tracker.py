@@ -141,6 +141,18 @@ def world_from_tracker(poses: np.ndarray, profile: Profile | None) -> np.ndarray
                      f"fixed-point iteration: it is too strong for its wavelength")
 
 
+def tracker_from_world(poses: np.ndarray, profile: Profile | None) -> np.ndarray:
+    """World tool poses (L, 7) as ``profile``'s tracker would place them: each position moved
+    by the field distortion (:func:`distortion`), orientations unchanged, no noise; the
+    inverse of :func:`world_from_tracker` (to CALIBRATION_TOLERANCE). A copy; unchanged
+    without a distortion (``tidy``, None)."""
+    poses = np.array(poses, dtype=np.float64)
+    if profile is None or profile.distortion <= 0.0:
+        return poses
+    poses[:, :3] += distortion(poses[:, :3], profile.distortion, profile.distortion_wavelength)
+    return poses
+
+
 def artefacts(poses: np.ndarray, profile: Profile, rng: np.random.Generator) -> np.ndarray:
     """A FASTRAK's artefacts near metal: rare spikes and held samples, (L, 7) -> (L, 7).
 

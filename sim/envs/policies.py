@@ -10,6 +10,13 @@ a joint would exceed its Table 4.2 speed as ``sim.task.replay.execute_and_score`
 ``sim.task.replay.MAX_SLOWDOWN`` times), and returns one command per step.
 :class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
 
+Trajectories learned from people recorded by a tracker with a field distortion (the ``lab``
+people, ``sim.demonstrators.profiles``) are in the tracker's frame: give that profile as
+``tracker`` and the lab's map of the field turns them into world poses before the robot is
+commanded (``sim.demonstrators.tracker.world_from_tracker``), as ``experiments robot-success``
+does (``experiments.execution.execute_generated``). The environments' own people are ``tidy``
+(no field), and so is the default: poses are played as given.
+
 Both need ``action_type="joint_position"`` and read only the observation, so they work
 through wrappers that keep the observation a ``Dict``::
 
@@ -29,6 +36,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from deduction import BACKGROUND, Deduction, generate
+from sim.demonstrators.profiles import Profile, profile_of
+from sim.demonstrators.tracker import tracker_from_world, world_from_tracker
 from sim.poses import same_hemisphere
 from sim.robot import grasps
 from sim.robot.resampling import COMMAND_RATE
@@ -57,10 +66,17 @@ class ToolTrajectoryPolicy:
         Play the trajectory uniformly slower where its joint speeds would exceed Table 4.2,
         and locally slower where that is not enough (``sim.task.replay.commanded_joints``);
         the uniform factor used is :attr:`time_scale`.
+    tracker : str or Profile, optional
+        The people profile ("tidy", "lab" or a ``Profile``) whose tracker recorded
+        ``tool_poses`` (or the demonstrations a plan is learned from): its field map turns the
+        trajectory into world poses before it is commanded (module docstring). None or "tidy":
+        played as given.
     """
 
     def __init__(self, task: str, tool_poses: np.ndarray | None = None, rate: float = 30.0,
-                 hold: float = SETTLE_AFTER, slow_to_limits: bool = True) -> None:
+                 hold: float = SETTLE_AFTER, slow_to_limits: bool = True,
+                 tracker: str | Profile | None = None) -> None:
+        self.tracker = None if tracker is None else profile_of(tracker)
         self.tool = grasps.held_tool(task)
         self.task, self.rate, self.hold = task, float(rate), float(hold)
         self.slow_to_limits = slow_to_limits
@@ -80,10 +96,16 @@ class ToolTrajectoryPolicy:
                                                                          strict=True)}
 
     def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
-        """The tool trajectory (L, 7) at :attr:`rate` to play in the observed episode."""
+        """The tool trajectory (L, 7) at :attr:`rate` to play in the observed episode, world
+        poses (``tool_poses`` through the :attr:`tracker`'s field map)."""
         if self._tool_poses is None:
             raise ValueError("ToolTrajectoryPolicy needs tool_poses (or a subclass's plan())")
-        return self._tool_poses
+        return self.world_poses(self._tool_poses)
+
+    def world_poses(self, poses: np.ndarray) -> np.ndarray:
+        """``poses`` (L, 7) recorded by :attr:`tracker` as world poses (a copy, module
+        docstring); unchanged without a tracker or field."""
+        return world_from_tracker(poses, self.tracker)
 
     def reset(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
         """Plan for the episode that starts at ``observation``; returns the joint commands.
@@ -137,12 +159,17 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
     clear_moves : bool
         Lift the generated move motions over the props in their way
         (``sim.world.clearance.lift_moves``), as ``experiments robot-success`` executes them.
+    tracker : str or Profile, optional
+        The profile of the people the deduction learned from (module docstring): the
+        generated trajectory goes through its field map before the moves are lifted and the
+        robot is commanded. None or "tidy": as generated.
     """
 
     def __init__(self, result: Deduction, task: str, hold: float = SETTLE_AFTER,
-                 slow_to_limits: bool = True, clear_moves: bool = True) -> None:
+                 slow_to_limits: bool = True, clear_moves: bool = True,
+                 tracker: str | Profile | None = None) -> None:
         super().__init__(task, rate=result.validating.rate, hold=hold,
-                         slow_to_limits=slow_to_limits)
+                         slow_to_limits=slow_to_limits, tracker=tracker)
         self.clear_moves = clear_moves
         unknown = set(result.object_names) - set(self.object_names) - {BACKGROUND}
         if unknown:
@@ -153,13 +180,16 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
 
     def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
         """``deduction.generate`` for the observed objects, from the tool's pose back to it
-        (its quaternion on the validating demonstration's side, ``sim.poses.same_hemisphere``),
-        with the moves lifted clear of the props (``clear_moves``)."""
+        (its quaternion on the validating demonstration's side, ``sim.poses.same_hemisphere``;
+        the pose as the :attr:`tracker` would record it, since the deduction learned in its
+        frame), in world poses (:meth:`world_poses`), with the moves lifted clear of the props
+        (``clear_moves``)."""
         validating = np.asarray(self.result.validating.poses)
-        start = same_hemisphere(observation["tool_pose"], validating[0])
+        observed = np.asarray(observation["tool_pose"], dtype=np.float64)[None]
+        start = same_hemisphere(tracker_from_world(observed, self.tracker)[0], validating[0])
         objects = self.objects(observation)
         end = same_hemisphere(start, validating[-1])
-        trajectory = generate(self.result, objects, start=start, end=end)
+        trajectory = self.world_poses(generate(self.result, objects, start=start, end=end))
         if self.clear_moves:
             scene = build_scene(self.task, objects, fixed=fixed_props(self.task), robot=False,
                                 granules=False)
