@@ -20,7 +20,13 @@ from experiments.demos import COFFEE_FIXED_JARS, setting_seed
 from experiments.outcome import Outcome, Table
 from experiments.paper import ILLEGIBLE, TABLE_4_7_ERROR_M
 from experiments.plots import curves_figure, generated_vs_human_figure, intentions_figure
-from experiments.protocol import STRICT_NOTE, SplitResult, evaluate_split, random_split
+from experiments.protocol import (
+    STRICT_NOTE,
+    SplitResult,
+    evaluate_split,
+    random_split,
+    setting_stats,
+)
 from experiments.registry import UNCHECKED, Experiment, register
 from experiments.tasks import Task
 
@@ -70,16 +76,6 @@ def coffee_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResul
                           keep_demos=params["keep_demos"])
 
 
-def _stats(splits: list[SplitResult]) -> dict[str, Any]:
-    means = [s.mean_error for s in splits if s.errors]
-    return {"repetitions": len(splits), "comparisons": sum(len(s.errors) for s in splits),
-            "error_m": float(np.mean(means)) if means else None,
-            "error_sd_m": float(np.std(means)) if means else None,
-            "intention_found": sum(s.correct for s in splits),
-            "intention_found_strict": sum(s.strict for s in splits),
-            "deduce_s": float(np.mean([s.deduce_seconds for s in splits]))}
-
-
 def reduce(config: CoffeeConfig, results: Mapping[str, Any]) -> Outcome:
     """Table 4.7 (8 training demonstrations) and Figs. 4.11 to 4.16."""
     table_size = _TABLE_SIZE if _TABLE_SIZE in config.train_sizes else config.train_sizes[-1]
@@ -89,11 +85,11 @@ def reduce(config: CoffeeConfig, results: Mapping[str, Any]) -> Outcome:
         by_size = {size: [results[split_key(task, size, r)]
                           for r in range(config.repetitions_at(size))]
                    for size in config.train_sizes}
-        stats = _stats(by_size[table_size])
+        stats = setting_stats(by_size[table_size])
         paper = TABLE_4_7_ERROR_M[task]
         records.append({"task": task, "training": table_size, **stats,
                         "dissertation_error_m": ILLEGIBLE if paper is None else paper})
-        curve = [_stats(by_size[s]) for s in config.train_sizes]
+        curve = [setting_stats(by_size[s]) for s in config.train_sizes]
         error_curves[f"task {task}"] = ([np.nan if c["error_m"] is None else c["error_m"]
                                          for c in curve],
                                         [np.nan if c["error_sd_m"] is None else c["error_sd_m"]

@@ -20,7 +20,13 @@ from experiments.demos import pouring_seed
 from experiments.outcome import Outcome, Table
 from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, setting_name
 from experiments.plots import curves_figure, generated_vs_human_figure, intentions_figure
-from experiments.protocol import STRICT_NOTE, SplitResult, evaluate_split, random_split
+from experiments.protocol import (
+    STRICT_NOTE,
+    SplitResult,
+    evaluate_split,
+    random_split,
+    setting_stats,
+)
 from experiments.registry import UNCHECKED, Experiment, Tolerance, register
 from experiments.tasks import Task, derived_seed
 
@@ -96,20 +102,6 @@ def pouring_split(params: dict[str, Any], rng: np.random.Generator) -> SplitResu
                           max_tests=params["max_tests"], keep_demos=params["keep_demos"])
 
 
-def _setting_stats(splits: list[SplitResult]) -> dict[str, Any]:
-    means = [s.mean_error for s in splits if s.errors]
-    return {
-        "repetitions": len(splits),
-        "repetitions_with_tests": len(means),
-        "comparisons": sum(len(s.errors) for s in splits),
-        "error_m": float(np.mean(means)) if means else None,
-        "error_sd_m": float(np.std(means)) if means else None,
-        "intention_found": sum(s.correct for s in splits),
-        "intention_found_strict": sum(s.strict for s in splits),
-        "deduce_s": float(np.mean([s.deduce_seconds for s in splits])),
-    }
-
-
 def _splits(config: PouringConfig, results: Mapping[str, Any], cups: int, order: str,
             size: int) -> list[SplitResult]:
     return [results[split_key(cups, order, size, r)] for r in range(config.repetitions)]
@@ -128,7 +120,7 @@ def _extended(config: PouringConfig, results: Mapping[str, Any], cups: int, orde
     for count in range(config.repetitions, total + 1):
         if sum(len(s.errors) for s in splits[:count]) >= MIN_COMPARISONS:
             break
-    stats = _setting_stats(splits[:count])
+    stats = setting_stats(splits[:count])
     return {"extended_repetitions": stats["repetitions"],
             "extended_comparisons": stats["comparisons"],
             "extended_error_m": stats["error_m"],
@@ -147,7 +139,7 @@ def table_4_4_records(config: PouringConfig, results: Mapping[str, Any]
     size = config.train_sizes[0]
     records = []
     for cups, order in config.settings:
-        stats = _setting_stats(_splits(config, results, cups, order, size))
+        stats = setting_stats(_splits(config, results, cups, order, size))
         dissertation = TABLE_4_4_ERROR_M[(cups, order)]
         record = {"cups": cups, "order": order, "training": size, **stats,
                   "dissertation_error_m": dissertation,
@@ -234,7 +226,7 @@ def reduce_errors_by_size(config: PouringConfig, results: Mapping[str, Any]) -> 
     for cups, order in config.settings:
         means, spreads = [], []
         for size in config.train_sizes:
-            stats = _setting_stats(_splits(config, results, cups, order, size))
+            stats = setting_stats(_splits(config, results, cups, order, size))
             records.append({"cups": cups, "order": order, "training": size, **stats})
             means.append(np.nan if stats["error_m"] is None else stats["error_m"])
             spreads.append(np.nan if stats["error_sd_m"] is None else stats["error_sd_m"])

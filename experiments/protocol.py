@@ -8,6 +8,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -110,6 +111,31 @@ STRICT_NOTE = (
     "intention_found_strict: in addition, no derived event of V* names an object V* does not "
     "act on (a wrong vessel, jar or toast); background pieces where the tool rests are "
     "allowed (experiments.analysis.strictly_found).")
+
+
+def setting_stats(splits: Sequence[SplitResult]) -> dict[str, Any]:
+    """A setting's row over its repetitions (the split results of one setting).
+
+    Returns
+    -------
+    dict
+        ``repetitions``; ``repetitions_with_tests`` (those with at least one comparison);
+        ``comparisons``; ``error_m`` and ``error_sd_m``, the mean and standard deviation over
+        those repetitions of their mean DTW error, m (None without any); ``intention_found``
+        and ``intention_found_strict``, counts of repetitions; ``deduce_s``, the mean deduction
+        time, s.
+    """
+    means = [s.mean_error for s in splits if s.errors]
+    return {
+        "repetitions": len(splits),
+        "repetitions_with_tests": len(means),
+        "comparisons": sum(len(s.errors) for s in splits),
+        "error_m": float(np.mean(means)) if means else None,
+        "error_sd_m": float(np.std(means)) if means else None,
+        "intention_found": sum(s.correct for s in splits),
+        "intention_found_strict": sum(s.strict for s in splits),
+        "deduce_s": float(np.mean([s.deduce_seconds for s in splits])),
+    }
 
 
 _warmed_up = False

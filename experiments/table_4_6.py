@@ -81,10 +81,11 @@ def reduce(config: PathConfig, results: Mapping[str, Any]) -> Outcome:
         "vessel A over the whole demonstration (tracker noise included); time: first to last "
         "sample. `*_vs_dissertation` is ours / dissertation - 1. Dissertation values: Table 4.6. "
         "The lab people's recordings carry the tracker's field distortion (2.9 cm RMS, the "
-        "knob that calibrates Table 4.4), which stretches their paths by 10-12 %: over 80 "
-        "demonstrations per setting the lab paths are +11..+23 % with it and +0..+11 % "
-        "without it (tests/benchmarks/calibrate_lab.py --paths 80 [--set distortion=0]). "
-        "Over only 18 demonstrations a setting's mean path moves by several per cent."
+        "knob that calibrates Table 4.4), which stretches their paths: "
+        "tests/benchmarks/calibrate_lab.py --paths 80 measures the paths over 80 "
+        "demonstrations per setting with it, and with --set distortion=0 without it (the "
+        "figures of the constants' version are in the README). Over only 18 demonstrations "
+        "a setting's mean path moves by several per cent."
     )
     for cups, (arbitrary, same) in sorted(arbitrary_shorter.items()):
         notes += (f"\n\n{cups} cups: arbitrary order {np.mean(arbitrary):.3f} m against same "

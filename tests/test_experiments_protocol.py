@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from deduction import Demonstration
-from experiments.protocol import evaluate_split, random_split
+from experiments.protocol import SplitResult, evaluate_split, random_split, setting_stats
 
 
 def _demos(seed: int = 1, count: int = 5, shuffle: bool = False) -> list[Demonstration]:
@@ -48,3 +48,24 @@ def test_order_filter_keeps_only_tests_in_the_generated_order():
     unfiltered = evaluate_split(demos, (0, 1, 2), tuple(range(3, 8)), match_order=False,
                                 max_tests=2)
     assert unfiltered.test == (3, 4)
+
+
+def _split(errors: tuple[float, ...], correct: bool, strict: bool, seconds: float) -> SplitResult:
+    return SplitResult(train=(0, 1), test=tuple(range(len(errors))), validating=0, segments=(),
+                       events=(), order=(), correct=correct, errors=errors,
+                       deduce_seconds=seconds, score=0.0, example=None, strict=strict)
+
+
+def test_setting_stats_average_the_repetitions_that_have_tests():
+    splits = [_split((0.01, 0.03), True, True, 1.0), _split((), False, False, 2.0),
+              _split((0.05,), True, False, 3.0)]
+    stats = setting_stats(splits)
+    assert stats["repetitions"] == 3 and stats["repetitions_with_tests"] == 2
+    assert stats["comparisons"] == 3
+    assert stats["error_m"] == pytest.approx((0.02 + 0.05) / 2)  # mean of the splits' means
+    assert stats["error_sd_m"] == pytest.approx(0.015)
+    assert (stats["intention_found"], stats["intention_found_strict"]) == (2, 1)
+    assert stats["deduce_s"] == pytest.approx(2.0)
+    empty = setting_stats([_split((), False, False, 1.0)])
+    assert empty["error_m"] is None and empty["error_sd_m"] is None
+    assert empty["repetitions_with_tests"] == 0

@@ -150,8 +150,8 @@ LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
 # sum of plane waves over the table, LAB_DISTORTION m RMS per axis, wavelength
 # LAB_DISTORTION_WAVELENGTH (assumption: a few cm of error at ~0.5 m from the source near a
 # metal table, smooth over tens of cm). Smooth as it is, it stretches space (its gradient is
-# about 2 pi RMS / wavelength, ~0.3): it adds 10-12 % to Table 4.6's path lengths
-# (calibrate_lab.py --paths 80: lab +11..+23 % with it, +0..+11 % with distortion=0), so the
+# about 2 pi RMS / wavelength, ~0.3): it adds about a tenth to Table 4.6's path lengths
+# (calibrate_lab.py --paths 80, and with --set distortion=0; figures in the README), so the
 # field that calibrates Table 4.4 is also why four path lengths miss their 15 %. The RMS is the
 # calibration knob of Table 4.4 (it adds error without physics: the experiments
 # command the robot through the lab's map of the field, tracker.world_from_tracker): on 3-4
