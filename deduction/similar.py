@@ -183,10 +183,27 @@ def similar_lockstep(
                     h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
                     back[i, step, u] = step_b if take_b else step_a
                 if step + 1 >= min_samples:  # a candidate: the column argmin, first on ties
-                    arg, least = new_lo, h[q, i, new_lo]
-                    for r in range(new_lo + 1, new_hi + 1):
-                        if h[q, i, r] < least:
-                            arg, least = r, h[q, i, r]
+                    # the least value in four independent running minima (no chain through
+                    # every cell), then the first cell that holds it: the scan's first minimum
+                    m0 = m1 = m2 = m3 = h[q, i, new_lo]
+                    quads = max(new_hi - new_lo + 1, 0) // 4
+                    for k in range(quads):
+                        u = np.uint64(new_lo + 4 * k)
+                        a0, a1 = h[q, i, u], h[q, i, u + one]
+                        a2, a3 = h[q, i, u + two], h[q, i, u + three]
+                        m0 = a0 if a0 < m0 else m0
+                        m1 = a1 if a1 < m1 else m1
+                        m2 = a2 if a2 < m2 else m2
+                        m3 = a3 if a3 < m3 else m3
+                    for r in range(new_lo + 4 * quads, new_hi + 1):
+                        a0 = h[q, i, r]
+                        m0 = a0 if a0 < m0 else m0
+                    m0 = m1 if m1 < m0 else m0
+                    m2 = m3 if m3 < m2 else m2
+                    least = m2 if m2 < m0 else m0
+                    arg = new_lo
+                    while arg < new_hi and h[q, i, arg] != least:
+                        arg += 1
                     best[i] = arg
                 low, high = new_lo, new_hi  # the range at or below the bound
                 while low <= high and h[q, i, low] > bound:
