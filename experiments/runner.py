@@ -119,6 +119,9 @@ def run_experiment(
             bar.update(1)
     finally:
         bar.close()
+    # in task order, not in the order workers finished: a reducer that iterates the mapping
+    # (baselines_report.records pools splits so) must give the same table every run
+    values = {task.key: values[task.key] for task in tasks}
     outcome = experiment.reduce(config, values)
     provenance = {
         "experiment": name,

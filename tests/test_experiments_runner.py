@@ -126,3 +126,25 @@ def test_the_people_note_names_the_profile_the_config_asks_for(tmp_path: Path):
     lab_notes = (tmp_path / "_quick" / NAME / "table.md").read_text()
     assert "People of the `tidy` profile: not calibrated" in tidy_notes
     assert "People of the `lab` profile" in lab_notes  # no profile in the config: the default
+
+
+class _LastFirst(LocalExecutor):
+    """Yields the results in reverse order, as a pool whose last task finished first."""
+
+    def map(self, tasks, *, serial=False):
+        return reversed(list(super().map(tasks, serial=True)))
+
+
+def test_reduce_sees_the_tasks_in_task_order_whatever_order_they_finish(tmp_path: Path,
+                                                                        monkeypatch):
+    toy = catalog.get(NAME)
+    seen = []
+
+    def reduce(config, results):
+        seen.append(list(results))
+        return toy.reduce(config, results)
+
+    monkeypatch.setitem(registry._REGISTRY, NAME, replace(toy, reduce=reduce))
+    run_experiment(NAME, executor=_LastFirst(workers=1), root=tmp_path, progress=False)
+    keys = [task.key for task in toy.make_tasks(toy.full)]
+    assert len(keys) > 1 and seen == [keys]
