@@ -12,6 +12,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import sys
+import time
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from typing import Any, Protocol
@@ -59,8 +60,47 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+CPU_SAMPLE_SECONDS = 0.05  # s: how long idle_cores watches /proc/stat (10 jiffies on 2 CPUs)
+PROC_STAT = "/proc/stat"
+
+
+def _cpu_jiffies() -> tuple[int, int] | None:
+    """(idle, total) jiffies since boot of the CPUs this process may run on, from
+    /proc/stat (idle includes iowait; total includes the time the hypervisor stole); None
+    where there is no such file (not Linux)."""
+    try:
+        allowed = os.sched_getaffinity(0)
+        with open(PROC_STAT, encoding="ascii") as stat:
+            lines = stat.read().splitlines()
+    except (AttributeError, OSError):
+        return None
+    idle = total = 0
+    for line in lines:
+        name, *fields = line.split()
+        if not name.startswith("cpu") or name == "cpu" or int(name[3:]) not in allowed:
+            continue
+        jiffies = [int(field) for field in fields[:8]]  # user .. steal (guest is in user)
+        idle += jiffies[3] + jiffies[4]
+        total += sum(jiffies)
+    return (idle, total) if total else None
+
+
 def idle_cores() -> float:
-    """Cores not busy over the last minute (cores minus the 1-minute load average)."""
+    """Cores idle right now: their idle share over CPU_SAMPLE_SECONDS times their number.
+
+    The caller sleeps while it watches, so its own work does not count: the 1-minute load
+    average counts it (a benchmark or a loop of deductions sees a load of about 1 from
+    itself and would never start the second thread). Time the hypervisor steals counts as
+    busy. Where /proc/stat is missing: cores minus the 1-minute load average; where that is
+    missing too, every core.
+    """
+    before = _cpu_jiffies()
+    if before is not None:
+        time.sleep(CPU_SAMPLE_SECONDS)
+        after = _cpu_jiffies()
+        if after is not None and after[1] > before[1]:
+            share = (after[0] - before[0]) / (after[1] - before[1])
+            return available_cores() * share
     try:
         load = os.getloadavg()[0]
     except (AttributeError, OSError):  # not available: assume an idle machine

@@ -71,15 +71,53 @@ def test_default_is_one_thread_in_a_pool_worker_and_for_short_deductions():
         assert pool.submit(default_workers, 8, 100.0).result() == 1
 
 
-def test_default_is_two_threads_only_with_idle_cores(monkeypatch):
+def test_default_is_two_threads_only_with_idle_cores(monkeypatch, tmp_path):
     import deduction.parallel as parallel
 
     monkeypatch.setattr(parallel, "available_cores", lambda: 2)
+    monkeypatch.setattr(parallel, "PROC_STAT", str(tmp_path / "missing"))  # the load average
     monkeypatch.setattr(parallel.os, "getloadavg", lambda: (0.1, 0.1, 0.1))
     assert parallel.default_workers(8, 100.0) == 2
     assert parallel.default_workers(8, 0.1) == 1  # too short to pay
     monkeypatch.setattr(parallel.os, "getloadavg", lambda: (4.0, 4.0, 4.0))
     assert parallel.default_workers(8, 100.0) == 1
+
+
+def _proc_stat(path, idle: tuple[int, int], busy: tuple[int, int], steal: int = 0) -> None:
+    """A /proc/stat of two CPUs: per CPU user nice system idle iowait irq softirq steal."""
+    lines = ["cpu  0 0 0 0 0 0 0 0 0 0"]
+    for cpu in range(2):
+        lines.append(f"cpu{cpu} {busy[cpu]} 0 0 {idle[cpu]} 0 0 0 {steal} 0 0")
+    path.write_text("\n".join(lines + ["intr 1 2 3", "ctxt 4"]) + "\n")
+
+
+def test_idle_cores_watch_the_cpus_not_the_load_average(monkeypatch, tmp_path):
+    import deduction.parallel as parallel
+
+    stat = tmp_path / "stat"
+    monkeypatch.setattr(parallel, "PROC_STAT", str(stat))
+    monkeypatch.setattr(parallel, "available_cores", lambda: 2)
+    monkeypatch.setattr(parallel.os, "sched_getaffinity", lambda pid: {0, 1})
+    monkeypatch.setattr(parallel.os, "getloadavg", lambda: (1.0, 1.0, 1.0))  # our own load
+    samples = iter([((100, 100), (50, 50)), ((110, 110), (50, 50)),  # both idle: 2 threads
+                    ((100, 100), (50, 50)), ((110, 100), (50, 60)),  # one busy: 1
+                    ((100, 100), (50, 50)), ((105, 105), (50, 50))])
+    monkeypatch.setattr(parallel.time, "sleep", lambda seconds: _proc_stat(stat, *next(samples)))
+    for expected in (2, 1):
+        _proc_stat(stat, *next(samples))
+        assert parallel.default_workers(8, 100.0) == expected
+    _proc_stat(stat, *next(samples))
+    assert parallel.idle_cores() == pytest.approx(2.0)
+    _proc_stat(stat, (100, 100), (50, 50))  # stolen time is busy time
+    monkeypatch.setattr(parallel.time, "sleep",
+                        lambda seconds: _proc_stat(stat, (105, 105), (50, 50), steal=5))
+    assert parallel.idle_cores() == pytest.approx(1.0)
+    monkeypatch.setattr(parallel.os, "sched_getaffinity", lambda pid: {1})  # only CPU 1 counts
+    monkeypatch.setattr(parallel, "available_cores", lambda: 1)
+    _proc_stat(stat, (100, 100), (50, 50))
+    monkeypatch.setattr(parallel.time, "sleep",
+                        lambda seconds: _proc_stat(stat, (100, 110), (60, 50)))
+    assert parallel.idle_cores() == pytest.approx(1.0)
 
 
 def test_bad_worker_count_is_refused():
