@@ -128,8 +128,7 @@ def deduce(
         Threads validating demonstrations in parallel (the numba kernels release the GIL).
         Default: 1 inside a process-pool worker or a Ray task, for deductions estimated under
         half a second, and when no core is idle (watched for 50 ms in /proc/stat, or the load
-        average); otherwise one per idle
-        core, at most 2. The result does not depend on it.
+        average); otherwise one per idle core, at most 2. The result does not depend on it.
     executor : optional
         Anything with ``concurrent.futures.Executor.submit`` (a process pool, or
         :class:`deduction.distributed.RayExecutor` for a Ray cluster): each validating
