@@ -219,23 +219,55 @@ def shared_ends(
     shared_pose, shared_velocity : ndarray, shape (U, 7)
         Pose and velocity of every id.
     """
-    n_training = first.shape[0]
-    if key_sample.size == 0:
-        return np.zeros((0, n_training), np.int64), np.zeros((0, 7)), np.zeros((0, 7))
-    a = first[:, key_object, key_sample, key_end].T.astype(np.int64)  # (K, R')
-    b = second[:, key_object, key_sample, key_end].T.astype(np.int64)
-    width = int(max(a.max(), b.max())) + 1
-    training = np.arange(n_training, dtype=np.int64)[None, :]
-    group = (key_sample[:, None] * n_training + training) * (int(key_object.max()) + 1)
-    code = ((group + key_object[:, None]) * width + a) * width + b
-    _, where, inverse = np.unique(code.ravel(), return_index=True, return_inverse=True)
-    by_appearance = np.argsort(where, kind="stable")
-    rank = np.empty_like(by_appearance)
-    rank[by_appearance] = np.arange(by_appearance.size)
-    ends = rank[inverse.reshape(code.shape)].astype(np.int64)
-    rows = where[by_appearance]
-    return (
-        np.ascontiguousarray(ends),
-        np.ascontiguousarray(pose.reshape(-1, 7)[rows]),
-        np.ascontiguousarray(velocity.reshape(-1, 7)[rows]),
-    )
+    return _shared_ends(first, second, key_object, key_sample, key_end, pose, velocity)
+
+
+@njit(cache=True, nogil=True)
+def _shared_ends(first, second, key_object, key_sample, key_end, pose, velocity):
+    """:func:`shared_ends` in one pass over the keys (numpy's unique of codes took 5 % of a
+    4-cup search): the keys of one (start sample, object) are consecutive, so an end is
+    looked up among the ids of its key's group and demonstration only."""
+    n_keys, n_training = key_sample.shape[0], first.shape[0]
+    ends = np.empty((n_keys, n_training), np.int64)
+    row = np.empty(n_keys * n_training, np.int64)  # per id: key · R' + i of its first key
+    pair_first = np.empty(n_keys * n_training, np.int64)
+    pair_second = np.empty(n_keys * n_training, np.int64)
+    largest, size = 0, 0  # the most keys of one group
+    for key in range(n_keys):
+        same = key > 0 and key_sample[key] == key_sample[key - 1] and (
+            key_object[key] == key_object[key - 1])
+        size = size + 1 if same else 1
+        largest = max(largest, size)
+    members = np.empty((n_training, max(largest, 1)), np.int64)  # the group's ids, per i
+    counts = np.zeros(n_training, np.int64)
+    count = 0
+    for key in range(n_keys):
+        s, n, l = key_object[key], key_sample[key], key_end[key]
+        if key > 0 and (n != key_sample[key - 1] or s != key_object[key - 1]):
+            if (n, s) < (key_sample[key - 1], key_object[key - 1]):
+                raise ValueError("start keys must be numbered start sample major, object minor")
+            counts[:] = 0
+        for i in range(n_training):
+            a, b = np.int64(first[i, s, n, l]), np.int64(second[i, s, n, l])
+            found = -1
+            for j in range(counts[i]):
+                u = members[i, j]
+                if pair_first[u] == a and pair_second[u] == b:
+                    found = u
+                    break
+            if found < 0:
+                found = count
+                pair_first[count], pair_second[count] = a, b
+                row[count] = key * n_training + i
+                members[i, counts[i]] = count
+                counts[i] += 1
+                count += 1
+            ends[key, i] = found
+    shared_pose = np.empty((count, 7))
+    shared_velocity = np.empty((count, 7))
+    for u in range(count):
+        key, i = row[u] // n_training, row[u] % n_training
+        for k in range(7):
+            shared_pose[u, k] = pose[key, i, k]
+            shared_velocity[u, k] = velocity[key, i, k]
+    return ends, shared_pose, shared_velocity

@@ -6,7 +6,9 @@ candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass keeps
 cell, the step back to its window argmin in the column before (1 to 4, one byte), so the
 optimal path of every candidate is found by walking back from its final argmin (found while the
 column is computed): its last two indices give the end pose and velocity of the generated
-delicate motion, its first two the start pose and velocity.
+delicate motion, its first two the start pose and velocity. The optimal paths of one pass's
+candidates merge (they are paths of one tree), so a walk stops where it meets the path of the
+walk before and takes its start from there.
 """
 
 from __future__ import annotations
@@ -66,7 +68,10 @@ def similar_lockstep(
     never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``.
 
     Every cell keeps the step back to its window argmin (1 to 4, one byte), and a candidate's
-    path indices come from walking back from its final argmin. The loops over cells take no
+    path indices come from walking back from its final argmin, down to column 1 or to the cell
+    where the walk meets the path of the pass's previous walk (whose ρ_2 it then shares: below
+    a common cell two optimal paths are one; without this the walks cost a sixth of the
+    kernel on the lab people's sets, quadratic in a pass's length). The loops over cells take no
     array views and call no function with arrays (numba updates reference counts, atomically,
     for both: on these passes that cost a fifth of the time); the cells whose four predecessors
     are all in range are indexed by unsigned integers, so the compiler drops the wrap-around
@@ -97,6 +102,11 @@ def similar_lockstep(
     h = np.empty((2, n_paths, width))
     # per path, column (step) and cell: the step back to its window argmin, 1..4
     back = np.empty((n_paths, max(shortest, 1), width), np.uint8)
+    # per path and column: the cell the last walk back passed (in pass walked_in) and the ρ_2
+    # it reached; optimal paths of later candidates merge into it, and their walks stop there
+    walked = np.empty((n_paths, max(shortest, 1)), np.int64)
+    walked_to = np.empty((n_paths, max(shortest, 1)), np.int64)
+    walked_in = np.full((n_paths, max(shortest, 1)), -1, np.int64)
     lo = np.empty(n_paths, np.int64)
     hi = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
@@ -142,10 +152,19 @@ def similar_lockstep(
                         first[i, n, t] = r
                         continue
                     before_last[i, n, t] = r - back[i, step, r]
-                    for column in range(step, 1, -1):
-                        r -= back[i, column, r]
-                    second[i, n, t] = r
-                    first[i, n, t] = r - back[i, 1, r]
+                    column, cell = step, r  # down to column 1 or the last walk's path
+                    while column > 1 and not (walked_in[i, column] == n
+                                              and walked[i, column] == cell):
+                        cell -= back[i, column, cell]
+                        column -= 1
+                    rho_2 = cell if column == 1 else walked_to[i, column]
+                    for above in range(step, column, -1):  # this walk's cells, for the next
+                        walked[i, above] = r
+                        walked_to[i, above] = rho_2
+                        walked_in[i, above] = n
+                        r -= back[i, above, r]
+                    second[i, n, t] = rho_2
+                    first[i, n, t] = rho_2 - back[i, 1, rho_2]
             t += 1
             if t >= stop or t - n >= shortest:
                 break

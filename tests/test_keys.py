@@ -1,6 +1,7 @@
 """Tests of deduction.keys: candidates grouped by the path indices their moves see."""
 
 import numpy as np
+import pytest
 
 from deduction.keys import end_keys, key_poses, shared_ends, start_keys
 
@@ -77,6 +78,12 @@ def test_shared_ends_share_exactly_the_equal_sample_object_and_indices():
             assert seen.setdefault(signature, u) == u
     assert len(set(seen.values())) == len(seen) == len(shared_pose)
     assert len(shared_pose) < ends.size  # some ends are shared
+    _, first_seen = np.unique(ends.ravel(), return_index=True)
+    assert np.all(np.diff(first_seen) > 0)  # numbered in order of first appearance, key major
+    backwards = slice(None, None, -1)  # keys not in start_keys' order are refused
+    with pytest.raises(ValueError, match="start sample major"):
+        shared_ends(first, second, obj[backwards], sample[backwards], end[backwards],
+                    pose[backwards], velocity[backwards])
 
 
 def test_end_keys_are_the_start_keys_of_the_transposed_tables():

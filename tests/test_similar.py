@@ -156,3 +156,25 @@ def test_squared_distances_into_writes_the_table_in_place_and_leaves_the_padding
     np.testing.assert_allclose(out[:, :9], expected, rtol=1e-15, atol=0)
     np.testing.assert_array_equal(out[:, :9], squared_distances(path, validating))
     assert (out[:, 9:] == -1.0).all()
+
+
+def test_a_pass_s_walks_back_share_a_start_only_where_their_paths_meet():
+    # Long passes over winding paths: later candidates of one start sample re-route their
+    # optimal path to another start, or keep it, so a walk that meets the path of the walk
+    # before takes its start (first, second) and one that does not finds its own.
+    kept = rerouted = 0
+    for seed in range(300, 304):
+        rng = np.random.default_rng(seed)
+        validating, path = _trajectory(rng, 24), _trajectory(rng, 30)
+        error, first, second, _, _ = similar_tables(path, validating, 2, 10**6, np.inf)
+        for n in range(len(validating)):
+            for l in range(n + 1, len(validating)):
+                found = ref.match(path, validating[n : l + 1])
+                if not np.isfinite(found.error):
+                    assert error[n, l] == np.inf
+                    continue
+                assert (first[n, l], second[n, l]) == (found.path[0], found.path[1])
+                if l > n + 1 and np.isfinite(error[n, l - 1]):
+                    same = (first[n, l], second[n, l]) == (first[n, l - 1], second[n, l - 1])
+                    kept, rerouted = kept + same, rerouted + (not same)
+    assert kept > 0 and rerouted > 0  # both ways of a walk were taken
