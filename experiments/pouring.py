@@ -265,9 +265,10 @@ def reduce_times_by_size(config: PouringConfig, results: Mapping[str, Any]) -> O
                            "Fig. 4.9: deduction time against the number of demonstrations")
     figure.axes[0].set_yscale("log")
     figure.axes[0].set_xscale("log")
-    notes = ("Wall time of deduction.deduce (numba kernels compiled beforehand), tasks run one "
-             "at a time. fitted_exponent: slope of log(time) against log(demonstrations); the "
-             "dissertation reports roughly quadratic growth (figure only, no numbers).")
+    notes = ("Wall time of deduction.deduce on one thread (numba kernels compiled beforehand), "
+             "tasks run one at a time. fitted_exponent: slope of log(time) against "
+             "log(demonstrations); the dissertation reports roughly quadratic growth (figure "
+             "only, no numbers).")
     return Outcome(Table.from_records(records), {"fig-4.9": figure}, notes)
 
 

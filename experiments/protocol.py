@@ -153,17 +153,23 @@ def _warm_up() -> None:
     shift = np.array([0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     demos = [Demonstration(poses + shift * k, {"B": (0.3 + 0.01 * k, 0.0, 0.0, 0.0)}, 30.0)
              for k in range(2)]
-    deduce(demos)
+    deduce(demos, workers=TIMED_WORKERS)
     _warmed_up = True
 
 
+TIMED_WORKERS = 1  # threads of every timed deduction: a time must not depend on an idle core
+
+
 def timed_deduce(demos: Sequence[Demonstration]):
-    """``deduction.deduce`` with its wall time in seconds (compilation excluded)."""
+    """``deduction.deduce`` on one thread (TIMED_WORKERS) with its wall time in seconds
+    (compilation excluded). ``deduce``'s default starts a second thread when a core is idle,
+    which would make the times (and Fig. 4.9's exponents) depend on what else the machine
+    did; the result itself is the same either way."""
     from deduction import deduce
 
     _warm_up()
     began = time.perf_counter()
-    result = deduce(list(demos))
+    result = deduce(list(demos), workers=TIMED_WORKERS)
     return result, time.perf_counter() - began
 
 

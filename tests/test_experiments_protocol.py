@@ -69,3 +69,20 @@ def test_setting_stats_average_the_repetitions_that_have_tests():
     empty = setting_stats([_split((), False, False, 1.0)])
     assert empty["error_m"] is None and empty["error_sd_m"] is None
     assert empty["repetitions_with_tests"] == 0
+
+
+def test_timed_deductions_run_on_one_thread_whatever_the_machine(monkeypatch):
+    import deduction
+    import experiments.protocol as protocol
+
+    asked = []
+
+    def recording_deduce(demos, **options):
+        asked.append(options.get("workers"))
+        return "result"
+
+    monkeypatch.setattr(deduction, "deduce", recording_deduce)
+    monkeypatch.setattr(protocol, "_warmed_up", False)
+    result, seconds = protocol.timed_deduce(_demos())
+    assert result == "result" and seconds >= 0.0
+    assert asked == [1, 1]  # the warm-up and the timed run
