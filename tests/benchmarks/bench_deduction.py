@@ -1,8 +1,10 @@
 """Benchmark of the exact deduction: wall time and peak memory against size.
 
 Run ``python tests/benchmarks/bench_deduction.py`` (``--quick`` for a short check, ``--ray`` to
-add R = 16, L ~ 600 on a local Ray instance). Every size runs in a fresh subprocess, so its peak
-resident memory is its own; numba's compilation is done (and cached) before the timed calls.
+add R = 16, L ~ 600 on a local Ray instance, ``--slowed-lab`` to add the lab people's 4-cup set
+of seed 0 slowed down to L ~ 600, a harder long set than the synthetic one). Every size runs in
+a fresh subprocess, so its peak resident memory is its own; numba's compilation is done (and
+cached) before the timed calls.
 Inputs come from fixed seeds: synthetic 4-cup pouring (``synthetic_pouring``), and, when the
 simulator is importable, the virtual people of ``sim.demonstrators`` (called through its CLI):
 4-cup sets of both orders, seeds 0-2, of the ``lab`` profile (the issue's target) and of the
@@ -161,6 +163,46 @@ def simulated_sets(
     return sets
 
 
+SLOWED_SAMPLES = 600  # issue 13: a 20 s recording at 30 Hz
+
+
+def slowed_set(source: Path, out: Path, samples: float = SLOWED_SAMPLES) -> Path:
+    """The demonstrations of ``source`` played slower, so that their mean length is
+    ``samples``: each coordinate (position and quaternion components) linearly interpolated
+    at the new samples, quaternions renormalised; objects and rate kept (a slower person, the
+    same tracker). Written to ``out`` (npz)."""
+    from deduction import Demonstration, load_demonstrations, save_demonstrations
+
+    demos = load_demonstrations(source)
+    factor = samples / float(np.mean([len(d.poses) for d in demos]))
+    slowed = []
+    for demo in demos:
+        length = len(demo.poses)
+        times = np.linspace(0.0, length - 1.0, int(round((length - 1) * factor)) + 1)
+        poses = np.column_stack([np.interp(times, np.arange(length), demo.poses[:, k])
+                                 for k in range(7)])  # fmt: skip
+        poses[:, 3:] /= np.linalg.norm(poses[:, 3:], axis=1, keepdims=True)
+        slowed.append(Demonstration(poses, demo.objects, demo.rate))
+    save_demonstrations(out, slowed)
+    return out
+
+
+def slowed_lab(folder: Path) -> None:
+    """Print one worker and two on the lab people's same-order 4-cup set of seed 0 slowed to
+    L ~ SLOWED_SAMPLES, against the 60 s / 4 GB target (one run each: about a minute)."""
+    sets = simulated_sets(folder, SIM_SEEDS[:1], "lab", "same")
+    if not sets:
+        return
+    path = slowed_set(sets[0][1], folder / "pour4-lab-same-0-slowed.npz")
+    print(f"lab people, same order, seed {SIM_SEEDS[0]}, slowed to L ~ {SLOWED_SAMPLES}:")
+    for workers in (1, 2):
+        figures = in_child({"file": str(path)}, 1, workers=workers)
+        met = figures["median_s"] <= TARGET_LONG_SECONDS and figures["peak_gb"] <= TARGET_MEMORY_GB
+        print(f"  {workers} worker{'s' if workers > 1 else ''}: " + _row(figures)
+              + f"  target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
+              + _verdict(met))
+
+
 def spread_summary(figures: list[dict]) -> str:
     """Median, min and max over seeds of wall and CPU time, and the 3 s verdict (worst seed)."""
     wall = [f["median_s"] for f in figures]
@@ -239,6 +281,8 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--ray", action="store_true", help="also R = 16, L ~ 600 on local Ray")
     parser.add_argument("--no-sim", action="store_true", help="skip the simulator's sets")
+    parser.add_argument("--slowed-lab", action="store_true",
+                        help="also the lab people's 4-cup set of seed 0 slowed to L ~ 600")
     args = parser.parse_args()
     repeats = 1 if args.quick else args.repeats
     seeds = SEEDS[:2] if args.quick else SEEDS
@@ -290,6 +334,10 @@ def main() -> None:
             met = fastest <= TARGET_LONG_SECONDS and two["peak_gb"] <= TARGET_MEMORY_GB
             print(f"    target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
                   f"{_verdict(met)}")  # fmt: skip
+
+    if args.slowed_lab and not args.no_sim:
+        with tempfile.TemporaryDirectory() as folder:
+            slowed_lab(Path(folder))
 
     if args.ray:
         print("R = 16, L ~ 600 on a local Ray instance (one task per validating demonstration):")
