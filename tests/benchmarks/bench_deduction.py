@@ -197,10 +197,15 @@ def slowed_lab(folder: Path) -> None:
     print(f"lab people, same order, seed {SIM_SEEDS[0]}, slowed to L ~ {SLOWED_SAMPLES}:")
     for workers in (1, 2):
         figures = in_child({"file": str(path)}, 1, workers=workers)
-        met = figures["median_s"] <= TARGET_LONG_SECONDS and figures["peak_gb"] <= TARGET_MEMORY_GB
-        print(f"  {workers} worker{'s' if workers > 1 else ''}: " + _row(figures)
-              + f"  target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
-              + _verdict(met))
+        print(f"  {workers} worker{'s' if workers > 1 else ''}: " + _row(figures) + "  "
+              + long_target(figures["median_s"], figures["peak_gb"]))
+
+
+def long_target(seconds: float, peak_gb: float) -> str:
+    """The verdict on the long size's target: at most TARGET_LONG_SECONDS and
+    TARGET_MEMORY_GB."""
+    met = seconds <= TARGET_LONG_SECONDS and peak_gb <= TARGET_MEMORY_GB
+    return f"target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: {_verdict(met)}"
 
 
 def spread_summary(figures: list[dict]) -> str:
@@ -331,9 +336,7 @@ def main() -> None:
         print(f"    time(1 worker) / time(2 workers) = {one['median_s'] / two['median_s']:.2f}")
         if label == "long":
             fastest = min(one["median_s"], two["median_s"])
-            met = fastest <= TARGET_LONG_SECONDS and two["peak_gb"] <= TARGET_MEMORY_GB
-            print(f"    target {TARGET_LONG_SECONDS:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
-                  f"{_verdict(met)}")  # fmt: skip
+            print("    " + long_target(fastest, two["peak_gb"]))
 
     if args.slowed_lab and not args.no_sim:
         with tempfile.TemporaryDirectory() as folder:
