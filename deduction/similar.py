@@ -201,7 +201,9 @@ def similar_lockstep(
                     take_b = low_b < low_a
                     h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
                     back[i, step, u] = step_b if take_b else step_a
-                if step + 1 >= min_samples:  # a candidate: the column argmin, first on ties
+                if step + 1 >= min_samples and new_lo <= new_hi:  # a candidate: the column
+                    # argmin, first on ties (an empty range ends the pass: no argmin to read,
+                    # and new_lo may then be one past the row)
                     # the least value in four independent running minima (no chain through
                     # every cell), then the first cell that holds it: the scan's first minimum
                     m0 = m1 = m2 = m3 = h[q, i, new_lo]
