@@ -11,14 +11,19 @@ and velocity but frees its start (the best Hermite start for those samples) stop
 soon as accumulated error plus bound reaches the best found; the per-demonstration maximum is
 cut short the same way, and so is the bound itself (computed demonstration by demonstration, it
 stops once the least accumulated error of that end sample plus its running maximum reaches the
-best found). All only skip candidates that cannot be better: the optimum is exact.
+best found). All only skip candidates that cannot be better: the optimum is exact. The bound
+is a quadratic in the key's start pose and velocity whose coefficients depend on the move only
+(:func:`free_start_terms`, computed once per move), lowered by a margin far above its rounding;
+the exact errors try first the demonstration whose bound was the largest, the likeliest to end
+the maximum early (a maximum is the same in any order).
 
 The keys of one start sample are visited together, end sample by end sample (each key still
 sees the end samples in increasing order and keeps its own best, so every choice is the one of
 a key-by-key visit): keys that agree on one training demonstration's path indices have the
 same start pose and velocity for it (:func:`deduction.keys.shared_ends`), and the bound's terms
-for that demonstration and move are computed once for all of them. The hot loop calls no
-function with array arguments and takes no array views: in numba each costs reference-count
+for that demonstration and move are computed once for all of them (the terms the exact errors
+need, only for the keys the bound lets through). The loops over keys and predecessors call no
+function with array arguments and take no array views: in numba each costs reference-count
 updates (atomic), which cost more than the arithmetic here.
 """
 
@@ -32,46 +37,81 @@ from deduction.moves import move_error_rows
 NO_PREDECESSOR = -2  # the first delicate motion starts at sample 0: no move before it
 FROM_START = -1  # the first move, from (V[0], 0) at sample 0
 MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so no bound below
+MOVE_BOUND_MARGIN = 1e-9  # of c(l', n): the free-start bound is lowered by this, so that its
+# rounding never lifts it above an exact move error the program computes
+
+
+@njit(cache=True, nogil=True)
+def free_start_terms(b, c, gram, t0, t1, linear):
+    """The least error of the move ``t0 -> t1`` over its start pose and velocity, as a quadratic
+    in its end ``(p1, v1)``.
+
+    Minimising the move's quadratic form (:mod:`deduction.moves`) over ``x0 = (p0, v0)`` leaves
+    ``constant + Σ_k (s00 p1_k² + 2 s01 p1_k v1_k + s11 v1_k² - 2 (linear[k, 0] p1_k +
+    linear[k, 1] v1_k))`` with ``s = D - Bᵀ A⁻¹ B`` the Schur complement of the ``x0`` block
+    ``A`` of ``G(h)`` (``B`` its cross block, ``D`` the end block), ``linear_k = b_k[2:] - Bᵀ
+    A⁻¹ b_k[:2]`` and ``constant = c - Σ_k b_k[:2]ᵀ A⁻¹ b_k[:2]``, lowered by
+    ``MOVE_BOUND_MARGIN · c``. Fills ``linear`` (7, 2); returns ``(usable, s00, s01, s11,
+    constant)``, ``usable`` False when the move is too short for ``A`` to be invertible (the
+    bound is then 0).
+    """
+    h = t1 - t0
+    g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
+    g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
+    det = g00 * g11 - g01 * g01
+    usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g00 * g11
+    if not usable:
+        return False, 0.0, 0.0, 0.0, 0.0
+    ia00, ia01, ia11 = g11 / det, -g01 / det, g00 / det  # A⁻¹
+    m00, m01 = ia00 * g02 + ia01 * g12, ia00 * g03 + ia01 * g13  # A⁻¹ B
+    m10, m11 = ia01 * g02 + ia11 * g12, ia01 * g03 + ia11 * g13
+    s00 = gram[h, 2, 2] - (g02 * m00 + g12 * m10)
+    s01 = gram[h, 2, 3] - (g02 * m01 + g12 * m11)
+    s11 = gram[h, 3, 3] - (g03 * m01 + g13 * m11)
+    constant = c[t0, t1]
+    for k in range(7):
+        a0, a1 = b[t0, t1, k, 0], b[t0, t1, k, 1]
+        constant -= a0 * (ia00 * a0 + ia01 * a1) + a1 * (ia01 * a0 + ia11 * a1)
+        linear[k, 0] = b[t0, t1, k, 2] - (m00 * a0 + m10 * a1)
+        linear[k, 1] = b[t0, t1, k, 3] - (m01 * a0 + m11 * a1)
+    constant -= MOVE_BOUND_MARGIN * c[t0, t1]
+    return True, s00, s01, s11, constant
 
 
 @njit(cache=True, nogil=True)
 def _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best):
     """Max over demonstrations of the least move error with a free start pose and velocity.
 
-    The move ends at the key's pose and velocity ``p1, v1`` (R', 7). Fills, demonstration by
-    demonstration, ``side`` (R',) with the terms of ``(p1, v1)`` alone and ``g_side`` (R', 7, 2)
-    with their cross coefficients with ``(p0, v0)``, which the exact move errors of the
-    predecessors reuse. Returns as soon as ``so_far`` plus the running maximum reaches ``best``:
-    the predecessors' least accumulated error ``so_far`` cannot then win, the caller skips them
-    all, and the remaining demonstrations' terms are not needed. The full maximum (``best =
-    inf``) is the same whatever the order of the demonstrations. :func:`dynamic_program`
-    computes the same numbers inline (shared between keys), this is their reference form.
+    The move ends at the key's pose and velocity ``p1, v1`` (R', 7); each demonstration's
+    least error is :func:`free_start_terms`' quadratic. Fills ``side`` (R',) with the terms of
+    ``(p1, v1)`` alone in the exact move error and ``g_side`` (R', 7, 2) with their cross
+    coefficients with ``(p0, v0)``, which the exact move errors of the predecessors reuse.
+    Returns as soon as ``so_far`` plus the running maximum reaches ``best``: the predecessors'
+    least accumulated error ``so_far`` cannot then win, the caller skips them all (their terms
+    are then not all filled). The full maximum (``best = inf``) is the same whatever the order
+    of the demonstrations. :func:`dynamic_program` computes the same numbers inline (the
+    quadratic once per id and move, the side terms only for keys the bound lets through);
+    this is their reference form.
     """
-    h = t1 - t0
-    g = gram[h]
-    det = g[0, 0] * g[1, 1] - g[0, 1] * g[0, 1]
-    usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g[0, 0] * g[1, 1]
+    g = gram[t1 - t0]
+    linear = np.empty((7, 2))
+    usable, s00, s01, s11, constant = free_start_terms(b, c, gram, t0, t1, linear)
     bound = 0.0
     for i in range(side.shape[0]):
         own = 0.0  # the terms of (p1, v1) alone, and their cross coefficients with (p0, v0)
+        least = constant
         for k in range(7):
             x, v = p1[i, k], v1[i, k]
-            bk = b[t0, t1, k]
-            own += -2.0 * (x * bk[2] + v * bk[3])
+            own += -2.0 * (x * b[t0, t1, k, 2] + v * b[t0, t1, k, 3])
             own += g[2, 2] * x * x + 2.0 * g[2, 3] * x * v + g[3, 3] * v * v
             g_side[i, k, 0] = 2.0 * (g[0, 2] * x + g[0, 3] * v)
             g_side[i, k, 1] = 2.0 * (g[1, 2] * x + g[1, 3] * v)
+            least += x * (s00 * x + 2.0 * (s01 * v - linear[k, 0])) + v * (
+                s11 * v - 2.0 * linear[k, 1]
+            )
         side[i] = own
-        if not usable:
-            continue
-        fitted = 0.0
-        for k in range(7):
-            r0 = b[t0, t1, k, 0] - 0.5 * g_side[i, k, 0]
-            r1 = b[t0, t1, k, 1] - 0.5 * g_side[i, k, 1]
-            fitted += (g[1, 1] * r0 * r0 - 2.0 * g[0, 1] * r0 * r1 + g[0, 0] * r1 * r1) / det
-        value = c[t0, t1] + side[i] - fitted
-        if value > bound:
-            bound = value
+        if usable and least > bound:
+            bound = least
             if so_far + bound >= best:
                 return bound
     return bound
@@ -156,6 +196,8 @@ def dynamic_program(
     g_side = np.empty((n_shared, 7, 2))  # their cross coefficients with (p0, v0)
     least_error = np.empty(n_shared)  # the least move error over (p0, v0) (0: no bound)
     done_for = np.full(n_shared, -1, np.int64)  # the move (n · L + l') they hold, -1: none
+    sides_for = np.full(n_shared, -1, np.int64)  # the move side and g_side hold, -1: none
+    linear = np.empty((7, 2))  # the free-start bound's linear terms of one move
     rest = np.zeros((1, 7))
     start_poses = start_pose.reshape(-1, 7)  # row key · R' + i
     start_velocities = start_velocity.reshape(-1, 7)
@@ -197,44 +239,51 @@ def dynamic_program(
                 g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
                 g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
                 g22, g23, g33 = gram[h, 2, 2], gram[h, 2, 3], gram[h, 3, 3]
-                det = g00 * g11 - g01 * g01
-                usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g00 * g11
                 move = n * length + before
                 base = c[before, n]
+                terms_ready = False  # free_start_terms of this move, once a key needs them
+                usable, s00, s01, s11, constant = False, 0.0, 0.0, 0.0, 0.0
                 for key in range(first_key, last_key):
                     best = reach[key]
                     if least >= best:
                         continue
-                    # the free-start bound (_free_start_bound, same arithmetic), the terms of
-                    # each id computed once per move
+                    if not terms_ready:
+                        usable, s00, s01, s11, constant = free_start_terms(b, c, gram, before,
+                                                                           n, linear)
+                        terms_ready = True
                     move_bound = 0.0
-                    for i in range(n_training):
+                    hardest = 0  # the demonstration of the largest bound: tried first below
+                    if usable:
+                        for i in range(n_training):
+                            u = start_ends[key, i]
+                            if done_for[u] != move:
+                                value = constant
+                                for k in range(7):
+                                    x, v = shared_pose[u, k], shared_velocity[u, k]
+                                    value += x * (s00 * x + 2.0 * (s01 * v - linear[k, 0])) + v * (
+                                        s11 * v - 2.0 * linear[k, 1]
+                                    )
+                                least_error[u] = value
+                                done_for[u] = move
+                            if least_error[u] > move_bound:
+                                move_bound = least_error[u]
+                                hardest = i
+                                if least + move_bound >= best:
+                                    break
+                    if least + move_bound >= best:
+                        continue
+                    for i in range(n_training):  # the terms of (p1, v1) the exact errors use
                         u = start_ends[key, i]
-                        if done_for[u] != move:
+                        if sides_for[u] != move:
                             own = 0.0
-                            fitted = 0.0
                             for k in range(7):
                                 x, v = shared_pose[u, k], shared_velocity[u, k]
                                 own += -2.0 * (x * b[before, n, k, 2] + v * b[before, n, k, 3])
                                 own += g22 * x * x + 2.0 * g23 * x * v + g33 * v * v
-                                side_0 = 2.0 * (g02 * x + g03 * v)
-                                side_1 = 2.0 * (g12 * x + g13 * v)
-                                g_side[u, k, 0] = side_0
-                                g_side[u, k, 1] = side_1
-                                if usable:
-                                    r0 = b[before, n, k, 0] - 0.5 * side_0
-                                    r1 = b[before, n, k, 1] - 0.5 * side_1
-                                    fitted += (g11 * r0 * r0 - 2.0 * g01 * r0 * r1
-                                               + g00 * r1 * r1) / det  # fmt: skip
+                                g_side[u, k, 0] = 2.0 * (g02 * x + g03 * v)
+                                g_side[u, k, 1] = 2.0 * (g12 * x + g13 * v)
                             side[u] = own
-                            least_error[u] = base + own - fitted if usable else 0.0
-                            done_for[u] = move
-                        if least_error[u] > move_bound:
-                            move_bound = least_error[u]
-                            if least + move_bound >= best:
-                                break
-                    if least + move_bound >= best:
-                        continue
+                            sides_for[u] = move
                     chosen = predecessor[key]
                     for position in range(lo, hi):
                         end = order[position]
@@ -253,7 +302,8 @@ def dynamic_program(
                             end_terms_for[end] = n
                         worst = 0.0
                         beaten = False
-                        for i in range(n_training):
+                        for j in range(n_training):  # the hardest first, then the others
+                            i = hardest if j == 0 else (j - 1 if j - 1 < hardest else j)
                             u = start_ends[key, i]
                             value = base + end_terms[end, i] + side[u]
                             for k in range(7):
@@ -315,4 +365,3 @@ def last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, accu
         if so_far + worst <= bound:
             out[key] = so_far + worst
     return out
-

@@ -138,6 +138,9 @@ def setting_stats(splits: Sequence[SplitResult]) -> dict[str, Any]:
     }
 
 
+TIMED_WORKERS = 1  # threads of every timed deduction: a time must not depend on an idle core
+
+
 _warmed_up = False
 
 
@@ -155,9 +158,6 @@ def _warm_up() -> None:
              for k in range(2)]
     deduce(demos, workers=TIMED_WORKERS)
     _warmed_up = True
-
-
-TIMED_WORKERS = 1  # threads of every timed deduction: a time must not depend on an idle core
 
 
 def timed_deduce(demos: Sequence[Demonstration]):

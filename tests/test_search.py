@@ -7,7 +7,13 @@ import pytest
 from deduction.keys import end_keys, key_poses, shared_ends, start_keys
 from deduction.moves import gram_tables, moment_tables, move_error
 from deduction.preprocess import prepare
-from deduction.search import MIN_BOUND_SAMPLES, _free_start_bound, dynamic_program
+from deduction.search import (
+    MIN_BOUND_SAMPLES,
+    MOVE_BOUND_MARGIN,
+    _free_start_bound,
+    dynamic_program,
+    free_start_terms,
+)
 from deduction.validation import MoveTables, similar_for
 
 N_TRAINING = 3
@@ -49,7 +55,26 @@ def test_bound_is_the_maximum_of_the_least_free_start_errors(seed):
     t0, t1 = 3, 3 + MIN_BOUND_SAMPLES + 2 * seed
     value, _, _ = _bound(b, c, gram, t0, t1, p1, v1)
     wanted = max(_least_free_start(b, c, gram, t0, t1, p1[i], v1[i]) for i in range(N_TRAINING))
-    assert value == pytest.approx(wanted, rel=1e-9, abs=1e-12)
+    # lowered by the margin, which covers rounding: the least squares' value less margin · c
+    assert value == pytest.approx(wanted - MOVE_BOUND_MARGIN * c[t0, t1], rel=1e-9, abs=1e-12)
+    assert value < wanted
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_free_start_terms_give_the_least_error_of_each_end(seed):
+    # the quadratic in (p1, v1) is the least squares' least error, for any end
+    rng, _, b, c, gram, p1, v1 = _setup(seed)
+    t0, t1 = 2, 2 + MIN_BOUND_SAMPLES + 3 * seed
+    linear = np.empty((7, 2))
+    usable, s00, s01, s11, constant = free_start_terms(b, c, gram, t0, t1, linear)
+    assert usable
+    for i in range(N_TRAINING):
+        x, v = p1[i], v1[i]
+        value = constant + np.sum(s00 * x * x + 2 * s01 * x * v + s11 * v * v
+                                  - 2 * (linear[:, 0] * x + linear[:, 1] * v))  # fmt: skip
+        wanted = _least_free_start(b, c, gram, t0, t1, x, v) - MOVE_BOUND_MARGIN * c[t0, t1]
+        assert value == pytest.approx(wanted, rel=1e-9, abs=1e-12)
+    assert not free_start_terms(b, c, gram, t0, t0 + MIN_BOUND_SAMPLES - 1, linear)[0]
 
 
 @pytest.mark.parametrize("seed", range(5))
