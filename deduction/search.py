@@ -22,9 +22,10 @@ sees the end samples in increasing order and keeps its own best, so every choice
 a key-by-key visit): keys that agree on one training demonstration's path indices have the
 same start pose and velocity for it (:func:`deduction.keys.shared_ends`), and the bound's terms
 for that demonstration and move are computed once for all of them (the terms the exact errors
-need, only for the keys the bound lets through). The loops over keys and predecessors call no
-function with array arguments and take no array views: in numba each costs reference-count
-updates (atomic), which cost more than the arithmetic here.
+need, only for the keys the bound lets through). The loops over keys and predecessors take no
+array views and call no function with array arguments but :func:`free_start_terms`, once per
+move: in numba each costs reference-count updates (atomic), which cost more than the
+arithmetic here.
 """
 
 from __future__ import annotations
