@@ -178,3 +178,22 @@ def test_a_pass_s_walks_back_share_a_start_only_where_their_paths_meet():
                     same = (first[n, l], second[n, l]) == (first[n, l - 1], second[n, l - 1])
                     kept, rerouted = kept + same, rerouted + (not same)
     assert kept > 0 and rerouted > 0  # both ways of a walk were taken
+
+
+def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
+    # The only cell of column 1 within the bound is the path's last one, so column 2's range
+    # starts one past the row and is empty: the pass must end without reading there. Compiled
+    # with bounds checks (the cached kernel has none), a read past the row raises IndexError.
+    from numba import njit
+
+    checked = njit(boundscheck=True)(similar_lockstep.py_func)
+    path = np.array([[5.0] * 7, [4.0] * 7, [3.0] * 7, [0.0] * 7])  # only the last is near V[0]
+    validating = np.array([[0.0] * 7, [9.0] * 7, [9.0] * 7])
+    cost = squared_distances(path, validating)[None]
+    lengths = np.array([len(path)], np.int64)
+    limit = np.full(len(validating), len(validating), np.int64)
+    delicate = np.full((3, 3), np.inf)
+    indices = [np.full((1, 3, 3), -1, np.int32) for _ in range(4)]
+    checked(cost, lengths, 1, 1.0, limit, delicate, *indices)
+    assert delicate[0, 0] == 0.0 and indices[3][0, 0, 0] == 3  # V[0] on P[3]
+    assert limit[0] == 1  # V[0..1] is above the bound: the pass ended after one sample
