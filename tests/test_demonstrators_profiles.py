@@ -1,13 +1,12 @@
 """The people's profiles: tidy unchanged, lab varied within its constants, scale k."""
 
 import dataclasses
-import hashlib
-import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from deduction import load_demonstrations, load_metadata
+from deduction import load_demonstrations, load_metadata, save_demonstrations
 from sim.demonstrators import coffee, jam, pouring, redundant
 from sim.demonstrators.__main__ import main
 from sim.demonstrators.labels import actions, label_runs
@@ -25,41 +24,62 @@ from sim.demonstrators.profiles import (
 )
 from sim.demonstrators.tracker import artefacts
 
-# Digests of files written by the demonstrators before profiles existed (branch lab-people
-# forked at b74709a): poses, labels, objects and metadata but the new "profile" key.
-TIDY_DIGESTS = {
-    ("pouring", "--cups", "2", "--order", "same", "--count", "3", "--seed", "0"):
-        "62472f13ac09942b887e08edcc6bb50e",
-    ("pouring", "--cups", "4", "--order", "arbitrary", "--count", "3", "--seed", "1"):
-        "fd19f0cd20c73bbc41a6a77544c547e5",
-    ("coffee", "--task", "2", "--count", "2", "--seed", "0"): "91bd47f08ba124a42f71e3c7c413c652",
-    ("jam", "--count", "3", "--seed", "0"): "45ca774369b9f916438b9a6e642feed5",
-    ("redundant", "--mix", "2+1", "--count", "5", "--seed", "0"):
-        "2d7fc78a2c62e83bae6f75fe3ce02f27",
+# Files written by the tidy demonstrators (tests/data/tidy/), regenerated on numpy 2.4 / scipy
+# 1.17 from the poses that the first wave's md5 digests (branch lab-people, b74709a) pinned. They
+# are compared at a tolerance, since the last digits of float data move with library versions.
+TIDY_FILES = {
+    "pouring-2-same": ("pouring", "--cups", "2", "--order", "same", "--count", "3", "--seed", "0"),
+    "pouring-4-arbitrary":
+        ("pouring", "--cups", "4", "--order", "arbitrary", "--count", "3", "--seed", "1"),
+    "coffee-2": ("coffee", "--task", "2", "--count", "2", "--seed", "0"),
+    "jam": ("jam", "--count", "3", "--seed", "0"),
+    "redundant-2+1": ("redundant", "--mix", "2+1", "--count", "5", "--seed", "0"),
 }
+TIDY_DATA = Path(__file__).parent / "data" / "tidy"
+POSE_TOLERANCE = 1e-9  # m (and unit quaternion components): far above float noise, far below any change
 
 
-def _digest(path):
-    digest = hashlib.md5()
-    for demo in load_demonstrations(path):
-        digest.update(np.ascontiguousarray(demo.poses, dtype=np.float64).tobytes())
-        digest.update("|".join(map(str, demo.labels)).encode())
-        digest.update(json.dumps({k: list(v) for k, v in demo.objects.items()},
-                                 sort_keys=True).encode())
-    meta = {k: v for k, v in load_metadata(path).items() if k != "profile"}
-    digest.update(json.dumps(meta, sort_keys=True).encode())
-    return digest.hexdigest()
+def assert_same_demonstrations(path, reference):
+    """Poses and object poses within POSE_TOLERANCE, labels and metadata (but the profile) equal."""
+    made, expected = load_demonstrations(path), load_demonstrations(reference)
+    assert len(made) == len(expected)
+    for index, (demo, want) in enumerate(zip(made, expected, strict=True)):
+        assert demo.poses.shape == want.poses.shape, f"demonstration {index}"
+        np.testing.assert_allclose(demo.poses, want.poses, rtol=0, atol=POSE_TOLERANCE,
+                                   err_msg=f"demonstration {index}")
+        assert list(demo.labels) == list(want.labels), f"demonstration {index}"
+        assert list(demo.objects) == list(want.objects), f"demonstration {index}"
+        for name, pose in demo.objects.items():
+            np.testing.assert_allclose(pose, want.objects[name], rtol=0, atol=POSE_TOLERANCE,
+                                       err_msg=f"demonstration {index}, object {name}")
+        assert demo.rate == want.rate
+    meta, want_meta = (
+        {k: v for k, v in load_metadata(p).items() if k != "profile"} for p in (path, reference))
+    assert meta == want_meta
 
 
-@pytest.mark.parametrize("arguments", list(TIDY_DIGESTS))
-def test_tidy_files_are_unchanged(tmp_path, arguments):
+@pytest.mark.parametrize("name", list(TIDY_FILES))
+def test_tidy_files_are_unchanged(tmp_path, name):
     out = tmp_path / "tidy.npz"
-    assert main([*arguments, "--profile", "tidy", "--out", str(out)]) == 0
-    assert _digest(out) == TIDY_DIGESTS[arguments]
+    assert main([*TIDY_FILES[name], "--profile", "tidy", "--out", str(out)]) == 0
+    assert_same_demonstrations(out, TIDY_DATA / f"{name}.npz")
     assert load_metadata(out)["profile"] == "tidy"
     default = tmp_path / "default.npz"
-    assert main([*arguments, "--out", str(default)]) == 0
+    assert main([*TIDY_FILES[name], "--out", str(default)]) == 0
     assert default.read_bytes() == out.read_bytes()
+
+
+def test_a_changed_pose_fails_the_regression(tmp_path):
+    """The tolerance guards: a pose moved by 1e-6 m is caught."""
+    reference = TIDY_DATA / "jam.npz"
+    demos = load_demonstrations(reference)
+    moved = demos[1].poses.copy()
+    moved[5, 0] += 1e-6
+    demos[1] = dataclasses.replace(demos[1], poses=moved)
+    out = tmp_path / "moved.npz"
+    save_demonstrations(out, demos, metadata=load_metadata(reference))
+    with pytest.raises(AssertionError, match="demonstration 1"):
+        assert_same_demonstrations(out, reference)
 
 
 def test_lab_files_name_their_profile_and_repeat_with_the_seed(tmp_path):
