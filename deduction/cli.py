@@ -10,6 +10,7 @@ import os
 import sys
 from collections.abc import Sequence
 
+from deduction import console
 from deduction.commands.arguments import (
     DEDUCE_DESCRIPTION,
     DEMONSTRATION_SUFFIXES,
@@ -48,7 +49,12 @@ __all__ = [
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    console.configure_logging(console.verbosity_level(arguments))
+    try:
+        args = build_parser().parse_args(arguments)
+    except SystemExit as stop:  # --help, or a bad argument already reported in one line
+        return stop.code if isinstance(stop.code, int) else EXIT_BAD_INPUT
     debug = args.debug or os.environ.get("TOOL_HANDLING_DEBUG", "") not in ("", "0")
     try:
         return run_deduce(args) if args.command == "deduce" else run_generate(args)

@@ -153,7 +153,7 @@ class Precedence:
         lines.append(f"free pairs (seen both ways): {len(free)} of "
                      f"{len(self.events) * (len(self.events) - 1) // 2}")
         if self.weak:
-            lines.append("weak matches left out (demonstration, event): "
+            lines.append("weak matches left out (input demonstration, event of V*; from 0): "
                          + ", ".join(f"({d}, {e})" for d, e in self.weak))
         return "\n".join(lines)
 

@@ -100,3 +100,29 @@ def _interactive_stderr() -> bool:
         return sys.stderr.isatty()
     except (AttributeError, ValueError):
         return False
+
+
+class CompileTimer:
+    """Seconds numba spends compiling (or loading cached machine code) inside a ``with`` block.
+
+    The first deduction in a process compiles the kernels (seconds on a fresh machine, less
+    from numba's cache): a time reported for the search subtracts :attr:`seconds`. Counted
+    through numba's ``numba:compile`` events, the outermost of nested compilations only.
+    """
+
+    def __init__(self) -> None:
+        self.seconds = 0.0
+        self._timer = None
+
+    def _add(self, seconds: float) -> None:
+        self.seconds += seconds
+
+    def __enter__(self) -> CompileTimer:
+        from numba.core.event import install_timer
+
+        self._timer = install_timer("numba:compile", self._add)
+        self._timer.__enter__()
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        self._timer.__exit__(*exc_info)

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import logging
 from collections.abc import Sequence
+from pathlib import Path
 
 from experiments import catalog, registry
 from experiments.executors import DEFAULT_WORKERS, make_executor
 from experiments.runner import DEFAULT_RESULTS, RunRecord, run_all, run_experiment
 from sim import cli_errors, extras
+
+log = logging.getLogger(__name__)
 
 QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
 # The quickstart shows the pipeline working with the first wave's tidy people. With lab people
@@ -17,6 +21,7 @@ QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did no
 # generated trajectory carries that distortion into the new places, so the pours miss (111
 # granules spilled). The same lab people without the field succeed (README, "On the robot").
 QUICKSTART_PROFILE = "tidy"
+QUICKSTART_OUT = Path("runs") / "quickstart"  # relative to the working directory
 
 
 def _executor_options(parser: argparse.ArgumentParser) -> None:
@@ -53,8 +58,9 @@ def build_parser() -> argparse.ArgumentParser:
     _executor_options(check)
     quick = commands.add_parser("quickstart", help="demonstrate, deduce, generate, execute")
     quick.add_argument("--seed", type=cli_errors.seed, default=0)
-    quick.add_argument("--out", type=cli_errors.output_folder,
-                       default=DEFAULT_RESULTS / "quickstart")
+    quick.add_argument("--out", type=cli_errors.output_folder, default=QUICKSTART_OUT,
+                       help=f"folder for its files (default {QUICKSTART_OUT}, which git "
+                       "ignores; results/ changes only through run, all and check)")
     quick.add_argument("--no-video", action="store_true", help="skip the video")
     quick.add_argument("--profile", choices=("tidy", "lab"), default=QUICKSTART_PROFILE,
                        help=f"the virtual people (default {QUICKSTART_PROFILE}; the experiments "
@@ -64,13 +70,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _print_record(record: RunRecord) -> None:
     if record.skipped:
-        print(f"{record.name}: complete in {record.folder}, skipped (--force reruns it)")
+        log.info(f"{record.name}: complete in {record.folder}, skipped (--force reruns it)")
         return
-    print(f"{record.name}: {record.tasks_run} tasks run, {record.tasks_cached} from the "
-          f"cache, {record.seconds:.1f} s -> {record.folder}")
+    log.info(f"{record.name}: {record.tasks_run} tasks run, {record.tasks_cached} from the "
+             f"cache, {record.seconds:.1f} s -> {record.folder}")
     if record.outcome is not None:
         for key, value in record.outcome.summary.items():
-            print(f"  {key}: {value}")
+            log.info(f"  {key}: {value}")
 
 
 def _check_arguments(args: argparse.Namespace) -> None:
@@ -128,9 +134,9 @@ def _main(argv: Sequence[str]) -> int:
 
         reports = check(args.names or None, root=args.out, executor=executor, progress=progress)
         for report in reports:
-            print(f"{report.name}: {report.status} ({report.detail})")
+            log.info(f"{report.name}: {report.status} ({report.detail})")
             for mismatch in report.mismatches:
-                print(f"  {mismatch}")
+                log.info(f"  {mismatch}")
         return 1 if any(r.status == "fail" for r in reports) else 0
     finally:
         executor.close()

@@ -33,6 +33,7 @@ def execute_generated(
     delicate: Sequence[tuple[int, int]] | None = None,
     events: Sequence[tuple[int, int, str]] | None = None,
     profile: str | Profile | None = None,
+    progress: bool = False,
 ) -> dict[str, Any]:
     """Run ``trajectory`` on the robot with ``sim.task.replay.execute_and_score`` and score it.
 
@@ -47,7 +48,8 @@ def execute_generated(
     (None: ``experiments.demos.DEFAULT_PROFILE``) and as everything learned from them is: the
     lab's map of its tracker's field distortion turns it into world poses before the robot
     is commanded (``sim.demonstrators.tracker.world_from_tracker``), the same for every
-    trajectory, a person's own, ours and the baselines'.
+    trajectory, a person's own, ours and the baselines'. ``progress`` reports the execution
+    (a bar on a terminal, a line now and then in a log).
     """
     from experiments.demos import DEFAULT_PROFILE
     from sim.demonstrators.profiles import profile_of
@@ -57,7 +59,8 @@ def execute_generated(
     trajectory = world_from_tracker(trajectory, profile_of(profile or DEFAULT_PROFILE))
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
-                                    video=video, delicate=delicate, events=events)
+                                    video=video, delicate=delicate, events=events,
+                                    progress=progress)
     except (ValueError, RuntimeError) as error:
         return {"task": task, "success": False, "reason": f"not executable: {error}"}
     record = outcome.as_dict()

@@ -95,7 +95,7 @@ def intentions_figure(
         ax.set_ylabel(_UNITS[quantity], fontsize=7)
         ax.tick_params(labelsize=7)
         mark = " (optimal)" if index == validating else ""
-        ax.set_title(f"demonstration {index + 1}{mark}", fontsize=8, loc="left")
+        ax.set_title(f"demonstration {index}{mark}", fontsize=8, loc="left")
     axes[-1, 0].set_xlabel("time (s)")
     names = sorted({obj for events in motion_indices for *_, obj in events})
     handles = [plt.Rectangle((0, 0), 1, 1, color=colour(n), alpha=0.45) for n in names]

@@ -166,11 +166,13 @@ def timed_deduce(demos: Sequence[Demonstration]):
     which would make the times (and Fig. 4.9's exponents) depend on what else the machine
     did; the result itself is the same either way."""
     from deduction import deduce
+    from deduction.progress import CompileTimer
 
     _warm_up()
     began = time.perf_counter()
-    result = deduce(list(demos), workers=TIMED_WORKERS)
-    return result, time.perf_counter() - began
+    with CompileTimer() as compiling:  # what the warm-up left to compile is not timed either
+        result = deduce(list(demos), workers=TIMED_WORKERS)
+    return result, time.perf_counter() - began - compiling.seconds
 
 
 def generate_for(result: object, demo: Demonstration) -> np.ndarray:

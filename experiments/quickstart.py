@@ -15,6 +15,7 @@ it lists only the files it wrote.
 from __future__ import annotations
 
 import json
+import logging
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +25,8 @@ import numpy as np
 from experiments.analysis import acting_events, expected_derived_order
 from experiments.tasks import derived_seed
 from sim import extras
+
+log = logging.getLogger(__name__)
 
 _TRAINING = 4  # demonstrations: enough for a clean 2-cup deduction in a few seconds
 _CUPS, _ORDER = 2, "same"
@@ -61,72 +64,74 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
     if video and not extras.available("video"):
         extras.warn_missing("video", f"the quickstart writes no {out / 'quickstart.mp4'}")
         video = False
-    print(f"1. Demonstrating: a virtual person ({profile} profile) pours from vessel A into B, "
+    log.info(f"1. Demonstrating: a virtual person ({profile} profile) pours from vessel A into B, "
           f"then C, {_TRAINING} times,")
-    print("   each time with the vessels placed anew (FASTRAK-like tracker, 30 Hz).")
+    log.info("   each time with the vessels placed anew (FASTRAK-like tracker, 30 Hz).")
     training = demos.pouring(_CUPS, _ORDER, _TRAINING, derived_seed(seed, "quickstart demos"),
                              profile=profile)
     human = demos.pouring(_CUPS, _ORDER, 1, derived_seed(seed, "quickstart new place"),
                           profile=profile)[0]
     setting = list(training) + [human]
-    print(f"   lengths {[d.length for d in training]} samples "
+    log.info(f"   lengths {[d.length for d in training]} samples "
           f"({', '.join(f'{d.duration:.1f}' for d in training)} s)")
 
-    print("2. Deducing the intention (exact search, docs/method.md) ...")
+    log.info("2. Deducing the intention (exact search, docs/method.md) ...")
     split = evaluate_split(setting, tuple(range(_TRAINING)), (_TRAINING,), match_order=False,
                            keep_deduction=True)
     validating = setting[split.validating]
-    print(f"   {split.deduce_seconds:.1f} s; the best validating demonstration is "
-          f"{split.validating + 1} (E*/L = {split.score:.4f})")
+    log.info(f"   {split.deduce_seconds:.2f} s (numba's compilation excluded); the best "
+             f"validating demonstration V* is demonstration {split.validating} (numbered from "
+             f"0): E*/L, its least summed squared error per sample, is {split.score:.4f}")
     from deduction import Segment
 
     events = acting_events([Segment(*e) for e in split.events], validating.labels)
     for event in events:
         action = _event_action(validating.labels, event.start, event.end)
-        print(f"   - {action} on {event.obj}: samples {event.start}..{event.end} "
+        log.info(f"   - {action} on {event.obj}: samples {event.start}..{event.end} "
               f"({event.start / validating.rate:.2f}-{event.end / validating.rate:.2f} s)")
     expected = expected_derived_order(validating.labels)
-    print(f"   intention found: {' then '.join(split.order) or 'nothing'} "
+    log.info(f"   intention found: {' then '.join(split.order) or 'nothing'} "
           f"({'correct' if split.correct else 'WRONG: expected ' + ' then '.join(expected)})")
 
-    print("3. Generating for a new environment:")
+    log.info("3. Generating for a new environment:")
     for name, (x, y, _, _) in human.objects.items():
-        print(f"   vessel {name} at x={x:+.3f} y={y:+.3f} m")
+        log.info(f"   vessel {name} at x={x:+.3f} y={y:+.3f} m")
     trajectory = split.example
-    print(f"   {len(trajectory)} samples ({(len(trajectory) - 1) / human.rate:.2f} s); DTW "
+    log.info(f"   {len(trajectory)} samples ({(len(trajectory) - 1) / human.rate:.2f} s); DTW "
           f"position error against a person doing it there: {split.errors[0]:.3f} m")
 
     plan = _print_precedence(split.deduction, human)
 
-    print("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
+    log.info("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
     targets = intended_targets("pouring", human)
     video_path = out / "quickstart.mp4" if video else None
     delicate = [(start, end) for start, end, _ in split.segments]
-    print("   (the moves between the delicate motions lifted over vessels in their way)")
+    log.info("   (the moves between the delicate motions lifted over vessels in their way)")
     from sim.task.captions import segment_events
 
     record = execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
                                np.random.default_rng(derived_seed(seed, "quickstart granules")),
                                video=video_path, delicate=delicate,
-                               events=segment_events("pouring", split.events), profile=profile)
+                               events=segment_events("pouring", split.events), profile=profile,
+                               progress=True)
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
-        print("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")
+        log.info("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")
     if video_path is not None and record.get("execution", {}).get("video") is None:
-        print("   (no video: see the warning above)")
+        log.info("   (no video: see the warning above)")
         video_path = None
     received = record.get("received", {})
-    print(f"   granules received: {json.dumps(received)}; spilled {record.get('spilled', '?')}")
-    print(f"   TASK {'SUCCEEDED' if record['success'] else 'FAILED'}"
+    log.info(f"   granules received: {json.dumps(received)}; spilled {record.get('spilled', '?')}")
+    log.info(f"   TASK {'SUCCEEDED' if record['success'] else 'FAILED'}"
           + ("" if record["success"] else f": {record['reason']}"))
     if plan is not None:
-        print(f"   the planned order {list(plan.order)} ...")
+        log.info(f"   the planned order {list(plan.order)} ...")
         planned = execute_generated("pouring", dict(human.objects), plan.trajectory.poses,
                                     human.rate, targets,
                                     np.random.default_rng(derived_seed(seed, "quickstart plan")),
                                     delicate=[(s.start, s.end) for s in plan.trajectory.segments],
-                                    profile=profile)
-        print(f"   granules received: {json.dumps(planned.get('received', {}))}; TASK "
+                                    profile=profile, progress=True)
+        log.info(f"   granules received: {json.dumps(planned.get('received', {}))}; TASK "
               f"{'SUCCEEDED' if planned['success'] else 'FAILED: ' + planned['reason']}")
 
     files = ["demonstrations.npz", "intentions.png", "generated-vs-human.png", "outcome.json"]
@@ -149,7 +154,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tid
     atomic_write_text(out / "outcome.json", json.dumps(summary, indent=2, default=str) + "\n")
     if video_path is not None:
         files.append(video_path.name)
-    print(f"5. Wrote {', '.join(files)} to {out}")
+    log.info(f"5. Wrote {', '.join(files)} to {out}")
     return QuickstartResult(split.correct, bool(record["success"]), split.errors[0], out,
                             tuple(files))
 
@@ -158,10 +163,10 @@ def _print_precedence(result, human):
     """Print the learned precedence and the planned order; the plan when it differs from V*'s."""
     from deduction import plan_order
 
-    print("   learned precedence of V*'s events (deduction.precedence):")
-    print("\n".join("     " + line for line in str(result.precedence).splitlines()))
+    log.info("   learned precedence of V*'s events (deduction.precedence):")
+    log.info("\n".join("     " + line for line in str(result.precedence).splitlines()))
     plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1])
-    print(f"   shortest allowed order {list(plan.order)}: tool path {plan.path_length:.3f} m "
+    log.info(f"   shortest allowed order {list(plan.order)}: tool path {plan.path_length:.3f} m "
           f"(V*'s order {plan.validating_path_length:.3f} m)")
     return plan if plan.order != tuple(range(len(result.events))) else None
 

@@ -5,7 +5,8 @@ Layout of ``<root>/<experiment>/``::
     table.csv      the table, full precision (what ``check`` compares)
     table.md       the same table for reading, with the notes
     <figure>.png   figures
-    config.json    written last: config, seed, size, package versions, task digests, files
+    config.json    written last: config, seed, size, package versions (and how they compare
+                   with the lock file constraints.txt), task digests, files
     _partial/      one pickle per finished task, keyed by the code fingerprint and the task
                    digest (gitignored): resume
 
@@ -158,15 +159,43 @@ def table_markdown(table: Table, title: str, notes: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
-def package_versions() -> dict[str, str]:
-    """Versions of Python and of the packages that shape the results."""
+def package_versions(lock: Mapping[str, str] | None = None) -> dict[str, str]:
+    """Versions of Python, of the packages that shape the results and of every package the
+    lock file names (``lock``, from :func:`locked_versions`)."""
     versions = {"python": platform.python_version()}
-    for name in _PACKAGES:
+    for name in sorted({*_PACKAGES, *(lock or {})}):
         try:
             versions[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
             versions[name] = "not installed"
     return versions
+
+
+def locked_versions(path: Path) -> dict[str, str]:
+    """``{name: version}`` of a pip constraints file's ``name==version`` lines (names in
+    lower case, ``_`` as ``-``); comments, blank lines and environment markers are skipped."""
+    locked = {}
+    for number, line in enumerate(path.read_text().splitlines(), start=1):
+        line = line.split("#", 1)[0].split(";", 1)[0].strip()
+        if not line:
+            continue
+        name, separator, version = line.partition("==")
+        if not separator or not version.strip():
+            raise ValueError(f"{path}, line {number}: not name==version: {line!r}")
+        locked[name.strip().lower().replace("_", "-")] = version.strip()
+    return locked
+
+
+def lock_report(path: Path) -> dict[str, Any]:
+    """How the installed packages compare with the lock file at ``path``: its name, whether
+    every locked package is installed at its locked version, and the differences."""
+    if not path.is_file():
+        return {"file": path.name, "matches": False, "missing": True}
+    locked = locked_versions(path)
+    installed = package_versions(locked)
+    differences = {name: {"locked": version, "installed": installed[name]}
+                   for name, version in sorted(locked.items()) if installed[name] != version}
+    return {"file": path.name, "matches": not differences, "differences": differences}
 
 
 def git_commit(folder: Path) -> str:

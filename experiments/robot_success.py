@@ -32,8 +32,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
+from deduction.console import with_progress
 from experiments import demos
 from experiments.analysis import derived_order, expected_derived_order
 from experiments.demos import COFFEE_FIXED_JARS, setting_demos, setting_seed, task_of
@@ -131,7 +131,7 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
     motions = params.get("motions", "own")
     runs = []
     humans = setting_demos(setting, params["environments"], params["environment_seed"])
-    for human in tqdm(humans, desc=setting, leave=False, disable=len(humans) < 3):
+    for human in with_progress(humans, desc=setting, enabled=len(humans) >= 3):
         targets = intended_targets(task, human)
         record = _run_order(task, result, human, targets, None, motions, rng)
         record["human_order"] = list(expected_derived_order(human.labels, background))

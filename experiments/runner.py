@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
+from deduction.console import with_progress
 from experiments import catalog
 from experiments.demos import DEFAULT_PROFILE
 from experiments.executors import Executor, LocalExecutor
@@ -23,6 +23,8 @@ from experiments.results import (
     code_fingerprint,
     config_json,
     git_commit,
+    lock_report,
+    locked_versions,
     package_versions,
     read_config,
     remove_stale_temporaries,
@@ -31,8 +33,12 @@ from experiments.results import (
 from experiments.tasks import Task, TaskResult
 from sim import extras
 
+log = logging.getLogger(__name__)
+
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_RESULTS = PROJECT_ROOT / "results"
+# the exact versions the committed results were made with (pip install -c constraints.txt)
+LOCK_FILE = PROJECT_ROOT / "constraints.txt"
 QUICK_SUBDIR = "_quick"  # quick runs never overwrite the committed full-size results
 
 
@@ -110,19 +116,17 @@ def run_experiment(
     executor = executor or LocalExecutor()
     began = time.perf_counter()
     by_key = {t.key: t for t in pending}
-    bar = tqdm(total=len(tasks), initial=len(tasks) - len(pending), desc=name, unit="task",
-               disable=not progress, leave=False)
-    try:
-        for result in executor.map(pending, serial=experiment.serial):
-            _store(cache, by_key[result.key], result)
-            values[result.key], seconds[result.key] = result.value, result.seconds
-            bar.update(1)
-    finally:
-        bar.close()
+    if progress and len(pending) < len(tasks):
+        log.info(f"{name}: {len(tasks) - len(pending)} of {len(tasks)} tasks from the cache")
+    for result in with_progress(executor.map(pending, serial=experiment.serial), total=len(pending),
+                        desc=f"{name} tasks", enabled=progress, logger=log):
+        _store(cache, by_key[result.key], result)
+        values[result.key], seconds[result.key] = result.value, result.seconds
     # in task order, not in the order workers finished: a reducer that iterates the mapping
     # (baselines_report.records pools splits so) must give the same table every run
     values = {task.key: values[task.key] for task in tasks}
     outcome = experiment.reduce(config, values)
+    locked = locked_versions(LOCK_FILE) if LOCK_FILE.is_file() else {}
     provenance = {
         "experiment": name,
         "summary_line": experiment.summary,
@@ -132,7 +136,8 @@ def run_experiment(
         "config_digest": config_digest(experiment, quick),
         "code_fingerprint": code,
         "executor": executor.name,
-        "versions": package_versions(),
+        "versions": package_versions(locked),
+        "lock": lock_report(LOCK_FILE),
         "git_commit": commit,
         "tasks": {t.key: {"digest": t.digest, "seconds": round(seconds[t.key], 4)}
                   for t in tasks},

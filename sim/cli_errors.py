@@ -10,6 +10,8 @@
 - A failure that is not the user's input (a bug, a crashed worker) ends with exit status 1,
   also in one line, which says how to get the traceback.
 - Warnings (a missing optional extra) print as one ``warning: ...`` line each.
+- ``-q``/``--quiet`` and ``-v``/``--verbose`` set how much the command logs
+  (:mod:`deduction.console`): the log goes to standard output, progress bars only to a terminal.
 
 Use::
 
@@ -29,6 +31,8 @@ import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn, TypeVar
+
+from deduction import console
 
 T = TypeVar("T")
 
@@ -59,6 +63,7 @@ class ArgumentParser(argparse.ArgumentParser):
         if not any(a.dest == "debug" for a in self._actions):
             self.add_argument(DEBUG_FLAG, action="store_true",
                               help=f"show tracebacks (or set {DEBUG_VARIABLE}=1)")
+        console.add_verbosity_flags(self)
 
     def error(self, message: str) -> NoReturn:
         """Print ``error: message (see PROG --help)`` and exit 2."""
@@ -81,6 +86,7 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None = None, *,
     arguments = list(sys.argv[1:] if argv is None else argv)
     debug = debug_requested(arguments)
     arguments = [a for a in arguments if a != DEBUG_FLAG]
+    console.configure_logging(console.verbosity_level(arguments))
     formatwarning = warnings.formatwarning
     if not debug:  # warnings as one "warning: ..." line too, without the source line
         warnings.formatwarning = _one_line_warning

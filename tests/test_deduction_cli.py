@@ -75,8 +75,8 @@ def test_deduce_prints_the_validating_demonstration_events_and_error(pour_file, 
     for event in result.events:
         assert f"{event.start / result.rate:8.2f} s - {event.end / result.rate:8.2f} s" in out
         assert f"samples {event.start}..{event.end}" in out
-    assert "R = 3 demonstrations" in err and "L = " in err and "S = 5 objects" in err
-    assert "deduced in" in err
+    assert "R = 3 demonstrations" in out and "L = " in out and "S = 5 objects" in out
+    assert "deduced in" in out and "compiling" in out
 
 
 def test_csv_files_resampled_give_the_deduction_of_the_resampled(tmp_path, capsys):
@@ -172,10 +172,8 @@ def test_output_names_are_checked_before_any_work(pour_file, tmp_path, capsys):
 def test_a_bad_start_exits_2_naming_the_option(deduced, tmp_path, capsys, start):
     _, folder, _ = deduced
     new = _objects_csv(tmp_path / "new.csv", {"B": (0.3, 0.1, 0.0, 0.0)})
-    with pytest.raises(SystemExit) as caught:
-        main(["generate", str(folder / "r.json"), "--objects", str(new), "--start", start,
-              "--end", REST, "--out", str(tmp_path / "t.csv")])
-    assert caught.value.code == 2
+    assert main(["generate", str(folder / "r.json"), "--objects", str(new), "--start", start,
+                 "--end", REST, "--out", str(tmp_path / "t.csv")]) == 2
     line = _one_error_line(capsys.readouterr().err)
     assert "argument --start" in line and ("norm" in line or repr(start) in line)
     assert not (tmp_path / "t.csv").exists()

@@ -28,7 +28,7 @@ def test_same_seed_gives_an_identical_file(tmp_path):
 
 
 @pytest.mark.parametrize("arguments, task, targets", [
-    (["coffee", "--task", "2"], "coffee", ["B"]),
+    (["coffee", "--coffee-task", "2"], "coffee", ["B"]),
     (["redundant", "--mix", "1+1"], "pouring", ["B", "C"]),
 ])
 def test_other_settings(tmp_path, arguments, task, targets):

@@ -45,7 +45,7 @@ CASES = [
     (["pouring", "--cups", "5", "--order", "same", "--out", OUT], "--cups"),
     (["pouring", "--cups", "2", "--order", "backwards", "--out", OUT], "--order"),
     (["pouring", "--cups", "2", "--out", OUT], "--order"),
-    (["coffee", "--task", "3", "--out", OUT], "--task"),
+    (["coffee", "--coffee-task", "3", "--out", OUT], "--coffee-task"),
     (["redundant", "--mix", "9+9", "--out", OUT], "--mix"),
     (["jam", "--count", "1"], "--out"),
     (["plot", "{root}/missing.npz", "--out", PNG], "missing.npz"),

@@ -31,12 +31,13 @@ TIDY_FILES = {
     "pouring-2-same": ("pouring", "--cups", "2", "--order", "same", "--count", "3", "--seed", "0"),
     "pouring-4-arbitrary":
         ("pouring", "--cups", "4", "--order", "arbitrary", "--count", "3", "--seed", "1"),
-    "coffee-2": ("coffee", "--task", "2", "--count", "2", "--seed", "0"),
+    "coffee-2": ("coffee", "--coffee-task", "2", "--count", "2", "--seed", "0"),
     "jam": ("jam", "--count", "3", "--seed", "0"),
     "redundant-2+1": ("redundant", "--mix", "2+1", "--count", "5", "--seed", "0"),
 }
 TIDY_DATA = Path(__file__).parent / "data" / "tidy"
-POSE_TOLERANCE = 1e-9  # m (and unit quaternion components): far above float noise, far below any change
+# m (and unit quaternion components): far above float noise, far below any change of motion
+POSE_TOLERANCE = 1e-9
 
 
 def assert_same_demonstrations(path, reference):

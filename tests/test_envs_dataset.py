@@ -67,12 +67,12 @@ def test_an_existing_or_malformed_name_is_refused_before_any_work(recorded, monk
                                                                   capsys) -> None:
     folder = recorded[0]
     monkeypatch.setenv("MINARI_DATASETS_PATH", str(folder))
-    assert datasets.main(["jam", "--episodes", "1", "--name", NAME]) == 2
+    assert datasets.main(["jam", "--count", "1", "--name", NAME]) == 2
     assert "already exists" in capsys.readouterr().err
-    assert datasets.main(["jam", "--episodes", "1", "--name", "no version!"]) == 2
+    assert datasets.main(["jam", "--count", "1", "--name", "no version!"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1
-    assert datasets.main(["jam", "--episodes", "0", "--name", "x/y-v0"]) == 2
+    assert datasets.main(["jam", "--count", "0", "--name", "x/y-v0"]) == 2
 
 
 def test_default_names_say_the_variant_and_policy() -> None:
@@ -101,6 +101,6 @@ def test_without_the_datasets_extra_one_line_naming_it(capsys, monkeypatch) -> N
     from sim.envs import dataset
 
     hide(monkeypatch, "minari")
-    assert dataset.main(["jam", "--episodes", "1"]) == 2
+    assert dataset.main(["jam", "--count", "1"]) == 2
     line = capsys.readouterr().err.strip()
     assert line.startswith("error: python -m sim.envs.dataset") and "'datasets' extra" in line

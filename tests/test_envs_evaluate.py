@@ -34,7 +34,7 @@ def test_every_environment_has_its_fixed_named_table() -> None:
 
 def test_an_evaluation_reports_success_interval_and_return(tmp_path: Path, capsys) -> None:
     out = tmp_path / "report.json"
-    status = evaluate.main(["jam", "--policy", "people", "--episodes", "2", "--json", str(out)])
+    status = evaluate.main(["jam", "--policy", "people", "--count", "2", "--json", str(out)])
     printed = capsys.readouterr().out
     assert status == 0
     report = json.loads(out.read_text())
@@ -53,8 +53,8 @@ def test_a_callable_policy_and_bad_input(capsys) -> None:
                                max_steps=3, env_kwargs={"granules_per_jar": 0}, progress=False)
     assert report.successes == 0 and report.results[0].steps == 3
     assert report.interval[0] == 0.0 and 0.7 < report.interval[1] < 0.8
-    assert evaluate.main(["jam", "--episodes", "101"]) == 2
+    assert evaluate.main(["jam", "--count", "101"]) == 2
     assert "from 1 to 100" in capsys.readouterr().err
-    assert evaluate.main(["jam", "--policy", "nope:f", "--episodes", "1"]) == 2
+    assert evaluate.main(["jam", "--policy", "nope:f", "--count", "1"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: policy 'nope:f'") and err.count("\n") == 1

@@ -11,6 +11,8 @@ from experiments.results import (
     atomic_write,
     atomic_write_text,
     code_fingerprint,
+    lock_report,
+    locked_versions,
     package_versions,
     read_config,
     read_table_csv,
@@ -98,3 +100,45 @@ def test_config_json_is_written_last_and_lists_the_files(tmp_path: Path):
 def test_package_versions_name_the_simulator():
     versions = package_versions()
     assert versions["mujoco"] == "4.0.1" and "python" in versions
+
+
+def test_lock_file_lines_parse_and_bad_lines_are_named(tmp_path: Path):
+    lock = tmp_path / "constraints.txt"
+    lock.write_text("# made by pip freeze\nNumPy==2.4.6\nimageio_ffmpeg==0.6.0 ; python_version>'3'"
+                    "\n\nscipy==1.17.1  # rotations\n")
+    assert locked_versions(lock) == {"numpy": "2.4.6", "imageio-ffmpeg": "0.6.0",
+                                     "scipy": "1.17.1"}
+    lock.write_text("numpy==2.4.6\nscipy>=1.14\n")
+    with pytest.raises(ValueError, match="line 2"):
+        locked_versions(lock)
+
+
+def test_lock_report_names_each_difference(tmp_path: Path):
+    from importlib import metadata
+
+    lock = tmp_path / "constraints.txt"
+    numpy_version = metadata.version("numpy")
+    lock.write_text(f"numpy=={numpy_version}\npytest==0.0.1\nno-such-package-here==1.0\n")
+    report = lock_report(lock)
+    assert report["matches"] is False
+    assert set(report["differences"]) == {"pytest", "no-such-package-here"}
+    assert report["differences"]["no-such-package-here"]["installed"] == "not installed"
+    lock.write_text(f"numpy=={numpy_version}\n")
+    assert lock_report(lock) == {"file": "constraints.txt", "matches": True, "differences": {}}
+    assert lock_report(tmp_path / "absent.txt")["missing"] is True
+
+
+def test_the_repository_lock_pins_every_dependency():
+    """constraints.txt names an exact version of every package pyproject.toml depends on."""
+    import re
+    import tomllib
+
+    root = Path(__file__).resolve().parents[1]
+    project = tomllib.loads((root / "pyproject.toml").read_text())["project"]
+    wanted = list(project["dependencies"])
+    for extra in project["optional-dependencies"].values():
+        wanted += extra
+    names = {re.split(r"[\[<>=!~ ;]", spec, maxsplit=1)[0].lower().replace("_", "-")
+             for spec in wanted}
+    locked = locked_versions(root / "constraints.txt")
+    assert names - set(locked) == set(), "constraints.txt misses these"

@@ -50,3 +50,20 @@ def test_bar_only_when_asked_or_interactive():
     tracker.step(2)
     tracker.finish()
     assert tracker.done == 4
+
+
+def test_compile_timer_counts_a_compilation_and_not_a_call():
+    from numba import njit
+
+    from deduction.progress import CompileTimer
+
+    @njit
+    def twice(x):
+        return 2 * x
+
+    with CompileTimer() as first:
+        assert twice(3) == 6
+    with CompileTimer() as second:
+        assert twice(4) == 8
+    assert first.seconds > 0.01  # numba compiles on the first call
+    assert second.seconds == 0.0

@@ -16,6 +16,7 @@ from typing import NoReturn
 
 import numpy as np
 
+from deduction import console
 from deduction.intention import DEFAULT_MIN_DURATION
 
 EXIT_BAD_INPUT = 2
@@ -55,6 +56,10 @@ class InputError(ValueError):
 
 class _Parser(argparse.ArgumentParser):
     """An argument parser that reports a bad argument as one line ``error: ...``, status 2."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        console.add_verbosity_flags(self)
 
     def error(self, message: str) -> NoReturn:
         self.exit(EXIT_BAD_INPUT, f"error: {message} (see {self.prog} --help)\n")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import logging
 import re
-import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,6 +20,9 @@ from deduction.commands.arguments import (
 from deduction.demonstration import Demonstration
 from deduction.intention import Deduction
 from deduction.io import load_demonstrations
+from deduction.progress import CompileTimer
+
+log = logging.getLogger(__name__)
 
 
 def _load(paths: Sequence[Path], args: argparse.Namespace
@@ -61,13 +64,13 @@ def _with_sources(message: str, sources: Sequence[str]) -> str:
 def _report(result: Deduction, sources: Sequence[str]) -> None:
     rate = result.rate
     v = result.validating_index
-    print(f"validating demonstration V*: {v} ({sources[v]}), E*/L = {result.error:.6g}")
-    print("events (merged delicate motions):")
+    log.info(f"validating demonstration V*: {v} ({sources[v]}), E*/L = {result.error:.6g}")
+    log.info("events (merged delicate motions):")
     for event in result.events:
-        print(f"  {event.start / rate:8.2f} s - {event.end / rate:8.2f} s  {event.obj:<12} "
+        log.info(f"  {event.start / rate:8.2f} s - {event.end / rate:8.2f} s  {event.obj:<12} "
               f"samples {event.start}..{event.end}")
-    print(f"segments (the raw motion index used by generate): {len(result.segments)}")
-    print("E*/L per demonstration: " + ", ".join(f"{s:.4g}" for s in result.scores))
+    log.info(f"segments (the raw motion index used by generate): {len(result.segments)}")
+    log.info("E*/L per demonstration: " + ", ".join(f"{s:.4g}" for s in result.scores))
 
 
 def run_deduce(args: argparse.Namespace) -> int:
@@ -97,24 +100,25 @@ def run_deduce(args: argparse.Namespace) -> int:
         check_demonstrations(demos, m)
     except ValueError as error:
         raise InputError(_with_sources(str(error), sources)) from error
-    print(f"deducing from R = {len(demos)} demonstrations, L = {min(lengths)}-{max(lengths)} "
-          f"samples at {demos[0].rate:g} Hz, S = {objects} objects, m = {m} samples ...",
-          file=sys.stderr, flush=True)
+    log.info(f"deducing from R = {len(demos)} demonstrations, L = {min(lengths)}-{max(lengths)} "
+          f"samples at {demos[0].rate:g} Hz, S = {objects} objects, m = {m} samples ...")
     began = time.perf_counter()
     try:
-        result = deduce(demos, args.min_duration, not args.no_background)
+        with CompileTimer() as compiling:
+            result = deduce(demos, args.min_duration, not args.no_background)
     except ValueError as error:
         raise InputError(_with_sources(str(error), sources)) from error
-    seconds = time.perf_counter() - began
-    print(f"deduced in {seconds:.1f} s", file=sys.stderr, flush=True)
+    seconds = time.perf_counter() - began - compiling.seconds
+    log.info(f"deduced in {seconds:.2f} s (besides {compiling.seconds:.1f} s compiling the "
+             "kernels, once per process)")
     _report(result, sources)
     if args.json is not None:
         save_deduction(args.json, result)
-        print(f"wrote {args.json}")
+        log.info(f"wrote {args.json}")
     if args.plot is not None:
         from deduction.plotting import intentions_figure
 
         args.plot.parent.mkdir(parents=True, exist_ok=True)
         intentions_figure(result, demos, args.plot)
-        print(f"wrote {args.plot}")
+        log.info(f"wrote {args.plot}")
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 
 from deduction.commands.arguments import InputError, check_inputs, check_output
 from deduction.demonstration import Demonstration
@@ -13,6 +14,8 @@ from deduction.io import (
     save_demonstration_csv,
     save_demonstrations,
 )
+
+log = logging.getLogger(__name__)
 
 
 def run_generate(args: argparse.Namespace) -> int:
@@ -49,7 +52,7 @@ def run_generate(args: argparse.Namespace) -> int:
     else:
         save_demonstrations(args.out, [demo], metadata)
         written = str(args.out)
-    print(f"wrote {written}: {demo.length} samples at {demo.rate:g} Hz ({demo.duration:.2f} s), "
+    log.info(f"wrote {written}: {demo.length} samples at {demo.rate:g} Hz ({demo.duration:.2f} s), "
           f"{len(result.segments)} delicate motions on "
           f"{', '.join(dict.fromkeys(s.obj for s in result.segments))}")
     return 0

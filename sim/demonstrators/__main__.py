@@ -4,7 +4,7 @@ Examples::
 
     python -m sim.demonstrators pouring --cups 2 --order same --count 18 --seed 0 \
         --out pour2-same.npz
-    python -m sim.demonstrators coffee --task 1 --count 22 --seed 0 --out coffee1.npz
+    python -m sim.demonstrators coffee --coffee-task 1 --count 22 --seed 0 --out coffee1.npz
     python -m sim.demonstrators jam --count 10 --seed 0 --out jam.npz
     python -m sim.demonstrators redundant --mix 2+1 --count 8 --seed 0 --out redundant-2+1.npz
     python -m sim.demonstrators plot pour2-same.npz --index 3 --out pour2-same-3.png
@@ -19,6 +19,7 @@ and the seed.
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -35,6 +36,8 @@ from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import ORDERS, VESSELS, pouring
 from sim.demonstrators.profiles import PROFILES
 from sim.demonstrators.redundant import INTENDED, REDUNDANT_MIXES, redundant
+
+log = logging.getLogger(__name__)
 
 IMAGE_SUFFIXES = (".png", ".pdf", ".svg")  # what `plot --out` writes (matplotlib by suffix)
 GENERATOR = "sim.demonstrators/1"  # written into every file's metadata
@@ -56,9 +59,9 @@ def generate(arguments: argparse.Namespace) -> tuple[list[Demonstration], dict[s
         meta = {"task": "pouring", "targets": list(targets), "order": arguments.order,
                 "cups": arguments.cups}
     elif arguments.command == "coffee":
-        demos = coffee(arguments.task, arguments.count, rng, **people)
-        meta = {"task": "coffee", "coffee_task": arguments.task, "targets": ["B"],
-                "scoops": list(TASK_SCOOPS[arguments.task]), "background": ["C", "D", "E"]}
+        demos = coffee(arguments.coffee_task, arguments.count, rng, **people)
+        meta = {"task": "coffee", "coffee_task": arguments.coffee_task, "targets": ["B"],
+                "scoops": list(TASK_SCOOPS[arguments.coffee_task]), "background": ["C", "D", "E"]}
     elif arguments.command == "jam":
         demos = jam(arguments.count, rng, **people)
         meta = {"task": "jam", "targets": ["jar", "toast"]}
@@ -120,7 +123,8 @@ def _parser() -> argparse.ArgumentParser:
     pour.add_argument("--cups", type=int, choices=(2, 3, 4), required=True)
     pour.add_argument("--order", choices=ORDERS, required=True)
     setting("coffee", "coffee-making task 1 or 2 (section 4.3)", 22).add_argument(
-        "--task", type=int, choices=sorted(TASK_SCOOPS), required=True)
+        "--coffee-task", type=int, choices=sorted(TASK_SCOOPS), required=True,
+        help="which coffee task (the --coffee-task of sim.envs too)")
     setting("jam", "fruit jam (section 4.4)", 10)
     mix = setting("redundant", "2-vessel pouring with redundant pours (Table 4.5)", 8)
     mix.add_argument("--mix", choices=sorted(REDUNDANT_MIXES), required=True)
@@ -163,11 +167,11 @@ def _main(argv: Sequence[str]) -> int:
                             f"{arguments.index}; it has {len(demos)} (0 to {len(demos) - 1})")
         plot_demonstration(demos[arguments.index], arguments.out,
                            title=f"{arguments.file.name} #{arguments.index}")
-        print(f"wrote {arguments.out}")
+        log.info(f"wrote {arguments.out}")
         return 0
     demos, meta = generate(arguments)
     save_demonstrations(arguments.out, demos, metadata=meta)
-    print(f"wrote {len(demos)} demonstrations to {arguments.out}")
+    log.info(f"wrote {len(demos)} demonstrations to {arguments.out}")
     return 0
 
 

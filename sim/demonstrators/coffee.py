@@ -16,9 +16,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from tqdm import tqdm
 
 from deduction import Demonstration
+from deduction.console import with_progress
 from sim.demonstrators.motion import bounded_normal, move_duration
 from sim.demonstrators.profiles import Profile, integer, profile_of, uniform
 from sim.demonstrators.script import MotionScript
@@ -219,4 +219,4 @@ def coffee(task: int = 1, count: int = 22, rng: np.random.Generator | None = Non
         raise ValueError(f"count must be at least 1; got {count}")
     return [coffee_demonstration(sample_coffee_environment(rng), TASK_SCOOPS[task], rng,
                                  profile)
-            for _ in tqdm(range(count), desc="coffee", disable=not progress, leave=False)]
+            for _ in with_progress(range(count), desc="coffee", enabled=progress)]

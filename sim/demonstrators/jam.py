@@ -15,9 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from tqdm import tqdm
 
 from deduction import Demonstration
+from deduction.console import with_progress
 from sim.demonstrators.motion import bounded_normal
 from sim.demonstrators.profiles import Profile, integer, profile_of, uniform
 from sim.demonstrators.script import MotionScript
@@ -221,4 +221,4 @@ def jam(count: int = 10, rng: np.random.Generator | None = None, progress: bool 
     if count < 1:
         raise ValueError(f"count must be at least 1; got {count}")
     return [jam_demonstration(sample_jam_environment(rng), rng, profile)
-            for _ in tqdm(range(count), desc="jam", disable=not progress, leave=False)]
+            for _ in with_progress(range(count), desc="jam", enabled=progress)]

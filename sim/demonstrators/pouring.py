@@ -19,9 +19,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from tqdm import tqdm
 
 from deduction import Demonstration
+from deduction.console import with_progress
 from sim.demonstrators.motion import reach_duration
 from sim.demonstrators.profiles import (
     TIDY,
@@ -448,7 +448,7 @@ def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int
     if not targets or len(set(targets)) != len(targets):
         raise ValueError(f"targets must be distinct vessels; got {list(targets)}")
     demonstrations = []
-    for _ in tqdm(range(count), desc="pouring", disable=not progress, leave=False):
+    for _ in with_progress(range(count), desc="pouring", enabled=progress):
         env = sample_pouring_environment(rng)
         sequence = choose_order(env, targets, order, rng)
         demonstrations.append(pouring_demonstration(env, sequence, rng, order == "same",

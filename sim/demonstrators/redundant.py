@@ -11,9 +11,9 @@ vessels after B and C; lab people pour them at any place of the sequence (B, D, 
 from __future__ import annotations
 
 import numpy as np
-from tqdm import tqdm
 
 from deduction import Demonstration
+from deduction.console import with_progress
 from sim.demonstrators.pouring import (
     ORDERS,
     choose_order,
@@ -84,7 +84,7 @@ def redundant(mix: str = "1+0", count: int = TABLE_4_5_COUNT,
         raise ValueError(f"order must be one of {ORDERS}; got {order!r}")
     demonstrations = []
     plan = redundant_plan(mix, count, rng)
-    for targets in tqdm(plan, desc=f"redundant {mix}", disable=not progress, leave=False):
+    for targets in with_progress(plan, desc=f"redundant {mix}", enabled=progress):
         env = sample_pouring_environment(rng)
         sequence = choose_order(env, targets, order, rng)
         if profile.redundant_anywhere and order == "same" and len(targets) > len(INTENDED):

@@ -1,6 +1,6 @@
 """Minari datasets of the ToolHandling environments: the people's episodes, or a policy's.
 
-``python -m sim.envs.dataset pouring --cups 2 --order same --episodes 18 --seed 0
+``python -m sim.envs.dataset pouring --cups 2 --order same --count 18 --seed 0
 --name tool-handling/pouring-2-same/people-v0``
 
 Episode ``k`` is ``env.reset(seed=seed + k)``: the environment draws its table, the virtual
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
+import logging
 import os
 import warnings
 from collections.abc import Sequence
@@ -36,6 +37,7 @@ import numpy as np
 from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
+from deduction import console
 from sim import cli_errors, extras
 from sim.envs.rollout import (
     ENV_IDS,
@@ -49,6 +51,8 @@ from sim.envs.rollout import (
 _TRIES_PER_EPISODE = 3  # seeds tried per recorded episode before giving up
 AUTHOR = "tool-handling-intention"  # the project (pyproject.toml name)
 _REQUIRED = ("mujoco", "gymnasium", "tool-handling-intention")  # pinned in the metadata
+
+log = logging.getLogger(__name__)
 
 
 class EpisodeRecorder(gymnasium.Wrapper):
@@ -154,7 +158,7 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
     from minari.storage import get_dataset_path
 
     if episodes < 1:
-        raise ValueError(f"--episodes must be at least 1; got {episodes}")
+        raise ValueError(f"--count must be at least 1; got {episodes}")
     minari.dataset.minari_dataset.parse_dataset_id(name)  # ValueError on a malformed id
     if os.path.exists(get_dataset_path(name)):
         raise ValueError(f"dataset {name!r} already exists in {get_dataset_path()}; choose "
@@ -165,16 +169,20 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
     chosen = make_policy(policy, collector, task, variant_args, demos=demos,
                          demo_seed=demo_seed)
     recorded: list[Episode] = []
-    bar = tqdm(total=episodes, desc=f"{name} episodes", disable=not progress)
+    bar = tqdm(total=episodes, desc=f"{name} episodes",
+               disable=not (progress and console.interactive()))
     for episode_seed in range(seed, seed + _TRIES_PER_EPISODE * episodes):
         if len(recorded) == episodes:
             break
         episode = run_episode(collector, chosen, episode_seed)
         if episode.steps == 0:  # the arm cannot follow this table's trajectory: next seed
-            tqdm.write(f"  seed {episode_seed} skipped: {episode.ended}")
+            log.info("  seed %d skipped: %s", episode_seed, episode.ended)
             continue
         recorded.append(episode)
         bar.update()
+        if progress and not console.interactive():
+            log.info("%s: episode %d of %d recorded (seed %d)", name, len(recorded), episodes,
+                     episode_seed)
     bar.close()
     if len(recorded) < episodes:
         env.close()
@@ -201,7 +209,7 @@ def _parser() -> argparse.ArgumentParser:
                                      epilog=__doc__.split("\n\n", 1)[1],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("task", choices=sorted(ENV_IDS))
-    parser.add_argument("--episodes", type=cli_errors.positive_int, default=18)
+    parser.add_argument("--count", type=cli_errors.positive_int, default=18)
     parser.add_argument("--seed", type=cli_errors.seed, default=0,
                         help="reset seed of the first episode")
     parser.add_argument("--name", default=None,
@@ -223,12 +231,12 @@ def _main(argv: Sequence[str]) -> int:
     variant_args = variant(args.task, cups=args.cups, order=args.order,
                            coffee_task=args.coffee_task)
     name = args.name or default_name(args.task, args.policy, variant_args)
-    dataset, episodes = record(args.task, name, args.episodes, args.seed,
+    dataset, episodes = record(args.task, name, args.count, args.seed,
                                policy=args.policy, cups=args.cups, order=args.order,
                                coffee_task=args.coffee_task, demos=args.demos,
                                demo_seed=args.demo_seed)
     successes = sum(e.success for e in episodes)
-    print(f"{name}: {dataset.total_episodes} episodes, {dataset.total_steps} steps, "
+    log.info(f"{name}: {dataset.total_episodes} episodes, {dataset.total_steps} steps, "
           f"{successes}/{len(episodes)} succeeded; in {dataset.storage.data_path}")
     return 0
 

@@ -1,7 +1,7 @@
 """The evaluation protocol of the ToolHandling environments: fixed tables, success with its
 Wilson 95 % interval, mean return.
 
-``python -m sim.envs.evaluate pouring --cups 2 --order same --policy deduced [--episodes 5]``
+``python -m sim.envs.evaluate pouring --cups 2 --order same --policy deduced [--count 5]``
 
 Protocol (so that numbers from different methods compare):
 
@@ -15,7 +15,7 @@ Protocol (so that numbers from different methods compare):
 3. Reported: successes / episodes, the Wilson score 95 % interval of the success rate
    (``scipy.stats.binomtest(...).proportion_ci(method="wilson")``), the mean return (the sum
    of the environment's rewards) and its standard deviation, and the table name with the
-   number of episodes used (``--episodes N`` takes the first N seeds: a quick look only).
+   number of episodes used (``--count N`` takes the first N seeds: a quick look only).
 
 Policies: ``deduced`` (deduced from ``--demos`` demonstrations of the virtual person on
 tables of their own, seed ``--demo-seed``), ``people`` (the person demonstrating on each
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -35,9 +36,9 @@ from typing import Any
 import gymnasium
 import numpy as np
 from scipy.stats import binomtest
-from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
+from deduction.console import with_progress
 from sim import cli_errors
 from sim.envs import ENVIRONMENTS
 from sim.envs.rollout import (
@@ -49,6 +50,8 @@ from sim.envs.rollout import (
     run_episode,
     variant,
 )
+
+log = logging.getLogger(__name__)
 
 FIRST_SEED = 1_000_000  # far from the datasets' seeds (0 up)
 TABLE_SIZE = 100  # episodes per evaluation: a 95 % interval of about +-10 points at p = 0.5
@@ -114,7 +117,7 @@ def evaluate(task: str, policy: str = "deduced", *, episodes: int | None = None,
     table = EVALUATION_TABLES[ENV_IDS[task]]
     count = len(table.seeds) if episodes is None else episodes
     if not 1 <= count <= len(table.seeds):
-        raise ValueError(f"--episodes must be from 1 to {len(table.seeds)} (the table "
+        raise ValueError(f"--count must be from 1 to {len(table.seeds)} (the table "
                          f"{table.name}); got {count}")
     if max_steps is not None and max_steps < 1:
         raise ValueError(f"--max-steps must be at least 1; got {max_steps}")
@@ -122,8 +125,8 @@ def evaluate(task: str, policy: str = "deduced", *, episodes: int | None = None,
     started = time.perf_counter()
     chosen = make_policy(policy, env, task, variant_args, demos=demos, demo_seed=demo_seed)
     results = []
-    for seed in tqdm(table.seeds[:count], desc=f"{policy} on {table.name}",
-                     disable=not progress):
+    for seed in with_progress(table.seeds[:count], desc=f"{policy} on {table.name}",
+                      enabled=progress):
         results.append(run_episode(env, chosen, seed, max_steps))
     env.close()
     successes = sum(r.success for r in results)
@@ -141,7 +144,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("task", choices=sorted(ENV_IDS))
     parser.add_argument("--policy", default="deduced",
                         help=f"{', '.join(POLICIES)} or module:function (default deduced)")
-    parser.add_argument("--episodes", type=cli_errors.positive_int, default=None,
+    parser.add_argument("--count", type=cli_errors.positive_int, default=None,
                         help=f"first N seeds of the table (default all {TABLE_SIZE})")
     add_variant_arguments(parser)
     parser.add_argument("--max-steps", type=cli_errors.positive_int, default=None,
@@ -159,13 +162,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _main(argv: Sequence[str]) -> int:
     args = _parser().parse_args(argv)
-    report = evaluate(args.task, args.policy, episodes=args.episodes, cups=args.cups,
+    report = evaluate(args.task, args.policy, episodes=args.count, cups=args.cups,
                       order=args.order, coffee_task=args.coffee_task, demos=args.demos,
                       demo_seed=args.demo_seed, max_steps=args.max_steps)
     if args.json:
         Path(args.json).write_text(json.dumps(asdict(report), indent=2) + "\n")
     for result in report.results:
-        print(f"  seed {result.seed}: {'success' if result.success else 'failure'}, "
+        log.info(f"  seed {result.seed}: {'success' if result.success else 'failure'}, "
               f"{result.steps} steps, return {result.episode_return:.3f}, {result.ended}")
     print(report.summary())
     return 0

@@ -1,11 +1,11 @@
 """Deduce from demonstrations, play the deduced intention in a ToolHandling environment.
 
-``python -m sim.envs.example --task pouring --cups 2 --demos 4 --episodes 5``
+``python -m sim.envs.example --task pouring --cups 2 --demos 4 --count 5``
 
 1. The virtual demonstrator (``sim.demonstrators``) demonstrates the task ``--demos`` times,
    each on a freshly sampled table.
 2. ``deduction.deduce`` finds the intention.
-3. For each of ``--episodes`` episodes the environment samples a new table
+3. For each of ``--count`` episodes the environment samples a new table
    (``env.reset(seed=...)``), :class:`sim.envs.policies.DeducedTrajectoryPolicy` generates
    the trajectory for it and plays it command by command; the physical scoring decides.
 4. The success rate over the episodes is printed (and returned by :func:`run`).
@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,15 +22,17 @@ from typing import Any
 
 import gymnasium
 import numpy as np
-from tqdm import tqdm
 
 import sim  # noqa: F401  (registers the environments)
 from deduction import Demonstration, deduce
+from deduction.console import with_progress
 from sim import cli_errors, demonstrators
 from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
 from sim.envs.policies import DeducedTrajectoryPolicy
 from sim.robot.joint_trajectory import TrajectoryUnreachableError
 from sim.world import props
+
+log = logging.getLogger(__name__)
 
 ENV_IDS = {"pouring": POURING_ID, "coffee": COFFEE_ID, "jam": FRUIT_JAM_ID}
 
@@ -93,10 +96,10 @@ def run(task: str, demos: int, episodes: int, seed: int, *, cups: int = 2, order
     seeds = [int(s) for s in rng.integers(0, 2**31 - 1, size=episodes)]
     print(f"3. Playing {episodes} episodes of {ENV_IDS[task]} ...")
     results = []
-    for episode_seed in tqdm(seeds, desc="episodes", disable=not progress):
+    for episode_seed in with_progress(seeds, desc="episodes", enabled=progress):
         outcome = play_episode(env, policy, episode_seed)
         results.append(outcome)
-        tqdm.write(f"   seed {outcome.seed}: {'success' if outcome.success else 'failure'} "
+        log.info(f"   seed {outcome.seed}: {'success' if outcome.success else 'failure'} "
                    f"after {outcome.steps} steps (slowed {outcome.time_scale:.2f}x)"
                    + (f"; {outcome.reason}" if outcome.reason else "") + f"; {outcome.scores}")
     env.close()
@@ -116,7 +119,7 @@ def _main(argv: Sequence[str]) -> int:
     parser.add_argument("--task", choices=sorted(ENV_IDS), default="pouring")
     parser.add_argument("--demos", type=cli_errors.positive_int, default=4,
                         help="demonstrations to deduce from (at least 2)")
-    parser.add_argument("--episodes", type=cli_errors.positive_int, default=5,
+    parser.add_argument("--count", type=cli_errors.positive_int, default=5,
                         help="episodes N to play")
     parser.add_argument("--seed", type=cli_errors.seed, default=0)
     parser.add_argument("--cups", type=int, choices=range(1, len(props.TASK_OBJECTS["pouring"])
@@ -129,7 +132,7 @@ def _main(argv: Sequence[str]) -> int:
     if args.demos < 2:
         parser.error(f"argument --demos: {args.demos} is less than 2 (the deduction needs a "
                      "validating demonstration and at least one other)")
-    run(args.task, args.demos, args.episodes, args.seed, cups=args.cups, order=args.order,
+    run(args.task, args.demos, args.count, args.seed, cups=args.cups, order=args.order,
         coffee_task=args.coffee_task)
     return 0
 

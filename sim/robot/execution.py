@@ -9,6 +9,7 @@ flange, props, granules; an optional callback sees the state after every command
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -16,10 +17,12 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-from tqdm import tqdm
 
+from deduction.console import with_progress
 from sim.robot.joint_trajectory import JointTrajectory
 from sim.robot.speed import SpeedViolation, speed_violations
+
+log = logging.getLogger(__name__)
 
 ROBOT_SCENE = Path(__file__).resolve().parents[2] / "assets" / "rv2a" / "scene_robot.xml"
 FLANGE_SITE = "flange"  # site name in assets/rv2a/rv2a.xml
@@ -225,7 +228,8 @@ def execute(
         Interpolate the servo references within a command period (first-order hold). Without
         it the references jump to each new command (zero-order hold), which lags more.
     progress : bool
-        Show a tqdm progress bar.
+        Word of progress: a bar on a terminal, a line now and then in a log
+        (``deduction.console.steps``).
 
     Returns
     -------
@@ -260,7 +264,7 @@ def execute(
 
     set_configuration(model, data, trajectory.q[0], trajectory.qd[0], prefix)
     warnings_before = _warning_counts(data)
-    for step in tqdm(range(count), desc="execute", disable=not progress, leave=False):
+    for step in with_progress(range(count), desc="execute", enabled=progress, logger=log):
         if step > 0:
             for q_ref, qd_ref in zip(q_refs[step - 1], qd_refs[step - 1], strict=True):
                 data.ctrl[handles.position_actuators] = q_ref

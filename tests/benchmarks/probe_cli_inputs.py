@@ -92,7 +92,7 @@ def _probes() -> list[Probe]:
         ((*jam, "--out", f"{d}/a-file/x.npz"), "a-file"),
         (("pouring", "--cups", "5", "--order", "same", "--out", out), "--cups"),
         (("pouring", "--cups", "2", "--order", "backwards", "--out", out), "--order"),
-        (("coffee", "--task", "3", "--out", out), "--task"),
+        (("coffee", "--coffee-task", "3", "--out", out), "--coffee-task"),
         (("redundant", "--mix", "9+9", "--out", out), "--mix"),
         (("plot", f"{d}/missing.npz", "--out", f"{d}/p.png"), "missing.npz"),
         (("plot", f"{d}/folder", "--out", f"{d}/p.png"), "folder"),
@@ -135,7 +135,7 @@ def _probes() -> list[Probe]:
     example = "sim.envs.example"
     probes += [Probe(example, a, c) for a, c in [
         (("--demos", "1"), "--demos"), (("--demos", "0"), "--demos"),
-        (("--episodes", "0"), "--episodes"), (("--episodes", "-1"), "--episodes"),
+        (("--count", "0"), "--count"), (("--count", "-1"), "--count"),
         (("--seed", "-1"), "--seed"), (("--cups", "5"), "--cups"), (("--cups", "0"), "--cups"),
         (("--task", "sweeping"), "--task"), (("--coffee-task", "3"), "--coffee-task"),
     ]]
