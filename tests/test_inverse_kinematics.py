@@ -1,5 +1,6 @@
 """Closed-form inverse kinematics of the RV-2A (sim/robot/inverse_kinematics.py): round trips,
-branches, singularities and the joint limit that blocks a pose."""
+branches, singularities, the joint limit that blocks a pose, and dm_control's numerical IK on
+MuJoCo's own model as an independent reference."""
 
 from __future__ import annotations
 
@@ -111,3 +112,93 @@ def test_the_limit_that_blocks_a_pose_is_named(position: list[float], reason: st
     flange[:3, 3] = position
     with pytest.raises(ik.UnreachableError, match=reason):
         ik.inverse_kinematics(flange)
+
+
+# --- dm_control's numerical IK as an independent reference ---------------------------------
+# The targets are the flange site poses MuJoCo computes from assets/rv2a (not the DH chain the
+# closed form is derived from); dm_control.utils.inverse_kinematics.qpos_from_site_pose solves
+# them by damped Gauss-Newton on MuJoCo's site Jacobian.
+_JOINTS = [f"joint{i}" for i in range(1, 7)]
+# Measured on the 40 poses below: closed form 4e-16 m off MuJoCo's site, dm_control 4e-13 m
+# (after 4-5 iterations), the two joint solutions 5e-12 rad apart.
+_SITE_TOLERANCE = 1e-9  # m, and unit-quaternion distance: MJCF and DH agree to 1e-9
+_SAME_BRANCH = 1e-8  # rad per joint: the same solution, away from singularities
+_START_SPREAD = 0.05  # rad, standard deviation of dm_control's start about the closed form
+_MARGIN = 0.15  # rad inside the limits, and |q5| above it (no wrist singularity)
+
+
+@pytest.fixture(scope="module")
+def physics():
+    from dm_control import mujoco as dm_mujoco
+
+    from sim.robot.execution import ROBOT_SCENE
+
+    return dm_mujoco.Physics.from_xml_path(str(ROBOT_SCENE))
+
+
+def _mujoco_flange(physics, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """MuJoCo's flange site position (3,) m and quaternion (4,) at joint angles ``q``."""
+    import mujoco
+
+    physics.named.data.qpos[_JOINTS] = q
+    mujoco.mj_kinematics(physics.model.ptr, physics.data.ptr)
+    quaternion = np.empty(4)
+    mujoco.mju_mat2Quat(quaternion, physics.named.data.site_xmat["flange"])
+    return physics.named.data.site_xpos["flange"].copy(), quaternion
+
+
+def _reference_poses(rng: np.random.Generator, count: int) -> np.ndarray:
+    """Joint angles away from the limits, the wrist singularity and the J1 axis."""
+    q = rng.uniform(JOINT_LOWER + _MARGIN, JOINT_UPPER - _MARGIN, size=(4 * count, 6))
+    wrist = forward_kinematics(q)[:, :3, 3] - D6 * forward_kinematics(q)[:, :3, 2]
+    keep = (np.abs(q[:, 4]) > _MARGIN) & (np.hypot(wrist[:, 0], wrist[:, 1]) > 0.05)
+    return q[keep][:count]
+
+
+def _quaternion_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Distance of unit quaternions up to sign (about half the angle between them, rad)."""
+    return float(min(np.linalg.norm(a - b), np.linalg.norm(a + b)))
+
+
+def test_closed_form_solutions_reach_mujocos_flange_pose_and_dm_control_agrees(physics) -> None:
+    from dm_control.utils.inverse_kinematics import qpos_from_site_pose
+
+    rng = np.random.default_rng(25)
+    same_branch = 0
+    for q in _reference_poses(rng, 40):
+        position, quaternion = _mujoco_flange(physics, q)
+        solution = ik.inverse_kinematics(np.r_[position, quaternion], seed=HOME)  # any branch
+        reached, reached_quaternion = _mujoco_flange(physics, solution)
+        assert np.linalg.norm(reached - position) <= _SITE_TOLERANCE
+        assert _quaternion_distance(reached_quaternion, quaternion) <= _SITE_TOLERANCE
+
+        start = solution + rng.normal(0.0, _START_SPREAD, 6)
+        physics.named.data.qpos[_JOINTS] = start
+        result = qpos_from_site_pose(physics, "flange", target_pos=position,
+                                     target_quat=quaternion, joint_names=_JOINTS, tol=1e-12,
+                                     max_steps=100)
+        assert result.success, f"dm_control's IK did not converge from {start} ({result})"
+        numeric, numeric_quaternion = _mujoco_flange(physics, result.qpos[:6])
+        assert np.linalg.norm(numeric - position) <= _SITE_TOLERANCE
+        assert _quaternion_distance(numeric_quaternion, quaternion) <= _SITE_TOLERANCE
+        np.testing.assert_allclose(result.qpos[:6], solution, rtol=0.0, atol=_SAME_BRANCH)
+        if np.allclose(solution, q, atol=_SAME_BRANCH):  # HOME's branch is the generator's
+            same_branch += 1
+    assert 0 < same_branch < 40  # both cases occur: other branches solve the pose too
+
+
+def test_seeded_near_the_generator_both_solvers_return_its_joints(physics) -> None:
+    from dm_control.utils.inverse_kinematics import qpos_from_site_pose
+
+    rng = np.random.default_rng(52)
+    for q in _reference_poses(rng, 40):
+        position, quaternion = _mujoco_flange(physics, q)
+        start = q + rng.normal(0.0, _START_SPREAD, 6)
+        closed_form = ik.inverse_kinematics(np.r_[position, quaternion], seed=start)
+        physics.named.data.qpos[_JOINTS] = start
+        numeric = qpos_from_site_pose(physics, "flange", target_pos=position,
+                                      target_quat=quaternion, joint_names=_JOINTS, tol=1e-12,
+                                      max_steps=100)
+        assert numeric.success
+        np.testing.assert_allclose(closed_form, q, rtol=0.0, atol=_SAME_BRANCH)
+        np.testing.assert_allclose(numeric.qpos[:6], q, rtol=0.0, atol=_SAME_BRANCH)

@@ -183,6 +183,15 @@ class ToolHandlingEnv(gymnasium.Env):
         """
         if self.scene is None or self.data is None:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
+        target, clipped, reachable = self._target(action)
+        self._advance(target)
+        return self._score(clipped=clipped, reachable=reachable)
+
+    # The three parts of a step, which sim.envs.control runs as dm_control's Task.before_step,
+    # Physics.step and Task.after_step.
+    def _target(self, action: np.ndarray) -> tuple[np.ndarray, bool, bool]:
+        """The joint command (6,) rad of ``action``, whether the speed limit clipped it and
+        whether its tool pose was reachable (``"tool_delta"``)."""
         action = np.asarray(action, dtype=np.float64)
         if action.shape != self.action_space.shape or not np.isfinite(action).all():
             raise ValueError(f"action must be a finite array of shape {self.action_space.shape}; "
@@ -196,7 +205,11 @@ class ToolHandlingEnv(gymnasium.Env):
         clipped = False
         if self.joint_speed_limit:
             target, clipped = limit_speed(target, self._command)
-        self._advance(target)
+        return target, clipped, reachable
+
+    def _score(self, *, clipped: bool, reachable: bool) -> tuple[dict[str, np.ndarray], float,
+                                                                 bool, bool, dict[str, Any]]:
+        """Score the physics after a command: the return value of :meth:`step`."""
         self._monitor.observe(self.data)
         before = self._assessment
         self._assessment = self._assess(self._monitor.outcome(self.data))
