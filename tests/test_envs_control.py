@@ -76,16 +76,17 @@ def _assert_same_observation(dm_observation: dict, gym_observation: dict) -> Non
 
 
 def test_pouring_runs_the_gymnasium_episode_rewards_and_terms_included() -> None:
-    # Turning vessel A full of granules spills some (the first at command 17 on this table):
-    # the rewards are not all zero, so their terms are compared, not only the joints.
+    # Turning vessel A full of granules spills some (at command 17 on this table with
+    # mujoco 4.0.1, at 84 with 4.2.0): compared until 5 commands after the first
+    # reward that is not zero, so the reward terms are compared, not only the joints.
     env = control.load("pouring", seed=5, action_type="tool_delta")
     gym_env = gymnasium.make("ToolHandling/Pouring-v2", action_type="tool_delta")
     timestep = env.reset()
     gym_observation, _ = gym_env.reset(seed=5)
     _assert_same_observation(timestep.observation, gym_observation)
-    action = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0])
-    rewards = []
-    for _ in range(40):
+    action = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0])  # turn about world x, 0.01 rad/command
+    first_paid = None  # the command whose reward is first not zero
+    for command in range(300):
         timestep = env.step(action)
         gym_observation, reward, terminated, truncated, info = gym_env.step(action)
         assert timestep.step_type is dm_env.StepType.MID and timestep.discount == 1.0
@@ -93,8 +94,12 @@ def test_pouring_runs_the_gymnasium_episode_rewards_and_terms_included() -> None
         assert timestep.reward == pytest.approx(reward, abs=_SAME)
         assert env.task.info["reward_terms"] == pytest.approx(info["reward_terms"], abs=_SAME)
         np.testing.assert_allclose(env.task.info["command"], info["command"], atol=_SAME)
-        rewards.append(timestep.reward)
-    assert min(rewards) < 0.0  # granules spilled: the spilled term paid
+        if first_paid is None and timestep.reward != 0.0:
+            first_paid = command
+            assert env.task.info["reward_terms"]["spilled"] < 0.0  # granules on the table
+        if first_paid is not None and command >= first_paid + 5:
+            break
+    assert first_paid is not None, "no granule left vessel A in 300 commands"
     env.close()
 
 
