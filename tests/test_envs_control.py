@@ -209,6 +209,8 @@ def test_a_bad_action_and_a_wrong_substep_count_are_refused() -> None:
     env.reset()
     with pytest.raises(ValueError, match="action must be a finite array of shape"):
         env.step(np.full(6, np.nan))
+    with pytest.raises(ValueError, match="the joint command must be 6 finite angles"):
+        env.physics.set_control(np.zeros(7))
     env.physics.set_control(env.task.env._command)
     with pytest.raises(ValueError, match="a ToolHandling command is 4 substeps; got 1"):
         env.physics.step(1)

@@ -89,7 +89,11 @@ class ToolHandlingPhysics(dm_mujoco.Physics):
 
     def set_control(self, control: np.ndarray) -> None:
         """Set the joint command (6,) rad that the next ``step`` moves to."""
-        self._target = np.asarray(control, dtype=np.float64).copy()
+        target = np.asarray(control, dtype=np.float64)
+        if target.shape != (6,) or not np.isfinite(target).all():
+            raise ValueError(f"the joint command must be 6 finite angles (rad); got "
+                             f"{np.array2string(target, precision=4)}")
+        self._target = target.copy()
 
     def step(self, nstep: int = 1) -> None:
         """One command period (``nstep`` must be :attr:`substeps`) to the set command."""
