@@ -37,7 +37,6 @@ from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 
 from deduction import BACKGROUND, Demonstration, Segment
 
@@ -194,12 +193,20 @@ def match(resampled: np.ndarray, candidate: np.ndarray) -> Match:
     table = np.full((steps, count), np.inf)
     predecessor = np.full((steps, count), -1)
     table[0] = cost[0]
+    rho = np.arange(count)
+    padded = np.full(WINDOW + count, np.inf)  # padded[WINDOW + iota] = H(iota, step - 1)
     for step in range(1, steps):
-        padded = np.concatenate([np.full(WINDOW, np.inf), table[step - 1]])
-        windows = sliding_window_view(padded, WINDOW)[:count]  # windows[rho, k]: iota = rho-4+k
-        best = np.argmin(windows, axis=1)  # first minimum: the smallest iota
-        table[step] = cost[step] + windows[np.arange(count), best]
-        predecessor[step] = np.where(np.arange(count) > 0, np.arange(count) - WINDOW + best, -1)
+        # min over iota = rho-4 .. rho-1 of H(iota, step-1); iota tried from the smallest, and
+        # only a strictly smaller value replaces the best: ties go to the smallest iota
+        padded[WINDOW:] = table[step - 1]
+        best, best_iota = padded[:count], rho - WINDOW
+        for back in range(WINDOW - 1, 0, -1):
+            earlier = padded[WINDOW - back : WINDOW - back + count]  # H(rho - back, step - 1)
+            smaller = earlier < best
+            best = np.where(smaller, earlier, best)
+            best_iota = np.where(smaller, rho - back, best_iota)
+        table[step] = cost[step] + best
+        predecessor[step] = np.where(rho > 0, best_iota, -1)
     last = int(np.argmin(table[-1]))
     error = float(table[-1, last])
     zero = np.zeros(resampled.shape[1])
