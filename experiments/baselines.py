@@ -291,7 +291,8 @@ register(Experiment(
     name=TIDY_NAME,
     summary="the same baselines on the tidy people (no tracker field distortion)",
     full=BaselinesConfig(profile="tidy"),
-    quick=replace(QUICK, profile="tidy"),
+    # no robot runs at quick size: the same pipeline executes at the quick size of "baselines"
+    quick=replace(QUICK, profile="tidy", executions=0),
     make_tasks=make_tidy_tasks,
     reduce=reduce,
     tags=frozenset({"baselines", "robot", "table"}),

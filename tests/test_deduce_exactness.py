@@ -135,6 +135,12 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
 }
 
 
+# each case's tests in one xdist worker (pytest --dist loadgroup), where _case computes the slow
+# reference once for all of them
+CASE_PARAMS = [pytest.param(name, marks=pytest.mark.xdist_group(f"exactness-{name}"))
+               for name in sorted(CASES)]
+
+
 @functools.cache
 def _case(name: str) -> tuple[list[Demonstration], ref.ReferenceDeduction, object]:
     builder, min_duration, background = CASES[name]
@@ -147,7 +153,7 @@ def _close(actual: float, expected: float) -> bool:
     return abs(actual - expected) <= max(RELATIVE * max(abs(actual), abs(expected)), ZERO)
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", CASE_PARAMS)
 def test_scores_are_the_exact_optimum_of_every_validating_demonstration(name: str) -> None:
     _, expected, result = _case(name)
     assert len(result.scores) == len(expected.scores)
@@ -156,7 +162,7 @@ def test_scores_are_the_exact_optimum_of_every_validating_demonstration(name: st
     assert _close(result.error, expected.scores[expected.validating_index])
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", CASE_PARAMS)
 def test_validating_index_is_the_smallest_score(name: str) -> None:
     _, expected, result = _case(name)
     best = expected.scores[expected.validating_index]
@@ -167,7 +173,7 @@ def test_validating_index_is_the_smallest_score(name: str) -> None:
         assert result.validating_index in tied
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", CASE_PARAMS)
 def test_segments_are_a_motion_index_achieving_the_optimum(name: str) -> None:
     _, expected, result = _case(name)
     prepared, v = expected.prepared, result.validating_index
@@ -179,13 +185,13 @@ def test_segments_are_a_motion_index_achieving_the_optimum(name: str) -> None:
     assert _close(achieved / len(prepared.scaled[v]), result.error)
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", CASE_PARAMS)
 def test_events_are_the_merged_segments(name: str) -> None:
     _, expected, result = _case(name)
     assert tuple(result.events) == ref.events(result.segments, expected.prepared.m)
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", CASE_PARAMS)
 def test_generate_equals_the_reference_generation(name: str) -> None:
     demos, expected, result = _case(name)
     rng = np.random.default_rng(len(name))
@@ -202,7 +208,7 @@ def test_generate_equals_the_reference_generation(name: str) -> None:
     np.testing.assert_allclose(actual, wanted, rtol=RELATIVE, atol=RELATIVE)
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", CASE_PARAMS)
 def test_every_validating_demonstration_gets_a_motion_index_achieving_its_optimum(
     name: str,
 ) -> None:

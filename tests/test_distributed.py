@@ -22,7 +22,10 @@ def executor():
 
 def test_ray_tasks_give_the_local_result(executor):
     demos = pouring_demonstrations(np.random.default_rng(9), 4, ("B", "C"))
-    remote, local = deduce(demos, executor=executor), deduce(demos, workers=1)
+    # locally first: this process compiles the kernels into numba's cache, which the Ray
+    # workers then load instead of compiling each on its own
+    local = deduce(demos, workers=1)
+    remote = deduce(demos, executor=executor)
     assert remote.scores == local.scores
     assert remote.validating_index == local.validating_index
     assert remote.motion_indices == local.motion_indices
