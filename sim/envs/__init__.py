@@ -12,6 +12,7 @@ The classes (``sim.envs.pouring.PouringEnv``, ``sim.envs.coffee.CoffeeEnv``,
 
 from __future__ import annotations
 
+import math
 import os
 
 import gymnasium
@@ -38,4 +39,17 @@ for _id, (_entry_point, _steps) in ENVIRONMENTS.items():
     if _id not in gymnasium.registry:
         gymnasium.register(id=_id, entry_point=_entry_point, max_episode_steps=_steps)
 
-__all__ = ["COFFEE_ID", "ENVIRONMENTS", "FRUIT_JAM_ID", "POURING_ID"]
+
+
+def episode_steps(env_id: str, frame_skip: int) -> int:
+    """``max_episode_steps`` that keeps the registered episode's seconds at ``frame_skip``
+    commands per step: ``gymnasium.make(env_id, frame_skip=5,
+    max_episode_steps=episode_steps(env_id, 5))``."""
+    if env_id not in ENVIRONMENTS:
+        raise ValueError(f"unknown environment {env_id!r}; the ids are {list(ENVIRONMENTS)}")
+    if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
+        raise ValueError(f"frame_skip must be a positive int; got {frame_skip!r}")
+    return math.ceil(ENVIRONMENTS[env_id][1] / frame_skip)
+
+
+__all__ = ["COFFEE_ID", "ENVIRONMENTS", "FRUIT_JAM_ID", "POURING_ID", "episode_steps"]

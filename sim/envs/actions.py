@@ -48,17 +48,19 @@ def action_space(action_type: ActionType) -> spaces.Box:
     raise ValueError(f"action_type must be one of {ACTION_TYPES}; got {action_type!r}")
 
 
-def limit_speed(target: np.ndarray, previous: np.ndarray) -> tuple[np.ndarray, bool]:
+def limit_speed(target: np.ndarray, previous: np.ndarray, periods: int = 1
+                ) -> tuple[np.ndarray, bool]:
     """Move from ``previous`` towards ``target`` (both (6,), rad) no faster than Table 4.2.
 
     Returns
     -------
     command : ndarray, shape (6,)
-        The joint angles reachable within one command period at the maximum joint speeds.
+        The joint angles reachable within ``periods`` command periods at the maximum joint
+        speeds.
     clipped : bool
         True when some joint had to be slowed.
     """
-    reach = MAX_JOINT_SPEED * COMMAND_PERIOD
+    reach = MAX_JOINT_SPEED * COMMAND_PERIOD * periods
     command = np.clip(target, previous - reach, previous + reach)
     return command, bool(np.any(command != target))
 

@@ -15,7 +15,11 @@ import numpy as np
 from sim.envs.actions import ACTION_TYPES
 from sim.world import layout
 
-CAMERAS = ("front", "top")  # assets/scenes/lab.xml
+CAMERAS = ("overview", "front", "top")  # the videos' free camera (sim.world.render), the lab's
+# Commands per environment step: 1 (141 Hz) to 141 (1 Hz); beyond, a step would outlast a second
+MAX_FRAME_SKIP = 141
+OBSERVATION_DTYPES = ("float64", "float32")
+MIN_IMAGE_SIDE = 16  # px, sim.world.render.FrameRecorder's smallest frame
 # pixels: sim.world.render grows the offscreen buffer of its render-time model copy to any
 # frame size; past 4096 (a 4K frame) a size is taken for a typo rather than a wish.
 MAX_WIDTH, MAX_HEIGHT = 4096, 4096
@@ -56,9 +60,47 @@ def pixels(name: str, value: Any, most: int) -> int:
     return int(value)
 
 
+def check_frame_skip(value: Any) -> int:
+    """Commands per step, an int from 1 to :data:`MAX_FRAME_SKIP`."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"frame_skip must be an int (141 Hz commands per step); got "
+                        f"{type(value).__name__} {value!r}")
+    if not 1 <= int(value) <= MAX_FRAME_SKIP:
+        raise ValueError(f"frame_skip must be from 1 to {MAX_FRAME_SKIP} commands per step "
+                         f"(141 Hz to 1 Hz); got {value}")
+    return int(value)
+
+
+def check_observation_dtype(value: Any) -> np.dtype:
+    """``"float64"`` or ``"float32"`` (or the numpy dtype) as a numpy dtype."""
+    try:
+        dtype = np.dtype(value)
+    except TypeError:
+        dtype = None
+    if dtype is None or dtype.name not in OBSERVATION_DTYPES or isinstance(value, bool):
+        raise ValueError(f"observation_dtype must be one of {OBSERVATION_DTYPES}; got {value!r}")
+    return dtype
+
+
+def check_image_size(value: Any) -> tuple[int, int] | None:
+    """None or (width, height) pixels of the image observation, each 16 to 4096."""
+    if value is None:
+        return None
+    if (not isinstance(value, tuple | list) or len(value) != 2):
+        raise TypeError(f"image_size must be None or (width, height) in pixels; got {value!r}")
+    width, height = (pixels(f"image_size[{i}]", v, most)
+                     for i, (v, most) in enumerate(zip(value, (MAX_WIDTH, MAX_HEIGHT),
+                                                       strict=True)))
+    if min(width, height) < MIN_IMAGE_SIDE:
+        raise ValueError(f"image_size must be at least {MIN_IMAGE_SIDE}x{MIN_IMAGE_SIDE} "
+                         f"pixels; got {width}x{height}")
+    return width, height
+
+
 def check_common(*, action_type: Any, joint_speed_limit: Any, success_reward: Any,
                  render_mode: Any, render_modes: list[str], width: Any, height: Any,
-                 camera: Any) -> dict[str, Any]:
+                 camera: Any, frame_skip: Any = 1, observation_dtype: Any = "float64",
+                 image_size: Any = None) -> dict[str, Any]:
     """The constructor arguments every environment shares, checked and converted."""
     if action_type not in ACTION_TYPES:
         raise ValueError(f"action_type must be one of {ACTION_TYPES}; got {action_type!r}")
@@ -72,7 +114,10 @@ def check_common(*, action_type: Any, joint_speed_limit: Any, success_reward: An
             "success_reward": real("success_reward", success_reward),
             "render_mode": render_mode, "camera": camera,
             "width": pixels("width", width, MAX_WIDTH),
-            "height": pixels("height", height, MAX_HEIGHT)}
+            "height": pixels("height", height, MAX_HEIGHT),
+            "frame_skip": check_frame_skip(frame_skip),
+            "observation_dtype": check_observation_dtype(observation_dtype),
+            "image_size": check_image_size(image_size)}
 
 
 def given_environment(options: Any) -> Any:

@@ -16,11 +16,11 @@ from typing import Any, ClassVar
 import gymnasium
 import mujoco
 import numpy as np
-from gymnasium import spaces
 
 from sim import demonstrators
 from sim.envs import arguments
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
+from sim.envs.observations import IMAGE_KEY, cast, observation_space
 from sim.envs.start import ENVIRONMENT_TYPES, sample_start
 from sim.poses import matrix_to_pose, yaw_angle
 from sim.robot import grasps
@@ -38,12 +38,7 @@ from sim.task.replay import SETTLE_BEFORE, fixed_props
 from sim.world import props
 from sim.world import scene as scenes
 
-_TABLE_SPAN = 2.0  # m, bound of every world coordinate in the observation (reach 0.621 m)
-# sim.world.scene parks the granules far below the table until place_granules, so a compiled
-# model's extent (which scales the clipping planes) reaches ~150 m and the near plane cuts
-# the table out of the view; frames use the extent of the scene without granules (~2 m).
-_VIEW_EXTENT = 2.0  # m
-RENDER_FPS = int(COMMAND_RATE)  # one frame per 141 Hz command
+RENDER_FPS = COMMAND_RATE  # Hz, one frame per step at frame_skip=1; an instance's is its own
 
 
 @dataclass(frozen=True)
@@ -83,14 +78,23 @@ class ToolHandlingEnv(gymnasium.Env):
     progress_names: ClassVar[tuple[str, ...]]
 
     def __init__(self, *, action_type: ActionType, joint_speed_limit: bool, success_reward: float,
-                 render_mode: str | None, width: int, height: int, camera: str) -> None:
+                 render_mode: str | None, width: int, height: int, camera: str,
+                 frame_skip: int = 1, observation_dtype: str = "float64",
+                 image_size: tuple[int, int] | None = None) -> None:
         checked = arguments.check_common(
             action_type=action_type, joint_speed_limit=joint_speed_limit,
             success_reward=success_reward, render_mode=render_mode,
-            render_modes=self.metadata["render_modes"], width=width, height=height, camera=camera)
+            render_modes=self.metadata["render_modes"], width=width, height=height, camera=camera,
+            frame_skip=frame_skip, observation_dtype=observation_dtype, image_size=image_size)
         self.action_type, self.joint_speed_limit = action_type, checked["joint_speed_limit"]
         self.success_reward, self.render_mode = checked["success_reward"], render_mode
         self.width, self.height, self.camera = checked["width"], checked["height"], camera
+        self.frame_skip: int = checked["frame_skip"]
+        self.control_rate = COMMAND_RATE / self.frame_skip  # Hz, steps per second
+        self.observation_dtype: np.dtype = checked["observation_dtype"]
+        self.image_size: tuple[int, int] | None = checked["image_size"]
+        # one frame per step: RecordVideo and HumanRendering play the steps at real time
+        self.metadata = {**type(self).metadata, "render_fps": self.control_rate}
         if render_mode == "human":
             from sim.world.viewer import require_display
 
@@ -98,23 +102,22 @@ class ToolHandlingEnv(gymnasium.Env):
         self.tool = grasps.held_tool(self.task)
         self.object_names: tuple[str, ...] = props.TASK_OBJECTS[self.task]
         self.action_space = action_space(action_type)
-        rows = (len(self.object_names), 1)
-        self.observation_space = spaces.Dict({
-            "joint_pos": spaces.Box(-2 * np.pi, 2 * np.pi, shape=(6,), dtype=np.float64),
-            "joint_vel": spaces.Box(-np.inf, np.inf, shape=(6,), dtype=np.float64),
-            "tool_pose": spaces.Box(np.r_[[-_TABLE_SPAN] * 3, [-1.0] * 4],
-                                    np.r_[[_TABLE_SPAN] * 3, [1.0] * 4], dtype=np.float64),
-            "object_poses": spaces.Box(
-                np.tile([-_TABLE_SPAN, -_TABLE_SPAN, -_TABLE_SPAN, -np.pi], rows),
-                np.tile([_TABLE_SPAN, _TABLE_SPAN, _TABLE_SPAN, np.pi], rows),
-                dtype=np.float64),
-            "progress": spaces.Box(0.0, 1.0, shape=(len(self.progress_names),), dtype=np.float64),
-        })
+        self.observation_space = observation_space(
+            len(self.object_names), len(self.progress_names), self.observation_dtype,
+            self.image_size)
         self.scene: scenes.Scene | None = None
         self.data: mujoco.MjData | None = None
         self.environment: demonstrators.Environment | None = None
         self.refused_tables = 0  # tables sim.envs.start refused before the current episode's
-        self._recorder = None
+        self._frames = None  # sim.envs.frames.SceneFrames of render(), then of the image
+        self._image_frames = None
+        self._viewer = None  # sim.world.viewer.LiveViewer in "human" mode
+        self._state = 0  # counts the physics states shown, so that each renders once
+
+    @property
+    def dt(self) -> float:
+        """Seconds of one step: ``frame_skip`` commands of 1/141 s."""
+        return self.frame_skip / COMMAND_RATE
 
     # --- task hooks -------------------------------------------------------------------
     def _build(self, objects: dict[str, tuple[float, ...]]) -> scenes.Scene:
@@ -150,7 +153,7 @@ class ToolHandlingEnv(gymnasium.Env):
             arguments.check_table(self.task, given, self.object_names,
                                   ENVIRONMENT_TYPES[self.task])
         super().reset(seed=seed)
-        self._close_recorder()
+        self._close_frames()
         start = sample_start(self.task, self._build, self.np_random, given)
         self.environment, self.scene = start.environment, start.scene
         self.refused_tables = start.refused
@@ -176,22 +179,46 @@ class ToolHandlingEnv(gymnasium.Env):
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool,
                                                 dict[str, Any]]:
-        """Command the next joint angles for one 7.1 ms period and score the physics.
+        """Command the next joint angles for ``frame_skip`` 7.1 ms periods and score the physics.
 
-        A step after the episode terminated (without ``reset``) still moves the arm, pays no
-        reward, keeps ``terminated=True`` and warns once per episode.
+        ``"joint_position"``: the commands move along the line from the previous command to
+        the action, reaching it at the step's last command (the speed limit allows
+        ``frame_skip`` periods). ``"tool_delta"``: the delta is applied at every command. The
+        step ends early on the command on which the task succeeds. A step after the episode
+        terminated (without ``reset``) still moves the arm, pays no reward, keeps
+        ``terminated=True`` and warns once per episode.
         """
         if self.scene is None or self.data is None:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
-        target, clipped, reachable = self._target(action)
-        self._advance(target)
-        return self._score(clipped=clipped, reachable=reachable)
+        if self.frame_skip == 1:
+            target, clipped, reachable = self._target(action)
+            self._advance(target)
+            return self._score(clipped=clipped, reachable=reachable)
+        before, start = self._assessment, self._command
+        line, clipped, reachable = start, False, True
+        if self.action_type == "joint_position":
+            line, clipped, reachable = self._target(action, periods=self.frame_skip)
+        commands = 0
+        for k in range(1, self.frame_skip + 1):
+            if self.action_type == "tool_delta":
+                target, limited, reached = self._target(action)
+                clipped, reachable = clipped or limited, reachable and reached
+            else:
+                target = start + (k / self.frame_skip) * (line - start)
+            self._advance(target)
+            commands += 1
+            self._observe()
+            if self._assessment.success:
+                break
+        return self._result(before, clipped=clipped, reachable=reachable, commands=commands)
 
     # The three parts of a step, which sim.envs.control runs as dm_control's Task.before_step,
     # Physics.step and Task.after_step.
-    def _target(self, action: np.ndarray) -> tuple[np.ndarray, bool, bool]:
+    def _target(self, action: np.ndarray, periods: int = 1) -> tuple[np.ndarray, bool, bool]:
         """The joint command (6,) rad of ``action``, whether the speed limit clipped it and
-        whether its tool pose was reachable (``"tool_delta"``)."""
+        whether its tool pose was reachable (``"tool_delta"``). ``periods``: the command
+        periods a joint-position target may take (the end of a ``frame_skip`` step's line);
+        a tool delta is one command's (and moves the commanded tool pose)."""
         action = np.asarray(action, dtype=np.float64)
         if action.shape != self.action_space.shape or not np.isfinite(action).all():
             raise ValueError(f"action must be a finite array of shape {self.action_space.shape}; "
@@ -204,15 +231,24 @@ class ToolHandlingEnv(gymnasium.Env):
             target = np.clip(action, self.action_space.low, self.action_space.high)
         clipped = False
         if self.joint_speed_limit:
-            target, clipped = limit_speed(target, self._command)
+            target, clipped = limit_speed(target, self._command, periods=periods)
         return target, clipped, reachable
+
+    def _observe(self) -> None:
+        """Score the physics after one command (the monitors keep what happened)."""
+        self._monitor.observe(self.data)
+        self._assessment = self._assess(self._monitor.outcome(self.data))
 
     def _score(self, *, clipped: bool, reachable: bool) -> tuple[dict[str, np.ndarray], float,
                                                                  bool, bool, dict[str, Any]]:
         """Score the physics after a command: the return value of :meth:`step`."""
-        self._monitor.observe(self.data)
         before = self._assessment
-        self._assessment = self._assess(self._monitor.outcome(self.data))
+        self._observe()
+        return self._result(before, clipped=clipped, reachable=reachable, commands=1)
+
+    def _result(self, before: Assessment, *, clipped: bool, reachable: bool, commands: int
+                ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
+        """The return value of :meth:`step` since the assessment ``before`` it."""
         terms = {name: value - before.potential[name]
                  for name, value in self._assessment.potential.items()}
         terms["success"] = self.success_reward if self._assessment.success else 0.0
@@ -226,8 +262,9 @@ class ToolHandlingEnv(gymnasium.Env):
         reward = float(sum(terms.values()))
         if self.render_mode == "human":
             self.render()
-        return (self._observation(), reward, self._terminated, False,
-                self._info(terms, clipped=clipped, reachable=reachable))
+        info = self._info(terms, clipped=clipped, reachable=reachable)
+        info["commands"] = commands
+        return self._observation(), reward, self._terminated, False, info
 
     def _advance(self, target: np.ndarray) -> None:
         """One command period from the previous command to ``target`` (execution's law)."""
@@ -243,6 +280,7 @@ class ToolHandlingEnv(gymnasium.Env):
         mujoco.mj_kinematics(model, data)
         self._command = target
         self._steps += 1
+        self._state += 1
         if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
             raise ExecutionError(f"{type(self).__name__}: non-finite state at step {self._steps}")
         warnings = np.array([w.number for w in data.warning])
@@ -258,13 +296,17 @@ class ToolHandlingEnv(gymnasium.Env):
         for row, name in enumerate(self.object_names):
             body = scene.object_body(name)
             objects[row] = [*data.xpos[body], yaw_angle(data.xquat[body])]
-        return {
+        values = {
             "joint_pos": data.qpos[self._handles.qpos].copy(),
             "joint_vel": data.qvel[self._handles.dof].copy(),
             "tool_pose": self._tool_pose(),
             "object_poses": objects,
             "progress": self._assessment.progress.astype(np.float64, copy=True),
         }
+        values = cast(values, self.observation_dtype)
+        if self.image_size is not None:
+            values[IMAGE_KEY] = self._image()
+        return values
 
     def _tool_pose(self) -> np.ndarray:
         """Achieved pose of the held tool's frame, (7,), its quaternion renormalised."""
@@ -277,16 +319,17 @@ class ToolHandlingEnv(gymnasium.Env):
             "success": self._assessment.success,
             "scores": self._assessment.scores,
             "reward_terms": terms,
-            "time": self._steps / COMMAND_RATE,
+            "time": self._steps / COMMAND_RATE,  # s, commands so far at 141 Hz
             "command": self._command.copy(),
             "speed_limited": clipped,
             "reachable": reachable,
         }
 
     def render(self) -> np.ndarray | None:
-        """An RGB frame (height, width, 3) uint8 from ``camera`` (``"rgb_array"``); the state
-        shown in MuJoCo's interactive viewer at real time (``"human"``, then None; reset and
-        step call it); None without a render mode."""
+        """An RGB frame (height, width, 3) uint8 from ``camera`` (``"rgb_array"``,
+        ``sim.envs.frames``: the figures' colours, floor and walls); the state shown in MuJoCo's
+        interactive viewer at real time (``"human"``, then None; reset and step call it); None
+        without a render mode."""
         if self.render_mode is None:
             gymnasium.logger.warn("render() called without a render_mode; pass "
                                   "render_mode='rgb_array' to gymnasium.make")
@@ -295,32 +338,42 @@ class ToolHandlingEnv(gymnasium.Env):
             raise gymnasium.error.ResetNeeded("call reset() before render()")
         if self.render_mode == "human":
             return self._show()
-        if self._recorder is None:
-            from sim.world.render import FrameRecorder
+        if self._frames is None:
+            self._frames = self._scene_frames((self.width, self.height))
+        return self._frames.frame(self.data, self._state)
 
-            model = self.scene.model
-            model.stat.extent = min(model.stat.extent, _VIEW_EXTENT)
-            self._recorder = FrameRecorder(model, self.width, self.height, self.camera)
-        mujoco.mj_camlight(self.scene.model, self.data)  # a step updates only the kinematics
-        return self._recorder.render(self.data)
+    def _image(self) -> np.ndarray:
+        """The image observation: the camera at ``image_size``, (height, width, 3) uint8."""
+        if (self.render_mode == "rgb_array" and self.image_size == (self.width, self.height)):
+            return self.render()  # one render serves both
+        if self._image_frames is None:
+            self._image_frames = self._scene_frames(self.image_size)
+        return self._image_frames.frame(self.data, self._state)
+
+    def _scene_frames(self, size: tuple[int, int]):
+        from sim.envs.frames import SceneFrames
+
+        return SceneFrames(self.scene, size[0], size[1], self.camera)
 
     def _show(self) -> None:
         """Sync the interactive viewer of this episode's model (opened at its first frame)."""
-        if self._recorder is None:
+        if self._viewer is None:
             from sim.world.render import object_colours
             from sim.world.viewer import LiveViewer
 
-            self._recorder = LiveViewer(self.scene.model, self.data,
-                                        colours=object_colours(self.scene))
-        if self._recorder.is_running:  # the user may close the window; the episode goes on
-            self._recorder.sync(self.data)
+            self._viewer = LiveViewer(self.scene.model, self.data,
+                                      colours=object_colours(self.scene))
+        if self._viewer.is_running:  # the user may close the window; the episode goes on
+            self._viewer.sync(self.data)
         return None
 
-    def _close_recorder(self) -> None:
-        if self._recorder is not None:  # a FrameRecorder or, in "human" mode, a LiveViewer
-            self._recorder.close()
-            self._recorder = None
+    def _close_frames(self) -> None:
+        for name in ("_frames", "_image_frames", "_viewer"):
+            opened = getattr(self, name)
+            if opened is not None:
+                opened.close()
+                setattr(self, name, None)
 
     def close(self) -> None:
-        """Free the renderer's GL context (safe to call twice)."""
-        self._close_recorder()
+        """Free the renderers' GL contexts and the viewer (safe to call twice)."""
+        self._close_frames()

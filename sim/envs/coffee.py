@@ -38,12 +38,14 @@ class CoffeeEnv(ToolHandlingEnv):
     {action_space}
 
     ## Observation Space
-    A ``Dict`` of float64 arrays:
+    A ``Dict`` of float64 arrays (float32 with ``observation_dtype="float32"``):
 
     | Key | Shape | Description |
     |-----|-------|-------------|
     {observation_rows}
     | `progress` | (4,) | shares of the C, D, E granules now in B; stir: min(angle / turn, 1) |
+
+    {image_observation}
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring
@@ -89,8 +91,10 @@ class CoffeeEnv(ToolHandlingEnv):
     def __init__(self, coffee_task: CoffeeTask = 1,
                  granules_per_jar: int = scenes.COFFEE_GRANULES_PER_JAR,
                  action_type: ActionType = "joint_position", joint_speed_limit: bool = True,
-                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
-                 height: int = 240, camera: str = "front") -> None:
+                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 640,
+                 height: int = 480, camera: str = "overview", frame_skip: int = 1,
+                 observation_dtype: str = "float64",
+                 image_size: tuple[int, int] | None = None) -> None:
         if (isinstance(coffee_task, bool | np.bool_)
                 or not isinstance(coffee_task, int | np.integer) or coffee_task not in TASK_SCOOPS):
             raise ValueError(f"coffee_task must be one of {sorted(TASK_SCOOPS)}; "
@@ -104,7 +108,8 @@ class CoffeeEnv(ToolHandlingEnv):
         self.kinds: tuple[str, ...] = tuple(dict.fromkeys(self.scoops))
         super().__init__(action_type=action_type, joint_speed_limit=joint_speed_limit,
                          success_reward=success_reward, render_mode=render_mode, width=width,
-                         height=height, camera=camera)
+                         height=height, camera=camera, frame_skip=frame_skip,
+                         observation_dtype=observation_dtype, image_size=image_size)
 
     def _build(self, objects: dict[str, tuple[float, ...]]) -> scenes.Scene:
         return scenes.build_scene(self.task, objects, fixed=fixed_props(self.task),

@@ -16,10 +16,13 @@ from sim.envs.actions import TOOL_STEP, TOOL_TURN
 _ACTION_SPACE = f"""
     With ``action_type="joint_position"`` (default) the action is a ``Box`` of shape (6,),
     dtype float64: the RV-2A joint angles to command for the next 7.1 ms period (141 Hz),
-    bounded by the joint limits of Table 4.2. The servos follow the line from the previous
-    command to this one over the 4 substeps of 1/564 s, the reference velocity fed forward
-    (as ``sim.robot.execution.execute``). With ``joint_speed_limit=True`` a command is moved no
-    farther from the previous one than the Table 4.2 joint speeds allow in 7.1 ms.
+    bounded by the joint limits of Table 4.2. With ``frame_skip=k`` a step is k such periods
+    (the control rate 141/k Hz, ``env.unwrapped.control_rate``): the commands move along the
+    line from the previous one to the action, reached at the step's end. The servos follow
+    the line from the previous command to this one over the 4 substeps of 1/564 s, the
+    reference velocity fed forward (as ``sim.robot.execution.execute``). With
+    ``joint_speed_limit=True`` a command is moved no farther from the previous one than the
+    Table 4.2 joint speeds allow in 7.1 ms.
 
     | Num | Action | Min | Max | Unit |
     |-----|--------|-----|-----|------|
@@ -35,7 +38,13 @@ _ACTION_SPACE = f"""
     to {TOOL_TURN} rad about world x, y, z (entries 3-5, a rotation vector); the inverse
     kinematics give the joint angles nearest the previous command. A delta too fast for the
     Table 4.2 joint speeds is shortened to fit; a pose out of reach, or one only another IK
-    branch reaches, keeps the previous command (``info["reachable"]`` is False)."""
+    branch reaches, keeps the previous command (``info["reachable"]`` is False). With
+    ``frame_skip=k`` the delta is applied at each of the step's k commands."""
+
+_IMAGE_OBSERVATION = """With ``image_size=(width, height)`` the observation also holds `image`,
+    the RGB frame (height, width, 3) uint8 of ``camera`` as ``render()`` draws it
+    (``sim/envs/frames.py``); off by default (it needs an OpenGL context: ``MUJOCO_GL=egl``
+    where there is no display)."""
 
 _OBSERVATION_ROWS = """| `joint_pos` | (6,) | joint angles J1..J6, rad |
     | `joint_vel` | (6,) | joint velocities J1..J6, rad/s |
@@ -46,12 +55,17 @@ _COMMON_ARGUMENTS = """| `action_type` | `ActionType` | `'joint_position'` | see
     | `joint_speed_limit` | `bool` | `True` | limit each command to the Table 4.2 joint speeds |
     | `success_reward` | `float` | `1.0` | reward added on the step that succeeds |
     | `render_mode` | `str \\| None` | `None` | `None`, `"rgb_array"`, `"human"` (the viewer) |
-    | `width` | `int` | `320` | frame width, pixels |
-    | `height` | `int` | `240` | frame height, pixels |
-    | `camera` | `str` | `'front'` | camera of the lab: `"front"` or `"top"` |"""
+    | `width` | `int` | `640` | frame width of `render()`, pixels |
+    | `height` | `int` | `480` | frame height of `render()`, pixels |
+    | `camera` | `str` | `'overview'` | the videos' `"overview"`, or the lab's `"front"`, `"top"` |
+    | `frame_skip` | `int` | `1` | 141 Hz commands per step (1-141): control rate 141/k Hz |
+    | `observation_dtype` | `str` | `'float64'` | `"float64"` or `"float32"` observations |
+    | `image_size` | `tuple[int, int] \\| None` | `None` | (width, height) of an `image` view |"""
 
 _EPISODE_END = """The episode terminates on the step the task succeeds (``info["success"]``). It is
-    truncated after ``max_episode_steps`` commands (in the registration, ``sim/envs/__init__.py``).
+    truncated after ``max_episode_steps`` steps (in the registration, ``sim/envs/__init__.py``,
+    counted in 141 Hz commands: with ``frame_skip=k`` pass
+    ``max_episode_steps=sim.envs.episode_steps(env_id, k)`` to keep the episode's seconds).
     Unstable physics (a non-finite state or any MuJoCo warning) raises
     ``sim.robot.execution.ExecutionError`` naming the step."""
 
@@ -74,6 +88,7 @@ def documented(objects: str, names: str, **values: str):
             observation_rows=_OBSERVATION_ROWS.format(objects=objects, names=names),
             common_arguments=_COMMON_ARGUMENTS,
             episode_end=_EPISODE_END,
+            image_observation=_IMAGE_OBSERVATION,
             **values,
         )
         return cls

@@ -29,12 +29,14 @@ class FruitJamEnv(ToolHandlingEnv):
     {action_space}
 
     ## Observation Space
-    A ``Dict`` of float64 arrays:
+    A ``Dict`` of float64 arrays (float32 with ``observation_dtype="float32"``):
 
     | Key | Shape | Description |
     |-----|-------|-------------|
     {observation_rows}
     | `progress` | (2,) | blade dipped into the jam (0 or 1), share of the toast's top covered |
+
+    {image_observation}
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring,
@@ -68,11 +70,14 @@ class FruitJamEnv(ToolHandlingEnv):
     progress_names = ("dipped", "coverage")
 
     def __init__(self, action_type: ActionType = "joint_position", joint_speed_limit: bool = True,
-                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
-                 height: int = 240, camera: str = "front") -> None:
+                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 640,
+                 height: int = 480, camera: str = "overview", frame_skip: int = 1,
+                 observation_dtype: str = "float64",
+                 image_size: tuple[int, int] | None = None) -> None:
         super().__init__(action_type=action_type, joint_speed_limit=joint_speed_limit,
                          success_reward=success_reward, render_mode=render_mode, width=width,
-                         height=height, camera=camera)
+                         height=height, camera=camera, frame_skip=frame_skip,
+                         observation_dtype=observation_dtype, image_size=image_size)
 
     def _assess(self, outcome: scoring.TaskOutcome) -> Assessment:
         scores: dict[str, Any] = dict(outcome.scores)

@@ -40,12 +40,14 @@ class PouringEnv(ToolHandlingEnv):
     {action_space}
 
     ## Observation Space
-    A ``Dict`` of float64 arrays:
+    A ``Dict`` of float64 arrays (float32 with ``observation_dtype="float32"``):
 
     | Key | Shape | Description |
     |-----|-------|-------------|
     {observation_rows}
     | `progress` | (6,) | granule shares in B, C, D, E, in A, elsewhere (spilled or in flight) |
+
+    {image_observation}
 
     ## Rewards
     The reward of a step is the change of a potential computed from the physical scoring
@@ -94,8 +96,10 @@ class PouringEnv(ToolHandlingEnv):
 
     def __init__(self, cups: int = 2, order: PouringOrder = "same", granules: bool = True,
                  action_type: ActionType = "joint_position", joint_speed_limit: bool = True,
-                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 320,
-                 height: int = 240, camera: str = "front") -> None:
+                 success_reward: float = 1.0, render_mode: str | None = None, width: int = 640,
+                 height: int = 480, camera: str = "overview", frame_skip: int = 1,
+                 observation_dtype: str = "float64",
+                 image_size: tuple[int, int] | None = None) -> None:
         if (isinstance(cups, bool | np.bool_) or not isinstance(cups, int | np.integer)
                 or not 1 <= cups <= len(_VESSELS)):
             raise ValueError(f"cups must be an int from 1 to {len(_VESSELS)}; got {cups!r}")
@@ -106,7 +110,8 @@ class PouringEnv(ToolHandlingEnv):
         self.targets: tuple[str, ...] = _VESSELS[: self.cups]
         super().__init__(action_type=action_type, joint_speed_limit=joint_speed_limit,
                          success_reward=success_reward, render_mode=render_mode, width=width,
-                         height=height, camera=camera)
+                         height=height, camera=camera, frame_skip=frame_skip,
+                         observation_dtype=observation_dtype, image_size=image_size)
 
     def _build(self, objects: dict[str, tuple[float, ...]]) -> scenes.Scene:
         return scenes.build_scene(self.task, objects, fixed=fixed_props(self.task),

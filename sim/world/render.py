@@ -124,13 +124,19 @@ def object_colours(scene: Scene, alpha: float = OBJECT_ALPHA) -> dict[int, np.nd
 
 
 def display_model(model: mujoco.MjModel, width: int, height: int,
-                  colours: Mapping[int, np.ndarray] | None = None) -> mujoco.MjModel:
+                  colours: Mapping[int, np.ndarray] | None = None,
+                  max_extent: float | None = None) -> mujoco.MjModel:
     """A copy of ``model`` to render from: geoms recoloured, offscreen buffer of the frames.
 
     The copy has the same sizes as ``model``, so it renders the ``MjData`` of ``model``;
-    ``model`` itself is not changed.
+    ``model`` itself is not changed. ``max_extent`` (m) caps the copy's ``stat.extent``, which
+    scales the clipping planes: granules parked far below the table until they are placed
+    (``sim.world.scene.place_granules``) stretch a compiled model's extent to ~150 m, and the
+    near plane then cuts the table out of the view.
     """
     shown = copy.copy(model)
+    if max_extent is not None:
+        shown.stat.extent = min(float(shown.stat.extent), max_extent)
     shown.vis.global_.offwidth = max(int(shown.vis.global_.offwidth), width)
     shown.vis.global_.offheight = max(int(shown.vis.global_.offheight), height)
     for geom, colour in (colours or {}).items():
@@ -216,13 +222,16 @@ class FrameRecorder:
         With it, every frame carries a caption bar: the event at ``data.time`` and the time.
     lookat : (x, y, z), optional
         Where the :data:`OVERVIEW` camera looks, m (default :data:`OVERVIEW_LOOKAT`).
+    max_extent : float, optional
+        Cap of the rendered copy's ``stat.extent``, m (:func:`display_model`).
     """
 
     def __init__(self, model: mujoco.MjModel, width: int = 320, height: int = 240,
                  camera: str = DEFAULT_CAMERA, every: int = 5,
                  colours: Mapping[int, np.ndarray] | None = None, surroundings: bool = False,
                  captions: Sequence[Caption] | None = None,
-                 lookat: Sequence[float] = OVERVIEW_LOOKAT) -> None:
+                 lookat: Sequence[float] = OVERVIEW_LOOKAT,
+                 max_extent: float | None = None) -> None:
         if camera != OVERVIEW and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA,
                                                     camera) < 0:
             names = [OVERVIEW] + [model.camera(i).name for i in range(model.ncam)]
@@ -233,7 +242,8 @@ class FrameRecorder:
             raise ValueError(f"frames must be at least 16x16 pixels; got {width}x{height}")
         _use_egl_without_display()
         try:
-            self._renderer = mujoco.Renderer(display_model(model, width, height, colours),
+            self._renderer = mujoco.Renderer(display_model(model, width, height, colours,
+                                                           max_extent),
                                              height=height, width=width,
                                              max_geom=_MAX_SCENE_GEOMS)
         except Exception as error:  # mujoco raises RuntimeError or a GL-specific error

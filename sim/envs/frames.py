@@ -1,0 +1,64 @@
+"""What the ToolHandling environments show: ``rgb_array`` frames, image observations, the viewer.
+
+Frames look as the command-line videos do (``sim.world.render.video_recorder``) without the
+caption bar: the task's objects in the figures' colours (``sim.world.render.OBJECT_COLOURS``,
+B yellow, C green, ...), the floor and walls round the table, and by default the videos'
+:data:`~sim.world.render.OVERVIEW` camera looking at the middle of the episode's props. All of
+it is decided on the render-time copy of the model that ``sim.world.render`` makes
+(:func:`sim.world.render.display_model`): the physics model is never changed.
+
+A frame is rendered once per state: ``render()`` after ``step`` returns the frame already
+made for the image observation when both use the same size and camera.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from sim.world import scene as scenes
+
+# sim.world.scene parks the granules far below the table until place_granules, so a compiled
+# model's extent (which scales the clipping planes) reaches ~150 m and the near plane cuts
+# the table out of the view; frames use the extent of the scene without granules (~2 m).
+VIEW_EXTENT = 2.0  # m
+DEFAULT_SIZE = (640, 480)  # px, width x height: the videos' size (sim.world.render.VIDEO_SIZE)
+
+
+class SceneFrames:
+    """Frames of one episode's scene from one camera at one size, each state rendered once.
+
+    Parameters
+    ----------
+    scene : sim.world.scene.Scene
+        The episode's compiled scene (not changed).
+    width, height : int
+        Frame size, pixels (at least 16 each, ``sim.world.render.FrameRecorder``).
+    camera : str
+        ``"overview"`` (the videos' camera) or a camera of the lab (``"front"``, ``"top"``).
+    """
+
+    def __init__(self, scene: scenes.Scene, width: int, height: int, camera: str) -> None:
+        from sim.world.render import OVERVIEW, FrameRecorder, object_colours, scene_lookat
+
+        lookat = scene_lookat(scene) if camera == OVERVIEW else None
+        extra = {} if lookat is None else {"lookat": lookat}
+        self.size, self.camera = (width, height), camera
+        self._recorder = FrameRecorder(scene.model, width, height, camera,
+                                       colours=object_colours(scene), surroundings=True,
+                                       max_extent=VIEW_EXTENT, **extra)
+        self._model = scene.model
+        self._state: int | None = None
+        self._frame: np.ndarray | None = None
+
+    def frame(self, data: mujoco.MjData, state: int) -> np.ndarray:
+        """The frame (height, width, 3) uint8 of ``data``, rendered once per ``state`` number
+        (the caller counts its states; a copy is returned)."""
+        if self._frame is None or state != self._state:
+            mujoco.mj_camlight(self._model, data)  # a step updates only the kinematics
+            self._frame, self._state = self._recorder.render(data), state
+        return self._frame.copy()
+
+    def close(self) -> None:
+        """Free the GL context."""
+        self._recorder.close()
