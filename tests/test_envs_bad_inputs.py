@@ -39,6 +39,17 @@ COMMON = [
     ("render_mode", "ascii", ValueError, "render_mode"),
     ("action_type", "torque", ValueError, "action_type"),
     ("joint_speed_limit", "yes", TypeError, "joint_speed_limit"),
+    ("frame_skip", 0, ValueError, "frame_skip must be from 1 to 141"),
+    ("frame_skip", 142, ValueError, "frame_skip must be from 1 to 141"),
+    ("frame_skip", 2.5, TypeError, "frame_skip must be an int"),
+    ("frame_skip", True, TypeError, "frame_skip must be an int"),
+    ("observation_dtype", "float16", ValueError, "observation_dtype must be one of"),
+    ("observation_dtype", "int32", ValueError, "observation_dtype must be one of"),
+    ("observation_dtype", None, ValueError, "observation_dtype"),
+    ("image_size", 64, TypeError, "image_size must be None or"),
+    ("image_size", (8, 8), ValueError, "image_size must be at least 16x16"),
+    ("image_size", (64, 0), ValueError, "image_size"),
+    ("image_size", (64.0, 48), TypeError, "image_size"),
 ]
 SPECIFIC = [
     ("pouring", "cups", 0, ValueError, "cups"), ("pouring", "cups", 5, ValueError, "cups"),

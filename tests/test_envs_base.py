@@ -187,3 +187,32 @@ def test_reset_on_a_given_table() -> None:
     assert env.environment is table
     np.testing.assert_allclose(observation["object_poses"],
                                [table.objects["jar"], table.objects["toast"]], atol=1e-9)
+
+
+def test_a_frame_skip_step_is_its_commands_along_the_line_to_the_action() -> None:
+    skipping, single = FruitJamEnv(frame_skip=5), FruitJamEnv()
+    a, info = skipping.reset(seed=4)
+    b, _ = single.reset(seed=4)
+    start = info["command"]
+    target = start + np.radians([3.0, -2.0, 2.0, 4.0, -3.0, 5.0])
+    a, reward_a, *_, info_a = skipping.step(target)
+    rewards = 0.0
+    for k in range(1, 6):
+        b, reward_b, *_, info_b = single.step(start + k / 5 * (target - start))
+        rewards += reward_b
+    for key in a:
+        np.testing.assert_allclose(a[key], b[key], atol=1e-12, err_msg=key)
+    assert reward_a == pytest.approx(rewards, abs=1e-12)
+    assert info_a["time"] == pytest.approx(info_b["time"]) and info_a["commands"] == 5
+    assert skipping.dt == pytest.approx(5 * COMMAND_PERIOD)
+    assert skipping.control_rate == pytest.approx(141.0 / 5)
+
+
+def test_the_speed_limit_of_a_frame_skip_step_allows_its_commands() -> None:
+    env = FruitJamEnv(frame_skip=4)
+    _, info = env.reset(seed=1)
+    start = info["command"]
+    _, _, _, _, info = env.step(start + 1.0)
+    assert info["speed_limited"]
+    np.testing.assert_allclose(info["command"] - start, 4 * MAX_JOINT_SPEED * COMMAND_PERIOD,
+                               rtol=1e-12)

@@ -84,6 +84,31 @@ def test_check_env_passes_with_tool_delta_actions() -> None:
     check(gymnasium.make("ToolHandling/FruitJam-v2", action_type="tool_delta"))
 
 
+@pytest.mark.parametrize("options", [
+    {"frame_skip": 5}, {"frame_skip": 141, "action_type": "tool_delta"},
+    {"observation_dtype": "float32"}, {"observation_dtype": "float32", "frame_skip": 3},
+    {"image_size": (64, 48)}, {"image_size": (64, 48), "observation_dtype": "float32"},
+], ids=lambda o: ",".join(f"{k}={v}" for k, v in o.items()))
+def test_check_env_passes_at_a_control_rate_in_float32_and_with_images(options) -> None:
+    env = gymnasium.make("ToolHandling/FruitJam-v2", render_mode="rgb_array", width=64,
+                         height=48, **options)
+    check(env)
+    observation, _ = env.reset(seed=0)
+    dtype = np.dtype(options.get("observation_dtype", "float64"))
+    assert all(value.dtype == dtype for key, value in observation.items() if key != "image")
+    assert env.unwrapped.metadata["render_fps"] == pytest.approx(141.0 / env.unwrapped.frame_skip)
+
+
+def test_episode_steps_keep_the_seconds_of_the_registration() -> None:
+    from sim.envs import episode_steps
+
+    assert episode_steps(POURING_ID, 1) == ENVIRONMENTS[POURING_ID][1]
+    assert episode_steps(POURING_ID, 5) == 1280  # 6400 / 5
+    assert episode_steps(FRUIT_JAM_ID, 3) == 1367  # ceil(4100 / 3)
+    with pytest.raises(ValueError, match="frame_skip"):
+        episode_steps(POURING_ID, 0)
+
+
 def check(env: gymnasium.Env) -> None:
     """check_env on the unwrapped env; only the declined recommendations may be warned.
 

@@ -73,11 +73,11 @@ def check_frame_skip(value: Any) -> int:
 
 def check_observation_dtype(value: Any) -> np.dtype:
     """``"float64"`` or ``"float32"`` (or the numpy dtype) as a numpy dtype."""
-    try:
-        dtype = np.dtype(value)
+    try:  # np.dtype(None) is float64: None is refused, not taken for the default
+        dtype = None if value is None or isinstance(value, bool) else np.dtype(value)
     except TypeError:
         dtype = None
-    if dtype is None or dtype.name not in OBSERVATION_DTYPES or isinstance(value, bool):
+    if dtype is None or dtype.name not in OBSERVATION_DTYPES:
         raise ValueError(f"observation_dtype must be one of {OBSERVATION_DTYPES}; got {value!r}")
     return dtype
 

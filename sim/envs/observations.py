@@ -20,16 +20,21 @@ def observation_space(objects: int, progress: int, dtype: np.dtype | type = np.f
     """The observation space of an environment with ``objects`` demonstration objects and
     ``progress`` task shares; with ``image_size`` = (width, height) px also ``"image"``,
     (height, width, 3) uint8."""
-    rows = (objects, 1)
+    dtype = np.dtype(dtype)
     span = TABLE_SPAN
+
+    def box(low, high, shape=None) -> spaces.Box:  # bounds made in dtype: no precision warning
+        low = np.broadcast_to(np.asarray(low, dtype=dtype), shape or np.shape(low))
+        high = np.broadcast_to(np.asarray(high, dtype=dtype), shape or np.shape(high))
+        return spaces.Box(low.copy(), high.copy(), dtype=dtype)
+
     boxes = {
-        "joint_pos": spaces.Box(-JOINT_SPAN, JOINT_SPAN, shape=(6,), dtype=dtype),
-        "joint_vel": spaces.Box(-np.inf, np.inf, shape=(6,), dtype=dtype),
-        "tool_pose": spaces.Box(np.r_[[-span] * 3, [-1.0] * 4], np.r_[[span] * 3, [1.0] * 4],
-                                dtype=dtype),
-        "object_poses": spaces.Box(np.tile([-span, -span, -span, -np.pi], rows),
-                                   np.tile([span, span, span, np.pi], rows), dtype=dtype),
-        "progress": spaces.Box(0.0, 1.0, shape=(progress,), dtype=dtype),
+        "joint_pos": box(-JOINT_SPAN, JOINT_SPAN, (6,)),
+        "joint_vel": box(-np.inf, np.inf, (6,)),
+        "tool_pose": box(np.r_[[-span] * 3, [-1.0] * 4], np.r_[[span] * 3, [1.0] * 4]),
+        "object_poses": box(np.tile([-span, -span, -span, -np.pi], (objects, 1)),
+                            np.tile([span, span, span, np.pi], (objects, 1))),
+        "progress": box(0.0, 1.0, (progress,)),
     }
     if image_size is not None:
         width, height = image_size
