@@ -13,7 +13,8 @@ import warnings
 
 # extra -> (the modules it provides, what it is for); keep in step with pyproject.toml.
 EXTRAS: dict[str, tuple[tuple[str, ...], str]] = {
-    "video": (("imageio", "imageio_ffmpeg"), "mp4 videos of executions"),
+    "video": (("imageio", "imageio_ffmpeg", "moviepy"),
+              "mp4 videos of executions and gymnasium's RecordVideo"),
     "distributed": (("ray",), "the Ray executor"),
     "datasets": (("minari", "h5py"), "Minari datasets of the environments"),
     "baselines": (("gmr", "movement_primitives", "pytransform3d", "hmmlearn"),

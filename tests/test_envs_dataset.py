@@ -104,3 +104,50 @@ def test_without_the_datasets_extra_one_line_naming_it(capsys, monkeypatch) -> N
     assert dataset.main(["jam", "--count", "1"]) == 2
     line = capsys.readouterr().err.strip()
     assert line.startswith("error: python -m sim.envs.dataset") and "'datasets' extra" in line
+
+
+def test_every_step_has_its_info_and_the_metadata_names_rate_objects_people(recorded,
+                                                                            monkeypatch) -> None:
+    folder, _, episodes = recorded
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(folder))
+    loaded = minari.load_dataset(NAME)
+    for episode, stored in zip(episodes, loaded.iterate_episodes(), strict=True):
+        infos = stored.infos
+        assert infos["success"].shape == (episode.steps + 1,)
+        assert bool(infos["success"][-1]) == episode.success and not infos["success"][0]
+        np.testing.assert_allclose(np.diff(infos["time"]), 1 / 141, rtol=1e-9)
+        assert infos["command"].shape == (episode.steps + 1, 6)
+        assert set(infos["reward_terms"]) == {"dipped", "spread", "success"}
+        summed = sum(infos["reward_terms"][t][1:] for t in infos["reward_terms"])
+        np.testing.assert_allclose(summed, stored.rewards, atol=1e-12)
+    metadata = loaded.storage.metadata
+    assert metadata["control_rate"] == 141.0 and metadata["frame_skip"] == 1
+    assert metadata["object_names"] == ["jar", "toast"]
+    assert metadata["people_profile"] == "tidy" and metadata["policy"] == "people"
+    assert metadata["code_permalink"].startswith(("https://", "file:///"))
+    assert metadata["author"] and "(none)" not in str(metadata.get("author_email"))
+
+
+def test_a_dataset_at_a_lower_control_rate(recorded, tmp_path, monkeypatch) -> None:
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path))
+    dataset, episodes = datasets.record("jam", "tool-handling/jam/people-fs5-v0", 1, 5,
+                                        frame_skip=5, progress=False)
+    metadata = dataset.storage.metadata
+    assert metadata["frame_skip"] == 5 and metadata["control_rate"] == pytest.approx(28.2)
+    stored = next(iter(dataset.iterate_episodes()))
+    np.testing.assert_allclose(np.diff(stored.infos["time"])[:-1], 5 / 141, rtol=1e-9)
+    # the person's trajectory takes the same seconds at 28.2 Hz as at 141 Hz (within a step)
+    at_141 = recorded[2][0]
+    assert episodes[0].seed == at_141.seed and episodes[0].success == at_141.success
+    assert abs(episodes[0].steps * 5 - at_141.steps) <= 5
+
+
+def test_the_permalink_follows_a_declared_homepage() -> None:
+    from sim.envs.dataset_metadata import code_permalink
+
+    assert code_permalink("abc123", "https://github.com/owner/repo") == \
+        "https://github.com/owner/repo/blob/abc123/sim/envs/dataset.py"
+    assert code_permalink("abc123", "https://example.org/project") == \
+        "https://example.org/project"
+    local = code_permalink("abc123", None)
+    assert local.startswith("file:///") and local.endswith("sim/envs/dataset.py#commit=abc123")

@@ -16,8 +16,14 @@ in its Minari metadata (``seed``).
 ``--policy deduced`` records the deduced policy instead (``deduction.deduce`` on ``--demos``
 of the person's demonstrations on tables of their own, ``sim.envs.rollout``).
 
-The dataset keeps the environment's spec (id and arguments), so
-``minari.load_dataset(name).recover_environment()`` makes the same environment again.
+Every step's info is kept (``episode.infos``: success, time, reward terms, the command, ...;
+``sim/envs/dataset_metadata.py``), and the dataset's metadata (``dataset.storage.metadata``)
+holds the control rate (``control_rate``, ``frame_skip``; ``--frame-skip K`` records at
+141/K Hz), the object names of ``object_poses`` rows, the people's profile, the code's
+commit and an absolute permalink, and the authors. The dataset keeps the environment's spec
+(id and arguments), so ``minari.load_dataset(name).recover_environment()`` makes the same
+environment again. ``python -m sim.envs.export`` writes the same episodes in robomimic's
+HDF5 layout.
 Datasets go to Minari's data directory: ``$MINARI_DATASETS_PATH``, else ``~/.minari/datasets``.
 Needs the ``datasets`` extra (``pip install -e '.[datasets]'``).
 """
@@ -25,7 +31,6 @@ Needs the ``datasets`` extra (``pip install -e '.[datasets]'``).
 from __future__ import annotations
 
 import argparse
-import importlib.metadata
 import logging
 import os
 import warnings
@@ -39,6 +44,16 @@ from tqdm import tqdm
 import sim  # noqa: F401  (registers the environments)
 from deduction import console
 from sim import cli_errors, extras
+from sim.envs import episode_steps
+from sim.envs.dataset_metadata import (
+    authors,
+    code_commit,
+    code_permalink,
+    dataset_metadata,
+    episode_infos,
+    homepage,
+    requirements,
+)
 from sim.envs.rollout import (
     ENV_IDS,
     Episode,
@@ -49,15 +64,13 @@ from sim.envs.rollout import (
 )
 
 _TRIES_PER_EPISODE = 3  # seeds tried per recorded episode before giving up
-AUTHOR = "tool-handling-intention"  # the project (pyproject.toml name)
-_REQUIRED = ("mujoco", "gymnasium", "tool-handling-intention")  # pinned in the metadata
 
 log = logging.getLogger(__name__)
 
 
 class EpisodeRecorder(gymnasium.Wrapper):
-    """Keeps every episode's observations (T + 1), actions, rewards, terminations and
-    truncations (T each) as ``env.reset`` and ``env.step`` return them."""
+    """Keeps every episode's observations and infos (T + 1), actions, rewards, terminations
+    and truncations (T each) as ``env.reset`` and ``env.step`` return them."""
 
     def __init__(self, env: gymnasium.Env) -> None:
         super().__init__(env)
@@ -69,7 +82,7 @@ class EpisodeRecorder(gymnasium.Wrapper):
         self.finish()
         observation, info = self.env.reset(seed=seed, options=options)
         self._current = {"seed": seed, "observations": [observation], "actions": [],
-                         "rewards": [], "terminations": [], "truncations": []}
+                         "rewards": [], "terminations": [], "truncations": [], "infos": [info]}
         return observation, info
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
@@ -78,7 +91,7 @@ class EpisodeRecorder(gymnasium.Wrapper):
             raise gymnasium.error.ResetNeeded("call reset() before step()")
         for key, value in (("observations", observation), ("actions", np.array(action)),
                            ("rewards", float(reward)), ("terminations", bool(terminated)),
-                           ("truncations", bool(truncated))):
+                           ("truncations", bool(truncated)), ("infos", info)):
             self._current[key].append(value)
         return observation, reward, terminated, truncated, info
 
@@ -105,7 +118,8 @@ class EpisodeRecorder(gymnasium.Wrapper):
             buffers.append(EpisodeBuffer(
                 id=index, seed=episode["seed"], observations=observations,
                 actions=episode["actions"], rewards=episode["rewards"],
-                terminations=episode["terminations"], truncations=episode["truncations"]))
+                terminations=episode["terminations"], truncations=episode["truncations"],
+                infos=episode_infos(episode["infos"])))
         return buffers
 
 
@@ -116,19 +130,9 @@ def default_name(task: str, policy: str, variant_args: dict[str, Any]) -> str:
     return f"tool-handling/{parts}/{policy}-v0"
 
 
-def _requirements() -> list[str]:
-    found = []
-    for name in _REQUIRED:
-        try:
-            found.append(f"{name}=={importlib.metadata.version(name)}")
-        except importlib.metadata.PackageNotFoundError:
-            continue
-    return found
-
-
 def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "people",
            cups: int = 2, order: str = "same", coffee_task: int = 1, demos: int = 4,
-           demo_seed: int = 0, env_kwargs: dict[str, Any] | None = None,
+           demo_seed: int = 0, frame_skip: int = 1, env_kwargs: dict[str, Any] | None = None,
            progress: bool = True) -> tuple[Any, list[Episode]]:
     """Record ``episodes`` episodes of ``policy`` as the Minari dataset ``name``.
 
@@ -146,6 +150,9 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
     cups, order, coffee_task : the task variant (``sim.envs.rollout.variant``).
     demos, demo_seed : int
         The deduced policy's training demonstrations.
+    frame_skip : int
+        141 Hz commands per step (the control rate 141 / frame_skip Hz, in the metadata);
+        the episode's time limit keeps its seconds (``sim.envs.episode_steps``).
     env_kwargs : dict, optional
         More environment arguments (e.g. ``granules=False``); they are part of the spec.
 
@@ -164,7 +171,9 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
         raise ValueError(f"dataset {name!r} already exists in {get_dataset_path()}; choose "
                          "another name or version, or delete it (minari delete)")
     variant_args = variant(task, cups=cups, order=order, coffee_task=coffee_task)
-    env = gymnasium.make(ENV_IDS[task], **variant_args, **(env_kwargs or {}))
+    env = gymnasium.make(ENV_IDS[task], **variant_args, **(env_kwargs or {}),
+                         frame_skip=frame_skip,
+                         max_episode_steps=episode_steps(ENV_IDS[task], frame_skip))
     collector = EpisodeRecorder(env)
     chosen = make_policy(policy, collector, task, variant_args, demos=demos,
                          demo_seed=demo_seed)
@@ -189,16 +198,21 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
         raise RuntimeError(f"only {len(recorded)} of {episodes} episodes were executable in "
                            f"{_TRIES_PER_EPISODE * episodes} seeds from {seed}")
     successes = sum(e.success for e in recorded)
+    commit = code_commit()
+    names, email = authors()
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # code_permalink: none outside the project
+        # Minari warns of a missing author e-mail; the project declares none (dataset_metadata)
+        warnings.filterwarnings("ignore", message=".*author_email.*", category=UserWarning)
         dataset = minari.create_dataset_from_buffers(
             dataset_id=name, buffer=collector.buffers(), env=env.spec, eval_env=env.spec,
-            algorithm_name=f"{policy} policy",
-            author=AUTHOR, author_email="(none)", code_permalink="sim/envs/dataset.py",
-            description=(f"{task} {variant_args}: {episodes} episodes of the {policy} policy, "
-                         f"reset seeds from {seed} (each episode's seed in its metadata); "
-                         f"{successes} succeeded. Made by python -m sim.envs.dataset."),
-            requirements=_requirements())
+            algorithm_name=f"{policy} policy", author=names, author_email=email,
+            code_permalink=code_permalink(commit, homepage()),
+            description=(f"{task} {variant_args}: {episodes} episodes of the {policy} policy "
+                         f"at {env.unwrapped.control_rate:g} Hz, reset seeds from {seed} (each "
+                         f"episode's seed in its metadata); {successes} succeeded. Made by "
+                         "python -m sim.envs.dataset."),
+            requirements=requirements())
+    dataset.storage.update_metadata(dataset_metadata(env, task, policy, variant_args, commit))
     env.close()
     return dataset, recorded
 
@@ -215,6 +229,8 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--name", default=None,
                         help="Minari dataset id (default tool-handling/<variant>/<policy>-v0)")
     parser.add_argument("--policy", choices=("people", "deduced"), default="people")
+    parser.add_argument("--frame-skip", type=cli_errors.positive_int, default=1,
+                        help="141 Hz commands per step: the control rate 141/K Hz")
     add_variant_arguments(parser)
     return parser
 
@@ -234,7 +250,7 @@ def _main(argv: Sequence[str]) -> int:
     dataset, episodes = record(args.task, name, args.count, args.seed,
                                policy=args.policy, cups=args.cups, order=args.order,
                                coffee_task=args.coffee_task, demos=args.demos,
-                               demo_seed=args.demo_seed)
+                               demo_seed=args.demo_seed, frame_skip=args.frame_skip)
     successes = sum(e.success for e in episodes)
     log.info(f"{name}: {dataset.total_episodes} episodes, {dataset.total_steps} steps, "
           f"{successes}/{len(episodes)} succeeded; in {dataset.storage.data_path}")

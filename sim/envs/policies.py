@@ -85,6 +85,9 @@ class ToolTrajectoryPolicy:
         self._tool_poses = None if tool_poses is None else np.asarray(tool_poses, dtype=np.float64)
         self._commands: np.ndarray | None = None
         self._next = 0
+        # 141 Hz commands per environment step (the env's frame_skip; run_episode sets it):
+        # each action is the last command of its step, the env interpolates the ones between
+        self.frame_skip = 1
 
     def objects(self, observation: Mapping[str, np.ndarray]) -> dict[str, tuple[float, ...]]:
         """The observed object poses by name, ``{name: (x, y, z, yaw)}``."""
@@ -138,8 +141,9 @@ class ToolTrajectoryPolicy:
         """The next joint-position action, shape (6,), rad."""
         if self._commands is None:
             raise RuntimeError("call reset(observation) at the start of every episode")
-        action = self._commands[min(self._next, len(self._commands) - 1)].copy()
-        self._next += 1
+        last = self._next + self.frame_skip - 1
+        action = self._commands[min(last, len(self._commands) - 1)].copy()
+        self._next += self.frame_skip
         return action
 
 

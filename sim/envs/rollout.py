@@ -191,6 +191,8 @@ def run_episode(env: gymnasium.Env, policy: Any, seed: int, max_steps: int | Non
     """Reset ``env`` with ``seed`` and play ``policy`` until the episode ends (docstring)."""
     if hasattr(policy, "seed"):
         policy.seed(seed)
+    if isinstance(policy, ToolTrajectoryPolicy):  # its 141 Hz commands, one step's at a time
+        policy.frame_skip = getattr(env.unwrapped, "frame_skip", 1)
     observation, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         try:
