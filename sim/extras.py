@@ -17,6 +17,7 @@ EXTRAS: dict[str, tuple[tuple[str, ...], str]] = {
               "mp4 videos of executions and gymnasium's RecordVideo"),
     "distributed": (("ray",), "the Ray executor"),
     "datasets": (("minari", "h5py"), "Minari datasets of the environments"),
+    "robomimic": (("robomimic", "torch"), "loading the robomimic export with robomimic"),
     "baselines": (("gmr", "movement_primitives", "pytransform3d", "hmmlearn"),
                   "the baseline methods and the baselines experiment"),
 }
