@@ -22,7 +22,8 @@ Two layouts are read and written.
 
 ``.csv`` (one demonstration)
     A row per sample with the header ``t,x,y,z,qw,qx,qy,qz`` and optionally a last column
-    ``label``; ``t`` in seconds at a constant rate. The object poses stand in a side file
+    ``label``; ``t`` in seconds at a constant rate (:func:`load_recording_csv` reads uneven
+    times, for resampling onto a uniform grid). The object poses stand in a side file
     ``<stem>.objects.csv`` with the header ``name,x,y,z,yaw``, each name once. Files are
     UTF-8 (a byte-order mark is allowed). Fields are quoted as by Python's ``csv`` module, so
     commas, quotes and line breaks inside an object name or a label survive a round trip;
@@ -54,6 +55,7 @@ from deduction.files.csv_layout import (
     CSV_POSE_COLUMNS,
     load_demonstration_csv,
     load_objects_csv,
+    load_recording_csv,
     objects_path_for,
     save_demonstration_csv,
 )
@@ -71,7 +73,13 @@ from deduction.files.npz_members import (
     REAL_KINDS,
     TEXT_KINDS,
 )
-from deduction.files.sample_times import MAX_RATE_DIGITS, RATE_TOLERANCE, RATE_ULPS
+from deduction.files.sample_times import (
+    MAX_RATE_DIGITS,
+    RATE_TOLERANCE,
+    RATE_ULPS,
+    Jitter,
+    jitter,
+)
 
 __all__ = [
     "CSV_OBJECT_COLUMNS",
@@ -90,10 +98,13 @@ __all__ = [
     "ZIP_SIGNATURES",
     "DemonstrationFileError",
     "DemonstrationFormat",
+    "Jitter",
     "atomic_write",
     "demonstration_format",
+    "jitter",
     "load_demonstration_csv",
     "load_objects_csv",
+    "load_recording_csv",
     "load_demonstrations",
     "load_metadata",
     "objects_path_for",

@@ -12,8 +12,10 @@ from deduction.demonstration import (
     QUATERNION_NORM_TOLERANCE,
     DemonstrationError,
     as_real_array,
+    check_object_magnitudes,
 )
 from deduction.intention import Deduction  # it imports nothing from here
+from deduction.magnitudes import absurd_message, absurd_position
 from deduction.moves import hermite_curve
 
 
@@ -26,6 +28,9 @@ def checked_pose(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
         raise DemonstrationError(
             f"{what} must be a finite pose (x, y, z, qw, qx, qy, qz); got {values.tolist()}"
         )
+    if absurd_position(values[None, :3]) is not None:
+        raise DemonstrationError(absurd_message(f"{what}'s position",
+                                                float(np.abs(values[:3]).max()), "m"))
     norm = np.linalg.norm(values[3:])
     if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
         raise DemonstrationError(
@@ -64,6 +69,7 @@ def object_poses(
         pose = as_real_array(objects[name], f"object {name!r}")
         if pose.shape != (4,) or not np.isfinite(pose).all():
             raise DemonstrationError(f"object {name!r} must have a finite pose (x, y, z, yaw)")
+        check_object_magnitudes(name, pose)
         poses[name] = pose
     return poses
 

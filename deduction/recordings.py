@@ -9,9 +9,10 @@ Three steps, in this order (all optional):
    the heading of the object's x axis after the rotation. Objects carry only a yaw, so ``F``
    must keep the vertical vertical: its rotation maps +z to +z or -z (a tracker mounted with z
    down is fine), within ``VERTICAL_TOLERANCE``.
-3. **Resampling** to another rate: times ``k / rate`` from 0 to the last recorded time,
-   positions interpolated linearly, quaternions by spherical linear interpolation (slerp),
-   labels from the nearest recorded sample.
+3. **Resampling** to another rate: times ``t_0 + k / rate`` from the first to the last
+   recorded time, positions interpolated linearly, quaternions by spherical linear
+   interpolation (slerp), labels from the nearest recorded sample. The recorded times may be
+   uneven (jitter, dropped samples): they are interpolated onto the uniform grid.
 
 Quaternions are scalar first (``qw, qx, qy, qz``) throughout; the rotation algebra is
 :class:`scipy.spatial.transform.Rotation` and its :class:`~scipy.spatial.transform.Slerp`.
@@ -105,7 +106,8 @@ def in_frame(demo: Demonstration, frame: Sequence[float] | np.ndarray) -> Demons
     return Demonstration(out, objects, demo.rate, demo.labels)
 
 
-def resampled(demo: Demonstration, rate: float) -> Demonstration:
+def resampled(demo: Demonstration, rate: float, times: np.ndarray | None = None
+              ) -> Demonstration:
     """The recording at ``rate`` Hz: linear positions, slerp quaternions (module docstring, 3).
 
     Parameters
@@ -114,22 +116,32 @@ def resampled(demo: Demonstration, rate: float) -> Demonstration:
         The recording, shape (L, 7) at ``demo.rate``.
     rate : float
         The new rate, Hz.
+    times : ndarray, shape (L,), optional
+        The recorded sample times, s, increasing but possibly uneven (a tracker's jitter,
+        ``deduction.io.load_recording_csv``); None: ``k / demo.rate``.
 
     Returns
     -------
     Demonstration
-        ``floor(duration · rate) + 1`` samples at times ``k / rate`` s; objects unchanged.
+        ``floor(duration · rate) + 1`` samples at times ``t_0 + k / rate`` s (the duration
+        from the first to the last recorded time); objects unchanged.
     """
     if not math.isfinite(rate) or rate <= 0:
         raise ValueError(f"the resampling rate must be a positive number of Hz; got {rate}")
-    times = np.arange(demo.length) / demo.rate
-    count = math.floor(demo.duration * rate + 1e-9) + 1
+    uniform = times is None
+    if uniform:
+        times = np.arange(demo.length) / demo.rate
+    times = np.asarray(times, dtype=np.float64)
+    if times.shape != (demo.length,) or not np.all(np.diff(times) > 0):
+        raise ValueError(f"times must be {demo.length} increasing sample times, s")
+    duration = float(times[-1] - times[0])
+    count = math.floor(duration * rate + 1e-9) + 1
     if count < MIN_RESAMPLED:
         raise ValueError(
-            f"a recording of {demo.duration:.3g} s keeps {count} sample at {rate} Hz; "
+            f"a recording of {duration:.3g} s keeps {count} sample at {rate} Hz; "
             f"needs at least {MIN_RESAMPLED}"
         )
-    new_times = np.minimum(np.arange(count) / rate, times[-1])
+    new_times = np.minimum(times[0] + np.arange(count) / rate, times[-1])
     poses = np.asarray(demo.poses)
     out = np.empty((count, 7))
     for k in range(3):
@@ -139,7 +151,12 @@ def resampled(demo: Demonstration, rate: float) -> Demonstration:
     slerp = Slerp(times, _rotations(poses[:, 3:]))
     out[:, 3:] = slerp(new_times).as_quat(scalar_first=True)
     labels = None
-    if demo.labels is not None:
+    if demo.labels is not None and uniform:
         nearest = np.clip(np.rint(new_times * demo.rate).astype(np.int64), 0, demo.length - 1)
         labels = np.asarray(demo.labels)[nearest]
+    elif demo.labels is not None:
+        after = np.clip(np.searchsorted(times, new_times), 0, demo.length - 1)
+        before = np.clip(after - 1, 0, demo.length - 1)
+        closer = np.abs(times[before] - new_times) <= np.abs(times[after] - new_times)
+        labels = np.asarray(demo.labels)[np.where(closer, before, after)]
     return Demonstration(out, demo.objects, rate, labels)

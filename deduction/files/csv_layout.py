@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from deduction.demonstration import Demonstration, DemonstrationError
+from deduction.demonstration import Demonstration, DemonstrationError, check_object_magnitudes
 from deduction.files.atomic import atomic_write
 from deduction.files.common import (
     MIN_FILE_SAMPLES,
@@ -22,7 +22,7 @@ from deduction.files.common import (
     shown,
 )
 from deduction.files.detect import demonstration_format
-from deduction.files.sample_times import check_times, rate_from_times
+from deduction.files.sample_times import check_times, jitter, rate_from_times
 
 CSV_POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
 CSV_OBJECT_COLUMNS = ("name", "x", "y", "z", "yaw")
@@ -170,6 +170,10 @@ def load_objects_csv(side: str | os.PathLike[str]) -> dict[str, tuple[float, ...
             raise DemonstrationFileError(
                 f"{side}: line {line}: object {name!r} has a non-finite pose {pose}"
             )
+        try:
+            check_object_magnitudes(name, np.array(pose))
+        except DemonstrationError as error:
+            raise DemonstrationFileError(f"{side}: line {line}: {error}") from error
         objects[name], first_line[name] = tuple(pose), line
     return objects
 
@@ -184,7 +188,23 @@ def load_demonstration_csv(
     DemonstrationFileError
         Naming the file (pose file or side file) and the line, column, sample or object.
     """
-    path = Path(path)
+    return _load_csv(Path(path), objects_path, constant=True)[0]
+
+
+def load_recording_csv(
+    path: str | os.PathLike[str], objects_path: str | os.PathLike[str] | None = None
+) -> tuple[Demonstration, np.ndarray]:
+    """Read one recording of the CSV layout whose sample times may be uneven (a tracker's
+    jitter, dropped samples): the demonstration at its median rate and the times (L,), s.
+
+    ``deduction.recordings.resampled(demo, rate, times)`` interpolates it onto a uniform grid.
+    Times must be finite and increasing.
+    """
+    return _load_csv(Path(path), objects_path, constant=False)
+
+
+def _load_csv(path: Path, objects_path: str | os.PathLike[str] | None, constant: bool
+              ) -> tuple[Demonstration, np.ndarray]:
     if demonstration_format(path) != "csv":
         raise DemonstrationFileError(
             f"{path}: an .npz archive, not a CSV demonstration (read it with "
@@ -203,18 +223,17 @@ def load_demonstration_csv(
         values[index] = _numbers(row, CSV_POSE_COLUMNS, path, line)
         labels.append(row[len(CSV_POSE_COLUMNS)] if has_labels and len(row) > 8 else "")
     lines = [line for line, _ in rows]
-    check_times(values[:, 0], lines, path)
+    times = values[:, 0]
+    check_times(times, lines, path, constant)
+    rate = rate_from_times(times) if constant else 1.0 / jitter(times).period
     side = objects_path_for(path) if objects_path is None else Path(objects_path)
     objects = load_objects_csv(side)
     try:
-        return Demonstration(
-            values[:, 1:],
-            objects,
-            rate_from_times(values[:, 0]),
-            np.array(labels) if has_labels else None,
-        )
+        demo = Demonstration(values[:, 1:], objects, rate,
+                             np.array(labels) if has_labels else None)
     except DemonstrationError as error:
         raise DemonstrationFileError(f"{path}: {_csv_line(error, lines)}{error}") from error
+    return demo, times.copy()
 
 
 def _csv_line(error: DemonstrationError, lines: Sequence[int]) -> str:

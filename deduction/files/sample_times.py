@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,17 +47,65 @@ def rate_from_times(times: np.ndarray) -> float:
     return float(np.round(estimate, 6))
 
 
-def check_times(times: np.ndarray, lines: Sequence[int], path: Path) -> None:
-    """Refuse sample times that are not finite or not at a constant rate."""
+@dataclass(frozen=True)
+class Jitter:
+    """How uneven a recording's sample times are.
+
+    Attributes
+    ----------
+    period : float
+        Median interval between samples, s.
+    largest : float
+        Largest deviation of an interval from ``period``, s.
+    spread : float
+        Standard deviation of the intervals, s.
+    """
+
+    period: float
+    largest: float
+    spread: float
+
+    @property
+    def constant(self) -> bool:
+        """Within :data:`RATE_TOLERANCE` of one constant rate."""
+        return self.largest <= RATE_TOLERANCE * self.period
+
+    def describe(self) -> str:
+        """``"jitter up to 2.1 ms (sd 1.2 ms) around 8.33 ms (120 Hz)"``."""
+        return (f"jitter up to {self.largest * 1e3:.3g} ms (sd {self.spread * 1e3:.3g} ms) "
+                f"around {self.period * 1e3:.3g} ms ({1 / self.period:.4g} Hz)")
+
+
+def jitter(times: np.ndarray) -> Jitter:
+    """The :class:`Jitter` of increasing sample times (L,), s."""
+    intervals = np.diff(np.asarray(times, dtype=np.float64))
+    period = float(np.median(intervals))
+    return Jitter(period, float(np.abs(intervals - period).max()), float(intervals.std()))
+
+
+def check_times(times: np.ndarray, lines: Sequence[int], path: Path,
+                constant: bool = True) -> None:
+    """Refuse sample times that are not finite, not increasing, or (``constant``) not at a
+    constant rate; the message of uneven times names the fix (resampling)."""
     bad = np.flatnonzero(~np.isfinite(times))
     if bad.size:
         raise DemonstrationFileError(f"{path}: line {lines[bad[0]]}: time t is {times[bad[0]]}")
     intervals = np.diff(times)
+    back = np.flatnonzero(intervals <= 0)
+    if not constant and back.size:
+        k = int(back[0])
+        raise DemonstrationFileError(
+            f"{path}: line {lines[k + 1]}: time t = {times[k + 1]:.6g} s is not after the "
+            f"previous sample's {times[k]:.6g} s; sample times must increase")
+    if not constant:
+        return
     period = float(np.median(intervals))
     deviation = np.abs(intervals - period)
     if not period > 0 or deviation.max() > RATE_TOLERANCE * period:
         worst = int(np.argmax(deviation)) if period > 0 else int(np.argmin(intervals))
         raise DemonstrationFileError(
             f"{path}: sample times are not at a constant rate (line {lines[worst + 1]}: "
-            f"interval {intervals[worst]:.6g} s against the median {period:.6g} s)"
+            f"interval {intervals[worst]:.6g} s against the median {period:.6g} s); to "
+            "interpolate them onto a uniform grid pass --resample HZ (python -m deduction "
+            "deduce) or use deduction.io.load_recording_csv and deduction.recordings.resampled"
         )
