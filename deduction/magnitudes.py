@@ -12,8 +12,9 @@ reads, each reported in one line that names the fix (:func:`unit_findings`):
   millimetres are (the layout is metres: divide by 1000); one beyond :data:`TABLE_SPAN` (3 m,
   the reach of a long-range FASTRAK is 1.8 m, DESIGN.md) is warned (centimetres?);
 - an object yaw beyond 2π is refused: degrees (multiply by π/180);
-- quaternions whose last column keeps one sign in every sample while the first column takes
-  both (:func:`looks_scalar_last`) are warned: x, y, z, w order where w, x, y, z is expected;
+- quaternions whose rests turn about a tilted axis, but about the vertical when read
+  x, y, z, w (:func:`rests_look_scalar_last`), are warned: scalar-last order where w, x, y, z
+  is expected;
 - after the deduction, an ``E*/L`` above :data:`HIGH_ERROR` is warned (:func:`error_warning`).
 """
 
@@ -29,7 +30,13 @@ ABSURD_YAW = 1e3  # rad: beyond any angle in radians or degrees (360)
 ROOM_SPAN = 20.0  # m: no tracker's room is larger; the command line refuses farther positions
 TABLE_SPAN = 3.0  # m: the command line warns beyond (long-range FASTRAK reach 1.8 m, DESIGN.md)
 YAW_SPAN = 2 * math.pi * (1 + 1e-9)  # rad: a yaw beyond one turn is taken for degrees
-SIGN_NOISE = 0.05  # a quaternion column "takes both signs" only beyond +-this
+# A tool's rests differ by a turn about the vertical (rests_look_scalar_last): turns of more
+# than REST_TURN count; as read, an axis tilted more than WRONG_TILT is wrong; read x,y,z,w,
+# all within RIGHT_TILT is right. Measured on the virtual people (docs/recordings.md): right
+# order at most 1.6 deg of tilt, scalar-last about 70 deg.
+REST_TURN = np.radians(10.0)
+WRONG_TILT = np.radians(20.0)
+RIGHT_TILT = np.radians(5.0)
 # E*/L of the virtual people: tidy 0.03-0.15, lab 0.1-0.35 (measured on pouring, coffee and
 # jam, docs/recordings.md); scalar-last quaternions gave 0.8-1.25 (issue 28).
 HIGH_ERROR = 0.5
@@ -52,25 +59,48 @@ def absurd_message(what: str, value: float, unit: str) -> str:
             "(nor in degrees)")
 
 
-def looks_scalar_last(quaternions: np.ndarray) -> bool:
-    """Whether w, x, y, z quaternions (N, 4) look like x, y, z, w read in the wrong order.
-
-    A tracker's scalar part keeps one sign (its SDK keeps w >= 0, or the tool never turns
-    half a turn from the sensor's reference), while a vector part changes sign as the tool
-    tilts one way and the other. So: the last column keeps one sign (within
-    :data:`SIGN_NOISE`) with a typical size of a scalar (median above 0.5), and the first
-    column takes both signs beyond the noise.
-    """
+def _turns(quaternions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(angle, tilt of the axis from the vertical), rad, of the relative rotation of every
+    pair of the w, x, y, z quaternions (N, 4)."""
     q = np.asarray(quaternions, dtype=np.float64)
-    first, last = q[:, 0], q[:, -1]
-    last_one_sign = bool(np.all(last >= -SIGN_NOISE) or np.all(last <= SIGN_NOISE))
-    first_both = bool(first.min() < -SIGN_NOISE and first.max() > SIGN_NOISE)
-    return last_one_sign and first_both and float(np.median(np.abs(last))) > 0.5
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    i, j = np.triu_indices(len(q), k=1)
+    a, b = q[i], q[j] * [1.0, -1.0, -1.0, -1.0]  # q_i and the conjugate of q_j
+    w = a[:, 0] * b[:, 0] - np.sum(a[:, 1:] * b[:, 1:], axis=1)
+    v = a[:, :1] * b[:, 1:] + b[:, :1] * a[:, 1:] + np.cross(a[:, 1:], b[:, 1:])
+    sine = np.linalg.norm(v, axis=1)
+    angle = 2.0 * np.arctan2(sine, np.abs(w))
+    tilt = np.arccos(np.clip(np.abs(v[:, 2]) / np.maximum(sine, 1e-300), 0.0, 1.0))
+    return angle, tilt
+
+
+def rests_look_scalar_last(rests: np.ndarray) -> bool:
+    """Whether the tool's resting orientations look read in the wrong quaternion order.
+
+    ``rests`` (N, 4) are the tool's quaternions where it rests on the table (the first and
+    last sample of every recording), w, x, y, z as read. A tool set down on a table turns
+    only about the vertical from one rest to another, whatever the tracker's sensor mount (a
+    tool offset multiplies on the right and cancels; a frame that keeps the vertical keeps
+    the axes vertical). So when rests differ by a clear turn (:data:`REST_TURN`), the turns'
+    axes tilt from the vertical by more than :data:`WRONG_TILT` as read, and read x, y, z, w
+    they are all within :data:`RIGHT_TILT` of it, the columns are scalar-last.
+    """
+    q = np.asarray(rests, dtype=np.float64)
+    if len(q) < 2:
+        return False
+    angle, tilt = _turns(q)
+    swapped_angle, swapped_tilt = _turns(q[:, [3, 0, 1, 2]])
+    clear, swapped_clear = angle > REST_TURN, swapped_angle > REST_TURN
+    if not clear.any() or not swapped_clear.any():
+        return False
+    return bool(tilt[clear].max() > WRONG_TILT and swapped_tilt[swapped_clear].max() < RIGHT_TILT)
 
 
 def unit_findings(source: str, poses: np.ndarray, objects: dict[str, Sequence[float]],
                   side: str) -> tuple[list[str], list[str]]:
-    """(refusals, warnings) of the likely unit mistakes of one recording (module docstring).
+    """(refusals, warnings) of the likely unit mistakes of one recording: positions and yaws
+    (module docstring; the quaternion order is judged over all recordings,
+    :func:`scalar_last_warning`).
 
     Parameters
     ----------
@@ -83,6 +113,13 @@ def unit_findings(source: str, poses: np.ndarray, objects: dict[str, Sequence[fl
     side : str
         Where the objects were read from (the side file, or ``source``).
     """
+    refusals, warnings = position_findings(source, poses)
+    refusals += object_findings(side, objects)
+    return refusals, warnings
+
+
+def position_findings(source: str, poses: np.ndarray) -> tuple[list[str], list[str]]:
+    """(refusals, warnings) of the tool positions (L, 7 or 3) of one recording, metres."""
     refusals: list[str] = []
     warnings: list[str] = []
     positions = np.asarray(poses)[:, :3]
@@ -95,6 +132,12 @@ def unit_findings(source: str, poses: np.ndarray, objects: dict[str, Sequence[fl
         warnings.append(f"{source}: sample {sample} has a coordinate of {reach:.4g} m, beyond "
                         f"{TABLE_SPAN:g} m of a tracker's reach: centimetres or millimetres? "
                         "positions are metres")
+    return refusals, warnings
+
+
+def object_findings(side: str, objects: dict[str, Sequence[float]]) -> list[str]:
+    """Refusals of the object poses (x, y, z, yaw) read from ``side``: metres, radians."""
+    refusals: list[str] = []
     for name, (x, y, z, yaw) in objects.items():
         far = max(abs(x), abs(y), abs(z))
         if far > ROOM_SPAN:
@@ -104,11 +147,17 @@ def unit_findings(source: str, poses: np.ndarray, objects: dict[str, Sequence[fl
         if abs(yaw) > YAW_SPAN:
             refusals.append(f"{side}: object {name!r} has yaw {yaw:.6g}, beyond 2π: degrees? "
                             "yaw is in radians (multiply by π/180)")
-    if looks_scalar_last(np.asarray(poses)[:, 3:]):
-        warnings.append(f"{source}: the quaternions look scalar-last (x,y,z,w): the last column "
-                        "keeps one sign in every sample while qw changes sign; the layout is "
-                        "qw,qx,qy,qz (move the last column to the front)")
-    return refusals, warnings
+    return refusals
+
+
+def scalar_last_warning(rests: np.ndarray, sources: Sequence[str]) -> str | None:
+    """The warning of quaternions that look scalar-last (:func:`rests_look_scalar_last`)."""
+    if not rests_look_scalar_last(rests):
+        return None
+    return (f"{', '.join(sources[:3])}{', ...' if len(sources) > 3 else ''}: the quaternions "
+            "look scalar-last (x,y,z,w): the tool's rests turn about a tilted axis as read, "
+            "about the vertical read x,y,z,w; the layout is qw,qx,qy,qz (move the last "
+            "quaternion column to the front)")
 
 
 def error_warning(error: float, scores: Iterable[float]) -> str | None:

@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -168,14 +169,16 @@ def test_output_names_are_checked_before_any_work(pour_file, tmp_path, capsys):
     assert status == 2 and "cannot write in" in _one_error_line(err) and "deducing" not in err
 
 
-@pytest.mark.parametrize("start", ["1,2", "0,0,0,1,0,0,x", "0,0,0,2,0,0,0", "0,0,0,nan,0,0,0"])
+@pytest.mark.parametrize("start", ["1,2", "0,0,0,1,0,0,x", "0,0,0,2,0,0,0", "0,0,0,nan,0,0,0",
+                                   "1e308,0,0,1,0,0,0", "300,-250,50,1,0,0,0"])
 def test_a_bad_start_exits_2_naming_the_option(deduced, tmp_path, capsys, start):
     _, folder, _ = deduced
     new = _objects_csv(tmp_path / "new.csv", {"B": (0.3, 0.1, 0.0, 0.0)})
     assert main(["generate", str(folder / "r.json"), "--objects", str(new), "--start", start,
                  "--end", REST, "--out", str(tmp_path / "t.csv")]) == 2
     line = _one_error_line(capsys.readouterr().err)
-    assert "argument --start" in line and ("norm" in line or repr(start) in line)
+    assert "argument --start" in line and ("norm" in line or repr(start) in line
+                                           or "millimetres?" in line)
     assert not (tmp_path / "t.csv").exists()
 
 
@@ -247,3 +250,208 @@ def test_the_command_line_loads_no_sim_mujoco_or_plotting_until_asked():
     loaded = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                             text=True, check=True).stdout.strip()
     assert loaded == ""
+
+
+# --- own recordings: side files, uneven times, unit and convention slips (issue 28) ---------
+
+
+def _recordings(folder, demos, edit=None):
+    """Each demonstration as <folder>/demo<k>.csv plus its side file, poses edited by ``edit``
+    (a function of the (L, 7) poses and the objects); the pose files' paths."""
+    paths = []
+    for k, demo in enumerate(demos):
+        poses, objects = np.array(demo.poses), dict(demo.objects)
+        if edit is not None:
+            poses, objects = edit(poses, objects)
+        lines = ["t,x,y,z,qw,qx,qy,qz"] + [
+            ",".join([repr(i / demo.rate)] + [repr(float(v)) for v in pose])
+            for i, pose in enumerate(poses)]
+        path = folder / f"demo{k}.csv"
+        path.write_text("\n".join(lines) + "\n")
+        _objects_csv(folder / f"demo{k}.objects.csv", objects)
+        paths.append(path)
+    return paths
+
+
+@pytest.fixture(scope="module")
+def recorded_pours():
+    return realistic_pours(3, np.random.default_rng(5), targets=2, duration=2.5)
+
+
+def test_a_glob_of_a_recordings_folder_skips_the_side_files(recorded_pours, tmp_path, capsys):
+    _recordings(tmp_path, recorded_pours)
+    given = sorted(str(p) for p in tmp_path.glob("*.csv"))  # what rec/*.csv expands to
+    assert len(given) == 6
+    status, out, err = _run(capsys, ["deduce", *given, "--json", str(tmp_path / "r.json")])
+    assert status == 0, err
+    assert "skipped 3 objects side file(s)" in err and "demo0.objects.csv" in err
+    assert same_deduction(load_deduction(tmp_path / "r.json"), deduce(recorded_pours))
+    status, _, err = _run(capsys, ["deduce", str(tmp_path / "demo0.objects.csv"),
+                                   str(tmp_path / "demo1.csv"), str(tmp_path / "demo2.csv")])
+    line = _one_error_line(err)
+    assert status == 2 and "demo0.objects.csv: the objects side file of" in line
+    assert "demo0.csv" in line
+
+
+def _jittered(demo, rng, jitter):
+    """The recording a tracker with ``jitter`` s of timing noise makes of ``demo``: times
+    k / rate + U(-jitter, jitter), poses interpolated at those times; (times, poses)."""
+    times = np.arange(demo.length) / demo.rate
+    noisy = times + rng.uniform(-jitter, jitter, demo.length)
+    noisy[0], noisy[-1] = times[0], times[-1]
+    poses = np.empty((demo.length, 7))
+    for k in range(7):
+        poses[:, k] = np.interp(noisy, times, np.asarray(demo.poses)[:, k])
+    poses[:, 3:] /= np.linalg.norm(poses[:, 3:], axis=1, keepdims=True)
+    return noisy, poses
+
+
+def test_jittered_times_resample_onto_a_uniform_grid_and_the_jitter_is_reported(tmp_path,
+                                                                                  capsys):
+    rng = np.random.default_rng(6)
+    demos = [resampled(d, 120.0) for d in realistic_pours(3, rng, targets=2, duration=2.5)]
+    files = []
+    for k, demo in enumerate(demos):
+        times, poses = _jittered(demo, rng, 0.002)
+        lines = ["t,x,y,z,qw,qx,qy,qz"] + [",".join(repr(float(v)) for v in [t, *pose])
+                                           for t, pose in zip(times, poses, strict=True)]
+        (tmp_path / f"j{k}.csv").write_text("\n".join(lines) + "\n")
+        _objects_csv(tmp_path / f"j{k}.objects.csv", dict(demo.objects))
+        files.append(str(tmp_path / f"j{k}.csv"))
+    status, _, err = _run(capsys, ["deduce", *files])
+    line = _one_error_line(err)
+    assert status == 2 and "not at a constant rate" in line and "--resample HZ" in line
+    status, _, err = _run(capsys, ["deduce", *files, "--resample", "30",
+                                   "--json", str(tmp_path / "r.json")])
+    assert status == 0, err
+    assert err.count("jitter up to") == 3 and "uniform 30 Hz grid" in err
+    assert re.search(r"around 8\.\d+ ms \(1[12]\d\.?\d* Hz\)", err), err
+    back = load_deduction(tmp_path / "r.json")
+    expected = deduce([resampled(d, 30.0) for d in demos])
+    assert back.rate == 30.0 and back.validating.length == expected.validating.length
+    assert [s.obj for s in back.segments] == [s.obj for s in expected.segments]
+    np.testing.assert_allclose(back.scores, expected.scores, rtol=0.15, atol=0.01)
+
+
+def test_times_that_go_back_are_refused_also_with_resample(recorded_pours, tmp_path, capsys):
+    path = _recordings(tmp_path, recorded_pours[:1])[0]
+    lines = path.read_text().splitlines()
+    lines[5] = ",".join(["0.01"] + lines[5].split(",")[1:])
+    path.write_text("\n".join(lines) + "\n")
+    status, _, err = _run(capsys, ["deduce", str(path), str(path), "--resample", "30"])
+    line = _one_error_line(err)
+    assert status == 2 and "line 6" in line and "must increase" in line
+
+
+@pytest.mark.parametrize("mistake, words", [
+    ("millimetres", ("demo0.csv", "millimetres?", "divide by 1000")),
+    ("object millimetres", ("demo0.objects.csv", "'B'", "millimetres?")),
+    ("yaw degrees", ("demo0.objects.csv", "degrees?", "π/180")),
+    ("absurd position", ("demo0.csv", "1e+308")),
+    ("absurd yaw", ("demo0.objects.csv", "'B'", "1e+300")),
+])
+def test_a_unit_mistake_is_refused_in_one_line_naming_the_fix(recorded_pours, tmp_path, capsys,
+                                                              mistake, words):
+    def edit(poses, objects):
+        if mistake == "millimetres":
+            poses[:, :3] *= 1000.0
+        elif mistake == "object millimetres":
+            objects["B"] = tuple(float(v) for v in np.array(objects["B"]) * [1e3, 1e3, 1e3, 1])
+        elif mistake == "yaw degrees":
+            objects["B"] = (*objects["B"][:3], 90.0)
+        elif mistake == "absurd position":
+            poses[3, 0] = 1e308
+        else:
+            objects["B"] = (*objects["B"][:3], 1e300)
+        return poses, objects
+
+    first = _recordings(tmp_path, recorded_pours[:1], edit)
+    others = [str(save_demonstration_csv(tmp_path / f"demo{k}.csv", demo))
+              for k, demo in enumerate(recorded_pours[1:], start=1)]
+    status, _, err = _run(capsys, ["deduce", str(first[0]), *others])
+    line = _one_error_line(err)
+    assert status == 2
+    for word in words:
+        assert word in line, line
+
+
+def test_positions_beyond_a_tracker_reach_are_warned(recorded_pours, tmp_path, capsys):
+    def far(poses, objects):
+        poses[:, 0] += 4.0  # a tracker whose origin stands 4 m away (or a slip): warned, run
+        return poses, {n: (p[0] + 4.0, *p[1:]) for n, p in objects.items()}
+
+    files = [str(p) for p in _recordings(tmp_path, recorded_pours, far)]
+    status, _, err = _run(capsys, ["deduce", *files])
+    assert status == 0
+    warnings = [line for line in err.splitlines() if line.startswith("warning: ")]
+    assert len(warnings) == 3 and all("centimetres or millimetres?" in w for w in warnings)
+
+
+def _turned(rests_yaw, tilt):
+    """Quaternions (w, x, y, z) of a yaw about z times a fixed tilt about x."""
+    yaw = np.array([[math.cos(a / 2), 0.0, 0.0, math.sin(a / 2)] for a in rests_yaw])
+    t = np.array([math.cos(tilt / 2), math.sin(tilt / 2), 0.0, 0.0])
+    w = yaw[:, 0] * t[0] - yaw[:, 1:] @ t[1:]
+    v = yaw[:, :1] * t[1:] + t[0] * yaw[:, 1:] + np.cross(yaw[:, 1:], t[1:])
+    return np.column_stack([w, v])
+
+
+def test_scalar_last_quaternions_are_warned(recorded_pours, tmp_path, capsys):
+    # every recording's tool rests with its own yaw, the sensor mounted tilted 60 degrees
+    def sensor(yaw, swap):
+        def edit(poses, objects):
+            poses[:, 3:] = _turned(np.full(len(poses), yaw), math.radians(60.0))
+            if swap:
+                poses[:, 3:] = poses[:, [4, 5, 6, 3]]  # written x, y, z, w
+            return poses, objects
+        return edit
+
+    for swap in (False, True):
+        files = []
+        for k, (demo, yaw) in enumerate(zip(recorded_pours, (0.0, 0.7, -0.9), strict=True)):
+            folder = tmp_path / f"{swap}{k}"
+            folder.mkdir()
+            files += [str(p) for p in _recordings(folder, [demo], sensor(yaw, swap))]
+        status, _, err = _run(capsys, ["deduce", *files])
+        assert status == 0
+        warned = [line for line in err.splitlines() if "scalar-last" in line]
+        assert len(warned) == int(swap), err
+    assert warned[0].startswith("warning: ") and "qw,qx,qy,qz" in warned[0]
+
+
+def test_an_error_far_above_the_peoples_is_warned(tmp_path, capsys):
+    from benchmarks.probe_inputs import demonstration as random_walk
+
+    demos = [random_walk(60, seed) for seed in range(3)]  # unrelated paths: E*/L about 0.8
+    path = save_demonstrations(tmp_path / "walks.npz", demos)
+    status, out, err = _run(capsys, ["deduce", str(path), "--min-duration", "0.3"])
+    assert status == 0
+    warned = [line for line in err.splitlines() if line.startswith("warning: E*/L")]
+    assert len(warned) == 1 and "far above" in warned[0] and "qw first" in warned[0]
+    quiet = _run(capsys, ["deduce", str(save_demonstrations(
+        tmp_path / "pours.npz", realistic_pours(3, np.random.default_rng(0), targets=2,
+                                                duration=2.5)))])[2]
+    assert "warning" not in quiet
+
+
+def test_generate_warns_an_extra_object_and_refuses_absurd_or_degree_inputs(deduced, tmp_path,
+                                                                            capsys):
+    _, folder, _ = deduced
+    result = load_deduction(folder / "r.json")
+    table = {name: pose for name, pose in result.validating.objects.items()
+             if name != "background"}
+    args = ["--start", REST, "--end", REST, "--out", str(tmp_path / "t.csv")]
+    extra = _objects_csv(tmp_path / "extra.csv", {**table, "F": (0.3, 0.2, 0.0, 0.0)})
+    status, _, err = _run(capsys, ["generate", str(folder / "r.json"), "--objects", str(extra),
+                                   *args])
+    assert status == 0 and err.count("\n") == 1
+    assert err.startswith("warning: ") and "extra.csv" in err and "'F'" in err
+    for name, pose, words in (("far.csv", (1e308, 0.0, 0.0, 0.0), ("far.csv", "1e+308")),
+                              ("spun.csv", (0.3, 0.2, 0.0, 1e300), ("spun.csv", "1e+300")),
+                              ("deg.csv", (0.3, 0.2, 0.0, 45.0), ("deg.csv", "degrees?"))):
+        first = next(iter(table))
+        bad = _objects_csv(tmp_path / name, {**table, first: pose})
+        status, _, err = _run(capsys, ["generate", str(folder / "r.json"), "--objects",
+                                       str(bad), *args])
+        line = _one_error_line(err)
+        assert status == 2 and all(word in line for word in words), line

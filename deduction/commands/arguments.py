@@ -18,6 +18,7 @@ import numpy as np
 
 from deduction import console
 from deduction.intention import DEFAULT_MIN_DURATION
+from deduction.magnitudes import ROOM_SPAN
 
 EXIT_BAD_INPUT = 2
 DEMONSTRATION_SUFFIXES = (".npz", ".csv")
@@ -77,6 +78,10 @@ def parse_pose(text: str, what: str) -> np.ndarray:
         values = np.array([])
     if values.shape != (7,) or not np.isfinite(values).all():
         raise InputError(f"{what}: expected 7 comma-separated numbers {POSE_FORMAT}; got {text!r}")
+    far = float(np.abs(values[:3]).max())
+    if far > ROOM_SPAN:
+        raise InputError(f"{what}: a coordinate of {far:.6g} m, beyond {ROOM_SPAN:g} m: "
+                         "millimetres? positions are metres (divide by 1000)")
     norm = float(np.linalg.norm(values[3:]))
     if abs(norm - 1.0) > QUATERNION_TOLERANCE:
         raise InputError(f"{what}: the quaternion {values[3:].tolist()} has norm {norm:.6g}, "

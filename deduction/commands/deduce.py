@@ -10,6 +10,8 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+
 from deduction.commands.arguments import (
     DEMONSTRATION_SUFFIXES,
     PLOT_SUFFIXES,
@@ -17,34 +19,55 @@ from deduction.commands.arguments import (
     check_inputs,
     check_output,
 )
+from deduction.commands.recordings import check_units, without_side_files
 from deduction.demonstration import Demonstration
 from deduction.intention import Deduction
 from deduction.io import load_demonstrations
+from deduction.magnitudes import error_warning, scalar_last_warning
 from deduction.progress import CompileTimer
 
 log = logging.getLogger(__name__)
 
 
+def _read(path: Path, args: argparse.Namespace) -> list[tuple[Demonstration, object]]:
+    """The demonstrations of one file, each with its sample times (None: the file's rate);
+    with ``--resample`` a CSV file may have uneven times (their jitter is reported)."""
+    from deduction.io import jitter, load_recording_csv
+
+    try:
+        if args.resample is None or path.suffix != ".csv":
+            return [(demo, None) for demo in load_demonstrations(path)]
+        demo, times = load_recording_csv(path)
+    except (UnicodeDecodeError, csv.Error) as error:
+        raise InputError(f"{path}: not a readable CSV text file ({error})") from error
+    spread = jitter(times)
+    if spread.constant:  # read as without --resample: the rate exactly as written
+        return [(demo, None) for demo in load_demonstrations(path)]
+    log.info(f"{path}: sample times {spread.describe()}: interpolated onto a uniform "
+           f"{args.resample:g} Hz grid")
+    return [(demo, times)]
+
+
 def _load(paths: Sequence[Path], args: argparse.Namespace
           ) -> tuple[list[Demonstration], list[str]]:
     """The demonstrations of every file, brought to the robot frame and rate; their sources."""
+    from deduction.io import objects_path_for
     from deduction.recordings import in_frame, resampled, with_tool_offset
 
     demos, sources = [], []
     for path in paths:
-        try:
-            loaded = load_demonstrations(path)
-        except (UnicodeDecodeError, csv.Error) as error:
-            raise InputError(f"{path}: not a readable CSV text file ({error})") from error
-        for index, demo in enumerate(loaded):
+        side = str(objects_path_for(path)) if path.suffix == ".csv" else str(path)
+        for index, (demo, times) in enumerate(_read(path, args)):
             source = f"{path}" if path.suffix == ".csv" else f"{path} #{index}"
+            check_units(demo, source, side if path.suffix == ".csv" else source)
             try:
                 if args.tool_offset is not None:
                     demo = with_tool_offset(demo, args.tool_offset)
                 if args.frame is not None:
                     demo = in_frame(demo, args.frame)
-                if args.resample is not None and demo.rate != args.resample:
-                    demo = resampled(demo, args.resample)
+                if args.resample is not None and (times is not None or
+                                                  demo.rate != args.resample):
+                    demo = resampled(demo, args.resample, times)
             except ValueError as error:
                 raise InputError(f"{source}: {error}") from error
             demos.append(demo)
@@ -83,13 +106,22 @@ def run_deduce(args: argparse.Namespace) -> int:
     )
     from deduction.serialization import save_deduction
 
-    check_inputs(args.files, DEMONSTRATION_SUFFIXES, "a demonstration file")
+    files, side_files = without_side_files(args.files)
+    check_inputs(files, DEMONSTRATION_SUFFIXES, "a demonstration file")
     check_output(args.json, (".json",), "--json")
     check_output(args.plot, PLOT_SUFFIXES, "--plot")
-    demos, sources = _load(args.files, args)
+    if side_files:
+        log.info(f"skipped {len(side_files)} objects side file(s) given among the demonstrations "
+               f"({', '.join(p.name for p in side_files[:3])}"
+               f"{', ...' if len(side_files) > 3 else ''}): each is read with its demonstration")
+    demos, sources = _load(files, args)
     if len(demos) < 2:
-        raise InputError(f"{', '.join(map(str, args.files))}: {len(demos)} demonstration(s); "
+        raise InputError(f"{', '.join(map(str, files))}: {len(demos)} demonstration(s); "
                          "the deduction needs at least 2")
+    rests = np.array([np.asarray(d.poses)[k, 3:] for d in demos for k in (0, -1)])
+    order = scalar_last_warning(rests, sources)
+    if order is not None:
+        log.warning(f"warning: {order}")
     lengths = [d.length for d in demos]
     objects = len(object_names_with_background(demos[0].object_names, not args.no_background))
     try:
@@ -112,6 +144,9 @@ def run_deduce(args: argparse.Namespace) -> int:
     log.info(f"deduced in {seconds:.2f} s (besides {compiling.seconds:.1f} s compiling the "
              "kernels, once per process)")
     _report(result, sources)
+    high = error_warning(result.error, result.scores)
+    if high is not None:
+        log.warning(f"warning: {high}")
     if args.json is not None:
         save_deduction(args.json, result)
         log.info(f"wrote {args.json}")

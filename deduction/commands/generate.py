@@ -14,6 +14,7 @@ from deduction.io import (
     save_demonstration_csv,
     save_demonstrations,
 )
+from deduction.magnitudes import object_findings
 
 log = logging.getLogger(__name__)
 
@@ -41,10 +42,18 @@ def run_generate(args: argparse.Namespace) -> int:
     objects = load_objects_csv(args.objects)
     if not objects:
         raise InputError(f"{args.objects}: no objects")
+    refusals = object_findings(str(args.objects), objects)
+    if refusals:
+        raise InputError(refusals[0])
     try:
         trajectory = generate(result, objects, args.start, args.end)
     except ValueError as error:
         raise InputError(f"{args.objects}: {error}") from error
+    extra = [name for name in objects if name not in result.object_names]
+    if extra:
+        log.warning(f"warning: {args.objects}: object(s) {', '.join(map(repr, extra))} not among "
+               f"the deduction's objects {list(result.object_names)}: ignored (a misspelt "
+               "name? names must match the demonstrations' objects)")
     demo = Demonstration(trajectory, objects, result.rate)
     if args.out.suffix == ".csv":
         save_demonstration_csv(args.out, demo)

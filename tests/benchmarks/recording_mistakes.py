@@ -17,7 +17,8 @@ import argparse
 import numpy as np
 
 from deduction import Demonstration, deduce
-from deduction.magnitudes import looks_scalar_last
+from deduction.magnitudes import rests_look_scalar_last
+from deduction.recordings import with_tool_offset
 from sim import demonstrators
 from sim.demonstrators.coffee import coffee_demonstration
 from sim.demonstrators.jam import jam_demonstration
@@ -40,6 +41,10 @@ def recordings(task: str, profile: str, rng: np.random.Generator, count: int
     return shown
 
 
+OFFSET = np.array([0.0, 0.0, -0.12, 1.0, 0.0, 0.0, 0.0])  # tool 12 cm below the sensor
+SENSOR = np.array([0.0, 0.0, 0.12, 1.0, 0.0, 0.0, 0.0])  # the sensor in the tool's frame
+
+
 def scalar_last(demo: Demonstration) -> Demonstration:
     """The recording as a file written x, y, z, w would be read (w, x, y, z expected)."""
     poses = np.array(demo.poses)
@@ -47,29 +52,44 @@ def scalar_last(demo: Demonstration) -> Demonstration:
     return Demonstration(poses, demo.objects, demo.rate)
 
 
+def through_offset(demo: Demonstration, swap: bool) -> Demonstration:
+    """The tool poses as the command line makes them from a sensor 12 cm above the tool
+    (--tool-offset), the sensor's file written scalar-last when ``swap``."""
+    sensor = with_tool_offset(demo, SENSOR)
+    return with_tool_offset(scalar_last(sensor) if swap else sensor, OFFSET)
+
+
+def rests(demos: list[Demonstration]) -> np.ndarray:
+    return np.array([np.asarray(d.poses)[k, 3:] for d in demos for k in (0, -1)])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sets", type=int, default=3)
     parser.add_argument("--demos", type=int, default=4)
     args = parser.parse_args()
-    print("| task | people | E*/L as recorded | E*/L scalar-last | flagged right | "
-          "flagged swapped |")
-    print("|---|---|---|---|---|---|")
+    print("| task | people | E*/L as recorded | scalar-last | via a tool offset | scalar-last "
+          "via the offset | flagged right | flagged swapped |")
+    print("|---|---|---|---|---|---|---|---|")
     for task in ("pouring", "coffee", "jam"):
         for profile in ("tidy", "lab"):
             rng = np.random.default_rng(28)
-            right, swapped, false_alarms, catches, total = [], [], 0, 0, 0
+            errors: dict[str, list[float]] = {k: [] for k in ("right", "swapped", "offset",
+                                                                   "offset swapped")}
+            false_alarms = catches = 0
             for _ in range(args.sets):
                 demos = recordings(task, profile, rng, args.demos)
                 turned = [scalar_last(d) for d in demos]
-                right.append(deduce(demos).error)
-                swapped.append(deduce(turned).error)
-                false_alarms += sum(looks_scalar_last(np.asarray(d.poses)[:, 3:]) for d in demos)
-                catches += sum(looks_scalar_last(np.asarray(d.poses)[:, 3:]) for d in turned)
-                total += len(demos)
-            print(f"| {task} | {profile} | {min(right):.3f}-{max(right):.3f} | "
-                  f"{min(swapped):.3f}-{max(swapped):.3f} | {false_alarms}/{total} | "
-                  f"{catches}/{total} |", flush=True)
+                errors["right"].append(deduce(demos).error)
+                errors["swapped"].append(deduce(turned).error)
+                errors["offset"].append(deduce([through_offset(d, False) for d in demos]).error)
+                errors["offset swapped"].append(
+                    deduce([through_offset(d, True) for d in demos]).error)
+                false_alarms += rests_look_scalar_last(rests(demos))
+                catches += rests_look_scalar_last(rests(turned))
+            cells = " | ".join(f"{min(v):.3f}-{max(v):.3f}" for v in errors.values())
+            print(f"| {task} | {profile} | {cells} | {false_alarms}/{args.sets} sets | "
+                  f"{catches}/{args.sets} sets |", flush=True)
 
 
 if __name__ == "__main__":
