@@ -100,7 +100,7 @@ def _as_poses(poses: object) -> np.ndarray:
     absurd = absurd_position(array[:, :3])
     if absurd is not None:
         raise DemonstrationError(absurd_message(
-            f"sample {absurd}'s position", float(np.abs(array[absurd, :3]).max()), "m"))
+            f"sample {absurd} has a position", float(np.abs(array[absurd, :3]).max()), "m"))
     norms = np.linalg.norm(array[:, 3:], axis=1)
     far = np.flatnonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE)
     if far.size:
@@ -139,9 +139,9 @@ def check_object_magnitudes(name: str, pose: np.ndarray) -> None:
     """Refuse an object pose (4,) with an absurd position or yaw (``deduction.magnitudes``)."""
     if absurd_position(pose[None, :3]) is not None:
         raise DemonstrationError(absurd_message(
-            f"object {name!r}'s position", float(np.abs(pose[:3]).max()), "m"))
+            f"object {name!r} has a position", float(np.abs(pose[:3]).max()), "m"))
     if abs(pose[3]) > ABSURD_YAW:
-        raise DemonstrationError(absurd_message(f"object {name!r}'s yaw", float(pose[3]), "rad"))
+        raise DemonstrationError(absurd_message(f"object {name!r} has a yaw of", float(pose[3]), "rad"))
 
 
 def _as_objects(objects: Mapping[str, object]) -> Mapping[str, tuple[float, float, float, float]]:

@@ -33,13 +33,14 @@ YAW_SPAN = 2 * math.pi * (1 + 1e-9)  # rad: a yaw beyond one turn is taken for d
 # A tool's rests differ by a turn about the vertical (rests_look_scalar_last): turns of more
 # than REST_TURN count; as read, an axis tilted more than WRONG_TILT is wrong; read x,y,z,w,
 # all within RIGHT_TILT is right. Measured on the virtual people (docs/recordings.md): right
-# order at most 1.6 deg of tilt, scalar-last about 70 deg.
+# order at most 1.6 deg of tilt, scalar-last about 70 deg (tests/benchmarks/recording_mistakes.py).
 REST_TURN = np.radians(10.0)
 WRONG_TILT = np.radians(20.0)
 RIGHT_TILT = np.radians(5.0)
-# E*/L of the virtual people: tidy 0.03-0.15, lab 0.1-0.35 (measured on pouring, coffee and
-# jam, docs/recordings.md); scalar-last quaternions gave 0.8-1.25 (issue 28).
-HIGH_ERROR = 0.5
+# E*/L of the virtual people: 0.02-0.42 (tidy 0.02-0.12, lab 0.13-0.42; 3 sets of 4 per task
+# and profile, tests/benchmarks/recording_mistakes.py); unrelated random walks give ~0.8, the
+# scalar-last recordings of issue 28 gave 0.8-1.25.
+HIGH_ERROR = 0.6
 
 
 def absurd_position(positions: np.ndarray) -> int | None:
@@ -53,9 +54,9 @@ def absurd_position(positions: np.ndarray) -> int | None:
 def absurd_message(what: str, value: float, unit: str) -> str:
     """The refusal of an absurd position (``unit`` "m") or yaw ("rad"), naming ``what``."""
     if unit == "m":
-        return (f"{what} is {value:.6g} m from the origin, beyond {ABSURD_POSITION:g} m: not a "
+        return (f"{what} {value:.6g} m from the origin, beyond {ABSURD_POSITION:g} m: not a "
                 "position in metres of a tool-handling recording")
-    return (f"{what} is {value:.6g} rad, beyond {ABSURD_YAW:g} rad: not an angle in radians "
+    return (f"{what} {value:.6g} rad, beyond {ABSURD_YAW:g} rad: not an angle in radians "
             "(nor in degrees)")
 
 
@@ -166,6 +167,6 @@ def error_warning(error: float, scores: Iterable[float]) -> str | None:
         return None
     lowest = min(scores, default=error)
     return (f"E*/L = {error:.3g} (best demonstration {lowest:.3g}) is far above the "
-            f"0.03-0.35 the virtual people give (warned above {HIGH_ERROR:g}): check the units "
+            f"0.02-0.42 the virtual people give (warned above {HIGH_ERROR:g}): check the units "
             "(metres, radians), the quaternion order (qw first), --frame and --tool-offset, "
             "and that the demonstrations do the same task")

@@ -29,7 +29,7 @@ def checked_pose(pose: Sequence[float] | np.ndarray, what: str) -> np.ndarray:
             f"{what} must be a finite pose (x, y, z, qw, qx, qy, qz); got {values.tolist()}"
         )
     if absurd_position(values[None, :3]) is not None:
-        raise DemonstrationError(absurd_message(f"{what}'s position",
+        raise DemonstrationError(absurd_message(f"{what} has a position",
                                                 float(np.abs(values[:3]).max()), "m"))
     norm = np.linalg.norm(values[3:])
     if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:

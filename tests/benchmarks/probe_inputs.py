@@ -56,7 +56,7 @@ from deduction import (
     save_demonstration_csv,
     save_demonstrations,
 )
-from deduction.io import atomic_write
+from deduction.io import atomic_write, load_recording_csv
 
 MEMORY_LIMIT = 64 * 2**20  # bytes a probe may allocate (tracemalloc sees numpy's arrays)
 RATE = 30.0
@@ -193,6 +193,14 @@ def load_csv(pose_lines: list[str] | bytes | None = None, objects: str | bytes =
         return load_demonstrations(path)
 
     return run
+
+
+def load_csv_path(folder: Path, pose_lines: list[str], objects: str = OBJECTS_CSV,
+                  name: str = "probe.csv") -> Path:
+    """Write a pose CSV and its side file; the pose file's path."""
+    path = write(folder, name, "\n".join(pose_lines) + "\n")
+    write(folder, Path(name).stem + ".objects.csv", objects)
+    return path
 
 
 def edit_line(number: int, column: int, value: str) -> list[str]:
@@ -439,6 +447,17 @@ def csv_probes() -> list[Probe]:
         probe("NaN pose", load_csv(edit_line(5, 1, "nan")), "probe.csv", "line 5", "sample 3"),
         probe("blank lines, then a bad row", load_csv(lines[:2] + ["", ""] + [lines[2] + "x"]
               + lines[3:]), "probe.csv", "line 5"),  # fmt: skip
+        # issue 28: absurd magnitudes, uneven times
+        probe("position of 1e308 m", load_csv(edit_line(4, 1, "1e308")), "probe.csv",
+              "line 4", "1e+308 m"),
+        probe("side file yaw 1e300", load_csv(objects="name,x,y,z,yaw\nB,0.3,0,0,1e300\n"),
+              "probe.objects.csv", "'B'", "1e+300"),
+        probe("side file position 1e308", load_csv(objects="name,x,y,z,yaw\nB,1e308,0,0,0\n"),
+              "probe.objects.csv", "'B'", "1e+308"),
+        probe("jittered times", load_csv(edit_line(4, 0, repr(2 / RATE + 0.002))), "probe.csv",
+              "line 4", "--resample"),
+        probe("recording with times going back", lambda f: load_recording_csv(load_csv_path(
+            f, edit_line(4, 0, "0.01"))), "probe.csv", "line 4", "increase"),
     ]
 
 
@@ -475,6 +494,10 @@ def demonstration_probes() -> list[Probe]:
               either, "labels"),
         probe("labels holding None", lambda f: Demonstration(good, objects, RATE,
               labels=["pour:B"] * 5 + [None]), either, "labels"),  # fmt: skip
+        probe("position of 1e308 m", demo(p=good + [1e308, 0, 0, 0, 0, 0, 0]), VALUE,
+              "sample 0", "1e+308"),
+        probe("object yaw 1e300", demo(o={"B": (0.3, 0.1, 0.0, 1e300)}), VALUE, "'B'",
+              "1e+300"),
     ]
 
 
@@ -562,6 +585,12 @@ def generate_probes() -> list[Probe]:
               keep=("objects",)), TYPE, "'B'"),  # fmt: skip
         probe("object pose text", gen(objects={"B": "abcd", "C": (0, 0, 0, 0)},
               keep=("objects",)), TYPE, "'B'"),  # fmt: skip
+        probe("object at 1e308 m", gen(objects={"B": (1e308, 0, 0, 0), "C": (0.4, 0, 0, 0)},
+              keep=("objects",)), VALUE, "'B'", "1e+308"),  # fmt: skip
+        probe("object yaw 1e300", gen(objects={"B": (0.3, 0, 0, 1e300), "C": (0.4, 0, 0, 0)},
+              keep=("objects",)), VALUE, "'B'", "1e+300"),  # fmt: skip
+        probe("start at 1e308 m", gen(start=[1e308, 0, 0, 1, 0, 0, 0], keep=("start",)), VALUE,
+              "start", "1e+308"),
     ]
 
 
