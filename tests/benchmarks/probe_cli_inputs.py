@@ -62,7 +62,8 @@ class Probe:
     culprit: str
     hide: tuple[str, ...] = ()
     slow: bool = False
-    accept: str = ""  # "quickstart-no-video", "replay-csv", "stats-no-empty", "replay-no-video"
+    accept: str = ""  # "quickstart-no-video", "replay-csv", "stats-no-empty", "replay-no-video",
+    # "deduce-glob", "deduce-jitter", "warned" (exit 0 with a warning naming the culprit)
 
 
 @dataclass
@@ -155,6 +156,35 @@ def _probes() -> list[Probe]:
         (("quickstart", "--seed", "-1", "--out", f"{d}/qs"), "--seed", ()),
         (("quickstart", "--out", f"{d}/a-file"), "a-file", ()),
     ]]
+    # issue 28: own recordings through python -m deduction, the robomimic export
+    rec = ("deduce", f"{d}/rec/demo0.csv", f"{d}/rec/demo1.csv")
+    probes += [Probe("deduction", a, c) for a, c in [
+        (("deduce", f"{d}/mm/demo0.csv", f"{d}/rec/demo1.csv"), "millimetres?"),
+        (("deduce", f"{d}/deg/demo0.csv", f"{d}/rec/demo1.csv"), "degrees?"),
+        (("deduce", f"{d}/huge/demo0.csv", f"{d}/rec/demo1.csv"), "1e+308"),
+        (("deduce", f"{d}/jitter/demo0.csv", f"{d}/rec/demo1.csv"), "--resample"),
+        (("deduce", f"{d}/rec/demo0.objects.csv", f"{d}/rec/demo1.csv"), "demo0.csv"),
+        (("generate", f"{d}/result.json", "--objects", f"{d}/spun.objects.csv", "--start",
+          "0.3,-0.25,0,1,0,0,0", "--end", "0.3,-0.25,0,1,0,0,0", "--out", f"{d}/t.csv"),
+         "1e+300"),
+        (("generate", f"{d}/result.json", "--objects", f"{d}/rec/demo0.objects.csv", "--start",
+          "1e308,0,0,1,0,0,0", "--end", "0.3,-0.25,0,1,0,0,0", "--out", f"{d}/t.csv"),
+         "--start"),
+    ]]
+    probes += [
+        Probe("deduction", (*rec, f"{d}/rec/demo0.objects.csv", f"{d}/rec/demo1.objects.csv"),
+              "side file", accept="deduce-glob"),
+        Probe("deduction", ("deduce", f"{d}/jitter/demo0.csv", f"{d}/rec/demo1.csv",
+                            "--resample", "30"), "jitter", accept="deduce-jitter"),
+        Probe("deduction", ("generate", f"{d}/result.json", "--objects",
+                            f"{d}/extra.objects.csv", "--start", "0.3,-0.25,0,1,0,0,0", "--end",
+                            "0.3,-0.25,0,1,0,0,0", "--out", f"{d}/t.csv"), "'F'",
+              accept="warned"),
+    ]
+    probes += [Probe("sim.envs.export", a, c) for a, c in [
+        (("tool-handling/none/people-v0", f"{d}/x.hdf5"), "tool-handling/none/people-v0"),
+        (("tool-handling/none/people-v0", f"{d}/x.txt"), "x.txt"),
+    ]]
     probes.append(Probe("experiments", ("quickstart", "--out", f"{d}/quickstart"), "video",
                         hide=("imageio", "imageio_ffmpeg"), slow=True,
                         accept="quickstart-no-video"))
@@ -179,10 +209,48 @@ np.savez(d / "zero.npz", format=np.array(FORMAT), rate=np.array(30.0),
          objects=np.zeros((2, 1, 4)), metadata=np.array(json.dumps({{"task": "pouring"}})))
 """
     subprocess.run([python, "-c", code], env=env, check=True, capture_output=True)
+    _make_recordings(folder, python, env)
     (folder / "empty.npz").write_bytes(b"")
     (folder / "text.npz").write_text("t,x,y\n0,1,2\n")
     (folder / "a-file").write_text("not a folder")
     (folder / "folder").mkdir()
+
+
+def _make_recordings(folder: Path, python: str, env: dict[str, str]) -> None:
+    """Own recordings (issue 28): a good folder rec/ of two CSV pours with their side files,
+    copies of demo0 in millimetres, with a yaw in degrees, a position of 1e308 m, jittered
+    times; a deduction result and tables for generate (an extra object, a yaw of 1e300)."""
+    code = f"""
+import numpy as np
+from pathlib import Path
+from deduction import deduce, save_deduction
+from deduction.io import load_demonstration_csv, save_demonstration_csv
+from sim.demonstrators.pouring import pouring
+d = Path({str(folder)!r})
+demos = pouring(("B", "C"), "same", 2, np.random.default_rng(3))
+for k, demo in enumerate(demos):
+    save_demonstration_csv(d / "rec" / f"demo{{k}}.csv", demo)
+save_deduction(d / "result.json", deduce(demos))
+def edited(name, column, change, side=None):
+    lines = (d / "rec" / "demo0.csv").read_text().splitlines()
+    rows = [lines[0]] + [",".join(change(i, c, v) for c, v in enumerate(row.split(",")))
+                         for i, row in enumerate(lines[1:])]
+    (d / name).mkdir(exist_ok=True)
+    (d / name / "demo0.csv").write_text("\\n".join(rows) + "\\n")
+    (d / name / "demo0.objects.csv").write_text(side or (d / "rec" / "demo0.objects.csv"
+                                                          ).read_text())
+edited("mm", 1, lambda i, c, v: repr(float(v) * 1000) if c in (1, 2, 3) else v)
+edited("huge", 1, lambda i, c, v: "1e308" if (i, c) == (4, 1) else v)
+edited("jitter", 0, lambda i, c, v: repr(float(v) + (0.002 if i % 3 == 1 else 0.0))
+       if c == 0 else v)
+objects = (d / "rec" / "demo0.objects.csv").read_text().splitlines()
+degrees = [objects[0]] + [",".join(row.split(",")[:4] + ["90.0"]) for row in objects[1:]]
+edited("deg", 0, lambda i, c, v: v, "\\n".join(degrees) + "\\n")
+(d / "extra.objects.csv").write_text("\\n".join(objects + ["F,0.3,0.2,0.0,0.0"]) + "\\n")
+spun = [objects[0], ",".join(objects[1].split(",")[:4] + ["1e300"])] + objects[2:]
+(d / "spun.objects.csv").write_text("\\n".join(spun) + "\\n")
+"""
+    subprocess.run([python, "-c", code], env=env, check=True, capture_output=True)
 
 
 def _classify(probe: Probe, status: int | None, out: str, err: str, folder: Path) -> Outcome:
@@ -207,6 +275,12 @@ def _check_accepted(probe: Probe, name: str, status: int, out: str, err: str,
     """Probes of a feature that must still work (a CSV, a missing extra, an empty demo)."""
     if "Traceback" in err:
         return Outcome(name, "traceback", detail=err.strip().splitlines()[-1][:160])
+    if probe.accept in ("deduce-glob", "deduce-jitter", "warned"):
+        said = {"deduce-glob": "skipped 2 objects side file(s)",
+                "deduce-jitter": "jitter up to", "warned": "warning: "}[probe.accept]
+        ok = status == 0 and said in err and (probe.accept != "warned" or probe.culprit in err)
+        return Outcome(name, "handled" if ok else ("unclear" if status else "silent"), ok,
+                       said if ok else f"exit {status}: {(err.strip().splitlines() or [''])[-1]}")
     if probe.accept == "stats-no-empty":
         if status == 2 and probe.culprit in err:
             return Outcome(name, "refused", len(err.strip().splitlines()) == 1, err.strip())
@@ -268,7 +342,9 @@ def table(task, **moved):
 for task, env_id in IDS.items():
     for argument, value in [("success_reward", math.nan), ("success_reward", math.inf),
             ("success_reward", "1"), ("width", 0), ("width", 10000), ("height", 2.5),
-            ("camera", "side"), ("joint_speed_limit", "yes")]:
+            ("camera", "side"), ("joint_speed_limit", "yes"), ("frame_skip", 0),
+            ("frame_skip", 2.5), ("observation_dtype", "float16"), ("image_size", (8, 8)),
+            ("image_size", 64)]:
         expect(f"{task} {argument}={value!r}",
                lambda: gymnasium.make(env_id, **LIGHT[task], **{argument: value}).reset(seed=0),
                (TypeError, ValueError), argument)
