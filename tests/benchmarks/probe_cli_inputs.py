@@ -318,6 +318,7 @@ import dataclasses, json, math, warnings
 import gymnasium, numpy as np
 import sim
 from sim import demonstrators
+from sim.envs import COFFEE_ID, FRUIT_JAM_ID, POURING_ID
 IDS = {"pouring": POURING_ID, "coffee": COFFEE_ID, "jam": FRUIT_JAM_ID}
 LIGHT = {"pouring": {"granules": False}, "coffee": {"granules_per_jar": 0}, "jam": {}}
 def report(name, kind, detail=""):
