@@ -77,6 +77,8 @@ def _print_record(record: RunRecord) -> None:
     if record.outcome is not None:
         for key, value in record.outcome.summary.items():
             log.info(f"  {key}: {value}")
+    for difference in record.differences:
+        log.warning(f"  note: {difference}")
 
 
 def _check_arguments(args: argparse.Namespace) -> None:

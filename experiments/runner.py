@@ -15,6 +15,7 @@ from deduction.console import with_progress
 from experiments import catalog
 from experiments.demos import DEFAULT_PROFILE
 from experiments.executors import Executor, LocalExecutor
+from experiments.intentions import intention_differences
 from experiments.outcome import Outcome
 from experiments.paper import role_note
 from experiments.registry import Experiment
@@ -53,6 +54,9 @@ class RunRecord:
     tasks_cached: int
     seconds: float
     skipped: bool = False
+    # a quick run: where its intention differs from the committed full run's
+    # (experiments.intentions)
+    differences: tuple[str, ...] = ()
 
 
 def results_folder(root: Path, name: str, quick: bool) -> Path:
@@ -143,11 +147,18 @@ def run_experiment(
                   for t in tasks},
     }
     people = getattr(config, "profile", None) or DEFAULT_PROFILE  # the config's, if it names them
-    notes = "\n\n".join(part for part in (outcome.notes, role_note(name, people)) if part)
+    differences: list[str] = []
+    if quick and outcome.table is not None:
+        differences = intention_differences(
+            outcome.table, results_folder(root, name, False) / "table.csv")
+    differs = ("Quick size against the committed full run: " + "; ".join(differences) + "."
+               if differences else "")
+    notes = "\n\n".join(part for part in (outcome.notes, role_note(name, people), differs)
+                        if part)
     write_outcome(folder, f"{name}: {experiment.summary}", replace(outcome, notes=notes),
                   provenance)
     return RunRecord(name, folder, outcome, len(pending), len(tasks) - len(pending),
-                     time.perf_counter() - began)
+                     time.perf_counter() - began, differences=tuple(differences))
 
 
 def _store(cache: PartialCache, task: Task, result: TaskResult) -> None:
