@@ -20,6 +20,7 @@ import numpy as np
 from sim import demonstrators
 from sim.envs import arguments
 from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
+from sim.envs.frames import EnvironmentFrames
 from sim.envs.observations import IMAGE_KEY, cast, observation_space
 from sim.envs.start import ENVIRONMENT_TYPES, sample_start
 from sim.poses import matrix_to_pose, yaw_angle
@@ -69,7 +70,7 @@ def commanded_tool_pose(q: np.ndarray, tool: grasps.HeldTool) -> np.ndarray:
     return grasps.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), tool)
 
 
-class ToolHandlingEnv(gymnasium.Env):
+class ToolHandlingEnv(EnvironmentFrames, gymnasium.Env):
     """Base of the ToolHandling environments; the task classes document the interface."""
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"],
@@ -324,56 +325,3 @@ class ToolHandlingEnv(gymnasium.Env):
             "speed_limited": clipped,
             "reachable": reachable,
         }
-
-    def render(self) -> np.ndarray | None:
-        """An RGB frame (height, width, 3) uint8 from ``camera`` (``"rgb_array"``,
-        ``sim.envs.frames``: the figures' colours, floor and walls); the state shown in MuJoCo's
-        interactive viewer at real time (``"human"``, then None; reset and step call it); None
-        without a render mode."""
-        if self.render_mode is None:
-            gymnasium.logger.warn("render() called without a render_mode; pass "
-                                  "render_mode='rgb_array' to gymnasium.make")
-            return None
-        if self.scene is None or self.data is None:
-            raise gymnasium.error.ResetNeeded("call reset() before render()")
-        if self.render_mode == "human":
-            return self._show()
-        if self._frames is None:
-            self._frames = self._scene_frames((self.width, self.height))
-        return self._frames.frame(self.data, self._state)
-
-    def _image(self) -> np.ndarray:
-        """The image observation: the camera at ``image_size``, (height, width, 3) uint8."""
-        if (self.render_mode == "rgb_array" and self.image_size == (self.width, self.height)):
-            return self.render()  # one render serves both
-        if self._image_frames is None:
-            self._image_frames = self._scene_frames(self.image_size)
-        return self._image_frames.frame(self.data, self._state)
-
-    def _scene_frames(self, size: tuple[int, int]):
-        from sim.envs.frames import SceneFrames
-
-        return SceneFrames(self.scene, size[0], size[1], self.camera)
-
-    def _show(self) -> None:
-        """Sync the interactive viewer of this episode's model (opened at its first frame)."""
-        if self._viewer is None:
-            from sim.world.render import object_colours
-            from sim.world.viewer import LiveViewer
-
-            self._viewer = LiveViewer(self.scene.model, self.data,
-                                      colours=object_colours(self.scene))
-        if self._viewer.is_running:  # the user may close the window; the episode goes on
-            self._viewer.sync(self.data)
-        return None
-
-    def _close_frames(self) -> None:
-        for name in ("_frames", "_image_frames", "_viewer"):
-            opened = getattr(self, name)
-            if opened is not None:
-                opened.close()
-                setattr(self, name, None)
-
-    def close(self) -> None:
-        """Free the renderers' GL contexts and the viewer (safe to call twice)."""
-        self._close_frames()

@@ -8,11 +8,15 @@ it is decided on the render-time copy of the model that ``sim.world.render`` mak
 (:func:`sim.world.render.display_model`): the physics model is never changed.
 
 A frame is rendered once per state: ``render()`` after ``step`` returns the frame already
-made for the image observation when both use the same size and camera.
+made for the image observation when both use the same size and camera. The environments get
+``render`` and the image observation from :class:`EnvironmentFrames`.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
+import gymnasium
 import mujoco
 import numpy as np
 
@@ -62,3 +66,75 @@ class SceneFrames:
     def close(self) -> None:
         """Free the GL context."""
         self._recorder.close()
+
+
+class EnvironmentFrames:
+    """``render()``, the image observation and the viewer of a ToolHandling environment.
+
+    The environment (``sim.envs.base.ToolHandlingEnv``) holds ``scene``, ``data``,
+    ``render_mode``, ``width``, ``height``, ``camera``, ``image_size`` and ``_state`` (the
+    number of the physics state, advanced by every command).
+    """
+
+    scene: Any
+    data: Any
+    render_mode: str | None
+    width: int
+    height: int
+    camera: str
+    image_size: tuple[int, int] | None
+    _state: int
+    _frames: SceneFrames | None = None
+    _image_frames: SceneFrames | None = None
+    _viewer: Any = None
+
+    def render(self) -> np.ndarray | None:
+        """An RGB frame (height, width, 3) uint8 from ``camera`` (``"rgb_array"``,
+        ``sim.envs.frames``: the figures' colours, floor and walls); the state shown in MuJoCo's
+        interactive viewer at real time (``"human"``, then None; reset and step call it); None
+        without a render mode."""
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() called without a render_mode; pass "
+                                  "render_mode='rgb_array' to gymnasium.make")
+            return None
+        if self.scene is None or self.data is None:
+            raise gymnasium.error.ResetNeeded("call reset() before render()")
+        if self.render_mode == "human":
+            return self._show()
+        if self._frames is None:
+            self._frames = self._scene_frames((self.width, self.height))
+        return self._frames.frame(self.data, self._state)
+
+    def _image(self) -> np.ndarray:
+        """The image observation: the camera at ``image_size``, (height, width, 3) uint8."""
+        if (self.render_mode == "rgb_array" and self.image_size == (self.width, self.height)):
+            return self.render()  # one render serves both
+        if self._image_frames is None:
+            self._image_frames = self._scene_frames(self.image_size)
+        return self._image_frames.frame(self.data, self._state)
+
+    def _scene_frames(self, size: tuple[int, int]) -> SceneFrames:
+        return SceneFrames(self.scene, size[0], size[1], self.camera)
+
+    def _show(self) -> None:
+        """Sync the interactive viewer of this episode's model (opened at its first frame)."""
+        if self._viewer is None:
+            from sim.world.render import object_colours
+            from sim.world.viewer import LiveViewer
+
+            self._viewer = LiveViewer(self.scene.model, self.data,
+                                      colours=object_colours(self.scene))
+        if self._viewer.is_running:  # the user may close the window; the episode goes on
+            self._viewer.sync(self.data)
+        return None
+
+    def _close_frames(self) -> None:
+        for name in ("_frames", "_image_frames", "_viewer"):
+            opened = getattr(self, name)
+            if opened is not None:
+                opened.close()
+                setattr(self, name, None)
+
+    def close(self) -> None:
+        """Free the renderers' GL contexts and the viewer (safe to call twice)."""
+        self._close_frames()
