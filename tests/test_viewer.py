@@ -78,10 +78,10 @@ def test_human_render_mode_shows_every_step_and_reopens_at_reset() -> None:
         observation, _ = env.reset(seed=0)
         for _ in range(20):
             observation, *_ = env.step(observation["joint_pos"])
-        shown = env.unwrapped._recorder
+        shown = env.unwrapped._viewer
         frames, running = shown.frames, shown.is_running
         env.reset(seed=1)
-        again = env.unwrapped._recorder
+        again = env.unwrapped._viewer
         env.close()
         print(frames, running, again is not shown, again.is_running)
     """)
