@@ -13,8 +13,6 @@ from types import MappingProxyType
 
 import numpy as np
 
-from deduction.magnitudes import ABSURD_YAW, absurd_message, absurd_position
-
 QUATERNION_NORM_TOLERANCE = 1e-2  # |1 - |q||: farther is refused, closer renormalised
 UNIT_NORM_EXACT = 1e-12  # |1 - |q|| taken as unit already: a saved file reloads bit for bit
 DEFAULT_RATE = 30.0  # Hz, the FASTRAK sampling rate of the dissertation (section 4.1)
@@ -97,10 +95,6 @@ def _as_poses(poses: object) -> np.ndarray:
             f"sample {bad_rows[0]} has a non-finite pose {array[bad_rows[0]].tolist()}"
             + (f" ({bad_rows.size} such samples)" if bad_rows.size > 1 else "")
         )
-    absurd = absurd_position(array[:, :3])
-    if absurd is not None:
-        raise DemonstrationError(absurd_message(
-            f"sample {absurd} has a position", float(np.abs(array[absurd, :3]).max()), "m"))
     norms = np.linalg.norm(array[:, 3:], axis=1)
     far = np.flatnonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE)
     if far.size:
@@ -135,15 +129,6 @@ def _as_labels(labels: object, length: int) -> np.ndarray:
     return result
 
 
-def check_object_magnitudes(name: str, pose: np.ndarray) -> None:
-    """Refuse an object pose (4,) with an absurd position or yaw (``deduction.magnitudes``)."""
-    if absurd_position(pose[None, :3]) is not None:
-        raise DemonstrationError(absurd_message(
-            f"object {name!r} has a position", float(np.abs(pose[:3]).max()), "m"))
-    if abs(pose[3]) > ABSURD_YAW:
-        raise DemonstrationError(absurd_message(f"object {name!r} has a yaw of", float(pose[3]), "rad"))
-
-
 def _as_objects(objects: Mapping[str, object]) -> Mapping[str, tuple[float, float, float, float]]:
     if not isinstance(objects, Mapping):
         raise DemonstrationTypeError(
@@ -162,7 +147,6 @@ def _as_objects(objects: Mapping[str, object]) -> Mapping[str, tuple[float, floa
             )
         if not np.isfinite(values).all():
             raise DemonstrationError(f"object {name!r} has a non-finite pose {values.tolist()}")
-        check_object_magnitudes(name, values)
         checked[name] = tuple(float(v) for v in values)  # type: ignore[assignment]
     return MappingProxyType(checked)
 

@@ -1,16 +1,17 @@
 """Plausible magnitudes of a recording: the unit and convention slips a hand-made file has.
 
-Two levels. **Absurd** values are refused everywhere (``Demonstration``, the loaders,
-``generate``): no tool-handling recording has a position a kilometre from the tracker
-(:data:`ABSURD_POSITION`) or a yaw of a thousand radians (:data:`ABSURD_YAW`, beyond any angle
-in radians or degrees); such numbers (1e308 m) only overflow the deduction's arithmetic.
+Two levels. **Absurd** values are refused wherever a recording comes in (the loaders,
+``deduce``, ``generate``; a ``Demonstration`` itself holds any finite number): no
+tool-handling recording has a position a kilometre from the tracker (:data:`ABSURD_POSITION`)
+or a yaw of a thousand radians (:data:`ABSURD_YAW`, beyond any angle in radians or degrees);
+such numbers (1e308 m) only overflow the deduction's arithmetic.
 
 **Likely mistakes** are what the command line (``python -m deduction``) checks in the files it
 reads, each reported in one line that names the fix (:func:`unit_findings`):
 
 - a position beyond :data:`ROOM_SPAN` (20 m) is refused: no tracker's room is that large,
   millimetres are (the layout is metres: divide by 1000); one beyond :data:`TABLE_SPAN` (3 m,
-  the reach of a long-range FASTRAK is 1.8 m, DESIGN.md) is warned (centimetres?);
+  beyond a long-range FASTRAK's calibrated 1.8 m) is warned (centimetres?);
 - an object yaw beyond 2π is refused: degrees (multiply by π/180);
 - quaternions whose rests turn about a tilted axis, but about the vertical when read
   x, y, z, w (:func:`rests_look_scalar_last`), are warned: scalar-last order where w, x, y, z
@@ -28,7 +29,9 @@ import numpy as np
 ABSURD_POSITION = 1e3  # m from the tracker's origin: refused everywhere
 ABSURD_YAW = 1e3  # rad: beyond any angle in radians or degrees (360)
 ROOM_SPAN = 20.0  # m: no tracker's room is larger; the command line refuses farther positions
-TABLE_SPAN = 3.0  # m: the command line warns beyond (long-range FASTRAK reach 1.8 m, DESIGN.md)
+# m: the command line warns beyond; a long-range FASTRAK transmitter is calibrated up to 1.8 m
+# (Day et al., J. Biomech. 33:1039, 2000)
+TABLE_SPAN = 3.0
 YAW_SPAN = 2 * math.pi * (1 + 1e-9)  # rad: a yaw beyond one turn is taken for degrees
 # A tool's rests differ by a turn about the vertical (rests_look_scalar_last): turns of more
 # than REST_TURN count; as read, an axis tilted more than WRONG_TILT is wrong; read x,y,z,w,
@@ -49,6 +52,31 @@ def absurd_position(positions: np.ndarray) -> int | None:
     far = np.flatnonzero(np.abs(np.asarray(positions, dtype=np.float64)).max(axis=-1)
                          > ABSURD_POSITION)
     return int(far[0]) if far.size else None
+
+
+def absurd_demonstration(demo: object) -> str | None:
+    """Why a ``deduction.Demonstration`` has an absurd position or yaw (module docstring), or
+    None; the message names the sample or object."""
+    poses = np.asarray(demo.poses)  # type: ignore[attr-defined]
+    sample = absurd_position(poses[:, :3])
+    if sample is not None:
+        return absurd_message(f"sample {sample} has a position",
+                              float(np.abs(poses[sample, :3]).max()), "m")
+    for name, pose in demo.objects.items():  # type: ignore[attr-defined]
+        found = absurd_object(name, np.asarray(pose, dtype=np.float64))
+        if found:
+            return found
+    return None
+
+
+def absurd_object(name: str, pose: np.ndarray) -> str | None:
+    """Why an object pose (x, y, z, yaw) is absurd, naming the object, or None."""
+    if absurd_position(np.asarray(pose)[None, :3]) is not None:
+        return absurd_message(f"object {name!r} has a position", float(np.abs(pose[:3]).max()),
+                              "m")
+    if abs(float(pose[3])) > ABSURD_YAW:
+        return absurd_message(f"object {name!r} has a yaw of", float(pose[3]), "rad")
+    return None
 
 
 def absurd_message(what: str, value: float, unit: str) -> str:

@@ -12,10 +12,9 @@ from deduction.demonstration import (
     QUATERNION_NORM_TOLERANCE,
     DemonstrationError,
     as_real_array,
-    check_object_magnitudes,
 )
 from deduction.intention import Deduction  # it imports nothing from here
-from deduction.magnitudes import absurd_message, absurd_position
+from deduction.magnitudes import absurd_message, absurd_object, absurd_position
 from deduction.moves import hermite_curve
 
 
@@ -69,7 +68,9 @@ def object_poses(
         pose = as_real_array(objects[name], f"object {name!r}")
         if pose.shape != (4,) or not np.isfinite(pose).all():
             raise DemonstrationError(f"object {name!r} must have a finite pose (x, y, z, yaw)")
-        check_object_magnitudes(name, pose)
+        absurd = absurd_object(name, pose)
+        if absurd:
+            raise DemonstrationError(absurd)
         poses[name] = pose
     return poses
 

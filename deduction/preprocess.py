@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from deduction.demonstration import BACKGROUND, Demonstration, DemonstrationError
+from deduction.magnitudes import absurd_demonstration
 
 MIN_DEMONSTRATIONS = 2  # docs/method.md: every demonstration validates against the others
 MIN_SAMPLES_FLOOR = 1  # a one-sample delicate motion has zero start and end velocity
@@ -110,6 +111,9 @@ def check_demonstrations(demonstrations: Sequence[Demonstration], min_samples: i
                 f"demonstration {index} has {demo.length} samples, fewer than the shortest "
                 f"delicate motion m = {min_samples}"
             )
+        absurd = absurd_demonstration(demo)
+        if absurd:
+            raise DemonstrationError(f"demonstration {index}: {absurd}")
 
 
 def object_names_with_background(names: tuple[str, ...], background: bool) -> tuple[str, ...]:

@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from deduction import Demonstration, DemonstrationError
+from deduction import Demonstration, DemonstrationError, deduce
 from deduction.magnitudes import (
     HIGH_ERROR,
+    absurd_demonstration,
     absurd_position,
     error_warning,
     object_findings,
@@ -89,19 +90,25 @@ def test_object_yaw_in_degrees_and_positions_in_millimetres_are_refused() -> Non
     assert "'C'" in far and "millimetres?" in far
 
 
-def test_absurd_values_are_refused_by_the_demonstration_itself() -> None:
+def test_absurd_values_are_named_and_a_demonstration_may_still_hold_them() -> None:
     poses = np.tile([0.3, 0.0, 0.1, 1.0, 0.0, 0.0, 0.0], (4, 1))
     assert absurd_position(poses[:, :3]) is None
+    objects = {"B": (0.3, 0.0, 0.0, 0.0)}
+    assert absurd_demonstration(Demonstration(poses, objects, 30.0)) is None
     poses[2, 1] = 1e308
     assert absurd_position(poses[:, :3]) == 2
-    with pytest.raises(DemonstrationError, match="sample 2 has a position 1e\\+308 m"):
-        Demonstration(poses, {"B": (0.3, 0.0, 0.0, 0.0)}, 30.0)
+    held = Demonstration(poses, objects, 30.0)  # a value holds any finite number ...
+    assert "sample 2 has a position 1e+308 m" in absurd_demonstration(held)
+    with pytest.raises(DemonstrationError, match="demonstration 1: sample 2 has a position"):
+        deduce([Demonstration(poses * [1, 0, 1, 1, 1, 1, 1], objects, 30.0), held],
+               min_duration=0.05)  # ... deduce refuses it
     poses[2, 1] = 0.0
-    with pytest.raises(DemonstrationError, match="object 'B' has a yaw of 1e\\+300 rad"):
-        Demonstration(poses, {"B": (0.3, 0.0, 0.0, 1e300)}, 30.0)
-    with pytest.raises(DemonstrationError, match="object 'B' has a position"):
-        Demonstration(poses, {"B": (0.3, -2e3, 0.0, 0.0)}, 30.0)
-    Demonstration(poses, {"B": (0.3, 0.0, 0.0, 360.0)}, 30.0)  # degrees: the CLI's to judge
+    spun = Demonstration(poses, {"B": (0.3, 0.0, 0.0, 1e300)}, 30.0)
+    assert "object 'B' has a yaw of 1e+300 rad" in absurd_demonstration(spun)
+    far = Demonstration(poses, {"B": (0.3, -2e3, 0.0, 0.0)}, 30.0)
+    assert "object 'B' has a position" in absurd_demonstration(far)
+    degrees = Demonstration(poses, {"B": (0.3, 0.0, 0.0, 360.0)}, 30.0)
+    assert absurd_demonstration(degrees) is None  # degrees: the command line's to judge
 
 
 def test_a_high_error_is_warned_above_the_peoples_range() -> None:

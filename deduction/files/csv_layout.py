@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from deduction.demonstration import Demonstration, DemonstrationError, check_object_magnitudes
+from deduction.demonstration import Demonstration, DemonstrationError
 from deduction.files.atomic import atomic_write
 from deduction.files.common import (
     MIN_FILE_SAMPLES,
@@ -23,6 +23,7 @@ from deduction.files.common import (
 )
 from deduction.files.detect import demonstration_format
 from deduction.files.sample_times import check_times, jitter, rate_from_times
+from deduction.magnitudes import absurd_demonstration, absurd_object
 
 CSV_POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
 CSV_OBJECT_COLUMNS = ("name", "x", "y", "z", "yaw")
@@ -170,10 +171,9 @@ def load_objects_csv(side: str | os.PathLike[str]) -> dict[str, tuple[float, ...
             raise DemonstrationFileError(
                 f"{side}: line {line}: object {name!r} has a non-finite pose {pose}"
             )
-        try:
-            check_object_magnitudes(name, np.array(pose))
-        except DemonstrationError as error:
-            raise DemonstrationFileError(f"{side}: line {line}: {error}") from error
+        absurd = absurd_object(name, np.array(pose))
+        if absurd:
+            raise DemonstrationFileError(f"{side}: line {line}: {absurd}")
         objects[name], first_line[name] = tuple(pose), line
     return objects
 
@@ -233,10 +233,13 @@ def _load_csv(path: Path, objects_path: str | os.PathLike[str] | None, constant:
                              np.array(labels) if has_labels else None)
     except DemonstrationError as error:
         raise DemonstrationFileError(f"{path}: {_csv_line(error, lines)}{error}") from error
+    absurd = absurd_demonstration(demo)
+    if absurd:
+        raise DemonstrationFileError(f"{path}: {_csv_line(absurd, lines)}{absurd}")
     return demo, times.copy()
 
 
-def _csv_line(error: DemonstrationError, lines: Sequence[int]) -> str:
+def _csv_line(error: DemonstrationError | str, lines: Sequence[int]) -> str:
     """``"line 5: "`` for an error about ``sample 3`` of a CSV file (else ``""``)."""
     match = re.match(r"sample (\d+) ", str(error))
     return f"line {lines[int(match[1])]}: " if match and int(match[1]) < len(lines) else ""

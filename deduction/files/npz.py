@@ -20,6 +20,7 @@ from deduction.files.common import (
 )
 from deduction.files.detect import demonstration_format
 from deduction.files.npz_members import NPZ_LAYOUT, read_npz
+from deduction.magnitudes import absurd_demonstration
 
 FORMAT = "tool-handling-demonstrations/1"
 
@@ -163,6 +164,9 @@ def load_npz(path: Path) -> list[Demonstration]:
             )
         except DemonstrationError as error:
             raise DemonstrationFileError(f"{path}: demonstration {index}: {error}") from error
+        absurd = absurd_demonstration(demonstrations[-1])
+        if absurd:
+            raise DemonstrationFileError(f"{path}: demonstration {index}: {absurd}")
     return demonstrations
 
 

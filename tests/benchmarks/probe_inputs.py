@@ -494,10 +494,6 @@ def demonstration_probes() -> list[Probe]:
               either, "labels"),
         probe("labels holding None", lambda f: Demonstration(good, objects, RATE,
               labels=["pour:B"] * 5 + [None]), either, "labels"),  # fmt: skip
-        probe("position of 1e308 m", demo(p=good + [1e308, 0, 0, 0, 0, 0, 0]), VALUE,
-              "sample 0", "1e+308"),
-        probe("object yaw 1e300", demo(o={"B": (0.3, 0.1, 0.0, 1e300)}), VALUE, "'B'",
-              "1e+300"),
     ]
 
 
@@ -547,6 +543,15 @@ def deduce_probes() -> list[Probe]:
         probe("one demonstration", lambda f: deduce(demos()[:1]), VALUE, "at least 2"),
         probe("different rates", lambda f: deduce([demos()[0], demonstration(12, 2, 60.0)]),
               VALUE, "demonstration 1"),
+        probe("a position of 1e308 m", lambda f: deduce([demos()[0], Demonstration(
+            poses(12, 1) + [0, 1e308, 0, 0, 0, 0, 0], demos()[0].objects, RATE)]), VALUE,
+            "demonstration 1", "sample 0", "1e+308"),  # fmt: skip
+        probe("an object yaw of 1e300", lambda f: deduce([demos()[0], demos()[1].with_objects(
+            {"B": (0.3, 0.1, 0.0, 1e300), "C": (0.4, -0.1, 0, 0)})]), VALUE,
+            "demonstration 1", "'B'", "1e+300"),  # fmt: skip
+        probe("npz with a position of 1e308 m", lambda f: load_demonstrations(npz(
+            f, poses=poses(sum(LENGTHS)) + [1e308, 0, 0, 0, 0, 0, 0])), FILE, "probe.npz",
+            "demonstration 0", "1e+308"),  # fmt: skip
     ]
 
 
