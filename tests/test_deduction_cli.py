@@ -284,7 +284,7 @@ def test_a_glob_of_a_recordings_folder_skips_the_side_files(recorded_pours, tmp_
     assert len(given) == 6
     status, out, err = _run(capsys, ["deduce", *given, "--json", str(tmp_path / "r.json")])
     assert status == 0, err
-    assert "skipped 3 objects side file(s)" in err and "demo0.objects.csv" in err
+    assert "skipped 3 objects side file(s)" in out and "demo0.objects.csv" in out
     assert same_deduction(load_deduction(tmp_path / "r.json"), deduce(recorded_pours))
     status, _, err = _run(capsys, ["deduce", str(tmp_path / "demo0.objects.csv"),
                                    str(tmp_path / "demo1.csv"), str(tmp_path / "demo2.csv")])
@@ -321,11 +321,11 @@ def test_jittered_times_resample_onto_a_uniform_grid_and_the_jitter_is_reported(
     status, _, err = _run(capsys, ["deduce", *files])
     line = _one_error_line(err)
     assert status == 2 and "not at a constant rate" in line and "--resample HZ" in line
-    status, _, err = _run(capsys, ["deduce", *files, "--resample", "30",
-                                   "--json", str(tmp_path / "r.json")])
+    status, out, err = _run(capsys, ["deduce", *files, "--resample", "30",
+                                     "--json", str(tmp_path / "r.json")])
     assert status == 0, err
-    assert err.count("jitter up to") == 3 and "uniform 30 Hz grid" in err
-    assert re.search(r"around 8\.\d+ ms \(1[12]\d\.?\d* Hz\)", err), err
+    assert out.count("jitter up to") == 3 and "uniform 30 Hz grid" in out
+    assert re.search(r"around 8\.\d+ ms \(1[12]\d\.?\d* Hz\)", out), out
     back = load_deduction(tmp_path / "r.json")
     expected = deduce([resampled(d, 30.0) for d in demos])
     assert back.rate == 30.0 and back.validating.length == expected.validating.length
@@ -381,9 +381,9 @@ def test_positions_beyond_a_tracker_reach_are_warned(recorded_pours, tmp_path, c
         return poses, {n: (p[0] + 4.0, *p[1:]) for n, p in objects.items()}
 
     files = [str(p) for p in _recordings(tmp_path, recorded_pours, far)]
-    status, _, err = _run(capsys, ["deduce", *files])
+    status, out, _ = _run(capsys, ["deduce", *files])
     assert status == 0
-    warnings = [line for line in err.splitlines() if line.startswith("warning: ")]
+    warnings = [line for line in out.splitlines() if line.startswith("warning: ")]
     assert len(warnings) == 3 and all("centimetres or millimetres?" in w for w in warnings)
 
 
@@ -412,10 +412,10 @@ def test_scalar_last_quaternions_are_warned(recorded_pours, tmp_path, capsys):
             folder = tmp_path / f"{swap}{k}"
             folder.mkdir()
             files += [str(p) for p in _recordings(folder, [demo], sensor(yaw, swap))]
-        status, _, err = _run(capsys, ["deduce", *files])
+        status, out, _ = _run(capsys, ["deduce", *files])
         assert status == 0
-        warned = [line for line in err.splitlines() if "scalar-last" in line]
-        assert len(warned) == int(swap), err
+        warned = [line for line in out.splitlines() if "scalar-last" in line]
+        assert len(warned) == int(swap), out
     assert warned[0].startswith("warning: ") and "qw,qx,qy,qz" in warned[0]
 
 
@@ -426,11 +426,11 @@ def test_an_error_far_above_the_peoples_is_warned(tmp_path, capsys):
     path = save_demonstrations(tmp_path / "walks.npz", demos)
     status, out, err = _run(capsys, ["deduce", str(path), "--min-duration", "0.3"])
     assert status == 0
-    warned = [line for line in err.splitlines() if line.startswith("warning: E*/L")]
+    warned = [line for line in out.splitlines() if line.startswith("warning: E*/L")]
     assert len(warned) == 1 and "far above" in warned[0] and "qw first" in warned[0]
     quiet = _run(capsys, ["deduce", str(save_demonstrations(
         tmp_path / "pours.npz", realistic_pours(3, np.random.default_rng(0), targets=2,
-                                                duration=2.5)))])[2]
+                                                duration=2.5)))])[1]
     assert "warning" not in quiet
 
 
@@ -442,10 +442,11 @@ def test_generate_warns_an_extra_object_and_refuses_absurd_or_degree_inputs(dedu
              if name != "background"}
     args = ["--start", REST, "--end", REST, "--out", str(tmp_path / "t.csv")]
     extra = _objects_csv(tmp_path / "extra.csv", {**table, "F": (0.3, 0.2, 0.0, 0.0)})
-    status, _, err = _run(capsys, ["generate", str(folder / "r.json"), "--objects", str(extra),
+    status, out, _ = _run(capsys, ["generate", str(folder / "r.json"), "--objects", str(extra),
                                    *args])
-    assert status == 0 and err.count("\n") == 1
-    assert err.startswith("warning: ") and "extra.csv" in err and "'F'" in err
+    warned = [line for line in out.splitlines() if line.startswith("warning: ")]
+    assert status == 0 and len(warned) == 1
+    assert "extra.csv" in warned[0] and "'F'" in warned[0]
     for name, pose, words in (("far.csv", (1e308, 0.0, 0.0, 0.0), ("far.csv", "1e+308")),
                               ("spun.csv", (0.3, 0.2, 0.0, 1e300), ("spun.csv", "1e+300")),
                               ("deg.csv", (0.3, 0.2, 0.0, 45.0), ("deg.csv", "degrees?"))):

@@ -7,6 +7,7 @@ import dataclasses
 
 import dm_env
 import gymnasium
+import mujoco
 import numpy as np
 import pytest
 from absl.testing import absltest
@@ -177,14 +178,21 @@ def test_physics_is_the_episodes_model_and_data_with_named_indexing() -> None:
     assert physics.model.ptr is gym_env.model
 
 
-def test_render_is_the_gymnasium_frame() -> None:
+def test_render_is_the_gymnasium_episodes_scene() -> None:
+    # The gymnasium frames carry the figures' colours and a floor (sim/envs/frames.py, issue
+    # 28); dm_control's physics.render draws the model as it is: the same episode's model
+    # and state rendered plainly from the same camera.
+    from sim.world.render import FrameRecorder
+
     env = control.load("jam", seed=6)
     env.reset()
     frame = env.physics.render(height=48, width=64, camera_id="front")
-    gym_env = gymnasium.make("ToolHandling/FruitJam-v2", render_mode="rgb_array", width=64,
-                             height=48)
+    gym_env = gymnasium.make("ToolHandling/FruitJam-v2", width=64, height=48)
     gym_env.reset(seed=6)
-    expected = gym_env.render()
+    plain = FrameRecorder(gym_env.unwrapped.model, 64, 48, "front", max_extent=2.0)
+    mujoco.mj_camlight(gym_env.unwrapped.model, gym_env.unwrapped.data)
+    expected = plain.render(gym_env.unwrapped.data)
+    plain.close()
     assert frame.shape == expected.shape == (48, 64, 3)
     assert np.abs(frame.astype(int) - expected).mean() < 1.0  # grey levels, same GL
     assert frame.std() > 5.0  # a scene, not a blank frame
@@ -198,6 +206,7 @@ def test_render_is_the_gymnasium_frame() -> None:
     ({"task": "jam", "seed": 1.5}, TypeError, "seed must be an int"),
     ({"task": "jam", "seed": np.random.RandomState(0)}, TypeError, "RandomState"),
     ({"task": "jam", "cups": 2}, TypeError, "cups"),
+    ({"task": "jam", "frame_skip": 5}, ValueError, "frame_skip=5: a dm_env step is one"),
 ])
 def test_bad_arguments_are_refused_naming_them(kwargs: dict, error: type, match: str) -> None:
     with pytest.raises(error, match=match):

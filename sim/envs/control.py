@@ -40,7 +40,8 @@ from dm_env import specs
 from gymnasium import spaces
 
 from sim.envs import ENVIRONMENTS
-from sim.envs.base import _VIEW_EXTENT, ToolHandlingEnv
+from sim.envs.base import ToolHandlingEnv
+from sim.envs.frames import VIEW_EXTENT
 from sim.robot.execution import load_robot_scene, substeps_per_command
 from sim.robot.resampling import COMMAND_RATE
 
@@ -77,9 +78,10 @@ class ToolHandlingPhysics(dm_mujoco.Physics):
                              f"substeps per command, the environment was made for "
                              f"{self.substeps}")
         self._env, self._target = env, None
-        # The clipping planes of the env's own frames (sim.envs.base: the parked granules
-        # stretch the extent); visualisation only, as the env sets it when it first renders.
-        env.model.stat.extent = min(env.model.stat.extent, _VIEW_EXTENT)
+        # The clipping planes of the env's own frames (sim.envs.frames: the parked granules
+        # stretch the extent; the env caps it on its render-time copy, dm_control renders
+        # this model itself); visualisation only.
+        env.model.stat.extent = min(env.model.stat.extent, VIEW_EXTENT)
         self._reload_from_data(wrapper.MjData(env.data))
 
     @property
@@ -127,6 +129,9 @@ class ToolHandlingTask(rl_control.Task):
                                                     | None):
             raise TypeError(f"seed must be an int, a numpy.random.Generator or None; got "
                             f"{type(seed).__name__} {seed!r}")
+        if getattr(env, "frame_skip", 1) != 1:  # a dm_env step is one command (n_sub_steps)
+            raise ValueError(f"frame_skip={env.frame_skip}: a dm_env step is one 141 Hz command; "
+                             "use the gymnasium environment for a lower control rate")
         self.env = env
         if isinstance(seed, np.random.Generator):
             env.np_random = seed

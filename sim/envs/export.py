@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -39,6 +40,8 @@ from sim import cli_errors, extras
 GYM_ENV_TYPE = 2  # robomimic.envs.env_base.EnvType.GYM_TYPE
 LOW_DIM_KEYS = ("joint_pos", "joint_vel", "tool_pose", "object_poses", "progress")
 IMAGE_KEYS = ("image",)
+
+log = logging.getLogger(__name__)
 
 
 def obs_specs(observation_keys: Sequence[str]) -> dict[str, dict[str, list[str]]]:
@@ -151,8 +154,8 @@ def _main(argv: Sequence[str]) -> int:
     except (FileNotFoundError, ValueError) as error:
         cli_errors.fail(f"{args.name}: {' '.join(str(error).split())}")
     written = to_robomimic(dataset, args.out, args.valid)
-    print(f"{written}: {dataset.total_episodes} episodes, {dataset.total_steps} steps in "
-          "robomimic's layout")
+    log.info(f"{written}: {dataset.total_episodes} episodes, {dataset.total_steps} steps in "
+             "robomimic's layout")
     return 0
 
 

@@ -278,7 +278,8 @@ def _check_accepted(probe: Probe, name: str, status: int, out: str, err: str,
     if probe.accept in ("deduce-glob", "deduce-jitter", "warned"):
         said = {"deduce-glob": "skipped 2 objects side file(s)",
                 "deduce-jitter": "jitter up to", "warned": "warning: "}[probe.accept]
-        ok = status == 0 and said in err and (probe.accept != "warned" or probe.culprit in err)
+        told = out + err  # log lines go to standard output (deduction.console)
+        ok = status == 0 and said in told and (probe.accept != "warned" or probe.culprit in told)
         return Outcome(name, "handled" if ok else ("unclear" if status else "silent"), ok,
                        said if ok else f"exit {status}: {(err.strip().splitlines() or [''])[-1]}")
     if probe.accept == "stats-no-empty":
