@@ -151,3 +151,24 @@ def test_the_permalink_follows_a_declared_homepage() -> None:
         "https://example.org/project"
     local = code_permalink("abc123", None)
     assert local.startswith("file:///") and local.endswith("sim/envs/dataset.py#commit=abc123")
+
+
+def test_camera_images_are_recorded_and_exported(tmp_path, monkeypatch) -> None:
+    from sim.envs import export
+
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path / "minari"))
+    name = "tool-handling/jam/people-images-v0"
+    assert datasets.main(["jam", "--count", "1", "--seed", "5", "--frame-skip", "5",
+                          "--image-size", "64x48", "--name", name]) == 0
+    loaded = minari.load_dataset(name)
+    stored = next(iter(loaded.iterate_episodes()))
+    images = stored.observations["image"]
+    assert images.shape == (len(stored.actions) + 1, 48, 64, 3) and images.dtype == np.uint8
+    assert images.std() > 5.0  # a scene, not a blank frame
+    path = export.to_robomimic(loaded, tmp_path / "images.hdf5")
+    import h5py
+
+    with h5py.File(path, "r") as file:
+        assert file["data/demo_0/obs/image"].shape == (len(stored.actions), 48, 64, 3)
+    assert export.obs_specs(["joint_pos", "image"]) == {
+        "obs": {"low_dim": ["joint_pos"], "rgb": ["image"]}}

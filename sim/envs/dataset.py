@@ -19,8 +19,9 @@ of the person's demonstrations on tables of their own, ``sim.envs.rollout``).
 Every step's info is kept (``episode.infos``: success, time, reward terms, the command, ...;
 ``sim/envs/dataset_metadata.py``), and the dataset's metadata (``dataset.storage.metadata``)
 holds the control rate (``control_rate``, ``frame_skip``; ``--frame-skip K`` records at
-141/K Hz), the object names of ``object_poses`` rows, the people's profile, the code's
-commit and an absolute permalink, and the authors. The dataset keeps the environment's spec
+141/K Hz), the object names of ``object_poses`` rows, the people's profile, the code's commit
+and an absolute permalink, and the authors; ``--image-size 84x84`` adds the camera image to
+the observations (Minari stores it JPEG-encoded). The dataset keeps the environment's spec
 (id and arguments), so ``minari.load_dataset(name).recover_environment()`` makes the same
 environment again. ``python -m sim.envs.export`` writes the same episodes in robomimic's
 HDF5 layout.
@@ -217,6 +218,15 @@ def record(task: str, name: str, episodes: int, seed: int, *, policy: str = "peo
     return dataset, recorded
 
 
+def _image_size(text: str) -> tuple[int, int]:
+    """``"84x84"`` as (width, height) pixels."""
+    width, x, height = text.lower().partition("x")
+    if not x or not width.isdigit() or not height.isdigit() or min(int(width), int(height)) < 16:
+        raise argparse.ArgumentTypeError(f"must be WIDTHxHEIGHT in pixels, each at least 16, "
+                                         f"e.g. 84x84; got {text!r}")
+    return int(width), int(height)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = cli_errors.ArgumentParser(prog="python -m sim.envs.dataset",
                                      description=__doc__.split("\n\n")[0],
@@ -231,6 +241,8 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--policy", choices=("people", "deduced"), default="people")
     parser.add_argument("--frame-skip", type=cli_errors.positive_int, default=1,
                         help="141 Hz commands per step: the control rate 141/K Hz")
+    parser.add_argument("--image-size", type=_image_size, default=None, metavar="WxH",
+                        help="also record the camera image observation, e.g. 84x84")
     add_variant_arguments(parser)
     return parser
 
@@ -250,7 +262,9 @@ def _main(argv: Sequence[str]) -> int:
     dataset, episodes = record(args.task, name, args.count, args.seed,
                                policy=args.policy, cups=args.cups, order=args.order,
                                coffee_task=args.coffee_task, demos=args.demos,
-                               demo_seed=args.demo_seed, frame_skip=args.frame_skip)
+                               demo_seed=args.demo_seed, frame_skip=args.frame_skip,
+                               env_kwargs=None if args.image_size is None else
+                               {"image_size": args.image_size})
     successes = sum(e.success for e in episodes)
     log.info(f"{name}: {dataset.total_episodes} episodes, {dataset.total_steps} steps, "
           f"{successes}/{len(episodes)} succeeded; in {dataset.storage.data_path}")
