@@ -22,11 +22,11 @@ from typing import Literal
 import numpy as np
 from gymnasium import spaces
 
-from sim.poses import exp_map, quaternion_multiply
+from sim.poses import exp_map, matrix_to_pose, quaternion_multiply
 from sim.robot import grasps
 from sim.robot.inverse_kinematics import UnreachableError, inverse_kinematics
 from sim.robot.resampling import COMMAND_RATE
-from sim.robot.rv2a import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED
+from sim.robot.rv2a import JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, forward_kinematics
 
 ActionType = Literal["joint_position", "tool_delta"]
 ACTION_TYPES: tuple[str, ...] = ("joint_position", "tool_delta")
@@ -46,6 +46,11 @@ def action_space(action_type: ActionType) -> spaces.Box:
     if action_type == "tool_delta":
         return spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float64)
     raise ValueError(f"action_type must be one of {ACTION_TYPES}; got {action_type!r}")
+
+
+def commanded_tool_pose(q: np.ndarray, tool: grasps.HeldTool) -> np.ndarray:
+    """Tool pose (7,) of the joint command ``q`` (6,) rad by forward kinematics."""
+    return grasps.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), tool)
 
 
 def limit_speed(target: np.ndarray, previous: np.ndarray, periods: int = 1

@@ -10,7 +10,6 @@ velocity fed forward) and the reward comes from the task monitors of :mod:`sim.t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import gymnasium
@@ -19,11 +18,18 @@ import numpy as np
 
 from sim import demonstrators
 from sim.envs import arguments
-from sim.envs.actions import ActionType, action_space, apply_tool_delta, limit_speed
+from sim.envs.actions import (
+    ActionType,
+    action_space,
+    apply_tool_delta,
+    commanded_tool_pose,
+    limit_speed,
+)
+from sim.envs.assessment import Assessment
 from sim.envs.frames import EnvironmentFrames
 from sim.envs.observations import IMAGE_KEY, cast, observation_space
 from sim.envs.start import ENVIRONMENT_TYPES, sample_start
-from sim.poses import matrix_to_pose, yaw_angle
+from sim.poses import yaw_angle
 from sim.robot import grasps
 from sim.robot.execution import (
     ExecutionError,
@@ -33,41 +39,12 @@ from sim.robot.execution import (
     substeps_per_command,
 )
 from sim.robot.resampling import COMMAND_RATE
-from sim.robot.rv2a import forward_kinematics
 from sim.task import scoring
 from sim.task.replay import SETTLE_BEFORE, fixed_props
 from sim.world import props
 from sim.world import scene as scenes
 
 RENDER_FPS = COMMAND_RATE  # Hz, one frame per step at frame_skip=1; an instance's is its own
-
-
-@dataclass(frozen=True)
-class Assessment:
-    """What a task makes of the physical scores after one command.
-
-    Attributes
-    ----------
-    progress : ndarray, shape (P,)
-        The observation's ``progress``, each entry in [0, 1].
-    potential : dict[str, float]
-        Weighted terms whose sum is the shaping potential; the reward of a step is the change
-        of each term (``info["reward_terms"]``) plus the success reward.
-    success : bool
-        Whether the task is done (the episode terminates).
-    scores : dict[str, Any]
-        JSON-able physical scores (``info["scores"]``).
-    """
-
-    progress: np.ndarray
-    potential: dict[str, float]
-    success: bool
-    scores: dict[str, Any]
-
-
-def commanded_tool_pose(q: np.ndarray, tool: grasps.HeldTool) -> np.ndarray:
-    """Tool pose (7,) of the joint command ``q`` (6,) rad by forward kinematics."""
-    return grasps.tool_pose_from_flange(matrix_to_pose(forward_kinematics(q)), tool)
 
 
 class ToolHandlingEnv(EnvironmentFrames, gymnasium.Env):

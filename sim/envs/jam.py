@@ -7,7 +7,8 @@ from typing import Any
 import numpy as np
 
 from sim.envs.actions import ActionType
-from sim.envs.base import Assessment, ToolHandlingEnv
+from sim.envs.assessment import Assessment
+from sim.envs.base import ToolHandlingEnv
 from sim.envs.docs import documented
 from sim.task import scoring
 

@@ -8,7 +8,8 @@ import numpy as np
 
 from sim.envs import arguments
 from sim.envs.actions import ActionType
-from sim.envs.base import Assessment, ToolHandlingEnv
+from sim.envs.assessment import Assessment
+from sim.envs.base import ToolHandlingEnv
 from sim.envs.docs import documented
 from sim.task import scoring
 from sim.task.replay import fixed_props
