@@ -13,9 +13,11 @@ import warnings
 
 # extra -> (the modules it provides, what it is for); keep in step with pyproject.toml.
 EXTRAS: dict[str, tuple[tuple[str, ...], str]] = {
-    "video": (("imageio", "imageio_ffmpeg"), "mp4 videos of executions"),
+    "video": (("imageio", "imageio_ffmpeg", "moviepy"),
+              "mp4 videos of executions and gymnasium's RecordVideo"),
     "distributed": (("ray",), "the Ray executor"),
     "datasets": (("minari", "h5py"), "Minari datasets of the environments"),
+    "robomimic": (("robomimic", "torch"), "loading the robomimic export with robomimic"),
     "baselines": (("gmr", "movement_primitives", "pytransform3d", "hmmlearn"),
                   "the baseline methods and the baselines experiment"),
 }
