@@ -98,8 +98,10 @@ def test_config_json_is_written_last_and_lists_the_files(tmp_path: Path):
 
 
 def test_package_versions_name_the_simulator():
+    from importlib import metadata
+
     versions = package_versions()
-    assert versions["mujoco"] == "4.0.1" and "python" in versions
+    assert versions["mujoco"] == metadata.version("mujoco") and "python" in versions
 
 
 def test_lock_file_lines_parse_and_bad_lines_are_named(tmp_path: Path):

@@ -105,10 +105,11 @@ def test_in_a_subprocess_without_the_video_extra_one_warning_line(root: Path, tm
     video = tmp_path / "run.mp4"
     done = subprocess.run([sys.executable, "-c", BLOCKER + "\n" + code, "replay",
                            str(root / "jam.npz"), "--demo", "0", "--no-robot", "--video",
-                           str(video)], env=hidden_env("imageio", "imageio_ffmpeg"),
+                           str(video)], env=hidden_env("imageio", "imageio_ffmpeg", "moviepy"),
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert done.stderr.strip().splitlines() == [
-        f"warning: no video {video}: the 'video' extra (mp4 videos of executions) is not "
-        "installed (imageio, imageio_ffmpeg not importable): pip install -e '.[video]'"]
+        f"warning: no video {video}: the 'video' extra (mp4 videos of executions and "
+        "gymnasium's RecordVideo) is not installed (imageio, imageio_ffmpeg, moviepy not "
+        "importable): pip install -e '.[video]'"]
     assert json.loads(done.stdout)["task"] == "jam" and not video.exists()
