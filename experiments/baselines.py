@@ -261,7 +261,10 @@ def baseline_split(params: dict[str, Any], rng: np.random.Generator) -> dict[str
             "training": len(split["train"])}
 
 
-QUICK = BaselinesConfig(pouring=((2, "same"), (2, "arbitrary")), pouring_count=6,
+# The quick sizes, run by the test suite: the lab one executes on the robot in one split (the
+# arbitrary order, where TP-GMM also fits its largest same-order subset), the tidy one fits and
+# generates in both orders without robot runs (a pouring run is ~11 s of granule physics).
+QUICK = BaselinesConfig(pouring=((2, "arbitrary"),), pouring_count=6,
                         coffee_tasks=(), training=4, repetitions=1, jam_training=0, mixes=(),
                         max_tests=2, executions=1, tpgmm_states=(4, 6, 8), hmm_states=(4, 6, 8))
 
@@ -291,8 +294,7 @@ register(Experiment(
     name=TIDY_NAME,
     summary="the same baselines on the tidy people (no tracker field distortion)",
     full=BaselinesConfig(profile="tidy"),
-    # no robot runs at quick size: the same pipeline executes at the quick size of "baselines"
-    quick=replace(QUICK, profile="tidy", executions=0),
+    quick=replace(QUICK, profile="tidy", pouring=((2, "same"), (2, "arbitrary")), executions=0),
     make_tasks=make_tidy_tasks,
     reduce=reduce,
     tags=frozenset({"baselines", "robot", "table"}),
