@@ -6,6 +6,11 @@ start pose and start velocity of the generated delicate motion, i.e. the first t
 object and start indices for every ``i`` share a *start key*; with the same end sample, object
 and end indices an *end key*. The dynamic program keeps one best predecessor per start key and
 one best accumulated error per end key: exact, and far fewer than candidates.
+
+The candidates are those of :class:`deduction.validation.SimilarTables`, by rows (one row per
+object and start sample, the end sample growing by one along it): the ``*_rows`` functions take
+its row offsets and index every candidate by its place ``c`` in the rows. The functions without
+the suffix take dense tables ``[.., s, n, l]`` (tests and small inputs) and call them.
 """
 
 from __future__ import annotations
@@ -14,20 +19,41 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, nogil=True)
-def _same_indices(a: np.ndarray, b: np.ndarray, s: int, x: int, y0: int, y1: int) -> bool:
+@njit(cache=True, nogil=True, inline="always")
+def _same_indices(a: np.ndarray, b: np.ndarray, c0: int, c1: int) -> bool:
     for i in range(a.shape[0]):
-        if a[i, s, x, y0] != a[i, s, x, y1] or b[i, s, x, y0] != b[i, s, x, y1]:
+        if a[i, c0] != a[i, c1] or b[i, c0] != b[i, c1]:
             return False
     return True
 
 
 @njit(cache=True, nogil=True)
-def _number_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
-    """Keys of candidates ``[s, x, y]`` by equal ``(a, b)`` for every ``i``, ``x`` major."""
-    n_objects, length = delicate.shape[0], delicate.shape[1]
-    key_of = np.full((n_objects, length, length), -1, np.int64)
-    sample = np.empty(n_objects * length * length, np.int64)
+def start_keys_rows(a: np.ndarray, b: np.ndarray, delicate: np.ndarray, row_offsets: np.ndarray):
+    """Number the start keys, start sample major, object minor.
+
+    Parameters
+    ----------
+    a, b : ndarray of int32, shape (R', C)
+        ``ρ_1, ρ_2`` per training demonstration and candidate.
+    delicate : ndarray, shape (C,)
+        ``E_D``; candidates with an infinite error get no key.
+    row_offsets : ndarray of int64, shape (S, L + 1)
+        The candidates of object ``s`` and start sample ``n`` are ``row_offsets[s, n] ..
+        row_offsets[s, n + 1] - 1``.
+
+    Returns
+    -------
+    key_of : ndarray of int64, shape (C,)
+        Start key of every candidate, -1 for none.
+    key_sample, key_object, key_candidate : ndarray of int64, shape (K,)
+        The start sample and object of each key, and one candidate with it (its first).
+    offsets : ndarray of int64, shape (L + 1,)
+        Keys of start sample ``n`` are ``offsets[n] .. offsets[n + 1] - 1``.
+    """
+    n_objects, length = row_offsets.shape[0], row_offsets.shape[1] - 1
+    n_candidates = delicate.shape[0]
+    key_of = np.full(n_candidates, -1, np.int64)
+    sample = np.empty(n_candidates, np.int64)
     obj = np.empty_like(sample)
     other = np.empty_like(sample)
     offsets = np.zeros(length + 1, np.int64)
@@ -36,65 +62,66 @@ def _number_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
         offsets[x] = count
         for s in range(n_objects):
             begin = count
-            for y in range(length):
-                if not np.isfinite(delicate[s, x, y]):
+            for c in range(row_offsets[s, x], row_offsets[s, x + 1]):
+                if not np.isfinite(delicate[c]):
                     continue
                 found = -1
                 for key in range(begin, count):
-                    if _same_indices(a, b, s, x, other[key], y):
+                    if _same_indices(a, b, other[key], c):
                         found = key
                         break
                 if found < 0:
                     found = count
-                    sample[count], obj[count], other[count] = x, s, y
+                    sample[count], obj[count], other[count] = x, s, c
                     count += 1
-                key_of[s, x, y] = found
+                key_of[c] = found
     offsets[length] = count
     return key_of, sample[:count].copy(), obj[:count].copy(), other[:count].copy(), offsets
 
 
 @njit(cache=True, nogil=True)
-def _same_end_indices(a: np.ndarray, b: np.ndarray, s: int, l: int, n0: int, n1: int) -> bool:
-    for i in range(a.shape[0]):
-        if a[i, s, n0, l] != a[i, s, n1, l] or b[i, s, n0, l] != b[i, s, n1, l]:
-            return False
-    return True
+def end_keys_rows(
+    a: np.ndarray, b: np.ndarray, delicate: np.ndarray, row_offsets: np.ndarray,
+    row_start: np.ndarray,
+):  # fmt: skip
+    """Number the end keys by equal ``(a, b) = (ρ_{λ-1}, ρ_λ)`` for every ``i``: end sample
+    ``l`` major, object, then start sample of first appearance (the numbering of
+    :func:`start_keys_rows` on the transposed tables), found in the rows' own order (``l``
+    innermost; the transposed order costs a cache miss a candidate). Each (object, end sample)
+    group lists its keys in order of appearance, which is the order of ``n`` in both
+    traversals. ``row_start`` (S, L) is the end sample of each row's first candidate.
 
-
-@njit(cache=True, nogil=True)
-def _number_end_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
-    """Keys of candidates ``[s, n, l]`` by equal ``(a, b)`` for every ``i``, numbered end
-    sample ``l`` major, object, then start sample of first appearance: the numbering of
-    :func:`_number_keys` on the transposed tables, found in the tables' own memory order
-    (``l`` innermost; the transposed order costs a cache miss a candidate, 14 % of a
-    validation at L = 600). Each (object, end sample) group lists its keys in order of
-    appearance, which is the order of ``n`` in both traversals."""
-    n_objects, length = delicate.shape[0], delicate.shape[1]
-    key_of = np.full((n_objects, length, length), -1, np.int64)
-    capacity = n_objects * length * length
-    start = np.empty(capacity, np.int64)  # provisional keys: a candidate's start sample,
-    following = np.empty(capacity, np.int64)  # the next key of its group (-1: the last)
+    Returns ``key_of`` (C,), ``key_sample`` (the end sample), ``key_object``,
+    ``key_candidate`` (the first candidate with the key) and ``offsets`` by end sample.
+    """
+    n_objects, length = row_offsets.shape[0], row_offsets.shape[1] - 1
+    n_candidates = delicate.shape[0]
+    key_of = np.full(n_candidates, -1, np.int64)
+    start = np.empty(n_candidates, np.int64)  # provisional keys: a candidate with it,
+    following = np.empty(n_candidates, np.int64)  # the next key of its group (-1: the last)
     head = np.full((n_objects, length), -1, np.int64)
     tail = np.full((n_objects, length), -1, np.int64)
     count = 0
     for s in range(n_objects):
         for n in range(length):
-            for l in range(length):
-                if not np.isfinite(delicate[s, n, l]):
+            lo = row_offsets[s, n]
+            for c in range(lo, row_offsets[s, n + 1]):
+                if not np.isfinite(delicate[c]):
                     continue
+                l = row_start[s, n] + c - lo
                 found = head[s, l]
-                while found >= 0 and not _same_end_indices(a, b, s, l, start[found], n):
+                while found >= 0 and not _same_indices(a, b, start[found], c):
                     found = following[found]
                 if found < 0:
                     found = count
-                    start[count], following[count] = n, -1
+                    start[count], following[count] = c, -1
                     if tail[s, l] < 0:
                         head[s, l] = count
                     else:
                         following[tail[s, l]] = count
                     tail[s, l] = count
                     count += 1
-                key_of[s, n, l] = found
+                key_of[c] = found
     final = np.empty(count, np.int64)
     sample = np.empty(count, np.int64)
     obj = np.empty(count, np.int64)
@@ -111,74 +138,28 @@ def _number_end_keys(a: np.ndarray, b: np.ndarray, delicate: np.ndarray):
                 number += 1
                 key = following[key]
     offsets[length] = number
-    for s in range(n_objects):
-        for n in range(length):
-            for l in range(length):
-                if key_of[s, n, l] >= 0:
-                    key_of[s, n, l] = final[key_of[s, n, l]]
+    for c in range(n_candidates):
+        if key_of[c] >= 0:
+            key_of[c] = final[key_of[c]]
     return key_of, sample, obj, other, offsets
 
 
-def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
-    """Number the start keys, start sample major, object minor.
-
-    Parameters
-    ----------
-    first, second : ndarray of int32, shape (R', S, L, L)
-        ``ρ_1, ρ_2`` per training demonstration, object and candidate ``(n, l)``.
-    delicate : ndarray, shape (S, L, L)
-        ``E_D``; candidates with an infinite error get no key.
-
-    Returns
-    -------
-    key_of : ndarray of int64, shape (S, L, L)
-        Start key of every candidate ``[s, n, l]``, -1 for none.
-    key_sample, key_object, key_end : ndarray of int64, shape (K,)
-        The start sample and object of each key, and the end sample of one candidate with it.
-    offsets : ndarray of int64, shape (L + 1,)
-        Keys of start sample ``n`` are ``offsets[n] .. offsets[n + 1] - 1``.
-    """
-    return _number_keys(first, second, delicate)
-
-
-def end_keys(before_last: np.ndarray, last: np.ndarray, delicate: np.ndarray):
-    """Number the end keys, end sample major, object minor (as :func:`start_keys`).
-
-    Returns ``key_of`` (S, L, L) indexed ``[s, n, l]``, ``key_sample`` (the end sample),
-    ``key_object``, ``key_start`` (the start sample of one candidate with the key) and
-    ``offsets`` by end sample.
-    """
-    return _number_end_keys(before_last, last, delicate)
-
-
-def key_poses(
-    paths: np.ndarray,
-    index_a: np.ndarray,
-    index_b: np.ndarray,
-    objects: np.ndarray,
-    starts: np.ndarray,
-    ends: np.ndarray,
-    at_second: bool,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Pose and velocity of every key for every training demonstration.
+@njit(cache=True, nogil=True)
+def key_poses_rows(paths, index_a, index_b, objects, candidates, at_second):
+    """Pose and velocity of every key for every training demonstration, shapes (K, R', 7).
 
     For start keys (``at_second=True``): pose ``P[ρ_1]``, velocity ``P[ρ_2] - P[ρ_1]``; for end
     keys: pose ``P[ρ_λ]``, velocity ``P[ρ_λ] - P[ρ_{λ-1}]`` (pass ``index_a = before_last``,
-    ``index_b = last``). Shapes (K, R', 7).
+    ``index_b = last``), read at each key's ``candidates`` (R', C tables) on path ``objects``.
+    One gather (numpy's fancy indexing took 7 % of a 4-cup search).
     """
-    return _key_poses(paths, index_a, index_b, objects, starts, ends, at_second)
-
-
-@njit(cache=True, nogil=True)
-def _key_poses(paths, index_a, index_b, objects, starts, ends, at_second):
-    """:func:`key_poses` as one gather (numpy's fancy indexing took 7 % of a 4-cup search)."""
     n_keys, n_training = objects.shape[0], paths.shape[0]
     pose = np.empty((n_keys, n_training, 7))
     velocity = np.empty((n_keys, n_training, 7))
     for key in range(n_keys):
-        s, x, y = objects[key], starts[key], ends[key]
+        s, c = objects[key], candidates[key]
         for i in range(n_training):
-            a, b = index_a[i, s, x, y], index_b[i, s, x, y]
+            a, b = index_a[i, c], index_b[i, c]
             for k in range(7):
                 pose_a, pose_b = paths[i, s, a, k], paths[i, s, b, k]
                 pose[key, i, k] = pose_a if at_second else pose_b
@@ -186,31 +167,26 @@ def _key_poses(paths, index_a, index_b, objects, starts, ends, at_second):
     return pose, velocity
 
 
-def shared_ends(
-    first: np.ndarray,
-    second: np.ndarray,
-    key_object: np.ndarray,
-    key_sample: np.ndarray,
-    key_end: np.ndarray,
-    pose: np.ndarray,
-    velocity: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+@njit(cache=True, nogil=True)
+def shared_ends_rows(first, second, key_object, key_sample, key_candidate, pose, velocity):
     """Ids of the start keys' per-demonstration ends, shared within a start sample.
 
     Two start keys of the same sample and object whose path indices ``(ρ_1, ρ_2)`` agree for
     training demonstration ``i`` have the same start pose and velocity for ``i`` (they differ
     in another demonstration), so what a move computes from them alone is the same for both.
-    Ids are numbered in order of first appearance, key major.
+    Ids are numbered in order of first appearance, key major. One pass over the keys (numpy's
+    unique of codes took 5 % of a 4-cup search): the keys of one (start sample, object) are
+    consecutive, so an end is looked up among the ids of its key's group and demonstration.
 
     Parameters
     ----------
-    first, second : ndarray of int32, shape (R', S, L, L)
-        ``ρ_1, ρ_2`` per training demonstration, object and candidate.
-    key_object, key_sample, key_end : ndarray of int64, shape (K,)
-        The object, start sample and the end sample of one candidate of every start key
-        (:func:`start_keys`).
+    first, second : ndarray of int32, shape (R', C)
+        ``ρ_1, ρ_2`` per training demonstration and candidate.
+    key_object, key_sample, key_candidate : ndarray of int64, shape (K,)
+        The object, start sample and one candidate of every start key
+        (:func:`start_keys_rows`).
     pose, velocity : ndarray, shape (K, R', 7)
-        Start pose and velocity per key (:func:`key_poses`).
+        Start pose and velocity per key (:func:`key_poses_rows`).
 
     Returns
     -------
@@ -219,14 +195,6 @@ def shared_ends(
     shared_pose, shared_velocity : ndarray, shape (U, 7)
         Pose and velocity of every id.
     """
-    return _shared_ends(first, second, key_object, key_sample, key_end, pose, velocity)
-
-
-@njit(cache=True, nogil=True)
-def _shared_ends(first, second, key_object, key_sample, key_end, pose, velocity):
-    """:func:`shared_ends` in one pass over the keys (numpy's unique of codes took 5 % of a
-    4-cup search): the keys of one (start sample, object) are consecutive, so an end is
-    looked up among the ids of its key's group and demonstration only."""
     n_keys, n_training = key_sample.shape[0], first.shape[0]
     ends = np.empty((n_keys, n_training), np.int64)
     row = np.empty(n_keys * n_training, np.int64)  # per id: key · R' + i of its first key
@@ -242,13 +210,13 @@ def _shared_ends(first, second, key_object, key_sample, key_end, pose, velocity)
     counts = np.zeros(n_training, np.int64)
     count = 0
     for key in range(n_keys):
-        s, n, l = key_object[key], key_sample[key], key_end[key]
+        s, n, c = key_object[key], key_sample[key], key_candidate[key]
         if key > 0 and (n != key_sample[key - 1] or s != key_object[key - 1]):
             if (n, s) < (key_sample[key - 1], key_object[key - 1]):
                 raise ValueError("start keys must be numbered start sample major, object minor")
             counts[:] = 0
         for i in range(n_training):
-            a, b = np.int64(first[i, s, n, l]), np.int64(second[i, s, n, l])
+            a, b = np.int64(first[i, c]), np.int64(second[i, c])
             found = -1
             for j in range(counts[i]):
                 u = members[i, j]
@@ -271,3 +239,58 @@ def _shared_ends(first, second, key_object, key_sample, key_end, pose, velocity)
             shared_pose[u, k] = pose[key, i, k]
             shared_velocity[u, k] = velocity[key, i, k]
     return ends, shared_pose, shared_velocity
+
+
+def _dense_rows(delicate: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Dense tables (S, L, L) as rows: every ``(s, n)`` one row of all ``L`` end samples, so
+    candidate ``c = (s L + n) L + l``. Returns ``row_offsets``, ``row_start`` and the flat
+    ``delicate``."""
+    n_objects, length = delicate.shape[0], delicate.shape[1]
+    offsets = (np.arange(n_objects)[:, None] * length + np.arange(length + 1)) * length
+    return (offsets.astype(np.int64), np.zeros((n_objects, length), np.int64),
+            np.ascontiguousarray(delicate.reshape(-1)))  # fmt: skip
+
+
+def _flat(index: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(index.reshape(index.shape[0], -1))
+
+
+def _candidates(shape: tuple[int, ...], s: np.ndarray, n: np.ndarray, l: np.ndarray):
+    return (np.asarray(s, np.int64) * shape[-2] + n) * shape[-1] + l
+
+
+def start_keys(first: np.ndarray, second: np.ndarray, delicate: np.ndarray):
+    """:func:`start_keys_rows` on dense tables ``first, second`` (R', S, L, L) and
+    ``delicate`` (S, L, L): returns ``key_of`` (S, L, L), ``key_sample``, ``key_object``,
+    ``key_end`` (the end sample of one candidate with the key) and ``offsets``."""
+    offsets, _, flat = _dense_rows(delicate)
+    key_of, sample, obj, candidate, key_offsets = start_keys_rows(
+        _flat(first), _flat(second), flat, offsets)
+    return key_of.reshape(delicate.shape), sample, obj, candidate % delicate.shape[2], key_offsets
+
+
+def end_keys(before_last: np.ndarray, last: np.ndarray, delicate: np.ndarray):
+    """:func:`end_keys_rows` on dense tables (as :func:`start_keys`): returns ``key_of`` (S, L,
+    L) indexed ``[s, n, l]``, ``key_sample`` (the end sample), ``key_object``, ``key_start``
+    (the start sample of one candidate with the key) and ``offsets`` by end sample."""
+    offsets, row_start, flat = _dense_rows(delicate)
+    key_of, sample, obj, candidate, key_offsets = end_keys_rows(
+        _flat(before_last), _flat(last), flat, offsets, row_start)
+    length = delicate.shape[2]
+    return key_of.reshape(delicate.shape), sample, obj, (candidate // length) % length, key_offsets
+
+
+def key_poses(paths, index_a, index_b, objects, starts, ends, at_second):
+    """:func:`key_poses_rows` on dense index tables (R', S, L, L), each key named by its
+    object, start and end sample."""
+    candidates = _candidates(index_a.shape, objects, starts, ends)
+    return key_poses_rows(paths, _flat(index_a), _flat(index_b), np.asarray(objects, np.int64),
+                          candidates, at_second)  # fmt: skip
+
+
+def shared_ends(first, second, key_object, key_sample, key_end, pose, velocity):
+    """:func:`shared_ends_rows` on dense index tables (R', S, L, L), each key named by its
+    object, start sample and the end sample of one candidate."""
+    candidates = _candidates(first.shape, key_object, key_sample, key_end)
+    return shared_ends_rows(_flat(first), _flat(second), np.asarray(key_object, np.int64),
+                            np.asarray(key_sample, np.int64), candidates, pose, velocity)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from deduction.preprocess import Prepared
-from deduction.similar import similar_lockstep
+from deduction.similar import similar_rows
 from deduction.validation import TrainingPaths
 
 
@@ -27,19 +27,21 @@ def matches_of(
     if not segments:
         return ()
     training = TrainingPaths.of(prepared, index)
-    n_objects, n_training, length = training.cost.shape[:3]
+    length = len(training.validating)
     found = []
+    costs: dict[int, np.ndarray] = {}
     for n, l, s in segments:
-        limit = np.zeros(length, np.int64)
-        limit[n] = l + 1  # the one candidate V[n..l]: candidates from n up to l
+        if s not in costs:
+            costs[s] = training.cost_for(s)
         per_training = []
-        for i in range(n_training):
-            error = np.zeros((length, length))
-            ends = [np.full((1, length, length), -1, np.int32) for _ in range(4)]
-            similar_lockstep(training.cost[s][i : i + 1], training.lengths[i : i + 1],
-                             prepared.min_samples, np.inf, limit, error, *ends)  # fmt: skip
-            first, _, _, last = ends
-            per_training.append((float(first[0, n, l]) / 2.0, float(last[0, n, l]) / 2.0,
-                                 float(error[n, l])))
+        for i in range(len(training.lengths)):
+            limit = np.zeros(length, np.int64)
+            limit[n] = l + 1  # the one row of V[n..]: candidates from n up to l
+            offsets, error, first, _, _, last = similar_rows(
+                costs[s][i : i + 1], training.lengths[i : i + 1], prepared.min_samples, np.inf,
+                limit)  # fmt: skip
+            at = int(offsets[n] + l - (n + prepared.min_samples - 1))
+            per_training.append((float(first[0, at]) / 2.0, float(last[0, at]) / 2.0,
+                                 float(error[at])))
         found.append(tuple(per_training))
     return tuple(found)

@@ -33,13 +33,45 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from deduction.moves import move_error_rows
+from deduction.moves import (
+    advance_raw_moments,
+    move_error_at,
+    moments_from_raw,
+    raw_moments,
+    square_prefix,
+)
 
 NO_PREDECESSOR = -2  # the first delicate motion starts at sample 0: no move before it
 FROM_START = -1  # the first move, from (V[0], 0) at sample 0
 MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so no bound below
 MOVE_BOUND_MARGIN = 1e-9  # of c(l', n): the free-start bound is lowered by this, so that its
 # rounding never lifts it above an exact move error the program computes
+
+
+@njit(cache=True, nogil=True)
+def free_start_terms_at(moments, at, square, gram, h, linear):
+    """:func:`free_start_terms` of a move of ``h`` samples with moments ``b = moments[at]``
+    (7, 4) and ``c = square`` (the dynamic program's column of moments)."""
+    g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
+    g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
+    det = g00 * g11 - g01 * g01
+    usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g00 * g11
+    if not usable:
+        return False, 0.0, 0.0, 0.0, 0.0
+    ia00, ia01, ia11 = g11 / det, -g01 / det, g00 / det  # A⁻¹
+    m00, m01 = ia00 * g02 + ia01 * g12, ia00 * g03 + ia01 * g13  # A⁻¹ B
+    m10, m11 = ia01 * g02 + ia11 * g12, ia01 * g03 + ia11 * g13
+    s00 = gram[h, 2, 2] - (g02 * m00 + g12 * m10)
+    s01 = gram[h, 2, 3] - (g02 * m01 + g12 * m11)
+    s11 = gram[h, 3, 3] - (g03 * m01 + g13 * m11)
+    constant = square
+    for k in range(7):
+        a0, a1 = moments[at, k, 0], moments[at, k, 1]
+        constant -= a0 * (ia00 * a0 + ia01 * a1) + a1 * (ia01 * a0 + ia11 * a1)
+        linear[k, 0] = moments[at, k, 2] - (m00 * a0 + m10 * a1)
+        linear[k, 1] = moments[at, k, 3] - (m01 * a0 + m11 * a1)
+    constant -= MOVE_BOUND_MARGIN * square
+    return True, s00, s01, s11, constant
 
 
 @njit(cache=True, nogil=True)
@@ -54,29 +86,10 @@ def free_start_terms(b, c, gram, t0, t1, linear):
     A⁻¹ b_k[:2]`` and ``constant = c - Σ_k b_k[:2]ᵀ A⁻¹ b_k[:2]``, lowered by
     ``MOVE_BOUND_MARGIN · c``. Fills ``linear`` (7, 2); returns ``(usable, s00, s01, s11,
     constant)``, ``usable`` False when the move is too short for ``A`` to be invertible (the
-    bound is then 0).
+    bound is then 0). ``b, c`` are the dense tables of :func:`deduction.moves.moment_tables`
+    (:func:`free_start_terms_at` takes one column).
     """
-    h = t1 - t0
-    g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
-    g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
-    det = g00 * g11 - g01 * g01
-    usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g00 * g11
-    if not usable:
-        return False, 0.0, 0.0, 0.0, 0.0
-    ia00, ia01, ia11 = g11 / det, -g01 / det, g00 / det  # A⁻¹
-    m00, m01 = ia00 * g02 + ia01 * g12, ia00 * g03 + ia01 * g13  # A⁻¹ B
-    m10, m11 = ia01 * g02 + ia11 * g12, ia01 * g03 + ia11 * g13
-    s00 = gram[h, 2, 2] - (g02 * m00 + g12 * m10)
-    s01 = gram[h, 2, 3] - (g02 * m01 + g12 * m11)
-    s11 = gram[h, 3, 3] - (g03 * m01 + g13 * m11)
-    constant = c[t0, t1]
-    for k in range(7):
-        a0, a1 = b[t0, t1, k, 0], b[t0, t1, k, 1]
-        constant -= a0 * (ia00 * a0 + ia01 * a1) + a1 * (ia01 * a0 + ia11 * a1)
-        linear[k, 0] = b[t0, t1, k, 2] - (m00 * a0 + m10 * a1)
-        linear[k, 1] = b[t0, t1, k, 3] - (m01 * a0 + m11 * a1)
-    constant -= MOVE_BOUND_MARGIN * c[t0, t1]
-    return True, s00, s01, s11, constant
+    return free_start_terms_at(b[t0], t1, c[t0, t1], gram, t1 - t0, linear)
 
 
 @njit(cache=True, nogil=True)
@@ -122,6 +135,7 @@ def _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best):
 def dynamic_program(
     validating,
     delicate,
+    row_offsets,
     start_of,
     start_offsets,
     start_pose,
@@ -134,8 +148,6 @@ def dynamic_program(
     end_offsets,
     end_pose,
     end_velocity,
-    b,
-    c,
     gram,
     min_samples,
     bound,
@@ -146,9 +158,13 @@ def dynamic_program(
     ----------
     validating : ndarray, shape (L, 7)
         ``V`` in scaled coordinates.
-    delicate : ndarray, shape (S, L, L)
-        ``E_D`` per candidate (``inf`` for none).
-    start_of, end_of : ndarray of int64, shape (S, L, L)
+    delicate : ndarray, shape (C,)
+        ``E_D`` per candidate (``inf`` for none), by rows
+        (:class:`deduction.validation.SimilarTables`).
+    row_offsets : ndarray of int64, shape (S, L + 1)
+        The candidates of object ``s`` and start sample ``n``: ``row_offsets[s, n] ..
+        row_offsets[s, n + 1] - 1``, in increasing end sample.
+    start_of, end_of : ndarray of int64, shape (C,)
         Start and end key of every candidate.
     start_offsets, end_offsets : ndarray of int64, shape (L + 1,)
         Keys by start sample and by end sample.
@@ -163,8 +179,9 @@ def dynamic_program(
         End sample of each end key.
     end_pose, end_velocity : ndarray, shape (K_e, R', 7)
         End pose and velocity per end key and training demonstration.
-    b, c, gram : ndarray
-        Move tables of :mod:`deduction.moves`.
+    gram : ndarray, shape (L, 4, 4)
+        ``G(h)`` (:func:`deduction.moves.gram_tables`). The moves' ``b`` and ``c`` are kept as
+        one column of raw moments and a prefix sum (:mod:`deduction.moves`): ``O(L)`` memory.
     min_samples : int
         ``m``.
     bound : float
@@ -182,7 +199,7 @@ def dynamic_program(
         ``NO_PREDECESSOR``.
     """
     length = validating.shape[0]
-    n_objects = delicate.shape[0]
+    n_objects = row_offsets.shape[0]
     n_training = start_pose.shape[1]
     n_end = end_sample.shape[0]
     accumulated = np.full(n_end, np.inf)
@@ -200,6 +217,9 @@ def dynamic_program(
     sides_for = np.full(n_shared, -1, np.int64)  # the move side and g_side hold, -1: none
     linear = np.empty((7, 2))  # the free-start bound's linear terms of one move
     rest = np.zeros((1, 7))
+    squares = square_prefix(validating)  # c(t0, n) = squares[n] - squares[t0 + 1]
+    raw = np.zeros((7, 4, length))  # raw moments of every move t0 -> n (advanced per n)
+    column = np.zeros((length, 7, 4))  # b(t0, n), filled for the t0 a move needs
     start_poses = start_pose.reshape(-1, 7)  # row key · R' + i
     start_velocities = start_velocity.reshape(-1, 7)
     for n in range(length):
@@ -208,6 +228,8 @@ def dynamic_program(
             if hi > lo:
                 order[lo:hi] = lo + np.argsort(accumulated[lo:hi], kind="mergesort")
         first_key, last_key = start_offsets[n], start_offsets[n + 1]
+        if n >= 2 and last_key > first_key:
+            moments_from_raw(raw, 0, n, column, 0)  # the first move, from sample 0
         if n == 0:
             for key in range(first_key, last_key):
                 reach[key] = 0.0
@@ -222,8 +244,9 @@ def dynamic_program(
                     chosen = order[lo]
                 worst = 0.0
                 for i in range(n_training):
-                    value = move_error_rows(b, c, gram, 0, n, validating, rest, 0, start_poses,
-                                            start_velocities, key * n_training + i)  # fmt: skip
+                    value = move_error_at(column, 0, squares[n] - squares[1], gram, n,
+                                          validating, rest, 0, start_poses, start_velocities,
+                                          key * n_training + i)  # fmt: skip
                     if value > worst:
                         worst = value
                 if worst < best:
@@ -241,7 +264,7 @@ def dynamic_program(
                 g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
                 g22, g23, g33 = gram[h, 2, 2], gram[h, 2, 3], gram[h, 3, 3]
                 move = n * length + before
-                base = c[before, n]
+                base = squares[n] - squares[before + 1]
                 terms_ready = False  # free_start_terms of this move, once a key needs them
                 usable, s00, s01, s11, constant = False, 0.0, 0.0, 0.0, 0.0
                 for key in range(first_key, last_key):
@@ -249,8 +272,9 @@ def dynamic_program(
                     if least >= best:
                         continue
                     if not terms_ready:
-                        usable, s00, s01, s11, constant = free_start_terms(b, c, gram, before,
-                                                                           n, linear)
+                        moments_from_raw(raw, before, n, column, before)
+                        usable, s00, s01, s11, constant = free_start_terms_at(
+                            column, before, base, gram, h, linear)
                         terms_ready = True
                     move_bound = 0.0
                     hardest = 0  # the demonstration of the largest bound: tried first below
@@ -279,7 +303,8 @@ def dynamic_program(
                             own = 0.0
                             for k in range(7):
                                 x, v = shared_pose[u, k], shared_velocity[u, k]
-                                own += -2.0 * (x * b[before, n, k, 2] + v * b[before, n, k, 3])
+                                own += -2.0 * (x * column[before, k, 2]
+                                               + v * column[before, k, 3])
                                 own += g22 * x * x + 2.0 * g23 * x * v + g33 * v * v
                                 g_side[u, k, 0] = 2.0 * (g02 * x + g03 * v)
                                 g_side[u, k, 1] = 2.0 * (g12 * x + g13 * v)
@@ -296,8 +321,8 @@ def dynamic_program(
                                 total = 0.0
                                 for k in range(7):
                                     x, v = end_pose[end, i, k], end_velocity[end, i, k]
-                                    total += -2.0 * (x * b[before, n, k, 0]
-                                                     + v * b[before, n, k, 1])  # fmt: skip
+                                    total += -2.0 * (x * column[before, k, 0]
+                                                     + v * column[before, k, 1])  # fmt: skip
                                     total += g00 * x * x + 2.0 * g01 * x * v + g11 * v * v
                                 end_terms[end, i] = total
                             end_terms_for[end] = n
@@ -324,28 +349,34 @@ def dynamic_program(
                 if predecessor[key] == NO_PREDECESSOR:
                     reach[key] = np.inf
         for s in range(n_objects):
-            for l in range(n + min_samples - 1, length):
-                error = delicate[s, n, l]
+            for candidate in range(row_offsets[s, n], row_offsets[s, n + 1]):
+                error = delicate[candidate]
                 if not np.isfinite(error):
                     continue
-                total = error + reach[start_of[s, n, l]]
-                end = end_of[s, n, l]
+                total = error + reach[start_of[candidate]]
+                end = end_of[candidate]
                 if total < accumulated[end]:
                     accumulated[end] = total
                     best_start[end] = n
+        advance_raw_moments(validating, n, raw)  # to the moves ending at n + 1
     return accumulated, best_start, predecessor
 
 
 @njit(cache=True, nogil=True)
-def last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, accumulated, bound):
+def last_totals(validating, end_sample, end_pose, end_velocity, gram, accumulated, bound):
     """``accumulated`` plus the error of the last move from every end key to ``(V[L-1], 0)``,
     shape (K_e,), where that total can be at or below ``bound``; ``inf`` elsewhere.
 
     A key already unreachable (``inf``) costs nothing, and the maximum over training
     demonstrations stops once the total exceeds ``bound``: every total at or below it is the
-    exact sum, so the least total and its first key are those of the full sums.
+    exact sum, so the least total and its first key are those of the full sums. The moves'
+    moments are one column (every move ends at ``L - 1``), the numbers of the dense tables.
     """
     length = validating.shape[0]
+    squares = square_prefix(validating)
+    raw = raw_moments(validating, length - 1)
+    column = np.zeros((length, 7, 4))
+    ready = np.zeros(length, np.bool_)
     n_training = end_pose.shape[1]
     rest_end = np.zeros((length, 7))  # velocity 0 at V[L-1] (row L - 1)
     poses, velocities = end_pose.reshape(-1, 7), end_velocity.reshape(-1, 7)
@@ -355,10 +386,16 @@ def last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram, accu
         if not np.isfinite(so_far):
             continue
         worst = 0.0
+        t0 = end_sample[key]
+        h = length - 1 - t0
+        if h >= 2 and not ready[t0]:
+            moments_from_raw(raw, t0, length - 1, column, t0)
+            ready[t0] = True
+        square = squares[length - 1] - squares[t0 + 1] if h >= 1 else 0.0
         for i in range(n_training):
-            value = move_error_rows(b, c, gram, end_sample[key], length - 1, poses, velocities,
-                                    key * n_training + i, validating, rest_end,
-                                    length - 1)  # fmt: skip
+            value = move_error_at(column, t0, square, gram, h, poses, velocities,
+                                  key * n_training + i, validating, rest_end,
+                                  length - 1)  # fmt: skip
             if value > worst:
                 worst = value
                 if so_far + worst > bound:

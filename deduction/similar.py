@@ -45,19 +45,14 @@ def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
-def similar_lockstep(
+def similar_rows(
     cost: np.ndarray,
     lengths: np.ndarray,
     min_samples: int,
     bound: float,
     limit: np.ndarray,
-    delicate: np.ndarray,
-    first: np.ndarray,
-    second: np.ndarray,
-    before_last: np.ndarray,
-    last: np.ndarray,
-) -> None:
-    """The similar function of every training path and candidate for one object, in place.
+):
+    """The similar function of every training path and candidate for one object, by rows.
 
     One forward pass per start sample ``n`` serves every end sample, and the passes of all
     training paths advance together, one column at a time: ``E_D`` is their maximum, so the
@@ -65,7 +60,10 @@ def similar_lockstep(
     adds a square), so a cell above ``bound`` never leads to a value at or below it: each column
     keeps only the range between its first and last cell at or below ``bound``; cells at or
     below it get their exact value and path (those left out are all above ``bound``). ``E_sim``
-    never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``.
+    never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``,
+    and the candidates of one start sample are one row: ``l = n + m - 1 .. limit[n] - 1``, all
+    finite. The rows are stored one after the other (memory per candidate, not per ``(n, l)``
+    pair: at long ``L`` few pairs are candidates).
 
     Every cell keeps the step back to its window argmin (1 to 4, one byte), and a candidate's
     path indices come from walking back from its final argmin, down to column 1 or to the cell
@@ -84,17 +82,23 @@ def similar_lockstep(
     lengths : ndarray of int64, shape (R',)
         ``L_P`` of every training path.
     min_samples : int
-        ``m``; shorter candidates are not written.
+        ``m`` (at least 1); shorter candidates are not computed.
     bound : float
         Candidates with ``E_D > bound`` are cut (``inf`` keeps all).
     limit : ndarray of int64, shape (L_V,)
         In: candidates ``(n, l)`` with ``l < limit[n]`` are computed. Out: lowered to the first
         end sample whose candidate is above ``bound`` or longer than a path can follow.
-    delicate : ndarray, shape (L_V, L_V)
-        ``E_D`` of every computed candidate (others untouched).
-    first, second, before_last, last : ndarray of int32, shape (R', L_V, L_V)
-        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of each path's optimum (ties to the smallest index), for
-        computed candidates only. A one-sample candidate has all four equal.
+
+    Returns
+    -------
+    offsets : ndarray of int64, shape (L_V + 1,)
+        The candidates of start sample ``n`` are ``offsets[n] .. offsets[n + 1] - 1``, the
+        candidate ``(n, l)`` at ``offsets[n] + l - (n + m - 1)``.
+    delicate : ndarray, shape (C,)
+        ``E_D`` of every candidate.
+    first, second, before_last, last : ndarray of int32, shape (R', C)
+        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of each path's optimum (ties to the smallest index). A
+        one-sample candidate has all four equal.
     """
     n_paths, length_v, width = cost.shape
     shortest = lengths.min()
@@ -111,10 +115,27 @@ def similar_lockstep(
     hi = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
     four, three, two, one = np.uint64(4), np.uint64(3), np.uint64(2), np.uint64(1)
+    offsets = np.zeros(length_v + 1, np.int64)
+    capacity = max(16, 4 * length_v)
+    delicate = np.empty(capacity)
+    first = np.empty((n_paths, capacity), np.int32)
+    second = np.empty((n_paths, capacity), np.int32)
+    before_last = np.empty((n_paths, capacity), np.int32)
+    last = np.empty((n_paths, capacity), np.int32)
+    count = 0
     for n in range(length_v):
+        offsets[n] = count
         stop = limit[n]
         if stop <= n:
             continue
+        row_first = n + min_samples - 1  # the end sample of the row's first candidate
+        needed = count + max(0, min(stop, n + shortest) - row_first)
+        if needed > capacity:  # room for the longest row this pass can write
+            capacity = max(needed, 2 * capacity)
+            delicate = _grown(delicate, capacity)
+            first, second = _grown_rows(first, capacity), _grown_rows(second, capacity)
+            before_last = _grown_rows(before_last, capacity)
+            last = _grown_rows(last, capacity)
         p = 0
         alive = True
         for i in range(n_paths):  # column 1: the local costs, their range (and argmin)
@@ -142,16 +163,17 @@ def similar_lockstep(
                     worst = max(worst, h[p, i, best[i]])
                 if worst > bound:
                     break
-                delicate[n, t] = worst
+                at = count + t - row_first
+                delicate[at] = worst
                 for i in range(n_paths):
                     r = best[i]  # ρ_λ; walk back to ρ_2 (column 1), then one step to ρ_1
-                    last[i, n, t] = r
+                    last[i, at] = r
                     if step == 0:
-                        before_last[i, n, t] = r
-                        second[i, n, t] = r
-                        first[i, n, t] = r
+                        before_last[i, at] = r
+                        second[i, at] = r
+                        first[i, at] = r
                         continue
-                    before_last[i, n, t] = r - back[i, step, r]
+                    before_last[i, at] = r - back[i, step, r]
                     column, cell = step, r  # down to column 1 or the last walk's path
                     while column > 1 and not (walked_in[i, column] == n
                                               and walked[i, column] == cell):
@@ -163,8 +185,8 @@ def similar_lockstep(
                         walked_to[i, above] = rho_2
                         walked_in[i, above] = n
                         r -= back[i, above, r]
-                    second[i, n, t] = rho_2
-                    first[i, n, t] = rho_2 - back[i, 1, rho_2]
+                    second[i, at] = rho_2
+                    first[i, at] = rho_2 - back[i, 1, rho_2]
             t += 1
             if t >= stop or t - n >= shortest:
                 break
@@ -235,6 +257,55 @@ def similar_lockstep(
                 alive = alive and low <= high
             p = q
         limit[n] = t
+        count += max(0, t - row_first)
+    offsets[length_v] = count
+    return (offsets, delicate[:count].copy(), first[:, :count].copy(), second[:, :count].copy(),
+            before_last[:, :count].copy(), last[:, :count].copy())
+
+
+@njit(cache=True, nogil=True)
+def _grown(values: np.ndarray, capacity: int) -> np.ndarray:
+    out = np.empty(capacity, values.dtype)
+    out[: values.shape[0]] = values
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _grown_rows(values: np.ndarray, capacity: int) -> np.ndarray:
+    out = np.empty((values.shape[0], capacity), values.dtype)
+    out[:, : values.shape[1]] = values
+    return out
+
+
+
+def similar_lockstep(
+    cost: np.ndarray,
+    lengths: np.ndarray,
+    min_samples: int,
+    bound: float,
+    limit: np.ndarray,
+    delicate: np.ndarray,
+    first: np.ndarray,
+    second: np.ndarray,
+    before_last: np.ndarray,
+    last: np.ndarray,
+) -> None:
+    """:func:`similar_rows` written into dense tables, in place (for tests and small inputs).
+
+    ``delicate`` (L_V, L_V) and ``first, second, before_last, last`` (R', L_V, L_V) receive
+    the computed candidates ``[n, l]`` (others untouched); ``limit`` as in
+    :func:`similar_rows`.
+    """
+    offsets, values, *indices = similar_rows(cost, lengths, min_samples, bound, limit)
+    for n in range(len(offsets) - 1):
+        count = int(offsets[n + 1] - offsets[n])
+        if count <= 0:
+            continue
+        ends = slice(n + min_samples - 1, n + min_samples - 1 + count)
+        rows = slice(int(offsets[n]), int(offsets[n + 1]))
+        delicate[n, ends] = values[rows]
+        for dense, sparse in zip((first, second, before_last, last), indices, strict=True):
+            dense[:, n, ends] = sparse[:, rows]
 
 
 def similar_tables(

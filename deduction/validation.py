@@ -17,11 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.keys import end_keys, key_poses, shared_ends, start_keys
-from deduction.moves import gram_tables, moment_tables
+from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
+from deduction.moves import gram_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_totals
-from deduction.similar import invalid_candidates, similar_lockstep, squared_distances_into
+from deduction.similar import similar_rows, squared_distances_into
 from deduction.transform import training_in_environment
 
 COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples
@@ -43,18 +43,44 @@ class ValidationResult:
 
 @dataclass(frozen=True, eq=False)
 class SimilarTables:
-    """The similar function of every (training demonstration, object, candidate).
+    """The similar function of every (training demonstration, object, candidate), by rows.
 
-    ``paths`` (R', S, L_P max, 7) the resampled moved training trajectories; ``delicate``
-    (S, L, L) ``E_D``; ``first, second, before_last, last`` (R', S, L, L) path indices.
+    The candidates of object ``s`` and start sample ``n`` are one row (:func:`similar_rows`):
+    ``row_offsets[s, n] .. row_offsets[s, n + 1] - 1``, the first with end sample
+    ``row_start[s, n]``, the next ones one sample longer each; rows are stored object major,
+    start sample minor (``row_offsets[s, L] = row_offsets[s + 1, 0]``). ``paths`` (R', S,
+    L_P max, 7) the resampled moved training trajectories; ``row_offsets`` (S, L + 1) and
+    ``row_start`` (S, L) int64; ``delicate`` (C,) ``E_D`` (``inf``: no candidate); ``first,
+    second, before_last, last`` (R', C) int32 path indices.
     """
 
     paths: np.ndarray
+    row_offsets: np.ndarray
+    row_start: np.ndarray
     delicate: np.ndarray
     first: np.ndarray
     second: np.ndarray
     before_last: np.ndarray
     last: np.ndarray
+
+    def index(self, s: int, n: int, l: int) -> int:
+        """The candidate ``(n, l)`` of object ``s`` (it must lie in its row)."""
+        return int(self.row_offsets[s, n] + l - self.row_start[s, n])
+
+    def dense_delicate(self) -> np.ndarray:
+        """``E_D`` as a dense table (S, L, L), ``inf`` where there is no candidate."""
+        n_objects, length = self.row_start.shape
+        out = np.full((n_objects, length, length), np.inf)
+        for s in range(n_objects):
+            for n in range(length):
+                lo, hi = self.row_offsets[s, n], self.row_offsets[s, n + 1]
+                start = self.row_start[s, n]
+                out[s, n, start : start + hi - lo] = self.delicate[lo:hi]
+        return out
+
+
+COST_MEMORY_BYTES = 1 << 30  # squared distances of all objects kept up to this (1 GiB);
+# longer inputs compute one object's at a time, in each pass (R = 8, L = 2400: 0.8 GB an object)
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,24 +89,28 @@ class TrainingPaths:
 
     Computed once per validating demonstration and read by both passes. ``paths`` (R', S,
     L_P max, 7): every training demonstration moved by every object into ``V``'s environment
-    and resampled (docs/method.md); ``lengths`` (R',) their ``L_P = 2 L_T - 1``; ``cost`` (S, R', L,
-    L_P max): ``|P[ρ] - V[t]|²``. Memory ``8 · R' · S · L · 2L`` bytes for ``cost`` (0.2 GB at
-    R = 8, S = 5, L = 600).
+    and resampled (docs/method.md); ``lengths`` (R',) their ``L_P = 2 L_T - 1``; ``cost`` (S, R',
+    L, L_P max): ``|P[ρ] - V[t]|²``, or None when that would take more than
+    ``COST_MEMORY_BYTES`` (``8 · R' · S · L · 2L`` bytes: 0.2 GB at R = 8, S = 5, L = 600): then
+    :meth:`cost_for` computes one object's table when it is read.
     """
 
     paths: np.ndarray
     lengths: np.ndarray
-    cost: np.ndarray
+    cost: np.ndarray | None
+    validating: np.ndarray
 
     @classmethod
-    def of(cls, prepared: Prepared, index: int) -> TrainingPaths:
-        """The paths and squared distances for the validating demonstration ``index``."""
+    def of(
+        cls, prepared: Prepared, index: int, memory: int = COST_MEMORY_BYTES
+    ) -> TrainingPaths:
+        """The paths (and, within ``memory`` bytes, the squared distances) for the validating
+        demonstration ``index``."""
         validating = prepared.scaled_poses[index]
         training = [r for r in range(len(prepared.scaled_poses)) if r != index]
         lengths = np.array([2 * len(prepared.scaled_poses[r]) - 1 for r in training], np.int64)
         n_objects, longest = len(prepared.names), int(lengths.max())
         paths = np.zeros((len(training), n_objects, longest, 7))
-        cost = np.zeros((n_objects, len(training), len(validating), longest))
         for s in range(n_objects):
             for i, r in enumerate(training):
                 path = training_in_environment(
@@ -90,8 +120,22 @@ class TrainingPaths:
                     validating[0, 3:],
                 )
                 paths[i, s, : len(path)] = path
-                squared_distances_into(path, validating, cost[s, i])
-        return cls(paths, lengths, cost)
+        tables = cls(paths, lengths, None, validating)
+        if 8 * n_objects * len(training) * len(validating) * longest <= memory:
+            cost = np.stack([tables.cost_for(s) for s in range(n_objects)])
+            tables = cls(paths, lengths, cost, validating)
+        return tables
+
+    def cost_for(self, s: int) -> np.ndarray:
+        """``|P[ρ] - V[t]|²`` of object ``s``, shape (R', L, L_P max)."""
+        if self.cost is not None:
+            return self.cost[s]
+        n_training, _, longest, _ = self.paths.shape
+        cost = np.zeros((n_training, len(self.validating), longest))
+        for i in range(n_training):
+            path = self.paths[i, s, : self.lengths[i]]
+            squared_distances_into(path, self.validating, cost[i])
+        return cost
 
 
 def similar_for(
@@ -110,38 +154,45 @@ def similar_for(
     computes only candidates starting at multiples of it (a coarse pass: its optimum is still a
     motion index, so its error bounds ``E*(V)``). ``step`` is called after each object;
     ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and the four path
-    indices 16 bytes per training demonstration for each of the ``S·L²`` candidates.
+    indices 16 bytes per training demonstration for each candidate computed.
     """
     if training is None:
         training = TrainingPaths.of(prepared, index)
-    n_objects, n_training, length = training.cost.shape[:3]
-    delicate = np.zeros((n_objects, length, length))
-    shape = (n_training, n_objects, length, length)
-    first, second, before_last, last = (np.empty(shape, np.int32) for _ in range(4))
+    n_objects, length = training.paths.shape[1], len(training.validating)
+    m = prepared.min_samples
+    row_offsets = np.zeros((n_objects, length + 1), np.int64)
+    parts = []
+    total = 0
     for s in range(n_objects):
         limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
         limit[np.arange(length) % stride != 0] = 0
-        similar_lockstep(training.cost[s], training.lengths, prepared.min_samples, bound, limit,
-                         delicate[s], first[:, s], second[:, s], before_last[:, s], last[:, s])
-        invalid_candidates(delicate[s], limit, prepared.min_samples)
+        offsets, *part = similar_rows(training.cost_for(s), training.lengths, m, bound, limit)
+        row_offsets[s] = offsets + total
+        total += int(offsets[-1])
+        parts.append(part)
         if step is not None:
             step()
-    return SimilarTables(training.paths, delicate, first, second, before_last, last)
+    row_start = np.broadcast_to(np.arange(length, dtype=np.int64) + m - 1, (n_objects, length))
+    delicate = np.concatenate([part[0] for part in parts])
+    first, second, before_last, last = (
+        np.concatenate([part[j] for part in parts], axis=1) for j in range(1, 5)
+    )
+    return SimilarTables(training.paths, row_offsets, np.ascontiguousarray(row_start), delicate,
+                         first, second, before_last, last)  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
 class MoveTables:
-    """The move tables of one validating demonstration (:mod:`deduction.moves`)."""
+    """The move table of one validating demonstration's length (:mod:`deduction.moves`):
+    ``gram`` (L, 4, 4) ``G(h)``. The moves' moments are not tabulated: the dynamic program
+    keeps one column of them (``O(L)`` memory)."""
 
-    b: np.ndarray  # (L, L, 7, 4)
-    c: np.ndarray  # (L, L)
     gram: np.ndarray  # (L, 4, 4)
 
     @classmethod
     def of(cls, validating: np.ndarray) -> MoveTables:
         """Tabulate for ``validating``, shape (L, 7) in scaled coordinates."""
-        b, c = moment_tables(validating)
-        return cls(b, c, gram_tables(len(validating)))
+        return cls(gram_tables(len(validating)))
 
 
 def solve(
@@ -155,32 +206,33 @@ def solve(
 
     ``moves`` are the validating demonstration's move tables, computed when not given.
     """
-    delicate = tables.delicate
-    start_of, start_sample, start_object, start_end, start_offsets = start_keys(
-        tables.first, tables.second, delicate
+    delicate, rows = tables.delicate, tables.row_offsets
+    start_of, start_sample, start_object, start_candidate, start_offsets = start_keys_rows(
+        tables.first, tables.second, delicate, rows
     )
-    end_of, end_sample, end_object, end_start, end_offsets = end_keys(
-        tables.before_last, tables.last, delicate
+    end_of, end_sample, end_object, end_candidate, end_offsets = end_keys_rows(
+        tables.before_last, tables.last, delicate, rows, tables.row_start
     )
-    start_pose, start_velocity = key_poses(
-        tables.paths, tables.first, tables.second, start_object, start_sample, start_end, True
+    start_pose, start_velocity = key_poses_rows(
+        tables.paths, tables.first, tables.second, start_object, start_candidate, True
     )
-    end_pose, end_velocity = key_poses(
-        tables.paths, tables.before_last, tables.last, end_object, end_start, end_sample, False
+    end_pose, end_velocity = key_poses_rows(
+        tables.paths, tables.before_last, tables.last, end_object, end_candidate, False
     )
-    start_ends, shared_pose, shared_velocity = shared_ends(
-        tables.first, tables.second, start_object, start_sample, start_end, start_pose,
+    start_ends, shared_pose, shared_velocity = shared_ends_rows(
+        tables.first, tables.second, start_object, start_sample, start_candidate, start_pose,
         start_velocity,
     )  # fmt: skip
     moves = MoveTables.of(validating) if moves is None else moves
-    b, c, gram = moves.b, moves.c, moves.gram
+    gram = moves.gram
     accumulated, best_start, predecessor = dynamic_program(
-        validating, delicate, start_of, start_offsets, start_pose, start_velocity, start_ends,
-        shared_pose, shared_velocity, end_of, end_sample, end_offsets, end_pose, end_velocity,
-        b, c, gram, min_samples, bound,
+        validating, delicate, rows, start_of, start_offsets, start_pose, start_velocity,
+        start_ends, shared_pose, shared_velocity, end_of, end_sample, end_offsets, end_pose,
+        end_velocity,
+        gram, min_samples, bound,
     )  # fmt: skip
-    totals = last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram,
-                         accumulated, bound)
+    totals = last_totals(validating, end_sample, end_pose, end_velocity, gram, accumulated,
+                         bound)
     if totals.size == 0 or not np.isfinite(totals.min()) or totals.min() > bound:
         return None
     end = int(np.argmin(totals))
@@ -188,7 +240,7 @@ def solve(
     while True:
         n, l, s = int(best_start[end]), int(end_sample[end]), int(end_object[end])
         segments.append((n, l, s))
-        end = int(predecessor[start_of[s, n, l]])
+        end = int(predecessor[start_of[tables.index(s, n, l)]])
         if end in (FROM_START, NO_PREDECESSOR):
             break
     return ValidationResult(float(totals.min()), tuple(reversed(segments)))

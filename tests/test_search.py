@@ -4,7 +4,7 @@ import demo_factory as factory
 import numpy as np
 import pytest
 
-from deduction.keys import end_keys, key_poses, shared_ends, start_keys
+from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
 from deduction.moves import gram_tables, moment_tables, move_error
 from deduction.preprocess import prepare
 from deduction.search import (
@@ -137,21 +137,22 @@ def _program_inputs(seed: int):
     prepared = prepare(demos, 0.2, True)
     validating = prepared.scaled_poses[0]
     tables = similar_for(prepared, 0, len(validating), np.inf)
-    start_of, start_sample, start_object, start_end, start_offsets = start_keys(
-        tables.first, tables.second, tables.delicate
+    start_of, start_sample, start_object, start_candidate, start_offsets = start_keys_rows(
+        tables.first, tables.second, tables.delicate, tables.row_offsets
     )
-    end_of, end_sample, end_object, end_start, end_offsets = end_keys(
-        tables.before_last, tables.last, tables.delicate
+    end_of, end_sample, end_object, end_candidate, end_offsets = end_keys_rows(
+        tables.before_last, tables.last, tables.delicate, tables.row_offsets, tables.row_start
     )
-    start = key_poses(tables.paths, tables.first, tables.second, start_object, start_sample,
-                      start_end, True)  # fmt: skip
-    end = key_poses(tables.paths, tables.before_last, tables.last, end_object, end_start,
-                    end_sample, False)  # fmt: skip
-    ends = shared_ends(tables.first, tables.second, start_object, start_sample, start_end, *start)
+    start = key_poses_rows(tables.paths, tables.first, tables.second, start_object,
+                           start_candidate, True)  # fmt: skip
+    end = key_poses_rows(tables.paths, tables.before_last, tables.last, end_object,
+                         end_candidate, False)  # fmt: skip
+    ends = shared_ends_rows(tables.first, tables.second, start_object, start_sample,
+                            start_candidate, *start)  # fmt: skip
     moves = MoveTables.of(validating)
-    return (validating, tables.delicate, start_of, start_offsets, *start), ends, (
-        end_of, end_sample, end_offsets, *end, moves.b, moves.c, moves.gram, prepared.min_samples,
-        np.inf,
+    return (validating, tables.delicate, tables.row_offsets, start_of, start_offsets,
+            *start), ends, (
+        end_of, end_sample, end_offsets, *end, moves.gram, prepared.min_samples, np.inf,
     )  # fmt: skip
 
 
@@ -185,8 +186,8 @@ def test_last_totals_are_the_full_sums_at_or_below_the_bound_and_inf_above():
                          for i in range(3)) for key in range(40)])
     full = accumulated + last
     for bound in (np.inf, float(np.median(full[np.isfinite(full)])), float(full.min()), 0.0):
-        totals = last_totals(validating, end_sample, end_pose, end_velocity, b, c, gram,
-                             accumulated, bound)
+        totals = last_totals(validating, end_sample, end_pose, end_velocity, gram, accumulated,
+                             bound)
         kept = full <= bound
         np.testing.assert_array_equal(totals[kept], full[kept])
         assert np.isinf(totals[~kept]).all()

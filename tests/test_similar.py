@@ -7,6 +7,7 @@ import spec_reference as ref
 from deduction.similar import (
     invalid_candidates,
     similar_lockstep,
+    similar_rows,
     similar_tables,
     squared_distances,
 )
@@ -186,7 +187,17 @@ def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
     # with bounds checks (the cached kernel has none), a read past the row raises IndexError.
     from numba import njit
 
-    checked = njit(boundscheck=True)(similar_lockstep.py_func)
+    checked_rows = njit(boundscheck=True)(similar_rows.py_func)
+
+    def checked(cost, lengths, m, bound, limit, delicate, *indices):  # the dense writes of it
+        offsets, values, *rows = checked_rows(cost, lengths, m, bound, limit)
+        for n in range(len(limit)):
+            for at in range(offsets[n], offsets[n + 1]):
+                l = n + m - 1 + at - offsets[n]
+                delicate[n, l] = values[at]
+                for dense, row in zip(indices, rows, strict=True):
+                    dense[:, n, l] = row[:, at]
+
     path = np.array([[5.0] * 7, [4.0] * 7, [3.0] * 7, [0.0] * 7])  # only the last is near V[0]
     validating = np.array([[0.0] * 7, [9.0] * 7, [9.0] * 7])
     cost = squared_distances(path, validating)[None]

@@ -50,7 +50,7 @@ def test_coarse_pass_bounds_the_optimum_from_above_with_starts_on_its_stride():
     longest, stride = coarse_pass(m)
     assert stride > 1
     coarse = similar_for(prepared, 1, longest, np.inf, stride)
-    starts = np.nonzero(np.isfinite(coarse.delicate).any(axis=(0, 2)))[0]
+    starts = np.nonzero(np.isfinite(coarse.dense_delicate()).any(axis=(0, 2)))[0]
     assert len(starts) > 1 and (starts % stride == 0).all()
     first = solve(validating, coarse, m, np.inf)
     assert all(n % stride == 0 and l - n < longest for n, l, _ in first.segments)
