@@ -20,6 +20,13 @@ Targets (issue 13), on this 2-core machine with about one core of throughput:
 - the 4-cup size (R = 8, L ~ 180): at most 3 s, synthetic and the lab people's sets (worst seed;
   the lab sets with one worker and with deduce's default workers, one after the other);
 - time in L (120 .. 600) growing as L^2.5 or less; in R (2 .. 16) no worse than R(R-1).
+
+Targets (issue 29), ``--rates`` (a tracker's own rate; inputs from ``tracker_rates``):
+- R = 8, L ~ 2400 (20 s at 120 Hz): at most 60 s and 4 GB peak with deduce's defaults;
+- L ~ 1250 (20 s at 60 Hz): at most 15 s; time in L over 300 .. 2400 growing as L^2.2 or less
+  (the same 20 s synthetic recordings at 15, 30, 60 and 120 Hz); nothing slower at 30 Hz;
+- rows of the virtual people's lab 4-cup set recorded anew at 30, 60 and 120 Hz, and of the
+  30 Hz set upsampled (``--slowed-lab`` with ``--rates``: the slowed set upsampled to 60 Hz).
 """
 
 from __future__ import annotations
@@ -44,6 +51,10 @@ TARGET_LONG_SECONDS = 60.0  # issue 13: R = 8, L ~ 600
 TARGET_SHORT_SECONDS = 3.0  # issue 13: R = 8, L ~ 180
 TARGET_MEMORY_GB = 4.0
 TARGET_LENGTH_EXPONENT = 2.5
+TARGET_RATE_SECONDS = {1250: 15.0, 2400: 60.0}  # issue 29: L ~ 1250 (60 Hz), L ~ 2400 (120 Hz)
+TARGET_RATE_EXPONENT = 2.2  # issue 29: time in L over 300 .. 2400
+RATE_SECONDS = 20.0  # s: the recordings of the rate sizes (L = 20 s x rate)
+RATES = (15.0, 30.0, 60.0, 120.0)  # Hz: L ~ 300, 600, 1200, 2400
 SAMPLES_PER_SECOND = 30.0  # Hz, FASTRAK
 SEEDS = (1, 2, 3, 4, 5)  # the 4-cup spread
 SIM_SEEDS = (0, 1, 2)  # the virtual people's 4-cup spread
@@ -74,6 +85,10 @@ def measure(source: dict, repeats: int, workers: int, use_ray: bool = False) -> 
         demos = load_demonstrations(source["file"])
     else:
         demos = demonstrations(source["count"], source["seconds"], source["seed"])
+    if "rate" in source:  # the same recordings at another tracker rate
+        from tracker_rates import upsampled
+
+        demos = upsampled(demos, source["rate"])
     options: dict = {"progress": False}
     if workers:
         options["workers"] = workers
@@ -105,6 +120,7 @@ def measure(source: dict, repeats: int, workers: int, use_ray: bool = False) -> 
         "workers": "ray" if use_ray else workers,
         "R": len(demos),
         "L": round(float(np.mean([d.length for d in demos])), 1),
+        "rate": demos[0].rate,
         "S": len(result.object_names),
         "median_s": statistics.median(times),
         "cpu_s": statistics.median(cpu),
@@ -244,6 +260,62 @@ def simulated_spread(folder: Path, seeds: tuple[int, ...], profile: str, repeats
             print("    deduce's default " + spread_summary(defaults))
 
 
+def rate_sizes(folder: Path, slowed: bool) -> None:
+    """Print the issue-29 sizes: the same 20 s synthetic recordings at every rate of RATES (one
+    worker and deduce's default), the fitted exponent in L over them, the virtual people's lab
+    set recorded anew at 30, 60 and 120 Hz and upsampled from 30 Hz, each against its target."""
+    from tracker_rates import FASTRAK_RATE, HIGH_RATES, recorded_anew
+
+    print(f"tracker rates: the same {RATE_SECONDS:.0f} s synthetic recordings (R = 8) at "
+          f"{', '.join(f'{r:.0f}' for r in RATES)} Hz (upsampled from 30 Hz):")
+    one, default = [], []
+    for rate in RATES:
+        source = {**synthetic(8, RATE_SECONDS), "rate": rate}
+        one.append(in_child(source, 1, workers=1))
+        print(f"  {rate:5.0f} Hz, 1 worker:        " + _row(one[-1]))
+        default.append(in_child(source, 1, workers=0))
+        print(f"  {rate:5.0f} Hz, deduce's default: " + _row(default[-1])
+              + f" (threads: {default[-1]['workers']})  " + _rate_target(default[-1]))
+    lengths = [f["L"] for f in one]
+    for label, rows in (("1 worker", one), ("deduce's default", default)):
+        wall = fitted_exponent(lengths, [f["median_s"] for f in rows])
+        cpu = fitted_exponent(lengths, [f["cpu_s"] for f in rows])
+        print(f"  {label}: wall time ~ L^{wall:.2f}, cpu time ~ L^{cpu:.2f} over L = "
+              f"{lengths[0]:.0f} .. {lengths[-1]:.0f} (target {TARGET_RATE_EXPONENT} or less: "
+              f"wall {_verdict(wall <= TARGET_RATE_EXPONENT)}, cpu "
+              f"{_verdict(cpu <= TARGET_RATE_EXPONENT)})")
+    print("  the virtual people (lab, same order, seed 0), recorded anew and upsampled:")
+    try:
+        base = recorded_anew(folder / "lab-30.npz", FASTRAK_RATE, SIM_SEEDS[0])
+    except ImportError as error:
+        print(f"    sim unavailable ({error}); skipping")
+        return
+    for rate in HIGH_RATES:
+        anew = recorded_anew(folder / f"lab-{rate:.0f}.npz", rate, SIM_SEEDS[0])
+        for label, source in (("recorded anew", {"file": str(anew)}),
+                              ("upsampled    ", {"file": str(base), "rate": rate})):
+            figures = in_child(source, 1, workers=0)
+            print(f"    {rate:5.0f} Hz {label}, deduce's default: " + _row(figures))
+    if slowed:
+        sets = simulated_sets(folder, SIM_SEEDS[:1], "lab", "same")
+        if sets:
+            path = slowed_set(sets[0][1], folder / "lab-same-0-slowed.npz")
+            figures = in_child({"file": str(path), "rate": HIGH_RATES[0]}, 1, workers=0)
+            print(f"    slowed to L ~ {SLOWED_SAMPLES} at 30 Hz, upsampled to "
+                  f"{HIGH_RATES[0]:.0f} Hz, deduce's default: " + _row(figures))
+
+
+def _rate_target(figures: dict) -> str:
+    """The verdict of an issue-29 size on its target (the nearest of TARGET_RATE_SECONDS within
+    a quarter of its L), or '' for sizes without one."""
+    for length, seconds in TARGET_RATE_SECONDS.items():
+        if abs(figures["L"] - length) <= 0.25 * length:
+            met = figures["median_s"] <= seconds and figures["peak_gb"] <= TARGET_MEMORY_GB
+            return (f"target L ~ {length}: {seconds:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
+                    f"{_verdict(met)}")
+    return ""
+
+
 def fitted_exponent(x: list[float], y: list[float]) -> float:
     """Slope of log y against log x (least squares)."""
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
@@ -288,7 +360,15 @@ def main() -> None:
     parser.add_argument("--no-sim", action="store_true", help="skip the simulator's sets")
     parser.add_argument("--slowed-lab", action="store_true",
                         help="also the lab people's 4-cup set of seed 0 slowed to L ~ 600")
+    parser.add_argument("--rates", action="store_true",
+                        help="also the issue-29 sizes at 15-120 Hz (L ~ 300 .. 2400)")
+    parser.add_argument("--only-rates", action="store_true",
+                        help="the issue-29 sizes only (implies --rates)")
     args = parser.parse_args()
+    if args.only_rates:
+        with tempfile.TemporaryDirectory() as folder:
+            rate_sizes(Path(folder), args.slowed_lab and not args.no_sim)
+        return
     repeats = 1 if args.quick else args.repeats
     seeds = SEEDS[:2] if args.quick else SEEDS
 
@@ -341,6 +421,10 @@ def main() -> None:
     if args.slowed_lab and not args.no_sim:
         with tempfile.TemporaryDirectory() as folder:
             slowed_lab(Path(folder))
+
+    if args.rates:
+        with tempfile.TemporaryDirectory() as folder:
+            rate_sizes(Path(folder), args.slowed_lab and not args.no_sim)
 
     if args.ray:
         print("R = 16, L ~ 600 on a local Ray instance (one task per validating demonstration):")
