@@ -35,8 +35,8 @@ from numba import njit
 
 from deduction.moves import (
     advance_raw_moments,
-    move_error_at,
     moments_from_raw,
+    move_error_at,
     raw_moments,
     square_prefix,
 )

@@ -22,18 +22,29 @@ WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
 @njit(cache=True, nogil=True)
 def squared_distances_into(path: np.ndarray, validating: np.ndarray, out: np.ndarray) -> None:
     """``out[t, ρ] = |P[ρ] - V[t]|²`` for every pair, in place; ``out`` (L_V, >= L_P), its
-    columns past ``L_P`` untouched (no copy of the table). ``ρ`` runs innermost (vectorised);
-    each square still adds its components in the order x, y, z, qw, qx, qy, qz."""
+    columns past ``L_P`` untouched (no copy of the table). ``ρ`` runs innermost (vectorised),
+    each square summed in registers and stored once (seven passes over the row, one per
+    component, took three times as long at L = 2400); it still adds its components in the
+    order x, y, z, qw, qx, qy, qz, from 0."""
     rows, cols = validating.shape[0], path.shape[0]
     columns = np.ascontiguousarray(path.T)  # (7, L_P)
+    c0, c1, c2, c3 = columns[0], columns[1], columns[2], columns[3]
+    c4, c5, c6 = columns[4], columns[5], columns[6]
     for t in range(rows):
+        v0, v1, v2, v3 = validating[t, 0], validating[t, 1], validating[t, 2], validating[t, 3]
+        v4, v5, v6 = validating[t, 4], validating[t, 5], validating[t, 6]
+        row = out[t]
         for r in range(cols):
-            out[t, r] = 0.0
-        for k in range(7):
-            value = validating[t, k]
-            for r in range(cols):
-                d = columns[k, r] - value
-                out[t, r] += d * d
+            d0, d1, d2, d3 = c0[r] - v0, c1[r] - v1, c2[r] - v2, c3[r] - v3
+            d4, d5, d6 = c4[r] - v4, c5[r] - v5, c6[r] - v6
+            total = 0.0 + d0 * d0
+            total += d1 * d1
+            total += d2 * d2
+            total += d3 * d3
+            total += d4 * d4
+            total += d5 * d5
+            total += d6 * d6
+            row[r] = total
 
 
 @njit(cache=True, nogil=True)

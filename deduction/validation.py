@@ -3,10 +3,12 @@
 The search runs twice. First over short candidates only (at most ``1.5 m`` samples) that start
 at multiples of ``m``: its optimum is a valid motion index, so its error bounds
 ``E*(V)`` from above (when it has none, neither has the full search: a candidate of ``m``
-samples at sample 0 is among them). Then over all candidates with
-that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the optimum (every
-term of ``E`` is non-negative), so the similar function's passes stop there and the program
-ignores everything that cannot come in under it. The second result is the exact optimum.
+samples at sample 0 is among them). Above 30 Hz the search at the coarse rate gives a second
+motion index (:mod:`deduction.coarse`) and the lesser error bounds ``E*(V)``. Then over all
+candidates with that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the
+optimum (every term of ``E`` is non-negative), so the similar function's passes stop there and
+the program ignores everything that cannot come in under it. The second result is the exact
+optimum.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from deduction.coarse import coarse_factor, decimated, mapped_segments, motion_index_error
 from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
 from deduction.moves import gram_tables
 from deduction.preprocess import Prepared
@@ -251,6 +254,22 @@ def coarse_pass(min_samples: int) -> tuple[int, int]:
     return math.ceil(COARSE_LENGTH * min_samples), COARSE_STRIDE * min_samples
 
 
+def coarse_rate_error(prepared: Prepared, index: int, training: TrainingPaths) -> float:
+    """The exact error of the optimum at the coarse rate mapped to this rate
+    (:mod:`deduction.coarse`): an upper bound of ``E*(V)``; ``inf`` at 30 Hz and below, or when
+    the coarse search finds no motion index."""
+    factor = coarse_factor(prepared.rate)
+    if factor < 2:
+        return np.inf
+    try:
+        result = validate(decimated(prepared, factor), index)
+    except ValueError:  # the coarse demonstrations admit no motion index: no bound from them
+        return np.inf
+    segments = mapped_segments(result.segments, factor, len(prepared.scaled_poses[index]),
+                               prepared.min_samples)
+    return motion_index_error(prepared, index, segments, training.paths, training.lengths)
+
+
 def steps_per_validation(n_objects: int) -> int:
     """How often :func:`validate` calls its ``step``: per object and pass, and per search."""
     return 2 * n_objects + 2
@@ -279,7 +298,9 @@ def validate(
     first = solve(validating, short, m, np.inf, moves)
     tick()
     del short
-    bound = np.inf if first is None else first.total_error * (1 + BOUND_MARGIN) + 1e-12
+    upper = min(np.inf if first is None else first.total_error,
+                coarse_rate_error(prepared, index, training))  # fmt: skip
+    bound = upper * (1 + BOUND_MARGIN) + 1e-12
     full = similar_for(prepared, index, len(validating), bound, 1, tick, training)
     result = solve(validating, full, m, bound, moves)
     tick()

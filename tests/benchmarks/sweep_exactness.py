@@ -7,8 +7,11 @@ cases); run it by hand when the fast path changes::
 
 For every seed it builds a random, pouring or sign-flipped input (2-4 demonstrations of 8-18
 samples at 10 Hz, m = 2 or 3, background on or off); every tenth seed instead a long one (2-3
-pouring demonstrations of 40-50 samples at 30 Hz, m = 6 or 9), and checks every score, every
-demonstration's motion index, the events and ``generate``. Prints each mismatch and a summary.
+pouring demonstrations of 40-50 samples at 30 Hz, m = 6 or 9), and every tenth seed from 5 a
+long one at a tracker's own rate (the same kind of input recorded at 60 or 120 Hz, m = 6, 8 or
+9: the search at the coarse rate bounds the fine one, :mod:`deduction.coarse`); it checks every
+score, every demonstration's motion index, the events and ``generate``. Prints each mismatch
+and a summary.
 """
 
 from __future__ import annotations
@@ -64,6 +67,17 @@ LONG: tuple[str, Builder] = (
 )
 
 
+HIGH_RATE_OFFSET = 5  # seeds 5, 15, 25, ...: a long input at a high rate
+HIGH_RATES = (60.0, 120.0)  # Hz, alternately
+HIGH_RATE_SAMPLES = (6, 8, 9)  # m at those rates, by seed (min_duration = m / rate)
+
+
+def _high_rate(seed: int) -> tuple[float, float]:
+    """The rate (Hz) and min_duration (s) of the high-rate input of ``seed``."""
+    rate = HIGH_RATES[(seed // LONG_EVERY) % len(HIGH_RATES)]
+    return rate, HIGH_RATE_SAMPLES[(seed // LONG_EVERY) % len(HIGH_RATE_SAMPLES)] / rate
+
+
 def _close(actual: float, expected: float) -> bool:
     return abs(actual - expected) <= max(RELATIVE * max(abs(actual), abs(expected)), ZERO)
 
@@ -72,8 +86,15 @@ def mismatches(seed: int) -> list[str]:
     """Everything in which ``deduce``/``generate`` differ from the reference on input ``seed``."""
     name, build = BUILDERS[seed % len(BUILDERS)] if seed % LONG_EVERY else LONG
     rng = np.random.default_rng(10_000 + seed)
-    demos = build(rng)
     min_duration, background = MIN_DURATIONS[seed % 3], seed % 5 != 0
+    if seed % LONG_EVERY == HIGH_RATE_OFFSET:
+        rate, min_duration = _high_rate(seed)
+        name = f"long at {rate:.0f} Hz"
+        demos = factory.pouring_demonstrations(
+            rng, int(rng.integers(2, 4)), ("B", "C"), (10, 14), (5, 8), True, rate=rate
+        )
+    else:
+        demos = build(rng)
     expected = ref.deduce(demos, min_duration, background)
     result = deduce(demos, min_duration=min_duration, background=background)
     prepared = expected.prepared
