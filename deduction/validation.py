@@ -82,8 +82,9 @@ class SimilarTables:
         return out
 
 
-COST_MEMORY_BYTES = 1 << 30  # squared distances of all objects kept up to this (1 GiB);
-# longer inputs compute one object's at a time, in each pass (R = 8, L = 2400: 0.8 GB an object)
+COST_MEMORY_BYTES = 1 << 28  # squared distances of all objects kept up to this (256 MiB: R = 8,
+# S = 5 at 30 Hz, L ~ 600); longer inputs compute one object's at a time, in each pass (0.2 GB
+# an object at 60 Hz, 0.8 GB at 120 Hz), which costs 0.1-0.5 s a validation there
 
 
 @dataclass(frozen=True, eq=False)
