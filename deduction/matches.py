@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from deduction.preprocess import Prepared
-from deduction.similar import similar_rows
+from deduction.similar import similar_rows, squared_distances_into
 from deduction.validation import TrainingPaths
 
 
@@ -26,21 +26,21 @@ def matches_of(
     own ``E_sim`` (scaled units)."""
     if not segments:
         return ()
-    training = TrainingPaths.of(prepared, index)
-    length = len(training.validating)
+    training = TrainingPaths.of(prepared, index, memory=0)  # the paths; distances per segment
     found = []
-    costs: dict[int, np.ndarray] = {}
     for n, l, s in segments:
-        if s not in costs:
-            costs[s] = training.cost_for(s)
+        lam = l - n + 1
         per_training = []
         for i in range(len(training.lengths)):
-            limit = np.zeros(length, np.int64)
-            limit[n] = l + 1  # the one row of V[n..]: candidates from n up to l
+            # the pass from n reads the distances to V[n..l] only: those rows, not the table
+            cost = np.zeros((1, lam, training.paths.shape[2]))
+            squared_distances_into(training.paths[i, s, : training.lengths[i]],
+                                   training.validating[n : l + 1], cost[0])  # fmt: skip
+            limit = np.zeros(lam, np.int64)
+            limit[0] = lam  # the one row of V[n..]: candidates from n up to l
             offsets, error, first, _, _, last = similar_rows(
-                costs[s][i : i + 1], training.lengths[i : i + 1], prepared.min_samples, np.inf,
-                limit)  # fmt: skip
-            at = int(offsets[n] + l - (n + prepared.min_samples - 1))
+                cost, training.lengths[i : i + 1], prepared.min_samples, np.inf, limit)
+            at = int(lam - prepared.min_samples)  # the row begins at end sample m - 1
             per_training.append((float(first[0, at]) / 2.0, float(last[0, at]) / 2.0,
                                  float(error[at])))
         found.append(tuple(per_training))
