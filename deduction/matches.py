@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from deduction.preprocess import Prepared
-from deduction.similar import similar_lockstep
+from deduction.similar import similar_rows, squared_distances_into
 from deduction.validation import TrainingPaths
 
 
@@ -26,20 +26,22 @@ def matches_of(
     own ``E_sim`` (scaled units)."""
     if not segments:
         return ()
-    training = TrainingPaths.of(prepared, index)
-    n_objects, n_training, length = training.cost.shape[:3]
+    training = TrainingPaths.of(prepared, index, memory=0)  # the paths; distances per segment
     found = []
     for n, l, s in segments:
-        limit = np.zeros(length, np.int64)
-        limit[n] = l + 1  # the one candidate V[n..l]: candidates from n up to l
+        lam = l - n + 1
         per_training = []
-        for i in range(n_training):
-            error = np.zeros((length, length))
-            ends = [np.full((1, length, length), -1, np.int32) for _ in range(4)]
-            similar_lockstep(training.cost[s][i : i + 1], training.lengths[i : i + 1],
-                             prepared.min_samples, np.inf, limit, error, *ends)  # fmt: skip
-            first, _, _, last = ends
-            per_training.append((float(first[0, n, l]) / 2.0, float(last[0, n, l]) / 2.0,
-                                 float(error[n, l])))
+        for i in range(len(training.lengths)):
+            # the pass from n reads the distances to V[n..l] only: those rows, not the table
+            cost = np.zeros((1, lam, training.paths.shape[2]))
+            squared_distances_into(training.paths[i, s, : training.lengths[i]],
+                                   training.validating[n : l + 1], cost[0])  # fmt: skip
+            limit = np.zeros(lam, np.int64)
+            limit[0] = lam  # the one row of V[n..]: candidates from n up to l
+            offsets, error, first, _, _, last = similar_rows(
+                cost, training.lengths[i : i + 1], prepared.min_samples, np.inf, limit)
+            at = int(lam - prepared.min_samples)  # the row begins at end sample m - 1
+            per_training.append((float(first[0, at]) / 2.0, float(last[0, at]) / 2.0,
+                                 float(error[at])))
         found.append(tuple(per_training))
     return tuple(found)
