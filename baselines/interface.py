@@ -76,10 +76,12 @@ class Method(Protocol):
 
 @dataclass(frozen=True)
 class DeductionMethod:
-    """The dissertation's method behind the shared interface (a thin adapter)."""
+    """The dissertation's method behind the shared interface (a thin adapter); generated with
+    ``joins`` (``deduction.generate``; docs/method.md, deviation 11), the robot's default."""
 
     name: str = "deduction"
     min_duration: float = 0.3  # s, deduction.deduce's default (docs/method.md)
+    joins: str = "own"
 
     def fit(self, demos: Sequence[Demonstration]) -> Any:
         from deduction import deduce
@@ -88,11 +90,11 @@ class DeductionMethod:
 
     def generate(self, model: Any, objects: Objects, start: np.ndarray,
                  end: np.ndarray) -> Generation:
-        from deduction import generate
+        from deduction import ordered_trajectory
 
-        poses = generate(model, dict(objects), start=start, end=end)
+        done = ordered_trajectory(model, dict(objects), start, end, joins=self.joins)
         return Generation(
-            poses, model.validating.rate,
-            delicate=tuple((int(s.start), int(s.end)) for s in model.segments),
+            done.poses, model.validating.rate,
+            delicate=tuple((int(s.start), int(s.end)) for s in done.segments),
             events=tuple((int(e.start), int(e.end), str(e.obj)) for e in model.events),
             source=int(model.validating_index))

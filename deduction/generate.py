@@ -9,6 +9,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from deduction.intention import Deduction
+from deduction.joins import DEFAULT_JOINS, JOINS
 from deduction.pieces import check_arguments, checked_pose, end_velocity, join, object_poses
 from deduction.reorder import ordered_trajectory
 from deduction.transform import transform_by_object
@@ -21,6 +22,7 @@ def generate(
     end: Sequence[float] | np.ndarray,
     order: Sequence[int | str] | None = None,
     strict: bool = True,
+    joins: str = DEFAULT_JOINS,
 ) -> np.ndarray:
     """A tool-pose trajectory doing the deduced intention in a new environment.
 
@@ -37,12 +39,18 @@ def generate(
         the order to do them; None is ``V*``'s order exactly. See :func:`ordered_trajectory`.
     strict : bool
         Refuse an order that breaks ``result.precedence``; False overrides it on purpose.
+    joins : str
+        How the pieces are joined (:mod:`deduction.joins`, docs/method.md): ``"own"``
+        (default) timed moves between pieces on different objects, ``V*``'s own samples moved
+        with the object between pieces on one object; ``"cubic"`` the same with the Hermite
+        curve over ``V*``'s time between pieces on one object; ``"faithful"`` eq. 3.3, Hermite
+        curves over ``V*``'s sample times everywhere (the chapter-4 reproductions' form).
 
     Returns
     -------
-    ndarray, shape (L_V*, 7), or (L', 7) in another order
+    ndarray, shape (L_V*, 7) (``"faithful"`` in ``V*``'s order), else (L', 7)
         Poses at the demonstrations' rate: each delicate motion of ``V*`` moved with its object,
-        joined by Hermite curves; quaternions renormalised.
+        joined as ``joins`` says; quaternions renormalised.
 
     Raises
     ------
@@ -55,8 +63,11 @@ def generate(
         the precedence, naming the event or the pair.
     """
     check_arguments(result, objects)
-    if order is not None:
-        return ordered_trajectory(result, objects, start, end, order, strict).poses
+    if joins not in JOINS:
+        raise ValueError(f"joins must be one of {JOINS}; got {joins!r}")
+    if order is not None or joins != "faithful":
+        return ordered_trajectory(result, objects, start, end, order, strict,
+                                  joins=joins).poses
     start_pose, end_pose = checked_pose(start, "start"), checked_pose(end, "end")
     validating = result.validating
     poses = np.asarray(validating.poses)

@@ -18,6 +18,7 @@ import numpy as np
 
 from deduction.demonstration import Segment
 from deduction.intention import Deduction
+from deduction.joins import DEFAULT_JOINS, JOINS, Placement, assemble
 from deduction.pieces import check_arguments, checked_pose, end_velocity, join, object_poses
 from deduction.precedence import event_indices
 from deduction.transform import transform_by_object
@@ -78,6 +79,7 @@ def ordered_trajectory(
     order: Sequence[int | str] | None = None,
     strict: bool = True,
     motions: str = "own",
+    joins: str = DEFAULT_JOINS,
 ) -> OrderedTrajectory:
     """:func:`generate` in ``order``, with where its delicate motions lie (module docstring).
 
@@ -87,9 +89,16 @@ def ordered_trajectory(
     this one's: what carries the state of the task (pour k of n tilts further, as the people
     did) stays in its place in the sequence, for actions of one kind on like objects (the
     vessels of pouring). ``V*``'s order gives the same trajectory either way.
+
+    ``joins`` (:mod:`deduction.joins`): ``"own"`` (default) and ``"cubic"`` join pieces on
+    different objects by timed moves and fill a gap between pieces on one object with ``V*``'s
+    own samples or the Hermite curve; ``"faithful"`` is eq. 3.3 as above, in ``V*``'s order
+    exactly :func:`generate`'s ``joins="faithful"`` trajectory.
     """
     if motions not in MOTIONS:
         raise ValueError(f"motions must be one of {MOTIONS}; got {motions!r}")
+    if joins not in JOINS:
+        raise ValueError(f"joins must be one of {JOINS}; got {joins!r}")
     check_arguments(result, objects)
     start_pose, end_pose = checked_pose(start, "start"), checked_pose(end, "end")
     events = result.events
@@ -107,6 +116,15 @@ def ordered_trajectory(
     validating, poses = result.validating, np.asarray(result.validating.poses)
     targets = object_poses(objects, result.object_names, {e.obj for e in events})
     speed = move_speed(result) if slots != identity else 1.0
+    if joins != "faithful":
+        index = {(seg.start, seg.end): k for k, seg in enumerate(result.segments)}
+        placements = [Placement(index[(seg.start, seg.end)],
+                                np.asarray(validating.objects[events[motion[0]].obj], float),
+                                targets[events[owner[0]].obj], events[owner[0]].obj)
+                      for motion, owner in slots for e in motion for seg in members[e]]
+        out, segments = assemble(result, placements, start_pose, end_pose, joins,
+                                 None if slots == identity else speed)
+        return OrderedTrajectory(out, segments, order)
     placed: list[tuple[int, np.ndarray, Segment]] = []  # (new start, piece, its segment)
     cursor, previous = 0, None  # previous slot; None: the start pose
     anchor_pose = start_pose

@@ -175,11 +175,14 @@ def timed_deduce(demos: Sequence[Demonstration]):
     return result, time.perf_counter() - began - compiling.seconds
 
 
-def generate_for(result: object, demo: Demonstration) -> np.ndarray:
-    """The trajectory generated for ``demo``'s environment, from its start to its end pose."""
+def generate_for(result: object, demo: Demonstration, joins: str = "faithful") -> np.ndarray:
+    """The trajectory generated for ``demo``'s environment, from its start to its end pose;
+    ``joins="faithful"`` (eq. 3.3, ``V*``'s sample times) as the chapter-4 reproductions
+    compare it with the person's (docs/method.md, deviation 11)."""
     from deduction import generate
 
-    return generate(result, dict(demo.objects), start=demo.poses[0], end=demo.poses[-1])
+    return generate(result, dict(demo.objects), start=demo.poses[0], end=demo.poses[-1],
+                    joins=joins)
 
 
 def evaluate_split(

@@ -67,13 +67,15 @@ class RobotConfig:
     seed: int = 0
     training: int = 8
     jam_training: int = 10
-    environments: int = 10
+    environments: int = 20
     settings: tuple[str, ...] = _ALL_SETTINGS
     baseline: bool = True
-    spec_moves: bool = True
+    spec_moves: bool = False  # eq. 3.3's joins unlifted (the faithful form; 0/90 in 2a7705f)
     orders: bool = True
     motions: str = "by-position"
     own_motions: bool = True  # the random order also with each event's own motions (control)
+    joins: str = "own"  # deduction.generate's joins (docs/method.md, deviation 11)
+    other_joins: str | None = "cubic"  # V*'s order also with these joins, reported beside
 
 
 def make_tasks(config: RobotConfig) -> list[Task]:
@@ -86,19 +88,21 @@ def make_tasks(config: RobotConfig) -> list[Task]:
                   "environment_seed": derived_seed(config.seed, "new environments", setting),
                   "baseline": config.baseline, "spec_moves": config.spec_moves,
                   "orders": config.orders, "motions": config.motions,
-                  "own_motions": config.own_motions},
+                  "own_motions": config.own_motions, "joins": config.joins,
+                  "other_joins": config.other_joins},
                  config.seed)
             for setting in config.settings]
 
 
 def _run_order(task: str, result: Any, human: Any, targets: list[str] | None,
                order: tuple[int, ...] | None, motions: str, rng: np.random.Generator,
-               delicate_lifted: bool = True) -> dict[str, Any]:
-    """Generate in ``order`` (None: V*'s), execute, and verify the order from the physics."""
+               delicate_lifted: bool = True, joins: str = "own") -> dict[str, Any]:
+    """Generate in ``order`` (None: V*'s) with ``joins``, execute, and verify the order from
+    the physics."""
     from deduction import ordered_trajectory
 
     done = ordered_trajectory(result, dict(human.objects), human.poses[0], human.poses[-1],
-                              order, True, motions)
+                              order, True, motions, joins)
     delicate = [(s.start, s.end) for s in done.segments] if delicate_lifted else None
     record = execute_generated(task, dict(human.objects), done.poses, human.rate, targets,
                                rng, delicate=delicate)
@@ -109,11 +113,17 @@ def _run_order(task: str, result: Any, human: Any, targets: list[str] | None,
     else:
         expected = ["jar", "toast"]
     observed = arrival_order(task, record, targets)
-    scale = float(record.get("execution", {}).get("time_scale", 1.0))
     record.update(order=list(done.order), expected_order=expected, observed_order=observed,
                   order_verified=observed == expected, path_length_m=done.path_length,
-                  duration_s=(len(done.poses) - 1) / human.rate * scale)
+                  duration_s=float(record.get("execution", {}).get(
+                      "duration_s", (len(done.poses) - 1) / human.rate)),
+                  largest_step_m=largest_step(done.poses))
     return record
+
+
+def largest_step(poses: np.ndarray) -> float:
+    """The tool's largest position step between two samples, metres."""
+    return float(np.linalg.norm(np.diff(np.asarray(poses)[:, :3], axis=0), axis=1).max())
 
 
 def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[str, Any]:
@@ -129,36 +139,44 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
     order = derived_order(result.events, labels)
     precedence = result.precedence
     motions = params.get("motions", "own")
+    joins = params.get("joins", "own")
     runs = []
     humans = setting_demos(setting, params["environments"], params["environment_seed"])
     for human in with_progress(humans, desc=setting, enabled=len(humans) >= 3):
         targets = intended_targets(task, human)
-        record = _run_order(task, result, human, targets, None, motions, rng)
+        record = _run_order(task, result, human, targets, None, motions, rng, joins=joins)
         record["human_order"] = list(expected_derived_order(human.labels, background))
         if params.get("orders", False):
             other = random_other_order(result, rng)
             record["random"] = (None if other is None else
-                                _run_order(task, result, human, targets, other, motions, rng))
+                                _run_order(task, result, human, targets, other, motions, rng,
+                                           joins=joins))
             if other is not None and params.get("own_motions") and motions != "own":
                 record["random_own"] = _run_order(task, result, human, targets, other, "own",
-                                                  rng)
+                                                  rng, joins=joins)
             plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1],
                               motions)
             record["planned_differs"] = plan.order != tuple(range(len(result.events)))
             record["planned"] = (_run_order(task, result, human, targets, plan.order, motions,
-                                            rng) if record["planned_differs"] else
+                                            rng, joins=joins) if record["planned_differs"] else
                                  {k: v for k, v in record.items() if k != "random"})
+        if params.get("other_joins"):
+            other_joins = _run_order(task, result, human, targets, None, motions, rng,
+                                     joins=params["other_joins"])
+            record["other_joins_success"] = bool(other_joins["success"])
+            record["other_joins_reason"] = other_joins["reason"]
         if params.get("spec_moves", False):
             literal = _run_order(task, result, human, targets, None, motions, rng,
-                                 delicate_lifted=False)
+                                 delicate_lifted=False, joins="faithful")
             record["spec_moves_success"] = bool(literal["success"])
             record["spec_moves_reason"] = literal["reason"]
         if params["baseline"]:
             control = execute_generated(task, dict(human.objects), np.array(human.poses),
                                         human.rate, targets, rng)
             control["observed_order"] = arrival_order(task, control, targets)
-            control["duration_s"] = ((len(human.poses) - 1) / human.rate
-                                     * float(control.get("execution", {}).get("time_scale", 1)))
+            control["duration_s"] = float(control.get("execution", {}).get(
+                "duration_s", (len(human.poses) - 1) / human.rate))
+            control["largest_step_m"] = largest_step(human.poses)
             record["human_trajectory_success"] = bool(control["success"])
             record["human_trajectory_reason"] = control["reason"]
             record["person"] = control
@@ -257,7 +275,17 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
                 "time_s_planned": _mean([r["duration_s"] for r in planned if "duration_s" in r]),
             })
             amount_rows += _amount_rows(setting, outcome.get("task", "pouring"), runs)
+        others = [r["other_joins_success"] for r in runs if "other_joins_success" in r]
+        persons = [r["person"] for r in runs if "person" in r]
         record.update({
+            "other_joins_successes": sum(others) if others else None,
+            "largest_step_m": max((r.get("largest_step_m", float("nan")) for r in runs),
+                                  default=None),
+            "person_largest_step_m": max((p.get("largest_step_m", float("nan"))
+                                          for p in persons), default=None),
+            "duration_ratio_max": max((r["duration_s"] / r["person"]["duration_s"]
+                                       for r in runs if "person" in r and "duration_s" in r
+                                       and r["person"].get("duration_s")), default=None),
             "spec_moves_successes": sum(literal) if literal else None,
             "human_trajectory_successes": sum(controls) if controls else None,
             "human_trajectory": rate_cell(sum(controls), len(controls)) if controls else "n/a",
@@ -274,8 +302,13 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
              "RV-2A and scored from the physics against that setting's ground-truth "
              "intention. The generated trajectory's move motions are lifted over the props in "
              "their way (sim.world.clearance; delicate motions unchanged). "
-             "spec_moves_successes: the same trajectories exactly as deduction.generate "
-             "returns them. human_trajectory_successes: the robot executing the person's own "
+             f"Generated with joins={config.joins!r} (docs/method.md, deviation 11); "
+             f"other_joins_successes: V*'s order with joins={config.other_joins!r}. "
+             "largest_step_m: the generated trajectory's largest one-sample tool step (the "
+             "largest over the environments), person_largest_step_m the person's; "
+             "duration_ratio_max: the largest execution time of the generated trajectory over "
+             "the person's own (both timed by TOPP-RA, sim.robot.retiming). "
+             "spec_moves_successes: eq. 3.3's joins, unlifted. human_trajectory_successes: the robot executing the person's own "
              "trajectory in the same environments (control). Rates in parentheses: Wilson 95 % "
              "intervals (success_ci_low/high for V*'s order)."]
     if config.orders:

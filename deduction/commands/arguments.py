@@ -18,6 +18,7 @@ import numpy as np
 
 from deduction import console
 from deduction.intention import DEFAULT_MIN_DURATION
+from deduction.joins import DEFAULT_JOINS, JOINS
 from deduction.magnitudes import ROOM_SPAN
 
 EXIT_BAD_INPUT = 2
@@ -175,6 +176,12 @@ def build_parser() -> argparse.ArgumentParser:
     generate.add_argument("--metadata", metavar="JSON",
                           help="a JSON object stored in an .npz output, e.g. "
                           "'{\"task\": \"pouring\", \"targets\": [\"B\", \"C\"]}' for sim replay")
+    generate.add_argument("--joins", choices=JOINS, default=DEFAULT_JOINS,
+                          help="how the moved pieces are joined: 'own' timed moves between "
+                          "objects and V*'s own samples between pieces on one object, "
+                          "'cubic' the same with eq. 3.3's curve on one object, 'faithful' "
+                          "eq. 3.3 everywhere with V*'s sample times (docs/method.md, "
+                          "deviation 11; default %(default)s)")
     return parser
 
 

@@ -46,7 +46,7 @@ def run_generate(args: argparse.Namespace) -> int:
     if refusals:
         raise InputError(refusals[0])
     try:
-        trajectory = generate(result, objects, args.start, args.end)
+        trajectory = generate(result, objects, args.start, args.end, joins=args.joins)
     except ValueError as error:
         raise InputError(f"{args.objects}: {error}") from error
     extra = [name for name in objects if name not in result.object_names]

@@ -19,6 +19,7 @@ from sim.robot import grasps
 from sim.robot.execution import execute, set_configuration
 from sim.robot.joint_trajectory import JointTrajectory
 from sim.robot.resampling import COMMAND_RATE, resample_poses
+from sim.robot.retiming import retime
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 from sim.robot.trajectory import stretch_to_speed_limits, tool_to_joint_trajectory
 from sim.task import recording, scoring
@@ -58,17 +59,29 @@ def speed_limit_scale(trajectory: JointTrajectory) -> float:
     return float(np.clip(ratio, 1.0, MAX_SLOWDOWN))
 
 
+RETIMINGS = ("toppra", "uniform")
+
+
 def commanded_joints(poses: np.ndarray, rate: float, tool_in_flange: object,
-                     seed: np.ndarray = HOME, slow_to_limits: bool = True
-                     ) -> tuple[JointTrajectory, float]:
+                     seed: np.ndarray = HOME, slow_to_limits: bool = True,
+                     retiming: str = "toppra") -> tuple[JointTrajectory, float]:
     """The RV-2A commands that move the held tool along ``poses`` (L, 7) at ``rate`` Hz.
 
-    With ``slow_to_limits``, the trajectory is first slowed down uniformly (at most
-    MAX_SLOWDOWN times, :func:`speed_limit_scale`), and what is still too fast for Table 4.2
-    (a pass near the wrist singularity) is then slowed down locally
-    (``sim.robot.trajectory.stretch_to_speed_limits``), both to 1/_SPEED_MARGIN of the limits.
-    Returns the commands and the uniform factor.
+    With ``slow_to_limits``: ``retiming="toppra"`` (default) time-parameterises the path with
+    TOPP-RA under Table 4.2's joint speeds, the joint accelerations and the tool's acceleration
+    bound, never faster than ``rate`` (``sim.robot.retiming``); ``"uniform"`` (the former way)
+    slows the whole trajectory down uniformly (at most MAX_SLOWDOWN times,
+    :func:`speed_limit_scale`). Either way, what is still too fast for Table 4.2 is then slowed
+    down locally (``sim.robot.trajectory.stretch_to_speed_limits``), to 1/_SPEED_MARGIN of the
+    limits. Returns the commands and the factor by which the execution is longer than
+    ``(L - 1) / rate``.
     """
+    if retiming not in RETIMINGS:
+        raise ValueError(f"retiming must be one of {RETIMINGS}; got {retiming!r}")
+    if slow_to_limits and retiming == "toppra":
+        joints = retime(poses, rate, tool_in_flange, seed)
+        joints = stretch_to_speed_limits(joints, MAX_JOINT_SPEED / _SPEED_MARGIN)
+        return joints, joints.duration / ((len(poses) - 1) / rate)
     joints = tool_to_joint_trajectory(poses, rate, tool_in_flange, seed)
     if not slow_to_limits:
         return joints, 1.0
@@ -101,6 +114,7 @@ def execute_and_score(
     slow_to_limits: bool = True,
     delicate: Sequence[tuple[int, int]] | None = None,
     progress: bool = False,
+    retiming: str = "toppra",
 ) -> scoring.TaskOutcome:
     """Run a tool trajectory on the RV-2A in the task's scene and score the physics.
 
@@ -139,9 +153,14 @@ def execute_and_score(
         the props (MuJoCo does not collide two bodies without degrees of freedom) while the
         granules still collide with both, and moving granules are not carried by friction.
     slow_to_limits : bool
-        With the robot, slow the whole trajectory down uniformly (at most 4x) until no joint
-        is commanded faster than Table 4.2 allows, as a position-controlled arm replaying a
-        human demonstration must; the factor is reported as ``execution["time_scale"]``.
+        With the robot, time the trajectory so that no joint is commanded faster than Table
+        4.2 allows, as a position-controlled arm replaying a human demonstration must
+        (:func:`commanded_joints` with ``retiming``); the execution's length over the
+        trajectory's is reported as ``execution["time_scale"]``.
+    retiming : str
+        ``"toppra"`` (default: TOPP-RA under joint speeds and accelerations and the tool's
+        acceleration, never faster than ``rate``) or ``"uniform"`` (the former uniform
+        slow-down, at most MAX_SLOWDOWN times).
     progress : bool
         Show a progress bar.
 
@@ -192,7 +211,7 @@ def execute_and_score(
     execution: dict[str, Any]
     if robot:
         commanded, time_scale = commanded_joints(poses, rate, scene.tool.tool_in_flange, HOME,
-                                                 slow_to_limits)
+                                                 slow_to_limits, retiming)
         caption(time_scale)
         joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
         set_configuration(model, data, joints.q[0])
