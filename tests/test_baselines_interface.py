@@ -24,7 +24,7 @@ def test_every_method_and_the_deduction_satisfy_the_interface():
 
 
 def test_the_deduction_adapter_returns_the_deductions_trajectory_and_events():
-    from deduction import deduce, generate
+    from deduction import deduce, generate, ordered_trajectory
 
     demos = pouring_demonstrations(np.random.default_rng(0), 3)
     method = DeductionMethod()
@@ -33,7 +33,11 @@ def test_the_deduction_adapter_returns_the_deductions_trajectory_and_events():
     generation = method.generate(model, human.objects, human.poses[0], human.poses[-1])
     expected = generate(deduce(demos), dict(human.objects), human.poses[0], human.poses[-1])
     np.testing.assert_allclose(generation.poses, expected)
-    assert generation.delicate == tuple((s.start, s.end) for s in model.segments)
+    done = ordered_trajectory(model, dict(human.objects), human.poses[0], human.poses[-1])
+    assert generation.delicate == tuple((s.start, s.end) for s in done.segments)
+    faithful = DeductionMethod(joins="faithful").generate(model, human.objects, human.poses[0],
+                                                          human.poses[-1])
+    assert faithful.delicate == tuple((s.start, s.end) for s in model.segments)
     assert [e[2] for e in generation.events] == [e.obj for e in model.events]
     assert generation.source == model.validating_index
 

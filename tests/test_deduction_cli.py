@@ -124,6 +124,23 @@ def test_generate_round_trips_through_the_csv_loader(deduced, tmp_path, capsys):
     assert dict(written.objects) == objects
 
 
+def test_generate_joins_faithful_is_eq_3_3(deduced, tmp_path, capsys):
+    _, folder, _ = deduced
+    objects = {"B": (0.31, 0.12, 0.0, 0.0), "C": (0.44, -0.17, 0.01, 0.2),
+               "D": (0.36, 0.22, 0.0, 0.0), "E": (0.46, 0.02, 0.0, 0.0)}
+    new = _objects_csv(tmp_path / "new.csv", objects)
+    status, _, _ = _run(capsys, ["generate", str(folder / "r.json"), "--objects", str(new),
+                                 "--start", REST, "--end", REST, "--joins", "faithful",
+                                 "--out", str(tmp_path / "traj.csv")])
+    assert status == 0
+    result = load_deduction(folder / "r.json")
+    expected = generate(result, objects, parse_pose(REST, "start"), parse_pose(REST, "end"),
+                        joins="faithful")
+    written = load_demonstration_csv(tmp_path / "traj.csv")
+    assert written.poses.shape == (result.validating.length, 7)
+    np.testing.assert_allclose(written.poses, expected, atol=1e-12)
+
+
 def test_generate_to_npz_carries_metadata(deduced, tmp_path, capsys):
     _, folder, _ = deduced
     new = _objects_csv(tmp_path / "new.csv", {n: (0.3 + 0.04 * k, 0.05 * k, 0.0, 0.0)

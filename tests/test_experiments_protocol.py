@@ -34,7 +34,8 @@ def test_evaluate_split_finds_the_pours_and_measures_the_tests():
     assert len(split.intentions) == 3 and split.validating in (0, 1, 2)
     # the error is the one of an independent deduction, generation and DTW
     result = deduce([demos[i] for i in (0, 1, 2)])
-    generated = generate(result, dict(demos[3].objects), demos[3].poses[0], demos[3].poses[-1])
+    generated = generate(result, dict(demos[3].objects), demos[3].poses[0], demos[3].poses[-1],
+                         joins="faithful")  # the chapter-4 reproductions' form
     assert split.errors[0] == pytest.approx(dtw_position_error(generated, demos[3].poses))
     np.testing.assert_allclose(split.example, generated)
     assert split.mean_error == pytest.approx(np.mean(split.errors))

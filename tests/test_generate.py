@@ -23,14 +23,15 @@ def test_equals_the_reference_generation(deduced):
     start, end = demos[0].poses[0], demos[1].poses[-1]
     prepared = ref.prepare(demos, 0.3, True)
     expected = ref.generate(prepared, result.validating_index, result.segments, objects, start, end)
-    np.testing.assert_allclose(generate(result, objects, start, end), expected, atol=1e-12)
+    np.testing.assert_allclose(generate(result, objects, start, end, joins="faithful"), expected,
+                               atol=1e-12)
 
 
 def test_pieces_move_with_their_objects_and_ends_rest(deduced):
     demos, result = deduced
     objects = new_table(np.random.default_rng(2), "BCDE")
     start, end = demos[2].poses[0], demos[2].poses[-1]
-    trajectory = generate(result, objects, start, end)
+    trajectory = generate(result, objects, start, end, joins="faithful")
     assert trajectory.shape == (result.validating.length, 7)
     np.testing.assert_allclose(np.linalg.norm(trajectory[:, 3:], axis=1), 1.0, atol=1e-12)
     np.testing.assert_allclose(trajectory[-1], end, atol=1e-12)
@@ -48,7 +49,8 @@ def test_pieces_move_with_their_objects_and_ends_rest(deduced):
 def test_same_environment_reproduces_the_validating_pieces(deduced):
     _, result = deduced
     validating = result.validating
-    trajectory = generate(result, validating.objects, validating.poses[0], validating.poses[-1])
+    trajectory = generate(result, validating.objects, validating.poses[0], validating.poses[-1],
+                          joins="faithful")
     for segment in result.segments:
         np.testing.assert_allclose(
             trajectory[segment.start : segment.end + 1],

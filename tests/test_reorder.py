@@ -33,15 +33,15 @@ def test_order_none_is_todays_generation_byte_for_byte(four_cups):
     demos, result = four_cups
     objects = new_table(np.random.default_rng(4), "BCDE")
     start, end = demos[1].poses[0], demos[1].poses[-1]
-    today = generate(result, objects, start, end)
+    today = generate(result, objects, start, end, joins="faithful")
     prepared = ref.prepare(demos, 0.3, True)
     expected = ref.generate(prepared, result.validating_index, result.segments, objects, start, end)
     np.testing.assert_allclose(today, expected, atol=1e-12)
     identity = list(range(len(result.events)))
-    for other in (generate(result, objects, start, end, order=identity),
-                  ordered_trajectory(result, objects, start, end).poses,
+    for other in (generate(result, objects, start, end, order=identity, joins="faithful"),
+                  ordered_trajectory(result, objects, start, end, joins="faithful").poses,
                   ordered_trajectory(result, objects, start, end, identity,
-                                     motions="by-position").poses):
+                                     motions="by-position", joins="faithful").poses):
         assert other.tobytes() == today.tobytes()
 
 
@@ -52,7 +52,8 @@ def test_a_reversed_order_pours_in_that_order_each_motion_moved_with_its_object(
     actions = [a for a in _actions(result) if result.events[a[0]].obj in "BCDE"]
     assert len({result.events[a[0]].obj for a in actions}) == 4
     order = [e for action in reversed(_actions(result)) for e in action]
-    done = ordered_trajectory(result, objects, start, end, order, strict=False)
+    done = ordered_trajectory(result, objects, start, end, order, strict=False,
+                              joins="faithful")
     assert done.order == tuple(order)
     firsts = {}
     for segment in done.segments:
@@ -80,7 +81,8 @@ def test_a_replanned_move_takes_its_length_at_v_stars_mean_move_speed(four_cups)
     objects = dict(result.validating.objects)
     start, end = demos[0].poses[0], demos[0].poses[-1]
     order = [e for action in reversed(_actions(result)) for e in action]
-    done = ordered_trajectory(result, objects, start, end, order, strict=False)
+    done = ordered_trajectory(result, objects, start, end, order, strict=False,
+                              joins="faithful")
     speed = move_speed(result)
     assert 0.01 < speed < 2.0  # m/s, a person's arm
     first = done.segments[0]  # the start to the first (re-planned unless V*'s first)
