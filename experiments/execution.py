@@ -34,6 +34,7 @@ def execute_generated(
     events: Sequence[tuple[int, int, str]] | None = None,
     profile: str | Profile | None = None,
     progress: bool = False,
+    retiming: str = "toppra",
 ) -> dict[str, Any]:
     """Run ``trajectory`` on the robot with ``sim.task.replay.execute_and_score`` and score it.
 
@@ -41,7 +42,8 @@ def execute_generated(
     success); a trajectory the robot cannot follow at all (out of reach, no IK solution) is a
     failure whose reason is the error's message, not an exception. ``delicate`` (the
     deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``);
-    ``events`` caption the video (``sim.task.captions``). A video that cannot be made costs
+    ``events`` caption the video (``sim.task.captions``); ``retiming`` times the commands
+    (``sim.task.replay.commanded_joints``: TOPP-RA, or the former uniform slow-down). A video that cannot be made costs
     only the video (a warning, ``sim.task.recording``), never the run.
 
     ``trajectory`` is in the tracker's frame, as the people of ``profile`` were recorded
@@ -60,7 +62,7 @@ def execute_generated(
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
                                     video=video, delicate=delicate, events=events,
-                                    progress=progress)
+                                    progress=progress, retiming=retiming)
     except (ValueError, RuntimeError) as error:
         return {"task": task, "success": False, "reason": f"not executable: {error}"}
     record = outcome.as_dict()

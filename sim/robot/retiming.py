@@ -11,10 +11,14 @@ and the original time ``s`` are one cubic spline in ``s``, and TOPP-RA finds the
 - the tool position's acceleration, at most :data:`CARRY_ACCELERATION` per axis (a bound for
   the carried contents; applied along the whole path, which also covers every carry);
 - ``ds/dt <= 1``: never faster than the trajectory's own timing, so a pour or a stir keeps
-  the time it took where the arm can follow it (the granules need that time to flow).
+  the time it took where the arm can follow it; and, with ``slow_tilt``, ``ds/dt <= 1 /
+  slow_pace`` wherever the tool is tipped further than ``slow_tilt`` (a pour: the simulated
+  granules need more time to flow out and land than the people's own pace gives them, see
+  :data:`POUR_PACE`).
 
 The commands are the spline sampled at ``command_rate`` along ``s(t)``, velocities included;
-the trajectory starts and ends at rest.
+the trajectory starts and ends at rest. A trajectory whose own timing already keeps every
+bound is commanded at that timing (``s = t``), unchanged.
 """
 
 from __future__ import annotations
@@ -32,9 +36,35 @@ MAX_JOINT_ACCELERATION = MAX_JOINT_SPEED / RAMP_TIME  # rad/s^2: 10.5 10.5 12.6 
 MAX_JOINT_ACCELERATION.flags.writeable = False
 CARRY_ACCELERATION = 10.0  # m/s^2 per axis of the tool position (assumption: about the 99th
 # percentile of the tidy people's tool accelerations, 10-22 m/s^2, who spill nothing)
+POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
+# (granules leave it from about 99 deg, DESIGN.md third wave; the margin covers the approach)
+POUR_PACE = 3.0  # a pour runs at most 1/3 of the person's pace: the people's pours delivered
+# under the former uniform slow-down (2.8-4x, 86 of 90 lab runs) and at their own pace they do
+# not (tidy pour-2-same: B got 11 of 150 in a 0.2 s hold at 100 deg, C's stream swept past
+# C and 48 spilled; docs/robot.md)
 SPEED_MARGIN = 1.1  # commanded joint speeds end 10 % below Table 4.2 (servo lag)
 _UNBOUNDED = 1e6  # a bound that never binds (units of the channel)
 _GRID_PER_SAMPLE = 2  # TOPP-RA grid points per sample of the tool trajectory
+
+
+def _paced_samples(quaternions: np.ndarray, slow_tilt: float | None) -> np.ndarray:
+    """Per sample: tipped further than ``slow_tilt``, or next to such a sample."""
+    if slow_tilt is None:
+        return np.zeros(len(quaternions), dtype=bool)
+    x, y = quaternions[:, 1], quaternions[:, 2]
+    tilted = np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)) > slow_tilt
+    near = tilted.copy()
+    near[1:] |= tilted[:-1]
+    near[:-1] |= tilted[1:]
+    return near
+
+
+def _fits_as_it_is(path: object, grid: np.ndarray, speed: np.ndarray,
+                   acceleration: np.ndarray) -> bool:
+    """Whether the spline at its own timing (``s = t``) keeps every channel within its speed
+    and acceleration bounds at the grid points."""
+    return bool(np.all(np.abs(path(grid, 1)) <= speed * (1.0 + 1e-9))  # s' = 1 up to rounding
+                and np.all(np.abs(path(grid, 2)) <= acceleration))
 
 
 class RetimingError(ValueError):
@@ -50,6 +80,8 @@ def retime(
     speed_margin: float = SPEED_MARGIN,
     joint_acceleration: np.ndarray = MAX_JOINT_ACCELERATION,
     carry_acceleration: float = CARRY_ACCELERATION,
+    slow_tilt: float | None = None,
+    slow_pace: float = POUR_PACE,
 ) -> JointTrajectory:
     """Joint commands at ``command_rate`` that move the held tool along ``tool_poses`` as fast
     as the bounds allow and never faster than ``rate`` (module docstring).
@@ -72,6 +104,11 @@ def retime(
         Joint acceleration bounds, rad/s^2.
     carry_acceleration : float
         Bound on each component of the tool position's acceleration, m/s^2.
+    slow_tilt : float, optional
+        Tilt (rad, the tool's +z from world +z) beyond which the path runs at most
+        ``1 / slow_pace`` of its own pace (within a sample of such a pose); None: nowhere.
+    slow_pace : float
+        The slow-down there, >= 1.
 
     Returns
     -------
@@ -92,9 +129,9 @@ def retime(
     poses = np.asarray(tool_poses, dtype=np.float64)
     if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
         raise ValueError(f"tool poses must have shape (L, 7), L >= 2; got {poses.shape}")
-    if not (rate > 0.0 and command_rate > 0.0 and speed_margin >= 1.0):
-        raise ValueError(f"rates must be positive and speed_margin >= 1; got {rate}, "
-                         f"{command_rate}, {speed_margin}")
+    if not (rate > 0.0 and command_rate > 0.0 and speed_margin >= 1.0 and slow_pace >= 1.0):
+        raise ValueError(f"rates must be positive, speed_margin and slow_pace >= 1; got {rate}, "
+                         f"{command_rate}, {speed_margin}, {slow_pace}")
     q = solve_joint_path(tool_to_flange(poses, tool_in_flange), seed)
     s = np.arange(len(poses)) / rate
     channels = np.hstack([q, poses[:, :3], s[:, None]])  # joints, tool position, own time
@@ -102,10 +139,23 @@ def retime(
     speed = np.concatenate([MAX_JOINT_SPEED / speed_margin, np.full(3, _UNBOUNDED), [1.0]])
     acceleration = np.concatenate([np.asarray(joint_acceleration, dtype=np.float64),
                                    np.full(3, float(carry_acceleration)), [_UNBOUNDED]])
-    constraints = [toppra.constraint.JointVelocityConstraint(np.stack([-speed, speed], 1)),
-                   toppra.constraint.JointAccelerationConstraint(
-                       np.stack([-acceleration, acceleration], 1))]
+    limits = np.stack([-speed, speed], 1)
     grid = np.linspace(0.0, s[-1], _GRID_PER_SAMPLE * (len(poses) - 1) + 1)
+    paced = _paced_samples(poses[:, 3:], slow_tilt) & (slow_pace > 1.0)
+    if not paced.any() and _fits_as_it_is(path, grid, speed, acceleration):  # as it is
+        count = int(np.floor(s[-1] * command_rate + 1e-9)) + 1
+        times = np.arange(count) / command_rate
+        return JointTrajectory(times=times, q=path(times)[:, :6], qd=path(times, 1)[:, :6])
+    slowed = limits.copy()
+    slowed[-1] /= slow_pace
+
+    def bounds(at: float) -> np.ndarray:
+        return slowed if paced[min(int(round(at * rate)), len(paced) - 1)] else limits
+
+    velocity = (toppra.constraint.JointVelocityConstraintVarying(bounds) if paced.any()
+                else toppra.constraint.JointVelocityConstraint(limits))
+    constraints = [velocity, toppra.constraint.JointAccelerationConstraint(
+        np.stack([-acceleration, acceleration], 1))]
     instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=grid,
                                        parametrizer="ParametrizeConstAccel")
     timed = instance.compute_trajectory(0.0, 0.0)

@@ -19,7 +19,7 @@ from sim.robot import grasps
 from sim.robot.execution import execute, set_configuration
 from sim.robot.joint_trajectory import JointTrajectory
 from sim.robot.resampling import COMMAND_RATE, resample_poses
-from sim.robot.retiming import retime
+from sim.robot.retiming import POUR_TILT, retime
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 from sim.robot.trajectory import stretch_to_speed_limits, tool_to_joint_trajectory
 from sim.task import recording, scoring
@@ -64,12 +64,14 @@ RETIMINGS = ("toppra", "uniform")
 
 def commanded_joints(poses: np.ndarray, rate: float, tool_in_flange: object,
                      seed: np.ndarray = HOME, slow_to_limits: bool = True,
-                     retiming: str = "toppra") -> tuple[JointTrajectory, float]:
+                     retiming: str = "toppra", slow_tilt: float | None = None
+                     ) -> tuple[JointTrajectory, float]:
     """The RV-2A commands that move the held tool along ``poses`` (L, 7) at ``rate`` Hz.
 
     With ``slow_to_limits``: ``retiming="toppra"`` (default) time-parameterises the path with
     TOPP-RA under Table 4.2's joint speeds, the joint accelerations and the tool's acceleration
-    bound, never faster than ``rate`` (``sim.robot.retiming``); ``"uniform"`` (the former way)
+    bound, never faster than ``rate`` and, where the tool is tipped past ``slow_tilt`` (rad),
+    at most 1/POUR_PACE of it (``sim.robot.retiming``); ``"uniform"`` (the former way)
     slows the whole trajectory down uniformly (at most MAX_SLOWDOWN times,
     :func:`speed_limit_scale`). Either way, what is still too fast for Table 4.2 is then slowed
     down locally (``sim.robot.trajectory.stretch_to_speed_limits``), to 1/_SPEED_MARGIN of the
@@ -79,7 +81,7 @@ def commanded_joints(poses: np.ndarray, rate: float, tool_in_flange: object,
     if retiming not in RETIMINGS:
         raise ValueError(f"retiming must be one of {RETIMINGS}; got {retiming!r}")
     if slow_to_limits and retiming == "toppra":
-        joints = retime(poses, rate, tool_in_flange, seed)
+        joints = retime(poses, rate, tool_in_flange, seed, slow_tilt=slow_tilt)
         joints = stretch_to_speed_limits(joints, MAX_JOINT_SPEED / _SPEED_MARGIN)
         return joints, joints.duration / ((len(poses) - 1) / rate)
     joints = tool_to_joint_trajectory(poses, rate, tool_in_flange, seed)
@@ -159,7 +161,7 @@ def execute_and_score(
         trajectory's is reported as ``execution["time_scale"]``.
     retiming : str
         ``"toppra"`` (default: TOPP-RA under joint speeds and accelerations and the tool's
-        acceleration, never faster than ``rate``) or ``"uniform"`` (the former uniform
+        acceleration, never faster than ``rate``, pours at most 1/POUR_PACE of it) or ``"uniform"`` (the former uniform
         slow-down, at most MAX_SLOWDOWN times).
     progress : bool
         Show a progress bar.
@@ -210,8 +212,9 @@ def execute_and_score(
 
     execution: dict[str, Any]
     if robot:
-        commanded, time_scale = commanded_joints(poses, rate, scene.tool.tool_in_flange, HOME,
-                                                 slow_to_limits, retiming)
+        commanded, time_scale = commanded_joints(
+            poses, rate, scene.tool.tool_in_flange, HOME, slow_to_limits, retiming,
+            POUR_TILT if task == "pouring" else None)
         caption(time_scale)
         joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
         set_configuration(model, data, joints.q[0])

@@ -96,7 +96,7 @@ def main() -> None:
                         help="replace a numeric field of the profile, e.g. distortion=0")
     parser.add_argument("--training", type=int, default=8)
     parser.add_argument("--environments", type=int, default=3)
-    parser.add_argument("--joins", nargs="+", default=["own"])
+    parser.add_argument("--joins", nargs="*", default=["own"])
     parser.add_argument("--order", choices=("vstar", "random", "planned"), default="vstar")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()

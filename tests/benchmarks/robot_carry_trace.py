@@ -1,0 +1,109 @@
+"""Where a generated pour loses its granules: a trace of one execution on the robot.
+
+Deduces one pouring setting, generates for one new environment (``--environment``), executes
+it (or the person's own with ``--person``) and prints every ``--every`` seconds the simulated
+time, vessel A's tilt and height, the tool's speed and acceleration, and the granules in A,
+in the vessels and spilled so far; then the moments the spill grew. Pouring only.
+
+    PYTHONPATH=$PWD .venv/bin/python tests/benchmarks/robot_carry_trace.py pour-2-same \
+        --profile lab --set distortion=0 --environment 2 --joins own
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from deduction import deduce, ordered_trajectory
+from experiments.demos import setting_demos, setting_seed
+from experiments.execution import execute_generated, intended_targets
+from experiments.tasks import derived_seed
+from sim.poses import tilt_angle
+from sim.task import scoring
+from sim.world import props
+from robot_generated import _profile  # this folder is on the path when run as a script
+
+
+class _Tracer:
+    """A monitor that also records A's state and the granules' every ``every`` seconds."""
+
+    def __init__(self, monitor, every: float) -> None:
+        self.monitor, self.every, self.rows, self._next = monitor, every, [], 0.0
+        self.last = None
+
+    def observe(self, data) -> None:
+        self.monitor.observe(data)
+        if data.time < self._next:
+            return
+        self._next = data.time + self.every
+        scene, v = self.monitor.scene, props.VESSEL
+        total = scene.granule_bodies.size
+        in_a = int(scoring.granules_in(scene, data, scene.tool_body, v.outer_radius,
+                                       v.height).sum())
+        received = sum(self.monitor._received(data).values())
+        position = data.xpos[scene.tool_body].copy()
+        tilt = float(np.degrees(tilt_angle(data.xquat[scene.tool_body].copy())))
+        self.rows.append((float(data.time), tilt, position, in_a, received,
+                          total - in_a - received))
+
+    def outcome(self, data):
+        return self.monitor.outcome(data)
+
+    def __getattr__(self, name):
+        return getattr(self.monitor, name)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("setting")
+    parser.add_argument("--profile", default="tidy")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    parser.add_argument("--training", type=int, default=8)
+    parser.add_argument("--environment", type=int, default=0)
+    parser.add_argument("--joins", default="own")
+    parser.add_argument("--person", action="store_true")
+    parser.add_argument("--retiming", choices=("toppra", "uniform"), default="toppra")
+    parser.add_argument("--every", type=float, default=0.1)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    profile = _profile(args.profile, args.set)
+    train = setting_demos(args.setting, args.training, setting_seed(args.seed, args.setting),
+                          profile)
+    result = deduce(list(train))
+    humans = setting_demos(args.setting, args.environment + 1,
+                           derived_seed(args.seed, "new environments", args.setting), profile)
+    human = humans[args.environment]
+    targets = intended_targets("pouring", human)
+    tracers: list[_Tracer] = []
+    original = scoring.make_monitor
+
+    def traced(scene, wanted):
+        tracers.append(_Tracer(original(scene, wanted), args.every))
+        return tracers[-1]
+
+    scoring.make_monitor = traced
+    if args.person:
+        poses, delicate = np.asarray(human.poses), None
+    else:
+        done = ordered_trajectory(result, dict(human.objects), human.poses[0], human.poses[-1],
+                                  None, True, "by-position", args.joins)
+        poses, delicate = done.poses, [(s.start, s.end) for s in done.segments]
+        print("segments", [(s.obj, s.start, s.end) for s in done.segments])
+    record = execute_generated("pouring", dict(human.objects), poses, human.rate, targets,
+                               np.random.default_rng(args.seed), profile=profile,
+                               delicate=delicate, retiming=args.retiming)
+    print(record.get("execution", {}).get("duration_s"), "s executed")
+    print("outcome:", "OK" if record["success"] else "FAIL", record["reason"])
+    rows = tracers[-1].rows
+    print("   t s   tilt   z m  speed m/s  in A  vessels  spilled")
+    for k, (t, tilt, position, in_a, received, spilled) in enumerate(rows):
+        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
+                 if k else 0.0)
+        grew = k and spilled > rows[k - 1][5]
+        print(f"{t:6.2f} {tilt:6.1f} {position[2]:5.3f} {speed:8.2f} {in_a:5d} {received:8d} "
+              f"{spilled:7d}{'  <- spill' if grew else ''}")
+
+
+if __name__ == "__main__":
+    main()
