@@ -18,7 +18,10 @@ def test_tasks_carry_the_jam_training_size():
     assert len(tasks) == 9
     assert tasks["jam"].params["training"] == 10 and tasks["pour-2-same"].params["training"] == 8
     assert tasks["coffee-1"].params["demo_seed"] != tasks["coffee-2"].params["demo_seed"]
-    assert tasks["jam"].params["spec_moves"] and tasks["jam"].params["baseline"]
+    assert tasks["jam"].params["baseline"] and tasks["jam"].params["environments"] == 20
+    # the robot's joins, and the cubic ones beside; eq. 3.3's unlifted form only on request
+    assert tasks["jam"].params["joins"] == "own" and tasks["jam"].params["other_joins"] == "cubic"
+    assert not tasks["jam"].params["spec_moves"]
 
 
 def test_reduce_rates_against_the_target_and_says_why():

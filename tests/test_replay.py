@@ -164,3 +164,9 @@ def test_replay_video_is_640x480_captioned_and_refuses_smaller(
     status, _, err = _run(capsys, "replay", str(jam_file), "--demo", "0", "--video",
                           str(out), "--video-size", "320x240")
     assert status == 2 and "at least 640x480" in err
+
+
+def test_commanded_joints_refuses_an_unknown_retiming() -> None:
+    with pytest.raises(ValueError, match="retiming must be one of"):
+        replay.commanded_joints(np.zeros((3, 7)), 30.0, np.array([0, 0, 0, 1.0, 0, 0, 0]),
+                                retiming="faster")

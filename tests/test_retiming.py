@@ -65,3 +65,16 @@ def test_bad_input_is_refused() -> None:
     poses, _ = _tool_poses(1.0)
     with pytest.raises(ValueError, match="speed_margin"):
         retime(poses, 30.0, _GRASP, speed_margin=0.5)
+
+
+def test_where_the_tool_is_tipped_past_slow_tilt_the_path_runs_at_a_third_of_its_pace() -> None:
+    poses, path = _tool_poses(2.0)
+    x, y = poses[:, 4], poses[:, 5]
+    tilts = np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0))
+    own = retime(poses, 30.0, _GRASP, seed=path[0], slow_tilt=tilts.max() + 0.01)
+    assert own.duration == pytest.approx(2.0, rel=1e-6)  # never tipped that far: as it is
+    paced = retime(poses, 30.0, _GRASP, seed=path[0], slow_tilt=tilts.min() - 0.01,
+                   slow_pace=3.0)
+    assert paced.duration == pytest.approx(6.0, rel=0.03)
+    with pytest.raises(ValueError, match="slow_pace"):
+        retime(poses, 30.0, _GRASP, slow_pace=0.5)
