@@ -63,8 +63,12 @@ def main() -> None:
     parser.add_argument("--environment", type=int, default=0)
     parser.add_argument("--joins", default="own")
     parser.add_argument("--person", action="store_true")
+    parser.add_argument("--order-index", type=int, default=0,
+                        help="the K-th allowed order of V*'s events (0: V*'s own)")
     parser.add_argument("--retiming", choices=("toppra", "uniform"), default="toppra")
     parser.add_argument("--every", type=float, default=0.1)
+    parser.add_argument("--pour-pace", type=float, default=None,
+                        help="instead of sim.robot.retiming.POUR_PACE")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     profile = _profile(args.profile, args.set)
@@ -83,11 +87,20 @@ def main() -> None:
         return tracers[-1]
 
     scoring.make_monitor = traced
+    if args.pour_pace is not None:
+        import functools
+
+        from sim.robot import retiming
+        from sim.task import replay
+
+        replay.retime = functools.partial(retiming.retime, slow_pace=args.pour_pace)
     if args.person:
         poses, delicate = np.asarray(human.poses), None
     else:
+        order = list(result.precedence.allowed_orders())[args.order_index]
         done = ordered_trajectory(result, dict(human.objects), human.poses[0], human.poses[-1],
-                                  None, True, "by-position", args.joins)
+                                  order, True, "by-position", args.joins)
+        print("order", order, "of events", [(e.obj, e.start, e.end) for e in result.events])
         poses, delicate = done.poses, [(s.start, s.end) for s in done.segments]
         print("segments", [(s.obj, s.start, s.end) for s in done.segments])
     record = execute_generated("pouring", dict(human.objects), poses, human.rate, targets,

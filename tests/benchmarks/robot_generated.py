@@ -23,7 +23,7 @@ import numpy as np
 from deduction import deduce, ordered_trajectory, plan_order
 from experiments.demos import setting_demos, setting_seed, task_of
 from experiments.execution import execute_generated, intended_targets
-from experiments.orders import random_other_order
+from experiments.orders import amounts, random_other_order, relative_amounts
 from experiments.robot_success import largest_step
 from experiments.tasks import derived_seed
 from sim.demonstrators.profiles import Profile, profile_of
@@ -36,6 +36,10 @@ def _profile(name: str, changes: list[str]) -> Profile:
         field, _, value = change.partition("=")
         replaced[field] = type(getattr(base, field))(float(value))
     return dataclasses.replace(base, **replaced) if replaced else base
+
+
+def _short(values: dict[str, float]) -> str:
+    return ", ".join(f"{k} {v:.3g}" for k, v in sorted(values.items()) if v)
 
 
 def _order(kind: str, result, human, rng: np.random.Generator) -> tuple[int, ...] | None:
@@ -81,9 +85,14 @@ def run_setting(setting: str, profile: Profile, training: int, environments: int
             duration = float(record.get("execution", {}).get("duration_s", np.nan))
             step = largest_step(done.poses)
             tally[join].append((bool(record["success"]), step, duration / own_time))
+            share = relative_amounts(task, record, person, targets) if "reason" in person \
+                else None
             print(f"  env {number} {join:8s} {'OK ' if record['success'] else 'FAIL'} step "
-                  f"{step:.3f} m, {duration:.1f} s = {duration / own_time:.2f}x the person's "
-                  f"{record['reason']}", flush=True)
+                  f"{step:.3f} m, {duration:.1f} s = {duration / own_time:.2f}x the person's; "
+                  f"amounts {_short(amounts(task, record))} (person's "
+                  f"{_short(amounts(task, person))}; least share of the person's "
+                  f"{'n/a' if share is None else f'{share:.2f}'}) {record['reason']}",
+                  flush=True)
         print(f"  ({time.perf_counter() - began:.0f} s)", flush=True)
     return tally
 
