@@ -43,8 +43,9 @@ def execute_generated(
     failure whose reason is the error's message, not an exception. ``delicate`` (the
     deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``);
     ``events`` caption the video (``sim.task.captions``); ``retiming`` times the commands
-    (``sim.task.replay.commanded_joints``: TOPP-RA, or the former uniform slow-down). A video that cannot be made costs
-    only the video (a warning, ``sim.task.recording``), never the run.
+    (``sim.task.replay.commanded_joints``: TOPP-RA, or the former uniform slow-down). A
+    video that cannot be made costs only the video (a warning, ``sim.task.recording``),
+    never the run.
 
     ``trajectory`` is in the tracker's frame, as the people of ``profile`` were recorded
     (None: ``experiments.demos.DEFAULT_PROFILE``) and as everything learned from them is: the

@@ -38,10 +38,11 @@ CARRY_ACCELERATION = 10.0  # m/s^2 per axis of the tool position (assumption: ab
 # percentile of the tidy people's tool accelerations, 10-22 m/s^2, who spill nothing)
 POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
 # (granules leave it from about 99 deg, DESIGN.md third wave; the margin covers the approach)
-POUR_PACE = 3.0  # a pour runs at most 1/3 of the person's pace: the people's pours delivered
-# under the former uniform slow-down (2.8-4x, 86 of 90 lab runs) and at their own pace they do
+POUR_PACE = 4.5  # a pour runs at most 1/4.5 of the person's pace: the people's pours delivered
+# under the former uniform slow-down (2.8-4x, 86 of 90 lab runs); at their own pace they do
 # not (tidy pour-2-same: B got 11 of 150 in a 0.2 s hold at 100 deg, C's stream swept past
-# C and 48 spilled; docs/robot.md)
+# C and 48 spilled), at 1/3 a lab V*'s emptying pour to 127 deg spilled 10-11 (limit 7),
+# at 1/4.5 none of that (docs/robot.md)
 SPEED_MARGIN = 1.1  # commanded joint speeds end 10 % below Table 4.2 (servo lag)
 _UNBOUNDED = 1e6  # a bound that never binds (units of the channel)
 _GRID_PER_SAMPLE = 2  # TOPP-RA grid points per sample of the tool trajectory
