@@ -34,8 +34,10 @@ RAMP_TIME = 0.25  # s to reach a joint's Table 4.2 speed from rest: Table 4.2 gi
 # acceleration; a 0.2-0.3 s ramp is the estimate of DESIGN.md (third wave); 0.25 s gives
 MAX_JOINT_ACCELERATION = MAX_JOINT_SPEED / RAMP_TIME  # rad/s^2: 10.5 10.5 12.6 16.8 12.6 23.0
 MAX_JOINT_ACCELERATION.flags.writeable = False
-CARRY_ACCELERATION = 10.0  # m/s^2 per axis of the tool position (assumption: about the 99th
-# percentile of the tidy people's tool accelerations, 10-22 m/s^2, who spill nothing)
+CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity, so a carried
+# load never weighs less than half (a vertical stop of more than g throws granules out of A:
+# 57 left it at 2 deg tilt when a lift-off stopped at 10 m/s^2, docs/robot.md) and the load's
+# apparent vertical tilts at most atan(0.5) = 27 deg sideways
 POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
 # (granules leave it from about 99 deg, DESIGN.md third wave; the margin covers the approach)
 POUR_PACE = 4.5  # a pour runs at most 1/4.5 of the person's pace: the people's pours delivered
