@@ -6,7 +6,8 @@ the person's own trajectory and the generated one with every ``--joins`` (lifted
 props, ``sim.world.clearance``; timed by TOPP-RA, ``sim.robot.retiming``) and print, per
 environment and in total: success, the scorer's reason, the largest one-sample tool step of
 the generated trajectory and of the person's, and the execution time over the person's.
-``--order random`` / ``planned`` runs that order of V*'s events instead (``by-position``).
+``--order random`` / ``planned`` runs that order of V*'s events instead (``by-position``);
+``--joins faithful --retiming uniform`` is the pipeline before issue 27.
 
     PYTHONPATH=$PWD .venv/bin/python tests/benchmarks/robot_generated.py pour-2-same \
         --profile lab --set distortion=0 --environments 3 --joins own cubic
@@ -52,7 +53,8 @@ def _order(kind: str, result, human, rng: np.random.Generator) -> tuple[int, ...
 
 
 def run_setting(setting: str, profile: Profile, training: int, environments: int,
-                joins: list[str], order_kind: str, seed: int) -> dict[str, list]:
+                joins: list[str], order_kind: str, seed: int, retiming: str = "toppra"
+                ) -> dict[str, list]:
     task = task_of(setting)
     train = setting_demos(setting, training, setting_seed(seed, setting), profile)
     result = deduce(list(train))
@@ -66,7 +68,7 @@ def run_setting(setting: str, profile: Profile, training: int, environments: int
         targets = intended_targets(task, human)
         began = time.perf_counter()
         person = execute_generated(task, dict(human.objects), np.asarray(human.poses),
-                                   human.rate, targets, rng, profile=profile)
+                                   human.rate, targets, rng, profile=profile, retiming=retiming)
         own_time = float(person.get("execution", {}).get("duration_s", np.nan))
         tally["person"].append((bool(person["success"]), largest_step(human.poses), 1.0))
         print(f"  env {number} person {'OK ' if person['success'] else 'FAIL'} step "
@@ -80,7 +82,7 @@ def run_setting(setting: str, profile: Profile, training: int, environments: int
             done = ordered_trajectory(result, dict(human.objects), human.poses[0],
                                       human.poses[-1], order, True, "by-position", join)
             record = execute_generated(task, dict(human.objects), done.poses, human.rate,
-                                       targets, rng, profile=profile,
+                                       targets, rng, profile=profile, retiming=retiming,
                                        delicate=[(s.start, s.end) for s in done.segments])
             duration = float(record.get("execution", {}).get("duration_s", np.nan))
             step = largest_step(done.poses)
@@ -108,12 +110,14 @@ def main() -> None:
     parser.add_argument("--joins", nargs="*", default=["own"])
     parser.add_argument("--order", choices=("vstar", "random", "planned"), default="vstar")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--retiming", choices=("toppra", "uniform"), default="toppra",
+                        help="uniform: the former uniform slow-down (at most 4x)")
     args = parser.parse_args()
     profile = _profile(args.profile, args.set)
     for setting in args.settings:
         training = 10 if setting == "jam" else args.training
         tally = run_setting(setting, profile, training, args.environments, args.joins,
-                            args.order, args.seed)
+                            args.order, args.seed, args.retiming)
         for name, runs in tally.items():
             ok = sum(r[0] for r in runs)
             print(f"{setting} {name:8s}: {ok}/{len(runs)} succeed; largest step "
