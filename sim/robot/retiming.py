@@ -23,6 +23,8 @@ bound is commanded at that timing (``s = t``), unchanged.
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 
 from sim.robot.grasps import tool_to_flange
@@ -129,6 +131,8 @@ def retime(
     import toppra.algorithm
     import toppra.constraint
 
+    logging.getLogger("toppra").setLevel(logging.WARNING)  # its INFO lines would reach stdout
+
     poses = np.asarray(tool_poses, dtype=np.float64)
     if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
         raise ValueError(f"tool poses must have shape (L, 7), L >= 2; got {poses.shape}")
@@ -160,6 +164,7 @@ def retime(
     constraints = [velocity, toppra.constraint.JointAccelerationConstraint(
         np.stack([-acceleration, acceleration], 1))]
     instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=grid,
+                                       solver_wrapper="seidel",
                                        parametrizer="ParametrizeConstAccel")
     timed = instance.compute_trajectory(0.0, 0.0)
     if timed is None:

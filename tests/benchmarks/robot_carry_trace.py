@@ -109,12 +109,14 @@ def main() -> None:
     print(record.get("execution", {}).get("duration_s"), "s executed")
     print("outcome:", "OK" if record["success"] else "FAIL", record["reason"])
     rows = tracers[-1].rows
-    print("   t s   tilt   z m  speed m/s  in A  vessels  spilled")
+    print("objects", {k: [round(float(x), 3) for x in v[:2]] for k, v in human.objects.items()})
+    print("   t s   tilt   x m    y m    z m  speed m/s  in A  vessels  spilled")
     for k, (t, tilt, position, in_a, received, spilled) in enumerate(rows):
         speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
                  if k else 0.0)
         grew = k and spilled > rows[k - 1][5]
-        print(f"{t:6.2f} {tilt:6.1f} {position[2]:5.3f} {speed:8.2f} {in_a:5d} {received:8d} "
+        print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
+              f"{speed:8.2f} {in_a:5d} {received:8d} "
               f"{spilled:7d}{'  <- spill' if grew else ''}")
 
 
