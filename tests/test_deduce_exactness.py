@@ -201,7 +201,7 @@ def test_generate_equals_the_reference_generation(name: str) -> None:
         np.concatenate([rng.uniform(-0.3, 0.3, 3), q / np.linalg.norm(q)])
         for q in rng.normal(size=(2, 4))
     )
-    actual = generate(result, environment, start=start, end=end)
+    actual = generate(result, environment, start=start, end=end, joins="faithful")
     wanted = ref.generate(
         expected.prepared, result.validating_index, result.segments, environment, start, end
     )

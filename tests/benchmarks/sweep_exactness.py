@@ -112,7 +112,7 @@ def mismatches(seed: int) -> list[str]:
         found.append(f"{name}: events {result.events} are not the merge of {result.segments}")
     environment = factory.random_objects(rng, [n for n in prepared.object_names if n != BACKGROUND])
     rest = np.array([0.3, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0])
-    actual = generate(result, environment, start=rest, end=rest)
+    actual = generate(result, environment, start=rest, end=rest, joins="faithful")
     wanted = ref.generate(
         prepared, result.validating_index, result.segments, environment, rest, rest
     )
