@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.demonstration import Segment
+from deduction.demonstration import BACKGROUND, Segment
 from deduction.intention import Deduction
 from deduction.joins import DEFAULT_JOINS, JOINS, Placement, assemble
 from deduction.pieces import check_arguments, checked_pose, end_velocity, join, object_poses
@@ -88,7 +88,9 @@ def ordered_trajectory(
     keeps together) does ``V*``'s k-th action's motions, moved from that action's object to
     this one's: what carries the state of the task (pour k of n tilts further, as the people
     did) stays in its place in the sequence, for actions of one kind on like objects (the
-    vessels of pouring). ``V*``'s order gives the same trajectory either way.
+    vessels of pouring); an action that begins on the background keeps its own motions (no
+    object carries them elsewhere) and is not counted among them. ``V*``'s order gives the
+    same trajectory either way.
 
     ``joins`` (:mod:`deduction.joins`): ``"own"`` (default) and ``"cubic"`` join pieces on
     different objects by timed moves and fill a gap between pieces on one object with ``V*``'s
@@ -111,7 +113,8 @@ def ordered_trajectory(
                              "(strict=False overrides it)")
     members = [[seg for seg in result.segments if e.start <= seg.start and seg.end <= e.end]
                for e in events]
-    slots = _slots(order, precedence.together, motions)
+    slots = _slots(order, precedence.together, motions,
+                   {k for k, e in enumerate(events) if e.obj == BACKGROUND})
     identity = [((k,), (k,)) for k in range(len(events))]
     validating, poses = result.validating, np.asarray(result.validating.poses)
     targets = object_poses(objects, result.object_names, {e.obj for e in events})
@@ -155,10 +158,13 @@ def ordered_trajectory(
 Slot = tuple[tuple[int, ...], tuple[int, ...]]  # (events whose motions, events whose object)
 
 
-def _slots(order: tuple[int, ...], together: Sequence[tuple[int, int]], motions: str
-           ) -> list[Slot]:
+def _slots(order: tuple[int, ...], together: Sequence[tuple[int, int]], motions: str,
+           fixed: set[int] = frozenset()) -> list[Slot]:
     """The places of the trajectory: ``"own"`` one per event, ``"by-position"`` one per
-    action (events kept together), the k-th doing ``V*``'s k-th action's motions."""
+    action (events kept together), the k-th action on a movable object doing ``V*``'s k-th
+    such action's motions; an action that begins on the background (``fixed`` events: what
+    never moves, e.g. a lift off the table) keeps its own motions, as no object carries them
+    to another place."""
     if motions == "own":
         return [((e,), (e,)) for e in order]
     follower = dict(together)
@@ -176,7 +182,8 @@ def _slots(order: tuple[int, ...], together: Sequence[tuple[int, int]], motions:
     if sorted(done) != sorted(own):
         raise ValueError(f"order {list(order)} splits an action of V* (events kept together: "
                          f"{list(together)}); by-position motions need whole actions")
-    return list(zip(own, done, strict=True))
+    movable = iter([a for a in own if a[0] not in fixed])
+    return [(a, a) if a[0] in fixed else (next(movable), a) for a in done]
 
 
 def _as_validating(previous: Slot | None, following: Slot | None, count: int) -> bool:

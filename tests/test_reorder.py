@@ -120,3 +120,14 @@ def test_coffee_with_the_stir_first_is_refused():
         generate(result, dict(demos[0].objects), demos[0].poses[0], demos[0].poses[-1],
                  order=order)
     assert list(result.precedence.allowed_orders()) == [tuple(range(len(result.events)))]
+
+
+def test_by_position_pairs_the_actions_on_objects_and_leaves_background_ones_their_own():
+    from deduction.reorder import _slots
+
+    # events 0 (background lift), 1 (B), 2 (C); C first: C does V*'s first pour (event 1's
+    # motions), the lift stays the lift, B does V*'s second pour (event 2's)
+    assert _slots((2, 0, 1), (), "by-position", {0}) == [((1,), (2,)), ((0,), (0,)),
+                                                          ((2,), (1,))]
+    assert _slots((2, 0, 1), (), "by-position") == [((0,), (2,)), ((1,), (0,)), ((2,), (1,))]
+    assert _slots((2, 0, 1), (), "own", {0}) == [((2,), (2,)), ((0,), (0,)), ((1,), (1,))]
