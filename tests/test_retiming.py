@@ -91,7 +91,7 @@ def test_a_tipped_run_is_slowed_uniformly_to_its_fastest_joint_and_no_further() 
         retime(slow, 30.0, _GRASP, max_pace=0.5)
 
 
-def test_each_tipped_run_gets_the_pace_of_its_own_fastest_joint() -> None:
+def test_every_tipped_run_gets_the_pace_of_the_fastest_joint_in_any_of_them() -> None:
     import toppra
 
     from sim.robot.retiming import _run_paces
@@ -106,6 +106,6 @@ def test_each_tipped_run_gets_the_pace_of_its_own_fastest_joint() -> None:
     tilted[22:28] = True  # inside the 1 rad/s stretch: within it
     pace = _run_paces(tilted, path, s, speeds, 4.0)
     np.testing.assert_allclose(pace[2:8], 1.5, rtol=0.02)
-    np.testing.assert_allclose(pace[22:28], 1.0)
+    np.testing.assert_allclose(pace[22:28], pace[2])  # one pace for every pour
     np.testing.assert_allclose(pace[~tilted], 1.0)
     assert _run_paces(tilted, path, s, speeds / 10.0, 4.0)[3] == 4.0  # capped

@@ -11,10 +11,10 @@ and the original time ``s`` are one cubic spline in ``s``, and TOPP-RA finds the
 - the tool position's acceleration, at most :data:`CARRY_ACCELERATION` per axis (a bound for
   the carried contents; applied along the whole path, which also covers every carry);
 - ``ds/dt <= 1``: never faster than the trajectory's own timing, so a pour or a stir keeps
-  the time it took where the arm can follow it; and, with ``slow_tilt``, every run of samples
-  where the tool is tipped further than ``slow_tilt`` (a pour) runs uniformly at the pace its
-  fastest joint needs, ``ds/dt <= 1 / k`` with ``k`` that joint's speed over its limit (at most
-  :data:`MAX_POUR_PACE`): the pour keeps its shape in time, as under the former uniform
+  the time it took where the arm can follow it; and, with ``slow_tilt``, the samples where the
+  tool is tipped further than ``slow_tilt`` (the pours) run uniformly at one pace, ``ds/dt <=
+  1 / k`` with ``k`` the largest speed over its limit of any joint in any pour (at most
+  :data:`MAX_POUR_PACE`): the pours keep their shape in time, as under the former uniform
   slow-down the people's pours were calibrated with.
 
 The commands are the spline sampled at ``command_rate`` along ``s(t)``, velocities included;
@@ -41,12 +41,15 @@ CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity
 # load never weighs less than half (a vertical stop of more than g throws granules out of A:
 # 57 left it at 2 deg tilt when a lift-off stopped at 10 m/s^2, docs/robot.md) and the load's
 # apparent vertical tilts at most atan(0.5) = 27 deg sideways
-POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
-# (granules leave it from about 99 deg, DESIGN.md third wave; the margin covers the approach)
+POUR_TILT = np.radians(20.0)  # rad: vessel A tipped further than this is in a pour, from its
+# tilting up to its return (carried, A stays within a few degrees of upright; granules leave
+# it from about 99 deg, DESIGN.md third wave)
 MAX_POUR_PACE = 4.0  # the slowest a pour is run, times its own duration (the former ceiling)
-# A pour is retimed as a whole, uniformly: at the pace its fastest joint needs to keep Table
-# 4.2 (plus SPEED_MARGIN), at most MAX_POUR_PACE; not time-optimally, which would rush its
-# slow parts and change how the granules flow. Measured (docs/robot.md): at the person's own
+# The pours are retimed as wholes, uniformly, all at one pace: the one the fastest joint of
+# any pour needs to keep Table 4.2 (plus SPEED_MARGIN), at most MAX_POUR_PACE (the former
+# uniform slow-down, restricted to the pours); not time-optimally, which would rush their
+# slow parts and change how the granules flow. Each run timed on its own (tilt past 75 deg)
+# failed the tidy people's own pour-2-same (0/3, spilled 8-10). Measured (docs/robot.md): at the person's own
 # pace (time-optimal, ds/dt <= 1) the tidy person's pour-2-same env 0 gave B 11 of 150 in a
 # 0.2 s hold at 100 deg and swept C's stream past C (48 spilled); at a fixed 1/3 a lab V*'s
 # emptying pour spilled 10-11 (limit 7); at a fixed 1/4.5 the people's own 3- and 4-cup pours
@@ -71,14 +74,16 @@ def _paced_samples(quaternions: np.ndarray, slow_tilt: float | None) -> np.ndarr
 
 def _run_paces(tilted: np.ndarray, path: object, s: np.ndarray, speed: np.ndarray,
                max_pace: float) -> np.ndarray:
-    """Per sample, the uniform slow-down of its run of ``tilted`` samples (1 outside them):
-    its fastest joint's speed over ``speed`` at the trajectory's own timing, in [1, max_pace]."""
+    """Per sample, the uniform slow-down of the ``tilted`` samples (1 elsewhere): the fastest
+    joint's speed over ``speed`` in any run of them, at the trajectory's own timing, in
+    [1, max_pace]; one pace for every run."""
     pace = np.ones(len(tilted))
     edges = np.flatnonzero(np.diff(np.concatenate([[0], tilted.astype(int), [0]])))
+    ratio = 1.0
     for first, end in zip(edges[::2], edges[1::2], strict=True):
         at = np.linspace(s[first], s[end - 1], 4 * (end - first) + 1)
-        ratio = float(np.max(np.abs(path(at, 1)[:, :6]) / speed))
-        pace[first:end] = min(max(ratio, 1.0), max_pace)
+        ratio = max(ratio, float(np.max(np.abs(path(at, 1)[:, :6]) / speed)))
+    pace[tilted] = min(ratio, max_pace)
     return pace
 
 
