@@ -67,45 +67,14 @@ def test_bad_input_is_refused() -> None:
         retime(poses, 30.0, _GRASP, speed_margin=0.5)
 
 
-def test_a_tipped_run_is_slowed_uniformly_to_its_fastest_joint_and_no_further() -> None:
-    from sim.robot.rv2a import MAX_JOINT_SPEED
-    from sim.robot.retiming import SPEED_MARGIN
-
-    slow, slow_path = _tool_poses(2.0)
-    x, y = slow[:, 4], slow[:, 5]
-    lowest = float(np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)).min()) - 0.01
-    # every sample tipped, but the joints are within their speeds: nothing to slow
-    kept = retime(slow, 30.0, _GRASP, seed=slow_path[0], slow_tilt=lowest)
-    assert kept.duration == pytest.approx(2.0, rel=1e-6)
-    fast, fast_path = _tool_poses(0.3)
-    ratio = float(np.max(np.abs(np.diff(fast_path, axis=0)) * 30.0
-                         / (MAX_JOINT_SPEED / SPEED_MARGIN)))
-    assert 1.3 < ratio < 4.0
-    free = retime(fast, 30.0, _GRASP, seed=fast_path[0])
-    paced = retime(fast, 30.0, _GRASP, seed=fast_path[0], slow_tilt=lowest)
-    assert paced.duration >= 0.3 * ratio * 0.95  # at most 1/ratio of its pace throughout
-    assert paced.duration >= free.duration - 1e-9
-    unpaced = retime(fast, 30.0, _GRASP, seed=fast_path[0], slow_tilt=lowest, max_pace=1.0)
-    assert unpaced.duration == pytest.approx(free.duration, rel=1e-6)
-    with pytest.raises(ValueError, match="max_pace"):
-        retime(slow, 30.0, _GRASP, max_pace=0.5)
-
-
-def test_every_tipped_run_gets_the_pace_of_the_fastest_joint_in_any_of_them() -> None:
-    import toppra
-
-    from sim.robot.retiming import _run_paces
-
-    s = np.arange(31) / 30.0
-    speeds = np.array([2.0, 1.0, 1.0, 1.0, 1.0, 1.0])  # rad/s allowed
-    q = np.zeros((31, 6))
-    q[:, 0] = np.where(s < 0.5, 3.0 * s, 1.5 + 1.0 * (s - 0.5))  # 3 rad/s, then 1 rad/s
-    path = toppra.SplineInterpolator(s, q)
-    tilted = np.zeros(31, dtype=bool)
-    tilted[2:8] = True  # inside the 3 rad/s stretch: 1.5 times J1's allowed speed
-    tilted[22:28] = True  # inside the 1 rad/s stretch: within it
-    pace = _run_paces(tilted, path, s, speeds, 4.0)
-    np.testing.assert_allclose(pace[2:8], 1.5, rtol=0.02)
-    np.testing.assert_allclose(pace[22:28], pace[2])  # one pace for every pour
-    np.testing.assert_allclose(pace[~tilted], 1.0)
-    assert _run_paces(tilted, path, s, speeds / 10.0, 4.0)[3] == 4.0  # capped
+def test_where_the_tool_is_tipped_past_slow_tilt_the_path_runs_at_a_third_of_its_pace() -> None:
+    poses, path = _tool_poses(2.0)
+    x, y = poses[:, 4], poses[:, 5]
+    tilts = np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0))
+    own = retime(poses, 30.0, _GRASP, seed=path[0], slow_tilt=tilts.max() + 0.01)
+    assert own.duration == pytest.approx(2.0, rel=1e-6)  # never tipped that far: as it is
+    paced = retime(poses, 30.0, _GRASP, seed=path[0], slow_tilt=tilts.min() - 0.01,
+                   slow_pace=3.0)
+    assert paced.duration == pytest.approx(6.0, rel=0.03)
+    with pytest.raises(ValueError, match="slow_pace"):
+        retime(poses, 30.0, _GRASP, slow_pace=0.5)

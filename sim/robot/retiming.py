@@ -11,11 +11,10 @@ and the original time ``s`` are one cubic spline in ``s``, and TOPP-RA finds the
 - the tool position's acceleration, at most :data:`CARRY_ACCELERATION` per axis (a bound for
   the carried contents; applied along the whole path, which also covers every carry);
 - ``ds/dt <= 1``: never faster than the trajectory's own timing, so a pour or a stir keeps
-  the time it took where the arm can follow it; and, with ``slow_tilt``, the samples where the
-  tool is tipped further than ``slow_tilt`` (the pours) run uniformly at one pace, ``ds/dt <=
-  1 / k`` with ``k`` the largest speed over its limit of any joint in any pour (at most
-  :data:`MAX_POUR_PACE`): the pours keep their shape in time, as under the former uniform
-  slow-down the people's pours were calibrated with.
+  the time it took where the arm can follow it; and, with ``slow_tilt``, ``ds/dt <= 1 /
+  slow_pace`` wherever the tool is tipped further than ``slow_tilt`` (a pour: the simulated
+  granules need more time to flow out and land than the people's own pace gives them, see
+  :data:`POUR_PACE`).
 
 The commands are the spline sampled at ``command_rate`` along ``s(t)``, velocities included;
 the trajectory starts and ends at rest. A trajectory whose own timing already keeps every
@@ -41,20 +40,13 @@ CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity
 # load never weighs less than half (a vertical stop of more than g throws granules out of A:
 # 57 left it at 2 deg tilt when a lift-off stopped at 10 m/s^2, docs/robot.md) and the load's
 # apparent vertical tilts at most atan(0.5) = 27 deg sideways
-POUR_TILT = np.radians(20.0)  # rad: vessel A tipped further than this is in a pour, from its
-# tilting up to its return (carried, A stays within a few degrees of upright; granules leave
-# it from about 99 deg, DESIGN.md third wave)
-MAX_POUR_PACE = 4.0  # the slowest a pour is run, times its own duration (the former ceiling)
-# The pours are retimed as wholes, uniformly, all at one pace: the one the fastest joint of
-# any pour needs to keep Table 4.2 (plus SPEED_MARGIN), at most MAX_POUR_PACE (the former
-# uniform slow-down, restricted to the pours); not time-optimally, which would rush their
-# slow parts and change how the granules flow. Each run timed on its own (tilt past 75 deg)
-# failed the tidy people's own pour-2-same (0/3, spilled 8-10). Measured (docs/robot.md): at the person's own
-# pace (time-optimal, ds/dt <= 1) the tidy person's pour-2-same env 0 gave B 11 of 150 in a
-# 0.2 s hold at 100 deg and swept C's stream past C (48 spilled); at a fixed 1/3 a lab V*'s
-# emptying pour spilled 10-11 (limit 7); at a fixed 1/4.5 the people's own 3- and 4-cup pours
-# gave the first vessels too much (pour-3-same: B 123, C 6). The people were calibrated under
-# the former uniform slow-down, which is what this keeps for their pours.
+POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
+# (granules leave it from about 99 deg, DESIGN.md third wave; the margin covers the approach)
+POUR_PACE = 4.5  # a pour runs at most 1/4.5 of the person's pace (measured, docs/robot.md): at
+# their own pace the people's pours do not deliver (tidy pour-2-same: B got 11 of 150 in a
+# 0.2 s hold at 100 deg, C's stream swept past C, 48 spilled); at 1/3 a lab V*'s emptying pour
+# to 127 deg spilled 10-11 (limit 7); each pour retimed uniformly at its joints' own pace, or
+# all pours at the fastest one's, failed the tidy people's pour-2-same (0/3, spilled 8-20)
 SPEED_MARGIN = 1.1  # commanded joint speeds end 10 % below Table 4.2 (servo lag)
 _UNBOUNDED = 1e6  # a bound that never binds (units of the channel)
 _GRID_PER_SAMPLE = 2  # TOPP-RA grid points per sample of the tool trajectory
@@ -70,21 +62,6 @@ def _paced_samples(quaternions: np.ndarray, slow_tilt: float | None) -> np.ndarr
     near[1:] |= tilted[:-1]
     near[:-1] |= tilted[1:]
     return near
-
-
-def _run_paces(tilted: np.ndarray, path: object, s: np.ndarray, speed: np.ndarray,
-               max_pace: float) -> np.ndarray:
-    """Per sample, the uniform slow-down of the ``tilted`` samples (1 elsewhere): the fastest
-    joint's speed over ``speed`` in any run of them, at the trajectory's own timing, in
-    [1, max_pace]; one pace for every run."""
-    pace = np.ones(len(tilted))
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], tilted.astype(int), [0]])))
-    ratio = 1.0
-    for first, end in zip(edges[::2], edges[1::2], strict=True):
-        at = np.linspace(s[first], s[end - 1], 4 * (end - first) + 1)
-        ratio = max(ratio, float(np.max(np.abs(path(at, 1)[:, :6]) / speed)))
-    pace[tilted] = min(ratio, max_pace)
-    return pace
 
 
 def _fits_as_it_is(path: object, grid: np.ndarray, speed: np.ndarray,
@@ -109,7 +86,7 @@ def retime(
     joint_acceleration: np.ndarray = MAX_JOINT_ACCELERATION,
     carry_acceleration: float = CARRY_ACCELERATION,
     slow_tilt: float | None = None,
-    max_pace: float = MAX_POUR_PACE,
+    slow_pace: float = POUR_PACE,
 ) -> JointTrajectory:
     """Joint commands at ``command_rate`` that move the held tool along ``tool_poses`` as fast
     as the bounds allow and never faster than ``rate`` (module docstring).
@@ -133,10 +110,10 @@ def retime(
     carry_acceleration : float
         Bound on each component of the tool position's acceleration, m/s^2.
     slow_tilt : float, optional
-        Tilt (rad, the tool's +z from world +z) beyond which a run of samples (and a sample
-        either side) is retimed uniformly (module docstring); None: nowhere.
-    max_pace : float
-        The largest uniform slow-down of such a run, >= 1.
+        Tilt (rad, the tool's +z from world +z) beyond which the path runs at most
+        ``1 / slow_pace`` of its own pace (within a sample of such a pose); None: nowhere.
+    slow_pace : float
+        The slow-down there, >= 1.
 
     Returns
     -------
@@ -159,9 +136,9 @@ def retime(
     poses = np.asarray(tool_poses, dtype=np.float64)
     if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
         raise ValueError(f"tool poses must have shape (L, 7), L >= 2; got {poses.shape}")
-    if not (rate > 0.0 and command_rate > 0.0 and speed_margin >= 1.0 and max_pace >= 1.0):
-        raise ValueError(f"rates must be positive, speed_margin and max_pace >= 1; got {rate}, "
-                         f"{command_rate}, {speed_margin}, {max_pace}")
+    if not (rate > 0.0 and command_rate > 0.0 and speed_margin >= 1.0 and slow_pace >= 1.0):
+        raise ValueError(f"rates must be positive, speed_margin and slow_pace >= 1; got {rate}, "
+                         f"{command_rate}, {speed_margin}, {slow_pace}")
     q = solve_joint_path(tool_to_flange(poses, tool_in_flange), seed)
     s = np.arange(len(poses)) / rate
     channels = np.hstack([q, poses[:, :3], s[:, None]])  # joints, tool position, own time
@@ -171,20 +148,16 @@ def retime(
                                    np.full(3, float(carry_acceleration)), [_UNBOUNDED]])
     limits = np.stack([-speed, speed], 1)
     grid = np.linspace(0.0, s[-1], _GRID_PER_SAMPLE * (len(poses) - 1) + 1)
-    pace = _run_paces(_paced_samples(poses[:, 3:], slow_tilt), path, s, speed[:6], max_pace)
-    paced = pace > 1.0
+    paced = _paced_samples(poses[:, 3:], slow_tilt) & (slow_pace > 1.0)
     if not paced.any() and _fits_as_it_is(path, grid, speed, acceleration):  # as it is
         count = int(np.floor(s[-1] * command_rate + 1e-9)) + 1
         times = np.arange(count) / command_rate
         return JointTrajectory(times=times, q=path(times)[:, :6], qd=path(times, 1)[:, :6])
+    slowed = limits.copy()
+    slowed[-1] /= slow_pace
 
     def bounds(at: float) -> np.ndarray:
-        sample = min(int(round(at * rate)), len(pace) - 1)
-        if not paced[sample]:
-            return limits
-        slowed = limits.copy()
-        slowed[-1] /= pace[sample]
-        return slowed
+        return slowed if paced[min(int(round(at * rate)), len(paced) - 1)] else limits
 
     velocity = (toppra.constraint.JointVelocityConstraintVarying(bounds) if paced.any()
                 else toppra.constraint.JointVelocityConstraint(limits))

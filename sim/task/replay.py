@@ -70,8 +70,8 @@ def commanded_joints(poses: np.ndarray, rate: float, tool_in_flange: object,
 
     With ``slow_to_limits``: ``retiming="toppra"`` (default) time-parameterises the path with
     TOPP-RA under Table 4.2's joint speeds, the joint accelerations and the tool's acceleration
-    bound, never faster than ``rate``, and where the tool is tipped past ``slow_tilt`` (rad, a
-    pour) uniformly at the pace its fastest joint needs (``sim.robot.retiming``); ``"uniform"`` (the former way)
+    bound, never faster than ``rate`` and, where the tool is tipped past ``slow_tilt`` (rad),
+    at most 1/POUR_PACE of it (``sim.robot.retiming``); ``"uniform"`` (the former way)
     slows the whole trajectory down uniformly (at most MAX_SLOWDOWN times,
     :func:`speed_limit_scale`). Either way, what is still too fast for Table 4.2 is then slowed
     down locally (``sim.robot.trajectory.stretch_to_speed_limits``), to 1/_SPEED_MARGIN of the
@@ -161,7 +161,7 @@ def execute_and_score(
         trajectory's is reported as ``execution["time_scale"]``.
     retiming : str
         ``"toppra"`` (default: TOPP-RA under joint speeds and accelerations and the tool's
-        acceleration, never faster than ``rate``, pours retimed uniformly) or ``"uniform"`` (the former uniform
+        acceleration, never faster than ``rate``, pours at most 1/POUR_PACE of it) or ``"uniform"`` (the former uniform
         slow-down, at most MAX_SLOWDOWN times).
     progress : bool
         Show a progress bar.

@@ -67,8 +67,8 @@ def main() -> None:
                         help="the K-th allowed order of V*'s events (0: V*'s own)")
     parser.add_argument("--retiming", choices=("toppra", "uniform"), default="toppra")
     parser.add_argument("--every", type=float, default=0.1)
-    parser.add_argument("--max-pour-pace", type=float, default=None,
-                        help="instead of sim.robot.retiming.MAX_POUR_PACE")
+    parser.add_argument("--pour-pace", type=float, default=None,
+                        help="instead of sim.robot.retiming.POUR_PACE")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     profile = _profile(args.profile, args.set)
@@ -87,13 +87,13 @@ def main() -> None:
         return tracers[-1]
 
     scoring.make_monitor = traced
-    if args.max_pour_pace is not None:
+    if args.pour_pace is not None:
         import functools
 
         from sim.robot import retiming
         from sim.task import replay
 
-        replay.retime = functools.partial(retiming.retime, max_pace=args.max_pour_pace)
+        replay.retime = functools.partial(retiming.retime, slow_pace=args.pour_pace)
     if args.person:
         poses, delicate = np.asarray(human.poses), None
     else:
