@@ -2,8 +2,13 @@
 
 Every task of a setting regenerates the same demonstrations from the setting's seed (cheap,
 and cached per process), so tasks stay independent and picklable: they carry a seed, not
-arrays. The people are of ``DEFAULT_PROFILE`` (``sim.demonstrators.profiles``) unless a
-caller asks for another.
+arrays. The people are of ``DEFAULT_PROFILE`` (``sim.demonstrators.profiles``, v4 lab)
+unless a caller asks for another.
+
+Where a profile's lab mapped its tracker's metal field (``Field.mapped``), every recording,
+the tool's poses and every object, is corrected here, before anything learns from it
+(``sim.demonstrators.tracker.corrected``); an unmapped field (``stress``, the robustness
+sweep's) stays in the recordings, and a generated trajectory is never corrected.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ from experiments.tasks import derived_seed
 
 #: The coffee jars C, D, E stand at fixed places: the deduction sees them as the background.
 COFFEE_FIXED_JARS = ("C", "D", "E")
-#: The virtual people of the experiments: "tidy" (the original, little varied) or "lab".
+#: The virtual people of the experiments: "lab" (v4), "tidy" (idealised) or "stress".
 DEFAULT_PROFILE = "lab"
 
 
@@ -47,7 +52,7 @@ def pouring(cups: int, order: str, count: int, seed: int, profile: str = DEFAULT
     rng = np.random.default_rng(seed)
     demos = _demonstrator("pouring")(targets=targets_for(cups), order=order, count=count,
                                      rng=rng, profile=profile)
-    return _checked(demos, count, f"pouring {cups} cups, {order} order")
+    return _checked(demos, count, f"pouring {cups} cups, {order} order", profile)
 
 
 @lru_cache(maxsize=8)
@@ -56,7 +61,7 @@ def coffee(task: int, count: int, seed: int, profile: str = DEFAULT_PROFILE
     """``count`` demonstrations of coffee-making task 1 or 2 by people of ``profile``."""
     rng = np.random.default_rng(seed)
     return _checked(_demonstrator("coffee")(task=task, count=count, rng=rng, profile=profile),
-                    count, f"coffee task {task}")
+                    count, f"coffee task {task}", profile)
 
 
 @lru_cache(maxsize=8)
@@ -64,7 +69,7 @@ def jam(count: int, seed: int, profile: str = DEFAULT_PROFILE) -> tuple[Demonstr
     """``count`` demonstrations of the fruit-jam task by people of ``profile``."""
     rng = np.random.default_rng(seed)
     return _checked(_demonstrator("jam")(count=count, rng=rng, profile=profile), count,
-                    "fruit jam")
+                    "fruit jam", profile)
 
 
 def redundant(three: int, four: int, total: int, order: str,
@@ -74,11 +79,17 @@ def redundant(three: int, four: int, total: int, order: str,
     into D and E (Table 4.5), in a random order, by people of ``profile``."""
     demos = _demonstrator("redundant")(mix=f"{three}+{four}", count=total, rng=rng,
                                        order=order, profile=profile)
-    return _checked(demos, total, f"redundant {three}+{four}")
+    return _checked(demos, total, f"redundant {three}+{four}", profile)
 
 
-def _checked(demos: object, count: int, what: str) -> tuple[Demonstration, ...]:
-    demos = tuple(demos)  # type: ignore[arg-type]
+def _checked(demos: object, count: int, what: str, profile: object
+             ) -> tuple[Demonstration, ...]:
+    """The demonstrations, checked, each corrected for ``profile``'s mapped field."""
+    from sim.demonstrators.profiles import profile_of
+    from sim.demonstrators.tracker import corrected
+
+    people = profile_of(profile)  # type: ignore[arg-type]
+    demos = tuple(corrected(demo, people) for demo in demos)  # type: ignore[attr-defined]
     if len(demos) != count:
         raise RuntimeError(f"the {what} demonstrator returned {len(demos)} demonstrations, "
                            f"asked for {count}")

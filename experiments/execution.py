@@ -47,19 +47,22 @@ def execute_generated(
     video that cannot be made costs only the video (a warning, ``sim.task.recording``),
     never the run.
 
-    ``trajectory`` is in the tracker's frame, as the people of ``profile`` were recorded
-    (None: ``experiments.demos.DEFAULT_PROFILE``) and as everything learned from them is: the
-    lab's map of its tracker's field distortion turns it into world poses before the robot
-    is commanded (``sim.demonstrators.tracker.world_from_tracker``), the same for every
-    trajectory, a person's own, ours and the baselines'. ``progress`` reports the execution
+    ``trajectory`` is commanded as it is: a generated trajectory (ours, a baseline's) or a
+    person's recording is never corrected. ``objects`` are the recording's (the test
+    demonstration's) as the people of ``profile`` were measured (None:
+    ``experiments.demos.DEFAULT_PROFILE``): where their lab mapped its field, every recording
+    was corrected before ``deduce`` (``experiments.demos``), so they are world poses; with an
+    unmapped field (``stress``) they are the tracker's readings, and the robot's scene puts
+    the vessels where they really stand (``sim.demonstrators.tracker.scene_objects``), so the
+    field's error in what was learned shows on the robot. ``progress`` reports the execution
     (a bar on a terminal, a line now and then in a log).
     """
     from experiments.demos import DEFAULT_PROFILE
     from sim.demonstrators.profiles import profile_of
-    from sim.demonstrators.tracker import world_from_tracker
+    from sim.demonstrators.tracker import scene_objects
     from sim.task.replay import execute_and_score
 
-    trajectory = world_from_tracker(trajectory, profile_of(profile or DEFAULT_PROFILE))
+    objects = scene_objects(objects, profile_of(profile or DEFAULT_PROFILE))
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
                                     video=video, delicate=delicate, events=events,

@@ -34,7 +34,7 @@ from sim.demonstrators.jam import jam
 from sim.demonstrators.labels import actions
 from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import ORDERS, VESSELS, pouring
-from sim.demonstrators.profiles import PROFILES
+from sim.demonstrators.profiles import DEFAULT_PROFILE, PROFILES
 from sim.demonstrators.redundant import INTENDED, REDUNDANT_MIXES, redundant
 
 log = logging.getLogger(__name__)
@@ -115,8 +115,10 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--out", type=cli_errors.output_file(".npz"), required=True,
                          help="the .npz file to write (a .csv holds one demonstration and "
                          "no metadata)")
-        sub.add_argument("--profile", choices=PROFILES, default="tidy",
-                         help="how varied the people are: tidy (default) or lab")
+        sub.add_argument("--profile", choices=PROFILES, default=DEFAULT_PROFILE,
+                         help=f"how varied the people are: {DEFAULT_PROFILE} (default, "
+                         "people as a lab records them), tidy (idealised) or stress (lab "
+                         "people with a strong metal field on the tracker)")
         return sub
 
     pour = setting("pouring", "pour into 2, 3 or 4 vessels (section 4.2)", 18)

@@ -20,9 +20,9 @@ import numpy as np
 from deduction import Demonstration
 from deduction.console import with_progress
 from sim.demonstrators.motion import bounded_normal, move_duration
-from sim.demonstrators.profiles import Profile, integer, profile_of, uniform
+from sim.demonstrators.profiles import DEFAULT_PROFILE, Profile, integer, profile_of, uniform
 from sim.demonstrators.script import MotionScript
-from sim.demonstrators.tracker import FASTRAK, record
+from sim.demonstrators.tracker import FASTRAK, measure_objects, record
 from sim.poses import tool_pose, tool_quaternion
 from sim.world.layout import (
     COFFEE_AREA,
@@ -166,7 +166,7 @@ def _stir(script: MotionScript, cup: np.ndarray, rng: np.random.Generator, profi
 
 
 def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
-                         rng: np.random.Generator, profile: str | Profile = "tidy"
+                         rng: np.random.Generator, profile: str | Profile = DEFAULT_PROFILE
                          ) -> Demonstration:
     """One coffee demonstration: scoop from each jar of ``scoops`` into B, then stir, by a
     person of ``profile`` ("tidy", "lab" or a ``Profile``)."""
@@ -201,11 +201,12 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
                     lambda above: _reach(script, above, profile, via=True), _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng, profile=profile)
-    return Demonstration(poses, env.objects, FASTRAK.rate, labels)
+    return Demonstration(poses, measure_objects(env.objects, rng, profile), FASTRAK.rate,
+                         labels)
 
 
 def coffee(task: int = 1, count: int = 22, rng: np.random.Generator | None = None,
-           progress: bool = False, profile: str | Profile = "tidy") -> list[Demonstration]:
+           progress: bool = False, profile: str | Profile = DEFAULT_PROFILE) -> list[Demonstration]:
     """``count`` demonstrations of coffee-making task 1 or 2, each with B and the spoon placed
     afresh (22 per task in section 4.3). ``rng`` is the only source of randomness;
     ``progress`` shows a progress bar; ``profile`` ("tidy" or "lab") how varied the people

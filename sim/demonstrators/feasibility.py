@@ -14,7 +14,7 @@ import numpy as np
 
 from deduction import Demonstration
 from sim.demonstrators.profiles import Profile, profile_of
-from sim.demonstrators.tracker import world_from_tracker
+from sim.demonstrators.tracker import scene_objects
 from sim.robot.grasps import held_tool
 from sim.robot.kinematics import reachable
 from sim.robot.rv2a import ARM_POINT_RADII, JOINT_LOWER, JOINT_UPPER, MAX_JOINT_SPEED, arm_points
@@ -108,13 +108,17 @@ def robot_demand(demonstration: Demonstration, task: str,
                  profile: str | Profile | None = None) -> RobotDemand:
     """Reach, joint-limit margin and needed slow-down of ``demonstration`` of ``task``.
 
-    The poses are taken as the robot is commanded with them: recorded by people of
-    ``profile``, they are turned into world poses through the lab's map of the tracker's
-    field (``sim.demonstrators.tracker.world_from_tracker``; None or tidy: as recorded).
+    The poses are taken as the robot is commanded with them: as recorded (a recording is
+    never corrected here; where a lab maps its field, ``sim.demonstrators.tracker.corrected``
+    corrected it before). ``profile`` only places the props: with an unmapped field they
+    stand where the tracker's readings, the field taken off, put them
+    (``sim.demonstrators.tracker.scene_objects``).
     """
     tool = held_tool(task)
-    poses = world_from_tracker(demonstration.poses,
-                               None if profile is None else profile_of(profile))
+    poses = np.asarray(demonstration.poses, dtype=np.float64)
+    standing = scene_objects(demonstration.objects,
+                             None if profile is None else profile_of(profile))
+    demonstration = Demonstration(poses, standing, demonstration.rate, demonstration.labels)
     report = reachable(poses, tool.tool_in_flange)
     if not report.all_reachable:
         return RobotDemand(False, 0.0, float("inf"), 0.0, float("-inf"), report.summary())

@@ -19,9 +19,9 @@ import numpy as np
 from deduction import Demonstration
 from deduction.console import with_progress
 from sim.demonstrators.motion import bounded_normal
-from sim.demonstrators.profiles import Profile, integer, profile_of, uniform
+from sim.demonstrators.profiles import DEFAULT_PROFILE, Profile, integer, profile_of, uniform
 from sim.demonstrators.script import MotionScript
-from sim.demonstrators.tracker import FASTRAK, record
+from sim.demonstrators.tracker import FASTRAK, measure_objects, record
 from sim.poses import tool_axis, tool_pose, tool_quaternion
 from sim.world.layout import (
     JAM_JAR_REGION,
@@ -178,7 +178,7 @@ def _spread(script: MotionScript, toast: tuple[float, ...], rng: np.random.Gener
 
 
 def jam_demonstration(env: JamEnvironment, rng: np.random.Generator,
-                      profile: str | Profile = "tidy") -> Demonstration:
+                      profile: str | Profile = DEFAULT_PROFILE) -> Demonstration:
     """One fruit-jam demonstration in ``env``, labelled, as the FASTRAK records it, by a
     person of ``profile`` ("tidy", "lab" or a ``Profile``)."""
     profile = profile_of(profile)
@@ -206,11 +206,12 @@ def jam_demonstration(env: JamEnvironment, rng: np.random.Generator,
                     lambda above: _reach(script, above, profile, via=True), _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng, profile=profile)
-    return Demonstration(poses, env.objects, FASTRAK.rate, labels)
+    return Demonstration(poses, measure_objects(env.objects, rng, profile), FASTRAK.rate,
+                         labels)
 
 
 def jam(count: int = 10, rng: np.random.Generator | None = None, progress: bool = False,
-        profile: str | Profile = "tidy") -> list[Demonstration]:
+        profile: str | Profile = DEFAULT_PROFILE) -> list[Demonstration]:
     """``count`` fruit-jam demonstrations, each with knife, jar and toast placed afresh (ten
     in section 4.4). ``rng`` is the only source of randomness; ``progress`` shows a progress
     bar; ``profile`` ("tidy" or "lab") how varied the people are

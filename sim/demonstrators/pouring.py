@@ -24,6 +24,7 @@ from deduction import Demonstration
 from deduction.console import with_progress
 from sim.demonstrators.motion import reach_duration
 from sim.demonstrators.profiles import (
+    DEFAULT_PROFILE,
     TIDY,
     Profile,
     Spread,
@@ -34,7 +35,7 @@ from sim.demonstrators.profiles import (
     uniform,
 )
 from sim.demonstrators.script import MotionScript
-from sim.demonstrators.tracker import FASTRAK, record
+from sim.demonstrators.tracker import FASTRAK, measure_objects, record
 from sim.poses import rotate, tool_quaternion
 from sim.world.layout import POURING_REGION, POURING_SEPARATION, VESSEL_A_REGION, sample_separated
 from sim.world.props import TASK_OBJECTS, VESSEL
@@ -362,7 +363,7 @@ def _mistakes(order: Sequence[str], env: PouringEnvironment, rng: np.random.Gene
 
 def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
                           rng: np.random.Generator, hesitant: bool = False,
-                          profile: str | Profile = "tidy") -> Demonstration:
+                          profile: str | Profile = DEFAULT_PROFILE) -> Demonstration:
     """One demonstration pouring into ``order`` in ``env``, labelled, as the FASTRAK records it.
 
     ``hesitant`` adds the pauses and detours of a person keeping an imposed order (section
@@ -416,12 +417,13 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     script.reach(place, _PLACE_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng, profile=profile)
-    return Demonstration(poses, env.objects, FASTRAK.rate, labels)
+    return Demonstration(poses, measure_objects(env.objects, rng, profile), FASTRAK.rate,
+                         labels)
 
 
 def pouring(targets: Sequence[str] = ("B", "C"), order: str = "same", count: int = 18,
             rng: np.random.Generator | None = None, progress: bool = False,
-            profile: str | Profile = "tidy") -> list[Demonstration]:
+            profile: str | Profile = DEFAULT_PROFILE) -> list[Demonstration]:
     """``count`` pouring demonstrations of one setting, each in a fresh random environment.
 
     Parameters

@@ -20,7 +20,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-PROFILES = ("tidy", "lab")
+from sim.demonstrators.field import (
+    NO_FIELD,
+    REALISTIC_GRADIENT,
+    REALISTIC_RMS,
+    Field,
+)
+from sim.demonstrators.field import STRESS as STRESS_FIELD
+
+PROFILES = ("lab", "tidy", "stress")
+#: The people of every command, environment and experiment unless asked for others (v4 lab).
+DEFAULT_PROFILE = "lab"
 
 
 @dataclass(frozen=True)
@@ -144,22 +154,10 @@ LAB_SPIKE_RATE = 1.0 / 1800.0  # per sample
 LAB_SPIKE_SIZE = Spread(0.003, 0.010)  # m
 LAB_HOLD_RATE = 1.0 / 900.0  # per sample
 LAB_HOLD_SAMPLES = Spread(1, 3)  # inclusive integers
-# Field distortion: near the metal of a lab (table frame, robot) a FASTRAK's position error is
-# not Table 4.1's 0.8 mm but grows to centimetres, and it is a smooth function of where the
-# sensor is (the same in every demonstration: the metal does not move). Modelled as a fixed
-# sum of plane waves over the table, LAB_DISTORTION m RMS per axis, wavelength
-# LAB_DISTORTION_WAVELENGTH (assumption: a few cm of error at ~0.5 m from the source near a
-# metal table, smooth over tens of cm). Smooth as it is, it stretches space (its gradient is
-# about 2 pi RMS / wavelength, ~0.3): it adds about a tenth to Table 4.6's path lengths
-# (calibrate_lab.py --paths 80, and with --set distortion=0; figures in the README), so the
-# field that calibrates Table 4.4 is also why four path lengths miss their 15 %. The RMS is the
-# calibration knob of Table 4.4 (it adds error without physics: the experiments
-# command the robot through the lab's map of the field, tracker.world_from_tracker): on 3-4
-# repetitions of the 2- and 3-cup settings 0.020 m gave 25-30 % too small errors, 0.025 m
-# 14-18 %, 0.030 m -8..+7 % with 4-cup arbitrary +32 % (one repetition with tests); the
-# full Table 4.4 at 0.0275 m gave -20.04 % (2 cups same) to +11 % (4 cups arbitrary).
-LAB_DISTORTION = 0.029  # m RMS per axis
-LAB_DISTORTION_WAVELENGTH = 0.6  # m
+# No metal field (v4): the lab people's tracker reads at Table 4.1's accuracy, tool and objects
+# (sim.demonstrators.tracker). A realistic field is optional (``Profile.field``, at most
+# field.REALISTIC_RMS and field.REALISTIC_GRADIENT, sources in sim/demonstrators/field.py);
+# the field of versions 2-3 (2.9 cm RMS at 0.6 m, gradient 0.3) is the ``stress`` profile.
 
 
 @dataclass(frozen=True)
@@ -217,9 +215,16 @@ class Profile:
     spike_size: Spread = fixed(0.0)
     hold_rate: float = 0.0
     hold_samples: Spread = fixed(1)
-    distortion: float = 0.0
-    distortion_wavelength: float = LAB_DISTORTION_WAVELENGTH
+    field: Field = NO_FIELD
     k: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not self.name.startswith("stress") and not self.field.realistic:
+            raise ValueError(
+                f"profile {self.name!r}: a field of {self.field.rms} m RMS and gradient "
+                f"{self.field.gradient:.3f} is beyond a calibrated tracker's (at most "
+                f"{REALISTIC_RMS} m and {REALISTIC_GRADIENT}); only a profile named "
+                f"'stress...' may carry one")
 
     def scaled(self, k: float) -> Profile:
         """This profile with every person's spread multiplied by ``k`` around its mean.
@@ -250,7 +255,7 @@ class Profile:
 _PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
 _NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "even_shares", "lift_over_neighbours",
                  "spike_rate", "spike_size", "hold_rate", "hold_samples",
-                 "distortion", "distortion_wavelength")
+                 "field")
 
 TIDY = Profile("tidy")
 LAB = Profile(
@@ -272,15 +277,18 @@ LAB = Profile(
     redundant_anywhere=True, tool_yaw=LAB_TOOL_YAW, scoop_depth=LAB_SCOOP_DEPTH,
     stir_circles=LAB_STIR_CIRCLES, strokes=LAB_STROKES, tool_pause=LAB_TOOL_PAUSE,
     spike_rate=LAB_SPIKE_RATE, spike_size=LAB_SPIKE_SIZE, hold_rate=LAB_HOLD_RATE,
-    hold_samples=LAB_HOLD_SAMPLES, distortion=LAB_DISTORTION,
+    hold_samples=LAB_HOLD_SAMPLES,
 )
+#: The lab people with the metal field of versions 2-3 (field.STRESS: 2.9 cm RMS at 0.6 m,
+#: gradient 0.3, unmapped): beyond any calibrated tracker, where the method breaks.
+STRESS = dataclasses.replace(LAB, name="stress", field=STRESS_FIELD)
 
 
 def profile_of(profile: str | Profile) -> Profile:
-    """The profile named ``profile`` ("tidy" or "lab"), or ``profile`` itself."""
+    """The profile named ``profile`` ("lab", "tidy" or "stress"), or ``profile`` itself."""
     if isinstance(profile, Profile):
         return profile
-    known = {"tidy": TIDY, "lab": LAB}
+    known = {"tidy": TIDY, "lab": LAB, "stress": STRESS}
     if profile not in known:
         raise ValueError(f"unknown profile {profile!r}; the profiles are {', '.join(PROFILES)}")
     return known[profile]

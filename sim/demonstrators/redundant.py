@@ -20,7 +20,7 @@ from sim.demonstrators.pouring import (
     pouring_demonstration,
     sample_pouring_environment,
 )
-from sim.demonstrators.profiles import Profile, profile_of
+from sim.demonstrators.profiles import DEFAULT_PROFILE, Profile, profile_of
 
 INTENDED = ("B", "C")  # section 4.2.1: the analysis is based on the 2-vessel task
 # Table 4.5 rows: (number of 3-vessel, number of 4-vessel demonstrations) out of 8.
@@ -58,7 +58,7 @@ def redundant_anywhere(targets: tuple[str, ...], rng: np.random.Generator) -> tu
 
 def redundant(mix: str = "1+0", count: int = TABLE_4_5_COUNT,
               rng: np.random.Generator | None = None, order: str = "same",
-              progress: bool = False, profile: str | Profile = "tidy") -> list[Demonstration]:
+              progress: bool = False, profile: str | Profile = DEFAULT_PROFILE) -> list[Demonstration]:
     """Demonstrations of the 2-vessel task with the redundant ones of ``mix`` among them.
 
     Parameters

@@ -1,20 +1,37 @@
 """What the Polhemus FASTRAK makes of a motion: 30 Hz samples, its latency and its errors,
-plus the hand's physiological tremor.
+plus the hand's physiological tremor (tracker v4).
 
-Table 4.1 gives a static accuracy of 0.03 in RMS in position and 0.15 degrees RMS in
-orientation, a resolution of 0.0002 in and 0.025 degrees, and a latency of 4 ms. Static
-accuracy is an error that changes slowly with where the sensor is (field distortion), not
-sample-to-sample jitter, so it is modelled as a first-order autoregressive error with that
-RMS per axis and a correlation time of half a second (assumption), plus white noise at the
-resolution.
+Table 4.1 gives a static accuracy of 0.03 in (0.76 mm) RMS in position and 0.15 degrees RMS
+in orientation, a resolution of 0.0002 in and 0.025 degrees, and a latency of 4 ms. That is
+the base of every reading, of the held tool and of each object (section 4.2 measured the
+vessels with the same tracker: :func:`measure_objects`). Static accuracy is an error that
+changes slowly with where the sensor is, not sample-to-sample jitter, so on the moving tool
+it is modelled as a first-order autoregressive error with that RMS per axis and a
+correlation time of half a second (assumption), plus white noise at the resolution; on a
+standing object it is one draw per demonstration.
+
+A static metal field (``sim.demonstrators.field``, its figures and sources there) is
+optional: a profile's ``field`` moves and turns every reading, tool and objects. A lab that
+mapped its field corrects every recording before anything learns from it
+(:func:`corrected`); a generated trajectory is never corrected.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from deduction import Demonstration
+from sim.demonstrators.field import (
+    NO_FIELD,
+    ObjectPoses,
+    distort,
+    distort_objects,
+    undistort,
+    undistort_objects,
+)
 from sim.demonstrators.profiles import Profile, integer, uniform
 from sim.demonstrators.script import MotionScript
 from sim.poses import continuous, exp_map, quaternion_multiply
@@ -79,78 +96,75 @@ def _tracker_error(count: int, tracker: Tracker, rng: np.random.Generator) -> np
     return error + rng.normal(size=(count, 6)) * jitter
 
 
-# The fixed distortion field's plane waves: (unit wave direction, phase in rad) per axis; the
-# values are arbitrary but fixed (one lab, one field), three waves per axis.
-_WAVES = tuple(
-    tuple((np.array(direction, dtype=np.float64) / np.linalg.norm(direction), phase)
-          for direction, phase in axis)
-    for axis in (
-        (((1.0, 0.3, 0.2), 0.4), ((-0.4, 1.0, 0.1), 2.1), ((0.6, -0.7, 0.5), 4.0)),
-        (((0.2, 1.0, -0.3), 1.3), ((1.0, -0.5, 0.2), 5.2), ((-0.7, -0.6, 0.4), 3.1)),
-        (((0.8, 0.8, 0.3), 0.9), ((-1.0, 0.2, 0.4), 2.7), ((0.3, -1.0, -0.2), 5.9)),
-    ))
-
-
-def distortion(positions: np.ndarray, rms: float, wavelength: float) -> np.ndarray:
-    """The fixed field distortion of a tracker near metal at ``positions``, (L, 3) -> (L, 3) m.
-
-    Per axis a sum of three plane waves of ``wavelength`` (m) with fixed directions and
-    phases, scaled to ``rms`` (m) per axis over space.
-    """
-    positions = np.asarray(positions, dtype=np.float64)
-    error = np.zeros_like(positions)
-    if rms <= 0.0:
-        return error
-    number = 2.0 * np.pi / wavelength
-    for axis, waves in enumerate(_WAVES):
-        for direction, phase in waves:
-            error[:, axis] += np.sin(number * positions @ direction + phase)
-    return error * rms * np.sqrt(2.0 / len(_WAVES[0]))
-
-
-CALIBRATION_TOLERANCE = 1e-7  # m: world_from_tracker iterates until no position moves more
-CALIBRATION_MAX_ITERATIONS = 100  # a field whose gradient nears 1 cannot be inverted this way
-
-
 def world_from_tracker(poses: np.ndarray, profile: Profile | None) -> np.ndarray:
-    """Recorded tool poses (L, 7) in the world, with the lab's map of the field distortion.
-
-    A lab whose tracker works near metal maps the field once (the metal does not move) and
-    corrects what it commands the robot with; this is that correction for ``profile``'s field
-    (:func:`distortion`): the world position ``q`` with ``q + distortion(q) = p`` for each
-    recorded position ``p``, by fixed-point iteration until no position moves more than
-    CALIBRATION_TOLERANCE (the lab field's gradient is at most about 0.6, so each step
-    shrinks the error at least by that). Orientations and the tracker's other errors are
-    left as recorded; without a distortion (``tidy``, None) the poses come back unchanged (a
-    copy). A field too strong to invert this way raises ValueError.
-    """
-    poses = np.array(poses, dtype=np.float64)
-    if profile is None or profile.distortion <= 0.0:
-        return poses
-    recorded = poses[:, :3].copy()
-    world = recorded.copy()
-    for _ in range(CALIBRATION_MAX_ITERATIONS):
-        step = recorded - distortion(world, profile.distortion, profile.distortion_wavelength)
-        moved = float(np.abs(step - world).max(initial=0.0))
-        world = step
-        if moved <= CALIBRATION_TOLERANCE:
-            poses[:, :3] = world
-            return poses
-    raise ValueError(f"the {profile.name} tracker field ({profile.distortion} m RMS, "
-                     f"wavelength {profile.distortion_wavelength} m) cannot be inverted by "
-                     f"fixed-point iteration: it is too strong for its wavelength")
+    """Recorded poses (L, 7) in the world: ``profile``'s tracker field taken off
+    (``sim.demonstrators.field.undistort``: positions and orientations). A copy; unchanged
+    without a field (None, or a profile without one)."""
+    return undistort(poses, NO_FIELD if profile is None else profile.field)
 
 
 def tracker_from_world(poses: np.ndarray, profile: Profile | None) -> np.ndarray:
-    """World tool poses (L, 7) as ``profile``'s tracker would place them: each position moved
-    by the field distortion (:func:`distortion`), orientations unchanged, no noise; the
-    inverse of :func:`world_from_tracker` (to CALIBRATION_TOLERANCE). A copy; unchanged
-    without a distortion (``tidy``, None)."""
-    poses = np.array(poses, dtype=np.float64)
-    if profile is None or profile.distortion <= 0.0:
-        return poses
-    poses[:, :3] += distortion(poses[:, :3], profile.distortion, profile.distortion_wavelength)
-    return poses
+    """World poses (L, 7) as ``profile``'s tracker reads them, without noise: its field
+    (``sim.demonstrators.field.distort``); the inverse of :func:`world_from_tracker`."""
+    return distort(poses, NO_FIELD if profile is None else profile.field)
+
+
+def _unmapped(profile: Profile | None):
+    """``profile``'s field if it is present and not mapped out of its recordings, else none."""
+    if profile is None or not profile.field.present or profile.field.mapped:
+        return NO_FIELD
+    return profile.field
+
+
+def seen_by_tracker(poses: np.ndarray, profile: Profile | None) -> np.ndarray:
+    """World poses (L, 7) as what was learned from ``profile``'s recordings sees them: through
+    an unmapped field (``field.distort``); unchanged when there is none or it was mapped."""
+    return distort(poses, _unmapped(profile))
+
+
+def objects_seen_by_tracker(objects: Mapping[str, Sequence[float]], profile: Profile | None
+                            ) -> ObjectPoses:
+    """World object poses as their sensors read them through an unmapped field (as
+    :func:`seen_by_tracker`); unchanged otherwise."""
+    return distort_objects(objects, _unmapped(profile))
+
+
+def measure_objects(objects: Mapping[str, Sequence[float]], rng: np.random.Generator,
+                    profile: Profile | None = None, tracker: Tracker = FASTRAK) -> ObjectPoses:
+    """The objects' poses (x, y, z, yaw) as their own tracker sensors read them (section 4.2
+    measured the vessels with the FASTRAK too): each x and y with its own static error
+    (``tracker.position_accuracy`` RMS per axis), each yaw with ``orientation_accuracy``
+    RMS, then ``profile``'s field (``field.distort_objects``); z stays the table's (a
+    vessel stands on it). Draws three normals per object, in the objects' order."""
+    measured = {}
+    for name, pose in objects.items():
+        x, y, z, yaw = (float(v) for v in pose)
+        error = rng.normal(size=3) * np.array([tracker.position_accuracy] * 2
+                                              + [tracker.orientation_accuracy])
+        measured[name] = (x + float(error[0]), y + float(error[1]), z, yaw + float(error[2]))
+    return distort_objects(measured, NO_FIELD if profile is None else profile.field)
+
+
+def corrected(demonstration: Demonstration, profile: Profile | None) -> Demonstration:
+    """``demonstration`` as a lab that mapped its tracker's field uses it: the field taken
+    off the tool's poses and off every object (``Field.mapped``); unchanged (the same
+    object) when ``profile``'s field is absent or not mapped."""
+    if profile is None or not (profile.field.present and profile.field.mapped):
+        return demonstration
+    return Demonstration(undistort(demonstration.poses, profile.field),
+                         undistort_objects(demonstration.objects, profile.field),
+                         demonstration.rate, demonstration.labels)
+
+
+def scene_objects(objects: Mapping[str, Sequence[float]], profile: Profile | None
+                  ) -> ObjectPoses:
+    """Where the objects of a recording stand in the world, for building the robot's scene:
+    a recording of an unmapped field holds the tracker's readings, so the field is taken off
+    them (within Table 4.1's accuracy of where they stand); otherwise as given."""
+    field = NO_FIELD if profile is None else profile.field
+    if field.present and not field.mapped:
+        return undistort_objects(objects, field)
+    return {name: tuple(float(v) for v in pose) for name, pose in objects.items()}
 
 
 def artefacts(poses: np.ndarray, profile: Profile, rng: np.random.Generator) -> np.ndarray:
@@ -187,7 +201,8 @@ def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FA
 
     Sample ``k`` is taken at ``k / rate`` and shows the hand ``latency`` earlier; its label is
     the action the hand was doing then. Tremor and tracker errors are added; quaternions are
-    kept continuous in sign; ``profile``'s tracker artefacts (:func:`artefacts`) last.
+    kept continuous in sign; ``profile``'s field (``sim.demonstrators.field``: position and
+    orientation) acts on the reading, and its tracker artefacts (:func:`artefacts`) last.
 
     Returns
     -------
@@ -204,10 +219,10 @@ def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FA
     positions = poses[:, :3] + offsets[:, :3]
     quaternions = quaternion_multiply(exp_map(offsets[:, 3:]), poses[:, 3:])
     quaternions /= np.linalg.norm(quaternions, axis=1, keepdims=True)
-    if profile is not None and profile.distortion > 0.0:
-        positions = positions + distortion(poses[:, :3], profile.distortion,
-                                           profile.distortion_wavelength)
-    recorded = np.concatenate([positions, continuous(quaternions)], axis=1)
+    recorded = np.concatenate([positions, quaternions], axis=1)
+    if profile is not None and profile.field.present:
+        recorded = distort(recorded, profile.field)
+    recorded[:, 3:] = continuous(recorded[:, 3:])
     if profile is not None:
         recorded = artefacts(recorded, profile, rng)
     return recorded, script.labels_at(motion_times)

@@ -10,12 +10,14 @@ a joint would exceed its Table 4.2 speed as ``sim.task.replay.execute_and_score`
 ``sim.task.replay.MAX_SLOWDOWN`` times), and returns one command per step.
 :class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
 
-Trajectories learned from people recorded by a tracker with a field distortion (the ``lab``
-people, ``sim.demonstrators.profiles``) are in the tracker's frame: give that profile as
-``tracker`` and the lab's map of the field turns them into world poses before the robot is
-commanded (``sim.demonstrators.tracker.world_from_tracker``), as ``experiments robot-success``
-does (``experiments.execution.execute_generated``). The environments' own people are ``tidy``
-(no field), and so is the default: poses are played as given.
+A trajectory is commanded as it is given or generated, never corrected. What a deduction
+learned from people whose tracker had an unmapped metal field (the ``stress`` people,
+``sim.demonstrators.profiles``) is in that tracker's frame: give that profile as ``tracker``
+and the policy observes the table as the tracker would (the objects and the tool's pose
+through the field, ``sim.demonstrators.tracker.seen_by_tracker``), as the lab's robot would.
+Without a field, or where the lab mapped it (its recordings were corrected before the
+deduction, ``sim.demonstrators.tracker.corrected``), the observation is used as it is; the
+default (None) and the ``lab`` and ``tidy`` people have no field.
 
 Both need ``action_type="joint_position"`` and read only the observation, so they work
 through wrappers that keep the observation a ``Dict``::
@@ -37,7 +39,7 @@ import numpy as np
 
 from deduction import BACKGROUND, Deduction, generate
 from sim.demonstrators.profiles import Profile, profile_of
-from sim.demonstrators.tracker import tracker_from_world, world_from_tracker
+from sim.demonstrators.tracker import objects_seen_by_tracker, seen_by_tracker
 from sim.poses import same_hemisphere
 from sim.robot import grasps
 from sim.robot.resampling import COMMAND_RATE
@@ -67,10 +69,9 @@ class ToolTrajectoryPolicy:
         and locally slower where that is not enough (``sim.task.replay.commanded_joints``);
         the uniform factor used is :attr:`time_scale`.
     tracker : str or Profile, optional
-        The people profile ("tidy", "lab" or a ``Profile``) whose tracker recorded
-        ``tool_poses`` (or the demonstrations a plan is learned from): its field map turns the
-        trajectory into world poses before it is commanded (module docstring). None or "tidy":
-        played as given.
+        The people profile ("lab", "tidy", "stress" or a ``Profile``) whose tracker recorded
+        the demonstrations a plan is learned from: a subclass observes the table through its
+        unmapped field (module docstring). Poses are always played as given.
     """
 
     def __init__(self, task: str, tool_poses: np.ndarray | None = None, rate: float = 30.0,
@@ -99,16 +100,11 @@ class ToolTrajectoryPolicy:
                                                                          strict=True)}
 
     def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
-        """The tool trajectory (L, 7) at :attr:`rate` to play in the observed episode, world
-        poses (``tool_poses`` through the :attr:`tracker`'s field map)."""
+        """The tool trajectory (L, 7) at :attr:`rate` to play in the observed episode: the
+        given ``tool_poses`` (a copy), commanded as they are."""
         if self._tool_poses is None:
             raise ValueError("ToolTrajectoryPolicy needs tool_poses (or a subclass's plan())")
-        return self.world_poses(self._tool_poses)
-
-    def world_poses(self, poses: np.ndarray) -> np.ndarray:
-        """``poses`` (L, 7) recorded by :attr:`tracker` as world poses (a copy, module
-        docstring); unchanged without a tracker or field."""
-        return world_from_tracker(poses, self.tracker)
+        return self._tool_poses.copy()
 
     def reset(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
         """Plan for the episode that starts at ``observation``; returns the joint commands.
@@ -164,9 +160,9 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
         Lift the generated move motions over the props in their way
         (``sim.world.clearance.lift_moves``), as ``experiments robot-success`` executes them.
     tracker : str or Profile, optional
-        The profile of the people the deduction learned from (module docstring): the
-        generated trajectory goes through its field map before the moves are lifted and the
-        robot is commanded. None or "tidy": as generated.
+        The profile of the people the deduction learned from (module docstring): with an
+        unmapped field the table is observed through it; the generated trajectory is
+        commanded as generated (its moves lifted over the props).
     """
 
     def __init__(self, result: Deduction, task: str, hold: float = SETTLE_AFTER,
@@ -184,18 +180,19 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
 
     def plan(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
         """``deduction.generate`` for the observed objects, from the tool's pose back to it
-        (its quaternion on the validating demonstration's side, ``sim.poses.same_hemisphere``;
-        the pose as the :attr:`tracker` would record it, since the deduction learned in its
-        frame), in world poses (:meth:`world_poses`), with the moves lifted clear of the props
-        (``clear_moves``)."""
+        (its quaternion on the validating demonstration's side, ``sim.poses.same_hemisphere``),
+        the table seen as the :attr:`tracker` would see it (module docstring), commanded as
+        generated, with the moves lifted clear of the props (``clear_moves``) where they
+        stand."""
         validating = np.asarray(self.result.validating.poses)
         observed = np.asarray(observation["tool_pose"], dtype=np.float64)[None]
-        start = same_hemisphere(tracker_from_world(observed, self.tracker)[0], validating[0])
-        objects = self.objects(observation)
+        start = same_hemisphere(seen_by_tracker(observed, self.tracker)[0], validating[0])
+        standing = self.objects(observation)
+        objects = objects_seen_by_tracker(standing, self.tracker)
         end = same_hemisphere(start, validating[-1])
-        trajectory = self.world_poses(generate(self.result, objects, start=start, end=end))
+        trajectory = generate(self.result, objects, start=start, end=end)
         if self.clear_moves:
-            scene = build_scene(self.task, objects, fixed=fixed_props(self.task), robot=False,
+            scene = build_scene(self.task, standing, fixed=fixed_props(self.task), robot=False,
                                 granules=False)
             delicate = [(segment.start, segment.end) for segment in self.result.segments]
             trajectory = lift_moves_in_scene(scene, trajectory, delicate).poses

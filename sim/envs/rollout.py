@@ -107,7 +107,7 @@ class PersonPolicy(ToolTrajectoryPolicy):
         table = self.env.unwrapped.environment
         self.demonstration = demonstrate_on(self.task, table, self._rng, **self.variant)
         self.rate = self.demonstration.rate
-        return self.world_poses(self.demonstration.poses)
+        return np.array(self.demonstration.poses, dtype=np.float64)  # played as recorded
 
 
 class RandomPolicy:
