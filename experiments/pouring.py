@@ -124,6 +124,8 @@ def _extended(config: PouringConfig, results: Mapping[str, Any], cups: int, orde
     return {"extended_repetitions": stats["repetitions"],
             "extended_comparisons": stats["comparisons"],
             "extended_error_m": stats["error_m"],
+            "extended_error_rms_path_m": stats["error_rms_path_m"],
+            "extended_error_rms_test_m": stats["error_rms_test_m"],
             "extended_intention_found": stats["intention_found"],
             "extended_intention_found_strict": stats["intention_found_strict"]}
 
@@ -151,7 +153,8 @@ def table_4_4_records(config: PouringConfig, results: Mapping[str, Any]
             extended = (_extended(config, results, cups, order, size)
                         if stats["comparisons"] < MIN_COMPARISONS else
                         {"extended_repetitions": None, "extended_comparisons": None,
-                         "extended_error_m": None, "extended_intention_found": None,
+                         "extended_error_m": None, "extended_error_rms_path_m": None,
+                         "extended_error_rms_test_m": None, "extended_intention_found": None,
                          "extended_intention_found_strict": None})
             calibrated = (extended["extended_error_m"] if extended["extended_repetitions"]
                           else stats["error_m"])
@@ -176,7 +179,12 @@ def reduce_table_4_4(config: PouringConfig, results: Mapping[str, Any]) -> Outco
         f"{STRICT_NOTE} "
         "deduce_s: wall time of one deduction here (2 workers on ~1 core of throughput). "
         "Dissertation: Table 4.4. within_20_percent: error_m within +-20 % of the "
-        "dissertation's."
+        "dissertation's. DTW reading: the project's error_m is the mean Euclidean distance "
+        "along the warping path (deduction.dtw_position_error); the dissertation does not "
+        "say which reading it reports, so the two others of the same alignment stand beside "
+        "it (experiments.dtw_readings): error_rms_path_m, the RMS along the path, and "
+        "error_rms_test_m, the RMS over the test demonstration's samples. The calibration "
+        "uses error_m (docs/calibration.md)."
     )
     if config.more_repetitions:
         notes += (

@@ -77,6 +77,10 @@ class SplitResult:
         (``analysis.strictly_found``).
     deduction : Deduction or None
         With ``keep_deduction``: the deduction itself (for its precedence); None otherwise.
+    other_readings : tuple of (float, float)
+        Per test demonstration, the two other readings of the same DTW alignment
+        (``experiments.dtw_readings``): RMS along the warping path and RMS over the test
+        demonstration's samples, m; ``errors`` is the mean along the path.
     """
 
     train: tuple[int, ...]
@@ -96,11 +100,19 @@ class SplitResult:
     kept_test: tuple[StoredDemonstration, ...] = ()
     strict: bool = False
     deduction: Deduction | None = None
+    other_readings: tuple[tuple[float, float], ...] = ()
 
     @property
     def mean_error(self) -> float:
         """Mean DTW error over the test demonstrations (nan when none matched)."""
         return float(np.mean(self.errors)) if self.errors else math.nan
+
+    def mean_reading(self, which: int) -> float:
+        """Mean over the test demonstrations of the other reading ``which`` (0: RMS along the
+        path, 1: RMS over the test length), m; nan when none matched or none was kept."""
+        if not self.other_readings:
+            return math.nan
+        return float(np.mean([r[which] for r in self.other_readings]))
 
 
 def _tuples(segments: Sequence[object]) -> tuple[SegmentTuple, ...]:
@@ -126,12 +138,15 @@ def setting_stats(splits: Sequence[SplitResult]) -> dict[str, Any]:
         time, s.
     """
     means = [s.mean_error for s in splits if s.errors]
+    readings = [[s.mean_reading(w) for s in splits if s.other_readings] for w in (0, 1)]
     return {
         "repetitions": len(splits),
         "repetitions_with_tests": len(means),
         "comparisons": sum(len(s.errors) for s in splits),
         "error_m": float(np.mean(means)) if means else None,
         "error_sd_m": float(np.std(means)) if means else None,
+        "error_rms_path_m": float(np.mean(readings[0])) if readings[0] else None,
+        "error_rms_test_m": float(np.mean(readings[1])) if readings[1] else None,
         "intention_found": sum(s.correct for s in splits),
         "intention_found_strict": sum(s.strict for s in splits),
         "deduce_s": float(np.mean([s.deduce_seconds for s in splits])),
@@ -220,6 +235,7 @@ def evaluate_split(
     """
     from deduction import dtw_position_error
     from deduction.events import merge_events
+    from experiments.dtw_readings import dtw_readings
 
     training = [demos[i] for i in train]
     result, seconds = timed_deduce(training)
@@ -233,11 +249,13 @@ def evaluate_split(
             if not match_order or expected_derived_order(demos[i].labels,
                                                          background_objects) == order]
     test = test[:max_tests] if max_tests is not None else test
-    errors, example = [], None
+    errors, readings, example = [], [], None
     for index in test:
         generated = generate_for(result, demos[index])
         example = generated if example is None else example
         errors.append(float(dtw_position_error(generated[:, :3], demos[index].poses[:, :3])))
+        other = dtw_readings(generated[:, :3], demos[index].poses[:, :3])
+        readings.append((other.rms_path, other.rms_test))
     return SplitResult(
         train=tuple(int(i) for i in train), test=tuple(int(i) for i in test),
         validating=validating, segments=_tuples(result.segments),
@@ -251,6 +269,7 @@ def evaluate_split(
         kept_test=(StoredDemonstration.of(demos[test[0]]),) if keep_demos and test else (),
         strict=bool(strict),
         deduction=result if keep_deduction else None,
+        other_readings=tuple(readings),
     )
 
 

@@ -168,8 +168,9 @@ class Habit:
     """How one person pours, the same through a demonstration (lab people; zero for tidy).
 
     ``stance`` (rad) turns the pour side with where the person stands; ``carry`` (m) raises
-    every carry; ``lip_height``, ``lip_along`` and ``lip_side`` (m) move where the lip is
-    held over every target: up, along the pour, across it.
+    every carry (and so every hover before a pour); ``lip_height``, ``lip_along`` and ``lip_side`` (m) move where the lip is
+    held over every target: up, along the pour, across it; ``approach`` (a share of the
+    tilt, added to _FLOW_APPROACH) is how far back A waits before it is tipped.
     """
 
     stance: float = 0.0
@@ -177,13 +178,14 @@ class Habit:
     lip_height: float = 0.0
     lip_along: float = 0.0
     lip_side: float = 0.0
+    approach: float = 0.0
 
     @classmethod
     def draw(cls, rng: np.random.Generator, profile: Profile) -> Habit:
         """A person's habits from ``profile`` (no draw for a spread of one value)."""
         return cls(uniform(rng, profile.stance_yaw), uniform(rng, profile.carry_habit),
                    uniform(rng, profile.lip_height_habit), uniform(rng, profile.lip_along_habit),
-                   uniform(rng, profile.lip_side_habit))
+                   uniform(rng, profile.lip_side_habit), uniform(rng, profile.approach_habit))
 
 
 def _lift_height(env: PouringEnvironment, drawn: float, profile: Profile,
@@ -310,7 +312,7 @@ def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
     carry_z = VESSEL.height + uniform(rng, profile.carry_above_rim) + habit.carry
     # Hovering where A's axis would be at 60 % of the tilt with the lip over the opening,
     # the lip stays over the opening from the flow angle on while A tips (checked in tests).
-    arriving = _lip_at(lip, yaw, _FLOW_APPROACH * tilt)
+    arriving = _lip_at(lip, yaw, (_FLOW_APPROACH + habit.approach) * tilt)
     hover = np.concatenate([arriving[:2] + normal(rng, profile.hover_noise, 2), [carry_z],
                             upright_quaternion])
     if wrong is not None:

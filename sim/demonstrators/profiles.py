@@ -180,6 +180,7 @@ class Profile:
     lip_side_habit: Spread = fixed(0.0)
     lip_height_habit: Spread = fixed(0.0)
     carry_habit: Spread = fixed(0.0)
+    approach_habit: Spread = fixed(0.0)
     lip_above_rim: Spread = Spread(0.020, 0.030)
     carry_above_rim: Spread = Spread(0.035, 0.050)
     lift_height: Spread = Spread(0.085, 0.10)
@@ -257,7 +258,13 @@ _NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "even_shares", "lift_over_
                  "spike_rate", "spike_size", "hold_rate", "hold_samples",
                  "field")
 
-TIDY = Profile("tidy")
+#: The idealised people: little varied, no mistakes, no field. They empty A and share it as a
+#: careful person does (``empty_shift``, ``even_shares``, the lab's technique): without it (v3)
+#: the robot replaying their own pours spilled 19 and 26 granules of 150 (against the 5 %
+#: limit, 7) in 5 of 10 demonstrations of ``python -m sim.demonstrators pouring --cups 2
+#: --order arbitrary --count 10 --seed 11`` (issue 26), the last pour's granules thrown
+#: beyond the far rim as the lab people's were before they drew A back (LAB_EMPTY_SHIFT).
+TIDY = Profile("tidy", empty_shift=LAB_EMPTY_SHIFT, even_shares=LAB_EVEN_SHARES)
 LAB = Profile(
     "lab", pace=LAB_PACE, movement_pace_sigma=LAB_MOVEMENT_PACE_SIGMA,
     stance_yaw=LAB_STANCE_YAW, yaw_jitter=LAB_YAW_JITTER, lip_over_centre=LAB_LIP_OVER_CENTRE,

@@ -4,11 +4,12 @@ plus the hand's physiological tremor (tracker v4).
 Table 4.1 gives a static accuracy of 0.03 in (0.76 mm) RMS in position and 0.15 degrees RMS
 in orientation, a resolution of 0.0002 in and 0.025 degrees, and a latency of 4 ms. That is
 the base of every reading, of the held tool and of each object (section 4.2 measured the
-vessels with the same tracker: :func:`measure_objects`). Static accuracy is an error that
-changes slowly with where the sensor is, not sample-to-sample jitter, so on the moving tool
-it is modelled as a first-order autoregressive error with that RMS per axis and a
-correlation time of half a second (assumption), plus white noise at the resolution; on a
-standing object it is one draw per demonstration.
+vessels with the same tracker: :func:`measure_objects`). Static accuracy is an error of
+where the sensor is, not sample-to-sample jitter: each sensor's own smooth function of
+position with that RMS per axis (wavelength 0.5 m, assumption), plus white noise at the
+resolution; on a standing object it is one draw per demonstration. (v3 modelled it as an
+error over time, autoregressive with a 0.5 s correlation: its sample-to-sample steps added
+about 5 cm to a 2-cup demonstration's path, which a static error does not.)
 
 A static metal field (``sim.demonstrators.field``, its figures and sources there) is
 optional: a profile's ``field`` moves and turns every reading, tool and objects. A lab that
@@ -49,7 +50,8 @@ class Tracker:
     orientation_accuracy: float = float(np.radians(0.15))  # rad RMS per axis, Table 4.1
     position_resolution: float = 0.0002 * _INCH  # m, Table 4.1
     orientation_resolution: float = float(np.radians(0.025))  # rad, Table 4.1
-    error_correlation_time: float = 0.5  # s, assumption (slowly varying static error)
+    error_wavelength: float = 0.5  # m, assumption: the static error is smooth over tens of cm
+    error_waves: int = 3  # plane waves per axis of a sensor's static error
 
 
 @dataclass(frozen=True)
@@ -83,15 +85,25 @@ def _tremor(times: np.ndarray, span: tuple[float, float], tremor: Tremor,
     return waves.sum(axis=1) * envelope[:, None]
 
 
-def _tracker_error(count: int, tracker: Tracker, rng: np.random.Generator) -> np.ndarray:
-    """Measurement errors of ``count`` samples, (count, 6): position (m), rotation (rad)."""
+def _tracker_error(positions: np.ndarray, tracker: Tracker, rng: np.random.Generator
+                   ) -> np.ndarray:
+    """One sensor's measurement errors at ``positions`` (count, 3) m -> (count, 6): position
+    (m), rotation (rad).
+
+    Static accuracy is an error of *where* the sensor is, the same whenever it is there
+    (the residual of the tracker's calibration, smooth as the field it corrects): per axis a
+    sum of ``error_waves`` plane waves of ``error_wavelength`` in random directions and
+    phases, drawn for this sensor and recording, scaled to Table 4.1's RMS over space. It
+    stretches a path by about 2 pi RMS / wavelength (0.1 %). On top, white noise at the
+    resolution. Draws the waves' directions and phases, then the noise."""
+    count = len(positions)
     sigma = np.array([tracker.position_accuracy] * 3 + [tracker.orientation_accuracy] * 3)
-    keep = np.exp(-1.0 / (tracker.rate * tracker.error_correlation_time))
-    innovation = rng.normal(size=(count, 6)) * sigma * np.sqrt(1.0 - keep**2)
-    error = np.empty((count, 6))
-    error[0] = rng.normal(size=6) * sigma
-    for k in range(1, count):
-        error[k] = keep * error[k - 1] + innovation[k]
+    directions = rng.normal(size=(6, tracker.error_waves, 3))
+    directions /= np.linalg.norm(directions, axis=2, keepdims=True)
+    phases = rng.uniform(0.0, 2.0 * np.pi, size=(6, tracker.error_waves))
+    number = 2.0 * np.pi / tracker.error_wavelength
+    waves = np.sin(number * np.einsum("lc,awc->law", positions, directions) + phases)
+    error = waves.sum(axis=2) * sigma * np.sqrt(2.0 / tracker.error_waves)
     jitter = np.array([tracker.position_resolution] * 3 + [tracker.orientation_resolution] * 3)
     return error + rng.normal(size=(count, 6)) * jitter
 
@@ -215,7 +227,7 @@ def record(script: MotionScript, rng: np.random.Generator, tracker: Tracker = FA
     motion_times = np.clip(np.arange(count) / tracker.rate - tracker.latency, 0.0, None)
     poses = trajectory.poses_at(motion_times)
     offsets = _tremor(motion_times, script.moving_span(), tremor, rng)
-    offsets += _tracker_error(count, tracker, rng)
+    offsets += _tracker_error(poses[:, :3], tracker, rng)
     positions = poses[:, :3] + offsets[:, :3]
     quaternions = quaternion_multiply(exp_map(offsets[:, 3:]), poses[:, 3:])
     quaternions /= np.linalg.norm(quaternions, axis=1, keepdims=True)
