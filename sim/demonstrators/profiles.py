@@ -77,7 +77,10 @@ LAB_MOVEMENT_PACE_SIGMA = 0.25  # log-normal spread of each movement's pace on t
 # method moves motions with a vessel's position and yaw only, round vessels have yaw 0, and
 # the RV-2A's grasp of A from the side stays reachable within it: at +-20 degrees 1 of 24
 # demonstrations reached J5's limit).
-LAB_STANCE_YAW = _deg(-15.0, 15.0)  # rad, per demonstration
+LAB_STANCE_YAW = _deg(-17.0, 17.0)  # rad, per demonstration (v3 +-15; v4 calibrated on Table
+# 4.4: the pour's geometry turns about the target with it at no cost in path; the robot's
+# reach bounds it: at +-20 deg the people's own poses kept 3.6 deg of joint margin, at
+# +-29 deg one of 20 was out of reach, sim.demonstrators.feasibility.robot_demand)
 LAB_YAW_JITTER = float(np.radians(6.0))  # rad, sigma of the pour side between pours (tidy 4;
 # 10 in d048a49: A swung round between pours, Table 4.6's 2-cup paths 16-17 % long)
 # Where the lip is held over a target: a person's habit (the same at every pour of a
@@ -90,26 +93,38 @@ LAB_YAW_JITTER = float(np.radians(6.0))  # rad, sigma of the pour side between p
 LAB_LIP_OVER_CENTRE = Spread(-0.012, 0.002)  # m, per pour, beyond the target's centre (as tidy)
 LAB_LIP_ALONG_HABIT = Spread(-0.012, 0.004)  # m, per person, added along the pour
 LAB_LIP_SIDEWAYS = Spread(-0.004, 0.004)  # m, per pour, across the pour (tidy 0)
-LAB_LIP_SIDE_HABIT = Spread(-0.008, 0.008)  # m, per person, across the pour
+LAB_LIP_SIDE_HABIT = Spread(-0.010, 0.010)  # m, per person, across the pour (v3 +-8 mm; with
+# the per-pour +-4 mm the lip stays 14 mm of the centre across, inside the 31 mm opening)
 LAB_LIP_ABOVE_RIM = Spread(0.015, 0.030)  # m, per pour, lip height over the rim (tidy 20-30 mm)
-LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.025)  # m, per person, added: some hold the lip higher
+LAB_LIP_HEIGHT_HABIT = Spread(0.0, 0.030)  # m, per person, added: some hold the lip higher
+# (v3 0-25 mm; at most 60 mm over the rim in all, under the drop where granules bounced out)
 # (up to 40 mm in d048a49: granules dropped 6-7 cm onto the rim bounced out)
 # Carry height: people lift a full vessel clear of the others, some (a habit) higher than
 # needed; a per-person height costs no path between pours, a per-pour one does.
-LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.035)  # m, per pour, bottom of A over the rims (tidy 35-50)
-LAB_CARRY_HABIT = Spread(0.0, 0.03)  # m, per person, added to every carry (0-90 mm in
-# d048a49 made Table 4.6's paths 17-21 % too long in three settings)
-LAB_LIFT_HEIGHT = Spread(0.05, 0.08)  # m, A over its place after the pick-up (tidy 85-100 mm;
-# 70-110 mm in d048a49: with the routes' bends Table 4.6's paths came out 15-21 % long)
+LAB_CARRY_ABOVE_RIM = Spread(0.02, 0.04)  # m, per pour, bottom of A over the rims (tidy 35-50;
+# v3 20-35 mm)
+LAB_CARRY_HABIT = Spread(0.0, 0.12)  # m, per person, added to every carry: how high a person
+# lifts a full vessel clear of the others, from just over the rims to a hand's breadth
+# higher (v4, calibrated on Table 4.4: the people's carries against a generated move are
+# most of its error; it costs Table 4.6's path twice per pour, down to the lip and up again:
+# 0-140 mm made the 2-cup paths 20-23 % long, 0-120 mm 14-15 %; v3 0-30 mm)
+LAB_LIFT_HEIGHT = Spread(0.05, 0.10)  # m, A over its place after the pick-up (tidy 85-100 mm;
+# 70-110 mm in d048a49: with the routes' bends Table 4.6's paths came out 15-21 % long;
+# v3 50-80 mm)
 LAB_LIFT_OVER_NEIGHBOURS = 0.01  # m, the least height of A's bottom over the rims when A is
 # lifted (and set down) beside a neighbouring vessel (tidy 0: no such rule; their lifts of
 # 85-100 mm mostly clear the 90 mm rims anyway)
 LAB_VIA_POINTS = Spread(1, 2)  # via points of a carry, inclusive integers (tidy 1)
-LAB_ROUTE_BEND = Spread(-0.02, 0.02)  # m, sideways bow of a carry's arc (tidy 0: straight;
-# +-30 mm in d048a49)
+LAB_ROUTE_BEND = Spread(-0.03, 0.03)  # m, sideways bow of a carry's arc (tidy 0: straight;
+# +-30 mm in d048a49, v3 +-20; it costs path as its square: +-80 mm made paths 6 % longer)
 LAB_ARC_RISE = Spread(0.0, 0.02)  # m, rise of a carry's arc over its ends (tidy 5-20 mm)
-LAB_HOVER_NOISE = 0.006  # m, sigma of the hover before tipping (tidy 2 mm; 10 in d048a49)
-LAB_BACK_NOISE = 0.004  # m, sigma of where A is set upright after a pour (tidy 3 mm)
+LAB_HOVER_NOISE = 0.008  # m, sigma of the hover before tipping (tidy 2 mm; 10 in d048a49; v3 6:
+# per pour, it costs path: 15 mm with 10 mm below made the 2-cup paths 20 % long)
+LAB_BACK_NOISE = 0.006  # m, sigma of where A is set upright after a pour (tidy 3 mm; v3 4)
+# How far back A waits before it is tipped: a person's habit, a share of the tilt added to
+# pouring._FLOW_APPROACH (0.6): 0.35-0.85, from close over the target to well back; the lip
+# arrives over the opening at the brisk tilt either way (v4, calibrated on Table 4.4).
+LAB_APPROACH_HABIT = Spread(-0.25, 0.25)  # share of the pour's tilt, per person
 LAB_TILT_SPEED = Spread(1.0, 1.5)  # factor on the time to tip and to set upright (tidy 1)
 LAB_LAST_TILT = _deg(118.0, 128.0)  # rad, tilt of the pour that empties A (tidy 116-124;
 # from 112 deg, as in d048a49, a fifth of A could stay in it: a person tips until it is empty)
@@ -124,7 +139,8 @@ LAB_EVEN_SHARES = True  # pour k of n stops where k/n of A has run out (sim.demo
 # third of four pours 1-3 % on the robot: a person looking into the vessels shares evenly)
 LAB_SHARE_JITTER = float(np.radians(1.0))  # rad, jitter of the partial pours' tilt (as tidy;
 # 2 degrees in d048a49 left a vessel with fewer than 5 % of A: people watch the stream)
-LAB_HOLD = Spread(0.2, 0.6)  # s, the slow end of the tipping (tidy 0.25-0.45)
+LAB_HOLD = Spread(0.15, 0.45)  # s, the slow end of the tipping (tidy 0.25-0.45; v3 0.2-0.6:
+# Table 4.6's times had room, v4's higher carries take longer)
 LAB_SHAKE = 0.15  # probability that a pour ends in small shakes (people shake the last grains)
 LAB_SHAKE_ANGLE = _deg(2.0, 5.0)  # rad, how far each shake turns A back
 LAB_SHAKES = Spread(1, 3)  # shakes, inclusive integers
@@ -271,6 +287,7 @@ LAB = Profile(
     lip_sideways=LAB_LIP_SIDEWAYS,
     lip_along_habit=LAB_LIP_ALONG_HABIT, lip_side_habit=LAB_LIP_SIDE_HABIT,
     lip_height_habit=LAB_LIP_HEIGHT_HABIT, carry_habit=LAB_CARRY_HABIT,
+    approach_habit=LAB_APPROACH_HABIT,
     lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM,
     lift_height=LAB_LIFT_HEIGHT, lift_over_neighbours=LAB_LIFT_OVER_NEIGHBOURS,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
