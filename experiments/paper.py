@@ -50,7 +50,7 @@ def setting_name(cups: int, order: str) -> str:
 
 #: The commit that fixed the ``lab`` people's constants (``sim/demonstrators/profiles.py``),
 #: calibrated on the two targets below before any prediction was run (issue 10).
-LAB_CONSTANTS_COMMIT = "a1f0518"  # lab v3 (v2: 1d41d2d)
+LAB_CONSTANTS_COMMIT = "9b7a8bb"  # lab v4 (v3: a1f0518, v2: 1d41d2d)
 
 #: The only numbers the ``lab`` people were tuned to: everything else is a prediction.
 CALIBRATION_TARGETS: dict[str, str] = {
@@ -65,10 +65,9 @@ def role_note(name: str, profile: str) -> str:
     people = f"People of the `{profile}` profile"
     if profile != "lab":
         return f"{people}: not calibrated on anything; every number is as the people give it."
-    commit = (f"(constants of commit {LAB_CONSTANTS_COMMIT}: v2's were calibrated before any "
-              "prediction ran; v3's changes, even shares of A and A lifted over a vessel in "
-              "the way, came after v2's predictions had been seen and aimed at the robot "
-              "control target, the person's own trajectories succeeding on the robot)")
+    commit = (f"(v4, constants of commit {LAB_CONSTANTS_COMMIT}, calibrated on Table 4.4 and "
+              "4.6 with the tracker at Table 4.1's accuracy and no metal field before any v4 "
+              "prediction ran, docs/calibration.md)")
     if name in CALIBRATION_TARGETS:
         return (f"{people} {commit}. Calibration target: {CALIBRATION_TARGETS[name]}; the "
                 "other columns are predictions.")

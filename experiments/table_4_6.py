@@ -80,11 +80,10 @@ def reduce(config: PathConfig, results: Mapping[str, Any]) -> Outcome:
         "Path length: the sum of the distances between consecutive tracked samples of the held "
         "vessel A over the whole demonstration (tracker noise included); time: first to last "
         "sample. `*_vs_dissertation` is ours / dissertation - 1. Dissertation values: Table 4.6. "
-        "The lab people's recordings carry the tracker's field distortion (2.9 cm RMS, the "
-        "knob that calibrates Table 4.4), which stretches their paths: "
-        "tests/benchmarks/calibrate_lab.py --paths 80 measures the paths over 80 "
-        "demonstrations per setting with it, and with --set distortion=0 without it (the "
-        "figures of the constants' version are in the README). Over only 18 demonstrations "
+        "The lab (v4) people's tracker reads at Table 4.1's accuracy with no metal field "
+        "(its static error, smooth in space, stretches a path by about 0.1 %); "
+        "tests/benchmarks/calibrate_lab.py --paths 150 gives the means over 150 "
+        "demonstrations per setting (docs/calibration.md). Over only 18 demonstrations "
         "a setting's mean path moves by several per cent."
     )
     for cups, (arbitrary, same) in sorted(arbitrary_shorter.items()):

@@ -14,7 +14,7 @@ from sim.world.props import JAR, SPOON, VESSEL
 
 @pytest.fixture(scope="module")
 def demos():
-    return {task: coffee(task, 3, np.random.default_rng(task)) for task in (1, 2)}
+    return {task: coffee(task, 3, np.random.default_rng(task), profile="tidy") for task in (1, 2)}
 
 
 def _expected(task):
@@ -70,7 +70,7 @@ def test_the_spoon_is_carried_over_cup_b_not_through_it():
     """Outside its actions in B the bowl passes near the cup only above the rim (the way
     from the resting spoon to the first jar often crosses the cup)."""
     crossings = 0
-    for demo in coffee(1, 24, np.random.default_rng(7)):
+    for demo in coffee(1, 24, np.random.default_rng(7), profile="tidy"):
         bowl, (x, y) = demo.poses[:, :3], demo.objects["B"][:2]
         reach = VESSEL.outer_radius + SPOON.bowl_radius
         near = np.linalg.norm(bowl[:, :2] - [x, y], axis=1) < reach

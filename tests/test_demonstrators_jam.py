@@ -15,7 +15,7 @@ from sim.world.props import JAR, KNIFE, TOAST
 
 @pytest.fixture(scope="module")
 def demos():
-    return jam(5, np.random.default_rng(4))
+    return jam(5, np.random.default_rng(4), profile="tidy")
 
 
 def _runs(demo):

@@ -3,10 +3,12 @@
 import itertools
 
 import numpy as np
+
 import pytest
 
 from sim.demonstrators.labels import actions, label_runs
 from sim.demonstrators.motion import path_length
+from sim.demonstrators.profiles import TIDY
 from sim.demonstrators.pouring import (
     POUR_YAW,
     choose_order,
@@ -37,7 +39,7 @@ LIP = np.array([VESSEL.outer_radius, 0.0, VESSEL.height])
 @pytest.fixture(scope="module")
 def demos():
     return {
-        (cups, order): pouring(TARGETS[cups], order, 4, np.random.default_rng(cups))
+        (cups, order): pouring(TARGETS[cups], order, 4, np.random.default_rng(cups), profile="tidy")
         for cups in TARGETS
         for order in ("same", "arbitrary")
     }
@@ -86,7 +88,11 @@ def test_the_lip_is_over_the_target_opening_while_tipped(demos):
                     tilt[run.start : run.end + 1] > FLOW_TILT
                 ]
                 off_centre = np.linalg.norm(lip[tipped, :2] - target, axis=1)
-                assert off_centre.max() < VESSEL.inner_radius - GRANULE.radius
+                # past level the person draws the lip back towards themselves while A empties
+                # through its whole opening (Profile.empty_shift, tidy and lab): by that much
+                drawn = TIDY.empty_shift * np.clip(tilt[tipped] - 0.5 * np.pi, 0.0, None) / (
+                    np.pi / 6)
+                assert (off_centre - drawn).max() < VESSEL.inner_radius - GRANULE.radius
                 assert (lip[tipped, 2] > VESSEL.height).all()
 
 
@@ -128,7 +134,7 @@ def test_every_sample_is_reachable_by_the_rv2a(demos):
 def test_table_4_6_calibration():
     measured = {}
     for (cups, order), (length, duration) in TABLE_4_6.items():
-        group = pouring(TARGETS[cups], order, 40, np.random.default_rng(100 + cups))
+        group = pouring(TARGETS[cups], order, 40, np.random.default_rng(100 + cups), profile="tidy")
         measured[cups, order] = (
             np.mean([path_length(d.poses[:, :3]) for d in group]),
             np.mean([d.duration for d in group]),
@@ -147,7 +153,8 @@ def test_arbitrary_order_is_shorter_on_the_same_tables(cups):
         env = sample_pouring_environment(rng)
         for order in lengths:
             sequence = choose_order(env, TARGETS[cups], order, rng)
-            demo = pouring_demonstration(env, sequence, rng, hesitant=order == "same")
+            demo = pouring_demonstration(env, sequence, rng, hesitant=order == "same",
+                                         profile="tidy")
             lengths[order].append(path_length(demo.poses[:, :3]))
     assert np.mean(lengths["arbitrary"]) < np.mean(lengths["same"])
 
@@ -197,14 +204,17 @@ def test_nothing_stands_on_the_side_vessel_a_is_grasped_from():
             assert not beside  # the wrist comes down on world +y of A (lip towards -x)
 
 
-def test_emptying_a_draws_the_lip_back_past_level_for_lab_people_only():
+def test_emptying_a_draws_the_lip_back_past_level_for_lab_and_tidy_people():
     from sim.demonstrators.pouring import _emptying
-    from sim.demonstrators.profiles import LAB, TIDY
+    from sim.demonstrators.profiles import LAB, TIDY, Profile
+
+    assert TIDY.empty_shift == LAB.empty_shift  # tidy people empty A as the lab's (issue 26)
+    PLAIN = Profile("plain")  # without the technique the lip stays where it is
 
     lip, yaw = np.array([0.3, -0.1, 0.12]), np.pi + 0.2
     lip_direction = np.array([np.cos(yaw), np.sin(yaw), 0.0])
     for tilt in np.radians([60.0, 90.0, 120.0]):
-        np.testing.assert_array_equal(_emptying(lip, yaw, tilt, TIDY), lip)
+        np.testing.assert_array_equal(_emptying(lip, yaw, tilt, PLAIN), lip)
     np.testing.assert_array_equal(_emptying(lip, yaw, np.radians(80.0), LAB), lip)
     drawn = _emptying(lip, yaw, np.radians(120.0), LAB) - lip
     assert LAB.empty_shift > 0.0
@@ -213,19 +223,21 @@ def test_emptying_a_draws_the_lip_back_past_level_for_lab_people_only():
     np.testing.assert_allclose(half, 0.5 * drawn, atol=1e-12)
 
 
-def test_lab_people_share_a_evenly_by_the_outflow_curve_tidy_over_the_band():
+def test_lab_and_tidy_people_share_a_evenly_by_the_outflow_curve_plain_over_the_band():
     from sim.demonstrators.pouring import _OUTFLOW, _SHARE_TILT, pour_tilt
-    from sim.demonstrators.profiles import LAB, TIDY
+    from sim.demonstrators.profiles import LAB, TIDY, Profile
 
+    assert TIDY.even_shares and LAB.even_shares
+    PLAIN = Profile("plain")  # without even shares: spread over the band
     degrees, shares = np.array(_OUTFLOW).T
     for count in (2, 3, 4):
         lab = [pour_tilt(k, count, np.random.default_rng(k), LAB) for k in range(count - 1)]
-        tidy = [pour_tilt(k, count, np.random.default_rng(k), TIDY) for k in range(count - 1)]
+        tidy = [pour_tilt(k, count, np.random.default_rng(k), PLAIN) for k in range(count - 1)]
         for k, (ours, theirs) in enumerate(zip(lab, tidy, strict=True)):
             even = np.radians(np.interp((k + 1) / count, shares, degrees))
             band = _SHARE_TILT[0] + (_SHARE_TILT[1] - _SHARE_TILT[0]) * (k + 1) / count
             assert abs(ours - even) <= LAB.share_jitter + 1e-12  # k/n of A has run out
-            assert abs(theirs - band) <= TIDY.share_jitter + 1e-12
+            assert abs(theirs - band) <= PLAIN.share_jitter + 1e-12
         assert np.all(np.diff(lab) > 0.0)  # further at each pour
     # four cups: the third pour goes to where three quarters have run out, past 105 deg
     third = pour_tilt(2, 4, np.random.default_rng(0), LAB.scaled(0.0))

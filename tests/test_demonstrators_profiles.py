@@ -25,8 +25,9 @@ from sim.demonstrators.profiles import (
 from sim.demonstrators.tracker import artefacts
 
 # Files written by the tidy demonstrators (tests/data/tidy/), regenerated on numpy 2.4 / scipy
-# 1.17 from the poses that the first wave's md5 digests (branch lab-people, b74709a) pinned. They
-# are compared at a tolerance, since the last digits of float data move with library versions.
+# 1.17 with tracker v4 (static errors of where a sensor is, objects measured) and the tidy
+# people emptying A as the lab's do (issue 26). They are compared at a tolerance, since the
+# last digits of float data move with library versions.
 TIDY_FILES = {
     "pouring-2-same": ("pouring", "--cups", "2", "--order", "same", "--count", "3", "--seed", "0"),
     "pouring-4-arbitrary":
@@ -65,9 +66,10 @@ def test_tidy_files_are_unchanged(tmp_path, name):
     assert main([*TIDY_FILES[name], "--profile", "tidy", "--out", str(out)]) == 0
     assert_same_demonstrations(out, TIDY_DATA / f"{name}.npz")
     assert load_metadata(out)["profile"] == "tidy"
-    default = tmp_path / "default.npz"
+    default = tmp_path / "default.npz"  # the default people are lab (v4), not tidy
     assert main([*TIDY_FILES[name], "--out", str(default)]) == 0
-    assert default.read_bytes() == out.read_bytes()
+    assert load_metadata(default)["profile"] == "lab"
+    assert default.read_bytes() != out.read_bytes()
 
 
 def test_a_changed_pose_fails_the_regression(tmp_path):
@@ -93,7 +95,7 @@ def test_lab_files_name_their_profile_and_repeat_with_the_seed(tmp_path):
     assert files[0].read_bytes() != files[2].read_bytes()
     tidy = tmp_path / "tidy.npz"
     main(["pouring", "--cups", "2", "--order", "same", "--count", "2", "--seed", "4",
-          "--out", str(tidy)])
+          "--profile", "tidy", "--out", str(tidy)])
     assert not np.array_equal(load_demonstrations(tidy)[0].poses,
                               load_demonstrations(files[0])[0].poses)
 
@@ -142,7 +144,7 @@ def _lab_demos(rng, count=14, targets=("B", "C", "D")):
 
 
 def test_lab_people_vary_pace_route_and_pour_side():
-    tidy = pouring(("B", "C"), "same", 10, np.random.default_rng(7))
+    tidy = pouring(("B", "C"), "same", 10, np.random.default_rng(7), profile="tidy")
     lab = pouring(("B", "C"), "same", 10, np.random.default_rng(7), profile="lab")
     assert np.std([d.duration for d in lab]) > 1.5 * np.std([d.duration for d in tidy])
     def heights(demos):  # highest point of A between the pours

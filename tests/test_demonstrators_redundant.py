@@ -21,7 +21,7 @@ def test_plan_has_the_counts_of_the_mix(mix):
 
 
 def test_demonstrations_pour_the_planned_vessels():
-    demos = redundant("2+1", 5, np.random.default_rng(3))
+    demos = redundant("2+1", 5, np.random.default_rng(3), profile="tidy")
     counts = sorted(len(actions(d)) for d in demos)
     assert counts == [2, 2, 3, 3, 4]
     for demo in demos:

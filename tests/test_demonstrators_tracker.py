@@ -41,19 +41,33 @@ def test_samples_at_30_hz_showing_the_hand_4_ms_earlier():
     assert np.abs(poses[10] - script.trajectory().poses_at(np.array([10 / 30]))[0]).max() > 1e-4
 
 
-def test_errors_have_the_table_4_1_rms():
-    script = MotionScript(tool_pose([0.3, 0.0, 0.1], 0.0), np.random.default_rng(0))
-    script.pause(200.0)  # still, so what is recorded is the error alone
+def test_errors_have_the_table_4_1_rms_over_space_and_are_static():
+    # A still sensor reads one error (static accuracy is an error of where it is): over many
+    # recordings (sensors) that error has Table 4.1's RMS per axis.
+    errors, rotations = [], []
+    for seed in range(300):
+        script = MotionScript(tool_pose([0.3, 0.0, 0.1], 0.0), np.random.default_rng(0))
+        script.pause(1.0)
+        poses, _ = record(script, np.random.default_rng(seed), FASTRAK, STILL_HAND)
+        drift = np.abs(poses[:, :3] - poses[0, :3]).max()
+        assert drift < 10 * FASTRAK.position_resolution  # static: only the resolution's jitter
+        errors.append(poses[0, :3] - [0.3, 0.0, 0.1])
+        rotations.append(log_map(quaternion_multiply(poses[0, 3:], [1.0, 0.0, 0.0, 0.0])))
+    np.testing.assert_allclose(np.sqrt(np.mean(np.square(errors), axis=0)),
+                               FASTRAK.position_accuracy, rtol=0.2)
+    np.testing.assert_allclose(np.sqrt(np.mean(np.square(rotations), axis=0)),
+                               FASTRAK.orientation_accuracy, rtol=0.2)
+
+
+def test_the_static_error_changes_smoothly_along_a_motion():
+    script = _script(4.0)
     poses, _ = record(script, np.random.default_rng(2), FASTRAK, STILL_HAND)
-    position_rms = np.sqrt(np.mean((poses[:, :3] - [0.3, 0.0, 0.1]) ** 2, axis=0))
-    np.testing.assert_allclose(position_rms, FASTRAK.position_accuracy, rtol=0.25)
-    rotation = log_map(quaternion_multiply(poses[:, 3:], [1.0, 0.0, 0.0, 0.0]))
-    np.testing.assert_allclose(
-        np.sqrt(np.mean(rotation**2, axis=0)), FASTRAK.orientation_accuracy, rtol=0.25
-    )
-    steps = np.linalg.norm(np.diff(poses[:, :3], axis=0), axis=1)
+    clean, _ = record(script, np.random.default_rng(2), SILENT, STILL_HAND)
+    error = poses[:, :3] - clean[:, :3]
+    assert np.abs(error).max() > 0.2 * FASTRAK.position_accuracy  # there is an error
+    steps = np.linalg.norm(np.diff(error, axis=0), axis=1)
     white = 1.596 * np.sqrt(2.0) * FASTRAK.position_accuracy  # mean 3-D step of white noise
-    assert steps.mean() < 0.5 * white  # the static error varies slowly: not jitter
+    assert steps.mean() < 0.1 * white  # smooth in space: it adds almost nothing to a path
 
 
 def test_tremor_is_absent_at_rest_and_present_in_the_hand():
@@ -77,27 +91,65 @@ def test_same_generator_state_same_record():
     np.testing.assert_allclose(np.linalg.norm(a[:, 3:], axis=1), 1.0, atol=1e-12)
 
 
-def test_the_lab_map_of_the_field_undoes_its_distortion():
-    from sim.demonstrators.profiles import LAB, TIDY
-    from sim.demonstrators.tracker import distortion, world_from_tracker
+def test_a_field_acts_on_the_recording_and_the_lab_map_undoes_it():
+    from sim.demonstrators.profiles import LAB, STRESS, TIDY
+    from sim.demonstrators.tracker import tracker_from_world, world_from_tracker
 
-    rng = np.random.default_rng(4)
-    world = np.column_stack([rng.uniform(0.1, 0.6, 200), rng.uniform(-0.4, 0.4, 200),
-                             rng.uniform(0.0, 0.3, 200), np.ones(200), np.zeros((200, 3))])
-    recorded = world.copy()
-    recorded[:, :3] += distortion(world[:, :3], LAB.distortion, LAB.distortion_wavelength)
-    assert np.abs(recorded[:, :3] - world[:, :3]).max() > 0.02  # centimetres of distortion
-    corrected = world_from_tracker(recorded, LAB)
-    assert np.abs(corrected[:, :3] - world[:, :3]).max() < 1e-5
-    np.testing.assert_array_equal(corrected[:, 3:], recorded[:, 3:])
-    np.testing.assert_array_equal(world_from_tracker(recorded, TIDY), recorded)  # no field
-    np.testing.assert_array_equal(world_from_tracker(recorded, None), recorded)
-    from sim.demonstrators.tracker import tracker_from_world
+    script = _script(2.0)
+    plain, _ = record(script, np.random.default_rng(4), profile=LAB)
+    distorted, _ = record(script, np.random.default_rng(4), profile=STRESS)
+    assert np.abs(distorted[:, :3] - plain[:, :3]).max() > 0.02  # centimetres of field
+    turned = log_map(quaternion_multiply(distorted[:, 3:], plain[:, 3:] * [1, -1, -1, -1]))
+    assert np.degrees(np.linalg.norm(turned, axis=1)).max() > 2.0  # and degrees of turn
+    back = world_from_tracker(distorted, STRESS)
+    np.testing.assert_allclose(back[:, :3], plain[:, :3], atol=1e-6)
+    assert np.abs(np.abs(np.sum(back[:, 3:] * plain[:, 3:], axis=1)) - 1.0).max() < 1e-9
+    np.testing.assert_array_equal(world_from_tracker(plain, TIDY), plain)  # no field
+    np.testing.assert_array_equal(world_from_tracker(plain, None), plain)
+    np.testing.assert_allclose(tracker_from_world(back, STRESS), distorted, atol=1e-6)
 
-    np.testing.assert_array_equal(tracker_from_world(world, LAB), recorded)  # the field itself
-    np.testing.assert_array_equal(tracker_from_world(world, None), world)
-    round_trip = world_from_tracker(tracker_from_world(world, LAB), LAB)
-    assert np.abs(round_trip[:, :3] - world[:, :3]).max() < 1e-6
-    too_strong = dataclasses.replace(LAB, distortion=0.2)  # gradient > 1: no inverse
-    with pytest.raises(ValueError, match="cannot be inverted"):
-        world_from_tracker(recorded, too_strong)
+
+def test_objects_are_measured_with_their_own_errors():
+    from sim.demonstrators.profiles import STRESS
+    from sim.demonstrators.tracker import measure_objects, scene_objects
+
+    objects = {"B": (0.3, -0.1, 0.0, 0.0), "C": (0.4, 0.1, 0.0, 0.0)}
+    draws = [measure_objects(objects, np.random.default_rng(seed)) for seed in range(400)]
+    xy = np.array([[m[n][:2] for n in objects] for m in draws]) - [[0.3, -0.1], [0.4, 0.1]]
+    np.testing.assert_allclose(np.sqrt(np.mean(xy**2, axis=0)), FASTRAK.position_accuracy,
+                               rtol=0.2)
+    assert all(m[n][2] == 0.0 for m in draws for n in objects)  # on the table
+    yaw = np.array([[m[n][3] for n in objects] for m in draws])
+    np.testing.assert_allclose(np.sqrt(np.mean(yaw**2, axis=0)), FASTRAK.orientation_accuracy,
+                               rtol=0.2)
+    first = measure_objects(objects, np.random.default_rng(0))
+    assert first["B"] != first["C"] and np.any(np.abs(np.subtract(first["B"], first["C"])
+                                                      - [-0.1, -0.2, 0.0, 0.0]) > 0)
+    stressed = measure_objects(objects, np.random.default_rng(0), STRESS)
+    assert abs(stressed["B"][0] - first["B"][0]) > 0.005  # the field moves the objects too
+    standing = scene_objects(stressed, STRESS)  # an unmapped field: taken off for the scene
+    np.testing.assert_allclose(standing["B"], first["B"], atol=1e-6)
+    assert scene_objects(first, None) == first
+
+
+def test_a_mapped_field_is_corrected_in_the_recording_before_anything_learns():
+    import dataclasses as dc
+
+    from deduction import Demonstration
+    from sim.demonstrators.field import Field
+    from sim.demonstrators.profiles import STRESS
+    from sim.demonstrators.tracker import corrected, measure_objects
+
+    mapped = dc.replace(STRESS, field=Field(STRESS.field.rms, STRESS.field.wavelength, True))
+    script = _script(2.0)
+    clean, labels = record(script, np.random.default_rng(5))
+    seen, _ = record(script, np.random.default_rng(5), profile=mapped)
+    objects = {"B": (0.3, -0.1, 0.0, 0.0)}
+    demo = Demonstration(seen, measure_objects(objects, np.random.default_rng(6), mapped), 30.0,
+                         labels)
+    fixed = corrected(demo, mapped)
+    np.testing.assert_allclose(fixed.poses[:, :3], clean[:, :3], atol=1e-6)
+    np.testing.assert_allclose(fixed.objects["B"],
+                               measure_objects(objects, np.random.default_rng(6))["B"],
+                               atol=1e-6)
+    assert corrected(demo, STRESS) is demo  # unmapped: the recording stays as read

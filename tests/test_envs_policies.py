@@ -98,26 +98,34 @@ def test_deduced_policy_generates_for_the_observed_table(jam_deduction) -> None:
     assert not np.allclose(policy.plan(other)[len(planned) // 2], planned[len(planned) // 2])
 
 
-def test_a_lab_tracker_s_trajectories_are_commanded_through_its_field_map(jam_deduction) -> None:
-    from sim.demonstrators.profiles import LAB
-    from sim.demonstrators.tracker import tracker_from_world, world_from_tracker
+def test_trajectories_are_commanded_as_given_and_a_field_is_seen_not_corrected(
+        jam_deduction) -> None:
+    """Issue 26: no output is corrected; a policy whose people's tracker had an unmapped
+    field (stress) observes the table through that field, as the lab's robot would."""
+    from sim.demonstrators.field import distort_objects
+    from sim.demonstrators.profiles import STRESS
+    from sim.demonstrators.tracker import tracker_from_world
 
     env = FruitJamEnv()
     observation, _ = env.reset(seed=5)
     recorded = lift_and_back(observation["tool_pose"], 0.05, 1.0)
-    as_given = ToolTrajectoryPolicy("jam", recorded, RATE).plan(observation)
-    np.testing.assert_array_equal(as_given, recorded)
-    through_map = ToolTrajectoryPolicy("jam", recorded, RATE, tracker="lab").plan(observation)
-    np.testing.assert_array_equal(through_map, world_from_tracker(recorded, LAB))
-    assert np.abs(through_map[:, :3] - recorded[:, :3]).max() > 0.005  # the field moves it
+    for tracker in (None, "lab", "stress"):
+        played = ToolTrajectoryPolicy("jam", recorded, RATE, tracker=tracker).plan(observation)
+        np.testing.assert_array_equal(played, recorded)  # never corrected
     objects = {name: tuple(env.environment.objects[name]) for name in ("jar", "toast")}
-    lab = DeducedTrajectoryPolicy(jam_deduction, "jam", clear_moves=False, tracker=LAB)
-    planned = lab.plan(observation)
-    start = tracker_from_world(observation["tool_pose"][None], LAB)[0]  # as the tracker sees it
-    expected = world_from_tracker(deduction.generate(jam_deduction, objects, start=start,
-                                                     end=start), LAB)
+    for tracker in (None, "lab"):  # no field: the observation as it is
+        planned = DeducedTrajectoryPolicy(jam_deduction, "jam", clear_moves=False,
+                                          tracker=tracker).plan(observation)
+        expected = deduction.generate(jam_deduction, objects, start=observation["tool_pose"],
+                                      end=observation["tool_pose"])
+        np.testing.assert_allclose(planned, expected, atol=1e-9)
+    stressed = DeducedTrajectoryPolicy(jam_deduction, "jam", clear_moves=False, tracker=STRESS)
+    planned = stressed.plan(observation)
+    start = tracker_from_world(observation["tool_pose"][None], STRESS)[0]  # as the tracker sees
+    expected = deduction.generate(jam_deduction, distort_objects(objects, STRESS.field),
+                                  start=start, end=start)
     np.testing.assert_allclose(planned, expected, atol=1e-9)
-    np.testing.assert_allclose(planned[0], observation["tool_pose"], atol=1e-6)  # from the tool
+    assert np.abs(planned[0, :3] - observation["tool_pose"][:3]).max() > 0.005  # in its frame
     with pytest.raises(ValueError, match="profile"):
         ToolTrajectoryPolicy("jam", recorded, RATE, tracker="lob")
 

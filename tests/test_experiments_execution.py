@@ -35,25 +35,30 @@ def test_an_unreachable_trajectory_is_a_failure_with_its_reason():
     assert record["success"] is False and record["reason"].startswith("not executable")
 
 
-def test_the_robot_is_commanded_through_the_lab_map_of_the_tracker_field(monkeypatch):
-    from sim.demonstrators.profiles import LAB
-    from sim.demonstrators.tracker import world_from_tracker
+def test_a_trajectory_is_commanded_as_given_and_an_unmapped_field_leaves_the_scene(
+        monkeypatch):
+    """Issue 26: no generated output is corrected; with an unmapped field (stress) the
+    recording's objects are the tracker's readings, so the scene puts them where they stand."""
+    from sim.demonstrators.profiles import STRESS
+    from sim.demonstrators.tracker import scene_objects
     from sim.task import replay
 
-    commanded = []
+    commanded, scenes = [], []
 
     def capture(task, objects, trajectory, rate, **options):
         commanded.append(np.array(trajectory))
+        scenes.append(dict(objects))
         raise ValueError("captured")  # reported as a failure, not raised
 
     monkeypatch.setattr(replay, "execute_and_score", capture)
-    demo = demos.pouring(2, "same", 1, 5, "lab")[0]
-    for profile in ("lab", "tidy", None):
+    demo = demos.pouring(2, "same", 1, 5, "stress")[0]
+    for profile in ("lab", "tidy", "stress", None):
         record = execute_generated("pouring", dict(demo.objects), demo.poses, demo.rate,
                                    ["B", "C"], np.random.default_rng(0), profile=profile)
         assert record["reason"] == "not executable: captured"
-    lab, tidy, default = commanded
-    np.testing.assert_array_equal(lab, world_from_tracker(demo.poses, LAB))
-    assert np.abs(lab[:, :3] - demo.poses[:, :3]).max() > 0.01  # centimetres moved
-    np.testing.assert_array_equal(tidy, demo.poses)  # tidy people: no field to undo
-    np.testing.assert_array_equal(default, lab)  # the experiments' default people are lab
+    for trajectory in commanded:
+        np.testing.assert_array_equal(trajectory, demo.poses)  # never corrected
+    lab, tidy, stress, default = scenes
+    assert lab == tidy == default == {n: tuple(p) for n, p in demo.objects.items()}
+    assert stress == scene_objects(demo.objects, STRESS)
+    assert abs(stress["B"][0] - demo.objects["B"][0]) > 1e-3  # the field taken off
