@@ -15,12 +15,9 @@ from sim import cli_errors, extras
 log = logging.getLogger(__name__)
 
 QUICKSTART_TASK_FAILED = 3  # exit status: the pipeline ran but the robot did not do the task
-# The quickstart shows the pipeline working with the first wave's tidy people. With lab people
-# (the experiments' default) its seed-0 robot run fails, a finding and not a bug: the tracker's
-# field distortion (2.9 cm RMS, part of the lab calibration) moves V*'s recorded poses, and the
-# generated trajectory carries that distortion into the new places, so the pours miss (111
-# granules spilled). The same lab people without the field succeed (README, "On the robot").
-QUICKSTART_PROFILE = "tidy"
+# The quickstart's people are the default of every command: lab (v4, tracker at Table 4.1's
+# accuracy, no metal field; v3's field of 2.9 cm made its seed-0 robot run fail, issue 26).
+QUICKSTART_PROFILE = "lab"
 QUICKSTART_OUT = Path("runs") / "quickstart"  # relative to the working directory
 
 
@@ -62,7 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"folder for its files (default {QUICKSTART_OUT}, which git "
                        "ignores; results/ changes only through run, all and check)")
     quick.add_argument("--no-video", action="store_true", help="skip the video")
-    quick.add_argument("--profile", choices=("tidy", "lab"), default=QUICKSTART_PROFILE,
+    quick.add_argument("--profile", choices=("lab", "tidy", "stress"), default=QUICKSTART_PROFILE,
                        help=f"the virtual people (default {QUICKSTART_PROFILE}; the experiments "
                        "use lab)")
     return parser

@@ -48,7 +48,7 @@ def _event_action(labels: np.ndarray, start: int, end: int) -> str:
     return max(set(window), key=window.count) if window else "move"
 
 
-def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "tidy"
+def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "lab"
                ) -> QuickstartResult:
     """Run the pipeline once with people of ``profile`` and print what happens at every step."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # CPU offscreen rendering (measured here)
