@@ -8,11 +8,16 @@ shared)::
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --profile lab --repetitions 2
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --floor   # person against person
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --paths 60  # Table 4.6 only
-    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --set distortion=0 \
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --set carry_habit=0,0.14 \
         --set route_bend=-0.04,0.04     # a candidate: the lab profile with fields replaced
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --profile stress \
+        --set field=0.01,0.6            # an unmapped field of 1 cm RMS at 0.6 m
 
 ``--set NAME=VALUE`` replaces one field of the profile (``sim.demonstrators.profiles.
-Profile``): a number, or ``LOW,HIGH`` for a Spread.
+Profile``): a number, ``LOW,HIGH`` for a Spread, ``RMS,WAVELENGTH`` for the tracker's field
+(only a ``stress`` profile may carry an unrealistic one). Table 4.4's lines give the project's
+DTW reading (mean along the warping path) and the two others (``experiments.dtw_readings``).
+The calibration verdict is the experiments' own protocol (docs/calibration.md).
 """
 
 from __future__ import annotations
@@ -28,7 +33,8 @@ from experiments.protocol import evaluate_split, random_split
 from sim.demonstrators import pouring, sample_pouring_environment
 from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import choose_order, pouring_demonstration
-from sim.demonstrators.profiles import Profile, Spread, profile_of
+from sim.demonstrators.field import Field
+from sim.demonstrators.profiles import PROFILES, Profile, Spread, profile_of
 
 
 def with_changes(profile: str, changes: list[str]) -> Profile:
@@ -40,7 +46,10 @@ def with_changes(profile: str, changes: list[str]) -> Profile:
         if not hasattr(base, name) or not value:
             raise SystemExit(f"--set {change!r}: not NAME=VALUE with a field of Profile")
         current = getattr(base, name)
-        if isinstance(current, Spread):
+        if isinstance(current, Field):
+            rms, _, wavelength = value.partition(",")
+            replaced[name] = Field(float(rms), float(wavelength or current.wavelength))
+        elif isinstance(current, Spread):
             low, _, high = value.partition(",")
             replaced[name] = Spread(float(low), float(high or low))
         else:
@@ -56,7 +65,7 @@ def table_4_4(profile: Profile, repetitions: int, seed: int, settings) -> None:
         lengths = [path_length(d.poses[:, :3]) for d in demos]
         durations = [d.duration for d in demos]
         rng = np.random.default_rng([seed, 99, cups, len(order)])
-        errors, found, comparisons = [], 0, 0
+        errors, found, comparisons, rms_path, rms_test = [], 0, 0, [], []
         began = time.perf_counter()
         for _ in range(repetitions):
             train, rest = random_split(18, 8, rng)
@@ -65,11 +74,15 @@ def table_4_4(profile: Profile, repetitions: int, seed: int, settings) -> None:
             comparisons += len(split.errors)
             if split.errors:
                 errors.append(split.mean_error)
+                rms_path.append(split.mean_reading(0))
+                rms_test.append(split.mean_reading(1))
         paper_error = TABLE_4_4_ERROR_M[(cups, order)]
         paper_path, paper_time = TABLE_4_6[(cups, order)]
         error = float(np.mean(errors)) if errors else float("nan")
         print(f"{cups} {order:9s} error {error:.3f} m ({error / paper_error - 1:+.0%}, "
-              f"{comparisons} comparisons, found {found}/{repetitions})  path "
+              f"{comparisons} comparisons, found {found}/{repetitions}; RMS path "
+              f"{np.mean(rms_path) if rms_path else np.nan:.3f}, RMS test "
+              f"{np.mean(rms_test) if rms_test else np.nan:.3f})  path "
               f"{np.mean(lengths):.3f} ({np.mean(lengths) / paper_path - 1:+.0%})  time "
               f"{np.mean(durations):.2f} ({np.mean(durations) / paper_time - 1:+.0%})  "
               f"[{time.perf_counter() - began:.0f} s]", flush=True)
@@ -107,7 +120,7 @@ def floor(profile: Profile, pairs: int, seed: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--profile", default="lab", choices=("lab", "tidy"))
+    parser.add_argument("--profile", default="lab", choices=PROFILES)
     parser.add_argument("--repetitions", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cups", type=int, nargs="*", default=None)

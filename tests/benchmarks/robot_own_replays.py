@@ -47,7 +47,7 @@ def main() -> None:
     parser.add_argument("--count", type=int, default=10)
     parser.add_argument("--demos", type=int, default=10,
                         help="size of the set drawn (robot-success: 10 environments)")
-    parser.add_argument("--profile", default="lab", choices=("lab", "tidy"))
+    parser.add_argument("--profile", default="lab", choices=("lab", "tidy", "stress"))
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     with ProcessPoolExecutor(args.workers) as pool:
