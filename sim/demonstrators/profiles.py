@@ -1,16 +1,21 @@
-"""How varied the virtual people are: the ``tidy`` and the ``lab`` profile.
+"""How varied the virtual people are: the ``lab`` (v4, the default), ``tidy`` and ``stress``
+profiles.
 
-``tidy`` is the demonstrators' original people (kept draw for draw, so its files stay
-byte-identical); ``lab`` is people as a lab records them: each demonstration at its own
-overall pace, carried along varied routes, poured from a side that varies around where the
-person stands, with pauses, small shakes, corrected mistakes and tracker artefacts.
+``lab`` is people as a lab records them (v4, calibrated on Table 4.4 and 4.6 only,
+docs/calibration.md): each demonstration at its own overall pace, standing where they like,
+carrying at their own height along varied routes, holding the lip their own way, with
+pauses, small shakes, corrected mistakes and tracker artefacts; their tracker reads at Table
+4.1's accuracy with no metal field. ``tidy`` is the idealised people (little varied, for
+regression; they empty and share A as the lab people do). ``stress`` is the lab people with a
+strong unmapped metal field on their tracker (``sim.demonstrators.field.STRESS``).
 
 Every spread is a :class:`Spread` (a uniform range, unit in the constant's comment), a normal
 ``sigma`` or a probability. :meth:`Profile.scaled` multiplies every spread of a profile around
 its mean by ``k`` (the robustness sweep): ``k = 0`` gives people who are identical but for the
 tracker's noise and the hand's tremor, ``k = 1`` the profile itself. The draw helpers
 (:func:`uniform`, :func:`normal`, :func:`chance`, :func:`integer`) take nothing from the
-generator when a spread is empty, which is what keeps ``tidy`` on its original stream.
+generator when a spread is empty, which keeps a profile's stream independent of the spreads
+it does not have.
 """
 
 from __future__ import annotations
