@@ -14,7 +14,12 @@ def test_the_person_demonstrates_on_the_table_reset_drew() -> None:
     policy = rollout.PersonPolicy(env, "jam", {})
     episode = rollout.run_episode(env, policy, 3)
     table = env.unwrapped.environment
-    assert policy.demonstration.objects == dict(table.objects)
+    # the person's recording measures the table's objects through the tracker (Table 4.1)
+    assert list(policy.demonstration.objects) == list(table.objects)
+    for name, pose in table.objects.items():
+        measured = np.asarray(policy.demonstration.objects[name])
+        assert np.abs(measured[:2] - np.asarray(pose[:2])).max() < 0.005  # 6.5 sigma
+        assert abs(measured[3] - pose[3]) < np.radians(1.0) and measured[2] == pose[2]
     assert np.allclose(policy.demonstration.poses[0, :3], table.rest_pose[:3], atol=0.02)
     assert episode.success and episode.ended == "terminated"
     first = policy.demonstration.poses.copy()
