@@ -230,7 +230,7 @@ def evaluate(method: Any, train: list[Demonstration], split: Mapping[str, Any],
 def _execute(task: str, human: Demonstration, generation, rng: np.random.Generator,
              profile: str | None = None) -> dict[str, Any]:
     """The generation on the robot as generated, and lifted when it has delicate segments
-    (in the tracker frame of ``profile``'s people, ``execute_generated``)."""
+    (commanded as generated; the scene for ``profile``'s people, ``execute_generated``)."""
     objects, targets = dict(human.objects), intended_targets(task, human)
     plain = execute_generated(task, objects, generation.poses, generation.rate, targets, rng,
                               profile=profile)
