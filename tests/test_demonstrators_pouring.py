@@ -258,3 +258,22 @@ def test_lab_people_lift_a_clear_of_its_neighbours():
                 for name, (x, y, _, _) in demo.objects.items():
                     near = np.linalg.norm(bottom[:, :2] - [x, y], axis=1) < 2 * VESSEL.outer_radius
                     assert (bottom[near, 2] > VESSEL.height).all(), (cups, order, name)
+
+
+def test_vessel_a_never_goes_through_the_table():
+    """Lab people lift A off the table before they carry it (Profile.lift_stop): passed
+    through as a via point, the pick-up of v4's higher carries dipped A up to 24 mm into it."""
+    import dataclasses
+
+    from sim.demonstrators.profiles import LAB
+
+    for profile in ("lab", "tidy"):
+        for cups, targets in TARGETS.items():
+            for demo in pouring(targets, "arbitrary", 12, np.random.default_rng(cups),
+                                profile=profile):
+                assert demo.poses[:, 2].min() > -0.003  # the tracker's error, no more
+    through = dataclasses.replace(LAB, lift_stop=False)
+    lows = [demo.poses[:, 2].min() for cups, targets in TARGETS.items()
+            for demo in pouring(targets, "arbitrary", 40, np.random.default_rng(cups),
+                                profile=through)]
+    assert min(lows) < -0.01  # the rule is what keeps A above the table

@@ -397,11 +397,11 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
                            [_lift_height(env, uniform(rng, profile.lift_height), profile,
                                          heading)],
                            rest[3:]])
-    script.reach(lift, _PICK_TIME, via=True)
+    script.reach(lift, _PICK_TIME, via=not profile.lift_stop)
     if chance(rng, profile.regrasp):  # set A down again and take a better grip
         script.reach(rest, _PLACE_TIME)
         script.pause(uniform(rng, _REGRASP_PAUSE))
-        script.reach(lift, _PICK_TIME, via=True)
+        script.reach(lift, _PICK_TIME, via=not profile.lift_stop)
     flowing = _SHARE_TILT[0]  # what A holds begins to run here; later where the last pour ended
     for index, name in enumerate(sequence):
         tilt = pour_tilt(index, len(sequence), rng, profile)
@@ -415,7 +415,8 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
                                           [script.pose[:2]])],
                             place[3:]])
     distance = float(np.linalg.norm(above[:3] - script.pose[:3]))
-    script.reach(above, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT), via=True)
+    script.reach(above, reach_duration(distance, _REACH_BASE, _REACH_PER_BIT),
+                 via=not profile.lift_stop)
     script.reach(place, _PLACE_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng, profile=profile)

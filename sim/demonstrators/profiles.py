@@ -116,6 +116,12 @@ LAB_CARRY_HABIT = Spread(0.0, 0.12)  # m, per person, added to every carry: how 
 LAB_LIFT_HEIGHT = Spread(0.05, 0.10)  # m, A over its place after the pick-up (tidy 85-100 mm;
 # 70-110 mm in d048a49: with the routes' bends Table 4.6's paths came out 15-21 % long;
 # v3 50-80 mm)
+# A person lifts a full vessel off the table and only then carries it (and sets it down from
+# above its place): the lift's top is a stop. Passed through as a via point (tidy, v3) its
+# velocity comes from the carry after it: with v4's higher carries the pick-up's curve dipped
+# A's bottom up to 24 mm into the table in 12 of 120 demonstrations (the robot replaying one
+# pressed A into the table, tracking error 5.5 deg, 81 granules spilled).
+LAB_LIFT_STOP = True
 LAB_LIFT_OVER_NEIGHBOURS = 0.01  # m, the least height of A's bottom over the rims when A is
 # lifted (and set down) beside a neighbouring vessel (tidy 0: no such rule; their lifts of
 # 85-100 mm mostly clear the 90 mm rims anyway)
@@ -206,6 +212,7 @@ class Profile:
     carry_above_rim: Spread = Spread(0.035, 0.050)
     lift_height: Spread = Spread(0.085, 0.10)
     lift_over_neighbours: float = 0.0
+    lift_stop: bool = False
     via_points: Spread = fixed(1)
     route_bend: Spread = fixed(0.0)
     arc_rise: Spread = Spread(0.005, 0.02)
@@ -276,6 +283,7 @@ class Profile:
 
 _PROBABILITIES = ("shake", "pause", "wrong_start", "regrasp", "top_up")
 _NOT_A_PERSON = ("redundant_anywhere", "empty_shift", "even_shares", "lift_over_neighbours",
+                 "lift_stop",
                  "spike_rate", "spike_size", "hold_rate", "hold_samples",
                  "field")
 
@@ -295,6 +303,7 @@ LAB = Profile(
     approach_habit=LAB_APPROACH_HABIT,
     lip_above_rim=LAB_LIP_ABOVE_RIM, carry_above_rim=LAB_CARRY_ABOVE_RIM,
     lift_height=LAB_LIFT_HEIGHT, lift_over_neighbours=LAB_LIFT_OVER_NEIGHBOURS,
+    lift_stop=LAB_LIFT_STOP,
     via_points=LAB_VIA_POINTS, route_bend=LAB_ROUTE_BEND, arc_rise=LAB_ARC_RISE,
     hover_noise=LAB_HOVER_NOISE, back_noise=LAB_BACK_NOISE, tilt_speed=LAB_TILT_SPEED,
     last_tilt=LAB_LAST_TILT, empty_shift=LAB_EMPTY_SHIFT, even_shares=LAB_EVEN_SHARES,
