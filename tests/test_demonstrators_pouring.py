@@ -3,12 +3,10 @@
 import itertools
 
 import numpy as np
-
 import pytest
 
 from sim.demonstrators.labels import actions, label_runs
 from sim.demonstrators.motion import path_length
-from sim.demonstrators.profiles import TIDY
 from sim.demonstrators.pouring import (
     POUR_YAW,
     choose_order,
@@ -17,6 +15,7 @@ from sim.demonstrators.pouring import (
     route_length,
     sample_pouring_environment,
 )
+from sim.demonstrators.profiles import TIDY
 from sim.poses import rotate, tilt_angle, tool_axis
 from sim.robot.grasps import VESSEL_A
 from sim.robot.kinematics import reachable

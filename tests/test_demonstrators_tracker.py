@@ -1,6 +1,5 @@
 """The FASTRAK model: rate, latency, Table 4.1 errors, tremor."""
 
-import dataclasses
 
 import numpy as np
 import pytest

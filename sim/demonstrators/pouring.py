@@ -168,8 +168,9 @@ class Habit:
     """How one person pours, the same through a demonstration (lab people; zero for tidy).
 
     ``stance`` (rad) turns the pour side with where the person stands; ``carry`` (m) raises
-    every carry (and so every hover before a pour); ``lip_height``, ``lip_along`` and ``lip_side`` (m) move where the lip is
-    held over every target: up, along the pour, across it; ``approach`` (a share of the
+    every carry (and so every hover before a pour); ``lip_height``, ``lip_along`` and
+    ``lip_side`` (m) move where the lip is held over every target: up, along the pour,
+    across it; ``approach`` (a share of the
     tilt, added to _FLOW_APPROACH) is how far back A waits before it is tipped.
     """
 

@@ -58,7 +58,8 @@ def redundant_anywhere(targets: tuple[str, ...], rng: np.random.Generator) -> tu
 
 def redundant(mix: str = "1+0", count: int = TABLE_4_5_COUNT,
               rng: np.random.Generator | None = None, order: str = "same",
-              progress: bool = False, profile: str | Profile = DEFAULT_PROFILE) -> list[Demonstration]:
+              progress: bool = False, profile: str | Profile = DEFAULT_PROFILE
+              ) -> list[Demonstration]:
     """Demonstrations of the 2-vessel task with the redundant ones of ``mix`` among them.
 
     Parameters

@@ -31,9 +31,9 @@ import numpy as np
 from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, TABLE_4_6, targets_for
 from experiments.protocol import evaluate_split, random_split
 from sim.demonstrators import pouring, sample_pouring_environment
+from sim.demonstrators.field import Field
 from sim.demonstrators.motion import path_length
 from sim.demonstrators.pouring import choose_order, pouring_demonstration
-from sim.demonstrators.field import Field
 from sim.demonstrators.profiles import PROFILES, Profile, Spread, profile_of
 
 
