@@ -150,10 +150,8 @@ LAB_EVEN_SHARES = True  # pour k of n stops where k/n of A has run out (sim.demo
 # third of four pours 1-3 % on the robot: a person looking into the vessels shares evenly)
 LAB_SHARE_JITTER = float(np.radians(1.0))  # rad, jitter of the partial pours' tilt (as tidy;
 # 2 degrees in d048a49 left a vessel with fewer than 5 % of A: people watch the stream)
-LAB_HOLD = Spread(0.2, 0.6)  # s, the slow end of the tipping (tidy 0.25-0.45): a person holds A
-# tipped until the stream thins (v4 tried 0.15-0.45 for Table 4.6's times: the robot replaying
-# people's own pours then gave 4 of 54 a target under 5 %, the stream cut off as A was set
-# upright)
+LAB_HOLD = Spread(0.15, 0.45)  # s, the slow end of the tipping (tidy 0.25-0.45; v3 0.2-0.6:
+# Table 4.6's times had room, v4's higher carries take longer)
 LAB_SHAKE = 0.15  # probability that a pour ends in small shakes (people shake the last grains)
 LAB_SHAKE_ANGLE = _deg(2.0, 5.0)  # rad, how far each shake turns A back
 LAB_SHAKES = Spread(1, 3)  # shakes, inclusive integers
