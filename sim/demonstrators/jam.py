@@ -42,7 +42,9 @@ _YAW_JITTER = float(np.radians(5.0))  # rad
 _REST_PITCH = float(np.radians(-20.0))  # rad: resting blade tip on the table, handle propped
 _LIFT_HEIGHT = (0.07, 0.10)  # m, blade centre after the pick-up
 _DIP_PITCH = float(np.radians(-60.0))  # rad, handle raised steeply while the blade enters
-_DIP_DEPTH = (0.050, 0.058)  # m, blade tip below the jar's rim: into the 3 cm of jam (scoring)
+_DIP_DEPTH = (0.054, 0.060)  # m, blade tip below the jar's rim: 8-14 mm into the 3 cm of jam
+# (scoring), so that the recorded tip, within the tracker's millimetre, is well in it; 16 mm or
+# more above the jar's bottom face
 # The steep blade leans towards the handle by ~3 cm at the rim: the tip goes in off the
 # jar's axis, away from the handle, so the blade passes the rim near the axis (with the tip
 # on the axis it reached into the wall in 5 of 40 demonstrations, by up to 3 mm; now 0).
