@@ -50,11 +50,13 @@ def verbosity_level(argv: Sequence[str]) -> int:
     return logging.INFO
 
 
-def configure_logging(level: int = logging.INFO) -> None:
-    """Send the project's log lines at ``level`` and above to standard output, message only.
+def configure_logging(level: int = logging.INFO, *, to_stderr: bool = False) -> None:
+    """Send the project's log lines at ``level`` and above to standard output (standard error
+    with ``to_stderr``: a command that prints its product, e.g. one JSON object, on standard
+    output), message only.
 
-    The handler goes on the root logger once (calling again only changes the level), so lines
-    of every package of the project and of the libraries it calls show alike.
+    The handler goes on the root logger once (calling again only changes the level and the
+    stream), so lines of every package of the project and of the libraries it calls show alike.
     """
     root = logging.getLogger()
     handler = next((h for h in root.handlers if h.get_name() == _HANDLER_NAME), None)
@@ -63,6 +65,7 @@ def configure_logging(level: int = logging.INFO) -> None:
         handler.set_name(_HANDLER_NAME)
         handler.setFormatter(logging.Formatter("%(message)s"))
         root.addHandler(handler)
+    handler.to_stderr = to_stderr
     handler.setLevel(level)
     root.setLevel(level)
     for noisy in ("numba", "matplotlib", "PIL", "h5py", "jax", "absl", "OpenGL"):
@@ -70,15 +73,17 @@ def configure_logging(level: int = logging.INFO) -> None:
 
 
 class _StandardOutput(logging.StreamHandler):
-    """A handler that writes to whatever ``sys.stdout`` is when a line is logged (a test's
-    capture, a redirected stream), not to the stream of the moment it was made."""
+    """A handler that writes to whatever ``sys.stdout`` (or, for a command whose standard
+    output is its product, ``sys.stderr``) is when a line is logged (a test's capture, a
+    redirected stream), not to the stream of the moment it was made."""
 
     def __init__(self) -> None:
         super().__init__()
+        self.to_stderr = False
 
     @property
     def stream(self):  # noqa: D102
-        return sys.stdout
+        return sys.stderr if self.to_stderr else sys.stdout
 
     @stream.setter
     def stream(self, value) -> None:  # StreamHandler.__init__ assigns stderr: ignored

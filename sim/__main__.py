@@ -85,8 +85,9 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status (2 on bad input)."""
-    return cli_errors.run(_main, argv)
+    """Run the command line; returns the exit status (2 on bad input). Its log lines go to
+    standard error: standard output holds replay's one JSON object."""
+    return cli_errors.run(_main, argv, log_to_stderr=True)
 
 
 def _main(argv: Sequence[str]) -> int:

@@ -77,8 +77,11 @@ def debug_requested(argv: Sequence[str] | None = None) -> bool:
 
 
 def run(main: Callable[[list[str]], int], argv: Sequence[str] | None = None, *,
-        input_errors: tuple[type[BaseException], ...] = ()) -> int:
+        input_errors: tuple[type[BaseException], ...] = (), log_to_stderr: bool = False) -> int:
     """Call ``main(argv)`` under the convention of the module docstring; its exit status.
+
+    ``log_to_stderr``: the command's product is on standard output (one JSON object), so its
+    log lines and progress go to standard error.
 
     ``--debug`` is removed from ``argv`` before ``main`` sees it; ``input_errors`` are more
     exception types that mean bad input (exit 2), besides :data:`INPUT_ERRORS`.
@@ -86,7 +89,7 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None = None, *,
     arguments = list(sys.argv[1:] if argv is None else argv)
     debug = debug_requested(arguments)
     arguments = [a for a in arguments if a != DEBUG_FLAG]
-    console.configure_logging(console.verbosity_level(arguments))
+    console.configure_logging(console.verbosity_level(arguments), to_stderr=log_to_stderr)
     formatwarning = warnings.formatwarning
     if not debug:  # warnings as one "warning: ..." line too, without the source line
         warnings.formatwarning = _one_line_warning

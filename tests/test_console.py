@@ -59,3 +59,15 @@ def test_a_quick_loop_logs_nothing(capsys):
     console.configure_logging(logging.INFO)
     assert sum(console.with_progress(range(100), desc="quick")) == 4950
     assert capsys.readouterr().out == ""
+
+
+def test_a_command_whose_output_is_its_product_logs_to_stderr(capsys):
+    console.configure_logging(logging.INFO, to_stderr=True)
+    try:
+        logging.getLogger("sim.task").info("a step")
+        out, err = capsys.readouterr()
+        assert (out, err) == ("", "a step\n")
+    finally:
+        console.configure_logging(logging.INFO)
+    logging.getLogger("sim.task").info("back")
+    assert capsys.readouterr().out == "back\n"
