@@ -308,7 +308,8 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
              "largest over the environments), person_largest_step_m the person's; "
              "duration_ratio_max: the largest execution time of the generated trajectory over "
              "the person's own (both timed by TOPP-RA, sim.robot.retiming). "
-             "spec_moves_successes: eq. 3.3's joins, unlifted. human_trajectory_successes: the robot executing the person's own "
+             "spec_moves_successes: eq. 3.3's joins, unlifted. human_trajectory_successes: the "
+             "robot executing the person's own "
              "trajectory in the same environments (control). Rates in parentheses: Wilson 95 % "
              "intervals (success_ci_low/high for V*'s order)."]
     if config.orders:

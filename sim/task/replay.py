@@ -161,8 +161,8 @@ def execute_and_score(
         trajectory's is reported as ``execution["time_scale"]``.
     retiming : str
         ``"toppra"`` (default: TOPP-RA under joint speeds and accelerations and the tool's
-        acceleration, never faster than ``rate``, pours at most 1/POUR_PACE of it) or ``"uniform"`` (the former uniform
-        slow-down, at most MAX_SLOWDOWN times).
+        acceleration, never faster than ``rate``, pours at most 1/POUR_PACE of it) or
+        ``"uniform"`` (the former uniform slow-down, at most MAX_SLOWDOWN times).
     progress : bool
         Show a progress bar.
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
+from robot_generated import _profile  # this folder is on the path when run as a script
 
 from deduction import deduce, ordered_trajectory
 from experiments.demos import setting_demos, setting_seed
@@ -22,7 +23,6 @@ from experiments.tasks import derived_seed
 from sim.poses import tilt_angle
 from sim.task import scoring
 from sim.world import props
-from robot_generated import _profile  # this folder is on the path when run as a script
 
 
 class _Tracer:
