@@ -33,7 +33,8 @@ from sim.robot.resampling import COMMAND_RATE
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 
 RAMP_TIME = 0.25  # s to reach a joint's Table 4.2 speed from rest: Table 4.2 gives no
-# acceleration; a 0.2-0.3 s ramp is the estimate of DESIGN.md (third wave); 0.25 s gives
+# acceleration; an industrial arm's servo reaches its speed in roughly 0.2-0.3 s (an
+# estimate, not a datasheet figure); 0.25 s gives
 MAX_JOINT_ACCELERATION = MAX_JOINT_SPEED / RAMP_TIME  # rad/s^2: 10.5 10.5 12.6 16.8 12.6 23.0
 MAX_JOINT_ACCELERATION.flags.writeable = False
 CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity, so a carried
@@ -41,7 +42,8 @@ CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity
 # 57 left it at 2 deg tilt when a lift-off stopped at 10 m/s^2, docs/robot.md) and the load's
 # apparent vertical tilts at most atan(0.5) = 27 deg sideways
 POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
-# (granules leave it from about 99 deg, DESIGN.md third wave; the margin covers the approach)
+# (granules leave it from about 99 deg: the 10th percentile of the exit tilt measured in
+# successful robot runs of the committed robot-success; the margin covers the approach)
 POUR_PACE = 4.5  # a pour runs at most 1/4.5 of the person's pace (measured, docs/robot.md): at
 # their own pace the people's pours do not deliver (tidy pour-2-same: B got 11 of 150 in a
 # 0.2 s hold at 100 deg, C's stream swept past C, 48 spilled); at 1/3 a lab V*'s emptying pour
