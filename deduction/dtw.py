@@ -7,27 +7,62 @@ from numba import njit
 
 
 @njit(cache=True)
-def _dtw_kernel(a: np.ndarray, b: np.ndarray) -> tuple[float, int]:
+def _distance(a: np.ndarray, b: np.ndarray, i: int, j: int) -> float:
+    return np.sqrt((a[i, 0] - b[j, 0]) ** 2 + (a[i, 1] - b[j, 1]) ** 2 + (a[i, 2] - b[j, 2]) ** 2)
+
+
+@njit(cache=True)
+def _alignment(a: np.ndarray, b: np.ndarray
+               ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """The accumulated cost of the optimal path and the path: rows, cols, distances."""
     rows, cols = a.shape[0], b.shape[0]
     cost = np.empty((rows, cols))
-    steps = np.empty((rows, cols), np.int64)
+    move = np.zeros((rows, cols), np.int8)  # 0 diagonal, 1 from above (i-1), 2 from the left
     for i in range(rows):
         for j in range(cols):
-            local = np.sqrt(
-                (a[i, 0] - b[j, 0]) ** 2 + (a[i, 1] - b[j, 1]) ** 2 + (a[i, 2] - b[j, 2]) ** 2
-            )
+            local = _distance(a, b, i, j)
             if i == 0 and j == 0:
-                cost[i, j], steps[i, j] = local, 1
+                cost[i, j] = local
                 continue
-            best, count = np.inf, 0
+            best, step = np.inf, 0
             if i > 0 and j > 0:
-                best, count = cost[i - 1, j - 1], steps[i - 1, j - 1]
+                best, step = cost[i - 1, j - 1], 0
             if i > 0 and cost[i - 1, j] < best:
-                best, count = cost[i - 1, j], steps[i - 1, j]
+                best, step = cost[i - 1, j], 1
             if j > 0 and cost[i, j - 1] < best:
-                best, count = cost[i, j - 1], steps[i, j - 1]
-            cost[i, j], steps[i, j] = local + best, count + 1
-    return cost[rows - 1, cols - 1], steps[rows - 1, cols - 1]
+                best, step = cost[i, j - 1], 2
+            cost[i, j], move[i, j] = local + best, step
+    length = 0
+    i, j = rows - 1, cols - 1
+    path_rows = np.empty(rows + cols, np.int64)
+    path_cols = np.empty(rows + cols, np.int64)
+    distances = np.empty(rows + cols)
+    while True:
+        path_rows[length], path_cols[length] = i, j
+        distances[length] = _distance(a, b, i, j)
+        length += 1
+        if i == 0 and j == 0:
+            break
+        step = move[i, j]
+        if step == 0:
+            i, j = i - 1, j - 1
+        elif step == 1:
+            i -= 1
+        else:
+            j -= 1
+    return (cost[rows - 1, cols - 1], path_rows[:length][::-1], path_cols[:length][::-1],
+            distances[:length][::-1])
+
+
+def _positions(name: str, value: np.ndarray) -> np.ndarray:
+    """The (N, 3) positions of trajectory ``name``; ValueError naming it and the sample."""
+    array = np.asarray(value, dtype=np.float64)
+    if array.ndim != 2 or array.shape[1] < 3 or len(array) == 0:
+        raise ValueError(f"trajectory {name} must have shape (N, >=3); got {array.shape}")
+    if not np.isfinite(array[:, :3]).all():
+        bad = int(np.flatnonzero(~np.isfinite(array[:, :3]).all(axis=1))[0])
+        raise ValueError(f"trajectory {name} has a non-finite position at sample {bad}")
+    return np.ascontiguousarray(array[:, :3])
 
 
 def dtw_position_error(a: np.ndarray, b: np.ndarray) -> float:
@@ -47,14 +82,27 @@ def dtw_position_error(a: np.ndarray, b: np.ndarray) -> float:
     float
         Metres.
     """
-    arrays = []
-    for name, value in (("a", a), ("b", b)):
-        array = np.asarray(value, dtype=np.float64)
-        if array.ndim != 2 or array.shape[1] < 3 or len(array) == 0:
-            raise ValueError(f"trajectory {name} must have shape (N, >=3); got {array.shape}")
-        if not np.isfinite(array[:, :3]).all():
-            bad = int(np.flatnonzero(~np.isfinite(array[:, :3]).all(axis=1))[0])
-            raise ValueError(f"trajectory {name} has a non-finite position at sample {bad}")
-        arrays.append(np.ascontiguousarray(array[:, :3]))
-    total, steps = _dtw_kernel(arrays[0], arrays[1])
-    return float(total / steps)
+    total, rows, _, _ = _alignment(_positions("a", a), _positions("b", b))
+    return float(total / len(rows))
+
+
+def warping_path(a: np.ndarray, b: np.ndarray, names: tuple[str, str] = ("a", "b")
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The optimal alignment of :func:`dtw_position_error` (the same path).
+
+    Parameters
+    ----------
+    a, b : array_like, shape (N, >=3) and (M, >=3)
+        Trajectories whose first three columns are positions (m).
+    names : (str, str)
+        What the error messages call them.
+
+    Returns
+    -------
+    rows, cols : numpy.ndarray of int, shape (P,)
+        Aligned sample indices of ``a`` and ``b``, from (0, 0) to (N-1, M-1).
+    distances : numpy.ndarray, shape (P,)
+        Euclidean distance of each aligned pair (m).
+    """
+    _, rows, cols, distances = _alignment(_positions(names[0], a), _positions(names[1], b))
+    return rows, cols, distances

@@ -20,7 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from deduction.dtw import warping_path as dtw_path
 
 
 @dataclass(frozen=True)
@@ -32,73 +33,11 @@ class DtwReadings:
     rms_test: float
 
 
-@njit(cache=True)
-def _aligned(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    rows, cols = a.shape[0], b.shape[0]
-    cost = np.empty((rows, cols))
-    move = np.zeros((rows, cols), np.int8)  # 0 diagonal, 1 from above (i-1), 2 from left
-    for i in range(rows):
-        for j in range(cols):
-            local = np.sqrt((a[i, 0] - b[j, 0]) ** 2 + (a[i, 1] - b[j, 1]) ** 2
-                            + (a[i, 2] - b[j, 2]) ** 2)
-            if i == 0 and j == 0:
-                cost[i, j] = local
-                continue
-            best, step = np.inf, 0
-            if i > 0 and j > 0:
-                best, step = cost[i - 1, j - 1], 0
-            if i > 0 and cost[i - 1, j] < best:
-                best, step = cost[i - 1, j], 1
-            if j > 0 and cost[i, j - 1] < best:
-                best, step = cost[i, j - 1], 2
-            cost[i, j], move[i, j] = local + best, step
-    length = 0
-    i, j = rows - 1, cols - 1
-    rows_out = np.empty(rows + cols, np.int64)
-    cols_out = np.empty(rows + cols, np.int64)
-    distances = np.empty(rows + cols)
-    while True:
-        rows_out[length], cols_out[length] = i, j
-        distances[length] = np.sqrt((a[i, 0] - b[j, 0]) ** 2 + (a[i, 1] - b[j, 1]) ** 2
-                                    + (a[i, 2] - b[j, 2]) ** 2)
-        length += 1
-        if i == 0 and j == 0:
-            break
-        step = move[i, j]
-        if step == 0:
-            i, j = i - 1, j - 1
-        elif step == 1:
-            i -= 1
-        else:
-            j -= 1
-    return rows_out[:length][::-1], cols_out[:length][::-1], distances[:length][::-1]
-
-
 def warping_path(generated: np.ndarray, test: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The optimal alignment of two trajectories' positions.
-
-    Parameters
-    ----------
-    generated, test : array_like, shape (N, >=3) and (M, >=3)
-        Trajectories whose first three columns are positions (m).
-
-    Returns
-    -------
-    rows, cols : numpy.ndarray of int, shape (P,)
-        Aligned sample indices of ``generated`` and ``test``, from (0, 0) to (N-1, M-1).
-    distances : numpy.ndarray, shape (P,)
-        Euclidean distance of each aligned pair (m).
-    """
-    arrays = []
-    for name, value in (("generated", generated), ("test", test)):
-        array = np.asarray(value, dtype=np.float64)
-        if array.ndim != 2 or array.shape[1] < 3 or len(array) == 0:
-            raise ValueError(f"trajectory {name} must have shape (N, >=3); got {array.shape}")
-        if not np.isfinite(array[:, :3]).all():
-            raise ValueError(f"trajectory {name} has a non-finite position")
-        arrays.append(np.ascontiguousarray(array[:, :3]))
-    return _aligned(arrays[0], arrays[1])
+    """The optimal alignment of ``generated`` to ``test``: ``deduction.dtw.warping_path``
+    (rows, cols, distances in m), the path of ``deduction.dtw_position_error``."""
+    return dtw_path(generated, test, names=("generated", "test"))
 
 
 def dtw_readings(generated: np.ndarray, test: np.ndarray) -> DtwReadings:
