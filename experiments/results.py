@@ -186,16 +186,22 @@ def locked_versions(path: Path) -> dict[str, str]:
     return locked
 
 
-def lock_report(path: Path) -> dict[str, Any]:
-    """How the installed packages compare with the lock file at ``path``: its name, whether
-    every locked package is installed at its locked version, and the differences."""
+def versions_and_lock(path: Path) -> tuple[dict[str, str], dict[str, Any]]:
+    """The installed versions (:func:`package_versions`, every locked package among them) and
+    how they compare with the lock file at ``path``: its name, whether every locked package is
+    installed at its locked version, and the differences. The file is read once."""
     if not path.is_file():
-        return {"file": path.name, "matches": False, "missing": True}
+        return package_versions(), {"file": path.name, "matches": False, "missing": True}
     locked = locked_versions(path)
     installed = package_versions(locked)
     differences = {name: {"locked": version, "installed": installed[name]}
                    for name, version in sorted(locked.items()) if installed[name] != version}
-    return {"file": path.name, "matches": not differences, "differences": differences}
+    return installed, {"file": path.name, "matches": not differences, "differences": differences}
+
+
+def lock_report(path: Path) -> dict[str, Any]:
+    """The comparison with the lock file of :func:`versions_and_lock`."""
+    return versions_and_lock(path)[1]
 
 
 def git_commit(folder: Path) -> str:

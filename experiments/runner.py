@@ -24,11 +24,9 @@ from experiments.results import (
     code_fingerprint,
     config_json,
     git_commit,
-    lock_report,
-    locked_versions,
-    package_versions,
     read_config,
     remove_stale_temporaries,
+    versions_and_lock,
     write_outcome,
 )
 from experiments.tasks import Task, TaskResult
@@ -130,7 +128,7 @@ def run_experiment(
     # (baselines_report.records pools splits so) must give the same table every run
     values = {task.key: values[task.key] for task in tasks}
     outcome = experiment.reduce(config, values)
-    locked = locked_versions(LOCK_FILE) if LOCK_FILE.is_file() else {}
+    versions, lock = versions_and_lock(LOCK_FILE)
     provenance = {
         "experiment": name,
         "summary_line": experiment.summary,
@@ -140,8 +138,8 @@ def run_experiment(
         "config_digest": config_digest(experiment, quick),
         "code_fingerprint": code,
         "executor": executor.name,
-        "versions": package_versions(locked),
-        "lock": lock_report(LOCK_FILE),
+        "versions": versions,
+        "lock": lock,
         "git_commit": commit,
         "tasks": {t.key: {"digest": t.digest, "seconds": round(seconds[t.key], 4)}
                   for t in tasks},

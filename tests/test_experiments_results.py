@@ -144,3 +144,14 @@ def test_the_repository_lock_pins_every_dependency():
              for spec in wanted}
     locked = locked_versions(root / "constraints.txt")
     assert names - set(locked) == set(), "constraints.txt misses these"
+
+
+def test_versions_and_lock_report_every_locked_package(tmp_path: Path):
+    from experiments.results import versions_and_lock
+
+    lock = tmp_path / "constraints.txt"
+    lock.write_text("numpy==0.0.1\nno-such-package-here==1.0\n")
+    versions, report = versions_and_lock(lock)
+    assert {"numpy", "no-such-package-here", "python"} <= set(versions)
+    assert report["differences"]["numpy"] == {"locked": "0.0.1", "installed": versions["numpy"]}
+    assert report == lock_report(lock)
