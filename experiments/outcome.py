@@ -27,11 +27,12 @@ class Table:
 
     @classmethod
     def from_records(cls, records: Sequence[Mapping[str, Cell]]) -> Table:
-        """A table from dicts sharing their keys (the first record's key order)."""
+        """A table from dicts: every key of any record is a column (in the order keys are
+        first met), a record without it has None (n/a) there."""
         if not records:
             raise ValueError("a table needs at least one record")
-        columns = tuple(records[0])
-        return cls(columns, tuple(tuple(r[c] for c in columns) for r in records))
+        columns = tuple(dict.fromkeys(key for record in records for key in record))
+        return cls(columns, tuple(tuple(r.get(c) for c in columns) for r in records))
 
     def column(self, name: str) -> list[Cell]:
         """The cells of one column."""

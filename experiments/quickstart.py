@@ -52,7 +52,8 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "lab
                ) -> QuickstartResult:
     """Run the pipeline once with people of ``profile`` and print what happens at every step."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # CPU offscreen rendering (measured here)
-    from deduction import save_demonstrations
+    from deduction import ordered_trajectory, save_demonstrations
+    from deduction.events import merge_events
     from experiments import demos
     from experiments.execution import execute_generated, intended_targets
     from experiments.plots import generated_vs_human_figure, intentions_figure
@@ -105,15 +106,22 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "lab
     log.info("4. Executing on the simulated RV-2A (MuJoCo, 141 Hz commands, 150 granules) ...")
     targets = intended_targets("pouring", human)
     video_path = out / "quickstart.mp4" if video else None
-    delicate = [(start, end) for start, end, _ in split.segments]
-    log.info("   (the moves between the delicate motions lifted over vessels in their way)")
+    # The robot gets the generation with the robot's joins (timed moves, V*'s own samples
+    # between pieces on one object: docs/method.md, deviation 11), not eq. 3.3's form above.
+    robot = ordered_trajectory(split.deduction, dict(human.objects), human.poses[0],
+                               human.poses[-1])
+    log.info(f"   with the robot's joins: {len(robot.poses)} samples; the moves between the "
+             "delicate motions lifted over vessels in their way")
     from sim.task.captions import segment_events
 
-    record = execute_generated("pouring", dict(human.objects), trajectory, human.rate, targets,
+    events = merge_events(robot.segments, split.deduction.min_samples)
+    record = execute_generated("pouring", dict(human.objects), robot.poses, human.rate, targets,
                                np.random.default_rng(derived_seed(seed, "quickstart granules")),
-                               video=video_path, delicate=delicate,
-                               events=segment_events("pouring", split.events), profile=profile,
-                               progress=True)
+                               video=video_path,
+                               delicate=[(s.start, s.end) for s in robot.segments],
+                               events=segment_events("pouring", [(e.start, e.end, e.obj)
+                                                                 for e in events]),
+                               profile=profile, progress=True)
     lifts = record.get("execution", {}).get("move_lifts_m", [])
     if any(lifts):
         log.info("   moves lifted by " + ", ".join(f"{lift * 100:.1f}" for lift in lifts) + " cm")

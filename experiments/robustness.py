@@ -167,18 +167,19 @@ def robustness_split(params: dict[str, Any], rng: np.random.Generator) -> dict[s
 def _on_robot(split, human, people, rng: np.random.Generator) -> bool:
     """Whether the robot does the task with the trajectory generated for ``human``'s table
     (strict scoring; the scene's vessels where they stand, the trajectory as generated)."""
+    from deduction import ordered_trajectory
     from experiments.execution import execute_generated, intended_targets
-    from experiments.protocol import generate_for
     from experiments.tasks import derived_seed
 
     if split.deduction is None:
         return False
-    trajectory = generate_for(split.deduction, human)
-    record = execute_generated("pouring", dict(human.objects), trajectory, human.rate,
+    done = ordered_trajectory(split.deduction, dict(human.objects), human.poses[0],
+                              human.poses[-1])  # the robot's joins, as robot-success runs it
+    record = execute_generated("pouring", dict(human.objects), done.poses, human.rate,
                                intended_targets("pouring", human),
                                np.random.default_rng(derived_seed(int(rng.integers(2**31)),
                                                                   "robustness robot")),
-                               delicate=[(s, e) for s, e, _ in split.segments],
+                               delicate=[(s.start, s.end) for s in done.segments],
                                profile=people)
     return bool(record["success"])
 

@@ -19,6 +19,14 @@ def test_from_records_and_column():
         table.column("c")
 
 
+def test_from_records_keeps_the_columns_of_later_records():
+    # the robustness sweeps' field rows carry robot columns the first rows do not have
+    table = Table.from_records([{"sweep": "k", "error": 0.1},
+                                {"sweep": "gradient", "error": 0.2, "robot_successes": 3}])
+    assert table.columns == ("sweep", "error", "robot_successes")
+    assert table.column("robot_successes") == [None, 3]
+
+
 def test_format_cell():
     assert format_cell(None) == "n/a"
     assert format_cell(0.0512345678) == "0.0512346"

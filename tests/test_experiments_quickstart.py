@@ -5,6 +5,7 @@ import pytest
 from hidden_imports import hide
 
 from deduction import load_demonstrations, load_metadata
+from deduction.console import configure_logging
 from experiments.quickstart import quickstart
 from sim import extras
 
@@ -15,6 +16,7 @@ def test_quickstart_runs_end_to_end_and_writes_what_it_says(tmp_path: Path, caps
     once, still executes and scores the task, and lists only the files it wrote."""
     monkeypatch.setattr(extras, "_warned", set())
     hide(monkeypatch, "imageio", "imageio_ffmpeg")
+    configure_logging()  # as the command line does (alone, this test had no handler)
     (tmp_path / ".outcome.json.k1ll3d.tmp").touch()  # left by a quickstart killed mid-write
     with pytest.warns(extras.MissingExtraWarning, match="quickstart.mp4.*'video' extra") as seen:
         result = quickstart(tmp_path, seed=0, video=True)

@@ -37,7 +37,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from deduction import BACKGROUND, Deduction, generate
+from deduction import BACKGROUND, Deduction, ordered_trajectory
 from sim.demonstrators.profiles import Profile, profile_of
 from sim.demonstrators.tracker import objects_seen_by_tracker, seen_by_tracker
 from sim.poses import same_hemisphere
@@ -190,11 +190,14 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
         standing = self.objects(observation)
         objects = objects_seen_by_tracker(standing, self.tracker)
         end = same_hemisphere(start, validating[-1])
-        trajectory = generate(self.result, objects, start=start, end=end)
+        done = ordered_trajectory(self.result, objects, start, end)  # V*'s order
+        trajectory = done.poses
         if self.clear_moves:
             scene = build_scene(self.task, standing, fixed=fixed_props(self.task), robot=False,
                                 granules=False)
-            delicate = [(segment.start, segment.end) for segment in self.result.segments]
+            # the delicate motions where they lie in the generated trajectory (its joins
+            # make it longer than V*, so V*'s own sample indices would miss them)
+            delicate = [(segment.start, segment.end) for segment in done.segments]
             trajectory = lift_moves_in_scene(scene, trajectory, delicate).poses
         self.trajectory = trajectory
         return self.trajectory
