@@ -85,6 +85,33 @@ def test_the_object_worked_on_at_a_move_end_is_no_obstacle_of_that_move() -> Non
     assert lifted.lifts[0] > 0.0
 
 
+def test_a_pick_up_beside_a_prop_rises_before_it_goes_sideways() -> None:
+    # from the rest pose on the table (sample 0) past a prop that stands right beside it:
+    # lifted only where the lift has risen, the tool used to cross the prop's corner low
+    poses = _line(40, 0.0, 1.0, 0.0)
+    poses[:, 2] = np.linspace(0.0, 0.15, 40)  # rising along the way, as a timed move does
+    neighbour = _box("C", 0.04, 0.14, 0.09)
+    lifted = clearance.lift_moves(poses, [(35, 39)], _POINT, [neighbour], clearance=0.02)
+    assert lifted.moves == ((0, 34),) and lifted.lifts[0] > 0.0
+    out = lifted.poses
+    over = (out[:, 0] >= 0.04 - 0.02) & (out[:, 0] <= 0.14 + 0.02)
+    assert over.any() and np.all(out[over, 2] >= 0.09 + 0.02 - 1e-12)  # over it at every sample
+    np.testing.assert_array_equal(out[0], poses[0])  # the rest pose and the piece stay
+    np.testing.assert_array_equal(out[35:], poses[35:])
+    share = clearance.sideways_share(clearance.plateau(35, before=False, after=True),
+                                     before=False, after=True)
+    assert share[0] == 0.0 and share[-1] == 1.0 and np.all(np.diff(share) >= 0)
+    # the same path with the prop elsewhere keeps its timing sideways: nothing to rise for
+    away = clearance.lift_moves(poses, [(35, 39)], _POINT, [_box("C", 2.0, 2.1, 0.09)])
+    np.testing.assert_array_equal(away.poses, poses)
+
+
+def test_a_move_between_two_pieces_keeps_its_sideways_timing() -> None:
+    share = clearance.sideways_share(clearance.plateau(30, before=True, after=True),
+                                     before=True, after=True)
+    np.testing.assert_array_equal(share, np.ones(30))
+
+
 def test_a_move_too_short_for_a_smooth_rise_is_not_lifted() -> None:
     poses = _line(40, 0.0, 1.0, 0.0)
     short = (17, 17 + clearance.MIN_LIFTED_SAMPLES - 2)  # the samples between two pieces

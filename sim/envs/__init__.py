@@ -24,9 +24,11 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 # Commands of 7.1 ms per episode: the longest demonstration of each task by the lab people
 # (measured over 300 demonstrations of 4-cup pouring, both orders: 10.4 s, its top-ups,
 # wrong starts and pauses making a long tail; 120 of coffee, both tasks: 14.8 s; 150 of jam:
-# 6.7 s), rounded up to 11 / 15.5 / 7 s, slowed down to the joint speed limits as
-# sim.task.replay does (at most MAX_SLOWDOWN = 4 times), plus 0.85 s to settle (v1 fitted the
-# tidy people's ~6.5 / ~11 / ~5.5 s with 4000 / 6400 / 3200 commands).
+# 6.7 s), rounded up to 11 / 15.5 / 7 s, times 4 for the robot's timing, plus 0.85 s to
+# settle (v1 fitted the tidy people's ~6.5 / ~11 / ~5.5 s with 4000 / 6400 / 3200 commands).
+# The factor 4 was the former uniform slow-down's ceiling (sim.task.replay.MAX_SLOWDOWN);
+# TOPP-RA (sim.robot.retiming, the default) runs pouring at 2.0-3.3x the recording, its pours
+# at most 1/4.5 of the person's pace, coffee at 1.5-2.0x and jam at 1.4-1.8x (docs/robot.md).
 POURING_ID, COFFEE_ID, FRUIT_JAM_ID = ("ToolHandling/Pouring-v2", "ToolHandling/Coffee-v2",
                                        "ToolHandling/FruitJam-v2")
 ENVIRONMENTS: dict[str, tuple[str, int]] = {

@@ -44,7 +44,12 @@ CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity
 POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
 # (granules leave it from about 99 deg: the 10th percentile of the exit tilt measured in
 # successful robot runs of the committed robot-success; the margin covers the approach)
-POUR_PACE = 4.5  # a pour runs at most 1/4.5 of the person's pace (measured, docs/robot.md): at
+POUR_PACE = 4.0  # a pour runs at most 1/4 of the person's pace: the pace at which the people's
+# outflow curve was measured (sim.demonstrators.pouring._OUTFLOW, a replay 4x slower), so a
+# person's pour k of n shares A as they meant it. 1/4 against 1/4.5 (lab people, 4 new
+# environments each of 2-cup same, 3-cup arbitrary and both 4-cup orders): the people's own
+# 16/16 against 15/16, the generated 15/16 both, executions 5-10 % shorter. Measured before
+# (docs/robot.md): at
 # their own pace the people's pours do not deliver (tidy pour-2-same: B got 11 of 150 in a
 # 0.2 s hold at 100 deg, C's stream swept past C, 48 spilled); at 1/3 a lab V*'s emptying pour
 # to 127 deg spilled 10-11 (limit 7); each pour retimed uniformly at its joints' own pace, or

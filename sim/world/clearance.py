@@ -18,6 +18,18 @@ Props the tool overlaps, lower than their top plus ``clearance``, at the move's 
 poses are the objects it works on there (leaving one pour, arriving at the next); they are
 not obstacles of that move.
 
+A move that starts from the tool's rest pose (the trajectory's first sample) or ends in it
+(its last) is a pick-up or a set-down, and a person lifts a full vessel off the table before
+carrying it (``sim.demonstrators.profiles.LAB_LIFT_STOP``). Lifted, such a move first rises
+and only then goes sideways (:func:`sideways_share`): its horizontal offset from the rest
+pose is scaled by a weight that stays 0 until the lift has risen halfway. Without it the tool
+went sideways while still low and the lift, sized only where it has risen
+(:data:`_RAMP_FLOOR`), misses a vessel standing beside the rest pose. At the rest pose a prop
+is the one worked on only if the tool stands in it: one standing within ``clearance`` of it
+was taken for the object worked on and not cleared, and the RV-2A knocked vessel A into it
+and threw 41 of 150 granules out (4-cup pouring, arbitrary order, lab people,
+``tests/benchmarks/robot_carry_trace.py pour-4-arbitrary --profile lab --environment 0``).
+
 :func:`scene_obstacles` and :func:`tool_corners` read the geometry from a compiled scene;
 :func:`lift_moves_in_scene` does it all for a task scene (``sim.world.scene.build_scene``).
 """
@@ -128,6 +140,38 @@ def plateau(count: int, before: bool, after: bool) -> np.ndarray:
     return u * u * (3.0 - 2.0 * u)
 
 
+def sideways_share(profile: np.ndarray, before: bool, after: bool) -> np.ndarray:
+    """The share of a move's horizontal offset from a rest end kept at each sample.
+
+    Parameters
+    ----------
+    profile : ndarray, shape (n,)
+        The move's lift profile (:func:`plateau`).
+    before, after : bool
+        As for :func:`plateau`: False where the move starts (ends) at the tool's rest pose.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        1 where the move is not near a rest end; from a rest end, 0 until the profile has
+        risen to a half, then up to 1 by smoothstep as the profile reaches 1 (zero slope at
+        both ends of that rise, so the move stays C1).
+    """
+    share = np.ones(len(profile))
+    if len(profile) == 0:
+        return share
+    rise = np.clip((profile - 0.5) / 0.5, 0.0, 1.0)
+    rise = rise * rise * (3.0 - 2.0 * rise)
+    top = np.flatnonzero(profile >= 1.0)
+    first_top = int(top[0]) if len(top) else len(profile) // 2
+    last_top = int(top[-1]) if len(top) else len(profile) // 2
+    if not before:
+        share[:first_top] = rise[:first_top]
+    if not after:
+        share[last_top + 1:] = rise[last_top + 1:]
+    return share
+
+
 def _overlapping(points_xy_low: np.ndarray, points_xy_high: np.ndarray, box: PropBox,
                  margin: float) -> np.ndarray:
     """Per sample: the tool's horizontal extent overlaps ``box`` grown by ``margin``."""
@@ -181,22 +225,54 @@ def lift_moves(
             capped.append(False)
             continue
         ends = [first - 1 if first > 0 else first, last + 1 if last < len(poses) - 1 else last]
-        profile = plateau(len(samples), before=first > 0, after=last < len(poses) - 1)
+        before, after = first > 0, last < len(poses) - 1
+        profile = plateau(len(samples), before=before, after=after)
         sized = profile >= _RAMP_FLOOR
+        rest_end = not (before and after)
+        # a pick-up or set-down rises first (module docstring): positions with the sideways
+        # part held back near the rest end, used to size the lift and, if lifted, applied
+        share = sideways_share(profile, before, after)
+        sideways = _sideways_positions(poses, samples, share, before) if rest_end \
+            else poses[samples, :2]
+        shift = sideways - poses[samples, :2]
+        move_low, move_high = xy_low[samples] + shift, xy_high[samples] + shift
+        # while the tool rises off its rest pose, only a prop it would really enter is in
+        # the way (the rest pose itself is clear): the margin applies once it goes sideways
+        near_rest = share < 1.0
         needed = 0.0
+        # a piece's end works on a prop the tool overlaps within the clearance; the rest
+        # pose works on one only if the tool stands in it (a neighbour within 2 cm is not)
+        margins = (clearance if before else 0.0, clearance if after else 0.0)
         for box in obstacles:
-            at_ends = _overlapping(xy_low[ends], xy_high[ends], box, clearance)
-            if (at_ends & (lowest[ends] < box.high[2] + clearance)).any():
+            if any(_overlapping(xy_low[[end]], xy_high[[end]], box, margin)[0]
+                   and lowest[end] < box.high[2] + clearance
+                   for end, margin in zip(ends, margins, strict=True)):
                 continue  # the object worked on just before or after this move
-            over = _overlapping(xy_low[samples], xy_high[samples], box, clearance) & sized
+            over = np.where(near_rest, _overlapping(move_low, move_high, box, 0.0),
+                            _overlapping(move_low, move_high, box, clearance)) & sized
             if over.any():
                 gaps = box.high[2] + clearance - lowest[samples][over]
                 needed = max(needed, float(np.max(gaps / profile[over])))
         lift = min(needed, MAX_LIFT)
         lifts.append(lift)
         capped.append(needed > MAX_LIFT)
+        if lift > 0.0:
+            out[samples, :2] = sideways
         out[samples, 2] += lift * profile
     return LiftedMoves(out, tuple(moves), tuple(lifts), tuple(capped))
+
+
+def _sideways_positions(poses: np.ndarray, samples: np.ndarray, share: np.ndarray,
+                        before: bool) -> np.ndarray:
+    """The move's horizontal positions, shape (n, 2), with the offset from each rest end
+    scaled by ``share`` (:func:`sideways_share`)."""
+    xy = poses[samples, :2]
+    rest = np.where((np.arange(len(samples)) < len(samples) / 2)[:, None] & (not before),
+                    poses[samples[0], :2], poses[samples[-1], :2])
+    near_rest = share < 1.0
+    out = xy.copy()
+    out[near_rest] = rest[near_rest] + share[near_rest, None] * (xy - rest)[near_rest]
+    return out
 
 
 def _geom_corners(model: mujoco.MjModel, geom: int) -> np.ndarray:

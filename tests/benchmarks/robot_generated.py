@@ -112,7 +112,16 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--retiming", choices=("toppra", "uniform"), default="toppra",
                         help="uniform: the former uniform slow-down (at most 4x)")
+    parser.add_argument("--pour-pace", type=float, default=None,
+                        help="TOPP-RA's pour slow-down instead of sim.robot.retiming.POUR_PACE")
     args = parser.parse_args()
+    if args.pour_pace is not None:
+        import functools
+
+        from sim.robot import retiming
+        from sim.task import replay
+
+        replay.retime = functools.partial(retiming.retime, slow_pace=args.pour_pace)
     profile = _profile(args.profile, args.set)
     for setting in args.settings:
         training = 10 if setting == "jam" else args.training
