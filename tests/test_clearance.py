@@ -106,6 +106,25 @@ def test_a_pick_up_beside_a_prop_rises_before_it_goes_sideways() -> None:
     np.testing.assert_array_equal(away.poses, poses)
 
 
+def test_a_long_tool_reaching_over_a_prop_at_the_move_end_does_not_work_on_it() -> None:
+    # a long spoon: its bowl (the frame's origin) low, its handle 25 cm back and 10 cm up; the
+    # move ends with the bowl at x = 0.6 and the handle over the cup at 0.30-0.38, high above it
+    spoon = np.array([[0.0, 0.0, 0.0], [-0.25, 0.0, 0.10]])
+    poses = _line(40, 0.0, 0.6, 0.05)
+    poses[35:, 0] = 0.6
+    cup = _box("B", 0.30, 0.38, 0.09)
+    lifted = clearance.lift_moves(poses, [(0, 4), (35, 39)], spoon, [cup], clearance=0.02)
+    assert lifted.lifts[0] > 0.0  # the move before it ran the bowl through the cup's rim
+    world_x = lifted.poses[:, 0]
+    over = (world_x >= 0.30 - 0.02) & (world_x <= 0.38 + 0.02) & (np.arange(40) < 35)
+    assert np.all(lifted.poses[over, 2] >= 0.09 + 0.02 - 1e-12)
+    # with the bowl in the cup at the end, the cup is the object worked on
+    into = poses.copy()
+    into[30:, 0] = 0.34
+    kept = clearance.lift_moves(into, [(0, 4), (35, 39)], spoon, [cup], clearance=0.02)
+    assert kept.lifts == (0.0,)
+
+
 def test_a_move_between_two_pieces_keeps_its_sideways_timing() -> None:
     share = clearance.sideways_share(clearance.plateau(30, before=True, after=True),
                                      before=True, after=True)
@@ -196,3 +215,19 @@ def test_the_robot_pours_after_the_lifted_move_and_fails_without(crossing) -> No
     assert done.success, done.scores
     assert done.execution["move_lifts_m"][0] > 0.0
     assert done.scores["received"]["E"] == 0
+
+
+def test_drop_lifts_puts_back_only_the_moves_out_of_reach() -> None:
+    poses = _line(60, 0.0, 1.0, 0.0)
+    props = [_box("E", 0.2, 0.3, 0.09), _box("F", 0.7, 0.8, 0.09)]
+    lifted = clearance.lift_moves(poses, [(0, 4), (28, 32), (55, 59)], _POINT, props)
+    assert lifted.moves == ((5, 27), (33, 54)) and min(lifted.lifts) > 0.0
+    unreachable = np.zeros(60, dtype=bool)
+    unreachable[40] = True  # in the second move
+    kept = clearance.drop_lifts(lifted, poses, unreachable)
+    np.testing.assert_array_equal(kept.poses[:33], lifted.poses[:33])
+    np.testing.assert_array_equal(kept.poses[33:], poses[33:])
+    assert kept.lifts == (lifted.lifts[0], 0.0)
+    unreachable[:] = False
+    unreachable[2] = True  # in a delicate motion: no lift to drop
+    assert clearance.drop_lifts(lifted, poses, unreachable) is lifted

@@ -87,12 +87,24 @@ def test_deduced_policy_generates_for_the_observed_table(jam_deduction) -> None:
                                   end=observation["tool_pose"])
     np.testing.assert_allclose(planned, expected, atol=1e-9)
     cleared = DeducedTrajectoryPolicy(jam_deduction, "jam").plan(observation)
-    np.testing.assert_allclose(cleared[:, [0, 1, 3, 4, 5, 6]], expected[:, [0, 1, 3, 4, 5, 6]],
-                               atol=1e-12)  # moves only rise
+    np.testing.assert_allclose(cleared[:, 3:], expected[:, 3:], atol=1e-12)  # moves only rise
     assert np.all(cleared[:, 2] >= expected[:, 2] - 1e-12)
-    for segment in jam_deduction.segments:
+    done = deduction.ordered_trajectory(jam_deduction, objects, observation["tool_pose"],
+                                        observation["tool_pose"])
+    for segment in done.segments:  # the delicate motions where the generation put them
         np.testing.assert_allclose(cleared[segment.start : segment.end + 1],
                                    expected[segment.start : segment.end + 1], atol=1e-12)
+    # between the delicate motions nothing goes sideways; off and back to the rest pose the
+    # knife rises first (sim.world.clearance.sideways_share): it keeps a share of the way
+    first, last = done.segments[0].start, done.segments[-1].end
+    np.testing.assert_allclose(cleared[first:last + 1, :2], expected[first:last + 1, :2],
+                               atol=1e-12)
+    rest = expected[0, :2]
+    for index in [*range(first), *range(last + 1, len(expected))]:
+        way, kept = expected[index, :2] - rest, cleared[index, :2] - rest
+        share = float(np.dot(kept, way) / max(np.dot(way, way), 1e-18))
+        assert -1e-9 <= share <= 1 + 1e-9
+        np.testing.assert_allclose(kept, share * way, atol=1e-12)
     assert policy.rate == jam_deduction.validating.rate
     other, _ = env.reset(seed=6)
     assert not np.allclose(policy.plan(other)[len(planned) // 2], planned[len(planned) // 2])

@@ -170,3 +170,33 @@ def test_commanded_joints_refuses_an_unknown_retiming() -> None:
     with pytest.raises(ValueError, match="retiming must be one of"):
         replay.commanded_joints(np.zeros((3, 7)), 30.0, np.array([0, 0, 0, 1.0, 0, 0, 0]),
                                 retiming="faster")
+
+
+def test_a_lift_the_arm_cannot_reach_is_dropped_and_the_move_runs_as_generated(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # one jam demonstration as a single move (no delicate motion): lifted over the jar and
+    # the toast it would not dip or spread; say the lifted samples are out of reach
+    from sim.robot.joint_trajectory import TrajectoryUnreachableError
+    from sim.robot.kinematics import ReachReport
+
+    demo = jam(count=1, rng=np.random.default_rng(0))[0]
+    poses = np.asarray(demo.poses)
+    real, calls = replay.commanded_joints, []
+
+    def reach_only_as_generated(tool_poses, *args, **kwargs):
+        calls.append(tool_poses)
+        moved = np.any(tool_poses != poses, axis=1)
+        if moved.any():
+            raise TrajectoryUnreachableError(
+                "lifted out of reach", ReachReport(~moved, tuple("joint limit J3" if m else ""
+                                                                 for m in moved)))
+        return real(tool_poses, *args, **kwargs)
+
+    monkeypatch.setattr(replay, "commanded_joints", reach_only_as_generated)
+    outcome = replay.execute_and_score("jam", dict(demo.objects), poses, demo.rate,
+                                       targets=["jar", "toast"], delicate=[],
+                                       rng=np.random.default_rng(1))
+    assert len(calls) == 2 and np.any(calls[0] != poses)  # lifted first, then as generated
+    np.testing.assert_array_equal(calls[1], poses)
+    assert outcome.success
+    assert outcome.as_dict()["execution"]["move_lifts_m"] == [0.0]

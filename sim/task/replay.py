@@ -17,7 +17,7 @@ import numpy as np
 from deduction import load_demonstrations, load_metadata
 from sim.robot import grasps
 from sim.robot.execution import execute, set_configuration
-from sim.robot.joint_trajectory import JointTrajectory
+from sim.robot.joint_trajectory import JointTrajectory, TrajectoryUnreachableError
 from sim.robot.resampling import COMMAND_RATE, resample_poses
 from sim.robot.retiming import POUR_TILT, retime
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
@@ -178,7 +178,7 @@ def execute_and_score(
         raise ValueError(f"tool_trajectory must have shape (L, 7), L >= 2; got {poses.shape}")
     scene = scenes.build_scene(task, objects, fixed=fixed_props(task), robot=robot)
     model = scene.model
-    lifted = None
+    lifted, generated = None, poses
     if delicate is not None:
         lifted = clearance.lift_moves_in_scene(scene, poses, delicate)
         poses = lifted.poses
@@ -212,9 +212,22 @@ def execute_and_score(
 
     execution: dict[str, Any]
     if robot:
-        commanded, time_scale = commanded_joints(
-            poses, rate, scene.tool.tool_in_flange, HOME, slow_to_limits, retiming,
-            POUR_TILT if task == "pouring" else None)
+        def command(tool_poses: np.ndarray) -> tuple[JointTrajectory, float]:
+            return commanded_joints(tool_poses, rate, scene.tool.tool_in_flange, HOME,
+                                    slow_to_limits, retiming,
+                                    POUR_TILT if task == "pouring" else None)
+
+        try:
+            commanded, time_scale = command(poses)
+        except TrajectoryUnreachableError as error:
+            # a lift that carries a move out of reach is dropped (clearance.drop_lifts)
+            per_sample = len(error.report.reachable) == len(poses)  # TOPP-RA's IK: per sample
+            kept = None if lifted is None or not per_sample else clearance.drop_lifts(
+                lifted, generated, ~error.report.reachable)
+            if kept is None or kept is lifted:
+                raise
+            lifted, poses = kept, kept.poses
+            commanded, time_scale = command(poses)
         caption(time_scale)
         joints = _hold(commanded, SETTLE_BEFORE, SETTLE_AFTER)
         set_configuration(model, data, joints.q[0])

@@ -14,9 +14,12 @@ unchanged and the trajectory stays C1 (moves shorter than :data:`MIN_LIFTED_SAMP
 left as they are: they have no room for a smooth rise). ``h`` is the smallest lift that
 brings the lowest point of the tool ``clearance`` above every prop box the tool overlaps
 horizontally.
-Props the tool overlaps, lower than their top plus ``clearance``, at the move's own end
-poses are the objects it works on there (leaving one pour, arriving at the next); they are
-not obstacles of that move.
+Props that a corner of the tool stands over, lower than their top plus ``clearance``, at the
+move's own end poses are the objects it works on there (leaving one pour, arriving at the
+next); they are not obstacles of that move. (With the tool's footprint and lowest point
+instead, a spoon starting to scoop from a jar, its handle over cup B beside it, took B for
+the object worked on, and the move before it ran the spoon through B's rim: coffee task 2,
+lab people, new environment 2, tracking error 50 deg.)
 
 A move that starts from the tool's rest pose (the trajectory's first sample) or ends in it
 (its last) is a pick-up or a set-down, and a person lifts a full vessel off the table before
@@ -172,6 +175,17 @@ def sideways_share(profile: np.ndarray, before: bool, after: bool) -> np.ndarray
     return share
 
 
+def _works_on(corners: np.ndarray, box: PropBox, margin: float, clearance: float) -> bool:
+    """Whether the tool, its corners at ``corners`` (shape (P, 3), world), works on the prop
+    of ``box``: some corner stands over the box grown by ``margin`` lower than its top plus
+    ``clearance``. Corners, not the tool's footprint and lowest point: a spoon scooping in
+    one jar reaches with its handle over the cup beside it, high above that cup's rim."""
+    low = np.array(box.low[:2]) - margin
+    high = np.array(box.high[:2]) + margin
+    over = np.all((corners[:, :2] >= low) & (corners[:, :2] <= high), axis=1)
+    return bool(np.any(over & (corners[:, 2] < box.high[2] + clearance)))
+
+
 def _overlapping(points_xy_low: np.ndarray, points_xy_high: np.ndarray, box: PropBox,
                  margin: float) -> np.ndarray:
     """Per sample: the tool's horizontal extent overlaps ``box`` grown by ``margin``."""
@@ -244,8 +258,7 @@ def lift_moves(
         # pose works on one only if the tool stands in it (a neighbour within 2 cm is not)
         margins = (clearance if before else 0.0, clearance if after else 0.0)
         for box in obstacles:
-            if any(_overlapping(xy_low[[end]], xy_high[[end]], box, margin)[0]
-                   and lowest[end] < box.high[2] + clearance
+            if any(_works_on(world[end], box, margin, clearance)
                    for end, margin in zip(ends, margins, strict=True)):
                 continue  # the object worked on just before or after this move
             over = np.where(near_rest, _overlapping(move_low, move_high, box, 0.0),
@@ -273,6 +286,38 @@ def _sideways_positions(poses: np.ndarray, samples: np.ndarray, share: np.ndarra
     out = xy.copy()
     out[near_rest] = rest[near_rest] + share[near_rest, None] * (xy - rest)[near_rest]
     return out
+
+
+def drop_lifts(lifted: LiftedMoves, original: np.ndarray, unreachable: np.ndarray
+               ) -> LiftedMoves:
+    """``lifted`` with every lifted move that holds an unreachable sample put back as it was.
+
+    The lift is a precaution the props ask for; the arm's reach comes first: a move that the
+    lift carries out of reach (a joint limit near the rest pose, measured for the knife's
+    set-down in the fruit-jam task) is executed as generated.
+
+    Parameters
+    ----------
+    lifted : LiftedMoves
+        :func:`lift_moves`' result for ``original``.
+    original : ndarray, shape (L, 7)
+        The trajectory before lifting.
+    unreachable : ndarray of bool, shape (L,)
+        The samples of ``lifted.poses`` the arm cannot reach.
+
+    Returns
+    -------
+    LiftedMoves
+        With those moves' lifts 0 (``lifted`` itself when no lifted move holds one).
+    """
+    poses, lifts = lifted.poses.copy(), list(lifted.lifts)
+    for index, (first, last) in enumerate(lifted.moves):
+        if lifts[index] > 0.0 and np.any(unreachable[first:last + 1]):
+            poses[first:last + 1] = original[first:last + 1]
+            lifts[index] = 0.0
+    if lifts == list(lifted.lifts):
+        return lifted
+    return LiftedMoves(poses, lifted.moves, tuple(lifts), lifted.capped)
 
 
 def _geom_corners(model: mujoco.MjModel, geom: int) -> np.ndarray:

@@ -20,6 +20,7 @@ A pouring execution takes ~40-60 s of CPU (granule physics); results are appende
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 from pathlib import Path
@@ -43,15 +44,23 @@ def wilson(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
     return (centre - spread) / denominator, (centre + spread) / denominator
 
 
-def execute(setting: str, index: int, profile: str, seed: int) -> dict:
-    """The robot doing person ``index`` (of DRAWN) of ``setting``'s own trajectory."""
-    from experiments.demos import setting_demos, task_of
-    from experiments.execution import execute_generated, intended_targets
+@functools.lru_cache(maxsize=None)
+def _people(setting: str, profile: str, seed: int) -> tuple:
+    """The DRAWN people of ``setting`` (drawn once per run, not once per execution)."""
+    from experiments.demos import setting_demos
     from experiments.tasks import derived_seed
 
+    return tuple(setting_demos(setting, DRAWN, derived_seed(seed, "people on robot", setting),
+                               profile))
+
+
+def execute(setting: str, index: int, profile: str, seed: int) -> dict:
+    """The robot doing person ``index`` (of DRAWN) of ``setting``'s own trajectory."""
+    from experiments.demos import task_of
+    from experiments.execution import execute_generated, intended_targets
+
     task = task_of(setting)
-    demo = setting_demos(setting, DRAWN, derived_seed(seed, "people on robot", setting),
-                         profile)[index]
+    demo = _people(setting, profile, seed)[index]
     outcome = execute_generated(task, dict(demo.objects), np.asarray(demo.poses), demo.rate,
                                 intended_targets(task, demo),
                                 np.random.default_rng([seed, index]), profile=profile)
