@@ -19,12 +19,23 @@ and the constraints never contradict each other.
   ``V*``'s order with every other.
 - One action in pieces: consecutive events on one object (a pour split by a pause of at least
   ``m`` samples) that no demonstration separates stay together (``together``).
-- A single training demonstration: its order and ``V*``'s decide alone (few reversals can be
-  seen, so nearly everything is constrained: the safe side).
+- Evidence: from three training demonstrations on, a pair is free (or two pieces apart) only
+  where at least :data:`MIN_EVIDENCE` demonstrations reverse (separate) it; with one or two,
+  one does. A single reversal among many is as likely a mismatch: on robot-success's pouring
+  training sets (seeds 0-3, the six settings, 8 demonstrations) one demonstration alone
+  reversed 4 pairs of vessel events that every person did in one order (and 2 pairs with a
+  rest piece), among them the two pieces of one pour into C in the 4-cup same order (the
+  short tail piece matched after D, with its worst error; a random order then poured into D
+  with C's tail: 11 of 20 on the robot at 42e95ba), while only 3 of the 53 pairs the people
+  did both ways were reversed by a single demonstration (those stay constrained now: the safe
+  side). ``tests/benchmarks/precedence_evidence.py`` counts these.
+- One or two training demonstrations: their orders and ``V*``'s decide alone (few reversals
+  can be seen, so nearly everything is constrained: the safe side).
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
@@ -37,6 +48,8 @@ TIE_OVERLAP = 0.5  # share of the shorter match: two matches that much on one pl
 # the actions' matches up to 4.7 but two (a jam spread 6.3, a coffee stir 25: left out, which
 # only keeps V*'s order), the rest pieces at the background 2.4-13.8.
 WEAK_FACTOR = 5.0
+MIN_EVIDENCE = 2  # demonstrations that must reverse a pair (or separate two pieces) to free it,
+# from three training demonstrations on (module docstring: the measured mismatches)
 
 
 @dataclass(frozen=True)
@@ -200,8 +213,8 @@ def learn_precedence(
         len(matches), len(demonstrations))
     weak_match = per_sample > WEAK_FACTOR * max(float(np.median(per_sample)), 1e-12) \
         if per_sample.size else np.zeros(per_sample.shape, dtype=bool)
-    reversed_pairs: set[tuple[int, int]] = set()
-    apart: set[tuple[int, int]] = set()  # same-object neighbours some demonstration split
+    reversals: Counter[tuple[int, int]] = Counter()  # demonstrations reversing each pair
+    separations: Counter[tuple[int, int]] = Counter()  # ... splitting same-object neighbours
     orders, weak = [], []
     for i, demonstration in enumerate(demonstrations):
         spans: dict[int, tuple[float, float]] = {}
@@ -221,15 +234,16 @@ def learn_precedence(
         for a in placed:
             for b in placed:
                 if a < b and centre[b] < centre[a]:
-                    reversed_pairs.add((a, b))
+                    reversals[(a, b)] += 1
         for a in range(count - 1):
             if a in place and a + 1 in place and place[a + 1] != place[a] + 1:
-                apart.add((a, a + 1))
+                separations[(a, a + 1)] += 1
+    evidence = MIN_EVIDENCE if len(demonstrations) >= 3 else 1
     before = _closure({(a, b) for a in range(count) for b in range(a + 1, count)
-                       if (a, b) not in reversed_pairs}, count)
+                       if reversals[(a, b)] < evidence}, count)
     together = tuple((a, a + 1) for a in range(count - 1)
                      if events[a].obj == events[a + 1].obj and (a, a + 1) in before
-                     and (a, a + 1) not in apart)
+                     and separations[(a, a + 1)] < evidence)
     return Precedence(events, frozenset(before), tuple(orders), demonstrations,
                       tuple(weak), together)
 

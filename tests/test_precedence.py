@@ -7,6 +7,7 @@ import pytest
 
 from deduction.demonstration import Segment
 from deduction.precedence import (
+    MIN_EVIDENCE,
     TIE_OVERLAP,
     WEAK_FACTOR,
     Match,
@@ -87,17 +88,29 @@ def test_a_tie_says_nothing_about_either_event():
 
 def test_a_weak_match_is_left_out():
     events = _events("BCD")
-    orders = [(0, 1, 2), (0, 1, 2), (0, 1, 2), (1, 0, 2)]
+    orders = [(0, 1, 2), (1, 0, 2)]
     matches = [list(per) for per in _matches(events, orders)]
     strong = learn_precedence(events, events, tuple(map(tuple, matches)), M)
     assert (0, 1) not in strong.before
     # the reversing demonstration's match of event 0 is far worse than every other match
-    bad = matches[0][3]
-    matches[0][3] = Match(bad.demonstration, bad.start, bad.end, 2 * WEAK_FACTOR)
+    bad = matches[0][1]
+    matches[0][1] = Match(bad.demonstration, bad.start, bad.end, 2 * WEAK_FACTOR)
     weak = learn_precedence(events, events, tuple(map(tuple, matches)), M)
     assert (0, 1) in weak.before
-    assert weak.weak == ((4, 0),)
+    assert weak.weak == ((2, 0),)
     assert "weak" in str(weak)
+
+
+def test_from_three_demonstrations_one_reversal_is_not_enough():
+    events = _events("BCD")
+    once = [(0, 1, 2), (0, 1, 2), (1, 0, 2)]
+    assert MIN_EVIDENCE == 2
+    assert (0, 1) in learn_precedence(events, events, _matches(events, once), M).before
+    twice = once + [(1, 0, 2)]
+    assert (0, 1) not in learn_precedence(events, events, _matches(events, twice), M).before
+    # with two training demonstrations one reversal still frees the pair
+    two = [(0, 1, 2), (1, 0, 2)]
+    assert (0, 1) not in learn_precedence(events, events, _matches(events, two), M).before
 
 
 def test_one_action_in_two_events_stays_together():
@@ -107,8 +120,11 @@ def test_one_action_in_two_events_stays_together():
     assert precedence.together == ((1, 2),)
     assert sorted(precedence.allowed_orders()) == [(0, 1, 2), (1, 2, 0)]
     assert "apart" in precedence.violation((1, 0, 2))
-    # a demonstration that does B between the two pieces separates them
-    split = learn_precedence(events, events, _matches(events, orders + [(1, 0, 2)]), M)
+    # two demonstrations that do B between the two pieces separate them; one of three does not
+    once = learn_precedence(events, events, _matches(events, orders + [(1, 0, 2)]), M)
+    assert once.together == ((1, 2),)
+    split = learn_precedence(events, events,
+                             _matches(events, orders + [(1, 0, 2), (1, 0, 2)]), M)
     assert split.together == ()
     assert (1, 0, 2) in set(split.allowed_orders())
 
