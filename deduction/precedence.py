@@ -18,7 +18,12 @@ and the constraints never contradict each other.
   background that nobody repeats); it is not used. An event placed by no demonstration keeps
   ``V*``'s order with every other.
 - One action in pieces: consecutive events on one object (a pour split by a pause of at least
-  ``m`` samples) that no demonstration separates stay together (``together``).
+  ``m`` samples) that no demonstration separates (places another event between them) stay
+  together (``together``). A demonstration that places the two pieces next to each other the
+  other way round matched them out of order within one visit of the object and says nothing
+  about their order: in the 4-cup arbitrary order, ``V*``'s upright hold at C before its pour
+  into C (an event of its own) matched after the pour in 4 of 7 demonstrations, and a random
+  order that poured into D between the hold and the pour gave D the hold's motions.
 - Evidence: from three training demonstrations on, a pair is free (or two pieces apart) only
   where at least :data:`MIN_EVIDENCE` demonstrations reverse (separate) it; with one or two,
   one does. A single reversal among many is as likely a mismatch: on robot-success's pouring
@@ -233,10 +238,10 @@ def learn_precedence(
         place = {e: k for k, e in enumerate(order)}
         for a in placed:
             for b in placed:
-                if a < b and centre[b] < centre[a]:
+                if a < b and centre[b] < centre[a] and not pieces_swapped(events, place, a, b):
                     reversals[(a, b)] += 1
         for a in range(count - 1):
-            if a in place and a + 1 in place and place[a + 1] != place[a] + 1:
+            if a in place and a + 1 in place and abs(place[a + 1] - place[a]) > 1:
                 separations[(a, a + 1)] += 1
     evidence = MIN_EVIDENCE if len(demonstrations) >= 3 else 1
     before = _closure({(a, b) for a in range(count) for b in range(a + 1, count)
@@ -246,6 +251,14 @@ def learn_precedence(
                      and separations[(a, a + 1)] < evidence)
     return Precedence(events, frozenset(before), tuple(orders), demonstrations,
                       tuple(weak), together)
+
+
+def pieces_swapped(events: Sequence[Segment], place: dict[int, int], a: int, b: int) -> bool:
+    """Whether ``a`` and ``b`` are neighbouring pieces of ``V*`` on one object that one
+    demonstration placed next to each other the other way round: matched out of order within
+    one visit of the object (an upright hold before a pour matches anywhere in it), which says
+    nothing about their order."""
+    return b == a + 1 and events[a].obj == events[b].obj and place[a] == place[b] + 1
 
 
 def _unambiguous(spans: dict[int, tuple[float, float]], min_samples: int) -> list[int]:

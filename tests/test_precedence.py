@@ -155,3 +155,17 @@ def test_event_indices_by_index_or_unambiguous_name():
         event_indices(events, [0, 1, 1, 2])
     with pytest.raises(ValueError, match="neither"):
         event_indices(events, [0, 1.0, 2])
+
+
+def test_pieces_of_one_visit_matched_the_other_way_round_stay_together():
+    # V*: B, then C in two pieces (an upright hold, then the pour)
+    events = (Segment(0, 9, "B"), Segment(20, 29, "C"), Segment(40, 49, "C"))
+    swapped = [(0, 2, 1), (0, 2, 1), (0, 2, 1)]  # the hold matched after the pour, next to it
+    precedence = learn_precedence(events, events, _matches(events, swapped), M)
+    assert precedence.together == ((1, 2),)
+    assert list(precedence.allowed_orders()) == [(0, 1, 2)]
+    # B between the pieces in two demonstrations separates them, and frees their order
+    split = swapped + [(2, 0, 1), (2, 0, 1)]
+    apart = learn_precedence(events, events, _matches(events, split), M)
+    assert apart.together == ()
+    assert (2, 0, 1) in set(apart.allowed_orders())

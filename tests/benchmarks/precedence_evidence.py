@@ -7,7 +7,8 @@ pair of events, the demonstrations whose matches reverse it (``Precedence.orders
 otherwise (one vessel's two pieces, or vessels every person did in one order); pairs with a
 rest piece at the background are counted apart. A fixed pair reversed by a demonstration is a
 mismatch of the similar function; a free pair reversed by none or one stays constrained under
-``MIN_EVIDENCE`` (the safe side).
+``MIN_EVIDENCE`` (the safe side). Two pieces of one visit swapped in place are not counted by
+the precedence (``pieces_swapped``); the counts here are the raw reversals.
 
     .venv/bin/python tests/benchmarks/precedence_evidence.py [--seeds 4] [--training 8]
 """
@@ -19,6 +20,7 @@ from collections import Counter
 
 from deduction import deduce
 from deduction.demonstration import BACKGROUND
+from deduction.precedence import pieces_swapped
 from experiments.demos import setting_demos, setting_seed
 
 SETTINGS = ("pour-2-same", "pour-3-same", "pour-4-same",
@@ -44,10 +46,13 @@ def main() -> None:
             result = deduce(list(training))
             events, orders = result.events, people_orders(training)
             reversals: Counter[tuple[int, int]] = Counter()
+            swaps: Counter[tuple[int, int]] = Counter()  # of which: pieces swapped in place
             for order in result.precedence.orders:
                 place = {event: k for k, event in enumerate(order)}
                 reversals.update((a, b) for a in place for b in place
                                  if a < b and place[b] < place[a])
+                swaps.update((a, b) for a in place for b in place
+                             if a < b and pieces_swapped(events, place, a, b))
             for a in range(len(events)):
                 for b in range(a + 1, len(events)):
                     first, second = events[a].obj, events[b].obj
@@ -62,7 +67,8 @@ def main() -> None:
                     tally[(setting, kind, min(count, 2))] += 1
                     if kind == "fixed" and count:
                         print(f"{setting} seed {seed}: events {a} ({first}) and {b} ({second}) "
-                              f"reversed by {count} demonstration(s), every person did "
+                              f"reversed by {count} demonstration(s) ({swaps[(a, b)]} of them "
+                              "two pieces of one visit swapped in place), every person did "
                               "them in one order")
     print(f"\npairs by the demonstrations reversing them (0, 1, 2 or more), "
           f"{args.seeds} seeds, {args.training} demonstrations:")
