@@ -17,6 +17,7 @@ import numpy as np
 from numba import njit
 
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
+CUT_SLACK = 1e-11  # relative: the early cut never drops a cell whose candidate is at the bound
 
 
 @njit(cache=True, nogil=True)
@@ -73,8 +74,12 @@ def similar_rows(
     below it get their exact value and path (those left out are all above ``bound``). ``E_sim``
     never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``,
     and the candidates of one start sample are one row: ``l = n + m - 1 .. limit[n] - 1``, all
-    finite. The rows are stored one after the other (memory per candidate, not per ``(n, l)``
-    pair: at long ``L`` few pairs are candidates).
+    finite. Before the ``m``-th column a cell must still pay at least the least cost of every
+    sample up to its first candidate (:func:`row_minima`, :func:`still_due`), so it is cut
+    above ``bound`` minus that (:func:`_cut`): on the sets of the rates benchmark a quarter of
+    the cells are such, from passes that cannot reach ``m`` samples within the bound. The rows
+    are stored one after the other (memory per candidate, not per ``(n, l)`` pair: at long
+    ``L`` few pairs are candidates).
 
     Every cell keeps the step back to its window argmin (1 to 4, one byte), and a candidate's
     path indices come from walking back from its final argmin, down to column 1 or to the cell
@@ -133,6 +138,9 @@ def similar_rows(
     second = np.empty((n_paths, capacity), np.int32)
     before_last = np.empty((n_paths, capacity), np.int32)
     last = np.empty((n_paths, capacity), np.int32)
+    bounded = bound < np.inf  # without a bound nothing is cut: no minima needed
+    floor = row_minima(cost, lengths) if bounded else np.zeros((n_paths, length_v))
+    ahead = np.zeros((n_paths, max(min_samples, 1)))  # per path and step: the cost still due
     count = 0
     for n in range(length_v):
         offsets[n] = count
@@ -149,6 +157,8 @@ def similar_rows(
             last = _grown_rows(last, capacity)
         p = 0
         alive = True
+        if bounded:
+            still_due(floor, n, min_samples, ahead)
         for i in range(n_paths):  # column 1: the local costs, their range (and argmin)
             for r in range(lengths[i]):
                 h[0, i, r] = cost[i, n, r]
@@ -159,9 +169,10 @@ def similar_rows(
                         arg = r
                 best[i] = arg
             low, high = 0, lengths[i] - 1
-            while low <= high and h[0, i, low] > bound:
+            cut = _cut(bound, ahead[i, 0], min_samples > 1)
+            while low <= high and h[0, i, low] > cut:
                 low += 1
-            while high >= low and h[0, i, high] > bound:
+            while high >= low and h[0, i, high] > cut:
                 high -= 1
             lo[i], hi[i] = low, high
             alive = alive and low <= high
@@ -259,10 +270,11 @@ def similar_rows(
                     while arg < new_hi and h[q, i, arg] != least:
                         arg += 1
                     best[i] = arg
-                low, high = new_lo, new_hi  # the range at or below the bound
-                while low <= high and h[q, i, low] > bound:
+                low, high = new_lo, new_hi  # the range that can still come in at the bound
+                cut = _cut(bound, ahead[i, min(step, min_samples - 1)], step + 1 < min_samples)
+                while low <= high and h[q, i, low] > cut:
                     low += 1
-                while high >= low and h[q, i, high] > bound:
+                while high >= low and h[q, i, high] > cut:
                     high -= 1
                 lo[i], hi[i] = low, high
                 alive = alive and low <= high
@@ -272,6 +284,50 @@ def similar_rows(
     offsets[length_v] = count
     return (offsets, delicate[:count].copy(), first[:, :count].copy(), second[:, :count].copy(),
             before_last[:, :count].copy(), last[:, :count].copy())
+
+
+@njit(cache=True, nogil=True)
+def row_minima(cost: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``min_ρ |P_i[ρ] - V[t]|²`` per path and sample, shape (R', L_V): the least cost any
+    alignment pays at ``t`` (the padding past ``L_P`` is never read)."""
+    n_paths, length_v = cost.shape[0], cost.shape[1]
+    out = np.empty((n_paths, length_v))
+    for i in range(n_paths):
+        for t in range(length_v):
+            least = np.inf
+            for r in range(lengths[i]):
+                if cost[i, t, r] < least:
+                    least = cost[i, t, r]
+            out[i, t] = least
+    return out
+
+
+@njit(cache=True, nogil=True)
+def still_due(floor: np.ndarray, n: int, min_samples: int, ahead: np.ndarray) -> None:
+    """``ahead[i, j] = Σ floor[i, t]`` over ``t = n + j + 1 .. n + m - 1`` (samples past the
+    end cut off), in place: a cell of the pass from ``n`` in column ``j + 1`` still pays at
+    least this before its path makes a candidate (``m`` samples)."""
+    n_paths, length_v = floor.shape
+    for i in range(n_paths):
+        total = 0.0
+        for j in range(min_samples - 1, -1, -1):
+            ahead[i, j] = total
+            t = n + j
+            if t < length_v and j >= 1:
+                total += floor[i, t]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _cut(bound: float, due: float, early: bool) -> float:
+    """The largest cell value that can still make a candidate at or below ``bound`` when
+    ``due`` is still to pay (``early``: the column is before the ``m``-th). Later every
+    step adds at least its row minimum to the cell, and floating-point addition of
+    non-negative terms never rounds below a partial sum, so a cell above ``bound - due``
+    (plus a relative slack that covers the rounding of both sums) ends above ``bound``.
+    From the ``m``-th column on the cut is ``bound`` itself."""
+    if not early:
+        return bound
+    return bound - due + CUT_SLACK * bound
 
 
 @njit(cache=True, nogil=True)

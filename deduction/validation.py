@@ -3,8 +3,10 @@
 The search runs twice. First over short candidates only (at most ``1.5 m`` samples) that start
 at multiples of ``m``: its optimum is a valid motion index, so its error bounds
 ``E*(V)`` from above (when it has none, neither has the full search: a candidate of ``m``
-samples at sample 0 is among them). Above 30 Hz the search at the coarse rate gives a second
-motion index (:mod:`deduction.coarse`) and the lesser error bounds ``E*(V)``. Then over all
+samples at sample 0 is among them). Above 30 Hz the search at the coarse rate gives a motion
+index instead (:mod:`deduction.coarse`), and the first search runs over the start samples near
+its delicate motions (all lengths): the lesser of the two errors bounds ``E*(V)``, 1.00-1.18
+times ``E*`` on the rates benchmark's sets where the short candidates gave 1.24-1.72. Then over all
 candidates with that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the
 optimum (every term of ``E`` is non-negative), so the similar function's passes stop there and
 the program ignores everything that cannot come in under it. The second result is the exact
@@ -19,7 +21,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.coarse import coarse_factor, decimated, mapped_segments, motion_index_error
+from deduction.coarse import (
+    coarse_factor,
+    decimated,
+    mapped_segments,
+    motion_index_error,
+    polish_limits,
+)
 from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
 from deduction.moves import gram_tables
 from deduction.preprocess import Prepared
@@ -150,15 +158,17 @@ def similar_for(
     stride: int = 1,
     step: Callable[[], None] | None = None,
     training: TrainingPaths | None = None,
+    limit: np.ndarray | None = None,
 ) -> SimilarTables:
     """Tables of the validating demonstration ``index`` against every other one.
 
     Per object, the passes of all training demonstrations advance together: a candidate one of
     them cannot follow within ``bound`` ends them all (``E_D`` is their maximum). ``stride > 1``
     computes only candidates starting at multiples of it (a coarse pass: its optimum is still a
-    motion index, so its error bounds ``E*(V)``). ``step`` is called after each object;
-    ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and the four path
-    indices 16 bytes per training demonstration for each candidate computed.
+    motion index, so its error bounds ``E*(V)``). ``limit`` (L,), when given, replaces both:
+    the candidates ``(n, l)`` with ``l < limit[n]`` (:func:`similar_rows`). ``step`` is called
+    after each object; ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and
+    the four path indices 16 bytes per training demonstration for each candidate computed.
     """
     if training is None:
         training = TrainingPaths.of(prepared, index)
@@ -167,10 +177,12 @@ def similar_for(
     row_offsets = np.zeros((n_objects, length + 1), np.int64)
     parts = []
     total = 0
-    for s in range(n_objects):
+    if limit is None:
         limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
         limit[np.arange(length) % stride != 0] = 0
-        offsets, *part = similar_rows(training.cost_for(s), training.lengths, m, bound, limit)
+    for s in range(n_objects):
+        offsets, *part = similar_rows(training.cost_for(s), training.lengths, m, bound,
+                                      limit.copy())  # fmt: skip
         row_offsets[s] = offsets + total
         total += int(offsets[-1])
         parts.append(part)
@@ -255,20 +267,48 @@ def coarse_pass(min_samples: int) -> tuple[int, int]:
     return math.ceil(COARSE_LENGTH * min_samples), COARSE_STRIDE * min_samples
 
 
-def coarse_rate_error(prepared: Prepared, index: int, training: TrainingPaths) -> float:
-    """The exact error of the optimum at the coarse rate mapped to this rate
-    (:mod:`deduction.coarse`): an upper bound of ``E*(V)``; ``inf`` at 30 Hz and below, or when
-    the coarse search finds no motion index."""
+def coarse_rate_solution(
+    prepared: Prepared, index: int, training: TrainingPaths
+) -> tuple[tuple[tuple[int, int, int], ...], float] | None:
+    """The optimum at the coarse rate mapped to this rate and its exact error here
+    (:mod:`deduction.coarse`), an upper bound of ``E*(V)``; None at 30 Hz and below, or when the
+    coarse search finds no motion index or the mapped one is none."""
     factor = coarse_factor(prepared.rate)
     if factor < 2:
-        return np.inf
+        return None
     try:
         result = validate(decimated(prepared, factor), index)
     except ValueError:  # the coarse demonstrations admit no motion index: no bound from them
-        return np.inf
+        return None
     segments = mapped_segments(result.segments, factor, len(prepared.scaled_poses[index]),
                                prepared.min_samples)
-    return motion_index_error(prepared, index, segments, training.paths, training.lengths)
+    error = motion_index_error(prepared, index, segments, training.paths, training.lengths)
+    return (segments, error) if np.isfinite(error) else None
+
+
+def coarse_rate_error(prepared: Prepared, index: int, training: TrainingPaths) -> float:
+    """The error of :func:`coarse_rate_solution`, ``inf`` without one."""
+    solution = coarse_rate_solution(prepared, index, training)
+    return np.inf if solution is None else solution[1]
+
+
+def polished_error(
+    prepared: Prepared,
+    index: int,
+    segments: tuple[tuple[int, int, int], ...],
+    bound: float,
+    step: Callable[[], None],
+    training: TrainingPaths,
+    moves: MoveTables,
+) -> float:
+    """The least error of a motion index whose delicate motions start near those of
+    ``segments`` (:func:`deduction.coarse.polish_limits`, ``k`` samples around them), searched
+    below ``bound``: an upper bound of ``E*(V)`` (``inf`` when none is below ``bound``)."""
+    validating = prepared.scaled_poses[index]
+    limit = polish_limits(segments, len(validating), coarse_factor(prepared.rate))
+    near = similar_for(prepared, index, len(validating), bound, 1, step, training, limit)
+    result = solve(validating, near, prepared.min_samples, bound, moves)
+    return np.inf if result is None else result.total_error
 
 
 def steps_per_validation(n_objects: int) -> int:
@@ -294,13 +334,19 @@ def validate(
     moves = MoveTables.of(validating)
     training = TrainingPaths.of(prepared, index)
     tick = step if step is not None else _no_step
-    coarse_length, stride = coarse_pass(m)
-    short = similar_for(prepared, index, coarse_length, np.inf, stride, tick, training)
-    first = solve(validating, short, m, np.inf, moves)
+    coarse = coarse_rate_solution(prepared, index, training)
+    if coarse is None:
+        coarse_length, stride = coarse_pass(m)
+        short = similar_for(prepared, index, coarse_length, np.inf, stride, tick, training)
+        first = solve(validating, short, m, np.inf, moves)
+        del short
+        upper = np.inf if first is None else first.total_error
+    else:  # the coarse rate's optimum, then the fine search near it (instead of the short pass)
+        segments, upper = coarse
+        upper = min(upper, polished_error(prepared, index, segments,
+                                          upper * (1 + BOUND_MARGIN) + 1e-12, tick, training,
+                                          moves))  # fmt: skip
     tick()
-    del short
-    upper = min(np.inf if first is None else first.total_error,
-                coarse_rate_error(prepared, index, training))  # fmt: skip
     bound = upper * (1 + BOUND_MARGIN) + 1e-12
     full = similar_for(prepared, index, len(validating), bound, 1, tick, training)
     result = solve(validating, full, m, bound, moves)

@@ -94,7 +94,7 @@ def test_the_coarse_bound_is_above_the_optimum_and_changes_no_choice(seed, monke
     for v, result in enumerate(with_bound):
         upper = coarse_rate_error(prepared, v, TrainingPaths.of(prepared, v))
         assert np.isfinite(upper) and upper >= result.total_error * (1 - 1e-12)
-    monkeypatch.setattr(validation, "coarse_rate_error", lambda *args: np.inf)
+    monkeypatch.setattr(validation, "coarse_rate_solution", lambda *args: None)
     for v, result in enumerate(with_bound):
         alone = validate(prepared, v)
         assert alone.total_error == pytest.approx(result.total_error, rel=1e-12)
@@ -105,3 +105,33 @@ def test_no_coarse_search_at_30_hz():
     demos = factory.pouring_demonstrations(np.random.default_rng(4), 3, ("B",), rate=30.0)
     prepared = prepare(demos, 0.3, True)
     assert coarse_rate_error(prepared, 0, TrainingPaths.of(prepared, 0)) == np.inf
+
+
+def test_the_polish_looks_around_every_mapped_start_and_end():
+    from deduction.coarse import polish_limits
+
+    segments = ((3, 12, 0), (20, 30, 1))
+    limit = polish_limits(segments, 40, 2)
+    starts = set(np.nonzero(limit)[0])
+    assert starts == {1, 2, 3, 4, 5, 11, 12, 13, 14, 15, 18, 19, 20, 21, 22, 29, 30, 31, 32, 33}
+    assert limit[3] == 15 and limit[13] == 33 and limit[20] == 33 and limit[31] == 40
+    assert all(limit[n] >= l + 1 for n, l, _ in segments)  # the mapped index is among them
+    assert (polish_limits(((0, 5, 0),), 6, 3) <= 6).all()
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_polished_bound_lies_between_the_optimum_and_the_mapped_error(seed):
+    from deduction.validation import MoveTables, coarse_rate_solution, polished_error
+
+    rng = np.random.default_rng(20 + seed)
+    demos = factory.pouring_demonstrations(rng, 3, ("B", "C"), (20, 26), (8, 12), True,
+                                           rate=60.0)  # fmt: skip
+    prepared = prepare(demos, 0.3, True)
+    for v in range(3):
+        training = TrainingPaths.of(prepared, v)
+        segments, mapped = coarse_rate_solution(prepared, v, training)
+        moves = MoveTables.of(prepared.scaled_poses[v])
+        polished = polished_error(prepared, v, segments, mapped * (1 + 1e-7), lambda: None,
+                                  training, moves)  # fmt: skip
+        exact = validate(prepared, v).total_error
+        assert exact * (1 - 1e-12) <= polished <= mapped * (1 + 1e-7)

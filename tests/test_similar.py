@@ -208,3 +208,60 @@ def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
     checked(cost, lengths, 1, 1.0, limit, delicate, *indices)
     assert delicate[0, 0] == 0.0 and indices[3][0, 0, 0] == 3  # V[0] on P[3]
     assert limit[0] == 1  # V[0..1] is above the bound: the pass ended after one sample
+
+
+def test_still_due_sums_the_row_minima_up_to_the_first_candidate():
+    from deduction.similar import row_minima, still_due
+
+    rng = np.random.default_rng(7)
+    cost = rng.uniform(size=(2, 9, 6))
+    lengths = np.array([6, 4], np.int64)
+    cost[1, :, 4:] = np.nan  # padding: never read
+    floor = row_minima(cost, lengths)
+    np.testing.assert_array_equal(floor[0], cost[0].min(axis=1))
+    np.testing.assert_array_equal(floor[1], cost[1, :, :4].min(axis=1))
+    m = 4
+    ahead = np.full((2, m), -1.0)
+    for n in (0, 3, 7, 8):  # the last two: samples past the end are cut off
+        still_due(floor, n, m, ahead)
+        for j in range(m):
+            due = floor[:, n + j + 1 : min(n + m, 9)].sum(axis=1)
+            np.testing.assert_allclose(ahead[:, j], due, rtol=1e-15, atol=0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_cut_before_m_samples_keeps_every_candidate_below_the_bound_exact(seed):
+    # m of 3-7 samples and a bound in the lower part of the candidates: cells of the first m
+    # columns are cut against the bound minus the least cost still due, which must drop no
+    # candidate at or below the bound nor change its value or path (near-ties everywhere).
+    rng = np.random.default_rng(400 + seed)
+    phases = rng.uniform(0, 6, 7)
+
+    def smooth(length, speed):
+        t = np.arange(length)[:, None] * speed
+        return np.sin(0.25 * t + phases) + rng.normal(scale=0.05, size=(length, 7))
+
+    validating = smooth(30, 1.0)
+    paths = [smooth(int(rng.integers(30, 60)), float(rng.uniform(0.3, 0.6))) for _ in range(3)]
+    m = int(rng.integers(3, 8))
+    tables = [similar_tables(p, validating, m, 10**6, np.inf) for p in paths]
+    worst = np.max([t[0] for t in tables], axis=0)
+    for quantile in (0.05, 0.3):
+        bound = float(np.quantile(worst[np.isfinite(worst)], quantile))
+        length = len(validating)
+        limit = np.full(length, length, np.int64)
+        delicate = np.zeros((length, length))
+        indices = np.full((4, 3, length, length), -1, np.int32)
+        lengths = np.array([len(p) for p in paths], np.int64)
+        cost = np.full((3, length, lengths.max()), np.nan)
+        for i, p in enumerate(paths):
+            cost[i, :, : len(p)] = squared_distances(p, validating)
+        similar_lockstep(cost, lengths, m, bound, limit, delicate, *indices)
+        invalid_candidates(delicate, limit, m)
+        expected = np.where(worst <= bound, worst, np.inf)
+        np.testing.assert_array_equal(delicate, expected)
+        kept = np.isfinite(expected)
+        assert kept.sum() > 3 and (~kept & np.isfinite(worst)).sum() > 3
+        for i in range(3):
+            for j in range(4):
+                np.testing.assert_array_equal(indices[j, i][kept], tables[i][1 + j][kept])
