@@ -2,13 +2,13 @@
 
 For a resampled training trajectory ``P`` and a validating trajectory ``V``, one forward pass per
 start sample ``n`` of ``V`` serves every end sample ``l``: column ``ς`` of the recursion for the
-candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass keeps, for every
-cell, the step back to its window argmin in the column before (1 to 4, one byte), so the
-optimal path of every candidate is found by walking back from its final argmin (found while the
-column is computed): its last two indices give the end pose and velocity of the generated
-delicate motion, its first two the start pose and velocity. The optimal paths of one pass's
-candidates merge (they are paths of one tree), so a walk stops where it meets the path of the
-walk before and takes its start from there.
+candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass carries, for every
+cell of the current column, where its optimal path (ties to the smallest index) starts and its
+last step: the start ``(ρ_1, ρ_2)`` is set in column 2 and then inherited along the window
+argmin, so a candidate reads its four path indices off its final argmin (found while the column
+is computed). Earlier versions stored the step back of every cell of the pass (one byte) and
+walked back from each candidate; carrying the start forward gives the same indices and made the
+kernel a fifth faster on the rates benchmark's sets (no pass-sized table, no walks).
 """
 
 from __future__ import annotations
@@ -81,15 +81,13 @@ def similar_rows(
     are stored one after the other (memory per candidate, not per ``(n, l)`` pair: at long
     ``L`` few pairs are candidates).
 
-    Every cell keeps the step back to its window argmin (1 to 4, one byte), and a candidate's
-    path indices come from walking back from its final argmin, down to column 1 or to the cell
-    where the walk meets the path of the pass's previous walk (whose ρ_2 it then shares: below
-    a common cell two optimal paths are one; without this the walks cost a sixth of the
-    kernel on the lab people's sets, quadratic in a pass's length). The loops over cells take no
-    array views and call no function with arrays (numba updates reference counts, atomically,
-    for both: on these passes that cost a fifth of the time); the cells whose four predecessors
-    are all in range are indexed by unsigned integers, so the compiler drops the wrap-around
-    code of negative indices and the loop becomes vector loads and selects.
+    Every cell carries the start of its optimal path and its last step (one integer, the
+    module docstring), so a candidate's path indices come from its final argmin alone. The
+    loops over cells take no array views and call no function with arrays (numba updates
+    reference counts, atomically, for both: on these passes that cost a fifth of the time); the
+    cells whose four predecessors are all in range are indexed by unsigned integers, so the
+    compiler drops the wrap-around code of negative indices and the loop becomes vector loads
+    and selects.
 
     Parameters
     ----------
@@ -120,13 +118,9 @@ def similar_rows(
     shortest = lengths.min()
     # columns by parity: h[p] holds the current column of every path, h[1 - p] the next
     h = np.empty((2, n_paths, width))
-    # per path, column (step) and cell: the step back to its window argmin, 1..4
-    back = np.empty((n_paths, max(shortest, 1), width), np.uint8)
-    # per path and column: the cell the last walk back passed (in pass walked_in) and the ρ_2
-    # it reached; optimal paths of later candidates merge into it, and their walks stop there
-    walked = np.empty((n_paths, max(shortest, 1)), np.int64)
-    walked_to = np.empty((n_paths, max(shortest, 1)), np.int64)
-    walked_in = np.full((n_paths, max(shortest, 1)), -1, np.int64)
+    # per column by parity, path and cell: where its optimal path starts and its last step,
+    # ((ρ_2 · 4 + ρ_2 - ρ_1 - 1) · 4 + the step back to the window argmin - 1), carried forward
+    origin = np.empty((2, n_paths, width), np.int64)
     lo = np.empty(n_paths, np.int64)
     hi = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
@@ -188,27 +182,18 @@ def similar_rows(
                 at = count + t - row_first
                 delicate[at] = worst
                 for i in range(n_paths):
-                    r = best[i]  # ρ_λ; walk back to ρ_2 (column 1), then one step to ρ_1
+                    r = best[i]  # ρ_λ; its path's start came along with it
                     last[i, at] = r
                     if step == 0:
                         before_last[i, at] = r
                         second[i, at] = r
                         first[i, at] = r
                         continue
-                    before_last[i, at] = r - back[i, step, r]
-                    column, cell = step, r  # down to column 1 or the last walk's path
-                    while column > 1 and not (walked_in[i, column] == n
-                                              and walked[i, column] == cell):
-                        cell -= back[i, column, cell]
-                        column -= 1
-                    rho_2 = cell if column == 1 else walked_to[i, column]
-                    for above in range(step, column, -1):  # this walk's cells, for the next
-                        walked[i, above] = r
-                        walked_to[i, above] = rho_2
-                        walked_in[i, above] = n
-                        r -= back[i, above, r]
-                    second[i, at] = rho_2
-                    first[i, at] = rho_2 - back[i, 1, rho_2]
+                    start = origin[p, i, r]
+                    before_last[i, at] = r - (start & 3) - 1
+                    start >>= 2
+                    second[i, at] = start >> 2
+                    first[i, at] = (start >> 2) - (start & 3) - 1
             t += 1
             if t >= stop or t - n >= shortest:
                 break
@@ -229,22 +214,45 @@ def similar_rows(
                             if h[p, i, j] < least:
                                 arg, least = j, h[p, i, j]
                         h[q, i, r] = cost[i, t, r] + least
-                        back[i, step, r] = r - arg
+                        start = 4 * r + r - arg - 1 if step == 1 else origin[p, i, arg] >> 2
+                        origin[q, i, r] = (start << 2) | (r - arg - 1)
                 # whole windows: a tournament of pairs, each won by its left cell unless the
                 # right one is strictly smaller, gives the first minimum as a scan does
-                for r in range(first_full, last_full + 1):
-                    u = np.uint64(r)
-                    a0, a1 = h[p, i, u - four], h[p, i, u - three]
-                    a2, a3 = h[p, i, u - two], h[p, i, u - one]
-                    left_right = a1 < a0
-                    low_a = a1 if left_right else a0
-                    step_a = 3 if left_right else 4
-                    right_right = a3 < a2
-                    low_b = a3 if right_right else a2
-                    step_b = 1 if right_right else 2
-                    take_b = low_b < low_a
-                    h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
-                    back[i, step, u] = step_b if take_b else step_a
+                # (the starts go along the same choices; in column 2 the start is the cell)
+                if step == 1:
+                    for r in range(first_full, last_full + 1):
+                        u = np.uint64(r)
+                        a0, a1 = h[p, i, u - four], h[p, i, u - three]
+                        a2, a3 = h[p, i, u - two], h[p, i, u - one]
+                        left_right = a1 < a0
+                        low_a = a1 if left_right else a0
+                        step_a = 3 if left_right else 4
+                        right_right = a3 < a2
+                        low_b = a3 if right_right else a2
+                        step_b = 1 if right_right else 2
+                        take_b = low_b < low_a
+                        h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                        back = step_b if take_b else step_a
+                        origin[q, i, u] = ((4 * r + back - 1) << 2) | (back - 1)
+                else:
+                    for r in range(first_full, last_full + 1):
+                        u = np.uint64(r)
+                        a0, a1 = h[p, i, u - four], h[p, i, u - three]
+                        a2, a3 = h[p, i, u - two], h[p, i, u - one]
+                        o0, o1 = origin[p, i, u - four], origin[p, i, u - three]
+                        o2, o3 = origin[p, i, u - two], origin[p, i, u - one]
+                        left_right = a1 < a0
+                        low_a = a1 if left_right else a0
+                        step_a = 3 if left_right else 4
+                        from_a = o1 if left_right else o0
+                        right_right = a3 < a2
+                        low_b = a3 if right_right else a2
+                        step_b = 1 if right_right else 2
+                        from_b = o3 if right_right else o2
+                        take_b = low_b < low_a
+                        h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                        back = step_b if take_b else step_a
+                        origin[q, i, u] = ((from_b if take_b else from_a) & -4) | (back - 1)
                 if step + 1 >= min_samples and new_lo <= new_hi:  # a candidate: the column
                     # argmin, first on ties (an empty range ends the pass: no argmin to read,
                     # and new_lo may then be one past the row)
