@@ -3,10 +3,11 @@
 The search runs twice. First over short candidates only (at most ``1.5 m`` samples) that start
 at multiples of ``m``: its optimum is a valid motion index, so its error bounds
 ``E*(V)`` from above (when it has none, neither has the full search: a candidate of ``m``
-samples at sample 0 is among them). Above 30 Hz the search at the coarse rate gives a motion
-index instead (:mod:`deduction.coarse`), and the first search runs over the start samples near
-its delicate motions (all lengths): the lesser of the two errors bounds ``E*(V)``, 1.00-1.18
-times ``E*`` on the rates benchmark's sets where the short candidates gave 1.24-1.72. Then over all
+samples at sample 0 is among them). From 90 Hz on (``COARSE_FROM_FACTOR``) the search at the
+coarse rate gives a motion index instead (:mod:`deduction.coarse`), and the first search runs
+over the start samples near its delicate motions (all lengths): the lesser of the two errors
+bounds ``E*(V)``, 1.02-1.05 times ``E*`` on the 120 Hz sets tried where the short candidates
+gave 1.53-1.59. Then over all
 candidates with that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the
 optimum (every term of ``E`` is non-negative), so the similar function's passes stop there and
 the program ignores everything that cannot come in under it. The second result is the exact
@@ -38,6 +39,9 @@ from deduction.transform import training_in_environment
 COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples
 COARSE_STRIDE = 1  # first pass: candidates starting at multiples of this times m only
 BOUND_MARGIN = 1e-7  # relative slack on the first pass's bound: rounding never prunes E*
+COARSE_FROM_FACTOR = 3  # the coarse-rate bound from k = 3 (90 Hz) on: at 60 Hz its search (the
+# 30 Hz problem, ~0.5 s) cost more than its tighter bound saved (5.45 s against 6.29 s CPU for
+# three 60 Hz validations of the rates benchmark); at 120 Hz it saved a fifth (18.9 s, 23.6 s)
 
 
 def _no_step() -> None:
@@ -104,13 +108,17 @@ class TrainingPaths:
     and resampled (docs/method.md); ``lengths`` (R',) their ``L_P = 2 L_T - 1``; ``cost`` (S, R',
     L, L_P max): ``|P[ρ] - V[t]|²``, or None when that would take more than
     ``COST_MEMORY_BYTES`` (``8 · R' · S · L · 2L`` bytes: 0.2 GB at R = 8, S = 5, L = 600): then
-    :meth:`cost_for` computes one object's table when it is read.
+    :meth:`cost_for` computes one object's table when it is read, into ``scratch`` (R', L,
+    L_P max), one table reused for every object and pass: its padding is never read, and a
+    fresh table each time took up to ten times as long (first-touch page faults: 0.77 s
+    against 0.06 s for R' = 7 at 120 Hz on this machine).
     """
 
     paths: np.ndarray
     lengths: np.ndarray
     cost: np.ndarray | None
     validating: np.ndarray
+    scratch: np.ndarray | None = None
 
     @classmethod
     def of(
@@ -132,22 +140,30 @@ class TrainingPaths:
                     validating[0, 3:],
                 )
                 paths[i, s, : len(path)] = path
-        tables = cls(paths, lengths, None, validating)
         if 8 * n_objects * len(training) * len(validating) * longest <= memory:
-            cost = np.stack([tables.cost_for(s) for s in range(n_objects)])
-            tables = cls(paths, lengths, cost, validating)
-        return tables
+            cost = np.zeros((n_objects, len(training), len(validating), longest))
+            for s in range(n_objects):
+                _costs_into(paths[:, s], lengths, validating, cost[s])
+            return cls(paths, lengths, cost, validating)
+        scratch = np.empty((len(training), len(validating), longest))
+        return cls(paths, lengths, None, validating, scratch)
 
     def cost_for(self, s: int) -> np.ndarray:
-        """``|P[ρ] - V[t]|²`` of object ``s``, shape (R', L, L_P max)."""
+        """``|P[ρ] - V[t]|²`` of object ``s``, shape (R', L, L_P max); without the stored
+        tables it is ``scratch``, valid until the next call (past ``L_P`` its rows hold
+        anything)."""
         if self.cost is not None:
             return self.cost[s]
-        n_training, _, longest, _ = self.paths.shape
-        cost = np.zeros((n_training, len(self.validating), longest))
-        for i in range(n_training):
-            path = self.paths[i, s, : self.lengths[i]]
-            squared_distances_into(path, self.validating, cost[i])
-        return cost
+        _costs_into(self.paths[:, s], self.lengths, self.validating, self.scratch)
+        return self.scratch
+
+
+def _costs_into(paths: np.ndarray, lengths: np.ndarray, validating: np.ndarray,
+                out: np.ndarray) -> None:  # fmt: skip
+    """``out[i] = |P_i[ρ] - V[t]|²`` for every training path ``paths[i]`` (R', L_P max, 7) up to
+    its length (the padding of ``out`` untouched)."""
+    for i in range(len(paths)):
+        squared_distances_into(paths[i, : lengths[i]], validating, out[i])
 
 
 def similar_for(
@@ -334,7 +350,9 @@ def validate(
     moves = MoveTables.of(validating)
     training = TrainingPaths.of(prepared, index)
     tick = step if step is not None else _no_step
-    coarse = coarse_rate_solution(prepared, index, training)
+    coarse = None
+    if coarse_factor(prepared.rate) >= COARSE_FROM_FACTOR:
+        coarse = coarse_rate_solution(prepared, index, training)
     if coarse is None:
         coarse_length, stride = coarse_pass(m)
         short = similar_for(prepared, index, coarse_length, np.inf, stride, tick, training)

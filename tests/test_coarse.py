@@ -90,6 +90,7 @@ def test_the_coarse_bound_is_above_the_optimum_and_changes_no_choice(seed, monke
     demos = factory.pouring_demonstrations(rng, 3, ("B", "C"), (20, 26), (8, 12), True,
                                            rate=60.0)  # fmt: skip
     prepared = prepare(demos, 0.3, True)
+    monkeypatch.setattr(validation, "COARSE_FROM_FACTOR", 2)  # the coarse search at 60 Hz too
     with_bound = [validate(prepared, v) for v in range(3)]
     for v, result in enumerate(with_bound):
         upper = coarse_rate_error(prepared, v, TrainingPaths.of(prepared, v))

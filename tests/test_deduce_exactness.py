@@ -88,6 +88,14 @@ def _pouring_30_hz_four(rng: np.random.Generator) -> list[Demonstration]:
     )
 
 
+def _pouring_at(rate: float) -> Builder:
+    """The long pouring inputs (40-50 samples) labelled ``rate`` Hz: from 90 Hz on the search
+    bounds itself by the coarse rate's optimum and the fine search near it (deduction.coarse)."""
+    return lambda rng: factory.pouring_demonstrations(
+        rng, 3, ("B", "C"), (10, 14), (5, 8), shuffle_order=True, rate=rate
+    )
+
+
 def _held(builder: Builder) -> Builder:
     """Every sample held for two samples: equal costs, ties in every window and column argmin."""
 
@@ -125,6 +133,8 @@ CASES: dict[str, tuple[Builder, float, bool]] = {
     "random-30hz": (_at_30_hz, 0.1, True),
     "random-forty": (_random(3, (36, 42), ("B",)), 0.3, True),
     "pouring-30hz-long": (_pouring_30_hz, 0.2, True),
+    "pouring-90hz-long": (_pouring_at(90.0), 8 / 90, True),  # m = 8, k = 3
+    "pouring-120hz-long": (_pouring_at(120.0), 6 / 120, True),  # m = 6, k = 4
     **{f"pouring-30hz-four-{k}": (_pouring_30_hz_four, 0.2, True) for k in range(2)},
     **{f"held-random-{k}": (_held(_random(3, (6, 8), ("B",))), 0.3, True) for k in range(2)},
     "held-pouring": (_held(_pouring(3, ("B", "C"), True)), 0.3, True),
