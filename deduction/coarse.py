@@ -62,21 +62,24 @@ def mapped_segments(
 
 
 def polish_limits(
-    segments: tuple[tuple[int, int, int], ...], length: int, width: int
+    segments: tuple[tuple[int, int, int], ...], length: int, width: int, n_objects: int
 ) -> np.ndarray:
     """Where the polish of a mapped motion index looks (:func:`deduction.validation.validate`):
-    ``limit`` (L,) int64 for :func:`deduction.similar.similar_rows`, 0 for start samples it
-    skips. A fine optimum keeps the coarse one's delicate motions up to a few samples at each
-    end (or splits one where it could have ended), so the starts within ``width`` samples of
-    every mapped start, and of the sample after every mapped end, are searched: the first up to
-    ``width`` samples past their segment's end, the second up to ``width`` past the next one's
-    (past the last sample for the last). The mapped motion index itself is among them."""
-    limit = np.zeros(length, np.int64)
-    for j, (n, l, _) in enumerate(segments):
-        following = segments[j + 1][1] if j + 1 < len(segments) else length - 1
-        for anchor, end in ((n, l), (l + 1, following)):
+    ``limit`` (S, L) int64, per object, for :func:`deduction.similar.similar_rows`, 0 for start
+    samples it skips. A fine optimum keeps the coarse one's delicate motions up to a few samples
+    at each end (or splits one where it could have ended), so the starts within ``width``
+    samples of every mapped start are searched on its object, up to ``width`` samples past its
+    end, and those within ``width`` of the sample after every mapped end on the objects of that
+    segment and the next one, up to ``width`` past the next one's end (past the last sample for
+    the last). The mapped motion index itself is among them."""
+    limit = np.zeros((n_objects, length), np.int64)
+    for j, (n, l, s) in enumerate(segments):
+        following, after = (segments[j + 1][1], segments[j + 1][2]) if j + 1 < len(segments) \
+            else (length - 1, s)
+        for anchor, end, objects in ((n, l, (s,)), (l + 1, following, (s, after))):
             lo, hi = max(0, anchor - width), min(length, anchor + width + 1)
-            limit[lo:hi] = np.maximum(limit[lo:hi], min(length, end + width + 1))
+            for o in objects:
+                limit[o, lo:hi] = np.maximum(limit[o, lo:hi], min(length, end + width + 1))
     return limit
 
 

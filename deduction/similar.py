@@ -133,7 +133,8 @@ def similar_rows(
     before_last = np.empty((n_paths, capacity), np.int32)
     last = np.empty((n_paths, capacity), np.int32)
     bounded = bound < np.inf  # without a bound nothing is cut: no minima needed
-    floor = row_minima(cost, lengths) if bounded else np.zeros((n_paths, length_v))
+    floor = (row_minima(cost, lengths, rows_read(limit, min(min_samples, shortest))) if bounded
+             else np.zeros((n_paths, length_v)))  # fmt: skip
     ahead = np.zeros((n_paths, max(min_samples, 1)))  # per path and step: the cost still due
     count = 0
     for n in range(length_v):
@@ -295,18 +296,36 @@ def similar_rows(
 
 
 @njit(cache=True, nogil=True)
-def row_minima(cost: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+def row_minima(cost: np.ndarray, lengths: np.ndarray, rows: np.ndarray) -> np.ndarray:
     """``min_ρ |P_i[ρ] - V[t]|²`` per path and sample, shape (R', L_V): the least cost any
-    alignment pays at ``t`` (the padding past ``L_P`` is never read)."""
+    alignment pays at ``t`` (the padding past ``L_P`` is never read), for the samples where
+    ``rows`` (L_V,) is True; 0 at the others (a bound too, and their costs are not read)."""
     n_paths, length_v = cost.shape[0], cost.shape[1]
-    out = np.empty((n_paths, length_v))
+    out = np.zeros((n_paths, length_v))
     for i in range(n_paths):
         for t in range(length_v):
+            if not rows[t]:
+                continue
             least = np.inf
             for r in range(lengths[i]):
                 if cost[i, t, r] < least:
                     least = cost[i, t, r]
             out[i, t] = least
+    return out
+
+
+@njit(cache=True, nogil=True)
+def rows_read(limit: np.ndarray, reach: int) -> np.ndarray:
+    """The samples ``t`` whose costs the passes with ``limit`` (L_V,) read: ``n <= t <
+    min(limit[n], n + reach)`` for some start ``n``, shape (L_V,) bool."""
+    length_v = limit.shape[0]
+    out = np.zeros(length_v, np.bool_)
+    covered = 0  # every sample below this is marked
+    for n in range(length_v):
+        end = min(limit[n], n + reach, length_v)
+        for t in range(max(n, covered), end):
+            out[t] = True
+        covered = max(covered, end)
     return out
 
 

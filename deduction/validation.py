@@ -33,7 +33,7 @@ from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, star
 from deduction.moves import gram_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_totals
-from deduction.similar import similar_rows, squared_distances_into
+from deduction.similar import rows_read, similar_rows, squared_distances_into
 from deduction.transform import training_in_environment
 
 COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples
@@ -148,13 +148,19 @@ class TrainingPaths:
         scratch = np.empty((len(training), len(validating), longest))
         return cls(paths, lengths, None, validating, scratch)
 
-    def cost_for(self, s: int) -> np.ndarray:
+    def cost_for(self, s: int, rows: np.ndarray | None = None) -> np.ndarray:
         """``|P[ρ] - V[t]|²`` of object ``s``, shape (R', L, L_P max); without the stored
         tables it is ``scratch``, valid until the next call (past ``L_P`` its rows hold
-        anything)."""
+        anything), and only the samples where ``rows`` (L,) is True are computed when given
+        (the others hold anything: the passes that read only those must be the caller's)."""
         if self.cost is not None:
             return self.cost[s]
-        _costs_into(self.paths[:, s], self.lengths, self.validating, self.scratch)
+        if rows is None:
+            _costs_into(self.paths[:, s], self.lengths, self.validating, self.scratch)
+            return self.scratch
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], rows.astype(np.int8), [0]])))
+        for a, b in zip(edges[::2], edges[1::2], strict=True):  # each run of samples
+            _costs_into(self.paths[:, s], self.lengths, self.validating[a:b], self.scratch[:, a:b])
         return self.scratch
 
 
@@ -181,8 +187,9 @@ def similar_for(
     Per object, the passes of all training demonstrations advance together: a candidate one of
     them cannot follow within ``bound`` ends them all (``E_D`` is their maximum). ``stride > 1``
     computes only candidates starting at multiples of it (a coarse pass: its optimum is still a
-    motion index, so its error bounds ``E*(V)``). ``limit`` (L,), when given, replaces both:
-    the candidates ``(n, l)`` with ``l < limit[n]`` (:func:`similar_rows`). ``step`` is called
+    motion index, so its error bounds ``E*(V)``). ``limit`` (S, L), when given, replaces both:
+    the candidates ``(n, l)`` of object ``s`` with ``l < limit[s, n]`` (:func:`similar_rows`).
+    ``step`` is called
     after each object; ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and
     the four path indices 16 bytes per training demonstration for each candidate computed.
     """
@@ -194,11 +201,16 @@ def similar_for(
     parts = []
     total = 0
     if limit is None:
-        limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
-        limit[np.arange(length) % stride != 0] = 0
+        every = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
+        every[np.arange(length) % stride != 0] = 0
+        limit = np.broadcast_to(every, (n_objects, length))
     for s in range(n_objects):
-        offsets, *part = similar_rows(training.cost_for(s), training.lengths, m, bound,
-                                      limit.copy())  # fmt: skip
+        if limit[s].any():
+            rows = rows_read(limit[s], int(training.lengths.min()))  # the costs its passes read
+            offsets, *part = similar_rows(training.cost_for(s, rows), training.lengths, m, bound,
+                                          limit[s].copy())  # fmt: skip
+        else:  # nothing to search on this object: no table of it
+            offsets, *part = _no_rows(length, training.lengths.shape[0])
         row_offsets[s] = offsets + total
         total += int(offsets[-1])
         parts.append(part)
@@ -211,6 +223,12 @@ def similar_for(
     )
     return SimilarTables(training.paths, row_offsets, np.ascontiguousarray(row_start), delicate,
                          first, second, before_last, last)  # fmt: skip
+
+
+def _no_rows(length: int, n_paths: int) -> tuple[np.ndarray, ...]:
+    """What :func:`similar_rows` returns for no candidate."""
+    index = np.empty((n_paths, 0), np.int32)
+    return np.zeros(length + 1, np.int64), np.empty(0), index, index, index, index
 
 
 @dataclass(frozen=True, eq=False)
@@ -321,7 +339,8 @@ def polished_error(
     ``segments`` (:func:`deduction.coarse.polish_limits`, ``k`` samples around them), searched
     below ``bound``: an upper bound of ``E*(V)`` (``inf`` when none is below ``bound``)."""
     validating = prepared.scaled_poses[index]
-    limit = polish_limits(segments, len(validating), coarse_factor(prepared.rate))
+    limit = polish_limits(segments, len(validating), coarse_factor(prepared.rate),
+                          len(prepared.names))  # fmt: skip
     near = similar_for(prepared, index, len(validating), bound, 1, step, training, limit)
     result = solve(validating, near, prepared.min_samples, bound, moves)
     return np.inf if result is None else result.total_error

@@ -112,12 +112,15 @@ def test_the_polish_looks_around_every_mapped_start_and_end():
     from deduction.coarse import polish_limits
 
     segments = ((3, 12, 0), (20, 30, 1))
-    limit = polish_limits(segments, 40, 2)
-    starts = set(np.nonzero(limit)[0])
-    assert starts == {1, 2, 3, 4, 5, 11, 12, 13, 14, 15, 18, 19, 20, 21, 22, 29, 30, 31, 32, 33}
-    assert limit[3] == 15 and limit[13] == 33 and limit[20] == 33 and limit[31] == 40
-    assert all(limit[n] >= l + 1 for n, l, _ in segments)  # the mapped index is among them
-    assert (polish_limits(((0, 5, 0),), 6, 3) <= 6).all()
+    limit = polish_limits(segments, 40, 2, 3)
+    assert set(np.nonzero(limit[0])[0]) == {1, 2, 3, 4, 5, 11, 12, 13, 14, 15}  # its object
+    assert set(np.nonzero(limit[1])[0]) == {11, 12, 13, 14, 15, 18, 19, 20, 21, 22, 29, 30, 31,
+                                            32, 33}  # fmt: skip
+    assert not limit[2].any()  # no mapped segment on object 2
+    assert limit[0, 3] == 15 and limit[0, 13] == 33 and limit[1, 13] == 33
+    assert limit[1, 20] == 33 and limit[1, 31] == 40
+    assert all(limit[s, n] >= l + 1 for n, l, s in segments)  # the mapped index is among them
+    assert (polish_limits(((0, 5, 0),), 6, 3, 1) <= 6).all()
 
 
 @pytest.mark.parametrize("seed", range(3))

@@ -210,6 +210,15 @@ def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
     assert limit[0] == 1  # V[0..1] is above the bound: the pass ended after one sample
 
 
+def test_rows_read_are_those_of_every_pass_up_to_its_limit_or_reach():
+    from deduction.similar import rows_read
+
+    limit = np.array([0, 3, 0, 0, 0, 9, 0, 0, 0, 0], np.int64)
+    np.testing.assert_array_equal(np.flatnonzero(rows_read(limit, 4)), [1, 2, 5, 6, 7, 8])
+    np.testing.assert_array_equal(np.flatnonzero(rows_read(limit, 2)), [1, 2, 5, 6])
+    assert rows_read(np.arange(1, 6, dtype=np.int64), 3).all()
+
+
 def test_still_due_sums_the_row_minima_up_to_the_first_candidate():
     from deduction.similar import row_minima, still_due
 
@@ -217,9 +226,13 @@ def test_still_due_sums_the_row_minima_up_to_the_first_candidate():
     cost = rng.uniform(size=(2, 9, 6))
     lengths = np.array([6, 4], np.int64)
     cost[1, :, 4:] = np.nan  # padding: never read
-    floor = row_minima(cost, lengths)
+    floor = row_minima(cost, lengths, np.ones(9, np.bool_))
     np.testing.assert_array_equal(floor[0], cost[0].min(axis=1))
     np.testing.assert_array_equal(floor[1], cost[1, :, :4].min(axis=1))
+    rows = np.arange(9) % 3 == 0
+    some = row_minima(cost, lengths, rows)
+    np.testing.assert_array_equal(some[:, rows], floor[:, rows])
+    assert (some[:, ~rows] == 0).all()
     m = 4
     ahead = np.full((2, m), -1.0)
     for n in (0, 3, 7, 8):  # the last two: samples past the end are cut off
