@@ -19,9 +19,10 @@ import math
 
 import numpy as np
 
+from deduction.distances import squared_distances_into
 from deduction.moves import hermite_curve
 from deduction.preprocess import Prepared
-from deduction.similar import similar_rows, squared_distances_into
+from deduction.similar import similar_rows
 
 COARSE_RATE = 30.0  # Hz: the rate of the coarse search (the dissertation's, the FASTRAK's)
 

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from deduction.distances import squared_distances_into
 from deduction.preprocess import Prepared
-from deduction.similar import similar_rows, squared_distances_into
+from deduction.similar import similar_rows
 from deduction.validation import TrainingPaths
 
 

@@ -16,44 +16,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from deduction.distances import row_minima, rows_read
+
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
 CUT_SLACK = 1e-11  # relative: the early cut never drops a cell whose candidate is at the bound
-
-
-@njit(cache=True, nogil=True)
-def squared_distances_into(path: np.ndarray, validating: np.ndarray, out: np.ndarray) -> None:
-    """``out[t, ρ] = |P[ρ] - V[t]|²`` for every pair, in place; ``out`` (L_V, >= L_P), its
-    columns past ``L_P`` untouched (no copy of the table). ``ρ`` runs innermost (vectorised),
-    each square summed in registers and stored once (seven passes over the row, one per
-    component, took three times as long at L = 2400); it still adds its components in the
-    order x, y, z, qw, qx, qy, qz, from 0."""
-    rows, cols = validating.shape[0], path.shape[0]
-    columns = np.ascontiguousarray(path.T)  # (7, L_P)
-    c0, c1, c2, c3 = columns[0], columns[1], columns[2], columns[3]
-    c4, c5, c6 = columns[4], columns[5], columns[6]
-    for t in range(rows):
-        v0, v1, v2, v3 = validating[t, 0], validating[t, 1], validating[t, 2], validating[t, 3]
-        v4, v5, v6 = validating[t, 4], validating[t, 5], validating[t, 6]
-        row = out[t]
-        for r in range(cols):
-            d0, d1, d2, d3 = c0[r] - v0, c1[r] - v1, c2[r] - v2, c3[r] - v3
-            d4, d5, d6 = c4[r] - v4, c5[r] - v5, c6[r] - v6
-            total = 0.0 + d0 * d0
-            total += d1 * d1
-            total += d2 * d2
-            total += d3 * d3
-            total += d4 * d4
-            total += d5 * d5
-            total += d6 * d6
-            row[r] = total
-
-
-@njit(cache=True, nogil=True)
-def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
-    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P): each is read by many passes."""
-    out = np.empty((validating.shape[0], path.shape[0]))
-    squared_distances_into(path, validating, out)
-    return out
 
 
 @njit(cache=True, nogil=True)
@@ -92,7 +58,7 @@ def similar_rows(
     Parameters
     ----------
     cost : ndarray, shape (R', L_V, L_P max)
-        ``|P_i[ρ] - V[t]|²`` (:func:`squared_distances`), scaled coordinates.
+        ``|P_i[ρ] - V[t]|²`` (:func:`deduction.distances.squared_distances`), scaled coordinates.
     lengths : ndarray of int64, shape (R',)
         ``L_P`` of every training path.
     min_samples : int
@@ -296,40 +262,6 @@ def similar_rows(
 
 
 @njit(cache=True, nogil=True)
-def row_minima(cost: np.ndarray, lengths: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """``min_ρ |P_i[ρ] - V[t]|²`` per path and sample, shape (R', L_V): the least cost any
-    alignment pays at ``t`` (the padding past ``L_P`` is never read), for the samples where
-    ``rows`` (L_V,) is True; 0 at the others (a bound too, and their costs are not read)."""
-    n_paths, length_v = cost.shape[0], cost.shape[1]
-    out = np.zeros((n_paths, length_v))
-    for i in range(n_paths):
-        for t in range(length_v):
-            if not rows[t]:
-                continue
-            least = np.inf
-            for r in range(lengths[i]):
-                if cost[i, t, r] < least:
-                    least = cost[i, t, r]
-            out[i, t] = least
-    return out
-
-
-@njit(cache=True, nogil=True)
-def rows_read(limit: np.ndarray, reach: int) -> np.ndarray:
-    """The samples ``t`` whose costs the passes with ``limit`` (L_V,) read: ``n <= t <
-    min(limit[n], n + reach)`` for some start ``n``, shape (L_V,) bool."""
-    length_v = limit.shape[0]
-    out = np.zeros(length_v, np.bool_)
-    covered = 0  # every sample below this is marked
-    for n in range(length_v):
-        end = min(limit[n], n + reach, length_v)
-        for t in range(max(n, covered), end):
-            out[t] = True
-        covered = max(covered, end)
-    return out
-
-
-@njit(cache=True, nogil=True)
 def still_due(floor: np.ndarray, n: int, min_samples: int, ahead: np.ndarray) -> None:
     """``ahead[i, j] = Σ floor[i, t]`` over ``t = n + j + 1 .. n + m - 1`` (samples past the
     end cut off), in place: a cell of the pass from ``n`` in column ``j + 1`` still pays at
@@ -369,91 +301,3 @@ def _grown_rows(values: np.ndarray, capacity: int) -> np.ndarray:
     out = np.empty((values.shape[0], capacity), values.dtype)
     out[:, : values.shape[1]] = values
     return out
-
-
-
-def similar_lockstep(
-    cost: np.ndarray,
-    lengths: np.ndarray,
-    min_samples: int,
-    bound: float,
-    limit: np.ndarray,
-    delicate: np.ndarray,
-    first: np.ndarray,
-    second: np.ndarray,
-    before_last: np.ndarray,
-    last: np.ndarray,
-) -> None:
-    """:func:`similar_rows` written into dense tables, in place (for tests and small inputs).
-
-    ``delicate`` (L_V, L_V) and ``first, second, before_last, last`` (R', L_V, L_V) receive
-    the computed candidates ``[n, l]`` (others untouched); ``limit`` as in
-    :func:`similar_rows`.
-    """
-    offsets, values, *indices = similar_rows(cost, lengths, min_samples, bound, limit)
-    for n in range(len(offsets) - 1):
-        count = int(offsets[n + 1] - offsets[n])
-        if count <= 0:
-            continue
-        ends = slice(n + min_samples - 1, n + min_samples - 1 + count)
-        rows = slice(int(offsets[n]), int(offsets[n + 1]))
-        delicate[n, ends] = values[rows]
-        for dense, sparse in zip((first, second, before_last, last), indices, strict=True):
-            dense[:, n, ends] = sparse[:, rows]
-
-
-def similar_tables(
-    path: np.ndarray,
-    validating: np.ndarray,
-    min_samples: int,
-    max_samples: int,
-    bound: float,
-):
-    """E_sim and the optimal path's end indices for every candidate ``V[n..l]`` (one training).
-
-    A convenience over :func:`similar_lockstep` for one training trajectory.
-
-    Parameters
-    ----------
-    path : ndarray, shape (L_P, 7)
-        The transformed, resampled training trajectory ``P`` (scaled coordinates).
-    validating : ndarray, shape (L_V, 7)
-        The validating trajectory ``V`` (scaled coordinates).
-    min_samples : int
-        ``m``; candidates shorter than ``m`` are left at infinity.
-    max_samples : int
-        Longest candidate computed; longer ones are left at infinity.
-    bound : float
-        Candidates with ``E_sim > bound`` (and longer ones from the same start) are left at
-        infinity; ``inf`` computes all.
-
-    Returns
-    -------
-    error : ndarray, shape (L_V, L_V)
-        ``error[n, l] = E_sim`` of ``V[n..l]``; ``inf`` where ``l - n + 1 < m`` or the candidate
-        is longer than ``P`` can follow.
-    first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
-        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index); -1 where
-        ``error`` is infinite.
-    """
-    length = validating.shape[0]
-    limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
-    error = np.zeros((length, length))
-    indices = [np.full((1, length, length), -1, np.int32) for _ in range(4)]
-    cost = squared_distances(path, validating)[None]
-    lengths = np.array([len(path)], np.int64)
-    similar_lockstep(cost, lengths, min_samples, bound, limit, error, *indices)
-    invalid_candidates(error, limit, min_samples)
-    for index in indices:
-        index[0][~np.isfinite(error)] = -1
-    return (error, *(index[0] for index in indices))
-
-
-@njit(cache=True, nogil=True)
-def invalid_candidates(delicate: np.ndarray, limit: np.ndarray, min_samples: int) -> None:
-    """Set ``delicate[n, l] = inf`` where ``l - n + 1 < m`` or ``l >= limit[n]``, in place."""
-    length = delicate.shape[0]
-    for n in range(length):
-        for l in range(length):
-            if l - n + 1 < min_samples or l >= limit[n]:
-                delicate[n, l] = np.inf

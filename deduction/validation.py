@@ -29,11 +29,12 @@ from deduction.coarse import (
     motion_index_error,
     polish_limits,
 )
+from deduction.distances import rows_read, squared_distances_into
 from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
 from deduction.moves import gram_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_totals
-from deduction.similar import rows_read, similar_rows, squared_distances_into
+from deduction.similar import similar_rows
 from deduction.transform import training_in_environment
 
 COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples

@@ -1,16 +1,13 @@
-"""Tests of deduction.similar: the shared-pass tables against the per-candidate reference."""
+"""Tests of deduction.similar (and its dense form, deduction.similar_dense): the shared-pass
+tables against the per-candidate reference."""
 
 import numpy as np
 import pytest
 import spec_reference as ref
 
-from deduction.similar import (
-    invalid_candidates,
-    similar_lockstep,
-    similar_rows,
-    similar_tables,
-    squared_distances,
-)
+from deduction.distances import squared_distances
+from deduction.similar import similar_rows
+from deduction.similar_dense import invalid_candidates, similar_lockstep, similar_tables
 
 
 def _trajectory(rng, length):
@@ -146,23 +143,10 @@ def test_long_passes_with_exact_ties_follow_the_reference(seed):
             assert (first[n, l], second[n, l], before_last[n, l], last[n, l]) == expected
 
 
-def test_squared_distances_into_writes_the_table_in_place_and_leaves_the_padding():
-    from deduction.similar import squared_distances_into
-
-    rng = np.random.default_rng(11)
-    path, validating = rng.normal(size=(9, 7)), rng.normal(size=(5, 7))
-    out = np.full((5, 12), -1.0)
-    squared_distances_into(path, validating, out)
-    expected = ((path[None, :, :] - validating[:, None, :]) ** 2).sum(axis=2)
-    np.testing.assert_allclose(out[:, :9], expected, rtol=1e-15, atol=0)
-    np.testing.assert_array_equal(out[:, :9], squared_distances(path, validating))
-    assert (out[:, 9:] == -1.0).all()
-
-
-def test_a_pass_s_walks_back_share_a_start_only_where_their_paths_meet():
+def test_a_pass_s_candidates_share_a_start_only_where_their_paths_meet():
     # Long passes over winding paths: later candidates of one start sample re-route their
-    # optimal path to another start, or keep it, so a walk that meets the path of the walk
-    # before takes its start (first, second) and one that does not finds its own.
+    # optimal path to another start, or keep it; the start each cell carries forward must be
+    # the reference path's start (first, second) either way.
     kept = rerouted = 0
     for seed in range(300, 304):
         rng = np.random.default_rng(seed)
@@ -178,7 +162,7 @@ def test_a_pass_s_walks_back_share_a_start_only_where_their_paths_meet():
                 if l > n + 1 and np.isfinite(error[n, l - 1]):
                     same = (first[n, l], second[n, l]) == (first[n, l - 1], second[n, l - 1])
                     kept, rerouted = kept + same, rerouted + (not same)
-    assert kept > 0 and rerouted > 0  # both ways of a walk were taken
+    assert kept > 0 and rerouted > 0  # both happened
 
 
 def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
@@ -210,17 +194,9 @@ def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
     assert limit[0] == 1  # V[0..1] is above the bound: the pass ended after one sample
 
 
-def test_rows_read_are_those_of_every_pass_up_to_its_limit_or_reach():
-    from deduction.similar import rows_read
-
-    limit = np.array([0, 3, 0, 0, 0, 9, 0, 0, 0, 0], np.int64)
-    np.testing.assert_array_equal(np.flatnonzero(rows_read(limit, 4)), [1, 2, 5, 6, 7, 8])
-    np.testing.assert_array_equal(np.flatnonzero(rows_read(limit, 2)), [1, 2, 5, 6])
-    assert rows_read(np.arange(1, 6, dtype=np.int64), 3).all()
-
-
 def test_still_due_sums_the_row_minima_up_to_the_first_candidate():
-    from deduction.similar import row_minima, still_due
+    from deduction.distances import row_minima
+    from deduction.similar import still_due
 
     rng = np.random.default_rng(7)
     cost = rng.uniform(size=(2, 9, 6))
