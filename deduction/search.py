@@ -11,11 +11,14 @@ and velocity but frees its start (the best Hermite start for those samples) stop
 soon as accumulated error plus bound reaches the best found; the per-demonstration maximum is
 cut short the same way, and so is the bound itself (computed demonstration by demonstration, it
 stops once the least accumulated error of that end sample plus its running maximum reaches the
-best found). All only skip candidates that cannot be better: the optimum is exact. The bound
-is a quadratic in the key's start pose and velocity whose coefficients depend on the move only
-(:func:`free_start_terms`, computed once per move), lowered by a margin far above its rounding;
-the exact errors try first the demonstration whose bound was the largest, the likeliest to end
-the maximum early (a maximum is the same in any order).
+best found). Before any key, a move whose best cubic through its samples (the same for every key,
+:func:`deduction.move_bounds.cubic_bound`) plus the least accumulated error of its end sample
+reaches every key's best is skipped whole: on a 120 Hz set this took a quarter off the
+program. All only skip candidates that cannot be better: the optimum is exact. The free-start
+bound is a quadratic in the key's start pose and velocity whose coefficients depend on the move
+only (:mod:`deduction.move_bounds`, computed once per move), lowered by a margin far above its
+rounding; the exact errors try first the demonstration whose bound was the largest, the
+likeliest to end the maximum early (a maximum is the same in any order).
 
 The keys of one start sample are visited together, end sample by end sample (each key still
 sees the end samples in increasing order and keeps its own best, so every choice is the one of
@@ -23,7 +26,7 @@ a key-by-key visit): keys that agree on one training demonstration's path indice
 same start pose and velocity for it (:func:`deduction.keys.shared_ends`), and the bound's terms
 for that demonstration and move are computed once for all of them (the terms the exact errors
 need, only for the keys the bound lets through). The loops over keys and predecessors take no
-array views and call no function with array arguments but :func:`free_start_terms`, once per
+array views and call no function with array arguments but the move bounds, once per
 move: in numba each costs reference-count updates (atomic), which cost more than the
 arithmetic here.
 """
@@ -33,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from deduction.move_bounds import cubic_bound, cubic_inverses, free_start_terms_at
 from deduction.moves import (
     advance_raw_moments,
     moments_from_raw,
@@ -43,92 +47,6 @@ from deduction.moves import (
 
 NO_PREDECESSOR = -2  # the first delicate motion starts at sample 0: no move before it
 FROM_START = -1  # the first move, from (V[0], 0) at sample 0
-MIN_BOUND_SAMPLES = 4  # h: a free (p0, v0) fits up to two samples exactly, so no bound below
-MOVE_BOUND_MARGIN = 1e-9  # of c(l', n): the free-start bound is lowered by this, so that its
-# rounding never lifts it above an exact move error the program computes
-
-
-@njit(cache=True, nogil=True)
-def free_start_terms_at(moments, at, square, gram, h, linear):
-    """:func:`free_start_terms` of a move of ``h`` samples with moments ``b = moments[at]``
-    (7, 4) and ``c = square`` (the dynamic program's column of moments)."""
-    g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
-    g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
-    det = g00 * g11 - g01 * g01
-    usable = h >= MIN_BOUND_SAMPLES and det > 1e-12 * g00 * g11
-    if not usable:
-        return False, 0.0, 0.0, 0.0, 0.0
-    ia00, ia01, ia11 = g11 / det, -g01 / det, g00 / det  # A⁻¹
-    m00, m01 = ia00 * g02 + ia01 * g12, ia00 * g03 + ia01 * g13  # A⁻¹ B
-    m10, m11 = ia01 * g02 + ia11 * g12, ia01 * g03 + ia11 * g13
-    s00 = gram[h, 2, 2] - (g02 * m00 + g12 * m10)
-    s01 = gram[h, 2, 3] - (g02 * m01 + g12 * m11)
-    s11 = gram[h, 3, 3] - (g03 * m01 + g13 * m11)
-    constant = square
-    for k in range(7):
-        a0, a1 = moments[at, k, 0], moments[at, k, 1]
-        constant -= a0 * (ia00 * a0 + ia01 * a1) + a1 * (ia01 * a0 + ia11 * a1)
-        linear[k, 0] = moments[at, k, 2] - (m00 * a0 + m10 * a1)
-        linear[k, 1] = moments[at, k, 3] - (m01 * a0 + m11 * a1)
-    constant -= MOVE_BOUND_MARGIN * square
-    return True, s00, s01, s11, constant
-
-
-@njit(cache=True, nogil=True)
-def free_start_terms(b, c, gram, t0, t1, linear):
-    """The least error of the move ``t0 -> t1`` over its start pose and velocity, as a quadratic
-    in its end ``(p1, v1)``.
-
-    Minimising the move's quadratic form (:mod:`deduction.moves`) over ``x0 = (p0, v0)`` leaves
-    ``constant + Σ_k (s00 p1_k² + 2 s01 p1_k v1_k + s11 v1_k² - 2 (linear[k, 0] p1_k +
-    linear[k, 1] v1_k))`` with ``s = D - Bᵀ A⁻¹ B`` the Schur complement of the ``x0`` block
-    ``A`` of ``G(h)`` (``B`` its cross block, ``D`` the end block), ``linear_k = b_k[2:] - Bᵀ
-    A⁻¹ b_k[:2]`` and ``constant = c - Σ_k b_k[:2]ᵀ A⁻¹ b_k[:2]``, lowered by
-    ``MOVE_BOUND_MARGIN · c``. Fills ``linear`` (7, 2); returns ``(usable, s00, s01, s11,
-    constant)``, ``usable`` False when the move is too short for ``A`` to be invertible (the
-    bound is then 0). ``b, c`` are the dense tables of :func:`deduction.moves.moment_tables`
-    (:func:`free_start_terms_at` takes one column).
-    """
-    return free_start_terms_at(b[t0], t1, c[t0, t1], gram, t1 - t0, linear)
-
-
-@njit(cache=True, nogil=True)
-def _free_start_bound(b, c, gram, t0, t1, p1, v1, side, g_side, so_far, best):
-    """Max over demonstrations of the least move error with a free start pose and velocity.
-
-    The move ends at the key's pose and velocity ``p1, v1`` (R', 7); each demonstration's
-    least error is :func:`free_start_terms`' quadratic. Fills ``side`` (R',) with the terms of
-    ``(p1, v1)`` alone in the exact move error and ``g_side`` (R', 7, 2) with their cross
-    coefficients with ``(p0, v0)``, which the exact move errors of the predecessors reuse.
-    Returns as soon as ``so_far`` plus the running maximum reaches ``best``: the predecessors'
-    least accumulated error ``so_far`` cannot then win, the caller skips them all (their terms
-    are then not all filled). The full maximum (``best = inf``) is the same whatever the order
-    of the demonstrations. :func:`dynamic_program` computes the same numbers inline (the
-    quadratic once per id and move, the side terms only for keys the bound lets through);
-    this is their reference form.
-    """
-    g = gram[t1 - t0]
-    linear = np.empty((7, 2))
-    usable, s00, s01, s11, constant = free_start_terms(b, c, gram, t0, t1, linear)
-    bound = 0.0
-    for i in range(side.shape[0]):
-        own = 0.0  # the terms of (p1, v1) alone, and their cross coefficients with (p0, v0)
-        least = constant
-        for k in range(7):
-            x, v = p1[i, k], v1[i, k]
-            own += -2.0 * (x * b[t0, t1, k, 2] + v * b[t0, t1, k, 3])
-            own += g[2, 2] * x * x + 2.0 * g[2, 3] * x * v + g[3, 3] * v * v
-            g_side[i, k, 0] = 2.0 * (g[0, 2] * x + g[0, 3] * v)
-            g_side[i, k, 1] = 2.0 * (g[1, 2] * x + g[1, 3] * v)
-            least += x * (s00 * x + 2.0 * (s01 * v - linear[k, 0])) + v * (
-                s11 * v - 2.0 * linear[k, 1]
-            )
-        side[i] = own
-        if usable and least > bound:
-            bound = least
-            if so_far + bound >= best:
-                return bound
-    return bound
 
 
 @njit(cache=True, nogil=True)
@@ -222,6 +140,7 @@ def dynamic_program(
     column = np.zeros((length, 7, 4))  # b(t0, n), filled for the t0 a move needs
     start_poses = start_pose.reshape(-1, 7)  # row key · R' + i
     start_velocities = start_velocity.reshape(-1, 7)
+    inverses = cubic_inverses(gram)  # the cubic bound of a move: the same for every key
     for n in range(length):
         if n >= 1:
             lo, hi = end_offsets[n - 1], end_offsets[n]
@@ -254,25 +173,34 @@ def dynamic_program(
                     chosen = FROM_START
                 reach[key] = best
                 predecessor[key] = chosen
+            loosest = 0.0  # the largest best of the keys: a move no key can take is skipped
+            for key in range(first_key, last_key):
+                loosest = max(loosest, reach[key])
             for before in range(min_samples - 1, n - 1):
                 lo, hi = end_offsets[before], end_offsets[before + 1]
                 if hi == lo:
                     continue
                 least = accumulated[order[lo]]
+                if least >= loosest:
+                    continue
                 h = n - before
+                base = squares[n] - squares[before + 1]
+                moments_from_raw(raw, before, n, column, before)
+                cubic = least + cubic_bound(column, before, base, inverses, h)
+                if cubic >= loosest:  # no predecessor's move from here fits in any key's best
+                    continue
                 g00, g01, g11 = gram[h, 0, 0], gram[h, 0, 1], gram[h, 1, 1]
                 g02, g03, g12, g13 = gram[h, 0, 2], gram[h, 0, 3], gram[h, 1, 2], gram[h, 1, 3]
                 g22, g23, g33 = gram[h, 2, 2], gram[h, 2, 3], gram[h, 3, 3]
                 move = n * length + before
-                base = squares[n] - squares[before + 1]
                 terms_ready = False  # free_start_terms of this move, once a key needs them
                 usable, s00, s01, s11, constant = False, 0.0, 0.0, 0.0, 0.0
+                improved = False
                 for key in range(first_key, last_key):
                     best = reach[key]
-                    if least >= best:
+                    if cubic >= best:
                         continue
                     if not terms_ready:
-                        moments_from_raw(raw, before, n, column, before)
                         usable, s00, s01, s11, constant = free_start_terms_at(
                             column, before, base, gram, h, linear)
                         terms_ready = True
@@ -343,8 +271,13 @@ def dynamic_program(
                         if not beaten:
                             best = so_far + worst
                             chosen = end
+                    improved = improved or best < reach[key]
                     reach[key] = best
                     predecessor[key] = chosen
+                if improved:
+                    loosest = 0.0
+                    for key in range(first_key, last_key):
+                        loosest = max(loosest, reach[key])
             for key in range(first_key, last_key):
                 if predecessor[key] == NO_PREDECESSOR:
                     reach[key] = np.inf

@@ -1,19 +1,22 @@
-"""Tests of deduction.search: the free-start move bound, its early stop and its shared terms."""
+"""Tests of deduction.search and deduction.move_bounds: the free-start and cubic move bounds, the
+early stop and the shared terms."""
 
 import demo_factory as factory
 import numpy as np
 import pytest
 
 from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
-from deduction.moves import gram_tables, moment_tables, move_error
-from deduction.preprocess import prepare
-from deduction.search import (
+from deduction.move_bounds import (
     MIN_BOUND_SAMPLES,
     MOVE_BOUND_MARGIN,
     _free_start_bound,
-    dynamic_program,
+    cubic_bound,
+    cubic_inverses,
     free_start_terms,
 )
+from deduction.moves import gram_tables, moment_tables, move_error
+from deduction.preprocess import prepare
+from deduction.search import dynamic_program
 from deduction.validation import MoveTables, similar_for
 
 N_TRAINING = 3
@@ -86,6 +89,29 @@ def test_bound_is_below_the_error_of_every_start(seed):
         p0, v0 = rng.normal(size=7), rng.normal(scale=0.1, size=7)
         worst = max(move_error(b, c, gram, t0, t1, p0, v0, p1[i], v1[i]) for i in range(3))
         assert worst >= value - 1e-9
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_cubic_bound_is_the_least_squares_cubic_below_every_move(seed):
+    # the best cubic through the move's samples (numpy's least squares on the samples
+    # themselves), lowered by the margin; below the free-start bound of any end, so below
+    # every move error; 0 for moves too short for a cubic to miss
+    rng, validating, b, c, gram, p1, v1 = _setup(seed, length=60)
+    inverses = cubic_inverses(gram)
+    for t0, t1 in ((2, 2 + MIN_BOUND_SAMPLES + 1 + seed), (1, 40 + seed), (0, 59)):
+        value = cubic_bound(b[t0], t1, c[t0, t1], inverses, t1 - t0)
+        tau = np.arange(1, t1 - t0)[:, None] ** np.arange(4)[None, :]
+        samples = validating[t0 + 1 : t1]
+        residual = samples - tau @ np.linalg.lstsq(tau, samples, rcond=None)[0]
+        wanted = float(np.sum(residual**2)) - MOVE_BOUND_MARGIN * c[t0, t1]
+        assert value == pytest.approx(max(wanted, 0.0), rel=1e-7, abs=1e-10)
+        free, _, _ = _bound(b, c, gram, t0, t1, p1, v1)
+        assert value <= free + 1e-12
+        for _ in range(10):
+            p0, v0 = rng.normal(size=7), rng.normal(scale=0.1, size=7)
+            assert move_error(b, c, gram, t0, t1, p0, v0, p1[0], v1[0]) >= value
+    assert cubic_bound(b[3], 3 + MIN_BOUND_SAMPLES, c[3, 3 + MIN_BOUND_SAMPLES], inverses,
+                       MIN_BOUND_SAMPLES) == pytest.approx(0.0, abs=1e-9)  # fmt: skip
 
 
 def test_short_moves_have_no_bound_but_their_side_terms():
