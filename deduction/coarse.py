@@ -5,8 +5,11 @@ the search is first run on every ``k``-th sample (:func:`decimated`, ``k = floor
 COARSE_RATE)``), where it is about ``k³`` times cheaper. Its optimal motion index, mapped to
 the fine samples (:func:`mapped_segments`), is a motion index of the fine problem, and its
 exact error there (:func:`motion_index_error`, every term computed as docs/method.md says)
-bounds ``E*(V)`` from above. It is a bound only: the fine search is the exact one, it only
-skips what this bound proves cannot win (:mod:`deduction.validation`).
+bounds ``E*(V)`` from above. The mapped boundaries are off by a sample or two, which at the fine
+rate costs much (1.3-2.5 times ``E*`` on the rates benchmark's sets), so the search is then run
+at the fine rate on the start samples near them only (:func:`polish_limits`): its optimum, a
+motion index too, came to 1.00-1.18 times ``E*``. These are bounds only: the fine search is the
+exact one, it only skips what a bound proves cannot win (:mod:`deduction.validation`).
 """
 
 from __future__ import annotations
@@ -16,9 +19,10 @@ import math
 
 import numpy as np
 
+from deduction.distances import squared_distances_into
 from deduction.moves import hermite_curve
 from deduction.preprocess import Prepared
-from deduction.similar import similar_rows, squared_distances_into
+from deduction.similar import similar_rows
 
 COARSE_RATE = 30.0  # Hz: the rate of the coarse search (the dissertation's, the FASTRAK's)
 
@@ -56,6 +60,28 @@ def mapped_segments(
             start = end - min_samples + 1
         mapped.append((start, end, s))
     return tuple(mapped)
+
+
+def polish_limits(
+    segments: tuple[tuple[int, int, int], ...], length: int, width: int, n_objects: int
+) -> np.ndarray:
+    """Where the polish of a mapped motion index looks (:func:`deduction.validation.validate`):
+    ``limit`` (S, L) int64, per object, for :func:`deduction.similar.similar_rows`, 0 for start
+    samples it skips. A fine optimum keeps the coarse one's delicate motions up to a few samples
+    at each end (or splits one where it could have ended), so the starts within ``width``
+    samples of every mapped start are searched on its object, up to ``width`` samples past its
+    end, and those within ``width`` of the sample after every mapped end on the objects of that
+    segment and the next one, up to ``width`` past the next one's end (past the last sample for
+    the last). The mapped motion index itself is among them."""
+    limit = np.zeros((n_objects, length), np.int64)
+    for j, (n, l, s) in enumerate(segments):
+        following, after = (segments[j + 1][1], segments[j + 1][2]) if j + 1 < len(segments) \
+            else (length - 1, s)
+        for anchor, end, objects in ((n, l, (s,)), (l + 1, following, (s, after))):
+            lo, hi = max(0, anchor - width), min(length, anchor + width + 1)
+            for o in objects:
+                limit[o, lo:hi] = np.maximum(limit[o, lo:hi], min(length, end + width + 1))
+    return limit
 
 
 def motion_index_error(

@@ -2,13 +2,13 @@
 
 For a resampled training trajectory ``P`` and a validating trajectory ``V``, one forward pass per
 start sample ``n`` of ``V`` serves every end sample ``l``: column ``ς`` of the recursion for the
-candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass keeps, for every
-cell, the step back to its window argmin in the column before (1 to 4, one byte), so the
-optimal path of every candidate is found by walking back from its final argmin (found while the
-column is computed): its last two indices give the end pose and velocity of the generated
-delicate motion, its first two the start pose and velocity. The optimal paths of one pass's
-candidates merge (they are paths of one tree), so a walk stops where it meets the path of the
-walk before and takes its start from there.
+candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass carries, for every
+cell of the current column, where its optimal path (ties to the smallest index) starts and its
+last step: the start ``(ρ_1, ρ_2)`` is set in column 2 and then inherited along the window
+argmin, so a candidate reads its four path indices off its final argmin (found while the column
+is computed). Earlier versions stored the step back of every cell of the pass (one byte) and
+walked back from each candidate; carrying the start forward gives the same indices and made the
+kernel a fifth faster on the rates benchmark's sets (no pass-sized table, no walks).
 """
 
 from __future__ import annotations
@@ -16,43 +16,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from deduction.distances import row_minima, rows_read
+
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
-
-
-@njit(cache=True, nogil=True)
-def squared_distances_into(path: np.ndarray, validating: np.ndarray, out: np.ndarray) -> None:
-    """``out[t, ρ] = |P[ρ] - V[t]|²`` for every pair, in place; ``out`` (L_V, >= L_P), its
-    columns past ``L_P`` untouched (no copy of the table). ``ρ`` runs innermost (vectorised),
-    each square summed in registers and stored once (seven passes over the row, one per
-    component, took three times as long at L = 2400); it still adds its components in the
-    order x, y, z, qw, qx, qy, qz, from 0."""
-    rows, cols = validating.shape[0], path.shape[0]
-    columns = np.ascontiguousarray(path.T)  # (7, L_P)
-    c0, c1, c2, c3 = columns[0], columns[1], columns[2], columns[3]
-    c4, c5, c6 = columns[4], columns[5], columns[6]
-    for t in range(rows):
-        v0, v1, v2, v3 = validating[t, 0], validating[t, 1], validating[t, 2], validating[t, 3]
-        v4, v5, v6 = validating[t, 4], validating[t, 5], validating[t, 6]
-        row = out[t]
-        for r in range(cols):
-            d0, d1, d2, d3 = c0[r] - v0, c1[r] - v1, c2[r] - v2, c3[r] - v3
-            d4, d5, d6 = c4[r] - v4, c5[r] - v5, c6[r] - v6
-            total = 0.0 + d0 * d0
-            total += d1 * d1
-            total += d2 * d2
-            total += d3 * d3
-            total += d4 * d4
-            total += d5 * d5
-            total += d6 * d6
-            row[r] = total
-
-
-@njit(cache=True, nogil=True)
-def squared_distances(path: np.ndarray, validating: np.ndarray) -> np.ndarray:
-    """``|P[ρ] - V[t]|²`` for every pair, shape (L_V, L_P): each is read by many passes."""
-    out = np.empty((validating.shape[0], path.shape[0]))
-    squared_distances_into(path, validating, out)
-    return out
+CUT_SLACK = 1e-11  # relative: the early cut never drops a cell whose candidate is at the bound
 
 
 @njit(cache=True, nogil=True)
@@ -73,23 +40,25 @@ def similar_rows(
     below it get their exact value and path (those left out are all above ``bound``). ``E_sim``
     never decreases with ``l`` either, so a pass ends at its first candidate above ``bound``,
     and the candidates of one start sample are one row: ``l = n + m - 1 .. limit[n] - 1``, all
-    finite. The rows are stored one after the other (memory per candidate, not per ``(n, l)``
-    pair: at long ``L`` few pairs are candidates).
+    finite. Before the ``m``-th column a cell must still pay at least the least cost of every
+    sample up to its first candidate (:func:`row_minima`, :func:`still_due`), so it is cut
+    above ``bound`` minus that (:func:`_cut`): on the sets of the rates benchmark a quarter of
+    the cells are such, from passes that cannot reach ``m`` samples within the bound. The rows
+    are stored one after the other (memory per candidate, not per ``(n, l)`` pair: at long
+    ``L`` few pairs are candidates).
 
-    Every cell keeps the step back to its window argmin (1 to 4, one byte), and a candidate's
-    path indices come from walking back from its final argmin, down to column 1 or to the cell
-    where the walk meets the path of the pass's previous walk (whose ρ_2 it then shares: below
-    a common cell two optimal paths are one; without this the walks cost a sixth of the
-    kernel on the lab people's sets, quadratic in a pass's length). The loops over cells take no
-    array views and call no function with arrays (numba updates reference counts, atomically,
-    for both: on these passes that cost a fifth of the time); the cells whose four predecessors
-    are all in range are indexed by unsigned integers, so the compiler drops the wrap-around
-    code of negative indices and the loop becomes vector loads and selects.
+    Every cell carries the start of its optimal path and its last step (one integer, the
+    module docstring), so a candidate's path indices come from its final argmin alone. The
+    loops over cells take no array views and call no function with arrays (numba updates
+    reference counts, atomically, for both: on these passes that cost a fifth of the time); the
+    cells whose four predecessors are all in range are indexed by unsigned integers, so the
+    compiler drops the wrap-around code of negative indices and the loop becomes vector loads
+    and selects.
 
     Parameters
     ----------
     cost : ndarray, shape (R', L_V, L_P max)
-        ``|P_i[ρ] - V[t]|²`` (:func:`squared_distances`), scaled coordinates.
+        ``|P_i[ρ] - V[t]|²`` (:func:`deduction.distances.squared_distances`), scaled coordinates.
     lengths : ndarray of int64, shape (R',)
         ``L_P`` of every training path.
     min_samples : int
@@ -115,13 +84,9 @@ def similar_rows(
     shortest = lengths.min()
     # columns by parity: h[p] holds the current column of every path, h[1 - p] the next
     h = np.empty((2, n_paths, width))
-    # per path, column (step) and cell: the step back to its window argmin, 1..4
-    back = np.empty((n_paths, max(shortest, 1), width), np.uint8)
-    # per path and column: the cell the last walk back passed (in pass walked_in) and the ρ_2
-    # it reached; optimal paths of later candidates merge into it, and their walks stop there
-    walked = np.empty((n_paths, max(shortest, 1)), np.int64)
-    walked_to = np.empty((n_paths, max(shortest, 1)), np.int64)
-    walked_in = np.full((n_paths, max(shortest, 1)), -1, np.int64)
+    # per column by parity, path and cell: where its optimal path starts and its last step,
+    # ((ρ_2 · 4 + ρ_2 - ρ_1 - 1) · 4 + the step back to the window argmin - 1), carried forward
+    origin = np.empty((2, n_paths, width), np.int64)
     lo = np.empty(n_paths, np.int64)
     hi = np.empty(n_paths, np.int64)
     best = np.empty(n_paths, np.int64)
@@ -133,6 +98,10 @@ def similar_rows(
     second = np.empty((n_paths, capacity), np.int32)
     before_last = np.empty((n_paths, capacity), np.int32)
     last = np.empty((n_paths, capacity), np.int32)
+    bounded = bound < np.inf  # without a bound nothing is cut: no minima needed
+    floor = (row_minima(cost, lengths, rows_read(limit, min(min_samples, shortest))) if bounded
+             else np.zeros((n_paths, length_v)))  # fmt: skip
+    ahead = np.zeros((n_paths, max(min_samples, 1)))  # per path and step: the cost still due
     count = 0
     for n in range(length_v):
         offsets[n] = count
@@ -149,6 +118,8 @@ def similar_rows(
             last = _grown_rows(last, capacity)
         p = 0
         alive = True
+        if bounded:
+            still_due(floor, n, min_samples, ahead)
         for i in range(n_paths):  # column 1: the local costs, their range (and argmin)
             for r in range(lengths[i]):
                 h[0, i, r] = cost[i, n, r]
@@ -159,9 +130,10 @@ def similar_rows(
                         arg = r
                 best[i] = arg
             low, high = 0, lengths[i] - 1
-            while low <= high and h[0, i, low] > bound:
+            cut = _cut(bound, ahead[i, 0], min_samples > 1)
+            while low <= high and h[0, i, low] > cut:
                 low += 1
-            while high >= low and h[0, i, high] > bound:
+            while high >= low and h[0, i, high] > cut:
                 high -= 1
             lo[i], hi[i] = low, high
             alive = alive and low <= high
@@ -177,27 +149,18 @@ def similar_rows(
                 at = count + t - row_first
                 delicate[at] = worst
                 for i in range(n_paths):
-                    r = best[i]  # ρ_λ; walk back to ρ_2 (column 1), then one step to ρ_1
+                    r = best[i]  # ρ_λ; its path's start came along with it
                     last[i, at] = r
                     if step == 0:
                         before_last[i, at] = r
                         second[i, at] = r
                         first[i, at] = r
                         continue
-                    before_last[i, at] = r - back[i, step, r]
-                    column, cell = step, r  # down to column 1 or the last walk's path
-                    while column > 1 and not (walked_in[i, column] == n
-                                              and walked[i, column] == cell):
-                        cell -= back[i, column, cell]
-                        column -= 1
-                    rho_2 = cell if column == 1 else walked_to[i, column]
-                    for above in range(step, column, -1):  # this walk's cells, for the next
-                        walked[i, above] = r
-                        walked_to[i, above] = rho_2
-                        walked_in[i, above] = n
-                        r -= back[i, above, r]
-                    second[i, at] = rho_2
-                    first[i, at] = rho_2 - back[i, 1, rho_2]
+                    start = origin[p, i, r]
+                    before_last[i, at] = r - (start & 3) - 1
+                    start >>= 2
+                    second[i, at] = start >> 2
+                    first[i, at] = (start >> 2) - (start & 3) - 1
             t += 1
             if t >= stop or t - n >= shortest:
                 break
@@ -218,22 +181,45 @@ def similar_rows(
                             if h[p, i, j] < least:
                                 arg, least = j, h[p, i, j]
                         h[q, i, r] = cost[i, t, r] + least
-                        back[i, step, r] = r - arg
+                        start = 4 * r + r - arg - 1 if step == 1 else origin[p, i, arg] >> 2
+                        origin[q, i, r] = (start << 2) | (r - arg - 1)
                 # whole windows: a tournament of pairs, each won by its left cell unless the
                 # right one is strictly smaller, gives the first minimum as a scan does
-                for r in range(first_full, last_full + 1):
-                    u = np.uint64(r)
-                    a0, a1 = h[p, i, u - four], h[p, i, u - three]
-                    a2, a3 = h[p, i, u - two], h[p, i, u - one]
-                    left_right = a1 < a0
-                    low_a = a1 if left_right else a0
-                    step_a = 3 if left_right else 4
-                    right_right = a3 < a2
-                    low_b = a3 if right_right else a2
-                    step_b = 1 if right_right else 2
-                    take_b = low_b < low_a
-                    h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
-                    back[i, step, u] = step_b if take_b else step_a
+                # (the starts go along the same choices; in column 2 the start is the cell)
+                if step == 1:
+                    for r in range(first_full, last_full + 1):
+                        u = np.uint64(r)
+                        a0, a1 = h[p, i, u - four], h[p, i, u - three]
+                        a2, a3 = h[p, i, u - two], h[p, i, u - one]
+                        left_right = a1 < a0
+                        low_a = a1 if left_right else a0
+                        step_a = 3 if left_right else 4
+                        right_right = a3 < a2
+                        low_b = a3 if right_right else a2
+                        step_b = 1 if right_right else 2
+                        take_b = low_b < low_a
+                        h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                        back = step_b if take_b else step_a
+                        origin[q, i, u] = ((4 * r + back - 1) << 2) | (back - 1)
+                else:
+                    for r in range(first_full, last_full + 1):
+                        u = np.uint64(r)
+                        a0, a1 = h[p, i, u - four], h[p, i, u - three]
+                        a2, a3 = h[p, i, u - two], h[p, i, u - one]
+                        o0, o1 = origin[p, i, u - four], origin[p, i, u - three]
+                        o2, o3 = origin[p, i, u - two], origin[p, i, u - one]
+                        left_right = a1 < a0
+                        low_a = a1 if left_right else a0
+                        step_a = 3 if left_right else 4
+                        from_a = o1 if left_right else o0
+                        right_right = a3 < a2
+                        low_b = a3 if right_right else a2
+                        step_b = 1 if right_right else 2
+                        from_b = o3 if right_right else o2
+                        take_b = low_b < low_a
+                        h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                        back = step_b if take_b else step_a
+                        origin[q, i, u] = ((from_b if take_b else from_a) & -4) | (back - 1)
                 if step + 1 >= min_samples and new_lo <= new_hi:  # a candidate: the column
                     # argmin, first on ties (an empty range ends the pass: no argmin to read,
                     # and new_lo may then be one past the row)
@@ -259,10 +245,11 @@ def similar_rows(
                     while arg < new_hi and h[q, i, arg] != least:
                         arg += 1
                     best[i] = arg
-                low, high = new_lo, new_hi  # the range at or below the bound
-                while low <= high and h[q, i, low] > bound:
+                low, high = new_lo, new_hi  # the range that can still come in at the bound
+                cut = _cut(bound, ahead[i, min(step, min_samples - 1)], step + 1 < min_samples)
+                while low <= high and h[q, i, low] > cut:
                     low += 1
-                while high >= low and h[q, i, high] > bound:
+                while high >= low and h[q, i, high] > cut:
                     high -= 1
                 lo[i], hi[i] = low, high
                 alive = alive and low <= high
@@ -272,6 +259,34 @@ def similar_rows(
     offsets[length_v] = count
     return (offsets, delicate[:count].copy(), first[:, :count].copy(), second[:, :count].copy(),
             before_last[:, :count].copy(), last[:, :count].copy())
+
+
+@njit(cache=True, nogil=True)
+def still_due(floor: np.ndarray, n: int, min_samples: int, ahead: np.ndarray) -> None:
+    """``ahead[i, j] = Σ floor[i, t]`` over ``t = n + j + 1 .. n + m - 1`` (samples past the
+    end cut off), in place: a cell of the pass from ``n`` in column ``j + 1`` still pays at
+    least this before its path makes a candidate (``m`` samples)."""
+    n_paths, length_v = floor.shape
+    for i in range(n_paths):
+        total = 0.0
+        for j in range(min_samples - 1, -1, -1):
+            ahead[i, j] = total
+            t = n + j
+            if t < length_v and j >= 1:
+                total += floor[i, t]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _cut(bound: float, due: float, early: bool) -> float:
+    """The largest cell value that can still make a candidate at or below ``bound`` when
+    ``due`` is still to pay (``early``: the column is before the ``m``-th). Later every
+    step adds at least its row minimum to the cell, and floating-point addition of
+    non-negative terms never rounds below a partial sum, so a cell above ``bound - due``
+    (plus a relative slack that covers the rounding of both sums) ends above ``bound``.
+    From the ``m``-th column on the cut is ``bound`` itself."""
+    if not early:
+        return bound
+    return bound - due + CUT_SLACK * bound
 
 
 @njit(cache=True, nogil=True)
@@ -286,91 +301,3 @@ def _grown_rows(values: np.ndarray, capacity: int) -> np.ndarray:
     out = np.empty((values.shape[0], capacity), values.dtype)
     out[:, : values.shape[1]] = values
     return out
-
-
-
-def similar_lockstep(
-    cost: np.ndarray,
-    lengths: np.ndarray,
-    min_samples: int,
-    bound: float,
-    limit: np.ndarray,
-    delicate: np.ndarray,
-    first: np.ndarray,
-    second: np.ndarray,
-    before_last: np.ndarray,
-    last: np.ndarray,
-) -> None:
-    """:func:`similar_rows` written into dense tables, in place (for tests and small inputs).
-
-    ``delicate`` (L_V, L_V) and ``first, second, before_last, last`` (R', L_V, L_V) receive
-    the computed candidates ``[n, l]`` (others untouched); ``limit`` as in
-    :func:`similar_rows`.
-    """
-    offsets, values, *indices = similar_rows(cost, lengths, min_samples, bound, limit)
-    for n in range(len(offsets) - 1):
-        count = int(offsets[n + 1] - offsets[n])
-        if count <= 0:
-            continue
-        ends = slice(n + min_samples - 1, n + min_samples - 1 + count)
-        rows = slice(int(offsets[n]), int(offsets[n + 1]))
-        delicate[n, ends] = values[rows]
-        for dense, sparse in zip((first, second, before_last, last), indices, strict=True):
-            dense[:, n, ends] = sparse[:, rows]
-
-
-def similar_tables(
-    path: np.ndarray,
-    validating: np.ndarray,
-    min_samples: int,
-    max_samples: int,
-    bound: float,
-):
-    """E_sim and the optimal path's end indices for every candidate ``V[n..l]`` (one training).
-
-    A convenience over :func:`similar_lockstep` for one training trajectory.
-
-    Parameters
-    ----------
-    path : ndarray, shape (L_P, 7)
-        The transformed, resampled training trajectory ``P`` (scaled coordinates).
-    validating : ndarray, shape (L_V, 7)
-        The validating trajectory ``V`` (scaled coordinates).
-    min_samples : int
-        ``m``; candidates shorter than ``m`` are left at infinity.
-    max_samples : int
-        Longest candidate computed; longer ones are left at infinity.
-    bound : float
-        Candidates with ``E_sim > bound`` (and longer ones from the same start) are left at
-        infinity; ``inf`` computes all.
-
-    Returns
-    -------
-    error : ndarray, shape (L_V, L_V)
-        ``error[n, l] = E_sim`` of ``V[n..l]``; ``inf`` where ``l - n + 1 < m`` or the candidate
-        is longer than ``P`` can follow.
-    first, second, before_last, last : ndarray of int32, shape (L_V, L_V)
-        ``ρ_1, ρ_2, ρ_{λ-1}, ρ_λ`` of the optimal path (ties to the smallest index); -1 where
-        ``error`` is infinite.
-    """
-    length = validating.shape[0]
-    limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
-    error = np.zeros((length, length))
-    indices = [np.full((1, length, length), -1, np.int32) for _ in range(4)]
-    cost = squared_distances(path, validating)[None]
-    lengths = np.array([len(path)], np.int64)
-    similar_lockstep(cost, lengths, min_samples, bound, limit, error, *indices)
-    invalid_candidates(error, limit, min_samples)
-    for index in indices:
-        index[0][~np.isfinite(error)] = -1
-    return (error, *(index[0] for index in indices))
-
-
-@njit(cache=True, nogil=True)
-def invalid_candidates(delicate: np.ndarray, limit: np.ndarray, min_samples: int) -> None:
-    """Set ``delicate[n, l] = inf`` where ``l - n + 1 < m`` or ``l >= limit[n]``, in place."""
-    length = delicate.shape[0]
-    for n in range(length):
-        for l in range(length):
-            if l - n + 1 < min_samples or l >= limit[n]:
-                delicate[n, l] = np.inf

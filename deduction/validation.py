@@ -3,8 +3,11 @@
 The search runs twice. First over short candidates only (at most ``1.5 m`` samples) that start
 at multiples of ``m``: its optimum is a valid motion index, so its error bounds
 ``E*(V)`` from above (when it has none, neither has the full search: a candidate of ``m``
-samples at sample 0 is among them). Above 30 Hz the search at the coarse rate gives a second
-motion index (:mod:`deduction.coarse`) and the lesser error bounds ``E*(V)``. Then over all
+samples at sample 0 is among them). From 90 Hz on (``COARSE_FROM_FACTOR``) the search at the
+coarse rate gives a motion index instead (:mod:`deduction.coarse`), and the first search runs
+over the start samples near its delicate motions (all lengths): the lesser of the two errors
+bounds ``E*(V)``, 1.02-1.05 times ``E*`` on the 120 Hz sets tried where the short candidates
+gave 1.53-1.59. Then over all
 candidates with that bound: no candidate whose own ``E_D`` exceeds the bound can be part of the
 optimum (every term of ``E`` is non-negative), so the similar function's passes stop there and
 the program ignores everything that cannot come in under it. The second result is the exact
@@ -19,17 +22,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.coarse import coarse_factor, decimated, mapped_segments, motion_index_error
+from deduction.coarse import (
+    coarse_factor,
+    decimated,
+    mapped_segments,
+    motion_index_error,
+    polish_limits,
+)
+from deduction.distances import rows_read, squared_distances_into
 from deduction.keys import end_keys_rows, key_poses_rows, shared_ends_rows, start_keys_rows
 from deduction.moves import gram_tables
 from deduction.preprocess import Prepared
 from deduction.search import FROM_START, NO_PREDECESSOR, dynamic_program, last_totals
-from deduction.similar import similar_rows, squared_distances_into
+from deduction.similar import similar_rows
 from deduction.transform import training_in_environment
 
 COARSE_LENGTH = 1.5  # first pass: candidates of at most ceil(1.5 m) samples
 COARSE_STRIDE = 1  # first pass: candidates starting at multiples of this times m only
 BOUND_MARGIN = 1e-7  # relative slack on the first pass's bound: rounding never prunes E*
+COARSE_FROM_FACTOR = 3  # the coarse-rate bound from k = 3 (90 Hz) on: at 60 Hz its search (the
+# 30 Hz problem, ~0.5 s) cost more than its tighter bound saved (5.45 s against 6.29 s CPU for
+# three 60 Hz validations of the rates benchmark); at 120 Hz it saved a fifth (18.9 s, 23.6 s)
 
 
 def _no_step() -> None:
@@ -96,13 +109,17 @@ class TrainingPaths:
     and resampled (docs/method.md); ``lengths`` (R',) their ``L_P = 2 L_T - 1``; ``cost`` (S, R',
     L, L_P max): ``|P[ρ] - V[t]|²``, or None when that would take more than
     ``COST_MEMORY_BYTES`` (``8 · R' · S · L · 2L`` bytes: 0.2 GB at R = 8, S = 5, L = 600): then
-    :meth:`cost_for` computes one object's table when it is read.
+    :meth:`cost_for` computes one object's table when it is read, into ``scratch`` (R', L,
+    L_P max), one table reused for every object and pass: its padding is never read, and a
+    fresh table each time took up to ten times as long (first-touch page faults: 0.77 s
+    against 0.06 s for R' = 7 at 120 Hz on this machine).
     """
 
     paths: np.ndarray
     lengths: np.ndarray
     cost: np.ndarray | None
     validating: np.ndarray
+    scratch: np.ndarray | None = None
 
     @classmethod
     def of(
@@ -124,22 +141,36 @@ class TrainingPaths:
                     validating[0, 3:],
                 )
                 paths[i, s, : len(path)] = path
-        tables = cls(paths, lengths, None, validating)
         if 8 * n_objects * len(training) * len(validating) * longest <= memory:
-            cost = np.stack([tables.cost_for(s) for s in range(n_objects)])
-            tables = cls(paths, lengths, cost, validating)
-        return tables
+            cost = np.zeros((n_objects, len(training), len(validating), longest))
+            for s in range(n_objects):
+                _costs_into(paths[:, s], lengths, validating, cost[s])
+            return cls(paths, lengths, cost, validating)
+        scratch = np.empty((len(training), len(validating), longest))
+        return cls(paths, lengths, None, validating, scratch)
 
-    def cost_for(self, s: int) -> np.ndarray:
-        """``|P[ρ] - V[t]|²`` of object ``s``, shape (R', L, L_P max)."""
+    def cost_for(self, s: int, rows: np.ndarray | None = None) -> np.ndarray:
+        """``|P[ρ] - V[t]|²`` of object ``s``, shape (R', L, L_P max); without the stored
+        tables it is ``scratch``, valid until the next call (past ``L_P`` its rows hold
+        anything), and only the samples where ``rows`` (L,) is True are computed when given
+        (the others hold anything: the passes that read only those must be the caller's)."""
         if self.cost is not None:
             return self.cost[s]
-        n_training, _, longest, _ = self.paths.shape
-        cost = np.zeros((n_training, len(self.validating), longest))
-        for i in range(n_training):
-            path = self.paths[i, s, : self.lengths[i]]
-            squared_distances_into(path, self.validating, cost[i])
-        return cost
+        if rows is None:
+            _costs_into(self.paths[:, s], self.lengths, self.validating, self.scratch)
+            return self.scratch
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], rows.astype(np.int8), [0]])))
+        for a, b in zip(edges[::2], edges[1::2], strict=True):  # each run of samples
+            _costs_into(self.paths[:, s], self.lengths, self.validating[a:b], self.scratch[:, a:b])
+        return self.scratch
+
+
+def _costs_into(paths: np.ndarray, lengths: np.ndarray, validating: np.ndarray,
+                out: np.ndarray) -> None:  # fmt: skip
+    """``out[i] = |P_i[ρ] - V[t]|²`` for every training path ``paths[i]`` (R', L_P max, 7) up to
+    its length (the padding of ``out`` untouched)."""
+    for i in range(len(paths)):
+        squared_distances_into(paths[i, : lengths[i]], validating, out[i])
 
 
 def similar_for(
@@ -150,15 +181,18 @@ def similar_for(
     stride: int = 1,
     step: Callable[[], None] | None = None,
     training: TrainingPaths | None = None,
+    limit: np.ndarray | None = None,
 ) -> SimilarTables:
     """Tables of the validating demonstration ``index`` against every other one.
 
     Per object, the passes of all training demonstrations advance together: a candidate one of
     them cannot follow within ``bound`` ends them all (``E_D`` is their maximum). ``stride > 1``
     computes only candidates starting at multiples of it (a coarse pass: its optimum is still a
-    motion index, so its error bounds ``E*(V)``). ``step`` is called after each object;
-    ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and the four path
-    indices 16 bytes per training demonstration for each candidate computed.
+    motion index, so its error bounds ``E*(V)``). ``limit`` (S, L), when given, replaces both:
+    the candidates ``(n, l)`` of object ``s`` with ``l < limit[s, n]`` (:func:`similar_rows`).
+    ``step`` is called
+    after each object; ``training`` is computed when not given. Memory: ``delicate`` 8 bytes and
+    the four path indices 16 bytes per training demonstration for each candidate computed.
     """
     if training is None:
         training = TrainingPaths.of(prepared, index)
@@ -167,10 +201,17 @@ def similar_for(
     row_offsets = np.zeros((n_objects, length + 1), np.int64)
     parts = []
     total = 0
+    if limit is None:
+        every = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
+        every[np.arange(length) % stride != 0] = 0
+        limit = np.broadcast_to(every, (n_objects, length))
     for s in range(n_objects):
-        limit = np.minimum(np.arange(length) + max_samples, length).astype(np.int64)
-        limit[np.arange(length) % stride != 0] = 0
-        offsets, *part = similar_rows(training.cost_for(s), training.lengths, m, bound, limit)
+        if limit[s].any():
+            rows = rows_read(limit[s], int(training.lengths.min()))  # the costs its passes read
+            offsets, *part = similar_rows(training.cost_for(s, rows), training.lengths, m, bound,
+                                          limit[s].copy())  # fmt: skip
+        else:  # nothing to search on this object: no table of it
+            offsets, *part = _no_rows(length, training.lengths.shape[0])
         row_offsets[s] = offsets + total
         total += int(offsets[-1])
         parts.append(part)
@@ -183,6 +224,12 @@ def similar_for(
     )
     return SimilarTables(training.paths, row_offsets, np.ascontiguousarray(row_start), delicate,
                          first, second, before_last, last)  # fmt: skip
+
+
+def _no_rows(length: int, n_paths: int) -> tuple[np.ndarray, ...]:
+    """What :func:`similar_rows` returns for no candidate."""
+    index = np.empty((n_paths, 0), np.int32)
+    return np.zeros(length + 1, np.int64), np.empty(0), index, index, index, index
 
 
 @dataclass(frozen=True, eq=False)
@@ -255,20 +302,49 @@ def coarse_pass(min_samples: int) -> tuple[int, int]:
     return math.ceil(COARSE_LENGTH * min_samples), COARSE_STRIDE * min_samples
 
 
-def coarse_rate_error(prepared: Prepared, index: int, training: TrainingPaths) -> float:
-    """The exact error of the optimum at the coarse rate mapped to this rate
-    (:mod:`deduction.coarse`): an upper bound of ``E*(V)``; ``inf`` at 30 Hz and below, or when
-    the coarse search finds no motion index."""
+def coarse_rate_solution(
+    prepared: Prepared, index: int, training: TrainingPaths
+) -> tuple[tuple[tuple[int, int, int], ...], float] | None:
+    """The optimum at the coarse rate mapped to this rate and its exact error here
+    (:mod:`deduction.coarse`), an upper bound of ``E*(V)``; None at 30 Hz and below, or when the
+    coarse search finds no motion index or the mapped one is none."""
     factor = coarse_factor(prepared.rate)
     if factor < 2:
-        return np.inf
+        return None
     try:
         result = validate(decimated(prepared, factor), index)
     except ValueError:  # the coarse demonstrations admit no motion index: no bound from them
-        return np.inf
+        return None
     segments = mapped_segments(result.segments, factor, len(prepared.scaled_poses[index]),
                                prepared.min_samples)
-    return motion_index_error(prepared, index, segments, training.paths, training.lengths)
+    error = motion_index_error(prepared, index, segments, training.paths, training.lengths)
+    return (segments, error) if np.isfinite(error) else None
+
+
+def coarse_rate_error(prepared: Prepared, index: int, training: TrainingPaths) -> float:
+    """The error of :func:`coarse_rate_solution`, ``inf`` without one."""
+    solution = coarse_rate_solution(prepared, index, training)
+    return np.inf if solution is None else solution[1]
+
+
+def polished_error(
+    prepared: Prepared,
+    index: int,
+    segments: tuple[tuple[int, int, int], ...],
+    bound: float,
+    step: Callable[[], None],
+    training: TrainingPaths,
+    moves: MoveTables,
+) -> float:
+    """The least error of a motion index whose delicate motions start near those of
+    ``segments`` (:func:`deduction.coarse.polish_limits`, ``k`` samples around them), searched
+    below ``bound``: an upper bound of ``E*(V)`` (``inf`` when none is below ``bound``)."""
+    validating = prepared.scaled_poses[index]
+    limit = polish_limits(segments, len(validating), coarse_factor(prepared.rate),
+                          len(prepared.names))  # fmt: skip
+    near = similar_for(prepared, index, len(validating), bound, 1, step, training, limit)
+    result = solve(validating, near, prepared.min_samples, bound, moves)
+    return np.inf if result is None else result.total_error
 
 
 def steps_per_validation(n_objects: int) -> int:
@@ -294,13 +370,21 @@ def validate(
     moves = MoveTables.of(validating)
     training = TrainingPaths.of(prepared, index)
     tick = step if step is not None else _no_step
-    coarse_length, stride = coarse_pass(m)
-    short = similar_for(prepared, index, coarse_length, np.inf, stride, tick, training)
-    first = solve(validating, short, m, np.inf, moves)
+    coarse = None
+    if coarse_factor(prepared.rate) >= COARSE_FROM_FACTOR:
+        coarse = coarse_rate_solution(prepared, index, training)
+    if coarse is None:
+        coarse_length, stride = coarse_pass(m)
+        short = similar_for(prepared, index, coarse_length, np.inf, stride, tick, training)
+        first = solve(validating, short, m, np.inf, moves)
+        del short
+        upper = np.inf if first is None else first.total_error
+    else:  # the coarse rate's optimum, then the fine search near it (instead of the short pass)
+        segments, upper = coarse
+        upper = min(upper, polished_error(prepared, index, segments,
+                                          upper * (1 + BOUND_MARGIN) + 1e-12, tick, training,
+                                          moves))  # fmt: skip
     tick()
-    del short
-    upper = min(np.inf if first is None else first.total_error,
-                coarse_rate_error(prepared, index, training))  # fmt: skip
     bound = upper * (1 + BOUND_MARGIN) + 1e-12
     full = similar_for(prepared, index, len(validating), bound, 1, tick, training)
     result = solve(validating, full, m, bound, moves)

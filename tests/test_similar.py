@@ -1,16 +1,13 @@
-"""Tests of deduction.similar: the shared-pass tables against the per-candidate reference."""
+"""Tests of deduction.similar (and its dense form, deduction.similar_dense): the shared-pass
+tables against the per-candidate reference."""
 
 import numpy as np
 import pytest
 import spec_reference as ref
 
-from deduction.similar import (
-    invalid_candidates,
-    similar_lockstep,
-    similar_rows,
-    similar_tables,
-    squared_distances,
-)
+from deduction.distances import squared_distances
+from deduction.similar import similar_rows
+from deduction.similar_dense import invalid_candidates, similar_lockstep, similar_tables
 
 
 def _trajectory(rng, length):
@@ -146,23 +143,10 @@ def test_long_passes_with_exact_ties_follow_the_reference(seed):
             assert (first[n, l], second[n, l], before_last[n, l], last[n, l]) == expected
 
 
-def test_squared_distances_into_writes_the_table_in_place_and_leaves_the_padding():
-    from deduction.similar import squared_distances_into
-
-    rng = np.random.default_rng(11)
-    path, validating = rng.normal(size=(9, 7)), rng.normal(size=(5, 7))
-    out = np.full((5, 12), -1.0)
-    squared_distances_into(path, validating, out)
-    expected = ((path[None, :, :] - validating[:, None, :]) ** 2).sum(axis=2)
-    np.testing.assert_allclose(out[:, :9], expected, rtol=1e-15, atol=0)
-    np.testing.assert_array_equal(out[:, :9], squared_distances(path, validating))
-    assert (out[:, 9:] == -1.0).all()
-
-
-def test_a_pass_s_walks_back_share_a_start_only_where_their_paths_meet():
+def test_a_pass_s_candidates_share_a_start_only_where_their_paths_meet():
     # Long passes over winding paths: later candidates of one start sample re-route their
-    # optimal path to another start, or keep it, so a walk that meets the path of the walk
-    # before takes its start (first, second) and one that does not finds its own.
+    # optimal path to another start, or keep it; the start each cell carries forward must be
+    # the reference path's start (first, second) either way.
     kept = rerouted = 0
     for seed in range(300, 304):
         rng = np.random.default_rng(seed)
@@ -178,7 +162,7 @@ def test_a_pass_s_walks_back_share_a_start_only_where_their_paths_meet():
                 if l > n + 1 and np.isfinite(error[n, l - 1]):
                     same = (first[n, l], second[n, l]) == (first[n, l - 1], second[n, l - 1])
                     kept, rerouted = kept + same, rerouted + (not same)
-    assert kept > 0 and rerouted > 0  # both ways of a walk were taken
+    assert kept > 0 and rerouted > 0  # both happened
 
 
 def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
@@ -208,3 +192,65 @@ def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
     checked(cost, lengths, 1, 1.0, limit, delicate, *indices)
     assert delicate[0, 0] == 0.0 and indices[3][0, 0, 0] == 3  # V[0] on P[3]
     assert limit[0] == 1  # V[0..1] is above the bound: the pass ended after one sample
+
+
+def test_still_due_sums_the_row_minima_up_to_the_first_candidate():
+    from deduction.distances import row_minima
+    from deduction.similar import still_due
+
+    rng = np.random.default_rng(7)
+    cost = rng.uniform(size=(2, 9, 6))
+    lengths = np.array([6, 4], np.int64)
+    cost[1, :, 4:] = np.nan  # padding: never read
+    floor = row_minima(cost, lengths, np.ones(9, np.bool_))
+    np.testing.assert_array_equal(floor[0], cost[0].min(axis=1))
+    np.testing.assert_array_equal(floor[1], cost[1, :, :4].min(axis=1))
+    rows = np.arange(9) % 3 == 0
+    some = row_minima(cost, lengths, rows)
+    np.testing.assert_array_equal(some[:, rows], floor[:, rows])
+    assert (some[:, ~rows] == 0).all()
+    m = 4
+    ahead = np.full((2, m), -1.0)
+    for n in (0, 3, 7, 8):  # the last two: samples past the end are cut off
+        still_due(floor, n, m, ahead)
+        for j in range(m):
+            due = floor[:, n + j + 1 : min(n + m, 9)].sum(axis=1)
+            np.testing.assert_allclose(ahead[:, j], due, rtol=1e-15, atol=0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_cut_before_m_samples_keeps_every_candidate_below_the_bound_exact(seed):
+    # m of 3-7 samples and a bound in the lower part of the candidates: cells of the first m
+    # columns are cut against the bound minus the least cost still due, which must drop no
+    # candidate at or below the bound nor change its value or path (near-ties everywhere).
+    rng = np.random.default_rng(400 + seed)
+    phases = rng.uniform(0, 6, 7)
+
+    def smooth(length, speed):
+        t = np.arange(length)[:, None] * speed
+        return np.sin(0.25 * t + phases) + rng.normal(scale=0.05, size=(length, 7))
+
+    validating = smooth(30, 1.0)
+    paths = [smooth(int(rng.integers(30, 60)), float(rng.uniform(0.3, 0.6))) for _ in range(3)]
+    m = int(rng.integers(3, 8))
+    tables = [similar_tables(p, validating, m, 10**6, np.inf) for p in paths]
+    worst = np.max([t[0] for t in tables], axis=0)
+    for quantile in (0.05, 0.3):
+        bound = float(np.quantile(worst[np.isfinite(worst)], quantile))
+        length = len(validating)
+        limit = np.full(length, length, np.int64)
+        delicate = np.zeros((length, length))
+        indices = np.full((4, 3, length, length), -1, np.int32)
+        lengths = np.array([len(p) for p in paths], np.int64)
+        cost = np.full((3, length, lengths.max()), np.nan)
+        for i, p in enumerate(paths):
+            cost[i, :, : len(p)] = squared_distances(p, validating)
+        similar_lockstep(cost, lengths, m, bound, limit, delicate, *indices)
+        invalid_candidates(delicate, limit, m)
+        expected = np.where(worst <= bound, worst, np.inf)
+        np.testing.assert_array_equal(delicate, expected)
+        kept = np.isfinite(expected)
+        assert kept.sum() > 3 and (~kept & np.isfinite(worst)).sum() > 3
+        for i in range(3):
+            for j in range(4):
+                np.testing.assert_array_equal(indices[j, i][kept], tables[i][1 + j][kept])
