@@ -15,7 +15,7 @@ from experiments import (
     jam,  # noqa: F401  fig-4.18
     pouring,  # noqa: F401  table-4.4, fig-4.8, fig-4.9
     redundant,  # noqa: F401  table-4.5
-    robot_success,  # noqa: F401  robot-success
+    robot_success,  # noqa: F401  robot-success, robot-success-tidy
     robustness,  # noqa: F401  robustness (beyond the dissertation)
     table_4_6,  # noqa: F401  table-4.6
 )
@@ -23,7 +23,7 @@ from experiments.registry import Experiment, RegistryError, registered
 
 #: The order ``list`` and ``all`` use (the dissertation's order), whatever the import order.
 ORDER = ("table-4.4", "fig-4.8", "fig-4.9", "table-4.5", "table-4.6", "table-4.7", "fig-4.18",
-    "robot-success", "robustness", "baselines", "baselines-tidy")
+    "robot-success", "robot-success-tidy", "robustness", "baselines", "baselines-tidy")
 
 
 def names(tags: Iterable[str] = ()) -> tuple[str, ...]:

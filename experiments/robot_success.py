@@ -27,6 +27,7 @@ Wilson 95 % interval.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -76,11 +77,12 @@ class RobotConfig:
     own_motions: bool = True  # the random order also with each event's own motions (control)
     joins: str = "own"  # deduction.generate's joins (docs/method.md, deviation 11)
     other_joins: str | None = "cubic"  # V*'s order also with these joins, reported beside
+    profile: str | None = None  # the people (sim.demonstrators.profiles); None: the default
 
 
-def make_tasks(config: RobotConfig) -> list[Task]:
+def make_tasks(config: RobotConfig, name: str = NAME) -> list[Task]:
     """One task per setting: one deduction, then every new environment."""
-    return [Task(NAME, setting, "experiments.robot_success:execute_setting",
+    return [Task(name, setting, "experiments.robot_success:execute_setting",
                  {"setting": setting,
                   "training": config.jam_training if setting == "jam" else config.training,
                   "environments": config.environments,
@@ -89,14 +91,15 @@ def make_tasks(config: RobotConfig) -> list[Task]:
                   "baseline": config.baseline, "spec_moves": config.spec_moves,
                   "orders": config.orders, "motions": config.motions,
                   "own_motions": config.own_motions, "joins": config.joins,
-                  "other_joins": config.other_joins},
+                  "other_joins": config.other_joins, "profile": config.profile},
                  config.seed)
             for setting in config.settings]
 
 
 def _run_order(task: str, result: Any, human: Any, targets: list[str] | None,
                order: tuple[int, ...] | None, motions: str, rng: np.random.Generator,
-               delicate_lifted: bool = True, joins: str = "own") -> dict[str, Any]:
+               delicate_lifted: bool = True, joins: str = "own", profile: str | None = None
+               ) -> dict[str, Any]:
     """Generate in ``order`` (None: V*'s) with ``joins``, execute, and verify the order from
     the physics."""
     from deduction import ordered_trajectory
@@ -105,7 +108,7 @@ def _run_order(task: str, result: Any, human: Any, targets: list[str] | None,
                               order, True, motions, joins)
     delicate = [(s.start, s.end) for s in done.segments] if delicate_lifted else None
     record = execute_generated(task, dict(human.objects), done.poses, human.rate, targets,
-                               rng, delicate=delicate)
+                               rng, delicate=delicate, profile=profile)
     if task == "pouring":
         expected = expected_targets(done.segments, targets or ())
     elif task == "coffee":
@@ -133,7 +136,10 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
 
     setting, task = params["setting"], task_of(params["setting"])
     background = COFFEE_FIXED_JARS if task == "coffee" else ()
-    training = setting_demos(setting, params["training"], params["demo_seed"])
+    profile = params.get("profile")
+    people = {} if profile is None else {"profile": profile}
+    run_order = functools.partial(_run_order, profile=profile)
+    training = setting_demos(setting, params["training"], params["demo_seed"], **people)
     result, seconds = timed_deduce(training)
     labels = training[result.validating_index].labels
     order = derived_order(result.events, labels)
@@ -141,38 +147,38 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
     motions = params.get("motions", "own")
     joins = params.get("joins", "own")
     runs = []
-    humans = setting_demos(setting, params["environments"], params["environment_seed"])
+    humans = setting_demos(setting, params["environments"], params["environment_seed"], **people)
     for human in with_progress(humans, desc=setting, enabled=len(humans) >= 3):
         targets = intended_targets(task, human)
-        record = _run_order(task, result, human, targets, None, motions, rng, joins=joins)
+        record = run_order(task, result, human, targets, None, motions, rng, joins=joins)
         record["human_order"] = list(expected_derived_order(human.labels, background))
         if params.get("orders", False):
             other = random_other_order(result, rng)
             record["random"] = (None if other is None else
-                                _run_order(task, result, human, targets, other, motions, rng,
+                                run_order(task, result, human, targets, other, motions, rng,
                                            joins=joins))
             if other is not None and params.get("own_motions") and motions != "own":
-                record["random_own"] = _run_order(task, result, human, targets, other, "own",
+                record["random_own"] = run_order(task, result, human, targets, other, "own",
                                                   rng, joins=joins)
             plan = plan_order(result, dict(human.objects), human.poses[0], human.poses[-1],
                               motions)
             record["planned_differs"] = plan.order != tuple(range(len(result.events)))
-            record["planned"] = (_run_order(task, result, human, targets, plan.order, motions,
+            record["planned"] = (run_order(task, result, human, targets, plan.order, motions,
                                             rng, joins=joins) if record["planned_differs"] else
                                  {k: v for k, v in record.items() if k != "random"})
         if params.get("other_joins"):
-            other_joins = _run_order(task, result, human, targets, None, motions, rng,
+            other_joins = run_order(task, result, human, targets, None, motions, rng,
                                      joins=params["other_joins"])
             record["other_joins_success"] = bool(other_joins["success"])
             record["other_joins_reason"] = other_joins["reason"]
         if params.get("spec_moves", False):
-            literal = _run_order(task, result, human, targets, None, motions, rng,
+            literal = run_order(task, result, human, targets, None, motions, rng,
                                  delicate_lifted=False, joins="faithful")
             record["spec_moves_success"] = bool(literal["success"])
             record["spec_moves_reason"] = literal["reason"]
         if params["baseline"]:
             control = execute_generated(task, dict(human.objects), np.array(human.poses),
-                                        human.rate, targets, rng)
+                                        human.rate, targets, rng, profile=profile)
             control["observed_order"] = arrival_order(task, control, targets)
             control["duration_s"] = float(control.get("execution", {}).get(
                 "duration_s", (len(human.poses) - 1) / human.rate))
@@ -367,6 +373,29 @@ register(Experiment(
     quick=RobotConfig(training=3, jam_training=3, environments=1,
                       settings=("pour-2-arbitrary",), baseline=True, spec_moves=False),
     make_tasks=make_tasks,
+    reduce=reduce,
+    tags=frozenset({"robot", "deduction", "table"}),
+    tolerances={"deduce_seconds": UNCHECKED},
+))
+
+# The same on the tidy people (their tracker is Table 4.1's without a field, their motions vary
+# far less): issue 27 asks for the generated trajectory against the person's own on both.
+TIDY_NAME = f"{NAME}-tidy"
+
+
+def make_tidy_tasks(config: RobotConfig) -> list[Task]:
+    """The tasks of :data:`TIDY_NAME` (robot-success's settings, seeds and sizes)."""
+    return make_tasks(config, TIDY_NAME)
+
+
+register(Experiment(
+    name=TIDY_NAME,
+    summary="the same on the tidy people (robot-success's settings and environments)",
+    full=RobotConfig(profile="tidy"),
+    quick=RobotConfig(training=3, jam_training=3, environments=1,
+                      settings=("pour-2-arbitrary",), baseline=True, spec_moves=False,
+                      profile="tidy"),
+    make_tasks=make_tidy_tasks,
     reduce=reduce,
     tags=frozenset({"robot", "deduction", "table"}),
     tolerances={"deduce_seconds": UNCHECKED},

@@ -125,6 +125,47 @@ def test_a_long_tool_reaching_over_a_prop_at_the_move_end_does_not_work_on_it() 
     assert kept.lifts == (0.0,)
 
 
+_WRIST = np.array([[0.0, -0.15, 0.02], [0.0, -0.10, 0.08]])  # beside the tool, as A is held
+
+
+def test_the_wrist_beside_the_tool_is_passed_over_a_prop_too() -> None:
+    # the tool's path passes beside the prop; the wrist's runs through it
+    poses = _line(40, 0.0, 1.0, 0.0)
+    beside = clearance.PropBox("D", (0.45, -0.17, 0.0), (0.55, -0.08, 0.09))
+    delicate = [(0, 4), (35, 39)]
+    assert clearance.lift_moves(poses, delicate, _POINT, [beside]).lifts == (0.0,)
+    lifted = clearance.lift_moves(poses, delicate, _POINT, [beside], wrist=_WRIST)
+    assert lifted.lifts[0] > 0.0
+    over = (lifted.poses[:, 0] >= 0.45 - 0.02) & (lifted.poses[:, 0] <= 0.55 + 0.02)
+    assert np.all(lifted.poses[over, 2] + _WRIST[:, 2].min() >= 0.09 + 0.02 - 1e-12)
+
+
+def test_the_wrist_is_passed_over_the_object_worked_on_at_the_move_end() -> None:
+    # the tool ends in B (worked on, never in its own way); on the way the wrist, low beside
+    # it, crosses B's wall (the RV-2A's link5 struck B's rim so and threw 69 granules out)
+    poses = _line(40, 0.0, 0.5, 0.05)
+    poses[:, 1] = np.linspace(0.15, 0.0, 40)  # coming in sideways: the wrist sweeps over B
+    worked_on = clearance.PropBox("B", (0.3, -0.05, 0.0), (0.55, 0.05, 0.09))
+    delicate = [(0, 4), (35, 39)]
+    assert clearance.lift_moves(poses, delicate, _POINT, [worked_on]).lifts == (0.0,)
+    lifted = clearance.lift_moves(poses, delicate, _POINT, [worked_on], wrist=_WRIST)
+    assert lifted.lifts[0] > 0.0
+
+
+def test_the_wrist_of_the_rv2a_stands_beside_vessel_a() -> None:
+    objects = {"B": (0.3, -0.2, 0.0, 0.3), "C": (0.4, 0.0, 0.0, 0.0),
+               "D": (0.3, 0.2, 0.0, 0.0), "E": (0.45, -0.3, 0.0, 0.0)}
+    with_robot = scenes.build_scene("pouring", objects, granules=False)
+    wrist = clearance.wrist_corners(with_robot.model, with_robot.tool_body)
+    tool = clearance.tool_corners(with_robot.model, with_robot.tool_body)
+    off_axis = np.hypot(wrist[:, 0], wrist[:, 1])
+    # held from the side at mid-height (sim/robot/grasps.py): beyond A's wall, at A's height
+    assert off_axis.min() > np.abs(tool[:, :2]).max()
+    assert wrist[:, 2].min() < 0.09 and wrist[:, 2].max() > 0.0
+    without = scenes.build_scene("pouring", objects, robot=False, granules=False)
+    assert clearance.wrist_corners(without.model, without.tool_body).shape == (0, 3)
+
+
 def test_a_move_between_two_pieces_keeps_its_sideways_timing() -> None:
     share = clearance.sideways_share(clearance.plateau(30, before=True, after=True),
                                      before=True, after=True)

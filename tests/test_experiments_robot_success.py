@@ -103,3 +103,38 @@ def test_reduce_reports_every_order_with_wilson_intervals_and_amounts():
     assert "| pour-2-arbitrary | V* | 4 | in_B 30, in_C 110" in notes
     assert "least target share of the person's 0.50" in notes
     assert "| pour-2-arbitrary | person | 4 | in_B 60, in_C 80" in notes
+
+
+def test_the_tidy_run_asks_the_tidy_people_in_the_same_settings_and_environments():
+    from experiments import catalog
+
+    lab, tidy = catalog.get("robot-success"), catalog.get("robot-success-tidy")
+    lab_tasks, tidy_tasks = lab.make_tasks(lab.full), tidy.make_tasks(tidy.full)
+    assert [t.key for t in lab_tasks] == [t.key for t in tidy_tasks]
+    assert {t.experiment for t in tidy_tasks} == {"robot-success-tidy"}
+    assert {t.params["profile"] for t in lab_tasks} == {None}  # the experiments' default: lab
+    assert {t.params["profile"] for t in tidy_tasks} == {"tidy"}
+    strip = ("profile",)
+    assert ([{k: v for k, v in t.params.items() if k not in strip} for t in lab_tasks]
+            == [{k: v for k, v in t.params.items() if k not in strip} for t in tidy_tasks])
+
+
+def test_execute_setting_draws_the_people_of_its_profile(monkeypatch):
+    from experiments import catalog, robot_success
+
+    drawn = []
+
+    class Drawn(Exception):
+        pass
+
+    def setting_demos(setting, count, seed, profile="lab"):
+        drawn.append(profile)
+        raise Drawn
+
+    monkeypatch.setattr(robot_success, "setting_demos", setting_demos)
+    for name, profile in (("robot-success", "lab"), ("robot-success-tidy", "tidy")):
+        experiment = catalog.get(name)
+        task = experiment.make_tasks(experiment.quick)[0]
+        with pytest.raises(Drawn):
+            robot_success.execute_setting(task.params, None)
+        assert drawn[-1] == profile

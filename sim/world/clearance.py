@@ -33,6 +33,15 @@ was taken for the object worked on and not cleared, and the RV-2A knocked vessel
 and threw 41 of 150 granules out (4-cup pouring, arbitrary order, lab people,
 ``tests/benchmarks/robot_carry_trace.py pour-4-arbitrary --profile lab --environment 0``).
 
+The RV-2A's wrist is passed over the props as the tool is (:func:`wrist_corners`), the objects
+worked on at the move's ends included: vessel A is held from the side at mid-height, so the
+wrist stands 10-20 cm beside an upright A at the height of the other vessels' walls. Before,
+only the tool was: every generated lab pouring failure of robot-success at 42e95ba that was
+traced (2-cup same order, new environments 10 and 16; 3-cup arbitrary, 5) was link5 striking
+a vessel's wall during the pick-up (B's, the vessel poured into next, or a neighbour's),
+throwing 37-77 granules out; all three succeed with the wrist passed over
+(``tests/benchmarks/robot_carry_trace.py``).
+
 :func:`scene_obstacles` and :func:`tool_corners` read the geometry from a compiled scene;
 :func:`lift_moves_in_scene` does it all for a task scene (``sim.world.scene.build_scene``).
 """
@@ -56,6 +65,9 @@ MAX_LIFT = 0.2  # m, largest lift of a move (assumption: keeps the tool in the R
 RAMP = 0.25  # fraction of a move's duration over which the lift rises (and, at its end, falls)
 _RAMP_FLOOR = 0.3  # the lift is sized only where the plateau has risen to this fraction
 MIN_LIFTED_SAMPLES = 6  # moves shorter than this (0.2 s at 30 Hz) barely travel: never lifted
+WRIST_BODIES = ("link6", "link5")  # the RV-2A's wrist (assets/rv2a/rv2a.xml): J6's link, which
+# holds the tool rigidly, and J5's, which turns about J6's axis against the tool
+_WRIST_TURNS = 16  # link5's corners are taken at this many turns of J6 (a hull for every q6)
 
 
 @dataclass(frozen=True)
@@ -200,6 +212,7 @@ def lift_moves(
     corners: np.ndarray,
     obstacles: Sequence[PropBox],
     clearance: float = CLEARANCE,
+    wrist: np.ndarray | None = None,
 ) -> LiftedMoves:
     """Raise the move motions of ``poses`` over the props in their way.
 
@@ -216,6 +229,10 @@ def lift_moves(
         The props standing in the scene (:func:`scene_obstacles`).
     clearance : float
         Height of the tool's lowest point above a prop's top when passing over it, metres.
+    wrist : ndarray, shape (W, 3), optional
+        Points bounding the arm's wrist in the tool frame (:func:`wrist_corners`): passed over
+        the props as the tool is, the objects worked on at a move's ends included (the tool
+        enters them there, the wrist never does).
 
     Returns
     -------
@@ -230,8 +247,10 @@ def lift_moves(
     lifts, capped = [], []
     # world positions of the tool's corners at every sample, shape (L, P, 3)
     world = poses[:, None, :3] + rotate(poses[:, None, 3:], corners[None, :, :])
-    lowest = world[..., 2].min(axis=1)
-    xy_low, xy_high = world[..., :2].min(axis=1), world[..., :2].max(axis=1)
+    parts = [_extent(world)]  # per part: lowest point and horizontal extent per sample
+    if wrist is not None and len(wrist):
+        wrist = np.asarray(wrist, dtype=np.float64).reshape(-1, 3)
+        parts.append(_extent(poses[:, None, :3] + rotate(poses[:, None, 3:], wrist[None])))
     for first, last in moves:
         samples = np.arange(first, last + 1)
         if len(samples) < MIN_LIFTED_SAMPLES:  # no room for a smooth rise and fall
@@ -249,7 +268,6 @@ def lift_moves(
         sideways = _sideways_positions(poses, samples, share, before) if rest_end \
             else poses[samples, :2]
         shift = sideways - poses[samples, :2]
-        move_low, move_high = xy_low[samples] + shift, xy_high[samples] + shift
         # while the tool rises off its rest pose, only a prop it would really enter is in
         # the way (the rest pose itself is clear): the margin applies once it goes sideways
         near_rest = share < 1.0
@@ -258,14 +276,17 @@ def lift_moves(
         # pose works on one only if the tool stands in it (a neighbour within 2 cm is not)
         margins = (clearance if before else 0.0, clearance if after else 0.0)
         for box in obstacles:
-            if any(_works_on(world[end], box, margin, clearance)
-                   for end, margin in zip(ends, margins, strict=True)):
-                continue  # the object worked on just before or after this move
-            over = np.where(near_rest, _overlapping(move_low, move_high, box, 0.0),
-                            _overlapping(move_low, move_high, box, clearance)) & sized
-            if over.any():
-                gaps = box.high[2] + clearance - lowest[samples][over]
-                needed = max(needed, float(np.max(gaps / profile[over])))
+            worked_on = any(_works_on(world[end], box, margin, clearance)
+                            for end, margin in zip(ends, margins, strict=True))
+            # the object worked on just before or after this move is in the way of the wrist
+            # only: the tool itself enters it there
+            for lowest, xy_low, xy_high in parts[1:] if worked_on else parts:
+                move_low, move_high = xy_low[samples] + shift, xy_high[samples] + shift
+                over = np.where(near_rest, _overlapping(move_low, move_high, box, 0.0),
+                                _overlapping(move_low, move_high, box, clearance)) & sized
+                if over.any():
+                    gaps = box.high[2] + clearance - lowest[samples][over]
+                    needed = max(needed, float(np.max(gaps / profile[over])))
         lift = min(needed, MAX_LIFT)
         lifts.append(lift)
         capped.append(needed > MAX_LIFT)
@@ -273,6 +294,12 @@ def lift_moves(
             out[samples, :2] = sideways
         out[samples, 2] += lift * profile
     return LiftedMoves(out, tuple(moves), tuple(lifts), tuple(capped))
+
+
+def _extent(world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lowest height and horizontal extent (low, high) per sample of points ``world``,
+    shape (L, P, 3)."""
+    return world[..., 2].min(axis=1), world[..., :2].min(axis=1), world[..., :2].max(axis=1)
 
 
 def _sideways_positions(poses: np.ndarray, samples: np.ndarray, share: np.ndarray,
@@ -350,6 +377,56 @@ def tool_corners(model: mujoco.MjModel, tool_body: int) -> np.ndarray:
     return np.vstack(points)
 
 
+def wrist_corners(model: mujoco.MjModel, tool_body: int) -> np.ndarray:
+    """Points bounding the RV-2A's wrist (:data:`WRIST_BODIES`) in the held tool's frame.
+
+    The wrist holds the tool rigidly (link6), so its place in the tool's frame is fixed, but
+    link5 turns about J6's axis against it: its corners are taken at :data:`_WRIST_TURNS`
+    turns of that axis, a hull for every ``q6``. Vessel A is held from the side (sim/robot/
+    grasps.py), so an upright A carries the wrist beside it at its mid-height, where the
+    other vessels' walls are.
+
+    Returns
+    -------
+    ndarray, shape (P, 3)
+        Metres; empty (shape (0, 3)) for a scene without the robot.
+    """
+    names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(model.nbody)]
+    wrist = {}
+    for body, name in enumerate(names):
+        for wanted in WRIST_BODIES:
+            if name is not None and (name == wanted or name.endswith("/" + wanted)):
+                wrist[wanted] = body
+    if set(wrist) != set(WRIST_BODIES):
+        return np.zeros((0, 3))
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    hand = wrist["link6"]
+
+    def in_frame(body: int, points_world: np.ndarray) -> np.ndarray:
+        rotation = data.xmat[body].reshape(3, 3)
+        return (points_world - data.xpos[body]) @ rotation
+
+    def geom_points(body: int) -> np.ndarray:
+        corners = [data.geom_xpos[g] + _geom_corners(model, g) @ data.geom_xmat[g].reshape(3, 3).T
+                   for g in _colliding_geoms(model, body)]
+        return np.vstack(corners) if corners else np.zeros((0, 3))
+
+    own = in_frame(hand, geom_points(hand))  # link6's geoms, in link6's frame
+    turning = in_frame(hand, geom_points(wrist["link5"]))  # link5's, at this q6
+    # link5's corners turned about link6's z (J6's axis through link6's origin), pushed out
+    # to the polygon that circumscribes their circle
+    turns = np.linspace(0.0, 2.0 * np.pi, _WRIST_TURNS, endpoint=False)[:, None]
+    radius = np.hypot(turning[:, 0], turning[:, 1])[None, :] / np.cos(np.pi / _WRIST_TURNS)
+    angle = np.arctan2(turning[:, 1], turning[:, 0])[None, :] + turns
+    hull = np.stack([radius * np.cos(angle), radius * np.sin(angle),
+                     np.broadcast_to(turning[:, 2], angle.shape)], axis=-1).reshape(-1, 3)
+    points_hand = np.vstack([own, hull])
+    # link6's frame to the tool body's frame
+    world = data.xpos[hand] + points_hand @ data.xmat[hand].reshape(3, 3).T
+    return in_frame(tool_body, world)
+
+
 def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int]) -> list[PropBox]:
     """World boxes of the props ``bodies`` (name -> body id) where the model places them."""
     data = mujoco.MjData(model)
@@ -380,4 +457,4 @@ def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tupl
     obstacles = scene_obstacles(scene.model,
                                 {name: scene.object_body(name) for name in scene.objects})
     return lift_moves(poses, delicate, tool_corners(scene.model, scene.tool_body), obstacles,
-                      clearance)
+                      clearance, wrist_corners(scene.model, scene.tool_body))
