@@ -22,26 +22,15 @@ from __future__ import annotations
 import argparse
 import functools
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
+from experiments.orders import wilson
+
 SETTINGS = ("pour-2-same", "pour-2-arbitrary", "pour-3-same", "pour-3-arbitrary",
             "pour-4-same", "pour-4-arbitrary", "coffee-1", "coffee-2", "jam")
-Z_95 = 1.959964  # two-sided 95 % normal quantile
 DRAWN = 20  # people drawn per setting (the first --per-setting of them execute)
-
-
-def wilson(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
-    """The Wilson score interval of a binomial share, (low, high); (0, 1) without trials."""
-    if trials <= 0:
-        return 0.0, 1.0
-    share = successes / trials
-    centre = share + z * z / (2 * trials)
-    spread = z * math.sqrt(share * (1 - share) / trials + z * z / (4 * trials * trials))
-    denominator = 1 + z * z / trials
-    return (centre - spread) / denominator, (centre + spread) / denominator
 
 
 @functools.lru_cache(maxsize=None)

@@ -21,10 +21,11 @@ know their delicate segments).
 from __future__ import annotations
 
 import csv
-import math
 import sys
 from collections.abc import Callable
 from pathlib import Path
+
+from experiments.orders import wilson
 
 ROOT = Path(__file__).resolve().parents[2]
 CAPABILITIES: dict[str, Callable[[str], bool]] = {
@@ -33,22 +34,11 @@ CAPABILITIES: dict[str, Callable[[str], bool]] = {
     "reordered events (arbitrary-order pouring)": lambda s: s.endswith("-arbitrary"),
     "redundant operations (Table 4.5 mixes)": lambda s: s.startswith("redundant"),
 }
-WILSON_Z = 1.96  # 95 %
 
 
 def number(text: str) -> float | None:
     """A cell as a float; None for an empty or n/a cell."""
     return None if text in ("", "n/a") else float(text)
-
-
-def wilson(successes: int, trials: int) -> tuple[float, float]:
-    """The Wilson score interval of a rate."""
-    if trials == 0:
-        return math.nan, math.nan
-    p, z2 = successes / trials, WILSON_Z**2
-    centre, half = p + z2 / (2 * trials), WILSON_Z * math.sqrt(
-        p * (1 - p) / trials + z2 / (4 * trials**2))
-    return (centre - half) / (1 + z2 / trials), (centre + half) / (1 + z2 / trials)
 
 
 def weighted_error(rows: list[dict[str, str]], key: str) -> float | None:
