@@ -85,6 +85,29 @@ def test_the_object_worked_on_at_a_move_end_is_no_obstacle_of_that_move() -> Non
     assert lifted.lifts[0] > 0.0
 
 
+def test_a_tool_enters_a_hollow_object_worked_on_over_its_rim() -> None:
+    # a jar (rim 0.08 m, opening 0.036 m) worked on at the move's end: the tool arrives at its
+    # centre just below the rim, and on the way it crossed the rim lower still (the spoon
+    # lost its first scoop so: coffee task 1, tidy people, 7 of 20 new environments)
+    poses = _line(40, 0.0, 0.5, 0.07)
+    poses[:, 0] = np.minimum(np.linspace(0.0, 0.75, 40), 0.5)  # over the centre from 27 on
+    solid = clearance.PropBox("C", (0.46, -0.04, 0.0), (0.54, 0.04, 0.08))
+    hollow = clearance.PropBox("C", solid.low, solid.high, opening=0.036)
+    delicate = [(0, 4), (35, 39)]
+    assert clearance.lift_moves(poses, delicate, _POINT, [solid]).lifts == (0.0,)
+    lifted = clearance.lift_moves(poses, delicate, _POINT, [hollow], clearance=0.02)
+    assert lifted.lifts[0] > 0.0
+    out = lifted.poses
+    over_rim = ((out[:, 0] >= 0.46 - 0.02) & (np.abs(out[:, 0] - 0.5) > 0.036)
+                & (np.arange(40) >= 5) & (np.arange(40) < 35))
+    assert over_rim.any() and np.all(out[over_rim, 2] >= 0.08 + 0.02 - 1e-12)
+    np.testing.assert_array_equal(out[35:], poses[35:])  # the piece inside it stays
+    # coming over the rim high already, nothing to lift
+    high = poses.copy()
+    high[5:35, 2] = 0.15
+    assert clearance.lift_moves(high, delicate, _POINT, [hollow]).lifts == (0.0,)
+
+
 def test_a_pick_up_beside_a_prop_rises_before_it_goes_sideways() -> None:
     # from the rest pose on the table (sample 0) past a prop that stands right beside it:
     # lifted only where the lift has risen, the tool used to cross the prop's corner low
@@ -198,8 +221,10 @@ def test_scene_geometry_bounds_the_vessels() -> None:
                "D": (0.3, 0.2, 0.0, 0.0), "E": (0.45, -0.3, 0.0, 0.0)}
     scene = scenes.build_scene("pouring", objects, robot=False, granules=False)
     boxes = clearance.scene_obstacles(scene.model,
-                                      {name: scene.object_body(name) for name in objects})
+                                      {name: scene.object_body(name) for name in objects},
+                                      {name: scene.opening(name) for name in objects})
     assert [box.name for box in boxes] == ["B", "C", "D", "E"]
+    assert all(box.opening == pytest.approx(0.031) for box in boxes)  # 0.035 - 0.004 m
     for box in boxes:
         x, y = objects[box.name][:2]
         assert box.low[0] < x < box.high[0] and box.low[1] < y < box.high[1]

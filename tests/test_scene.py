@@ -126,6 +126,18 @@ def test_bad_environments_are_refused_with_the_object_named() -> None:
         scene.build_scene("baking", {})
 
 
+def test_hollow_props_have_an_opening_and_the_toast_none() -> None:
+    coffee = scene.build_scene("coffee", ENVIRONMENTS["coffee"], fixed=FIXED["coffee"],
+                               robot=False, granules=False)
+    assert coffee.opening("B") == pytest.approx(props.VESSEL.outer_radius - props.VESSEL.wall)
+    assert coffee.opening("C") == pytest.approx(props.JAR.radius - props.JAR.wall)
+    jam = scene.build_scene("jam", ENVIRONMENTS["jam"], robot=False, granules=False)
+    assert jam.opening("jar") == pytest.approx(props.JAR.radius - props.JAR.wall)
+    assert jam.opening("toast") is None
+    with pytest.raises(scene.SceneError, match="'F'"):
+        jam.opening("F")
+
+
 def test_mocap_flange_is_refused_when_the_robot_is_in_the_scene() -> None:
     built = scene.build_scene("jam", ENVIRONMENTS["jam"], granules=False)
     with pytest.raises(scene.SceneError, match="robot"):

@@ -19,7 +19,14 @@ move's own end poses are the objects it works on there (leaving one pour, arrivi
 next); they are not obstacles of that move. (With the tool's footprint and lowest point
 instead, a spoon starting to scoop from a jar, its handle over cup B beside it, took B for
 the object worked on, and the move before it ran the spoon through B's rim: coffee task 2,
-lab people, new environment 2, tracking error 50 deg.)
+lab people, new environment 2, tracking error 50 deg.) The rim of a hollow object worked on
+(a vessel, a jar: :attr:`PropBox.opening`) is in the way all the same: the tool enters it
+over the rim, every corner outside the opening passing ``clearance`` above its top. Without
+that, the move from the resting spoon to jar C ran the bowl across C's rim 2-6 mm below it,
+the spoon caught there (wrist over its speed limit, tracking error 13 deg) and the first scoop
+was lost: coffee task 1, tidy people, 7 of 20 new environments of robot-success (20 of 20
+succeed with the rim passed over, `tests/benchmarks/robot_generated.py coffee-1 --profile
+tidy --environments 20`).
 
 A move that starts from the tool's rest pose (the trajectory's first sample) or ends in it
 (its last) is a pick-up or a set-down, and a person lifts a full vessel off the table before
@@ -80,11 +87,16 @@ class PropBox:
         The object's name in the demonstrations.
     low, high : tuple of float
         Box corners ``(x, y, z)``, metres; ``high[2]`` is the prop's top.
+    opening : float, optional
+        Radius of the open top of a hollow round prop (a vessel, a jar), around the box's
+        centre, metres; None for a solid prop. A tool may enter the opening of the object it
+        works on, never cross its rim low (:func:`lift_moves`).
     """
 
     name: str
     low: tuple[float, float, float]
     high: tuple[float, float, float]
+    opening: float | None = None
 
 
 @dataclass(frozen=True)
@@ -198,6 +210,20 @@ def _works_on(corners: np.ndarray, box: PropBox, margin: float, clearance: float
     return bool(np.any(over & (corners[:, 2] < box.high[2] + clearance)))
 
 
+def _lowest_over_rim(world: np.ndarray, shift: np.ndarray, box: PropBox,
+                     margin: float) -> np.ndarray:
+    """Per sample: the lowest of the points ``world`` (shape (n, P, 3), moved sideways by
+    ``shift``, shape (n, 2)) that stand over the rim of the hollow prop ``box``: within the
+    box grown by ``margin`` and outside its opening; ``inf`` where none does."""
+    xy = world[..., :2] + shift[:, None, :]
+    low = np.array(box.low[:2]) - margin
+    high = np.array(box.high[:2]) + margin
+    centre = 0.5 * (np.array(box.low[:2]) + np.array(box.high[:2]))
+    over = np.all((xy >= low) & (xy <= high), axis=-1)
+    over &= np.linalg.norm(xy - centre, axis=-1) > box.opening
+    return np.where(over, world[..., 2], np.inf).min(axis=1)
+
+
 def _overlapping(points_xy_low: np.ndarray, points_xy_high: np.ndarray, box: PropBox,
                  margin: float) -> np.ndarray:
     """Per sample: the tool's horizontal extent overlaps ``box`` grown by ``margin``."""
@@ -233,6 +259,11 @@ def lift_moves(
         Points bounding the arm's wrist in the tool frame (:func:`wrist_corners`): passed over
         the props as the tool is, the objects worked on at a move's ends included (the tool
         enters them there, the wrist never does).
+
+    The object worked on at a move's end is not in the tool's way, but the rim of a hollow
+    one is (:attr:`PropBox.opening`): every tool corner over its rim (outside the opening,
+    within the box grown by ``clearance``) passes ``clearance`` above its top, so the tool
+    enters it over the rim and never through it.
 
     Returns
     -------
@@ -286,6 +317,12 @@ def lift_moves(
                                 _overlapping(move_low, move_high, box, clearance)) & sized
                 if over.any():
                     gaps = box.high[2] + clearance - lowest[samples][over]
+                    needed = max(needed, float(np.max(gaps / profile[over])))
+            if worked_on and box.opening is not None:  # the tool over its rim, not into it
+                rim = _lowest_over_rim(world[samples], shift, box, clearance)
+                over = np.isfinite(rim) & sized
+                if over.any():
+                    gaps = box.high[2] + clearance - rim[over]
                     needed = max(needed, float(np.max(gaps / profile[over])))
         lift = min(needed, MAX_LIFT)
         lifts.append(lift)
@@ -427,8 +464,11 @@ def wrist_corners(model: mujoco.MjModel, tool_body: int) -> np.ndarray:
     return in_frame(tool_body, world)
 
 
-def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int]) -> list[PropBox]:
-    """World boxes of the props ``bodies`` (name -> body id) where the model places them."""
+def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int],
+                    openings: dict[str, float | None] | None = None) -> list[PropBox]:
+    """World boxes of the props ``bodies`` (name -> body id) where the model places them,
+    with the radius of each hollow one's open top from ``openings`` (name -> m; a name
+    missing or None: solid)."""
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     boxes = []
@@ -438,7 +478,8 @@ def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int]) -> list[PropB
         if not corners:
             continue
         points = np.vstack(corners)
-        boxes.append(PropBox(name, tuple(points.min(axis=0)), tuple(points.max(axis=0))))
+        boxes.append(PropBox(name, tuple(points.min(axis=0)), tuple(points.max(axis=0)),
+                             (openings or {}).get(name)))
     return boxes
 
 
@@ -455,6 +496,7 @@ def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tupl
         As for :func:`lift_moves`.
     """
     obstacles = scene_obstacles(scene.model,
-                                {name: scene.object_body(name) for name in scene.objects})
+                                {name: scene.object_body(name) for name in scene.objects},
+                                {name: scene.opening(name) for name in scene.objects})
     return lift_moves(poses, delicate, tool_corners(scene.model, scene.tool_body), obstacles,
                       clearance, wrist_corners(scene.model, scene.tool_body))

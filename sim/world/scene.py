@@ -78,6 +78,9 @@ _OBJECT_KINDS = {
     "jam": {"jar": "jam_jar", "toast": "toast"},
 }
 _TOOL_KINDS = {"pouring": "vessel", "coffee": "spoon", "jam": "knife"}
+# Radius of the open top of every hollow kind (sim/world/props.py), m; the toast is solid.
+_OPENINGS = {"vessel": props.VESSEL.inner_radius, "coffee_jar": props.JAR.inner_radius,
+             "jam_jar": props.JAR.inner_radius}
 
 RESERVE_SHELF_Z = -0.5  # m, top of the shelf the waiting granules rest on (under the table)
 _RESERVE_PITCH = 0.012  # m between waiting granules (they never touch each other)
@@ -132,6 +135,12 @@ class Scene:
             )
         kind = _OBJECT_KINDS[self.task][name]
         return self.model.body(f"{name}/{_PROP_BODIES[kind]}").id
+
+    def opening(self, name: str) -> float | None:
+        """Radius (m) of the open top of the prop called ``name``, around its axis; None for
+        a solid prop (the toast)."""
+        self.object_body(name)  # refuses an unknown name
+        return _OPENINGS.get(_OBJECT_KINDS[self.task][name])
 
     def geom_id(self, name: str) -> int:
         """Id of the geom called ``name`` (e.g. ``"tool/knife_blade"``, ``"toast/toast"``)."""
