@@ -13,6 +13,16 @@ and the constraints never contradict each other.
   least :data:`TIE_OVERLAP` of the shorter one, the similar function found both at one place
   (coffee's three empties into B all look alike relative to B), and that demonstration says
   nothing about either event.
+- Repeated actions on one object: a demonstration that places two events of ``V*`` on one
+  object (not the background, not neighbouring pieces of one visit: below) in reversed order
+  says nothing about either of them, as a tie. Like actions on one object look alike relative
+  to it, so the similar function may match the second at the first one's place without their
+  matches overlapping: on robot-success's tidy coffee-1 training set (seed 0), two
+  demonstrations matched ``V*``'s second empty into B before its scoop from D, which freed
+  the scoop from D to come after an empty into B that no person did before it (a random
+  allowed order then carried D's coffee nowhere: 11 of 20 on the robot at 4ce7934). Of the
+  18 robot-success training sets (9 settings, lab and tidy) this changes that one alone
+  (``tests/benchmarks/precedence_repeated_actions.py``); its allowed orders go from 2 to 1.
 - Weak matches: a match whose ``E_sim`` per sample exceeds :data:`WEAK_FACTOR` times the
   median over every match of ``V*``'s motions is not that action (a rest piece at the
   background that nobody repeats); it is not used. An event placed by no demonstration keeps
@@ -46,7 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.demonstration import Segment
+from deduction.demonstration import BACKGROUND, Segment
 
 TIE_OVERLAP = 0.5  # share of the shorter match: two matches that much on one place are a tie
 # Measured on robot-success's training sets (per-sample E_sim over the median of all matches):
@@ -232,6 +242,7 @@ def learn_precedence(
                                                              max(old[1], end))
         weak += [(demonstration, e) for e in sorted(set(owner)) if e not in spans]
         placed = _unambiguous(spans, min_samples)
+        placed = [e for e in placed if e not in same_object_reversed(events, spans, placed)]
         centre = {e: 0.5 * (spans[e][0] + spans[e][1]) for e in placed}
         order = tuple(sorted(placed, key=lambda e: (centre[e], e)))
         orders.append(order)
@@ -259,6 +270,19 @@ def pieces_swapped(events: Sequence[Segment], place: dict[int, int], a: int, b: 
     one visit of the object (an upright hold before a pour matches anywhere in it), which says
     nothing about their order."""
     return b == a + 1 and events[a].obj == events[b].obj and place[a] == place[b] + 1
+
+
+def same_object_reversed(events: Sequence[Segment], spans: dict[int, tuple[float, float]],
+                         placed: Sequence[int]) -> set[int]:
+    """The events of ``placed`` that one demonstration put in reversed order with another
+    event of ``V*`` on the same object (not the background, not :func:`pieces_swapped`): a
+    repeated action matched at its twin's place, so that demonstration orders neither
+    (module docstring). ``spans`` are the events' match intervals in that demonstration."""
+    centre = {e: 0.5 * (spans[e][0] + spans[e][1]) for e in placed}
+    place = {e: k for k, e in enumerate(sorted(placed, key=lambda e: (centre[e], e)))}
+    return {e for a in placed for b in placed if a < b
+            and events[a].obj == events[b].obj != BACKGROUND and centre[b] < centre[a]
+            and not pieces_swapped(events, place, a, b) for e in (a, b)}
 
 
 def _unambiguous(spans: dict[int, tuple[float, float]], min_samples: int) -> list[int]:

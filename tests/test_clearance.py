@@ -65,6 +65,36 @@ def test_a_move_through_a_prop_is_lifted_over_it_and_delicate_samples_stay() -> 
     assert abs(step_after - step_before) < 0.05 * lifted.lifts[0]
 
 
+def test_a_move_that_dips_below_the_table_is_lifted_to_its_top() -> None:
+    # a pick-up from the rest pose on the table (z = 0) whose curve dips 6 cm into it before
+    # the first delicate motion, as a cubic into a descending piece does
+    poses = _line(30, 0.0, 0.3, 0.0)
+    poses[:12, 2] = -0.06 * np.sin(np.linspace(0.0, np.pi, 12))
+    poses[12:, 2] = 0.0
+    delicate = [(12, 20)]
+    lifted = clearance.lift_moves(poses, delicate, _POINT, [])
+    assert lifted.lifts[0] >= 0.055
+    assert lifted.poses[:12, 2].min() >= -0.06 * 0.35  # only the unsized ramp may dip
+    sized = clearance.plateau(12, before=False, after=True) >= 0.3
+    assert np.all(lifted.poses[:12][sized, 2] >= -1e-12)
+    np.testing.assert_array_equal(lifted.poses[12:21], poses[12:21])
+    # without the table the move stays as it is
+    free = clearance.lift_moves(poses, delicate, _POINT, [], floor=None)
+    np.testing.assert_array_equal(free.poses, poses)
+
+
+def test_a_move_need_not_rise_above_its_own_ends_over_the_table() -> None:
+    # the whole move 1 cm below the table top, ends included (the wrist's hull beside a
+    # standing vessel): nothing to lift
+    poses = _line(40, 0.0, 1.0, -0.01)
+    lifted = clearance.lift_moves(poses, [(0, 4), (35, 39)], _POINT, [])
+    assert lifted.lifts == (0.0,)
+    # dipping further than its ends is lifted back to their level
+    poses[15:25, 2] = -0.05  # on the plateau of the lift
+    lifted = clearance.lift_moves(poses, [(0, 4), (35, 39)], _POINT, [])
+    assert lifted.lifts[0] == pytest.approx(0.04)
+
+
 def test_nothing_in_the_way_leaves_the_trajectory_as_it_is() -> None:
     poses = _line(40, 0.0, 1.0, 0.2)  # above the prop
     beside = clearance.PropBox("D", (0.45, 0.3, 0.0), (0.55, 0.4, 0.09))  # beside the path

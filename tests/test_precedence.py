@@ -86,6 +86,24 @@ def test_a_tie_says_nothing_about_either_event():
     assert learn_precedence(events, events, apart, M).before == frozenset()
 
 
+def test_a_repeated_action_placed_before_its_twin_says_nothing():
+    # coffee-1's shape: an empty into B, a scoop from D, a second empty into B
+    events = _events("BDB")
+    # two demonstrations match the second empty into B at the first one's place (before D)
+    twin_first = [(0, 1, 2), (0, 1, 2), (2, 1, 0), (2, 1, 0)]
+    precedence = learn_precedence(events, events, _matches(events, twin_first), M)
+    assert precedence.orders[2:] == ((1,), (1,))  # only the scoop from D is placed there
+    assert list(precedence.allowed_orders()) == [(0, 1, 2)]
+    # the same reversals between events on different objects free them
+    different = _events("BDC")
+    free = learn_precedence(different, different, _matches(different, twin_first), M)
+    assert len(list(free.allowed_orders())) > 1
+    # events at the background are not one repeated action: their reversals still count
+    background = _events(["background", "D", "background"])
+    loose = learn_precedence(background, background, _matches(background, twin_first), M)
+    assert (0, 2) not in loose.before
+
+
 def test_a_weak_match_is_left_out():
     events = _events("BCD")
     orders = [(0, 1, 2), (1, 0, 2)]
@@ -165,7 +183,12 @@ def test_pieces_of_one_visit_matched_the_other_way_round_stay_together():
     assert precedence.together == ((1, 2),)
     assert list(precedence.allowed_orders()) == [(0, 1, 2)]
     # B between the pieces in two demonstrations separates them, and frees their order
-    split = swapped + [(2, 0, 1), (2, 0, 1)]
+    split = swapped + [(1, 0, 2), (1, 0, 2)]
     apart = learn_precedence(events, events, _matches(events, split), M)
     assert apart.together == ()
-    assert (2, 0, 1) in set(apart.allowed_orders())
+    assert (1, 0, 2) in set(apart.allowed_orders())
+    # B between them the other way round is a repeated action out of place: it separates nothing
+    reversed_apart = swapped + [(2, 0, 1), (2, 0, 1)]
+    kept = learn_precedence(events, events, _matches(events, reversed_apart), M)
+    assert kept.together == ((1, 2),)
+    assert kept.orders[3:] == ((0,), (0,))

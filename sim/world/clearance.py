@@ -28,6 +28,14 @@ was lost: coffee task 1, tidy people, 7 of 20 new environments of robot-success 
 succeed with the rim passed over, `tests/benchmarks/robot_generated.py coffee-1 --profile
 tidy --environments 20`).
 
+The table is in the way of every move: no tool corner and no wrist point goes below its top
+(or, where a move's fixed end is already lower, as the wrist's hull beside a standing vessel
+is, below that end). The cubic from the rest pose to a first delicate motion that starts by
+going down overshoots: in robustness's zero-field repetition 4 (lab people, 2-cup pouring) the
+generated trajectory's first move took vessel A 6 cm below the table top, A and link5 struck
+the table and the robot ran 25-30 deg behind its commands
+(``tests/benchmarks/robustness_robot_failures.py gradient-0/rep-4``).
+
 A move that starts from the tool's rest pose (the trajectory's first sample) or ends in it
 (its last) is a pick-up or a set-down, and a person lifts a full vessel off the table before
 carrying it (``sim.demonstrators.profiles.LAB_LIFT_STOP``). Lifted, such a move first rises
@@ -67,6 +75,7 @@ from sim.poses import rotate
 if TYPE_CHECKING:  # sim.world.scene imports nothing from here; the hint only
     from sim.world.scene import Scene
 
+TABLE_TOP = 0.0  # m, the table top's height (sim/world/props.py: the plane z = 0)
 CLEARANCE = 0.02  # m, lowest tool point above a prop's top while passing over it (assumption)
 MAX_LIFT = 0.2  # m, largest lift of a move (assumption: keeps the tool in the RV-2A's reach)
 RAMP = 0.25  # fraction of a move's duration over which the lift rises (and, at its end, falls)
@@ -199,13 +208,17 @@ def sideways_share(profile: np.ndarray, before: bool, after: bool) -> np.ndarray
     return share
 
 
+def _grown(box: PropBox, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """The horizontal corners (low, high), shape (2,) each, of ``box`` grown by ``margin`` (m)."""
+    return np.array(box.low[:2]) - margin, np.array(box.high[:2]) + margin
+
+
 def _works_on(corners: np.ndarray, box: PropBox, margin: float, clearance: float) -> bool:
     """Whether the tool, its corners at ``corners`` (shape (P, 3), world), works on the prop
     of ``box``: some corner stands over the box grown by ``margin`` lower than its top plus
     ``clearance``. Corners, not the tool's footprint and lowest point: a spoon scooping in
     one jar reaches with its handle over the cup beside it, high above that cup's rim."""
-    low = np.array(box.low[:2]) - margin
-    high = np.array(box.high[:2]) + margin
+    low, high = _grown(box, margin)
     over = np.all((corners[:, :2] >= low) & (corners[:, :2] <= high), axis=1)
     return bool(np.any(over & (corners[:, 2] < box.high[2] + clearance)))
 
@@ -216,8 +229,7 @@ def _lowest_over_rim(world: np.ndarray, shift: np.ndarray, box: PropBox,
     ``shift``, shape (n, 2)) that stand over the rim of the hollow prop ``box``: within the
     box grown by ``margin`` and outside its opening; ``inf`` where none does."""
     xy = world[..., :2] + shift[:, None, :]
-    low = np.array(box.low[:2]) - margin
-    high = np.array(box.high[:2]) + margin
+    low, high = _grown(box, margin)
     centre = 0.5 * (np.array(box.low[:2]) + np.array(box.high[:2]))
     over = np.all((xy >= low) & (xy <= high), axis=-1)
     over &= np.linalg.norm(xy - centre, axis=-1) > box.opening
@@ -227,8 +239,7 @@ def _lowest_over_rim(world: np.ndarray, shift: np.ndarray, box: PropBox,
 def _overlapping(points_xy_low: np.ndarray, points_xy_high: np.ndarray, box: PropBox,
                  margin: float) -> np.ndarray:
     """Per sample: the tool's horizontal extent overlaps ``box`` grown by ``margin``."""
-    low = np.array(box.low[:2]) - margin
-    high = np.array(box.high[:2]) + margin
+    low, high = _grown(box, margin)
     return np.all((points_xy_high >= low) & (points_xy_low <= high), axis=1)
 
 
@@ -239,6 +250,7 @@ def lift_moves(
     obstacles: Sequence[PropBox],
     clearance: float = CLEARANCE,
     wrist: np.ndarray | None = None,
+    floor: float | None = TABLE_TOP,
 ) -> LiftedMoves:
     """Raise the move motions of ``poses`` over the props in their way.
 
@@ -259,6 +271,9 @@ def lift_moves(
         Points bounding the arm's wrist in the tool frame (:func:`wrist_corners`): passed over
         the props as the tool is, the objects worked on at a move's ends included (the tool
         enters them there, the wrist never does).
+    floor : float or None
+        Height of the table top, metres: every move keeps the tool and the wrist above it (no
+        lower than at the move's own ends); None: no table.
 
     The object worked on at a move's end is not in the tool's way, but the rim of a hollow
     one is (:attr:`PropBox.opening`): every tool corner over its rim (outside the opening,
@@ -303,6 +318,22 @@ def lift_moves(
         # the way (the rest pose itself is clear): the margin applies once it goes sideways
         near_rest = share < 1.0
         needed = 0.0
+
+        def require(lowest: np.ndarray, top: float, where: np.ndarray) -> None:
+            """Raise ``needed`` so that the points of lowest height ``lowest`` (per sample
+            of the move) clear ``top`` (m) where ``where`` holds."""
+            nonlocal needed
+            where = where & sized
+            if where.any():
+                gaps = top - lowest[where]
+                needed = max(needed, float(np.max(gaps / profile[where])))
+
+        if floor is not None:  # the table: no part of the tool or the wrist below its top
+            for lowest, _, _ in parts:
+                # lower than the table at the move's own fixed ends (the wrist's hull beside
+                # a vessel standing on it): no lower than there
+                top = min(floor, float(lowest[ends].min()))
+                require(lowest[samples], top, np.ones(len(samples), dtype=bool))
         # a piece's end works on a prop the tool overlaps within the clearance; the rest
         # pose works on one only if the tool stands in it (a neighbour within 2 cm is not)
         margins = (clearance if before else 0.0, clearance if after else 0.0)
@@ -314,16 +345,11 @@ def lift_moves(
             for lowest, xy_low, xy_high in parts[1:] if worked_on else parts:
                 move_low, move_high = xy_low[samples] + shift, xy_high[samples] + shift
                 over = np.where(near_rest, _overlapping(move_low, move_high, box, 0.0),
-                                _overlapping(move_low, move_high, box, clearance)) & sized
-                if over.any():
-                    gaps = box.high[2] + clearance - lowest[samples][over]
-                    needed = max(needed, float(np.max(gaps / profile[over])))
+                                _overlapping(move_low, move_high, box, clearance))
+                require(lowest[samples], box.high[2] + clearance, over)
             if worked_on and box.opening is not None:  # the tool over its rim, not into it
                 rim = _lowest_over_rim(world[samples], shift, box, clearance)
-                over = np.isfinite(rim) & sized
-                if over.any():
-                    gaps = box.high[2] + clearance - rim[over]
-                    needed = max(needed, float(np.max(gaps / profile[over])))
+                require(rim, box.high[2] + clearance, np.isfinite(rim))
         lift = min(needed, MAX_LIFT)
         lifts.append(lift)
         capped.append(needed > MAX_LIFT)
@@ -493,7 +519,7 @@ def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tupl
         A task scene (with or without the robot and granules: only the props' and the held
         tool's collision geoms are read).
     poses, delicate, clearance
-        As for :func:`lift_moves`.
+        As for :func:`lift_moves` (the table top at :data:`TABLE_TOP`).
     """
     obstacles = scene_obstacles(scene.model,
                                 {name: scene.object_body(name) for name in scene.objects},
