@@ -10,8 +10,8 @@ import numpy as np
 from scipy import stats
 
 from experiments.outcome import Outcome, Table
+from sim.envs.evaluate import CONFIDENCE, wilson_interval
 
-CONFIDENCE = 0.95
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0  # the intervals are part of the table: the same for the same results
 
@@ -20,8 +20,7 @@ def wilson(successes: int, trials: int) -> tuple[float | None, float | None]:
     """Wilson 95 % interval of a rate (None, None without trials)."""
     if trials == 0:
         return None, None
-    interval = stats.binomtest(successes, trials).proportion_ci(CONFIDENCE, method="wilson")
-    return float(interval.low), float(interval.high)
+    return wilson_interval(successes, trials)
 
 
 def bootstrap_mean(values: Sequence[float]) -> tuple[float | None, float | None, float | None]:

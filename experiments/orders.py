@@ -15,19 +15,14 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from scipy.stats import binomtest
 
 from deduction import Deduction, Segment
-
-CONFIDENCE = 0.95  # Wilson score interval of every success rate
-
+from sim.envs.evaluate import wilson_interval
 
 def wilson(successes: int, trials: int) -> tuple[float, float]:
-    """The Wilson score interval (95 %) of ``successes`` of ``trials``; (nan, nan) for none."""
-    if trials == 0:
-        return float("nan"), float("nan")
-    interval = binomtest(int(successes), int(trials)).proportion_ci(CONFIDENCE, "wilson")
-    return float(interval.low), float(interval.high)
+    """The Wilson score interval (95 %) of ``successes`` of ``trials``; (nan, nan) for none
+    (``sim.envs.evaluate.wilson_interval``)."""
+    return wilson_interval(successes, trials)
 
 
 def rate_cell(successes: int, trials: int) -> str:

@@ -292,6 +292,8 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
             "duration_ratio_max": max((r["duration_s"] / r["person"]["duration_s"]
                                        for r in runs if "person" in r and "duration_s" in r
                                        and r["person"].get("duration_s")), default=None),
+            "time_scale_max": max((r["execution"]["time_scale"] for r in runs
+                                   if "time_scale" in r.get("execution", {})), default=None),
             "spec_moves_successes": sum(literal) if literal else None,
             "human_trajectory_successes": sum(controls) if controls else None,
             "human_trajectory": rate_cell(sum(controls), len(controls)) if controls else "n/a",
@@ -313,7 +315,9 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
              "largest_step_m: the generated trajectory's largest one-sample tool step (the "
              "largest over the environments), person_largest_step_m the person's; "
              "duration_ratio_max: the largest execution time of the generated trajectory over "
-             "the person's own (both timed by TOPP-RA, sim.robot.retiming). "
+             "the person's own (both timed by TOPP-RA, sim.robot.retiming); time_scale_max: the "
+             "largest execution time of the generated trajectory over its own length at the "
+             "recording's rate (what the timing adds, apart from what V* did). "
              "spec_moves_successes: eq. 3.3's joins, unlifted. human_trajectory_successes: the "
              "robot executing the person's own "
              "trajectory in the same environments (control). Rates in parentheses: Wilson 95 % "
@@ -333,7 +337,7 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
             "largest share one vessel got). *_verified: runs whose order the "
             "physics confirms (the first granule's arrival in each target, coffee's "
             "spoonfuls' arrivals in B, jam's dip before the spread). path_m / time_s: mean "
-            "tool path length and execution time (after the slow-down to the joint speeds) "
+            "tool path length and execution time (timed by TOPP-RA under the joint limits) "
             "of V*'s and of the planned order.")
         notes.append("\n| setting | trajectory | runs | mean amounts |\n|---|---|---|---|")
         notes.append("\n".join(amount_rows))

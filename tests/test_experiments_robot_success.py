@@ -62,8 +62,9 @@ def _pour(success, order, observed, received, path=1.0, seconds=10.0):
 def test_reduce_reports_every_order_with_wilson_intervals_and_amounts():
     config = RobotConfig(environments=4, settings=("pour-2-arbitrary", "coffee-1"))
     person = {"task": "pouring", "success": True, "reason": "",
-              "received": {"B": 60, "C": 80, "D": 0, "E": 0}, "spilled": 0}
-    vstar = _pour(True, [0, 1], ["B", "C"], {"B": 30, "C": 110, "D": 0, "E": 0})
+              "received": {"B": 60, "C": 80, "D": 0, "E": 0}, "spilled": 0, "duration_s": 8.0}
+    vstar = {**_pour(True, [0, 1], ["B", "C"], {"B": 30, "C": 110, "D": 0, "E": 0}),
+             "execution": {"time_scale": 1.5}}
     other = _pour(False, [1, 0], ["C", "B"], {"B": 140, "C": 2, "D": 0, "E": 0}, 1.2, 12.0)
     planned = _pour(True, [1, 0], ["C", "B"], {"B": 70, "C": 70, "D": 0, "E": 0}, 0.8, 9.0)
     emptied = {**_pour(False, [1, 0], ["C"], {"B": 0, "C": 150, "D": 0, "E": 0}),
@@ -98,6 +99,9 @@ def test_reduce_reports_every_order_with_wilson_intervals_and_amounts():
     assert table.column("time_s_vstar")[0] == pytest.approx(10.0)
     assert table.column("success_ci_low")[0] == pytest.approx(0.5101, abs=1e-3)
     assert table.column("human_trajectory") == ["4/4 (0.51-1.00)", "n/a"]
+    # V*'s 10 s against the person's 8 s; the timing stretched V*'s own length by 1.5
+    assert table.column("duration_ratio_max") == [pytest.approx(1.25), None]
+    assert table.column("time_scale_max") == [pytest.approx(1.5), None]
     notes = reduce(config, results).notes
     # amounts beside the person's: V* gave B half of the person's 60
     assert "| pour-2-arbitrary | V* | 4 | in_B 30, in_C 110" in notes

@@ -102,9 +102,12 @@ class Report:
 
 
 def wilson_interval(successes: int, episodes: int) -> tuple[float, float]:
-    """Wilson score interval of a success rate at :data:`CONFIDENCE` (scipy)."""
-    interval = binomtest(successes, episodes).proportion_ci(confidence_level=CONFIDENCE,
-                                                            method="wilson")
+    """Wilson score interval of a success rate at :data:`CONFIDENCE` (scipy); (nan, nan)
+    without episodes. The one home of the interval: the experiments' tables use it too."""
+    if episodes == 0:
+        return float("nan"), float("nan")
+    interval = binomtest(int(successes), int(episodes)).proportion_ci(
+        confidence_level=CONFIDENCE, method="wilson")
     return float(interval.low), float(interval.high)
 
 
