@@ -148,7 +148,8 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
     joins = params.get("joins", "own")
     runs = []
     humans = setting_demos(setting, params["environments"], params["environment_seed"], **people)
-    for human in with_progress(humans, desc=setting, enabled=len(humans) >= 3):
+    for environment, human in enumerate(with_progress(humans, desc=setting,
+                                                        enabled=len(humans) >= 3)):
         targets = intended_targets(task, human)
         record = run_order(task, result, human, targets, None, motions, rng, joins=joins)
         record["human_order"] = list(expected_derived_order(human.labels, background))
@@ -177,8 +178,12 @@ def execute_setting(params: dict[str, Any], rng: np.random.Generator) -> dict[st
             record["spec_moves_success"] = bool(literal["success"])
             record["spec_moves_reason"] = literal["reason"]
         if params["baseline"]:
+            # the person's run draws its granules' start jitter from a stream of its own, so
+            # a change to the generated runs (which share ``rng``) never moves the control
+            own = np.random.default_rng(derived_seed(params["environment_seed"],
+                                                     "the person's own on the robot", environment))
             control = execute_generated(task, dict(human.objects), np.array(human.poses),
-                                        human.rate, targets, rng, profile=profile)
+                                        human.rate, targets, own, profile=profile)
             control["observed_order"] = arrival_order(task, control, targets)
             control["duration_s"] = float(control.get("execution", {}).get(
                 "duration_s", (len(human.poses) - 1) / human.rate))

@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from experiments.robot_success import TARGET_RATE, RobotConfig, make_tasks, reduce
@@ -142,3 +143,43 @@ def test_execute_setting_draws_the_people_of_its_profile(monkeypatch):
         with pytest.raises(Drawn):
             robot_success.execute_setting(task.params, None)
         assert drawn[-1] == profile
+
+
+def test_the_persons_own_run_draws_from_a_stream_the_generated_runs_do_not_touch(monkeypatch):
+    from types import SimpleNamespace
+
+    from experiments import catalog, robot_success
+
+    human = SimpleNamespace(objects={"B": (0.4, 0.0, 0.0, 0.0)}, poses=np.zeros((3, 7)),
+                            rate=30.0, labels=("B",))
+    result = SimpleNamespace(validating_index=0, events=(), precedence=SimpleNamespace(
+        relations=(), together=(), allowed_orders=lambda: iter([()]), __str__=lambda: ""))
+    monkeypatch.setattr(robot_success, "setting_demos", lambda *a, **k: [human, human])
+    monkeypatch.setattr(robot_success, "timed_deduce", lambda demos: (result, 0.0))
+    monkeypatch.setattr(robot_success, "derived_order", lambda *a: ("B",))
+    monkeypatch.setattr(robot_success, "expected_derived_order", lambda *a: ("B",))
+    monkeypatch.setattr(robot_success, "intended_targets", lambda *a: ["B"])
+    monkeypatch.setattr(robot_success, "arrival_order", lambda *a: ["B"])
+    draws = {}
+
+    def generated(task, result, human, targets, order, motions, rng, **named):
+        rng.random(draws["generated"])  # a generated run using the shared stream
+        return {"success": True, "reason": ""}
+
+    def person(task, objects, poses, rate, targets, rng, **named):
+        draws.setdefault("person", []).append(float(rng.random()))
+        return {"success": True, "reason": "", "execution": {}}
+
+    monkeypatch.setattr(robot_success, "_run_order", generated)
+    monkeypatch.setattr(robot_success, "execute_generated", person)
+    experiment = catalog.get("robot-success")
+    params = {**experiment.make_tasks(experiment.quick)[0].params, "orders": False,
+              "other_joins": None, "spec_moves": False, "baseline": True}
+    seen = []
+    for count in (1, 7):
+        draws.clear()
+        draws["generated"] = count
+        robot_success.execute_setting(params, np.random.default_rng(0))
+        seen.append(draws["person"])
+    assert seen[0] == seen[1]  # the generated runs' draws never move the person's
+    assert seen[0][0] != seen[0][1]  # and each environment has a stream of its own
