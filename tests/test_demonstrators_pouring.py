@@ -276,3 +276,34 @@ def test_vessel_a_never_goes_through_the_table():
             for demo in pouring(targets, "arbitrary", 40, np.random.default_rng(cups),
                                 profile=through)]
     assert min(lows) < -0.01  # the rule is what keeps A above the table
+
+
+def _shakes(tilt: np.ndarray, threshold: float) -> int:
+    """How often ``tilt`` (rad) rises again by ``threshold`` after falling by it."""
+    count, peak, trough, falling = 0, tilt[0], tilt[0], False
+    for value in tilt[1:]:
+        if not falling:
+            peak = max(peak, value)
+            if peak - value > threshold:
+                falling, trough = True, value
+        else:
+            trough = min(trough, value)
+            if value - trough > threshold:
+                count, falling, peak = count + 1, False, value
+    return count
+
+
+def test_only_the_pour_that_empties_a_ends_in_shakes():
+    import dataclasses
+
+    from sim.demonstrators.profiles import Spread, fixed
+
+    shaky = dataclasses.replace(TIDY, name="shaky", shake=1.0, shakes=fixed(3),
+                                shake_angle=Spread(np.radians(4.0), np.radians(5.0)),
+                                shake_time=fixed(0.2))
+    for demo in pouring(("B", "C", "D"), "same", 4, np.random.default_rng(3), profile=shaky):
+        tilt = tilt_angle(np.asarray(demo.poses)[:, 3:])
+        pours = [run for run in label_runs(demo.labels) if run.action == "pour"]
+        counts = [_shakes(tilt[run.start:run.end + 1], np.radians(1.5)) for run in pours]
+        assert counts[:-1] == [0] * (len(pours) - 1)  # partial pours: no shake
+        assert counts[-1] >= 2  # the last, emptying A: the person's shakes

@@ -300,9 +300,12 @@ def _carry(script: MotionScript, goal: np.ndarray, rng: np.random.Generator, pro
 
 def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
           flowing: float, rng: np.random.Generator, hesitant: bool, profile: Profile = TIDY,
-          habit: Habit = Habit(), wrong: str | None = None) -> None:
+          habit: Habit = Habit(), wrong: str | None = None, emptying: bool = True) -> None:
     """Carry A over ``name`` from where the script is, and pour (labelled "pour:<name>")
     tipping it to ``tilt`` (rad); what is left in A begins to run at ``flowing`` (rad).
+    Only the pour that empties A (``emptying``) may end in small shakes: a person sharing A
+    among cups stops each partial pour when the cup has its share, and shakes the last grains
+    out of A when it is to be empty.
 
     ``habit`` is how this person pours (:class:`Habit`); ``wrong`` names a
     vessel the carry first starts toward, stops and turns away from (not a pour).
@@ -335,7 +338,7 @@ def _pour(script: MotionScript, env: PouringEnvironment, name: str, tilt: float,
         held_lip = lip + rng.normal(0.0, 0.0015, 3)
         held = _lip_at(_emptying(held_lip, yaw, tilt, profile), yaw, tilt)
         script.reach(held, uniform(rng, profile.hold), paced=False)
-        if chance(rng, profile.shake):  # small shakes to let the last grains out
+        if chance(rng, profile.shake) and emptying:  # shakes to let the last grains out
             for _ in range(integer(rng, profile.shakes)):
                 half = 0.5 * uniform(rng, profile.shake_time)
                 shaken = tilt - uniform(rng, profile.shake_angle)
@@ -407,7 +410,7 @@ def pouring_demonstration(env: PouringEnvironment, order: Sequence[str],
     for index, name in enumerate(sequence):
         tilt = pour_tilt(index, len(sequence), rng, profile)
         _pour(script, env, name, tilt, flowing, rng, hesitant, profile, habit,
-              wrong.get(index))
+              wrong.get(index), emptying=index == len(sequence) - 1)
         flowing = tilt
     place = rest.copy()
     place[:2] += rng.uniform(-_PUT_BACK, _PUT_BACK, 2) / np.sqrt(2.0)

@@ -152,7 +152,9 @@ LAB_SHARE_JITTER = float(np.radians(1.0))  # rad, jitter of the partial pours' t
 # 2 degrees in d048a49 left a vessel with fewer than 5 % of A: people watch the stream)
 LAB_HOLD = Spread(0.15, 0.45)  # s, the slow end of the tipping (tidy 0.25-0.45; v3 0.2-0.6:
 # Table 4.6's times had room, v4's higher carries take longer)
-LAB_SHAKE = 0.15  # probability that a pour ends in small shakes (people shake the last grains)
+LAB_SHAKE = 0.15  # probability that the pour emptying A ends in small shakes (people shake the
+# last grains out; a partial pour shaken let out more than its share: tests/benchmarks/
+# pour_share_spread.py)
 LAB_SHAKE_ANGLE = _deg(2.0, 5.0)  # rad, how far each shake turns A back
 LAB_SHAKES = Spread(1, 3)  # shakes, inclusive integers
 LAB_SHAKE_TIME = Spread(0.12, 0.2)  # s per shake (back and forth): ~3-4 Hz wrist shakes
