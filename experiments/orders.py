@@ -19,17 +19,12 @@ import numpy as np
 from deduction import Deduction, Segment
 from sim.envs.evaluate import wilson_interval
 
-def wilson(successes: int, trials: int) -> tuple[float, float]:
-    """The Wilson score interval (95 %) of ``successes`` of ``trials``; (nan, nan) for none
-    (``sim.envs.evaluate.wilson_interval``)."""
-    return wilson_interval(successes, trials)
-
 
 def rate_cell(successes: int, trials: int) -> str:
     """``"9/10 (0.60-0.98)"``: a success count with its Wilson interval; "n/a" for none."""
     if trials == 0:
         return "n/a"
-    low, high = wilson(successes, trials)
+    low, high = wilson_interval(successes, trials)
     return f"{successes}/{trials} ({low:.2f}-{high:.2f})"
 
 

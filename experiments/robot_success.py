@@ -46,12 +46,12 @@ from experiments.orders import (
     random_other_order,
     rate_cell,
     relative_amounts,
-    wilson,
 )
 from experiments.outcome import Outcome, Table
 from experiments.protocol import timed_deduce
 from experiments.registry import UNCHECKED, Experiment, register
 from experiments.tasks import Task, derived_seed
+from sim.envs.evaluate import wilson_interval
 
 NAME = "robot-success"
 TARGET_RATE = 0.9  # the target: at least 90 % in every setting
@@ -246,7 +246,7 @@ def reduce(config: RobotConfig, results: Mapping[str, Any]) -> Outcome:
         runs = outcome["runs"]
         successes = sum(bool(r["success"]) for r in runs)
         rate = successes / len(runs) if runs else 0.0
-        low, high = wilson(successes, len(runs))
+        low, high = wilson_interval(successes, len(runs))
         reasons = [r["reason"] for r in runs if not r["success"]]
         controls = [r["human_trajectory_success"] for r in runs if "human_trajectory_success" in r]
         literal = [r["spec_moves_success"] for r in runs if "spec_moves_success" in r]

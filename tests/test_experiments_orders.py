@@ -13,19 +13,14 @@ from experiments.orders import (
     random_other_order,
     rate_cell,
     relative_amounts,
-    wilson,
 )
+from sim.envs.evaluate import wilson_interval
 
 
-def test_wilson_interval_matches_the_formula():
-    k, n, z = 7, 10, 1.959963984540054
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z / (1 + z * z / n) * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    assert wilson(k, n) == pytest.approx((centre - half, centre + half), abs=1e-9)
-    low, high = wilson(10, 10)
-    assert high == 1.0 and 0.69 < low < 0.73
-    assert np.isnan(wilson(0, 0)[0])
+def test_rate_cell_shows_the_count_with_its_wilson_interval():
+    low, high = wilson_interval(7, 10)
+    assert rate_cell(7, 10) == f"7/10 ({low:.2f}-{high:.2f})"
+    low, _ = wilson_interval(10, 10)
     assert rate_cell(10, 10) == f"10/10 ({low:.2f}-1.00)"
     assert rate_cell(0, 0) == "n/a"
 

@@ -318,22 +318,12 @@ def lift_moves(
         # the way (the rest pose itself is clear): the margin applies once it goes sideways
         near_rest = share < 1.0
         needed = 0.0
-
-        def require(lowest: np.ndarray, top: float, where: np.ndarray) -> None:
-            """Raise ``needed`` so that the points of lowest height ``lowest`` (per sample
-            of the move) clear ``top`` (m) where ``where`` holds."""
-            nonlocal needed
-            where = where & sized
-            if where.any():
-                gaps = top - lowest[where]
-                needed = max(needed, float(np.max(gaps / profile[where])))
-
         if floor is not None:  # the table: no part of the tool or the wrist below its top
             for lowest, _, _ in parts:
                 # lower than the table at the move's own fixed ends (the wrist's hull beside
                 # a vessel standing on it): no lower than there
                 top = min(floor, float(lowest[ends].min()))
-                require(lowest[samples], top, np.ones(len(samples), dtype=bool))
+                needed = max(needed, _lift_needed(lowest[samples], top, sized, profile))
         # a piece's end works on a prop the tool overlaps within the clearance; the rest
         # pose works on one only if the tool stands in it (a neighbour within 2 cm is not)
         margins = (clearance if before else 0.0, clearance if after else 0.0)
@@ -346,10 +336,12 @@ def lift_moves(
                 move_low, move_high = xy_low[samples] + shift, xy_high[samples] + shift
                 over = np.where(near_rest, _overlapping(move_low, move_high, box, 0.0),
                                 _overlapping(move_low, move_high, box, clearance))
-                require(lowest[samples], box.high[2] + clearance, over)
+                needed = max(needed, _lift_needed(lowest[samples], box.high[2] + clearance,
+                                                  over & sized, profile))
             if worked_on and box.opening is not None:  # the tool over its rim, not into it
                 rim = _lowest_over_rim(world[samples], shift, box, clearance)
-                require(rim, box.high[2] + clearance, np.isfinite(rim))
+                needed = max(needed, _lift_needed(rim, box.high[2] + clearance,
+                                                  np.isfinite(rim) & sized, profile))
         lift = min(needed, MAX_LIFT)
         lifts.append(lift)
         capped.append(needed > MAX_LIFT)
@@ -357,6 +349,16 @@ def lift_moves(
             out[samples, :2] = sideways
         out[samples, 2] += lift * profile
     return LiftedMoves(out, tuple(moves), tuple(lifts), tuple(capped))
+
+
+def _lift_needed(lowest: np.ndarray, top: float, where: np.ndarray,
+                 profile: np.ndarray) -> float:
+    """The smallest lift (m) whose plateau ``profile`` (per sample of a move, shape (n,))
+    brings points of lowest height ``lowest`` (m, shape (n,)) up to ``top`` (m) at the
+    samples where ``where`` holds; 0 where none does or all are clear."""
+    if not where.any():
+        return 0.0
+    return max(0.0, float(np.max((top - lowest[where]) / profile[where])))
 
 
 def _extent(world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

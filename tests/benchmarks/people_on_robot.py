@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from experiments.orders import wilson
+from sim.envs.evaluate import wilson_interval
 
 SETTINGS = ("pour-2-same", "pour-2-arbitrary", "pour-3-same", "pour-3-arbitrary",
             "pour-4-same", "pour-4-arbitrary", "coffee-1", "coffee-2", "jam")
@@ -63,7 +63,7 @@ def summary(path: Path) -> None:
     for profile in sorted({r["profile"] for r in rows}):
         mine = [r for r in rows if r["profile"] == profile]
         done = sum(r["success"] for r in mine)
-        low, high = wilson(done, len(mine))
+        low, high = wilson_interval(done, len(mine))
         print(f"{profile}: {done}/{len(mine)} = {done / len(mine):.0%} "
               f"(Wilson 95 % {low:.0%}-{high:.0%})")
         for setting in SETTINGS:

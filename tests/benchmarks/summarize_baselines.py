@@ -25,7 +25,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from experiments.orders import wilson
+from sim.envs.evaluate import wilson_interval
 
 ROOT = Path(__file__).resolve().parents[2]
 CAPABILITIES: dict[str, Callable[[str], bool]] = {
@@ -73,7 +73,7 @@ def robot_cell(rows: list[dict[str, str]], prefix: str) -> str:
     if not counted:
         return "n/a"
     successes, trials = sum(a for a, _ in counted), sum(b for _, b in counted)
-    low, high = wilson(successes, trials)
+    low, high = wilson_interval(successes, trials)
     return f"{successes}/{trials} ({100 * low:.0f}-{100 * high:.0f} %)"
 
 
