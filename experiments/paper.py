@@ -50,7 +50,7 @@ def setting_name(cups: int, order: str) -> str:
 
 #: The commit that fixed the ``lab`` people's constants (``sim/demonstrators/profiles.py``),
 #: calibrated on the two targets below before any prediction was run (issue 10).
-LAB_CONSTANTS_COMMIT = "015cf41"  # lab v4 (1877a1e + the pick-up a stop; v3: a1f0518, v2: 1d41d2d)
+LAB_CONSTANTS_COMMIT = "544342f"  # lab v4: 015cf41 + shakes only when emptying A (v3: a1f0518)
 
 #: The only numbers the ``lab`` people were tuned to: everything else is a prediction.
 CALIBRATION_TARGETS: dict[str, str] = {
