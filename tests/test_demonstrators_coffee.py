@@ -149,3 +149,41 @@ def test_determinism_and_bad_requests():
         coffee(3, 1, np.random.default_rng(0))
     with pytest.raises(ValueError, match="explicit"):
         coffee(1, 1)
+
+
+
+def _gap_to_first_jar(demo) -> float:
+    """Least distance (m) between the spoon's geoms and the first scooped jar's, over the
+    samples before that scoop and three poses between each two (linear, slerp)."""
+    import mujoco
+
+    from sim.robot.grasps import flange_pose_from_tool
+    from sim.robot.resampling import resample_poses
+    from sim.task.replay import fixed_props
+    from sim.world import scene as scenes
+
+    first = next(run for run in label_runs(demo.labels) if run.action == "scoop")
+    scene = scenes.build_scene("coffee", dict(demo.objects), fixed=fixed_props("coffee"),
+                               robot=False)
+    model, data = scene.model, mujoco.MjData(scene.model)
+    spoon = [g for g in range(model.ngeom) if model.geom(g).name.startswith("tool/")]
+    jar = [g for g in range(model.ngeom) if model.geom(g).name.startswith(f"{first.target}/")]
+    _, path = resample_poses(demo.poses[:first.start + 1], demo.rate, 4 * demo.rate)
+    gap = np.inf
+    for flange in flange_pose_from_tool(path, scene.tool):
+        scenes.set_mocap_flange(scene, data, flange)
+        mujoco.mj_kinematics(model, data)
+        gap = min(gap, *(mujoco.mj_geomDistance(model, data, a, b, 0.02, None)
+                         for a in spoon for b in jar))
+    return gap
+
+
+@pytest.mark.parametrize("profile", ["tidy", "lab"])
+def test_the_spoon_comes_over_the_first_jars_rim_not_through_it(profile):
+    """Before the first scoop the spoon stays 2 mm clear of the first jar, between the
+    samples too: lifted lower, the lab people's bowl rose across the rim (these 10 people:
+    -1.3 mm; 3 of robot-success's 20 coffee-2 environments, where the RV-2A replaying them
+    struck jar C)."""
+    gaps = [_gap_to_first_jar(demo)
+            for demo in coffee(2, 10, np.random.default_rng(2), profile=profile)]
+    assert min(gaps) > 0.002

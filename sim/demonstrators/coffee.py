@@ -62,6 +62,7 @@ _PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at 
 # the bowl over the cup (the spoon would otherwise knock it over).
 _CUP_IN_THE_WAY = VESSEL.outer_radius + SPOON.bowl_radius + 0.02  # m, path to cup axis
 _OVER_CUP = VESSEL.height + 0.05  # m, bowl-centre height carried over the cup
+_OVER_JAR = JAR.height + _ABOVE_RIM[1]  # m, bowl-centre height before the first reach to a jar
 
 
 @dataclass(frozen=True)
@@ -184,7 +185,10 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
     script.pause(rng.uniform(*_STILL))
     cup = np.array(env.objects["B"][:3])
     first_jar = np.array(env.jars[scoops[0]][:2])
-    lift = rng.uniform(*_LIFT_HEIGHT)
+    # the bowl comes up over the first jar's rim before it heads for it: lifted lower, the
+    # reach rose across the rim and the bowl's edge passed through it (lab people, coffee
+    # task 2, 3 of 20 robot-success environments; the RV-2A replaying them struck jar C)
+    lift = max(rng.uniform(*_LIFT_HEIGHT), _OVER_JAR)
     cup_in_the_way = segment_distance(cup[:2], np.array([x, y]), first_jar) < _CUP_IN_THE_WAY
     if cup_in_the_way:
         lift = max(lift, _OVER_CUP)
