@@ -152,9 +152,10 @@ def test_determinism_and_bad_requests():
 
 
 
-def _gap_to_first_jar(demo) -> float:
-    """Least distance (m) between the spoon's geoms and the first scooped jar's, over the
-    samples before that scoop and three poses between each two (linear, slerp)."""
+
+def _gaps_outside_actions(demo) -> dict[str, float]:
+    """Least distance (m) between the spoon's geoms and each jar's and cup B's, over the
+    samples outside every labelled action and three poses between each two (linear, slerp)."""
     import mujoco
 
     from sim.robot.grasps import flange_pose_from_tool
@@ -162,28 +163,35 @@ def _gap_to_first_jar(demo) -> float:
     from sim.task.replay import fixed_props
     from sim.world import scene as scenes
 
-    first = next(run for run in label_runs(demo.labels) if run.action == "scoop")
     scene = scenes.build_scene("coffee", dict(demo.objects), fixed=fixed_props("coffee"),
                                robot=False)
     model, data = scene.model, mujoco.MjData(scene.model)
     spoon = [g for g in range(model.ngeom) if model.geom(g).name.startswith("tool/")]
-    jar = [g for g in range(model.ngeom) if model.geom(g).name.startswith(f"{first.target}/")]
-    _, path = resample_poses(demo.poses[:first.start + 1], demo.rate, 4 * demo.rate)
-    gap = np.inf
-    for flange in flange_pose_from_tool(path, scene.tool):
-        scenes.set_mocap_flange(scene, data, flange)
-        mujoco.mj_kinematics(model, data)
-        gap = min(gap, *(mujoco.mj_geomDistance(model, data, a, b, 0.02, None)
-                         for a in spoon for b in jar))
-    return gap
+    props = {name: [g for g in range(model.ngeom) if model.geom(g).name.startswith(f"{name}/")]
+             for name in ("B", *COFFEE_JAR_PLACES)}
+    gaps = dict.fromkeys(props, np.inf)
+    free = np.flatnonzero(demo.labels == "")
+    moves = np.split(free, np.flatnonzero(np.diff(free) > 1) + 1)  # runs of free samples
+    for move in moves:
+        if len(move) < 2:
+            continue
+        _, path = resample_poses(demo.poses[move], demo.rate, 4 * demo.rate)
+        for flange in flange_pose_from_tool(path, scene.tool):
+            scenes.set_mocap_flange(scene, data, flange)
+            mujoco.mj_kinematics(model, data)
+            for name, geoms in props.items():
+                gaps[name] = min(gaps[name], *(mujoco.mj_geomDistance(model, data, a, b, 0.02,
+                                                                      None)
+                                               for a in spoon for b in geoms))
+    return gaps
 
 
 @pytest.mark.parametrize("profile", ["tidy", "lab"])
-def test_the_spoon_comes_over_the_first_jars_rim_not_through_it(profile):
-    """Before the first scoop the spoon stays 2 mm clear of the first jar, between the
-    samples too: lifted lower, the lab people's bowl rose across the rim (these 10 people:
-    -1.3 mm; 3 of robot-success's 20 coffee-2 environments, where the RV-2A replaying them
-    struck jar C)."""
-    gaps = [_gap_to_first_jar(demo)
-            for demo in coffee(2, 10, np.random.default_rng(2), profile=profile)]
-    assert min(gaps) > 0.002
+def test_between_its_actions_the_spoon_passes_every_jar_and_cup_clear(profile):
+    """Outside the scoops, emptyings and the stir the spoon stays 2 mm clear of the jars and
+    of cup B, between the samples too. Lifted to 70-100 mm after the pick-up and before the
+    put-down, the lab people's bowl rose across the first jar's rim and sank across B's
+    (these 10 people: -1.3 mm; in robot-success the RV-2A replaying them struck jar C)."""
+    for index, demo in enumerate(coffee(2, 10, np.random.default_rng(2), profile=profile)):
+        gaps = _gaps_outside_actions(demo)
+        assert min(gaps.values()) > 0.002, (index, gaps)

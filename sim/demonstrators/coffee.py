@@ -40,7 +40,12 @@ HANDLE_YAW = float(np.radians(-135.0))  # rad, spoon yaw: handle towards world -
 _YAW_JITTER = float(np.radians(4.0))  # rad, spread of the handle's yaw
 _YAW_BOUND = float(np.radians(8.0))  # rad, largest deviation (the layout is reach-checked to it)
 _REST_PITCH = float(np.radians(-20.0))  # rad: resting bowl down on the table, handle propped
-_LIFT_HEIGHT = (0.07, 0.10)  # m, bowl height after the pick-up
+# Bowl-centre heights of the spoon's first lift and of its last hover before the put-down: over
+# a jar's rim (the first reach heads for one) and over cup B's (the last leaves B). Lifted to
+# 70-100 mm instead, the bowl rose across jar C's rim and sank across B's: the RV-2A replaying
+# lab people struck C in 2 of robot-success's 20 coffee-2 environments.
+_LIFT_HEIGHT = (JAR.height + 0.03, JAR.height + 0.05)  # m
+_PUT_BACK_HEIGHT = (VESSEL.height + 0.03, VESSEL.height + 0.05)  # m
 _ENTRY_PITCH = float(np.radians(-48.0))  # rad, handle raised while the bowl enters a jar
 _DRAG = (0.008, 0.013)  # m, bowl dragged away from the handle along the jar's bottom
 _DRAG_PITCH = (float(np.radians(-42.0)), float(np.radians(-38.0)))  # rad, end of the drag
@@ -62,7 +67,6 @@ _PUT_BACK = 0.01  # m, how far from the pick-up place the spoon is put down, at 
 # the bowl over the cup (the spoon would otherwise knock it over).
 _CUP_IN_THE_WAY = VESSEL.outer_radius + SPOON.bowl_radius + 0.02  # m, path to cup axis
 _OVER_CUP = VESSEL.height + 0.05  # m, bowl-centre height carried over the cup
-_OVER_JAR = JAR.height + _ABOVE_RIM[1]  # m, bowl-centre height before the first reach to a jar
 
 
 @dataclass(frozen=True)
@@ -185,10 +189,7 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
     script.pause(rng.uniform(*_STILL))
     cup = np.array(env.objects["B"][:3])
     first_jar = np.array(env.jars[scoops[0]][:2])
-    # the bowl comes up over the first jar's rim before it heads for it: lifted lower, the
-    # reach rose across the rim and the bowl's edge passed through it (lab people, coffee
-    # task 2, 3 of 20 robot-success environments; the RV-2A replaying them struck jar C)
-    lift = max(rng.uniform(*_LIFT_HEIGHT), _OVER_JAR)
+    lift = rng.uniform(*_LIFT_HEIGHT)
     cup_in_the_way = segment_distance(cup[:2], np.array([x, y]), first_jar) < _CUP_IN_THE_WAY
     if cup_in_the_way:
         lift = max(lift, _OVER_CUP)
@@ -201,7 +202,7 @@ def coffee_demonstration(env: CoffeeEnvironment, scoops: tuple[str, ...],
         _scoop(script, jar, env.jars[jar], rng, profile, handle)
         _empty_into_cup(script, cup, rng, profile, handle)
     _stir(script, cup, rng, profile, handle)
-    script.put_back(rest, _PUT_BACK, _LIFT_HEIGHT,
+    script.put_back(rest, _PUT_BACK, _PUT_BACK_HEIGHT,
                     lambda above: _reach(script, above, profile, via=True), _OUT_TIME)
     script.pause(rng.uniform(*_STILL))
     poses, labels = record(script, rng, profile=profile)
