@@ -1,13 +1,17 @@
 """The coffee-making demonstrator: actions, scoops below the rim, stirring inside B, reach."""
 
+import mujoco
 import numpy as np
 import pytest
 
 from sim.demonstrators.coffee import HANDLE_YAW, TASK_SCOOPS, coffee, sample_coffee_environment
 from sim.demonstrators.labels import actions, label_runs
 from sim.poses import tool_axis
-from sim.robot.grasps import SPOON_TOOL
+from sim.robot.grasps import SPOON_TOOL, flange_pose_from_tool
 from sim.robot.kinematics import reachable
+from sim.robot.resampling import resample_poses
+from sim.task.replay import fixed_props
+from sim.world import scene as scenes
 from sim.world.layout import COFFEE_AREA, COFFEE_JAR_PLACES
 from sim.world.props import JAR, SPOON, VESSEL
 
@@ -151,18 +155,9 @@ def test_determinism_and_bad_requests():
         coffee(1, 1)
 
 
-
-
 def _gaps_outside_actions(demo) -> dict[str, float]:
     """Least distance (m) between the spoon's geoms and each jar's and cup B's, over the
     samples outside every labelled action and three poses between each two (linear, slerp)."""
-    import mujoco
-
-    from sim.robot.grasps import flange_pose_from_tool
-    from sim.robot.resampling import resample_poses
-    from sim.task.replay import fixed_props
-    from sim.world import scene as scenes
-
     scene = scenes.build_scene("coffee", dict(demo.objects), fixed=fixed_props("coffee"),
                                robot=False)
     model, data = scene.model, mujoco.MjData(scene.model)

@@ -27,8 +27,8 @@ from sim.demonstrators.tracker import artefacts
 # Files written by the tidy demonstrators (tests/data/tidy/), regenerated on numpy 2.4 / scipy
 # 1.17 with tracker v4 (static errors of where a sensor is, objects measured) and the tidy
 # people emptying A as the lab's do (issue 26); coffee-2 again with the spoon lifted over the
-# first jar's rim. They are compared at a tolerance, since the
-# last digits of float data move with library versions.
+# jars' and the cup's rims. They are compared at a tolerance, since the last digits of float
+# data move with library versions.
 TIDY_FILES = {
     "pouring-2-same": ("pouring", "--cups", "2", "--order", "same", "--count", "3", "--seed", "0"),
     "pouring-4-arbitrary":

@@ -23,6 +23,10 @@ def test_the_interval_is_wilsons(k: int, n: int) -> None:
     assert evaluate.wilson_interval(k, n) == pytest.approx(_wilson(k, n), abs=1e-9)
 
 
+def test_no_episodes_give_no_interval() -> None:
+    assert all(math.isnan(bound) for bound in evaluate.wilson_interval(0, 0))
+
+
 def test_every_environment_has_its_fixed_named_table() -> None:
     assert set(evaluate.EVALUATION_TABLES) == set(ENVIRONMENTS) == {POURING_ID, COFFEE_ID,
                                                                      FRUIT_JAM_ID}

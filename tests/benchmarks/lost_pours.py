@@ -21,17 +21,17 @@ import argparse
 
 import numpy as np
 
-from deduction import Deduction, deduce
+from deduction import Deduction, Segment, deduce
 from experiments.demos import setting_demos, setting_seed
 from experiments.paper import POURING_SETTINGS, setting_name
 from sim.demonstrators.labels import label_runs
 from sim.poses import tilt_angle
 
 
-def kept_on_robot(result: Deduction, sample: int, target: str) -> bool:
+def kept_on_robot(pieces: list[Segment], sample: int, target: str) -> bool:
     """Whether V*'s ``sample`` of a pour into ``target`` reaches the generated trajectory: in a
-    delicate motion on ``target`` or between two consecutive pieces on it."""
-    pieces = sorted(result.segments, key=lambda s: s.start)
+    delicate motion on ``target`` or between two consecutive pieces on it (``pieces``: the
+    deduction's segments in time order)."""
     if any(s.obj == target and s.start <= sample <= s.end for s in pieces):
         return True
     before = [s for s in pieces if s.end < sample]
@@ -44,12 +44,13 @@ def lost_pours(result: Deduction, poses: np.ndarray, labels: np.ndarray,
     """(vessel, flow samples kept, flow samples) of every pour of V* (``poses``, ``labels``)
     whose flow (tilt past ``flow_tilt`` degrees) is mostly lost."""
     tilt = np.degrees(tilt_angle(np.asarray(poses)[:, 3:]))
+    pieces = sorted(result.segments, key=lambda s: s.start)
     lost = []
     for run in label_runs(labels):
         if run.action != "pour":
             continue
         flow = [k for k in range(run.start, run.end + 1) if tilt[k] >= flow_tilt]
-        kept = sum(kept_on_robot(result, k, run.target) for k in flow)
+        kept = sum(kept_on_robot(pieces, k, run.target) for k in flow)
         if flow and kept < 0.5 * len(flow):
             lost.append((run.target, kept, len(flow)))
     return lost
