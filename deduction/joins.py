@@ -17,6 +17,12 @@ the tool jumps in one sample. The other two forms assemble the pieces in sequenc
 - between two pieces on one object that follow each other in ``V*``: ``"own"`` puts ``V*``'s
   own samples of the gap there, moved with that object (the gap of a pour that the deduction
   cut in two keeps the pour's peak), ``"cubic"`` the faithful Hermite curve over ``V*``'s time.
+
+Either way a timed move begins where ``V*``'s tool left the object, not where the deduction's
+piece ends: each piece is first widened by ``V*``'s samples next to it during which the tool
+stays within :data:`STAY_RADIUS` (horizontally) of where the piece ends or begins
+(:func:`stays`), moved with the piece's object. A pour that the deduction closes before the
+granules flow, or opens after the vessel began to tip, keeps what ``V*`` did over the vessel.
 """
 
 from __future__ import annotations
@@ -42,6 +48,8 @@ MOVE_ACCELERATION = 15.0  # m/s^2, largest tool acceleration of a timed move
 TURN_SPEED = 10.0  # rad/s, largest turning speed of a timed move (beyond its end velocities)
 TURN_ACCELERATION = 100.0  # rad/s^2, largest turning acceleration of a timed move
 MAX_MOVE_TIME = 20.0  # s, longest timed move (a bound for the search, never reached in practice)
+STAY_RADIUS = 0.02  # m: the lab people's vessel drifts up to 1.4 cm while it tips back over a
+# vessel, and their tool travels 1-2 cm per sample (30 Hz) once it leaves (pour-3-arbitrary's V*)
 UP_AXIS = 2  # the tool frame's +z points up when the tool is upright (vessel A's axis)
 _CHECKS_PER_SAMPLE = 4  # a move's speed and acceleration are checked this often per sample
 
@@ -100,15 +108,43 @@ def cap_tilt(quaternions: np.ndarray, limits: np.ndarray) -> np.ndarray:
     return q
 
 
+def stays(result: Deduction) -> tuple[tuple[int, int], ...]:
+    """Each delicate motion of ``V*`` widened by the tool's stay at its object: the samples
+    ``(first, last)`` of ``V*``, one per ``result.segments``.
+
+    Before a piece, the run of ``V*``'s samples next to it whose horizontal tool position lies
+    within :data:`STAY_RADIUS` of the piece's first sample; after it, likewise of its last.
+    A widening never enters another piece, nor the stay after the piece before it.
+    """
+    poses = np.asarray(result.validating.poses)
+    segments = result.segments
+
+    def near(k: int, boundary: int) -> bool:
+        return float(np.linalg.norm(poses[k, :2] - poses[boundary, :2])) <= STAY_RADIUS
+
+    out: list[tuple[int, int]] = []
+    for index, seg in enumerate(segments):
+        floor = out[-1][1] + 1 if out else 0
+        ceiling = segments[index + 1].start - 1 if index + 1 < len(segments) else len(poses) - 1
+        first, last = seg.start, seg.end
+        while first > floor and near(first - 1, seg.start):
+            first -= 1
+        while last < ceiling and near(last + 1, seg.end):
+            last += 1
+        out.append((first, last))
+    return tuple(out)
+
+
 def carry_tilt_limit(result: Deduction) -> float:
     """The largest tilt (rad) of ``V*``'s own moves: its samples outside every delicate motion
-    and outside the gaps between two delicate motions on one object (the stretches a timed
-    move replaces); the tilt at ``V*``'s first and last sample when there are none."""
+    widened by its stays (:func:`stays`) and outside the gaps between two delicate motions on
+    one object (the stretches a timed move replaces); the tilt at ``V*``'s first and last
+    sample when there are none."""
     poses = np.asarray(result.validating.poses)
     inside = np.zeros(len(poses), dtype=bool)
     segments = result.segments
-    for index, seg in enumerate(segments):
-        inside[seg.start : seg.end + 1] = True
+    for index, (seg, (first, last)) in enumerate(zip(segments, stays(result), strict=True)):
+        inside[first : last + 1] = True
         if index + 1 < len(segments) and segments[index + 1].obj == seg.obj:
             inside[seg.end : segments[index + 1].start + 1] = True
     outside = poses[~inside, 3:] if (~inside).any() else poses[[0, -1], 3:]
@@ -205,51 +241,65 @@ def assemble(result: Deduction, placements: Sequence[Placement], start: np.ndarr
     poses : ndarray, shape (L', 7)
         At the demonstrations' rate, quaternions renormalised.
     segments : tuple of Segment
-        The delicate motions at their samples in ``poses`` (with ``"own"`` one per run of
-        pieces on one object joined by ``V*``'s own samples).
+        The delicate motions at their samples in ``poses``, widened by their stays where a
+        timed move meets them (with ``"own"`` one per run of pieces on one object joined by
+        ``V*``'s own samples).
     """
     if joins not in ("own", "cubic"):
         raise ValueError(f"assemble joins pieces 'own' or 'cubic'; got {joins!r}")
     poses, segments = np.asarray(result.validating.poses), result.segments
-    rate, limit = float(result.rate), carry_tilt_limit(result)
+    rate, limit, widened = float(result.rate), carry_tilt_limit(result), stays(result)
     chunks: list[np.ndarray] = []
     placed: list[Segment] = []
-    count, previous = 1, None
+    count, previous, previous_last = 1, None, 0
+
+    def span(index: int) -> tuple[int, int]:
+        """``V*``'s samples of placement ``index``: its piece, widened by its stays where a
+        timed move meets it."""
+        placement, seg = placements[index], segments[placements[index].segment]
+        first, last = widened[placement.segment]
+        if index > 0 and placement.follows_on_one_object(placements[index - 1]):
+            first = seg.start
+        if index + 1 < len(placements) and placements[index + 1].follows_on_one_object(
+                placement):
+            last = seg.end
+        return first, last
+
+    spans = [span(index) for index in range(len(placements))]
     anchor = start if not placements else _same_hemisphere(
-        start, transform_by_object(poses[segments[placements[0].segment].start][None],
-                                   placements[0].source, placements[0].target)[0])
+        start, transform_by_object(poses[spans[0][0]][None], placements[0].source,
+                                   placements[0].target)[0])
     chunks.append(anchor[None])
     velocity = np.zeros(7)
-    for placement in placements:
-        seg = segments[placement.segment]
-        piece = transform_by_object(poses[seg.start : seg.end + 1], placement.source,
+    for placement, (first, last) in zip(placements, spans, strict=True):
+        piece = transform_by_object(poses[first : last + 1], placement.source,
                                     placement.target)
         if placement.follows_on_one_object(previous):
-            last = segments[previous.segment].end
             if joins == "own":
-                inner = transform_by_object(poses[last + 1 : seg.start], placement.source,
+                inner = transform_by_object(poses[previous_last + 1 : first], placement.source,
                                             placement.target)
             else:
                 inner = hermite_curve(anchor, velocity, piece[0], end_velocity(piece, 0), 0,
-                                      seg.start - last)[1:-1]
+                                      first - previous_last)[1:-1]
         else:
             if previous is None and placement.segment == 0:
-                natural = seg.start
+                natural = first
             elif previous is not None and placement.segment == previous.segment + 1:
-                natural = seg.start - segments[previous.segment].end
+                natural = first - previous_last
             else:
                 natural = _replanned(anchor, piece[0], speed, rate)
             inner = timed_move(anchor, velocity, piece[0], end_velocity(piece, 0), rate,
                                natural, limit)
         chunks += [inner, piece]
-        first = count + len(inner)
+        start_sample = count + len(inner)
         if joins == "own" and placement.follows_on_one_object(previous):
-            first = placed.pop().start  # one delicate run with V*'s own samples between
+            start_sample = placed.pop().start  # one delicate run with V*'s own samples between
         count += len(inner) + len(piece)
-        placed.append(Segment(first, count - 1, placement.obj))
+        placed.append(Segment(start_sample, count - 1, placement.obj))
         anchor, velocity, previous = piece[-1], end_velocity(piece, -1), placement
+        previous_last = last
     if previous is not None and previous.segment == len(segments) - 1:
-        natural = len(poses) - 1 - segments[-1].end
+        natural = len(poses) - 1 - previous_last
     else:
         natural = _replanned(anchor, end, speed, rate)
     end = _same_hemisphere(end, anchor)

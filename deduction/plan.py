@@ -17,7 +17,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from deduction.pieces import object_poses
 from deduction.reorder import OrderedTrajectory, ordered_trajectory
+from deduction.transform import transform_by_object
 
 if TYPE_CHECKING:
     from deduction.intention import Deduction
@@ -82,7 +84,7 @@ def _heuristic(result, objects, start, end, motions, validating):
     count = len(result.events)
     needs = [{a for a, b in precedence.before if b == e} for e in range(count)]
     follower = dict(precedence.together)
-    spans = _event_positions(result, validating)
+    spans = _event_positions(result, objects)
     order, position, tried = [], np.asarray(validating.poses)[0, :3], 0
     while len(order) < count:
         if order and order[-1] in follower:
@@ -111,11 +113,16 @@ def _heuristic(result, objects, start, end, motions, validating):
     return best, tried
 
 
-def _event_positions(result, trajectory: OrderedTrajectory) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Each event's first and last tool position in ``trajectory`` (V*'s order), by event."""
-    poses = np.asarray(trajectory.poses)
+def _event_positions(result, objects) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Each event's first and last tool position once moved with its object into ``objects``
+    (its first piece's first sample of ``V*``, its last piece's last), by event."""
+    poses, validating = np.asarray(result.validating.poses), result.validating
+    targets = object_poses(objects, result.object_names, {e.obj for e in result.events})
     spans = []
     for event in result.events:
-        inside = [s for s in trajectory.segments if event.start <= s.start and s.end <= event.end]
-        spans.append((poses[inside[0].start, :3], poses[inside[-1].end, :3]))
+        inside = [s for s in result.segments if event.start <= s.start and s.end <= event.end]
+        ends = poses[[inside[0].start, inside[-1].end]]
+        moved = transform_by_object(ends, np.asarray(validating.objects[event.obj], float),
+                                    targets[event.obj])
+        spans.append((moved[0, :3], moved[1, :3]))
     return spans

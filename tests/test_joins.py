@@ -60,7 +60,10 @@ def test_pieces_move_with_their_objects_and_same_object_gaps_keep_v_stars_sample
             cursor += 1
             if cursor < len(result.segments) and result.segments[cursor].obj != run.obj:
                 break
-        span = type(members[0])(members[0].start, members[-1].end, run.obj)
+        stays = j.stays(result)
+        first = stays[result.segments.index(members[0])][0]
+        last = stays[result.segments.index(members[-1])][1]
+        span = type(members[0])(first, last, run.obj)
         assert run.length == span.length
         np.testing.assert_allclose(done.poses[run.start : run.end + 1],
                                    _moved(result, span, objects), atol=1e-12)
@@ -74,10 +77,42 @@ def test_cubic_joins_fill_a_same_object_gap_with_the_hermite_curve_over_v_stars_
                                joins="cubic")
     assert len(cubic.poses) == len(own.poses)
     assert len(cubic.segments) == len(result.segments)
-    for seg, moved in zip(result.segments, cubic.segments, strict=True):
-        assert moved.obj == seg.obj and moved.length == seg.length
+    segments, stays = result.segments, j.stays(result)
+    for k, (seg, moved) in enumerate(zip(segments, cubic.segments, strict=True)):
+        # widened by its stays only where a timed move meets it
+        first = seg.start if k and segments[k - 1].obj == seg.obj else stays[k][0]
+        last = seg.end if k + 1 < len(segments) and segments[k + 1].obj == seg.obj \
+            else stays[k][1]
+        span = type(seg)(first, last, seg.obj)
+        assert moved.obj == seg.obj and moved.length == span.length
         np.testing.assert_allclose(cubic.poses[moved.start : moved.end + 1],
-                                   _moved(result, seg, objects), atol=1e-12)
+                                   _moved(result, span, objects), atol=1e-12)
+
+
+def test_stays_widen_a_piece_while_the_tool_stays_within_the_radius(deduced):
+    _, result = deduced
+    poses, segments = np.asarray(result.validating.poses), result.segments
+    stays = j.stays(result)
+    assert len(stays) == len(segments)
+
+    def away(k, boundary):
+        return np.linalg.norm(poses[k, :2] - poses[boundary, :2])
+
+    widened = 0
+    for k, (seg, (first, last)) in enumerate(zip(segments, stays, strict=True)):
+        assert first <= seg.start and seg.end <= last
+        assert k == 0 or stays[k - 1][1] < first  # never into the stay before
+        assert k + 1 == len(segments) or last < segments[k + 1].start
+        assert all(away(t, seg.start) <= j.STAY_RADIUS for t in range(first, seg.start))
+        assert all(away(t, seg.end) <= j.STAY_RADIUS for t in range(seg.end + 1, last + 1))
+        floor = stays[k - 1][1] + 1 if k else 0
+        if first > floor:  # it stopped where the tool had left
+            assert away(first - 1, seg.start) > j.STAY_RADIUS
+        ceiling = segments[k + 1].start - 1 if k + 1 < len(segments) else len(poses) - 1
+        if last < ceiling:
+            assert away(last + 1, seg.end) > j.STAY_RADIUS
+        widened += (seg.start - first) + (last - seg.end)
+    assert widened > 0  # these pours do stay over their vessels beyond the pieces
 
 
 def test_bounded_move_samples_is_the_fewest_that_fit():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim.poses import matrix_to_pose, poses_to_matrices
+from sim.poses import matrix_to_pose, poses_to_matrices, tilt_angle
 from sim.robot.retiming import MAX_JOINT_ACCELERATION, SPEED_MARGIN, retime
 from sim.robot.rv2a import MAX_JOINT_SPEED, forward_kinematics
 
@@ -78,3 +78,22 @@ def test_where_the_tool_is_tipped_past_slow_tilt_the_path_runs_at_a_third_of_its
     assert paced.duration == pytest.approx(6.0, rel=0.03)
     with pytest.raises(ValueError, match="slow_pace"):
         retime(poses, 30.0, _GRASP, slow_pace=0.5)
+
+
+def test_where_the_tool_is_tipped_past_slow_tilt_its_tilt_turns_at_most_tip_speed() -> None:
+    poses, path = _tool_poses(2.0)
+    own_rate = np.abs(np.diff(tilt_angle(poses[:, 3:]))).max() * 30.0  # rad/s at its own pace
+    assert own_rate > 0.3  # the path does turn the tool's tilt
+    everywhere = tilt_angle(poses[:, 3:]).min() - 0.01
+    free = retime(poses, 30.0, _GRASP, seed=path[0], slow_tilt=everywhere, slow_pace=1.01,
+                  tip_speed=10.0 * own_rate)
+    tipped = retime(poses, 30.0, _GRASP, seed=path[0], slow_tilt=everywhere, slow_pace=1.01,
+                    tip_speed=0.4 * own_rate)
+    assert free.duration == pytest.approx(2.0 * 1.01, rel=0.03)
+    assert tipped.duration > free.duration * 1.3  # a cosine profile cut at 40 % of its peak
+    grasp = poses_to_matrices(_GRASP)[0]
+    tool = np.array([matrix_to_pose(forward_kinematics(q) @ grasp) for q in tipped.q])
+    turned = np.abs(np.diff(tilt_angle(tool[:, 3:]))) / tipped.period
+    assert turned.max() <= 0.4 * own_rate * 1.05
+    with pytest.raises(ValueError, match="tip_speed"):
+        retime(poses, 30.0, _GRASP, tip_speed=0.0)

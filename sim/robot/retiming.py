@@ -14,7 +14,8 @@ and the original time ``s`` are one cubic spline in ``s``, and TOPP-RA finds the
   the time it took where the arm can follow it; and, with ``slow_tilt``, ``ds/dt <= 1 /
   slow_pace`` wherever the tool is tipped further than ``slow_tilt`` (a pour: the simulated
   granules need more time to flow out and land than the people's own pace gives them, see
-  :data:`POUR_PACE`).
+  :data:`POUR_PACE`), and there its tilt turns at most ``tip_speed`` (:data:`TIP_SPEED`: a
+  vessel tipped back fast flings the stream still at its lip past the target).
 
 The commands are the spline sampled at ``command_rate`` along ``s(t)``, velocities included;
 the trajectory starts and ends at rest. A trajectory whose own timing already keeps every
@@ -30,6 +31,7 @@ import numpy as np
 from sim.robot.grasps import tool_to_flange
 from sim.robot.joint_trajectory import JointTrajectory, solve_joint_path
 from sim.robot.resampling import COMMAND_RATE
+from sim.poses import tilt_angle
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 
 RAMP_TIME = 0.25  # s to reach a joint's Table 4.2 speed from rest: Table 4.2 gives no
@@ -54,9 +56,16 @@ POUR_PACE = 4.0  # a pour runs at most 1/4 of the person's pace: the pace at whi
 # 0.2 s hold at 100 deg, C's stream swept past C, 48 spilled); at 1/3 a lab V*'s emptying pour
 # to 127 deg spilled 10-11 (limit 7); each pour retimed uniformly at its joints' own pace, or
 # all pours at the fastest one's, failed the tidy people's pour-2-same (0/3, spilled 8-20)
+TIP_SPEED = 1.5  # rad/s (86 deg/s), the fastest vessel A turns while tipped past POUR_TILT:
+# tipped back at 170 deg/s (a lab V*'s own pace over 4), the stream still leaving its lip was
+# flung past the target (pour-3-same lab, new environment 5: 8 spilled beyond B and on its
+# rim, all left A at 82-91 deg during the tip-back; the person there tipped back at about
+# 75 deg/s); at 1.5 rad/s the generated 20/20 (spilled 1-6) against 15/20 (3-9), the people's
+# own 20/20 against 19/20, executions at most 1.14x the person's (20 new environments)
 SPEED_MARGIN = 1.1  # commanded joint speeds end 10 % below Table 4.2 (servo lag)
 _UNBOUNDED = 1e6  # a bound that never binds (units of the channel)
 _GRID_PER_SAMPLE = 2  # TOPP-RA grid points per sample of the tool trajectory
+_OWN_TIME, _TILT = -2, -1  # the path's channels after the joints and the tool position
 
 
 def _paced_samples(quaternions: np.ndarray, slow_tilt: float | None) -> np.ndarray:
@@ -94,6 +103,7 @@ def retime(
     carry_acceleration: float = CARRY_ACCELERATION,
     slow_tilt: float | None = None,
     slow_pace: float = POUR_PACE,
+    tip_speed: float = TIP_SPEED,
 ) -> JointTrajectory:
     """Joint commands at ``command_rate`` that move the held tool along ``tool_poses`` as fast
     as the bounds allow and never faster than ``rate`` (module docstring).
@@ -121,6 +131,8 @@ def retime(
         ``1 / slow_pace`` of its own pace (within a sample of such a pose); None: nowhere.
     slow_pace : float
         The slow-down there, >= 1.
+    tip_speed : float
+        The fastest the tilt changes there, rad/s.
 
     Returns
     -------
@@ -143,16 +155,22 @@ def retime(
     poses = np.asarray(tool_poses, dtype=np.float64)
     if poses.ndim != 2 or poses.shape[1] != 7 or len(poses) < 2:
         raise ValueError(f"tool poses must have shape (L, 7), L >= 2; got {poses.shape}")
-    if not (rate > 0.0 and command_rate > 0.0 and speed_margin >= 1.0 and slow_pace >= 1.0):
-        raise ValueError(f"rates must be positive, speed_margin and slow_pace >= 1; got {rate}, "
-                         f"{command_rate}, {speed_margin}, {slow_pace}")
+    if not (rate > 0.0 and command_rate > 0.0 and speed_margin >= 1.0 and slow_pace >= 1.0
+            and tip_speed > 0.0):
+        raise ValueError(f"rates and tip_speed must be positive, speed_margin and slow_pace "
+                         f">= 1; got {rate}, {command_rate}, {speed_margin}, {slow_pace}, "
+                         f"{tip_speed}")
     q = solve_joint_path(tool_to_flange(poses, tool_in_flange), seed)
     s = np.arange(len(poses)) / rate
-    channels = np.hstack([q, poses[:, :3], s[:, None]])  # joints, tool position, own time
+    quaternions = poses[:, 3:] / np.linalg.norm(poses[:, 3:], axis=1, keepdims=True)
+    # channels: joints, tool position, own time, tilt
+    channels = np.hstack([q, poses[:, :3], s[:, None], tilt_angle(quaternions)[:, None]])
     path = toppra.SplineInterpolator(s, channels)
-    speed = np.concatenate([MAX_JOINT_SPEED / speed_margin, np.full(3, _UNBOUNDED), [1.0]])
+    speed = np.concatenate([MAX_JOINT_SPEED / speed_margin, np.full(3, _UNBOUNDED),
+                            [1.0, _UNBOUNDED]])
     acceleration = np.concatenate([np.asarray(joint_acceleration, dtype=np.float64),
-                                   np.full(3, float(carry_acceleration)), [_UNBOUNDED]])
+                                   np.full(3, float(carry_acceleration)),
+                                   [_UNBOUNDED, _UNBOUNDED]])
     limits = np.stack([-speed, speed], 1)
     grid = np.linspace(0.0, s[-1], _GRID_PER_SAMPLE * (len(poses) - 1) + 1)
     paced = _paced_samples(poses[:, 3:], slow_tilt) & (slow_pace > 1.0)
@@ -161,7 +179,8 @@ def retime(
         times = np.arange(count) / command_rate
         return JointTrajectory(times=times, q=path(times)[:, :6], qd=path(times, 1)[:, :6])
     slowed = limits.copy()
-    slowed[-1] /= slow_pace
+    slowed[_OWN_TIME] /= slow_pace
+    slowed[_TILT] = [-tip_speed, tip_speed]
 
     def bounds(at: float) -> np.ndarray:
         return slowed if paced[min(int(round(at * rate)), len(paced) - 1)] else limits
