@@ -1,16 +1,17 @@
 """How often the deduction leaves a pour's flow in a move between two objects.
 
-A generated pour pours only where V*'s pour is inside its delicate motions: what lies in a move
-between pieces on two different objects is replaced by an upright move (docs/robot.md,
-sections 1-2), and between two pieces on the same object by V*'s own samples (``joins="own"``).
+A generated pour pours only where V*'s pour is inside its delicate motions, widened by the
+tool's stay at their objects (``deduction.joins.stays``): what lies in a move between pieces on
+two different objects is replaced by an upright move (docs/robot.md, sections 1-2), and between
+two pieces on the same object by V*'s own samples (``joins="own"``).
 For each pouring setting and each of ``--draws`` training draws (the experiments' protocol: 8
 demonstrations of the setting's people, ``experiments.demos.setting_demos`` with
 ``setting_seed(draw, setting)``, draw 0 being robot-success's) this deduces once and prints the
 draws in which V*'s flow (samples tipped past ``--flow-tilt`` degrees in a labelled pour) lies
 mostly (more than half) neither in a delicate motion on that pour's vessel nor between two
 pieces on it: that vessel's share is then lost on the robot (robot-success, lab people, 3-cup
-arbitrary order at 08a3c70: C's pour cut before its flow, C got 0-1 of 150 in 20 of 20 new
-environments)::
+arbitrary order at 08a3c70, before the widening: C's pour cut before its flow, C got 0-1 of
+150 in 20 of 20 new environments). ``--unwidened`` counts as before the widening::
 
     PYTHONPATH=$PWD .venv/bin/python tests/benchmarks/lost_pours.py --draws 10
 """
@@ -22,6 +23,7 @@ import argparse
 import numpy as np
 
 from deduction import Deduction, Segment, deduce
+from deduction.joins import stays
 from experiments.demos import setting_demos, setting_seed
 from experiments.paper import POURING_SETTINGS, setting_name
 from sim.demonstrators.labels import label_runs
@@ -40,11 +42,15 @@ def kept_on_robot(pieces: list[Segment], sample: int, target: str) -> bool:
 
 
 def lost_pours(result: Deduction, poses: np.ndarray, labels: np.ndarray,
-               flow_tilt: float) -> list[tuple[str, int, int]]:
+               flow_tilt: float, widened: bool = True) -> list[tuple[str, int, int]]:
     """(vessel, flow samples kept, flow samples) of every pour of V* (``poses``, ``labels``)
-    whose flow (tilt past ``flow_tilt`` degrees) is mostly lost."""
+    whose flow (tilt past ``flow_tilt`` degrees) is mostly lost; ``widened``: the pieces
+    widened by their stays, as the generation uses them."""
     tilt = np.degrees(tilt_angle(np.asarray(poses)[:, 3:]))
     pieces = sorted(result.segments, key=lambda s: s.start)
+    if widened:
+        pieces = [Segment(first, last, seg.obj)
+                  for seg, (first, last) in zip(result.segments, stays(result), strict=True)]
     lost = []
     for run in label_runs(labels):
         if run.action != "pour":
@@ -63,6 +69,8 @@ def main() -> None:
     parser.add_argument("--flow-tilt", type=float, default=97.0,
                         help="tilt (deg) past which granules run out of A (sim.robot.retiming)")
     parser.add_argument("--profile", default="lab")
+    parser.add_argument("--unwidened", action="store_true",
+                        help="the deduction's pieces as they are (the generation before 17adf45)")
     args = parser.parse_args()
     total = 0
     for cups, order in POURING_SETTINGS:
@@ -72,7 +80,8 @@ def main() -> None:
             train = setting_demos(setting, 8, setting_seed(draw, setting), args.profile)
             result = deduce(list(train))
             star = train[result.validating_index]
-            lost = lost_pours(result, star.poses, star.labels, args.flow_tilt)
+            lost = lost_pours(result, star.poses, star.labels, args.flow_tilt,
+                              not args.unwidened)
             if lost:
                 found.append((draw, lost))
         total += len(found)
