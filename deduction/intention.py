@@ -68,6 +68,13 @@ class Deduction:
         return self.validating.rate
 
     @property
+    def pieces_by_event(self) -> tuple[tuple[Segment, ...], ...]:
+        """The raw delicate motions (``segments``) inside each of ``events``, by event."""
+        return tuple(tuple(seg for seg in self.segments
+                           if event.start <= seg.start and seg.end <= event.end)
+                     for event in self.events)
+
+    @property
     def precedence(self) -> Precedence:
         """The partial order over ``events`` that every demonstration kept
         (:func:`deduction.precedence.learn_precedence`; ``print`` it)."""

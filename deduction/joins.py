@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from deduction.demonstration import Segment
+from deduction.demonstration import BACKGROUND, Segment
 from deduction.intention import Deduction
 from deduction.moves import hermite_curve
 from deduction.pieces import end_velocity
@@ -114,7 +114,9 @@ def stays(result: Deduction) -> tuple[tuple[int, int], ...]:
 
     Before a piece, the run of ``V*``'s samples next to it whose horizontal tool position lies
     within :data:`STAY_RADIUS` of the piece's first sample; after it, likewise of its last.
-    A widening never enters another piece, nor the stay after the piece before it.
+    A widening never enters another piece, nor the stay after the piece before it. A piece on
+    the background (``V*``'s lift-off from its own rest place) is not widened: there is no object
+    to stay at, and a widening onto the table would carry the tool along it.
     """
     poses = np.asarray(result.validating.poses)
     segments = result.segments
@@ -127,6 +129,9 @@ def stays(result: Deduction) -> tuple[tuple[int, int], ...]:
         floor = out[-1][1] + 1 if out else 0
         ceiling = segments[index + 1].start - 1 if index + 1 < len(segments) else len(poses) - 1
         first, last = seg.start, seg.end
+        if seg.obj == BACKGROUND:  # no object to stay at (V*'s lift-off from its own rest)
+            out.append((first, last))
+            continue
         while first > floor and near(first - 1, seg.start):
             first -= 1
         while last < ceiling and near(last + 1, seg.end):
@@ -251,7 +256,7 @@ def assemble(result: Deduction, placements: Sequence[Placement], start: np.ndarr
     rate, limit, widened = float(result.rate), carry_tilt_limit(result), stays(result)
     chunks: list[np.ndarray] = []
     placed: list[Segment] = []
-    count, previous, previous_last = 1, None, 0
+    count, previous = 1, None
 
     def span(index: int) -> tuple[int, int]:
         """``V*``'s samples of placement ``index``: its piece, widened by its stays where a
@@ -271,7 +276,8 @@ def assemble(result: Deduction, placements: Sequence[Placement], start: np.ndarr
                                    placements[0].target)[0])
     chunks.append(anchor[None])
     velocity = np.zeros(7)
-    for placement, (first, last) in zip(placements, spans, strict=True):
+    for index, (placement, (first, last)) in enumerate(zip(placements, spans, strict=True)):
+        previous_last = spans[index - 1][1] if index else 0
         piece = transform_by_object(poses[first : last + 1], placement.source,
                                     placement.target)
         if placement.follows_on_one_object(previous):
@@ -297,9 +303,8 @@ def assemble(result: Deduction, placements: Sequence[Placement], start: np.ndarr
         count += len(inner) + len(piece)
         placed.append(Segment(start_sample, count - 1, placement.obj))
         anchor, velocity, previous = piece[-1], end_velocity(piece, -1), placement
-        previous_last = last
     if previous is not None and previous.segment == len(segments) - 1:
-        natural = len(poses) - 1 - previous_last
+        natural = len(poses) - 1 - spans[-1][1]
     else:
         natural = _replanned(anchor, end, speed, rate)
     end = _same_hemisphere(end, anchor)

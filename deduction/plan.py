@@ -119,8 +119,7 @@ def _event_positions(result, objects) -> list[tuple[np.ndarray, np.ndarray]]:
     poses, validating = np.asarray(result.validating.poses), result.validating
     targets = object_poses(objects, result.object_names, {e.obj for e in result.events})
     spans = []
-    for event in result.events:
-        inside = [s for s in result.segments if event.start <= s.start and s.end <= event.end]
+    for event, inside in zip(result.events, result.pieces_by_event, strict=True):
         ends = poses[[inside[0].start, inside[-1].end]]
         moved = transform_by_object(ends, np.asarray(validating.objects[event.obj], float),
                                     targets[event.obj])

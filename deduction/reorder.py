@@ -111,8 +111,7 @@ def ordered_trajectory(
         if why is not None:
             raise ValueError(f"order {list(order)} breaks the learned precedence: {why} "
                              "(strict=False overrides it)")
-    members = [[seg for seg in result.segments if e.start <= seg.start and seg.end <= e.end]
-               for e in events]
+    members = result.pieces_by_event
     slots = _slots(order, precedence.together, motions,
                    {k for k, e in enumerate(events) if e.obj == BACKGROUND})
     identity = [((k,), (k,)) for k in range(len(events))]

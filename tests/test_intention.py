@@ -35,6 +35,17 @@ def test_segments_form_a_valid_motion_index_achieving_the_score():
     assert all(isinstance(s, Segment) and s.length >= result.min_samples for s in result.segments)
 
 
+def test_pieces_by_event_are_the_segments_each_event_merges():
+    demos = pouring_demonstrations(3, np.random.default_rng(5), targets=2, duration=2.5)
+    result = deduce(demos)
+    pieces = result.pieces_by_event
+    assert len(pieces) == len(result.events)
+    assert tuple(seg for inside in pieces for seg in inside) == result.segments  # each once
+    for event, inside in zip(result.events, pieces, strict=True):
+        assert inside[0].start == event.start and inside[-1].end == event.end
+        assert all(seg.obj == event.obj for seg in inside)
+
+
 def test_bad_sets_are_refused_naming_the_demonstration():
     demos = random_demonstrations(np.random.default_rng(7), 3, (6, 8), names=("B",))
     with pytest.raises(ValueError, match="at least 2"):

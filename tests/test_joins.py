@@ -1,5 +1,7 @@
 """deduction.joins: timed moves between objects, V*'s own samples between pieces on one object."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from benchmarks.synthetic_pouring import pouring_demonstrations
@@ -113,6 +115,20 @@ def test_stays_widen_a_piece_while_the_tool_stays_within_the_radius(deduced):
             assert away(last + 1, seg.end) > j.STAY_RADIUS
         widened += (seg.start - first) + (last - seg.end)
     assert widened > 0  # these pours do stay over their vessels beyond the pieces
+
+
+def test_a_piece_on_the_background_is_not_widened(deduced):
+    _, result = deduced
+    widened = j.stays(result)
+    k = next(k for k, (seg, (first, last)) in enumerate(zip(result.segments, widened,
+                                                              strict=True))
+             if (first, last) != (seg.start, seg.end))  # a piece its stay widens on a vessel
+    segments = list(result.segments)
+    segments[k] = dataclasses.replace(segments[k], obj=BACKGROUND)
+    relabelled = dataclasses.replace(result, segments=tuple(segments))
+    again = j.stays(relabelled)
+    assert again[k] == (segments[k].start, segments[k].end)
+    assert all(again[i] == widened[i] for i in range(k))  # the pieces before: as they were
 
 
 def test_bounded_move_samples_is_the_fewest_that_fit():

@@ -28,10 +28,10 @@ import logging
 
 import numpy as np
 
+from sim.poses import tilt_angle
 from sim.robot.grasps import tool_to_flange
 from sim.robot.joint_trajectory import JointTrajectory, solve_joint_path
 from sim.robot.resampling import COMMAND_RATE
-from sim.poses import tilt_angle
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 
 RAMP_TIME = 0.25  # s to reach a joint's Table 4.2 speed from rest: Table 4.2 gives no
@@ -68,12 +68,12 @@ _GRID_PER_SAMPLE = 2  # TOPP-RA grid points per sample of the tool trajectory
 _OWN_TIME, _TILT = -2, -1  # the path's channels after the joints and the tool position
 
 
-def _paced_samples(quaternions: np.ndarray, slow_tilt: float | None) -> np.ndarray:
-    """Per sample: tipped further than ``slow_tilt``, or next to such a sample."""
+def _paced_samples(tilt: np.ndarray, slow_tilt: float | None) -> np.ndarray:
+    """Per sample of ``tilt`` (rad, shape (L,)): tipped further than ``slow_tilt``, or next to
+    such a sample."""
     if slow_tilt is None:
-        return np.zeros(len(quaternions), dtype=bool)
-    x, y = quaternions[:, 1], quaternions[:, 2]
-    tilted = np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)) > slow_tilt
+        return np.zeros(len(tilt), dtype=bool)
+    tilted = tilt > slow_tilt
     near = tilted.copy()
     near[1:] |= tilted[:-1]
     near[:-1] |= tilted[1:]
@@ -163,8 +163,9 @@ def retime(
     q = solve_joint_path(tool_to_flange(poses, tool_in_flange), seed)
     s = np.arange(len(poses)) / rate
     quaternions = poses[:, 3:] / np.linalg.norm(poses[:, 3:], axis=1, keepdims=True)
+    tilt = tilt_angle(quaternions)
     # channels: joints, tool position, own time, tilt
-    channels = np.hstack([q, poses[:, :3], s[:, None], tilt_angle(quaternions)[:, None]])
+    channels = np.hstack([q, poses[:, :3], s[:, None], tilt[:, None]])
     path = toppra.SplineInterpolator(s, channels)
     speed = np.concatenate([MAX_JOINT_SPEED / speed_margin, np.full(3, _UNBOUNDED),
                             [1.0, _UNBOUNDED]])
@@ -173,7 +174,7 @@ def retime(
                                    [_UNBOUNDED, _UNBOUNDED]])
     limits = np.stack([-speed, speed], 1)
     grid = np.linspace(0.0, s[-1], _GRID_PER_SAMPLE * (len(poses) - 1) + 1)
-    paced = _paced_samples(poses[:, 3:], slow_tilt) & (slow_pace > 1.0)
+    paced = _paced_samples(tilt, slow_tilt) & (slow_pace > 1.0)
     if not paced.any() and _fits_as_it_is(path, grid, speed, acceleration):  # as it is
         count = int(np.floor(s[-1] * command_rate + 1e-9)) + 1
         times = np.arange(count) / command_rate

@@ -33,7 +33,7 @@ SETTINGS = ("pour-2-same", "pour-2-arbitrary", "pour-3-same", "pour-3-arbitrary"
 DRAWN = 20  # people drawn per setting (the first --per-setting of them execute)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _people(setting: str, profile: str, seed: int) -> tuple:
     """The DRAWN people of ``setting`` (drawn once per run, not once per execution)."""
     from experiments.demos import setting_demos

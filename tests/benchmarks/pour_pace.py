@@ -56,7 +56,7 @@ def main() -> None:
                                     profile=args.profile)
             recording = (len(human.poses) - 1) / human.rate
 
-            def over(outcome: dict) -> float | None:
+            def over(outcome: dict, recording: float = recording) -> float | None:
                 seconds = outcome.get("execution", {}).get("duration_s")
                 return None if seconds is None else round(seconds / recording, 3)
 

@@ -47,7 +47,8 @@ def main() -> None:
                 precedence.same_object_reversed = rule
             orders = (sum(1 for _ in without.allowed_orders()),
                       sum(1 for _ in with_rule.allowed_orders()))
-            differs = (with_rule.relations, with_rule.together) != (without.relations, without.together)
+            differs = ((with_rule.relations, with_rule.together)
+                       != (without.relations, without.together))
             changed += differs
             print(f"{profile:4s} {setting:17s} allowed orders {orders[0]} -> {orders[1]}"
                   + (f"; relations {without.relations} -> {with_rule.relations}" if differs
