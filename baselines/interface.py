@@ -32,6 +32,9 @@ class Generation:
         Sampling rate, Hz.
     delicate : tuple of (start, end) or None
         Inclusive sample ranges that act on an object (None: the method has no such notion).
+    on_background : tuple of (start, end)
+        Those of ``delicate`` on the background (the world frame), which the robot's
+        clearance lifts over a movable prop they run into (``sim.world.clearance``).
     events : tuple of (start, end, object) or None
         The objects the method believes it acts on, in order (None: it names none).
     source : int or None
@@ -43,6 +46,7 @@ class Generation:
     poses: np.ndarray
     rate: float
     delicate: tuple[tuple[int, int], ...] | None = None
+    on_background: tuple[tuple[int, int], ...] = ()
     events: tuple[SegmentTuple, ...] | None = None
     source: int | None = None
 
@@ -95,6 +99,6 @@ class DeductionMethod:
         done = ordered_trajectory(model, dict(objects), start, end, joins=self.joins)
         return Generation(
             done.poses, model.validating.rate,
-            delicate=tuple((int(s.start), int(s.end)) for s in done.segments),
+            delicate=done.delicate, on_background=done.on_background,
             events=tuple((int(e.start), int(e.end), str(e.obj)) for e in model.events),
             source=int(model.validating_index))

@@ -50,6 +50,18 @@ class OrderedTrajectory:
         """Length of the tool's path, metres (sum of the position steps)."""
         return path_length(self.poses)
 
+    @property
+    def delicate(self) -> tuple[tuple[int, int], ...]:
+        """``(start, end)`` samples of every delicate motion (``segments``), in order."""
+        return tuple((seg.start, seg.end) for seg in self.segments)
+
+    @property
+    def on_background(self) -> tuple[tuple[int, int], ...]:
+        """Those of :attr:`delicate` that act on the background: they stay where ``V*``'s
+        tool was in the world, where a new environment may have put a prop (a robot's
+        clearance lifts them over it, ``sim.world.clearance.lift_moves``)."""
+        return tuple((seg.start, seg.end) for seg in self.segments if seg.obj == BACKGROUND)
+
 
 def path_length(poses: np.ndarray) -> float:
     """Length of the path of the positions ``poses[:, :3]`` (metres for metres)."""

@@ -237,7 +237,9 @@ def _execute(task: str, human: Demonstration, generation, rng: np.random.Generat
     run = {"success": bool(plain["success"]), "reason": plain["reason"]}
     if generation.delicate:
         lifted = execute_generated(task, objects, generation.poses, generation.rate, targets,
-                                   rng, delicate=list(generation.delicate), profile=profile)
+                                   rng, delicate=list(generation.delicate),
+                                   on_background=list(generation.on_background),
+                                   profile=profile)
         run.update(lifted_success=bool(lifted["success"]), lifted_reason=lifted["reason"])
     return run
 

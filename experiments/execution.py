@@ -31,6 +31,7 @@ def execute_generated(
     rng: np.random.Generator,
     video: Path | None = None,
     delicate: Sequence[tuple[int, int]] | None = None,
+    on_background: Sequence[tuple[int, int]] = (),
     events: Sequence[tuple[int, int, str]] | None = None,
     profile: str | Profile | None = None,
     progress: bool = False,
@@ -41,7 +42,8 @@ def execute_generated(
     Returns the outcome as a flat JSON-able dict with ``success`` and ``reason`` (empty on
     success); a trajectory the robot cannot follow at all (out of reach, no IK solution) is a
     failure whose reason is the error's message, not an exception. ``delicate`` (the
-    deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``);
+    deduction's segments) lifts the move motions clear of the props (``sim.world.clearance``),
+    and those of them in ``on_background`` too where they run the tool into a movable prop;
     ``events`` caption the video (``sim.task.captions``); ``retiming`` times the commands
     (``sim.task.replay.commanded_joints``: TOPP-RA, or the former uniform slow-down). A
     video that cannot be made costs only the video (a warning, ``sim.task.recording``),
@@ -65,7 +67,8 @@ def execute_generated(
     objects = scene_objects(objects, profile_of(profile or DEFAULT_PROFILE))
     try:
         outcome = execute_and_score(task, objects, trajectory, rate, targets=targets, rng=rng,
-                                    video=video, delicate=delicate, events=events,
+                                    video=video, delicate=delicate,
+                                    on_background=on_background, events=events,
                                     progress=progress, retiming=retiming)
     except (ValueError, RuntimeError) as error:
         return {"task": task, "success": False, "reason": f"not executable: {error}"}

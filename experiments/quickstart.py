@@ -118,7 +118,7 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "lab
     record = execute_generated("pouring", dict(human.objects), robot.poses, human.rate, targets,
                                np.random.default_rng(derived_seed(seed, "quickstart granules")),
                                video=video_path,
-                               delicate=[(s.start, s.end) for s in robot.segments],
+                               delicate=robot.delicate, on_background=robot.on_background,
                                events=segment_events("pouring", [(e.start, e.end, e.obj)
                                                                  for e in events]),
                                profile=profile, progress=True)
@@ -137,7 +137,8 @@ def quickstart(out: Path, seed: int = 0, video: bool = True, profile: str = "lab
         planned = execute_generated("pouring", dict(human.objects), plan.trajectory.poses,
                                     human.rate, targets,
                                     np.random.default_rng(derived_seed(seed, "quickstart plan")),
-                                    delicate=[(s.start, s.end) for s in plan.trajectory.segments],
+                                    delicate=plan.trajectory.delicate,
+                                    on_background=plan.trajectory.on_background,
                                     profile=profile, progress=True)
         log.info(f"   granules received: {json.dumps(planned.get('received', {}))}; TASK "
               f"{'SUCCEEDED' if planned['success'] else 'FAILED: ' + planned['reason']}")

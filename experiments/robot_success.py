@@ -106,9 +106,9 @@ def _run_order(task: str, result: Any, human: Any, targets: list[str] | None,
 
     done = ordered_trajectory(result, dict(human.objects), human.poses[0], human.poses[-1],
                               order, True, motions, joins)
-    delicate = [(s.start, s.end) for s in done.segments] if delicate_lifted else None
     record = execute_generated(task, dict(human.objects), done.poses, human.rate, targets,
-                               rng, delicate=delicate, profile=profile)
+                               rng, delicate=done.delicate if delicate_lifted else None,
+                               on_background=done.on_background, profile=profile)
     if task == "pouring":
         expected = expected_targets(done.segments, targets or ())
     elif task == "coffee":

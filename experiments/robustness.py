@@ -179,7 +179,7 @@ def _on_robot(split, human, people, rng: np.random.Generator) -> bool:
                                intended_targets("pouring", human),
                                np.random.default_rng(derived_seed(int(rng.integers(2**31)),
                                                                   "robustness robot")),
-                               delicate=[(s.start, s.end) for s in done.segments],
+                               delicate=done.delicate, on_background=done.on_background,
                                profile=people)
     return bool(record["success"])
 

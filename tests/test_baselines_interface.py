@@ -35,6 +35,7 @@ def test_the_deduction_adapter_returns_the_deductions_trajectory_and_events():
     np.testing.assert_allclose(generation.poses, expected)
     done = ordered_trajectory(model, dict(human.objects), human.poses[0], human.poses[-1])
     assert generation.delicate == tuple((s.start, s.end) for s in done.segments)
+    assert generation.on_background == done.on_background
     faithful = DeductionMethod(joins="faithful").generate(model, human.objects, human.poses[0],
                                                           human.poses[-1])
     assert faithful.delicate == tuple((s.start, s.end) for s in model.segments)

@@ -65,6 +65,32 @@ def test_a_move_through_a_prop_is_lifted_over_it_and_delicate_samples_stay() -> 
     assert abs(step_after - step_before) < 0.05 * lifted.lifts[0]
 
 
+def test_a_background_piece_that_runs_into_a_movable_prop_is_lifted_as_a_move() -> None:
+    poses = _line(40, 0.0, 1.0, 0.05)
+    delicate = [(0, 4), (15, 25), (35, 39)]  # 15-25 on the background, through E at x 0.5
+    prop = _box("E", 0.45, 0.55, 0.09)
+    kept = clearance.lift_moves(poses, delicate, _POINT, [prop], clearance=0.02)
+    assert kept.freed == () and kept.moves == ((5, 14), (26, 34))
+    np.testing.assert_array_equal(kept.poses[15:26], poses[15:26])  # a delicate motion stays
+    lifted = clearance.lift_moves(poses, delicate, _POINT, [prop], clearance=0.02,
+                                  on_background=[(15, 25)])
+    assert lifted.freed == ((15, 25),) and lifted.moves == ((5, 34),)
+    over = (poses[:, 0] >= 0.45) & (poses[:, 0] <= 0.55)
+    assert np.all(lifted.poses[over, 2] >= 0.09 + 0.02 - 1e-9)  # over E's top
+    fixed = clearance.lift_moves(poses, delicate, _POINT, [prop], clearance=0.02,
+                                 on_background=[(15, 25)], fixed=("E",))
+    assert fixed.freed == ()  # a prop fixed to the world: the piece may act on it
+    np.testing.assert_array_equal(fixed.poses[15:26], poses[15:26])
+    clear = clearance.lift_moves(_line(40, 0.0, 1.0, 0.2), delicate, _POINT, [prop],
+                                 clearance=0.02, on_background=[(15, 25)])
+    assert clear.freed == ()  # high over E: in nothing's way
+    grazing = clearance.lift_moves(_line(40, 0.0, 1.0, 0.1), delicate, _POINT, [prop],
+                                   clearance=0.02, on_background=[(15, 25)])
+    assert grazing.freed == ()  # 1 cm over E's top, within the clearance: not into it
+    with pytest.raises(ValueError, match="must be delicate motions"):
+        clearance.lift_moves(poses, delicate, _POINT, [prop], on_background=[(14, 25)])
+
+
 def test_a_move_that_dips_below_the_table_is_lifted_to_its_top() -> None:
     # a pick-up from the rest pose on the table (z = 0) whose curve dips 6 cm into it before
     # the first delicate motion, as a cubic into a descending piece does

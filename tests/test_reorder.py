@@ -131,3 +131,12 @@ def test_by_position_pairs_the_actions_on_objects_and_leaves_background_ones_the
                                                           ((2,), (1,))]
     assert _slots((2, 0, 1), (), "by-position") == [((0,), (2,)), ((1,), (0,)), ((2,), (1,))]
     assert _slots((2, 0, 1), (), "own", {0}) == [((2,), (2,)), ((0,), (0,)), ((1,), (1,))]
+
+
+def test_delicate_and_on_background_are_the_segments_samples():
+    from deduction import OrderedTrajectory, Segment
+
+    done = OrderedTrajectory(np.zeros((40, 7)), (Segment(2, 6, BACKGROUND), Segment(10, 18, "B"),
+                                                 Segment(25, 30, "C")), (0, 1, 2))
+    assert done.delicate == ((2, 6), (10, 18), (25, 30))
+    assert done.on_background == ((2, 6),)

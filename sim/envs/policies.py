@@ -197,7 +197,8 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
                                 granules=False)
             # the delicate motions where they lie in the generated trajectory (its joins
             # make it longer than V*, so V*'s own sample indices would miss them)
-            delicate = [(segment.start, segment.end) for segment in done.segments]
-            trajectory = lift_moves_in_scene(scene, trajectory, delicate).poses
+            trajectory = lift_moves_in_scene(scene, trajectory, done.delicate,
+                                             on_background=done.on_background,
+                                             fixed=tuple(fixed_props(self.task))).poses
         self.trajectory = trajectory
         return self.trajectory

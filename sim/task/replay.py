@@ -115,6 +115,7 @@ def execute_and_score(
     robot: bool = True,
     slow_to_limits: bool = True,
     delicate: Sequence[tuple[int, int]] | None = None,
+    on_background: Sequence[tuple[int, int]] = (),
     progress: bool = False,
     retiming: str = "toppra",
 ) -> scoring.TaskOutcome:
@@ -163,6 +164,12 @@ def execute_and_score(
         ``"toppra"`` (default: TOPP-RA under joint speeds and accelerations and the tool's
         acceleration, never faster than ``rate``, pours at most 1/POUR_PACE of it) or
         ``"uniform"`` (the former uniform slow-down, at most MAX_SLOWDOWN times).
+    delicate : sequence of (start, end), optional
+        Inclusive sample ranges of the delicate motions: the moves between them are lifted
+        over the props in their way (``sim.world.clearance.lift_moves``); None: nothing lifted.
+    on_background : sequence of (start, end)
+        Those of ``delicate`` on the background, lifted as moves where they run the tool into
+        a prop not fixed to the world (``execution["freed_background"]``).
     progress : bool
         Show a progress bar.
 
@@ -180,7 +187,9 @@ def execute_and_score(
     model = scene.model
     lifted, generated = None, poses
     if delicate is not None:
-        lifted = clearance.lift_moves_in_scene(scene, poses, delicate)
+        lifted = clearance.lift_moves_in_scene(scene, poses, delicate,
+                                               on_background=on_background,
+                                               fixed=tuple(fixed_props(task)))
         poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)
@@ -258,6 +267,7 @@ def execute_and_score(
         viewer.close()
     if lifted is not None:
         execution["move_lifts_m"] = [round(lift, 4) for lift in lifted.lifts]
+        execution["freed_background"] = [list(span) for span in lifted.freed]
     if recording.finish_recording(recorder, video) is not None:
         execution["video"] = str(video)
     outcome = monitor.outcome(data)

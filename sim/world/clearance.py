@@ -63,7 +63,7 @@ throwing 37-77 granules out; all three succeed with the wrist passed over
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -122,12 +122,16 @@ class LiftedMoves:
         Height added at the plateau of each move, metres (0 where nothing was in the way).
     capped : tuple of bool
         Per move: the needed lift exceeded :data:`MAX_LIFT` and was cut to it.
+    freed : tuple of (int, int)
+        The delicate motions on the background that ran the tool into a prop not fixed to the
+        world, lifted as moves (:func:`lift_moves`).
     """
 
     poses: np.ndarray
     moves: tuple[tuple[int, int], ...]
     lifts: tuple[float, ...]
     capped: tuple[bool, ...]
+    freed: tuple[tuple[int, int], ...] = ()
 
 
 def move_ranges(length: int, delicate: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
@@ -251,6 +255,8 @@ def lift_moves(
     clearance: float = CLEARANCE,
     wrist: np.ndarray | None = None,
     floor: float | None = TABLE_TOP,
+    on_background: Sequence[tuple[int, int]] = (),
+    fixed: Collection[str] = (),
 ) -> LiftedMoves:
     """Raise the move motions of ``poses`` over the props in their way.
 
@@ -274,6 +280,20 @@ def lift_moves(
     floor : float or None
         Height of the table top, metres: every move keeps the tool and the wrist above it (no
         lower than at the move's own ends); None: no table.
+    on_background : sequence of (start, end)
+        Those of ``delicate`` that act on the background (the world frame). The world carries
+        the table and the props fixed to it, never a prop that moves with the environment: a
+        background piece that runs the tool into one (a corner over it lower than its top)
+        does not act on it, it stands where ``V*``'s environment had no prop, and it is lifted
+        as a move (``LiftedMoves.freed``). Tidy people, 4-cup same: ``V*``'s lift-off from its
+        own rest place set vessel A down on a vessel's rim, 3 mm into it, in 2 of 20 new
+        environments, 10-22 granules thrown out (docs/robot.md s.4). Into it, not within
+        ``clearance`` above it: the lab people's coffee-2 ``V*`` scoops in jar C on the
+        background with the spoon's handle 7-18 mm over cup B's rim in 4 of 10 environments,
+        and lifting that scoop lost it.
+    fixed : collection of str
+        Names of the props fixed to the world (the coffee jars): a background piece may act on
+        them.
 
     The object worked on at a move's end is not in the tool's way, but the rim of a hollow
     one is (:attr:`PropBox.opening`): every tool corner over its rim (outside the opening,
@@ -289,10 +309,18 @@ def lift_moves(
         raise ValueError(f"poses must have shape (L, 7); got {poses.shape}")
     corners = np.asarray(corners, dtype=np.float64).reshape(-1, 3)
     out = poses.copy()
-    moves = move_ranges(len(poses), delicate)
-    lifts, capped = [], []
     # world positions of the tool's corners at every sample, shape (L, P, 3)
     world = poses[:, None, :3] + rotate(poses[:, None, 3:], corners[None, :, :])
+    spans = [(int(start), int(end)) for start, end in delicate]
+    unknown = [span for span in on_background if tuple(span) not in spans]
+    if unknown:
+        raise ValueError(f"on_background {unknown} must be delicate motions; delicate: {spans}")
+    movable = [box for box in obstacles if box.name not in set(fixed)]
+    freed = tuple((int(start), int(end)) for start, end in on_background
+                  if any(_works_on(world[k], box, 0.0, 0.0)
+                         for k in range(int(start), int(end) + 1) for box in movable))
+    moves = move_ranges(len(poses), [span for span in spans if span not in freed])
+    lifts, capped = [], []
     parts = [_extent(world)]  # per part: lowest point and horizontal extent per sample
     if wrist is not None and len(wrist):
         wrist = np.asarray(wrist, dtype=np.float64).reshape(-1, 3)
@@ -348,7 +376,7 @@ def lift_moves(
         if lift > 0.0:
             out[samples, :2] = sideways
         out[samples, 2] += lift * profile
-    return LiftedMoves(out, tuple(moves), tuple(lifts), tuple(capped))
+    return LiftedMoves(out, tuple(moves), tuple(lifts), tuple(capped), freed)
 
 
 def _lift_needed(lowest: np.ndarray, top: float, where: np.ndarray,
@@ -409,7 +437,7 @@ def drop_lifts(lifted: LiftedMoves, original: np.ndarray, unreachable: np.ndarra
             lifts[index] = 0.0
     if lifts == list(lifted.lifts):
         return lifted
-    return LiftedMoves(poses, lifted.moves, tuple(lifts), lifted.capped)
+    return LiftedMoves(poses, lifted.moves, tuple(lifts), lifted.capped, lifted.freed)
 
 
 def _geom_corners(model: mujoco.MjModel, geom: int) -> np.ndarray:
@@ -512,7 +540,9 @@ def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int],
 
 
 def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tuple[int, int]],
-                        clearance: float = CLEARANCE) -> LiftedMoves:
+                        clearance: float = CLEARANCE,
+                        on_background: Sequence[tuple[int, int]] = (),
+                        fixed: Collection[str] = ()) -> LiftedMoves:
     """:func:`lift_moves` over the props of ``scene``, for the tool it holds.
 
     Parameters
@@ -520,11 +550,12 @@ def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tupl
     scene : sim.world.scene.Scene
         A task scene (with or without the robot and granules: only the props' and the held
         tool's collision geoms are read).
-    poses, delicate, clearance
+    poses, delicate, clearance, on_background, fixed
         As for :func:`lift_moves` (the table top at :data:`TABLE_TOP`).
     """
     obstacles = scene_obstacles(scene.model,
                                 {name: scene.object_body(name) for name in scene.objects},
                                 {name: scene.opening(name) for name in scene.objects})
     return lift_moves(poses, delicate, tool_corners(scene.model, scene.tool_body), obstacles,
-                      clearance, wrist_corners(scene.model, scene.tool_body))
+                      clearance, wrist_corners(scene.model, scene.tool_body),
+                      on_background=on_background, fixed=fixed)

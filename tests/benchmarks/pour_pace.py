@@ -50,7 +50,8 @@ def main() -> None:
             generated = execute_generated(
                 task, dict(human.objects), done.poses, human.rate, targets,
                 np.random.default_rng([index, 1]),
-                delicate=[(s.start, s.end) for s in done.segments], profile=args.profile)
+                delicate=done.delicate, on_background=done.on_background,
+                profile=args.profile)
             own = execute_generated(task, dict(human.objects), np.asarray(human.poses),
                                     human.rate, targets, np.random.default_rng([index, 2]),
                                     profile=args.profile)

@@ -95,17 +95,18 @@ def main() -> None:
 
         replay.retime = functools.partial(retiming.retime, slow_pace=args.pour_pace)
     if args.person:
-        poses, delicate = np.asarray(human.poses), None
+        poses, delicate, background = np.asarray(human.poses), None, ()
     else:
         order = list(result.precedence.allowed_orders())[args.order_index]
         done = ordered_trajectory(result, dict(human.objects), human.poses[0], human.poses[-1],
                                   order, True, "by-position", args.joins)
         print("order", order, "of events", [(e.obj, e.start, e.end) for e in result.events])
-        poses, delicate = done.poses, [(s.start, s.end) for s in done.segments]
+        poses, delicate, background = done.poses, done.delicate, done.on_background
         print("segments", [(s.obj, s.start, s.end) for s in done.segments])
     record = execute_generated("pouring", dict(human.objects), poses, human.rate, targets,
                                np.random.default_rng(args.seed), profile=profile,
-                               delicate=delicate, retiming=args.retiming)
+                               delicate=delicate, on_background=background,
+                               retiming=args.retiming)
     print(record.get("execution", {}).get("duration_s"), "s executed")
     print("outcome:", "OK" if record["success"] else "FAIL", record["reason"])
     rows = tracers[-1].rows

@@ -83,7 +83,8 @@ def run_setting(setting: str, profile: Profile, training: int, environments: int
                                       human.poses[-1], order, True, "by-position", join)
             record = execute_generated(task, dict(human.objects), done.poses, human.rate,
                                        targets, rng, profile=profile, retiming=retiming,
-                                       delicate=[(s.start, s.end) for s in done.segments])
+                                       delicate=done.delicate,
+                                       on_background=done.on_background)
             duration = float(record.get("execution", {}).get("duration_s", np.nan))
             step = largest_step(done.poses)
             tally[join].append((bool(record["success"]), step, duration / own_time))
