@@ -126,12 +126,12 @@ def stays(result: Deduction) -> tuple[tuple[int, int], ...]:
 
     out: list[tuple[int, int]] = []
     for index, seg in enumerate(segments):
-        floor = out[-1][1] + 1 if out else 0
-        ceiling = segments[index + 1].start - 1 if index + 1 < len(segments) else len(poses) - 1
         first, last = seg.start, seg.end
         if seg.obj == BACKGROUND:  # no object to stay at (V*'s lift-off from its own rest)
             out.append((first, last))
             continue
+        floor = out[-1][1] + 1 if out else 0
+        ceiling = segments[index + 1].start - 1 if index + 1 < len(segments) else len(poses) - 1
         while first > floor and near(first - 1, seg.start):
             first -= 1
         while last < ceiling and near(last + 1, seg.end):

@@ -91,6 +91,28 @@ def test_a_background_piece_that_runs_into_a_movable_prop_is_lifted_as_a_move() 
         clearance.lift_moves(poses, delicate, _POINT, [prop], on_background=[(14, 25)])
 
 
+def test_a_scene_frees_background_pieces_in_its_movable_props_only() -> None:
+    from sim.world.layout import COFFEE_JAR_PLACES
+
+    coffee = scenes.build_scene("coffee", {"B": (0.50, -0.05, 0.0, 0.0)},
+                                fixed=COFFEE_JAR_PLACES, robot=False, granules=False)
+    assert coffee.fixed_objects == frozenset(COFFEE_JAR_PLACES)  # the jars, not cup B
+    assert scenes.build_scene("pouring", {"B": (0.3, -0.2, 0, 0), "C": (0.4, 0, 0, 0),
+                                          "D": (0.3, 0.2, 0, 0), "E": (0.45, -0.3, 0, 0)},
+                              robot=False, granules=False).fixed_objects == frozenset()
+    boxes = {box.name: box for box in clearance.scene_obstacles(
+        coffee.model, {name: coffee.object_body(name) for name in coffee.objects},
+        {name: coffee.opening(name) for name in coffee.objects})}
+    for name, freed in (("C", ()), ("B", ((10, 19),))):
+        x, y = coffee.objects[name][:2]
+        top = boxes[name].high[2]
+        poses = np.tile(np.r_[x, y, top + 0.3, _UPRIGHT], (30, 1))
+        poses[10:20, 2] = top - 0.005  # the spoon's bowl 5 mm below the prop's top
+        lifted = clearance.lift_moves_in_scene(coffee, poses, [(10, 19)],
+                                               on_background=[(10, 19)])
+        assert lifted.freed == freed, name
+
+
 def test_a_move_that_dips_below_the_table_is_lifted_to_its_top() -> None:
     # a pick-up from the rest pose on the table (z = 0) whose curve dips 6 cm into it before
     # the first delicate motion, as a cubic into a descending piece does

@@ -198,7 +198,6 @@ class DeducedTrajectoryPolicy(ToolTrajectoryPolicy):
             # the delicate motions where they lie in the generated trajectory (its joins
             # make it longer than V*, so V*'s own sample indices would miss them)
             trajectory = lift_moves_in_scene(scene, trajectory, done.delicate,
-                                             on_background=done.on_background,
-                                             fixed=tuple(fixed_props(self.task))).poses
+                                             on_background=done.on_background).poses
         self.trajectory = trajectory
         return self.trajectory

@@ -188,8 +188,7 @@ def execute_and_score(
     lifted, generated = None, poses
     if delicate is not None:
         lifted = clearance.lift_moves_in_scene(scene, poses, delicate,
-                                               on_background=on_background,
-                                               fixed=tuple(fixed_props(task)))
+                                               on_background=on_background)
         poses = lifted.poses
     data = mujoco.MjData(model)
     monitor = scoring.make_monitor(scene, targets)

@@ -286,9 +286,9 @@ def lift_moves(
         background piece that runs the tool into one (a corner over it lower than its top)
         does not act on it, it stands where ``V*``'s environment had no prop, and it is lifted
         as a move (``LiftedMoves.freed``). Tidy people, 4-cup same: ``V*``'s lift-off from its
-        own rest place set vessel A down on a vessel's rim, 3 mm into it, in 2 of 20 new
-        environments, 10-22 granules thrown out (docs/robot.md s.4). Into it, not within
-        ``clearance`` above it: the lab people's coffee-2 ``V*`` scoops in jar C on the
+        own rest place took vessel A 3 mm into a vessel's rim in 3 of 20 new environments
+        and threw 15 and 22 granules out in two of them (docs/robot.md s.4). Into it, not
+        within ``clearance`` above it: the lab people's coffee-2 ``V*`` scoops in jar C on the
         background with the spoon's handle 7-18 mm over cup B's rim in 4 of 10 environments,
         and lifting that scoop lost it.
     fixed : collection of str
@@ -315,7 +315,8 @@ def lift_moves(
     unknown = [span for span in on_background if tuple(span) not in spans]
     if unknown:
         raise ValueError(f"on_background {unknown} must be delicate motions; delicate: {spans}")
-    movable = [box for box in obstacles if box.name not in set(fixed)]
+    fixed_names = set(fixed)
+    movable = [box for box in obstacles if box.name not in fixed_names]
     freed = tuple((int(start), int(end)) for start, end in on_background
                   if any(_works_on(world[k], box, 0.0, 0.0)
                          for k in range(int(start), int(end) + 1) for box in movable))
@@ -541,8 +542,7 @@ def scene_obstacles(model: mujoco.MjModel, bodies: dict[str, int],
 
 def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tuple[int, int]],
                         clearance: float = CLEARANCE,
-                        on_background: Sequence[tuple[int, int]] = (),
-                        fixed: Collection[str] = ()) -> LiftedMoves:
+                        on_background: Sequence[tuple[int, int]] = ()) -> LiftedMoves:
     """:func:`lift_moves` over the props of ``scene``, for the tool it holds.
 
     Parameters
@@ -550,12 +550,13 @@ def lift_moves_in_scene(scene: Scene, poses: np.ndarray, delicate: Sequence[tupl
     scene : sim.world.scene.Scene
         A task scene (with or without the robot and granules: only the props' and the held
         tool's collision geoms are read).
-    poses, delicate, clearance, on_background, fixed
-        As for :func:`lift_moves` (the table top at :data:`TABLE_TOP`).
+    poses, delicate, clearance, on_background
+        As for :func:`lift_moves` (the table top at :data:`TABLE_TOP`; the props fixed to the
+        world are the scene's ``fixed_objects``).
     """
     obstacles = scene_obstacles(scene.model,
                                 {name: scene.object_body(name) for name in scene.objects},
                                 {name: scene.opening(name) for name in scene.objects})
     return lift_moves(poses, delicate, tool_corners(scene.model, scene.tool_body), obstacles,
                       clearance, wrist_corners(scene.model, scene.tool_body),
-                      on_background=on_background, fixed=fixed)
+                      on_background=on_background, fixed=scene.fixed_objects)

@@ -112,6 +112,9 @@ class Scene:
         Body ids of the granules.
     granule_sources : tuple[str, ...], length G
         The container each granule starts in ("A" is the held vessel).
+    fixed_objects : frozenset[str]
+        Names of the props fixed to the world (``build_scene``'s ``fixed``: the coffee jars),
+        not moved with the environment.
     """
 
     task: str
@@ -121,6 +124,7 @@ class Scene:
     has_robot: bool
     granule_bodies: np.ndarray
     granule_sources: tuple[str, ...]
+    fixed_objects: frozenset[str] = frozenset()
 
     @property
     def tool_body(self) -> int:
@@ -248,6 +252,7 @@ def build_scene(
         has_robot=robot,
         granule_bodies=granule_bodies,
         granule_sources=tuple(sources),
+        fixed_objects=frozenset(fixed or ()),
     )
 
 
