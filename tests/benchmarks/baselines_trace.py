@@ -17,13 +17,12 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from robot_carry_trace import _Tracer  # this folder is on the path when run as a script
+from robot_carry_trace import print_trace, trace_executions  # this folder is on the path
 
 from baselines.interface import DeductionMethod
 from experiments.baselines import BaselinesConfig, make_tasks, make_tidy_tasks
 from experiments.baselines_splits import split_of
 from experiments.execution import execute_generated, intended_targets
-from sim.task import scoring
 
 
 def main() -> None:
@@ -52,14 +51,7 @@ def main() -> None:
     print("pieces", [(s.obj, s.start, s.end) for s in model.segments])
     print("generated: delicate (widened)", generation.delicate, "on the background",
           generation.on_background, f"{len(generation.poses)} samples")
-    tracers: list[_Tracer] = []
-    original = scoring.make_monitor
-
-    def traced(scene, wanted):
-        tracers.append(_Tracer(original(scene, wanted), args.every))
-        return tracers[-1]
-
-    scoring.make_monitor = traced
+    tracers = trace_executions(args.every)
     record = execute_generated(split["task"], dict(human.objects), generation.poses,
                                generation.rate, intended_targets(split["task"], human),
                                np.random.default_rng(args.seed),
@@ -72,15 +64,7 @@ def main() -> None:
     print("objects", {k: [round(float(x), 3) for x in v[:2]] for k, v in human.objects.items()})
     if split["task"] != "pouring":
         return
-    rows = tracers[-1].rows
-    print("   t s   tilt   x m    y m    z m  speed m/s  in A  vessels  spilled")
-    for k, (t, tilt, position, in_a, received, spilled) in enumerate(rows):
-        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
-                 if k else 0.0)
-        grew = k and spilled > rows[k - 1][5]
-        print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
-              f"{speed:8.2f} {in_a:5d} {received:8d} "
-              f"{spilled:7d}{'  <- spill' if grew else ''}")
+    print_trace(tracers[-1].rows)
 
 
 if __name__ == "__main__":

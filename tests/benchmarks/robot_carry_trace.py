@@ -54,6 +54,33 @@ class _Tracer:
         return getattr(self.monitor, name)
 
 
+def trace_executions(every: float) -> list[_Tracer]:
+    """From now on every execution's monitor records a trace every ``every`` seconds; returns
+    the list that gets one :class:`_Tracer` per execution."""
+    tracers: list[_Tracer] = []
+    original = scoring.make_monitor
+
+    def traced(scene, wanted):
+        tracers.append(_Tracer(original(scene, wanted), every))
+        return tracers[-1]
+
+    scoring.make_monitor = traced
+    return tracers
+
+
+def print_trace(rows: list) -> None:
+    """One line per traced moment (:class:`_Tracer` rows): time, A's tilt, position and speed,
+    the granules in A, in the vessels and spilled, marked where the spill grew."""
+    print("   t s   tilt   x m    y m    z m  speed m/s  in A  vessels  spilled")
+    for k, (t, tilt, position, in_a, received, spilled) in enumerate(rows):
+        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
+                 if k else 0.0)
+        grew = k and spilled > rows[k - 1][5]
+        print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
+              f"{speed:8.2f} {in_a:5d} {received:8d} "
+              f"{spilled:7d}{'  <- spill' if grew else ''}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("setting")
@@ -79,14 +106,7 @@ def main() -> None:
                            derived_seed(args.seed, "new environments", args.setting), profile)
     human = humans[args.environment]
     targets = intended_targets("pouring", human)
-    tracers: list[_Tracer] = []
-    original = scoring.make_monitor
-
-    def traced(scene, wanted):
-        tracers.append(_Tracer(original(scene, wanted), args.every))
-        return tracers[-1]
-
-    scoring.make_monitor = traced
+    tracers = trace_executions(args.every)
     if args.pour_pace is not None:
         import functools
 
@@ -109,16 +129,8 @@ def main() -> None:
                                retiming=args.retiming)
     print(record.get("execution", {}).get("duration_s"), "s executed")
     print("outcome:", "OK" if record["success"] else "FAIL", record["reason"])
-    rows = tracers[-1].rows
     print("objects", {k: [round(float(x), 3) for x in v[:2]] for k, v in human.objects.items()})
-    print("   t s   tilt   x m    y m    z m  speed m/s  in A  vessels  spilled")
-    for k, (t, tilt, position, in_a, received, spilled) in enumerate(rows):
-        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
-                 if k else 0.0)
-        grew = k and spilled > rows[k - 1][5]
-        print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
-              f"{speed:8.2f} {in_a:5d} {received:8d} "
-              f"{spilled:7d}{'  <- spill' if grew else ''}")
+    print_trace(tracers[-1].rows)
 
 
 if __name__ == "__main__":
