@@ -59,6 +59,29 @@ def test_a_trajectory_too_fast_for_the_joints_is_slowed_down() -> None:
     assert len(raw.reset(observation)) < len(commands) and raw.time_scale == 1.0
 
 
+@pytest.mark.parametrize("task", ["pouring", "coffee", "jam"])
+def test_a_policy_times_its_trajectory_as_the_experiments_do(
+        task: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The pours and the spoon's empties at the pour pace (sim.task.replay.slow_tilt_of), as
+    in sim.task.replay.execute_and_score; the knife at its own."""
+    from sim.envs import policies
+    from sim.task import replay
+
+    asked = []
+
+    def spy(*args, **kwargs):
+        asked.append(kwargs.get("slow_tilt", args[6] if len(args) > 6 else None))
+        return replay.commanded_joints(*args, **kwargs)
+
+    monkeypatch.setattr(policies, "commanded_joints", spy)
+    env = FruitJamEnv()
+    observation, _ = env.reset(seed=1)
+    policy = ToolTrajectoryPolicy(task, lift_and_back(observation["tool_pose"], 0.05, 1.0), RATE)
+    policy.reset(observation)
+    assert asked == [replay.slow_tilt_of(task)]
+    assert (asked[0] is None) == (task == "jam")
+
+
 def test_observed_objects_by_name_and_bad_shapes() -> None:
     policy = ToolTrajectoryPolicy("jam", np.zeros((2, 7)))
     objects = policy.objects({"object_poses": np.array([[0.4, 0.1, 0.0, 0.0],

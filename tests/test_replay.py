@@ -11,6 +11,7 @@ import pytest
 from deduction import save_demonstrations
 from sim.__main__ import main
 from sim.demonstrators.jam import jam
+from sim.robot.retiming import POUR_TILT
 from sim.task import replay, scoring
 from sim.world import layout
 
@@ -170,6 +171,35 @@ def test_commanded_joints_refuses_an_unknown_retiming() -> None:
     with pytest.raises(ValueError, match="retiming must be one of"):
         replay.commanded_joints(np.zeros((3, 7)), 30.0, np.array([0, 0, 0, 1.0, 0, 0, 0]),
                                 retiming="faster")
+
+
+class _Timed(Exception):
+    """Raised by the spy below once the execution has asked for its timing."""
+
+
+@pytest.mark.parametrize("task, tilt", [("pouring", POUR_TILT), ("coffee", POUR_TILT),
+                                        ("jam", None)])
+def test_the_spoon_is_emptied_at_the_pour_pace_and_the_knife_keeps_its_own(
+        task: str, tilt: float | None, monkeypatch: pytest.MonkeyPatch) -> None:
+    from sim.demonstrators.coffee import coffee
+    from sim.demonstrators.pouring import pouring
+
+    asked = []
+
+    def spy(*args, **kwargs):
+        asked.append(args[6] if len(args) > 6 else kwargs.get("slow_tilt"))
+        raise _Timed
+
+    monkeypatch.setattr(replay, "commanded_joints", spy)
+    rng = np.random.default_rng(0)
+    demo = {"pouring": lambda: pouring(("B", "C"), "same", count=1, rng=rng),
+            "coffee": lambda: coffee(1, count=1, rng=rng),
+            "jam": lambda: jam(count=1, rng=rng)}[task]()[0]
+    targets = ["B", "C"] if task == "pouring" else None
+    with pytest.raises(_Timed):
+        replay.execute_and_score(task, dict(demo.objects), np.asarray(demo.poses), demo.rate,
+                                 targets=targets)
+    assert asked == [tilt] and replay.slow_tilt_of(task) == tilt
 
 
 def test_a_lift_the_arm_cannot_reach_is_dropped_and_the_move_runs_as_generated(

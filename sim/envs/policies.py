@@ -4,10 +4,11 @@
 reset it generates the deduced intention's trajectory for the table it observes
 (``deduction.generate``, from the tool's resting pose back to it; its move motions lifted
 over the props in their way, ``sim.world.clearance``), turns it into RV-2A joint
-commands at 141 Hz (``sim.robot.trajectory.tool_to_joint_trajectory``: resampling, the grasp
-offset, inverse kinematics nearest the robot's configuration), slowed down uniformly where
-a joint would exceed its Table 4.2 speed as ``sim.task.replay.execute_and_score`` does (at most
-``sim.task.replay.MAX_SLOWDOWN`` times), and returns one command per step.
+commands at 141 Hz timed as ``sim.task.replay.execute_and_score`` times them
+(``sim.task.replay.commanded_joints``: the grasp offset, inverse kinematics nearest the
+robot's configuration, TOPP-RA under Table 4.2's joint speeds and the accelerations, the pours
+and the spoon's empties at most 1/POUR_PACE of the person's pace, ``sim.task.replay.slow_tilt_of``),
+and returns one command per step.
 :class:`ToolTrajectoryPolicy` plays a given trajectory (e.g. a demonstration).
 
 A trajectory is commanded as it is given or generated, never corrected. What a deduction
@@ -43,7 +44,7 @@ from sim.demonstrators.tracker import objects_seen_by_tracker, seen_by_tracker
 from sim.poses import same_hemisphere
 from sim.robot import grasps
 from sim.robot.resampling import COMMAND_RATE
-from sim.task.replay import SETTLE_AFTER, commanded_joints, fixed_props
+from sim.task.replay import SETTLE_AFTER, commanded_joints, fixed_props, slow_tilt_of
 from sim.world import props
 from sim.world.clearance import lift_moves_in_scene
 from sim.world.scene import build_scene
@@ -65,9 +66,10 @@ class ToolTrajectoryPolicy:
     hold : float
         Seconds the last command is held before :attr:`finished` (granules land and rest).
     slow_to_limits : bool
-        Play the trajectory uniformly slower where its joint speeds would exceed Table 4.2,
-        and locally slower where that is not enough (``sim.task.replay.commanded_joints``);
-        the uniform factor used is :attr:`time_scale`.
+        Time the trajectory for the arm as the experiments do (``sim.task.replay.
+        commanded_joints`` with the task's ``slow_tilt_of``: TOPP-RA under the joint limits,
+        never faster than ``rate``, emptying at the pour pace); :attr:`time_scale` is the
+        execution's length over the trajectory's. False: commanded at ``rate`` as it is.
     tracker : str or Profile, optional
         The people profile ("lab", "tidy", "stress" or a ``Profile``) whose tracker recorded
         the demonstrations a plan is learned from: a subclass observes the table through its
@@ -121,7 +123,8 @@ class ToolTrajectoryPolicy:
         """
         poses, seed = self.plan(observation), np.asarray(observation["joint_pos"])
         joints, self.time_scale = commanded_joints(poses, self.rate, self.tool.tool_in_flange,
-                                                   seed, self.slow_to_limits)
+                                                   seed, self.slow_to_limits,
+                                                   slow_tilt=slow_tilt_of(self.task))
         self._commands = np.array(joints.q)
         self._next = 1  # command 0 is where the robot already stands
         return self._commands

@@ -44,6 +44,7 @@ CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity
 # 57 left it at 2 deg tilt when a lift-off stopped at 10 m/s^2, docs/robot.md) and the load's
 # apparent vertical tilts at most atan(0.5) = 27 deg sideways
 POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
+# (the spoon: emptying, sim.task.replay.EMPTIED_TASKS)
 # (granules leave it from about 99 deg: the 10th percentile of the exit tilt measured in
 # successful robot runs of the committed robot-success; the margin covers the approach)
 POUR_PACE = 4.0  # a pour runs at most 1/4 of the person's pace: the pace at which the people's

@@ -37,6 +37,19 @@ _MOVE_TRIES = 2000
 _MOVE_MARGIN = 0.10  # m, moved targets may stand this far outside the task's placement region
 TASK_REGIONS = {"pouring": layout.POURING_REGION, "coffee": layout.COFFEE_AREA,
                 "jam": layout.JAM_REGION}
+EMPTIED_TASKS = ("pouring", "coffee")  # tasks whose tool lets granules out when tipped past
+# POUR_TILT, so that stretch runs at 1/POUR_PACE of the person's pace: vessel A's pours, and the
+# spoon's emptying into cup B (its scoops tip it to about 47 deg, its stir to 60, the empties
+# to 100-128). At the person's own pace a spoon emptied at 100 deg for 0.3 s left 3 of its 5
+# grains in the bowl (tests/benchmarks/baselines_trace.py coffee-1/rep-0 --experiment
+# baselines-tidy: the scoop of E arrived with 2, under COFFEE_MIN_GRANULES); at 1/4 all 5 fell
+# into B. The knife (jam) carries no granules
+
+
+def slow_tilt_of(task: str) -> float | None:
+    """The tilt (rad) past which ``task``'s tool is emptying and its execution slowed
+    (:data:`EMPTIED_TASKS`, ``sim.robot.retiming``); None where nothing is emptied."""
+    return POUR_TILT if task in EMPTIED_TASKS else None
 
 
 def fixed_props(task: str) -> dict[str, tuple[float, float, float, float]]:
@@ -162,7 +175,8 @@ def execute_and_score(
         trajectory's is reported as ``execution["time_scale"]``.
     retiming : str
         ``"toppra"`` (default: TOPP-RA under joint speeds and accelerations and the tool's
-        acceleration, never faster than ``rate``, pours at most 1/POUR_PACE of it) or
+        acceleration, never faster than ``rate``, pours and the spoon's empties at most
+        1/POUR_PACE of it, :func:`slow_tilt_of`) or
         ``"uniform"`` (the former uniform slow-down, at most MAX_SLOWDOWN times).
     delicate : sequence of (start, end), optional
         Inclusive sample ranges of the delicate motions: the moves between them are lifted
@@ -222,8 +236,7 @@ def execute_and_score(
     if robot:
         def command(tool_poses: np.ndarray) -> tuple[JointTrajectory, float]:
             return commanded_joints(tool_poses, rate, scene.tool.tool_in_flange, HOME,
-                                    slow_to_limits, retiming,
-                                    POUR_TILT if task == "pouring" else None)
+                                    slow_to_limits, retiming, slow_tilt_of(task))
 
         try:
             commanded, time_scale = command(poses)

@@ -6,7 +6,8 @@ its training people, generates for its first test person and executes the genera
 moves lifted, as the experiment's "moves lifted" column does. Prints ``V*``, its events and
 pieces, the widened pieces of the generation, the outcome and the execution's figures
 (retiming, tracking, joint speeds, lifts), and for pouring every ``--every`` seconds vessel
-A's tilt, position and speed with the granules in A, in the vessels and spilled.
+A's tilt, position and speed with the granules in A, in the vessels and spilled (for coffee
+the spoon's tilt and bowl, and where each spoonful's grains are).
 
     PYTHONPATH=$PWD .venv/bin/python tests/benchmarks/baselines_trace.py pour-2-same/rep-0 \
         --experiment baselines-tidy
@@ -17,7 +18,11 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from robot_carry_trace import print_trace, trace_executions  # this folder is on the path
+from robot_carry_trace import (  # this folder is on the path when run as a script
+    print_coffee_trace,
+    print_trace,
+    trace_executions,
+)
 
 from baselines.interface import DeductionMethod
 from experiments.baselines import BaselinesConfig, make_tasks, make_tidy_tasks
@@ -62,9 +67,10 @@ def main() -> None:
     for name, value in record.get("execution", {}).items():
         print(f"  {name}: {value}")
     print("objects", {k: [round(float(x), 3) for x in v[:2]] for k, v in human.objects.items()})
-    if split["task"] != "pouring":
-        return
-    print_trace(tracers[-1].rows)
+    if split["task"] == "pouring":
+        print_trace(tracers[-1].rows)
+    elif split["task"] == "coffee":
+        print_coffee_trace(tracers[-1].rows)
 
 
 if __name__ == "__main__":

@@ -37,6 +37,9 @@ class _Tracer:
         if data.time < self._next:
             return
         self._next = data.time + self.every
+        if isinstance(self.monitor, scoring.CoffeeMonitor):
+            self.rows.append(_coffee_row(self.monitor, data))
+            return
         scene, v = self.monitor.scene, props.VESSEL
         total = scene.granule_bodies.size
         in_a = int(scoring.granules_in(scene, data, scene.tool_body, v.outer_radius,
@@ -52,6 +55,32 @@ class _Tracer:
 
     def __getattr__(self, name):
         return getattr(self.monitor, name)
+
+
+def _coffee_row(monitor: scoring.CoffeeMonitor, data) -> tuple:
+    """Time, the spoon's tilt and bowl position, and per spoonful taken so far its jar, the
+    grains still within a bowl's radius of the bowl centre and those in cup B."""
+    scene = monitor.scene
+    bowl = data.xpos[scene.tool_body].copy()
+    tilt = float(np.degrees(tilt_angle(data.xquat[scene.tool_body].copy())))
+    reach = props.SPOON.bowl_radius + props.SPOON.bowl_depth
+    spoonfuls = []
+    for jar, bodies in monitor._spoonfuls:
+        in_bowl = int((np.linalg.norm(data.xpos[bodies] - bowl, axis=1) < reach).sum())
+        spoonfuls.append((jar, in_bowl, int(monitor._in_b(data, bodies).sum()), len(bodies)))
+    return float(data.time), tilt, bowl, spoonfuls
+
+
+def print_coffee_trace(rows: list) -> None:
+    """One line per traced moment of a coffee execution (:func:`_coffee_row`): time, the
+    spoon's tilt, bowl position and speed, and per spoonful ``jar bowl/B of n``."""
+    print("   t s   tilt   x m    y m    z m  speed m/s  spoonfuls (jar: in bowl / in B of n)")
+    for k, (t, tilt, position, spoonfuls) in enumerate(rows):
+        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
+                 if k else 0.0)
+        held = "  ".join(f"{jar}: {bowl}/{in_b} of {n}" for jar, bowl, in_b, n in spoonfuls)
+        print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
+              f"{speed:8.2f}  {held}")
 
 
 def trace_executions(every: float) -> list[_Tracer]:
