@@ -57,6 +57,14 @@ class _Tracer:
         return getattr(self.monitor, name)
 
 
+def _speed(rows: list, k: int) -> float:
+    """The tool's mean speed (m/s) from traced row ``k - 1`` to row ``k`` (each row starts with
+    its time and has the position third); 0 for the first."""
+    if k == 0:
+        return 0.0
+    return float(np.linalg.norm(rows[k][2] - rows[k - 1][2]) / (rows[k][0] - rows[k - 1][0]))
+
+
 def _coffee_row(monitor: scoring.CoffeeMonitor, data) -> tuple:
     """Time, the spoon's tilt and bowl position, and per spoonful taken so far its jar, the
     grains still within a bowl's radius of the bowl centre and those in cup B."""
@@ -76,8 +84,7 @@ def print_coffee_trace(rows: list) -> None:
     spoon's tilt, bowl position and speed, and per spoonful ``jar bowl/B of n``."""
     print("   t s   tilt   x m    y m    z m  speed m/s  spoonfuls (jar: in bowl / in B of n)")
     for k, (t, tilt, position, spoonfuls) in enumerate(rows):
-        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
-                 if k else 0.0)
+        speed = _speed(rows, k)
         held = "  ".join(f"{jar}: {bowl}/{in_b} of {n}" for jar, bowl, in_b, n in spoonfuls)
         print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
               f"{speed:8.2f}  {held}")
@@ -102,8 +109,7 @@ def print_trace(rows: list) -> None:
     the granules in A, in the vessels and spilled, marked where the spill grew."""
     print("   t s   tilt   x m    y m    z m  speed m/s  in A  vessels  spilled")
     for k, (t, tilt, position, in_a, received, spilled) in enumerate(rows):
-        speed = (np.linalg.norm(position - rows[k - 1][2]) / (t - rows[k - 1][0])
-                 if k else 0.0)
+        speed = _speed(rows, k)
         grew = k and spilled > rows[k - 1][5]
         print(f"{t:6.2f} {tilt:6.1f} {position[0]:6.3f} {position[1]:6.3f} {position[2]:5.3f} "
               f"{speed:8.2f} {in_a:5d} {received:8d} "
