@@ -11,7 +11,7 @@ import pytest
 from deduction import save_demonstrations
 from sim.__main__ import main
 from sim.demonstrators.jam import jam
-from sim.robot.retiming import POUR_TILT
+from sim.robot.retiming import POUR_TILT, SPOON_EMPTY_TILT
 from sim.task import replay, scoring
 from sim.world import layout
 
@@ -177,7 +177,7 @@ class _Timed(Exception):
     """Raised by the spy below once the execution has asked for its timing."""
 
 
-@pytest.mark.parametrize("task, tilt", [("pouring", POUR_TILT), ("coffee", POUR_TILT),
+@pytest.mark.parametrize("task, tilt", [("pouring", POUR_TILT), ("coffee", SPOON_EMPTY_TILT),
                                         ("jam", None)])
 def test_the_spoon_is_emptied_at_the_pour_pace_and_the_knife_keeps_its_own(
         task: str, tilt: float | None, monkeypatch: pytest.MonkeyPatch) -> None:

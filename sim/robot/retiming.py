@@ -43,10 +43,19 @@ CARRY_ACCELERATION = 5.0  # m/s^2 per axis of the tool position: half of gravity
 # load never weighs less than half (a vertical stop of more than g throws granules out of A:
 # 57 left it at 2 deg tilt when a lift-off stopped at 10 m/s^2, docs/robot.md) and the load's
 # apparent vertical tilts at most atan(0.5) = 27 deg sideways
-POUR_TILT = np.radians(75.0)  # rad: vessel A tipped further than this is pouring or about to
-# (the spoon: emptying, sim.task.replay.EMPTIED_TASKS)
-# (granules leave it from about 99 deg: the 10th percentile of the exit tilt measured in
-# successful robot runs of the committed robot-success; the margin covers the approach)
+POUR_TILT = np.radians(90.0)  # rad: vessel A tipped further than this is pouring or about to.
+# Granules leave it from about 99 deg (the 10th percentile of the exit tilt in successful robot
+# runs of robot-success); the 9 deg below cover the approach and the tip-back. 90 against the
+# former 75, 10 new environments of every pouring setting (tests/benchmarks/robot_generated.py
+# --slow-tilt, lab and tidy people): the people's own 119/120 against 116/120, the generated
+# 120/120 both, pouring executions 8-17 % shorter (medians), lab 2-cup same's V* (three pours
+# where the people there pour twice) at most 1.48x the person's over 20 environments (1.61x)
+SPOON_EMPTY_TILT = np.radians(75.0)  # rad: the spoon tipped further is emptying into cup B
+# (its scoops tip it to about 47 deg, its stir to 60, its empties to 100-128). Its last grains
+# leave during the tip-back, down to about 88 deg: with the slow region from 90 deg a tidy
+# person's spoon (coffee-2, new environment 1) tipped back from 96 to 45 deg in 0.4 s and kept 3
+# of D's 5 grains (tests/benchmarks/robot_carry_trace.py coffee-2 --person --slow-tilt 90);
+# from 75 all 5 fell into B
 POUR_PACE = 4.0  # a pour runs at most 1/4 of the person's pace: the pace at which the people's
 # outflow curve was measured (sim.demonstrators.pouring._OUTFLOW, a replay 4x slower), so a
 # person's pour k of n shares A as they meant it. 1/4 against 1/4.5 (lab people, 4 new

@@ -19,7 +19,7 @@ from sim.robot import grasps
 from sim.robot.execution import execute, set_configuration
 from sim.robot.joint_trajectory import JointTrajectory, TrajectoryUnreachableError
 from sim.robot.resampling import COMMAND_RATE, resample_poses
-from sim.robot.retiming import POUR_TILT, retime
+from sim.robot.retiming import POUR_TILT, SPOON_EMPTY_TILT, retime
 from sim.robot.rv2a import HOME, MAX_JOINT_SPEED
 from sim.robot.trajectory import stretch_to_speed_limits, tool_to_joint_trajectory
 from sim.task import recording, scoring
@@ -37,19 +37,20 @@ _MOVE_TRIES = 2000
 _MOVE_MARGIN = 0.10  # m, moved targets may stand this far outside the task's placement region
 TASK_REGIONS = {"pouring": layout.POURING_REGION, "coffee": layout.COFFEE_AREA,
                 "jam": layout.JAM_REGION}
-EMPTIED_TASKS = ("pouring", "coffee")  # tasks whose tool lets granules out when tipped past
-# POUR_TILT, so that stretch runs at 1/POUR_PACE of the person's pace: vessel A's pours, and the
-# spoon's emptying into cup B (its scoops tip it to about 47 deg, its stir to 60, the empties
-# to 100-128). At the person's own pace a spoon emptied at 100 deg for 0.3 s left 3 of its 5
-# grains in the bowl (tests/benchmarks/baselines_trace.py coffee-1/rep-0 --experiment
-# baselines-tidy: the scoop of E arrived with 2, under COFFEE_MIN_GRANULES); at 1/4 all 5 fell
-# into B. The knife (jam) carries no granules
+SLOW_TILTS = {"pouring": POUR_TILT, "coffee": SPOON_EMPTY_TILT}  # rad, per task whose tool
+# lets granules out when tipped past it, so that stretch runs at 1/POUR_PACE of the person's
+# pace: vessel A's pours, and the spoon's emptying into cup B. At the person's own pace a spoon
+# emptied at 100 deg for 0.3 s left 3 of its 5 grains in the bowl
+# (tests/benchmarks/baselines_trace.py coffee-1/rep-0 --experiment baselines-tidy: the scoop of
+# E arrived with 2, under COFFEE_MIN_GRANULES); at 1/4 all 5 fell into B. The knife (jam)
+# carries no granules
+EMPTIED_TASKS = tuple(SLOW_TILTS)
 
 
 def slow_tilt_of(task: str) -> float | None:
     """The tilt (rad) past which ``task``'s tool is emptying and its execution slowed
-    (:data:`EMPTIED_TASKS`, ``sim.robot.retiming``); None where nothing is emptied."""
-    return POUR_TILT if task in EMPTIED_TASKS else None
+    (:data:`SLOW_TILTS`, ``sim.robot.retiming``); None where nothing is emptied."""
+    return SLOW_TILTS.get(task)
 
 
 def fixed_props(task: str) -> dict[str, tuple[float, float, float, float]]:

@@ -3,7 +3,9 @@
 Deduces one pouring setting, generates for one new environment (``--environment``), executes
 it (or the person's own with ``--person``) and prints every ``--every`` seconds the simulated
 time, vessel A's tilt and height, the tool's speed and acceleration, and the granules in A,
-in the vessels and spilled so far; then the moments the spill grew. Pouring only.
+in the vessels and spilled so far; then the moments the spill grew. For coffee, the spoon's
+tilt and bowl and where each spoonful's grains are. ``--pour-pace`` and ``--slow-tilt`` time
+the execution with other figures than ``sim.robot.retiming``'s.
 
     PYTHONPATH=$PWD .venv/bin/python tests/benchmarks/robot_carry_trace.py pour-2-same \
         --profile lab --set distortion=0 --environment 2 --joins own
@@ -14,10 +16,13 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from robot_generated import _profile  # this folder is on the path when run as a script
+from robot_generated import (  # this folder is on the path when run as a script
+    _profile,
+    override_timing,
+)
 
 from deduction import deduce, ordered_trajectory
-from experiments.demos import setting_demos, setting_seed
+from experiments.demos import setting_demos, setting_seed, task_of
 from experiments.execution import execute_generated, intended_targets
 from experiments.tasks import derived_seed
 from sim.poses import tilt_angle
@@ -131,6 +136,9 @@ def main() -> None:
     parser.add_argument("--every", type=float, default=0.1)
     parser.add_argument("--pour-pace", type=float, default=None,
                         help="instead of sim.robot.retiming.POUR_PACE")
+    parser.add_argument("--slow-tilt", type=float, default=None, metavar="DEG",
+                        help="the slow region from this tilt instead of "
+                             "sim.robot.retiming.POUR_TILT")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     profile = _profile(args.profile, args.set)
@@ -140,15 +148,10 @@ def main() -> None:
     humans = setting_demos(args.setting, args.environment + 1,
                            derived_seed(args.seed, "new environments", args.setting), profile)
     human = humans[args.environment]
-    targets = intended_targets("pouring", human)
+    task = task_of(args.setting)
+    targets = intended_targets(task, human)
     tracers = trace_executions(args.every)
-    if args.pour_pace is not None:
-        import functools
-
-        from sim.robot import retiming
-        from sim.task import replay
-
-        replay.retime = functools.partial(retiming.retime, slow_pace=args.pour_pace)
+    override_timing(args.pour_pace, args.slow_tilt)
     if args.person:
         poses, delicate, background = np.asarray(human.poses), None, ()
     else:
@@ -158,14 +161,14 @@ def main() -> None:
         print("order", order, "of events", [(e.obj, e.start, e.end) for e in result.events])
         poses, delicate, background = done.poses, done.delicate, done.on_background
         print("segments", [(s.obj, s.start, s.end) for s in done.segments])
-    record = execute_generated("pouring", dict(human.objects), poses, human.rate, targets,
+    record = execute_generated(task, dict(human.objects), poses, human.rate, targets,
                                np.random.default_rng(args.seed), profile=profile,
                                delicate=delicate, on_background=background,
                                retiming=args.retiming)
     print(record.get("execution", {}).get("duration_s"), "s executed")
     print("outcome:", "OK" if record["success"] else "FAIL", record["reason"])
     print("objects", {k: [round(float(x), 3) for x in v[:2]] for k, v in human.objects.items()})
-    print_trace(tracers[-1].rows)
+    (print_coffee_trace if task == "coffee" else print_trace)(tracers[-1].rows)
 
 
 if __name__ == "__main__":

@@ -100,6 +100,24 @@ def run_setting(setting: str, profile: Profile, training: int, environments: int
     return tally
 
 
+def override_timing(pour_pace: float | None, slow_tilt_deg: float | None) -> None:
+    """From now on every execution runs its pours at ``1 / pour_pace`` of the person's pace
+    (instead of ``sim.robot.retiming.POUR_PACE``) and slows the emptying tasks' tools past
+    ``slow_tilt_deg`` degrees (instead of ``POUR_TILT``); None keeps the constant."""
+    from sim.task import replay
+
+    if pour_pace is not None:
+        import functools
+
+        from sim.robot import retiming
+
+        replay.retime = functools.partial(retiming.retime, slow_pace=pour_pace)
+    if slow_tilt_deg is not None:
+        emptied = replay.slow_tilt_of
+        tilt = float(np.radians(slow_tilt_deg))
+        replay.slow_tilt_of = lambda task: None if emptied(task) is None else tilt
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("settings", nargs="+")
@@ -115,14 +133,11 @@ def main() -> None:
                         help="uniform: the former uniform slow-down (at most 4x)")
     parser.add_argument("--pour-pace", type=float, default=None,
                         help="TOPP-RA's pour slow-down instead of sim.robot.retiming.POUR_PACE")
+    parser.add_argument("--slow-tilt", type=float, default=None, metavar="DEG",
+                        help="the emptying tasks' slow region from this tilt instead of "
+                             "sim.robot.retiming.POUR_TILT")
     args = parser.parse_args()
-    if args.pour_pace is not None:
-        import functools
-
-        from sim.robot import retiming
-        from sim.task import replay
-
-        replay.retime = functools.partial(retiming.retime, slow_pace=args.pour_pace)
+    override_timing(args.pour_pace, args.slow_tilt)
     profile = _profile(args.profile, args.set)
     for setting in args.settings:
         training = 10 if setting == "jam" else args.training
