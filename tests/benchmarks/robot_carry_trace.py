@@ -137,8 +137,8 @@ def main() -> None:
     parser.add_argument("--pour-pace", type=float, default=None,
                         help="instead of sim.robot.retiming.POUR_PACE")
     parser.add_argument("--slow-tilt", type=float, default=None, metavar="DEG",
-                        help="the slow region from this tilt instead of "
-                             "sim.robot.retiming.POUR_TILT")
+                        help="the slow region from this tilt instead of the task's "
+                             "(sim.task.replay.SLOW_TILTS)")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     profile = _profile(args.profile, args.set)

@@ -103,7 +103,8 @@ def run_setting(setting: str, profile: Profile, training: int, environments: int
 def override_timing(pour_pace: float | None, slow_tilt_deg: float | None) -> None:
     """From now on every execution runs its pours at ``1 / pour_pace`` of the person's pace
     (instead of ``sim.robot.retiming.POUR_PACE``) and slows the emptying tasks' tools past
-    ``slow_tilt_deg`` degrees (instead of ``POUR_TILT``); None keeps the constant."""
+    ``slow_tilt_deg`` degrees (instead of ``sim.task.replay.SLOW_TILTS``); None keeps the
+    constants."""
     from sim.task import replay
 
     if pour_pace is not None:
@@ -135,7 +136,7 @@ def main() -> None:
                         help="TOPP-RA's pour slow-down instead of sim.robot.retiming.POUR_PACE")
     parser.add_argument("--slow-tilt", type=float, default=None, metavar="DEG",
                         help="the emptying tasks' slow region from this tilt instead of "
-                             "sim.robot.retiming.POUR_TILT")
+                             "theirs (sim.task.replay.SLOW_TILTS)")
     args = parser.parse_args()
     override_timing(args.pour_pace, args.slow_tilt)
     profile = _profile(args.profile, args.set)
