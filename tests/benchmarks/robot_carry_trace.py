@@ -1,11 +1,11 @@
 """Where a generated pour loses its granules: a trace of one execution on the robot.
 
-Deduces one pouring setting, generates for one new environment (``--environment``), executes
-it (or the person's own with ``--person``) and prints every ``--every`` seconds the simulated
-time, vessel A's tilt and height, the tool's speed and acceleration, and the granules in A,
-in the vessels and spilled so far; then the moments the spill grew. For coffee, the spoon's
-tilt and bowl and where each spoonful's grains are. ``--pour-pace`` and ``--slow-tilt`` time
-the execution with other figures than ``sim.robot.retiming``'s.
+Deduces one pouring or coffee setting, generates for one new environment (``--environment``),
+executes it (or the person's own with ``--person``) and prints every ``--every`` seconds the
+simulated time, vessel A's tilt and height, the tool's speed and acceleration, and the granules
+in A, in the vessels and spilled so far; then the moments the spill grew. For coffee, the
+spoon's tilt and bowl and where each spoonful's grains are. ``--pour-pace`` and
+``--slow-tilt`` time the execution with other figures than ``sim.robot.retiming``'s.
 
     PYTHONPATH=$PWD .venv/bin/python tests/benchmarks/robot_carry_trace.py pour-2-same \
         --profile lab --set distortion=0 --environment 2 --joins own
