@@ -6,7 +6,8 @@ profile; prints each figure beside the dissertation's. Short by design (the mach
 shared)::
 
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --profile lab --repetitions 2
-    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --floor   # person against person
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --floor 200  # person against person
+    PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --reach 60   # the RV-2A's reach
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --paths 60  # Table 4.6 only
     PYTHONPATH=$PWD python tests/benchmarks/calibrate_lab.py --set carry_habit=0,0.14 \
         --set route_bend=-0.04,0.04     # a candidate: the lab profile with fields replaced
@@ -101,21 +102,56 @@ def table_4_6(profile: Profile, count: int, seed: int) -> None:
               flush=True)
 
 
-def floor(profile: Profile, pairs: int, seed: int) -> None:
-    """DTW position error between two demonstrations of one environment (and one order)."""
+def floor(profile: Profile, pairs: int, seed: int, settings) -> None:
+    """DTW position error between two people of one environment and one order, per setting.
+
+    The person-against-person floor of Table 4.4: a generated trajectory is one person's
+    pieces, so the table's error is about this (docs/calibration.md). Cheap (no deduction):
+    the way to see whether a candidate can reach Table 4.4 before running its protocol. Also
+    prints the mean path of those people against Table 4.6.
+    """
     from deduction import dtw_position_error
 
-    for cups in (2, 4):
-        rng = np.random.default_rng([seed, cups])
-        errors = []
+    for cups, order in settings:
+        rng = np.random.default_rng([seed, cups, len(order)])
+        errors, lengths = [], []
         for _ in range(pairs):
             env = sample_pouring_environment(rng)
-            sequence = choose_order(env, targets_for(cups), "same", rng)
-            first, second = (pouring_demonstration(env, sequence, rng, True, profile)
+            sequence = choose_order(env, targets_for(cups), order, rng)
+            first, second = (pouring_demonstration(env, sequence, rng, order == "same", profile)
                              for _ in range(2))
             errors.append(dtw_position_error(first.poses[:, :3], second.poses[:, :3]))
-        print(f"{profile.name} floor, {cups} cups same order: {np.mean(errors):.3f} m "
-              f"(sd {np.std(errors):.3f}, {pairs} pairs)", flush=True)
+            lengths += [path_length(d.poses[:, :3]) for d in (first, second)]
+        error, length = float(np.mean(errors)), float(np.mean(lengths))
+        paper_path = TABLE_4_6[(cups, order)][0]
+        print(f"{profile.name} floor, {cups} {order:9s} {error:.4f} m "
+              f"({error / TABLE_4_4_ERROR_M[(cups, order)] - 1:+.0%} of Table 4.4; sd "
+              f"{np.std(errors):.3f}, {pairs} pairs)  path {length / paper_path - 1:+.1%}",
+              flush=True)
+
+
+def reach(profile: Profile, people: int, seed: int, settings) -> None:
+    """What ``people`` people per setting ask of the RV-2A (``sim.demonstrators.feasibility``):
+    the people's own trajectories must run on the robot (issue 26: 95 % of executions), and a
+    wider pour side or stance runs out of its reach first. Kinematics only: seconds, not the
+    granule physics of ``people_on_robot.py``."""
+    from sim.demonstrators.feasibility import robot_demand
+
+    unreachable, total, margins, collisions = 0, 0, [], 0
+    for cups, order in settings:
+        rng = np.random.default_rng([seed, 7, cups, len(order)])
+        for demonstration in pouring(targets_for(cups), order, people, rng, profile=profile):
+            demand = robot_demand(demonstration, "pouring")
+            total += 1
+            if not demand.reachable:
+                unreachable += 1
+                continue
+            margins.append(demand.limit_margin)
+            collisions += demand.clearance < 0.0
+    margin = np.array(margins) if margins else np.array([np.nan])
+    print(f"{profile.name} reach: {unreachable} of {total} people out of the RV-2A's reach; "
+          f"joint-limit margin min {margin.min():.1f} deg, 5th percentile "
+          f"{np.percentile(margin, 5):.1f} deg; arm into a prop in {collisions}", flush=True)
 
 
 def main() -> None:
@@ -124,7 +160,10 @@ def main() -> None:
     parser.add_argument("--repetitions", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cups", type=int, nargs="*", default=None)
-    parser.add_argument("--floor", action="store_true")
+    parser.add_argument("--floor", type=int, nargs="?", const=10, default=0, metavar="PAIRS",
+                        help="only the person-against-person floor, PAIRS pairs per setting")
+    parser.add_argument("--reach", type=int, default=0, metavar="PEOPLE",
+                        help="only the robot's reach of PEOPLE people per setting")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="replace a field of the profile (LOW,HIGH for a range)")
     parser.add_argument("--k", type=float, default=1.0,
@@ -138,10 +177,13 @@ def main() -> None:
     if arguments.paths:
         table_4_6(profile, arguments.paths, arguments.seed)
         return
-    if arguments.floor:
-        floor(profile, 10, arguments.seed)
-        return
     settings = [s for s in POURING_SETTINGS if arguments.cups is None or s[0] in arguments.cups]
+    if arguments.floor:
+        floor(profile, arguments.floor, arguments.seed, settings)
+        return
+    if arguments.reach:
+        reach(profile, arguments.reach, arguments.seed, settings)
+        return
     table_4_4(profile, arguments.repetitions, arguments.seed, settings)
 
 
