@@ -260,29 +260,45 @@ def simulated_spread(folder: Path, seeds: tuple[int, ...], profile: str, repeats
             print("    deduce's default " + spread_summary(defaults))
 
 
-def rate_sizes(folder: Path, slowed: bool) -> None:
+def rate_sizes(folder: Path, slowed: bool, repeats: int) -> None:
     """Print the issue-29 sizes: the same 20 s synthetic recordings at every rate of RATES (one
     worker and deduce's default), the fitted exponent in L over them, the virtual people's lab
-    set recorded anew at 30, 60 and 120 Hz and upsampled from 30 Hz, each against its target."""
+    set recorded anew at 30, 60 and 120 Hz and upsampled from 30 Hz, each against its target.
+
+    The synthetic sizes run in ``repeats`` rounds, every size once a round (each run in its own
+    child), and each size's figure is its median over the rounds. Rounds, not repeats of one
+    size: this shared machine's throughput changes by 30-60 % over minutes, and a slow spell
+    during one size alone moved the exponent by up to 0.3; within a round every size sees about
+    the same machine. Each round's own exponent is printed too."""
     from tracker_rates import FASTRAK_RATE, HIGH_RATES, recorded_anew
 
     print(f"tracker rates: the same {RATE_SECONDS:.0f} s synthetic recordings (R = 8) at "
-          f"{', '.join(f'{r:.0f}' for r in RATES)} Hz (upsampled from 30 Hz):")
-    one, default = [], []
-    for rate in RATES:
-        source = {**synthetic(8, RATE_SECONDS), "rate": rate}
-        one.append(in_child(source, 1, workers=1))
-        print(f"  {rate:5.0f} Hz, 1 worker:        " + _row(one[-1]))
-        default.append(in_child(source, 1, workers=0))
-        print(f"  {rate:5.0f} Hz, deduce's default: " + _row(default[-1])
-              + f" (threads: {default[-1]['workers']})  " + _rate_target(default[-1]))
-    lengths = [f["L"] for f in one]
-    for label, rows in (("1 worker", one), ("deduce's default", default)):
+          f"{', '.join(f'{r:.0f}' for r in RATES)} Hz (upsampled from 30 Hz), {repeats} "
+          f"rounds:")
+    runs: dict[str, list[list[dict]]] = {"1 worker": [], "deduce's default": []}
+    for round_ in range(repeats):
+        for label, workers in (("1 worker", 1), ("deduce's default", 0)):
+            figures = [in_child({**synthetic(8, RATE_SECONDS), "rate": rate}, 1, workers)
+                       for rate in RATES]
+            runs[label].append(figures)
+            lengths = [f["L"] for f in figures]
+            print(f"  round {round_ + 1}, {label}: "
+                  + ", ".join(f"{f['median_s']:.2f}" for f in figures) + " s; wall ~ L^"
+                  f"{fitted_exponent(lengths, [f['median_s'] for f in figures]):.2f}",
+                  flush=True)
+    for label, rounds in runs.items():
+        rows = [_median_figures([r[k] for r in rounds]) for k in range(len(RATES))]
+        for rate, row in zip(RATES, rows, strict=True):
+            print(f"  {rate:5.0f} Hz, {label + ':':17s} " + _row(row)
+                  + (f" (threads: {row['workers']})  " + _rate_target(row)
+                     if label != "1 worker" else ""))
+        lengths = [f["L"] for f in rows]
         wall = fitted_exponent(lengths, [f["median_s"] for f in rows])
         cpu = fitted_exponent(lengths, [f["cpu_s"] for f in rows])
         print(f"  {label}: wall time ~ L^{wall:.2f}, cpu time ~ L^{cpu:.2f} over L = "
-              f"{lengths[0]:.0f} .. {lengths[-1]:.0f} (target {TARGET_RATE_EXPONENT} or less: "
-              f"wall {_verdict(wall <= TARGET_RATE_EXPONENT)}, cpu "
+              f"{lengths[0]:.0f} .. {lengths[-1]:.0f}, medians of {len(rounds)} rounds "
+              f"(target {TARGET_RATE_EXPONENT} or less: wall "
+              f"{_verdict(wall <= TARGET_RATE_EXPONENT)}, cpu "
               f"{_verdict(cpu <= TARGET_RATE_EXPONENT)})")
     print("  the virtual people (lab, same order, seed 0), recorded anew and upsampled:")
     try:
@@ -314,6 +330,13 @@ def _rate_target(figures: dict) -> str:
             return (f"target L ~ {length}: {seconds:.0f} s / {TARGET_MEMORY_GB:.0f} GB: "
                     f"{_verdict(met)}")
     return ""
+
+
+def _median_figures(runs: list[dict]) -> dict:
+    """One size's figures over several runs: median times, the largest peak, runs counted."""
+    return {**runs[0], "median_s": statistics.median(f["median_s"] for f in runs),
+            "cpu_s": statistics.median(f["cpu_s"] for f in runs), "runs": len(runs),
+            "peak_gb": max(f["peak_gb"] for f in runs)}
 
 
 def fitted_exponent(x: list[float], y: list[float]) -> float:
@@ -365,11 +388,11 @@ def main() -> None:
     parser.add_argument("--only-rates", action="store_true",
                         help="the issue-29 sizes only (implies --rates)")
     args = parser.parse_args()
+    repeats = 1 if args.quick else args.repeats
     if args.only_rates:
         with tempfile.TemporaryDirectory() as folder:
-            rate_sizes(Path(folder), args.slowed_lab and not args.no_sim)
+            rate_sizes(Path(folder), args.slowed_lab and not args.no_sim, repeats)
         return
-    repeats = 1 if args.quick else args.repeats
     seeds = SEEDS[:2] if args.quick else SEEDS
 
     print("4-cup size (R = 8, ~6 s at 30 Hz, S = 5), one worker, synthetic, seeds", seeds)
@@ -424,7 +447,7 @@ def main() -> None:
 
     if args.rates:
         with tempfile.TemporaryDirectory() as folder:
-            rate_sizes(Path(folder), args.slowed_lab and not args.no_sim)
+            rate_sizes(Path(folder), args.slowed_lab and not args.no_sim, repeats)
 
     if args.ray:
         print("R = 16, L ~ 600 on a local Ray instance (one task per validating demonstration):")
