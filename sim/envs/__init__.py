@@ -27,9 +27,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 # 6.7 s), rounded up to 11 / 15.5 / 7 s, times 4 for the robot's timing, plus 0.85 s to
 # settle (v1 fitted the tidy people's ~6.5 / ~11 / ~5.5 s with 4000 / 6400 / 3200 commands).
 # The factor 4 was the former uniform slow-down's ceiling (sim.task.replay.MAX_SLOWDOWN);
-# TOPP-RA (sim.robot.retiming, the default) runs pouring at 2.4-4.1x the recording, its pours
+# TOPP-RA (sim.robot.retiming, the default) runs pouring at 2.2-3.7x the recording, its pours
 # at most 1/4 of the person's pace, coffee (its empties at that pace too) at 1.8-2.7x and
-# jam at 1.3-2.1x (docs/robot.md).
+# jam at 1.3-2.1x (docs/results.md, robot-success at 402b80c: generated and people's own).
 POURING_ID, COFFEE_ID, FRUIT_JAM_ID = ("ToolHandling/Pouring-v2", "ToolHandling/Coffee-v2",
                                        "ToolHandling/FruitJam-v2")
 ENVIRONMENTS: dict[str, tuple[str, int]] = {

@@ -66,12 +66,13 @@ POUR_PACE = 4.0  # a pour runs at most 1/4 of the person's pace: the pace at whi
 # 0.2 s hold at 100 deg, C's stream swept past C, 48 spilled); at 1/3 a lab V*'s emptying pour
 # to 127 deg spilled 10-11 (limit 7); each pour retimed uniformly at its joints' own pace, or
 # all pours at the fastest one's, failed the tidy people's pour-2-same (0/3, spilled 8-20)
-TIP_SPEED = 1.5  # rad/s (86 deg/s), the fastest vessel A turns while tipped past POUR_TILT:
-# tipped back at 170 deg/s (a lab V*'s own pace over 4), the stream still leaving its lip was
-# flung past the target (pour-3-same lab, new environment 5: 8 spilled beyond B and on its
-# rim, all left A at 82-91 deg during the tip-back; the person there tipped back at about
-# 75 deg/s); at 1.5 rad/s the generated 20/20 (spilled 1-6) against 15/20 (3-9), the people's
-# own 20/20 against 19/20, executions at most 1.14x the person's (20 new environments)
+TIP_SPEED = 1.5  # rad/s (86 deg/s), the fastest the tool turns past its slow tilt (POUR_TILT,
+# SPOON_EMPTY_TILT for the spoon). Vessel A tipped back at 170 deg/s (a lab V*'s own pace
+# over 4): the stream still leaving its lip was flung past the target (pour-3-same lab, new
+# environment 5: 8 spilled beyond B and on its rim, all left A at 82-91 deg during the
+# tip-back; the person there tipped back at about 75 deg/s); at 1.5 rad/s the generated 20/20
+# (spilled 1-6) against 15/20 (3-9), the people's own 20/20 against 19/20, executions at most
+# 1.14x the person's (20 new environments)
 SPEED_MARGIN = 1.1  # commanded joint speeds end 10 % below Table 4.2 (servo lag)
 _UNBOUNDED = 1e6  # a bound that never binds (units of the channel)
 _GRID_PER_SAMPLE = 2  # TOPP-RA grid points per sample of the tool trajectory

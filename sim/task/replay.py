@@ -44,7 +44,6 @@ SLOW_TILTS = {"pouring": POUR_TILT, "coffee": SPOON_EMPTY_TILT}  # rad, per task
 # (tests/benchmarks/baselines_trace.py coffee-1/rep-0 --experiment baselines-tidy: the scoop of
 # E arrived with 2, under COFFEE_MIN_GRANULES); at 1/4 all 5 fell into B. The knife (jam)
 # carries no granules
-EMPTIED_TASKS = tuple(SLOW_TILTS)
 
 
 def slow_tilt_of(task: str) -> float | None:
