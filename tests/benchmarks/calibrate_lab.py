@@ -31,10 +31,9 @@ import numpy as np
 
 from experiments.paper import POURING_SETTINGS, TABLE_4_4_ERROR_M, TABLE_4_6, targets_for
 from experiments.protocol import evaluate_split, random_split
-from sim.demonstrators import pouring, sample_pouring_environment
+from sim.demonstrators import pouring
 from sim.demonstrators.field import Field
 from sim.demonstrators.motion import path_length
-from sim.demonstrators.pouring import choose_order, pouring_demonstration
 from sim.demonstrators.profiles import PROFILES, Profile, Spread, profile_of
 
 
@@ -89,13 +88,19 @@ def table_4_4(profile: Profile, repetitions: int, seed: int, settings) -> None:
               f"[{time.perf_counter() - began:.0f} s]", flush=True)
 
 
+def mean_path_and_time(profile: Profile, cups: int, order: str, count: int, seed: int
+                       ) -> tuple[float, float]:
+    """Table 4.6's figures, path (m) and time (s), averaged over ``count`` people of a setting."""
+    demos = pouring(targets_for(cups), order, count, np.random.default_rng([seed, cups]),
+                    profile=profile)
+    return (float(np.mean([path_length(d.poses[:, :3]) for d in demos])),
+            float(np.mean([d.duration for d in demos])))
+
+
 def table_4_6(profile: Profile, count: int, seed: int) -> None:
     """Table 4.6's means over ``count`` demonstrations per setting (no deduction: cheap)."""
     for cups, order in POURING_SETTINGS:
-        demos = pouring(targets_for(cups), order, count, np.random.default_rng([seed, cups]),
-                        profile=profile)
-        length = float(np.mean([path_length(d.poses[:, :3]) for d in demos]))
-        duration = float(np.mean([d.duration for d in demos]))
+        length, duration = mean_path_and_time(profile, cups, order, count, seed)
         paper_path, paper_time = TABLE_4_6[(cups, order)]
         print(f"{cups} {order:9s} path {length:.3f} m ({length / paper_path - 1:+.1%})  time "
               f"{duration:.2f} s ({duration / paper_time - 1:+.1%})  [{count} demonstrations]",
@@ -105,24 +110,19 @@ def table_4_6(profile: Profile, count: int, seed: int) -> None:
 def floor(profile: Profile, pairs: int, seed: int, settings) -> None:
     """DTW position error between two people of one environment and one order, per setting.
 
-    The person-against-person floor of Table 4.4: a generated trajectory is one person's
-    pieces, so the table's error is about this (docs/calibration.md). Cheap (no deduction):
-    the way to see whether a candidate can reach Table 4.4 before running its protocol. Also
-    prints the mean path of those people against Table 4.6.
+    The person-against-person floor of Table 4.4 (``experiments.floor.floor_errors``, as the
+    table's ``floor_lab_m``): a generated trajectory is one person's pieces, so the table's
+    error is about this (docs/calibration.md). Cheap (no deduction): the way to see whether a
+    candidate can reach Table 4.4 before running its protocol. Also prints the mean path of
+    ``2 * pairs`` other people of the setting against Table 4.6.
     """
-    from deduction import dtw_position_error
+    from experiments.floor import floor_errors
 
     for cups, order in settings:
-        rng = np.random.default_rng([seed, cups, len(order)])
-        errors, lengths = [], []
-        for _ in range(pairs):
-            env = sample_pouring_environment(rng)
-            sequence = choose_order(env, targets_for(cups), order, rng)
-            first, second = (pouring_demonstration(env, sequence, rng, order == "same", profile)
-                             for _ in range(2))
-            errors.append(dtw_position_error(first.poses[:, :3], second.poses[:, :3]))
-            lengths += [path_length(d.poses[:, :3]) for d in (first, second)]
-        error, length = float(np.mean(errors)), float(np.mean(lengths))
+        errors = floor_errors(cups, order, pairs, profile,
+                              np.random.default_rng([seed, cups, len(order)]))
+        error = float(np.mean(errors))
+        length, _ = mean_path_and_time(profile, cups, order, 2 * pairs, seed)
         paper_path = TABLE_4_6[(cups, order)][0]
         print(f"{profile.name} floor, {cups} {order:9s} {error:.4f} m "
               f"({error / TABLE_4_4_ERROR_M[(cups, order)] - 1:+.0%} of Table 4.4; sd "
