@@ -9,6 +9,14 @@ argmin, so a candidate reads its four path indices off its final argmin (found w
 is computed). Earlier versions stored the step back of every cell of the pass (one byte) and
 walked back from each candidate; carrying the start forward gives the same indices and made the
 kernel a fifth faster on the rates benchmark's sets (no pass-sized table, no walks).
+
+At long ``L`` the kernel waits on memory: a pass reads a row of squared distances per column
+(``R' · L_P`` numbers, 0.27 MB at 120 Hz) that the passes of the next start samples read again,
+and a pass's rows do not stay in cache until then (profiled on the 120 Hz set of the rates
+benchmark: half the kernel's samples stalled on that load). So once an object's table is large
+(``BLOCK_FROM_BYTES``), ``PASS_BLOCK`` consecutive start samples advance together, sample by
+sample, and each row is read by all of them while it is in cache. Every pass does the same
+arithmetic in the same order as alone: the outputs are bit-identical.
 """
 
 from __future__ import annotations
@@ -19,6 +27,12 @@ from numba import njit
 from deduction.distances import row_minima, rows_read
 
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
+# passes that advance together over a large table, sharing the cost rows they read: on the
+# rates benchmark's 120 Hz set 0.72-0.79x the kernel time of one pass at a time (4: 0.78x, 16:
+# about 8, 32: slower; interleaved runs, bit-identical outputs); at 60 Hz 0.90x, at 30 Hz
+# (a 41 MB table) 1.11x: below BLOCK_FROM_BYTES the passes go one at a time
+PASS_BLOCK = 8
+BLOCK_FROM_BYTES = 96 * 2**20  # bytes of one object's squared distances (R' · L · L_P · 8)
 CUT_SLACK = 1e-11  # relative: the early cut never drops a cell whose candidate is at the bound
 
 
@@ -29,6 +43,7 @@ def similar_rows(
     min_samples: int,
     bound: float,
     limit: np.ndarray,
+    block: int = 0,
 ):
     """The similar function of every training path and candidate for one object, by rows.
 
@@ -68,6 +83,9 @@ def similar_rows(
     limit : ndarray of int64, shape (L_V,)
         In: candidates ``(n, l)`` with ``l < limit[n]`` are computed. Out: lowered to the first
         end sample whose candidate is above ``bound`` or longer than a path can follow.
+    block : int, optional
+        Start samples whose passes advance together (module docstring); 0 (the default) chooses
+        by the table's size (:func:`pass_block`). Any block gives the same outputs.
 
     Returns
     -------
@@ -82,16 +100,27 @@ def similar_rows(
     """
     n_paths, length_v, width = cost.shape
     shortest = lengths.min()
-    # columns by parity: h[p] holds the current column of every path, h[1 - p] the next
-    h = np.empty((2, n_paths, width))
-    # per column by parity, path and cell: where its optimal path starts and its last step,
+    if block <= 0:
+        block = pass_block(8 * cost.size)
+    # per pass of the block, columns by parity: h[2 b + p] holds the current column of every path
+    h = np.empty((2 * block, n_paths, width))
+    # per pass, parity, path and cell: where its optimal path starts and its last step,
     # ((ρ_2 · 4 + ρ_2 - ρ_1 - 1) · 4 + the step back to the window argmin - 1), carried forward
-    origin = np.empty((2, n_paths, width), np.int64)
-    lo = np.empty(n_paths, np.int64)
-    hi = np.empty(n_paths, np.int64)
-    best = np.empty(n_paths, np.int64)
+    # (at most 20 · L_P: int32 up to paths of 10^8 half-samples, a quarter less state to move)
+    origin = np.empty((2 * block, n_paths, width), np.int32)
+    lo = np.empty((block, n_paths), np.int64)
+    hi = np.empty((block, n_paths), np.int64)
+    best = np.empty((block, n_paths), np.int64)
+    parity = np.zeros(block, np.int64)
+    running = np.zeros(block, np.bool_)
     four, three, two, one = np.uint64(4), np.uint64(3), np.uint64(2), np.uint64(1)
     offsets = np.zeros(length_v + 1, np.int64)
+    longest_row = max(1, shortest - min_samples + 1)
+    row_delicate = np.empty((block, longest_row))  # each pass's row until the block is done
+    row_first = np.empty((block, n_paths, longest_row), np.int32)
+    row_second = np.empty((block, n_paths, longest_row), np.int32)
+    row_before_last = np.empty((block, n_paths, longest_row), np.int32)
+    row_last = np.empty((block, n_paths, longest_row), np.int32)
     capacity = max(16, 4 * length_v)
     delicate = np.empty(capacity)
     first = np.empty((n_paths, capacity), np.int32)
@@ -101,164 +130,221 @@ def similar_rows(
     bounded = bound < np.inf  # without a bound nothing is cut: no minima needed
     floor = (row_minima(cost, lengths, rows_read(limit, min(min_samples, shortest))) if bounded
              else np.zeros((n_paths, length_v)))  # fmt: skip
-    ahead = np.zeros((n_paths, max(min_samples, 1)))  # per path and step: the cost still due
+    ahead = np.zeros((block, n_paths, max(min_samples, 1)))  # per pass, path, step: cost due
     count = 0
-    for n in range(length_v):
-        offsets[n] = count
-        stop = limit[n]
-        if stop <= n:
-            continue
-        row_first = n + min_samples - 1  # the end sample of the row's first candidate
-        needed = count + max(0, min(stop, n + shortest) - row_first)
-        if needed > capacity:  # room for the longest row this pass can write
-            capacity = max(needed, 2 * capacity)
-            delicate = _grown(delicate, capacity)
-            first, second = _grown_rows(first, capacity), _grown_rows(second, capacity)
-            before_last = _grown_rows(before_last, capacity)
-            last = _grown_rows(last, capacity)
-        p = 0
-        alive = True
-        if bounded:
-            still_due(floor, n, min_samples, ahead)
-        for i in range(n_paths):  # column 1: the local costs, their range (and argmin)
-            for r in range(lengths[i]):
-                h[0, i, r] = cost[i, n, r]
-            if min_samples <= 1:  # one-sample candidates: column 1 has its own
-                arg = 0
-                for r in range(1, lengths[i]):
-                    if h[0, i, r] < h[0, i, arg]:
-                        arg = r
-                best[i] = arg
-            low, high = 0, lengths[i] - 1
-            cut = _cut(bound, ahead[i, 0], min_samples > 1)
-            while low <= high and h[0, i, low] > cut:
-                low += 1
-            while high >= low and h[0, i, high] > cut:
-                high -= 1
-            lo[i], hi[i] = low, high
-            alive = alive and low <= high
-        t = n
-        while alive:
-            step = t - n  # ς - 1: cells with ρ < step cannot be reached
-            if step + 1 >= min_samples:
-                worst = 0.0
+    for block_start in range(0, length_v, block):
+        passes = min(block, length_v - block_start)
+        pending = 0
+        for b in range(passes):
+            n = block_start + b
+            running[b] = limit[n] > n
+            pending += running[b]
+            if running[b] and bounded:
+                still_due(floor, n, min_samples, ahead[b])
+        t = block_start
+        while pending > 0:
+            for b in range(passes):  # the passes that start at t: column 1
+                if not running[b] or block_start + b != t:
+                    continue
+                n = t
                 for i in range(n_paths):
-                    worst = max(worst, h[p, i, best[i]])
-                if worst > bound:
-                    break
-                at = count + t - row_first
-                delicate[at] = worst
-                for i in range(n_paths):
-                    r = best[i]  # ρ_λ; its path's start came along with it
-                    last[i, at] = r
-                    if step == 0:
-                        before_last[i, at] = r
-                        second[i, at] = r
-                        first[i, at] = r
+                    for r in range(lengths[i]):
+                        h[2 * b, i, r] = cost[i, n, r]
+                    if min_samples <= 1:  # one-sample candidates: column 1 has its own
+                        arg = 0
+                        for r in range(1, lengths[i]):
+                            if h[2 * b, i, r] < h[2 * b, i, arg]:
+                                arg = r
+                        best[b, i] = arg
+                    low, high = 0, lengths[i] - 1
+                    cut = _cut(bound, ahead[b, i, 0], min_samples > 1)
+                    while low <= high and h[2 * b, i, low] > cut:
+                        low += 1
+                    while high >= low and h[2 * b, i, high] > cut:
+                        high -= 1
+                    lo[b, i], hi[b, i] = low, high
+            # every running pass's column at sample t, path by path: the costs of (i, t) are
+            # read by all of them while they are in cache
+            for i in range(n_paths):
+                for b in range(passes):
+                    n = block_start + b
+                    if not running[b] or t <= n:
                         continue
-                    start = origin[p, i, r]
-                    before_last[i, at] = r - (start & 3) - 1
-                    start >>= 2
-                    second[i, at] = start >> 2
-                    first[i, at] = (start >> 2) - (start & 3) - 1
-            t += 1
-            if t >= stop or t - n >= shortest:
-                break
-            q, step = 1 - p, t - n
-            for i in range(n_paths):  # column step + 1 (sample t) from the range before it
-                before_lo, before_hi = lo[i], hi[i]
-                new_lo = max(before_lo + 1, step)
-                new_hi = min(before_hi + WINDOW, lengths[i] - 1)
-                first_full = max(new_lo, before_lo + WINDOW)  # the window all in range from
-                last_full = min(new_hi, before_hi + 1)  # here to there
-                for part in range(2):  # windows cut by the range, before and after the whole
-                    cut_lo = new_lo if part == 0 else max(first_full, last_full + 1)
-                    cut_end = min(first_full, new_hi + 1) if part == 0 else new_hi + 1
-                    for r in range(cut_lo, cut_end):  # scan it, the smallest index on ties
-                        a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
-                        arg, least = a, h[p, i, a]
-                        for j in range(a + 1, z + 1):
-                            if h[p, i, j] < least:
-                                arg, least = j, h[p, i, j]
-                        h[q, i, r] = cost[i, t, r] + least
-                        start = 4 * r + r - arg - 1 if step == 1 else origin[p, i, arg] >> 2
-                        origin[q, i, r] = (start << 2) | (r - arg - 1)
-                # whole windows: a tournament of pairs, each won by its left cell unless the
-                # right one is strictly smaller, gives the first minimum as a scan does
-                # (the starts go along the same choices; in column 2 the start is the cell)
-                if step == 1:
-                    for r in range(first_full, last_full + 1):
-                        u = np.uint64(r)
-                        a0, a1 = h[p, i, u - four], h[p, i, u - three]
-                        a2, a3 = h[p, i, u - two], h[p, i, u - one]
-                        left_right = a1 < a0
-                        low_a = a1 if left_right else a0
-                        step_a = 3 if left_right else 4
-                        right_right = a3 < a2
-                        low_b = a3 if right_right else a2
-                        step_b = 1 if right_right else 2
-                        take_b = low_b < low_a
-                        h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
-                        back = step_b if take_b else step_a
-                        origin[q, i, u] = ((4 * r + back - 1) << 2) | (back - 1)
+                    p = parity[b]
+                    q, step = 1 - p, t - n
+                    bp, bq = 2 * b + p, 2 * b + q
+                    before_lo, before_hi = lo[b, i], hi[b, i]
+                    new_lo = max(before_lo + 1, step)
+                    new_hi = min(before_hi + WINDOW, lengths[i] - 1)
+                    first_full = max(new_lo, before_lo + WINDOW)  # the window all in range from
+                    last_full = min(new_hi, before_hi + 1)  # here to there
+                    for part in range(2):  # windows cut by the range, before and after the whole
+                        cut_lo = new_lo if part == 0 else max(first_full, last_full + 1)
+                        cut_end = min(first_full, new_hi + 1) if part == 0 else new_hi + 1
+                        for r in range(cut_lo, cut_end):  # scan it, the smallest index on ties
+                            a, z = max(r - WINDOW, before_lo), min(r - 1, before_hi)
+                            arg, least = a, h[bp, i, a]
+                            for j in range(a + 1, z + 1):
+                                if h[bp, i, j] < least:
+                                    arg, least = j, h[bp, i, j]
+                            h[bq, i, r] = cost[i, t, r] + least
+                            start = 4 * r + r - arg - 1 if step == 1 else origin[bp, i, arg] >> 2
+                            origin[bq, i, r] = (start << 2) | (r - arg - 1)
+                    # whole windows: a tournament of pairs, each won by its left cell unless the
+                    # right one is strictly smaller, gives the first minimum as a scan does
+                    # (the starts go along the same choices; in column 2 the start is the cell)
+                    if step == 1:
+                        for r in range(first_full, last_full + 1):
+                            u = np.uint64(r)
+                            a0, a1 = h[bp, i, u - four], h[bp, i, u - three]
+                            a2, a3 = h[bp, i, u - two], h[bp, i, u - one]
+                            left_right = a1 < a0
+                            low_a = a1 if left_right else a0
+                            step_a = 3 if left_right else 4
+                            right_right = a3 < a2
+                            low_b = a3 if right_right else a2
+                            step_b = 1 if right_right else 2
+                            take_b = low_b < low_a
+                            h[bq, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                            back = step_b if take_b else step_a
+                            origin[bq, i, u] = ((4 * r + back - 1) << 2) | (back - 1)
+                    else:
+                        for r in range(first_full, last_full + 1):
+                            u = np.uint64(r)
+                            a0, a1 = h[bp, i, u - four], h[bp, i, u - three]
+                            a2, a3 = h[bp, i, u - two], h[bp, i, u - one]
+                            o0, o1 = origin[bp, i, u - four], origin[bp, i, u - three]
+                            o2, o3 = origin[bp, i, u - two], origin[bp, i, u - one]
+                            left_right = a1 < a0
+                            low_a = a1 if left_right else a0
+                            step_a = 3 if left_right else 4
+                            from_a = o1 if left_right else o0
+                            right_right = a3 < a2
+                            low_b = a3 if right_right else a2
+                            step_b = 1 if right_right else 2
+                            from_b = o3 if right_right else o2
+                            take_b = low_b < low_a
+                            h[bq, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
+                            back = step_b if take_b else step_a
+                            origin[bq, i, u] = ((from_b if take_b else from_a) & -4) | (back - 1)
+                    if step + 1 >= min_samples and new_lo <= new_hi:  # a candidate: the column
+                        # argmin, first on ties (an empty range ends the pass: no argmin to read,
+                        # and new_lo may then be one past the row)
+                        # the least value in four independent running minima (no chain through
+                        # every cell), then the first cell that holds it: the scan's first minimum
+                        m0 = m1 = m2 = m3 = h[bq, i, new_lo]
+                        k0 = k1 = k2 = k3 = new_lo
+                        quads = max(new_hi - new_lo + 1, 0) // 4
+                        for k in range(quads):
+                            r = new_lo + 4 * k
+                            u = np.uint64(r)
+                            a0, a1 = h[bq, i, u], h[bq, i, u + one]
+                            a2, a3 = h[bq, i, u + two], h[bq, i, u + three]
+                            if a0 < m0:
+                                m0, k0 = a0, r
+                            if a1 < m1:
+                                m1, k1 = a1, r + 1
+                            if a2 < m2:
+                                m2, k2 = a2, r + 2
+                            if a3 < m3:
+                                m3, k3 = a3, r + 3
+                        for r in range(new_lo + 4 * quads, new_hi + 1):
+                            a0 = h[bq, i, r]
+                            if a0 < m0:
+                                m0, k0 = a0, r
+                        # the least of the four, the first cell on ties (each lane keeps its
+                        # first): the scan's first minimum
+                        if m1 < m0 or (m1 == m0 and k1 < k0):
+                            m0, k0 = m1, k1
+                        if m3 < m2 or (m3 == m2 and k3 < k2):
+                            m2, k2 = m3, k3
+                        if m2 < m0 or (m2 == m0 and k2 < k0):
+                            m0, k0 = m2, k2
+                        best[b, i] = k0
+                    low, high = new_lo, new_hi  # the range that can still come in at the bound
+                    cut = _cut(bound, ahead[b, i, min(step, min_samples - 1)],
+                               step + 1 < min_samples)  # fmt: skip
+                    while low <= high and h[bq, i, low] > cut:
+                        low += 1
+                    while high >= low and h[bq, i, high] > cut:
+                        high -= 1
+                    lo[b, i], hi[b, i] = low, high
+            # each running pass: ended by an empty range, a candidate above the bound, its
+            # limit or the shortest path; else its candidate at t (its row, at t - n - m + 1)
+            for b in range(passes):
+                n = block_start + b
+                if not running[b] or t < n:
+                    continue
+                if t > n:
+                    parity[b] = 1 - parity[b]
                 else:
-                    for r in range(first_full, last_full + 1):
-                        u = np.uint64(r)
-                        a0, a1 = h[p, i, u - four], h[p, i, u - three]
-                        a2, a3 = h[p, i, u - two], h[p, i, u - one]
-                        o0, o1 = origin[p, i, u - four], origin[p, i, u - three]
-                        o2, o3 = origin[p, i, u - two], origin[p, i, u - one]
-                        left_right = a1 < a0
-                        low_a = a1 if left_right else a0
-                        step_a = 3 if left_right else 4
-                        from_a = o1 if left_right else o0
-                        right_right = a3 < a2
-                        low_b = a3 if right_right else a2
-                        step_b = 1 if right_right else 2
-                        from_b = o3 if right_right else o2
-                        take_b = low_b < low_a
-                        h[q, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
-                        back = step_b if take_b else step_a
-                        origin[q, i, u] = ((from_b if take_b else from_a) & -4) | (back - 1)
-                if step + 1 >= min_samples and new_lo <= new_hi:  # a candidate: the column
-                    # argmin, first on ties (an empty range ends the pass: no argmin to read,
-                    # and new_lo may then be one past the row)
-                    # the least value in four independent running minima (no chain through
-                    # every cell), then the first cell that holds it: the scan's first minimum
-                    m0 = m1 = m2 = m3 = h[q, i, new_lo]
-                    quads = max(new_hi - new_lo + 1, 0) // 4
-                    for k in range(quads):
-                        u = np.uint64(new_lo + 4 * k)
-                        a0, a1 = h[q, i, u], h[q, i, u + one]
-                        a2, a3 = h[q, i, u + two], h[q, i, u + three]
-                        m0 = a0 if a0 < m0 else m0
-                        m1 = a1 if a1 < m1 else m1
-                        m2 = a2 if a2 < m2 else m2
-                        m3 = a3 if a3 < m3 else m3
-                    for r in range(new_lo + 4 * quads, new_hi + 1):
-                        a0 = h[q, i, r]
-                        m0 = a0 if a0 < m0 else m0
-                    m0 = m1 if m1 < m0 else m0
-                    m2 = m3 if m3 < m2 else m2
-                    least = m2 if m2 < m0 else m0
-                    arg = new_lo
-                    while arg < new_hi and h[q, i, arg] != least:
-                        arg += 1
-                    best[i] = arg
-                low, high = new_lo, new_hi  # the range that can still come in at the bound
-                cut = _cut(bound, ahead[i, min(step, min_samples - 1)], step + 1 < min_samples)
-                while low <= high and h[q, i, low] > cut:
-                    low += 1
-                while high >= low and h[q, i, high] > cut:
-                    high -= 1
-                lo[i], hi[i] = low, high
-                alive = alive and low <= high
-            p = q
-        limit[n] = t
-        count += max(0, t - row_first)
+                    parity[b] = 0
+                p = parity[b]
+                bp = 2 * b + p
+                ended = False
+                for i in range(n_paths):
+                    if lo[b, i] > hi[b, i]:
+                        ended = True
+                step = t - n
+                if not ended and step + 1 >= min_samples:
+                    worst = 0.0
+                    for i in range(n_paths):
+                        worst = max(worst, h[bp, i, best[b, i]])
+                    if worst > bound:
+                        ended = True
+                    else:
+                        at = step + 1 - min_samples
+                        row_delicate[b, at] = worst
+                        for i in range(n_paths):
+                            r = best[b, i]  # ρ_λ; its path's start came along with it
+                            row_last[b, i, at] = r
+                            if step == 0:
+                                row_before_last[b, i, at] = r
+                                row_second[b, i, at] = r
+                                row_first[b, i, at] = r
+                                continue
+                            start = origin[bp, i, r]
+                            row_before_last[b, i, at] = r - (start & 3) - 1
+                            start >>= 2
+                            row_second[b, i, at] = start >> 2
+                            row_first[b, i, at] = (start >> 2) - (start & 3) - 1
+                if ended:
+                    limit[n] = t
+                elif t + 1 >= limit[n] or t + 1 - n >= shortest:
+                    limit[n] = t + 1
+                    ended = True
+                if ended:
+                    running[b] = False
+                    pending -= 1
+            t += 1
+        for b in range(passes):  # the block's rows, in start order
+            n = block_start + b
+            offsets[n] = count
+            size = max(0, limit[n] - (n + min_samples - 1)) if limit[n] > n else 0
+            if count + size > capacity:
+                capacity = max(count + size, 2 * capacity)
+                delicate = _grown(delicate, capacity)
+                first, second = _grown_rows(first, capacity), _grown_rows(second, capacity)
+                before_last = _grown_rows(before_last, capacity)
+                last = _grown_rows(last, capacity)
+            for at in range(size):
+                delicate[count + at] = row_delicate[b, at]
+                for i in range(n_paths):
+                    first[i, count + at] = row_first[b, i, at]
+                    second[i, count + at] = row_second[b, i, at]
+                    before_last[i, count + at] = row_before_last[b, i, at]
+                    last[i, count + at] = row_last[b, i, at]
+            count += size
     offsets[length_v] = count
     return (offsets, delicate[:count].copy(), first[:, :count].copy(), second[:, :count].copy(),
             before_last[:, :count].copy(), last[:, :count].copy())
+
+
+@njit(cache=True, nogil=True)
+def pass_block(table_bytes: int) -> int:
+    """How many passes advance together over a table of ``table_bytes`` bytes:
+    ``PASS_BLOCK`` from ``BLOCK_FROM_BYTES`` on, else one."""
+    return PASS_BLOCK if table_bytes >= BLOCK_FROM_BYTES else 1
 
 
 @njit(cache=True, nogil=True)

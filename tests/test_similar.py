@@ -254,3 +254,61 @@ def test_the_cut_before_m_samples_keeps_every_candidate_below_the_bound_exact(se
         for i in range(3):
             for j in range(4):
                 np.testing.assert_array_equal(indices[j, i][kept], tables[i][1 + j][kept])
+
+
+@pytest.fixture(scope="module")
+def checked_rows():
+    """:func:`similar_rows` compiled with bounds checks (the cached kernel has none)."""
+    from numba import njit
+
+    return njit(boundscheck=True)(similar_rows.py_func)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_passes_in_blocks_give_the_rows_of_passes_one_at_a_time(seed, checked_rows):
+    # Consecutive start samples advancing together (large tables) must give every output bit
+    # for bit as one pass at a time: passes that start late, end early on the bound, on an
+    # empty range or on their limit, or never start, in blocks that do not divide L. Near-ties
+    # (one smooth curve at several speeds) and exact ties (a held integer grid) both; the
+    # blocks run with bounds checks, so a read past a pass's own state fails.
+    rng = np.random.default_rng(500 + seed)
+    length = int(rng.integers(20, 40))
+    if seed % 2:
+        phases = rng.uniform(0, 6, 7)
+        curve = lambda n, speed: np.sin(0.25 * speed * np.arange(n)[:, None] + phases)  # noqa: E731
+        validating = curve(length, 1.0) + rng.normal(scale=0.05, size=(length, 7))
+        paths = [curve(int(rng.integers(25, 60)), float(rng.uniform(0.3, 0.6)))
+                 + rng.normal(scale=0.05, size=(1, 7)) for _ in range(3)]  # fmt: skip
+    else:
+        grid = lambda n: np.repeat(rng.integers(-1, 2, size=(n, 7)).astype(float),  # noqa: E731
+                                   rng.integers(1, 4, size=n), axis=0)  # fmt: skip
+        validating = grid(length)[:length]
+        length = len(validating)
+        paths = [grid(int(rng.integers(12, 30))) for _ in range(3)]
+    lengths = np.array([len(p) for p in paths], np.int64)
+    cost = np.full((3, length, lengths.max()), np.nan)  # padding must never be read
+    for i, p in enumerate(paths):
+        cost[i, :, : len(p)] = squared_distances(p, validating)
+    m = int(rng.integers(1, 6))
+    unbounded = similar_rows(cost, lengths, m, np.inf, np.full(length, length, np.int64), 1)
+    finite = unbounded[1][np.isfinite(unbounded[1])]
+    bound = float(np.quantile(finite, 0.4)) if seed % 4 < 2 and finite.size else np.inf
+    limit = np.minimum(np.arange(length) + rng.integers(0, length, size=length), length)
+    limit[rng.random(length) < 0.2] = 0  # passes that never start
+    expected_limit = limit.astype(np.int64)
+    expected = similar_rows(cost, lengths, m, bound, expected_limit, 1)
+    for block in (2, 3, 8, length + 5):
+        got_limit = limit.astype(np.int64)
+        got = checked_rows(cost, lengths, m, bound, got_limit, block)
+        np.testing.assert_array_equal(got_limit, expected_limit)
+        for want, have in zip(expected, got, strict=True):
+            np.testing.assert_array_equal(have, want)
+    assert expected[0][-1] > 0  # some candidates were computed
+
+
+def test_large_tables_advance_passes_in_blocks():
+    from deduction.similar import BLOCK_FROM_BYTES, PASS_BLOCK, pass_block
+
+    assert PASS_BLOCK > 1
+    assert pass_block(BLOCK_FROM_BYTES - 1) == 1
+    assert pass_block(BLOCK_FROM_BYTES) == PASS_BLOCK
