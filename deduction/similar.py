@@ -28,9 +28,10 @@ from deduction.distances import row_minima, rows_read
 
 WINDOW = 4  # eq. 3.18: each step of D advances P by 1 to 4 half-samples
 # passes that advance together over a large table, sharing the cost rows they read: on the
-# rates benchmark's 120 Hz set 0.72-0.79x the kernel time of one pass at a time (4: 0.78x, 16:
-# about 8, 32: slower; interleaved runs, bit-identical outputs); at 60 Hz 0.90x, at 30 Hz
-# (a 41 MB table) 1.11x: below BLOCK_FROM_BYTES the passes go one at a time
+# rates benchmark's 120 Hz set 0.71-0.86x the kernel time of one pass at a time in four
+# interleaved comparisons (blocks of 4 and 16 within that spread, 32 slower; outputs
+# bit-identical), at 60 Hz 0.90x, at 30 Hz (a 41 MB table) 1.11x: below BLOCK_FROM_BYTES the
+# passes go one at a time
 PASS_BLOCK = 8
 BLOCK_FROM_BYTES = 96 * 2**20  # bytes of one object's squared distances (R' · L · L_P · 8)
 CUT_SLACK = 1e-11  # relative: the early cut never drops a cell whose candidate is at the bound
