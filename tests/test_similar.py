@@ -165,14 +165,18 @@ def test_a_pass_s_candidates_share_a_start_only_where_their_paths_meet():
     assert kept > 0 and rerouted > 0  # both happened
 
 
-def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row():
+@pytest.fixture(scope="module")
+def checked_rows():
+    """:func:`similar_rows` compiled with bounds checks (the cached kernel has none)."""
+    from numba import njit
+
+    return njit(boundscheck=True)(similar_rows.py_func)
+
+
+def test_a_column_left_empty_at_the_last_cell_reads_nothing_past_its_row(checked_rows):
     # The only cell of column 1 within the bound is the path's last one, so column 2's range
     # starts one past the row and is empty: the pass must end without reading there. Compiled
     # with bounds checks (the cached kernel has none), a read past the row raises IndexError.
-    from numba import njit
-
-    checked_rows = njit(boundscheck=True)(similar_rows.py_func)
-
     def checked(cost, lengths, m, bound, limit, delicate, *indices):  # the dense writes of it
         offsets, values, *rows = checked_rows(cost, lengths, m, bound, limit)
         for n in range(len(limit)):
@@ -255,13 +259,6 @@ def test_the_cut_before_m_samples_keeps_every_candidate_below_the_bound_exact(se
             for j in range(4):
                 np.testing.assert_array_equal(indices[j, i][kept], tables[i][1 + j][kept])
 
-
-@pytest.fixture(scope="module")
-def checked_rows():
-    """:func:`similar_rows` compiled with bounds checks (the cached kernel has none)."""
-    from numba import njit
-
-    return njit(boundscheck=True)(similar_rows.py_func)
 
 
 @pytest.mark.parametrize("seed", range(8))
