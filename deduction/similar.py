@@ -3,12 +3,16 @@
 For a resampled training trajectory ``P`` and a validating trajectory ``V``, one forward pass per
 start sample ``n`` of ``V`` serves every end sample ``l``: column ``ς`` of the recursion for the
 candidate ``V[n..l]`` does not depend on ``l``. Besides ``E_sim`` the pass carries, for every
-cell of the current column, where its optimal path (ties to the smallest index) starts and its
-last step: the start ``(ρ_1, ρ_2)`` is set in column 2 and then inherited along the window
-argmin, so a candidate reads its four path indices off its final argmin (found while the column
-is computed). Earlier versions stored the step back of every cell of the pass (one byte) and
-walked back from each candidate; carrying the start forward gives the same indices and made the
-kernel a fifth faster on the rates benchmark's sets (no pass-sized table, no walks).
+cell of the current column, where its optimal path (ties to the smallest index) starts: the
+start ``(ρ_1, ρ_2)`` is set in column 2 and then inherited along the window argmin, so a
+candidate reads its first two path indices off its final argmin (found while the column is
+computed) and its last step off the window of that argmin in the column before, which is still
+in the other slot when the candidate is read. Earlier versions stored the step back of every
+cell of the pass (one byte) and walked back from each candidate; carrying the start forward
+gives the same indices and made the kernel a fifth faster on the rates benchmark's sets (no
+pass-sized table, no walks). Carrying the last step along too cost every cell three selects and
+two integer operations: finding it again per candidate took the kernel to 0.93-0.97x on the
+120 Hz set and 0.94x at 30 Hz (interleaved runs, outputs bit-identical).
 
 At long ``L`` the kernel waits on memory: a pass reads a row of squared distances per column
 (``R' · L_P`` numbers, 0.27 MB at 120 Hz) that the passes of the next start samples read again,
@@ -63,9 +67,9 @@ def similar_rows(
     are stored one after the other (memory per candidate, not per ``(n, l)`` pair: at long
     ``L`` few pairs are candidates).
 
-    Every cell carries the start of its optimal path and its last step (one integer, the
-    module docstring), so a candidate's path indices come from its final argmin alone. The
-    loops over cells take no array views and call no function with arrays (numba updates
+    Every cell carries the start of its optimal path (one integer, the module docstring), so a
+    candidate's path indices come from its final argmin and that argmin's window. The loops
+    over cells take no array views and call no function with arrays (numba updates
     reference counts, atomically, for both: on these passes that cost a fifth of the time); the
     cells whose four predecessors are all in range are indexed by unsigned integers, so the
     compiler drops the wrap-around code of negative indices and the loop becomes vector loads
@@ -105,14 +109,17 @@ def similar_rows(
         block = pass_block(8 * cost.size)
     # per pass of the block, columns by parity: h[2 b + p] holds the current column of every path
     h = np.empty((2 * block, n_paths, width))
-    # per pass, parity, path and cell: where its optimal path starts and its last step,
-    # ((ρ_2 · 4 + ρ_2 - ρ_1 - 1) · 4 + the step back to the window argmin - 1), carried forward
-    # (at most 20 · L_P: int32 up to paths of 10^8 half-samples, a quarter less state to move)
+    # per pass, parity, path and cell: where its optimal path starts, ρ_2 · 4 + ρ_2 - ρ_1 - 1,
+    # carried forward (below 4 · L_P: int32 up to paths of 5 · 10^8 half-samples, a quarter less
+    # state to move than int64)
     origin = np.empty((2 * block, n_paths, width), np.int32)
     lo = np.empty((block, n_paths), np.int64)
     hi = np.empty((block, n_paths), np.int64)
     best = np.empty((block, n_paths), np.int64)
     parity = np.zeros(block, np.int64)
+    # per pass and path, the range of the column before the current one: a candidate's last
+    # step is the first minimum of its window there
+    before = np.empty((block, n_paths, 2), np.int64)
     running = np.zeros(block, np.bool_)
     four, three, two, one = np.uint64(4), np.uint64(3), np.uint64(2), np.uint64(1)
     offsets = np.zeros(length_v + 1, np.int64)
@@ -189,8 +196,8 @@ def similar_rows(
                                 if h[bp, i, j] < least:
                                     arg, least = j, h[bp, i, j]
                             h[bq, i, r] = cost[i, t, r] + least
-                            start = 4 * r + r - arg - 1 if step == 1 else origin[bp, i, arg] >> 2
-                            origin[bq, i, r] = (start << 2) | (r - arg - 1)
+                            origin[bq, i, r] = (4 * r + r - arg - 1 if step == 1
+                                                else origin[bp, i, arg])  # fmt: skip
                     # whole windows: a tournament of pairs, each won by its left cell unless the
                     # right one is strictly smaller, gives the first minimum as a scan does
                     # (the starts go along the same choices; in column 2 the start is the cell)
@@ -208,7 +215,7 @@ def similar_rows(
                             take_b = low_b < low_a
                             h[bq, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
                             back = step_b if take_b else step_a
-                            origin[bq, i, u] = ((4 * r + back - 1) << 2) | (back - 1)
+                            origin[bq, i, u] = 4 * r + back - 1
                     else:
                         for r in range(first_full, last_full + 1):
                             u = np.uint64(r)
@@ -218,29 +225,29 @@ def similar_rows(
                             o2, o3 = origin[bp, i, u - two], origin[bp, i, u - one]
                             left_right = a1 < a0
                             low_a = a1 if left_right else a0
-                            step_a = 3 if left_right else 4
                             from_a = o1 if left_right else o0
                             right_right = a3 < a2
                             low_b = a3 if right_right else a2
-                            step_b = 1 if right_right else 2
                             from_b = o3 if right_right else o2
                             take_b = low_b < low_a
                             h[bq, i, u] = cost[i, t, u] + (low_b if take_b else low_a)
-                            back = step_b if take_b else step_a
-                            origin[bq, i, u] = ((from_b if take_b else from_a) & -4) | (back - 1)
+                            origin[bq, i, u] = from_b if take_b else from_a
                     if step + 1 >= min_samples and new_lo <= new_hi:  # a candidate: the column
                         # argmin, first on ties (an empty range ends the pass: no argmin to read,
                         # and new_lo may then be one past the row)
-                        # the least value in four independent running minima (no chain through
-                        # every cell), then the first cell that holds it: the scan's first minimum
-                        m0 = m1 = m2 = m3 = h[bq, i, new_lo]
-                        k0 = k1 = k2 = k3 = new_lo
-                        quads = max(new_hi - new_lo + 1, 0) // 4
-                        for k in range(quads):
-                            r = new_lo + 4 * k
+                        # the least value in eight independent running minima, each keeping its
+                        # first cell (no chain through every cell; eight lanes in place of four
+                        # took the kernel to 0.96x at 120 Hz, 1.0x at 30 Hz)
+                        m0 = m1 = m2 = m3 = m4 = m5 = m6 = m7 = h[bq, i, new_lo]
+                        k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = new_lo
+                        octs = max(new_hi - new_lo + 1, 0) // 8
+                        for k in range(octs):
+                            r = new_lo + 8 * k
                             u = np.uint64(r)
                             a0, a1 = h[bq, i, u], h[bq, i, u + one]
                             a2, a3 = h[bq, i, u + two], h[bq, i, u + three]
+                            a4, a5 = h[bq, i, u + four], h[bq, i, u + np.uint64(5)]
+                            a6, a7 = h[bq, i, u + np.uint64(6)], h[bq, i, u + np.uint64(7)]
                             if a0 < m0:
                                 m0, k0 = a0, r
                             if a1 < m1:
@@ -249,19 +256,35 @@ def similar_rows(
                                 m2, k2 = a2, r + 2
                             if a3 < m3:
                                 m3, k3 = a3, r + 3
-                        for r in range(new_lo + 4 * quads, new_hi + 1):
+                            if a4 < m4:
+                                m4, k4 = a4, r + 4
+                            if a5 < m5:
+                                m5, k5 = a5, r + 5
+                            if a6 < m6:
+                                m6, k6 = a6, r + 6
+                            if a7 < m7:
+                                m7, k7 = a7, r + 7
+                        for r in range(new_lo + 8 * octs, new_hi + 1):
                             a0 = h[bq, i, r]
                             if a0 < m0:
                                 m0, k0 = a0, r
-                        # the least of the four, the first cell on ties (each lane keeps its
-                        # first): the scan's first minimum
+                        # the least of the eight, the first cell on ties: the scan's first minimum
                         if m1 < m0 or (m1 == m0 and k1 < k0):
                             m0, k0 = m1, k1
                         if m3 < m2 or (m3 == m2 and k3 < k2):
                             m2, k2 = m3, k3
+                        if m5 < m4 or (m5 == m4 and k5 < k4):
+                            m4, k4 = m5, k5
+                        if m7 < m6 or (m7 == m6 and k7 < k6):
+                            m6, k6 = m7, k7
                         if m2 < m0 or (m2 == m0 and k2 < k0):
                             m0, k0 = m2, k2
+                        if m6 < m4 or (m6 == m4 and k6 < k4):
+                            m4, k4 = m6, k6
+                        if m4 < m0 or (m4 == m0 and k4 < k0):
+                            m0, k0 = m4, k4
                         best[b, i] = k0
+                    before[b, i, 0], before[b, i, 1] = before_lo, before_hi
                     low, high = new_lo, new_hi  # the range that can still come in at the bound
                     cut = _cut(bound, ahead[b, i, min(step, min_samples - 1)],
                                step + 1 < min_samples)  # fmt: skip
@@ -305,10 +328,18 @@ def similar_rows(
                                 row_first[b, i, at] = r
                                 continue
                             start = origin[bp, i, r]
-                            row_before_last[b, i, at] = r - (start & 3) - 1
-                            start >>= 2
                             row_second[b, i, at] = start >> 2
                             row_first[b, i, at] = (start >> 2) - (start & 3) - 1
+                            # its last step: the first minimum of its window in the column before
+                            # (still in the other slot), as the column's own choice was
+                            br = 2 * b + 1 - p
+                            a = max(r - WINDOW, before[b, i, 0])
+                            z = min(r - 1, before[b, i, 1])
+                            arg, least = a, h[br, i, a]
+                            for j in range(a + 1, z + 1):
+                                if h[br, i, j] < least:
+                                    arg, least = j, h[br, i, j]
+                            row_before_last[b, i, at] = arg
                 if ended:
                     limit[n] = t
                 elif t + 1 >= limit[n] or t + 1 - n >= shortest:
