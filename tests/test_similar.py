@@ -260,7 +260,6 @@ def test_the_cut_before_m_samples_keeps_every_candidate_below_the_bound_exact(se
                 np.testing.assert_array_equal(indices[j, i][kept], tables[i][1 + j][kept])
 
 
-
 @pytest.mark.parametrize("seed", range(8))
 def test_passes_in_blocks_give_the_rows_of_passes_one_at_a_time(seed, checked_rows):
     # Consecutive start samples advancing together (large tables) must give every output bit
